@@ -1,0 +1,7 @@
+# One target per layer. The core links Eigen only; every adapter depends on the core, never the
+# reverse (../shared/STYLE.md).
+add_subdirectory(core)
+add_subdirectory(hull)
+add_subdirectory(urdf)
+add_subdirectory(scenario)
+add_subdirectory(app)

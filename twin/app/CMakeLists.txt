@@ -1,0 +1,17 @@
+# The `props` command: the user interface, one file per subcommand.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(props_app STATIC
+  commands.cpp
+  info_command.cpp
+  fk_command.cpp
+  run_command.cpp
+  report.cpp
+)
+target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario CLI11::CLI11
+                                       nlohmann_json::nlohmann_json PRIVATE props_warnings)
+
+add_executable(props main.cpp)
+target_link_libraries(props PRIVATE props_app props_warnings)
+set_target_properties(props PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,37 @@
+#include "twin/app/commands.h"
+
+#include <iostream>
+
+#include "twin/core/error.h"
+
+namespace props {
+
+void buildApp(CLI::App& app) {
+  app.description(
+      "PROPS twin: off-line programming of die-polishing robots, a physics-backed digital twin.");
+  app.set_version_flag("--version", std::string("props ") + PROPS_VERSION);
+  app.require_subcommand(1);
+  addInfoCommand(app);
+  addFkCommand(app);
+  addRunCommand(app);
+}
+
+int runMain(int argc, char** argv) {
+  CLI::App app{"props"};
+  buildApp(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const InputError& e) {
+    std::cerr << "props: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "props: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace props

@@ -1,0 +1,19 @@
+#pragma once
+// The subcommands of `props`. Each adds itself to the app; its callback throws InputError for bad
+// input, which main() reports with a non-zero exit.
+
+#include <CLI/CLI.hpp>
+
+namespace props {
+
+void addInfoCommand(CLI::App& app);
+void addFkCommand(CLI::App& app);
+void addRunCommand(CLI::App& app);
+
+// Builds the whole `props` program: its flags and every subcommand.
+void buildApp(CLI::App& app);
+
+// Runs `props` on argv and returns the exit status: 0 done, 1 bad input, 2 bad usage.
+int runMain(int argc, char** argv);
+
+}  // namespace props

@@ -1,0 +1,136 @@
+// props run SCENARIO [--out DIR]: the main job. Today: load and validate the scenario, build the
+// cell and write its summary; each later stage adds itself here.
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <unistd.h>
+
+#include "twin/app/commands.h"
+#include "twin/app/report.h"
+#include "twin/app/robot_options.h"
+#include "twin/core/error.h"
+#include "twin/scenario/scenario_loader.h"
+
+namespace props {
+namespace fs = std::filesystem;
+namespace {
+
+struct RunArgs {
+  std::string scenario;
+  std::string out;
+};
+
+std::string utcStamp() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+// The cell in the world frame at the robot's home (q = 0): where everything stands.
+nlohmann::json cellJson(const Scenario& s, const RobotModel& robot) {
+  Eigen::AlignedBox3d all;
+  std::vector<Iso3> X_BL;
+  robot.linkPoses(Eigen::VectorXd::Zero(robot.chain.dof()), X_BL);
+  Eigen::AlignedBox3d robot_box;
+  for (std::size_t i = 0; i < robot.links.size(); ++i) {
+    for (const auto& piece : robot.links[i].collision_L.pieces) {
+      robot_box.extend(piece.transformed(s.cell.robot.X_WB * X_BL[i]).bounds());
+    }
+  }
+  all.extend(robot_box);
+  nlohmann::json parts = nlohmann::json::array();
+  for (const CellPart& p : s.cell.parts) {
+    Eigen::AlignedBox3d box;
+    for (const auto& piece : p.shape_P.pieces) box.extend(piece.transformed(p.X_WP).bounds());
+    all.extend(box);
+    parts.push_back({{"name", p.name},
+                     {"bbox_m", {box.min().x(), box.min().y(), box.min().z(), box.max().x(),
+                                 box.max().y(), box.max().z()}}});
+  }
+  auto bbox = [](const Eigen::AlignedBox3d& b) {
+    return nlohmann::json{b.min().x(), b.min().y(), b.min().z(),
+                          b.max().x(), b.max().y(), b.max().z()};
+  };
+  const Iso3 X_WF = s.cell.robot.X_WB * forwardKinematics(robot.chain, Eigen::VectorXd::Zero(robot.chain.dof()));
+  return {{"robot_bbox_at_home_m", bbox(robot_box)},
+          {"parts", parts},
+          {"cell_bbox_m", bbox(all)},
+          {"tcp_at_home_in_world", poseJson(X_WF * s.cell.tool.X_FT * s.cell.tool.X_TC)}};
+}
+
+// A fresh run folder that did not exist: results/runs/<scenario>-<UTC time>[-k].
+fs::path runFolder(const Scenario& s, const std::string& out) {
+  if (!out.empty()) return fs::path(out);
+  if (!s.outputs.dir.empty()) return fs::path(s.outputs.dir);
+  const fs::path base = fs::path("results") / "runs" / (s.name + "-" + utcStamp());
+  fs::path dir = base;
+  for (int k = 2; fs::exists(dir); ++k) dir = base.string() + "-" + std::to_string(k);
+  return dir;
+}
+
+void runRun(const RunArgs& args) {
+  const auto started = std::chrono::steady_clock::now();
+  const Scenario s = loadScenario(args.scenario);
+  UrdfOptions options;
+  options.package_paths = s.cell.robot.package_paths;
+  options.base_link = s.cell.robot.base_link;
+  options.tip_link = s.cell.robot.tip_link;
+  const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, options);
+
+  nlohmann::json summary;
+  summary["props_version"] = PROPS_VERSION;
+  summary["scenario"] = scenarioJson(s, robot);
+  summary["cell"] = cellJson(s, robot);
+  summary["stages"] = {{{"name", "load"}, {"status", "ok"}}, {{"name", "cell"}, {"status", "ok"}}};
+  summary["utc"] = utcStamp();
+  summary["elapsed_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  // Everything is computed before the folder appears; it is filled beside and renamed in whole.
+  const fs::path dir = runFolder(s, args.out);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
+    throw InputError(dir.string() + ": the run folder exists and is not empty");
+  }
+  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  if (ec) throw InputError(parent.string() + ": cannot create the folder: " + ec.message());
+  const fs::path staging = parent / ("." + dir.filename().string() + ".partial" + std::to_string(::getpid()));
+  fs::create_directories(staging, ec);
+  if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
+  try {
+    writeFileAtomically((staging / "summary.json").string(), summary.dump(2) + "\n");
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  fs::remove(dir, ec);  // an empty folder given with --out
+  fs::rename(staging, dir, ec);
+  if (ec) {
+    fs::remove_all(staging, ec);
+    throw InputError(dir.string() + ": cannot create the run folder");
+  }
+  std::cout << "props run: " << s.name << ": " << robot.name << " (" << robot.chain.dof()
+            << " joints), " << s.cell.parts.size() << " parts, tool " << s.cell.tool.name << "\n";
+  std::cout << "wrote " << (dir / "summary.json").string() << "\n";
+}
+
+}  // namespace
+
+void addRunCommand(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario: the whole job, into a run folder");
+  cmd->add_option("SCENARIO", args->scenario, "The scenario file (.yaml)")->required();
+  cmd->add_option("--out", args->out,
+                  "Run folder (default: results/runs/<scenario>-<UTC time>/ under the current folder)");
+  cmd->callback([args] { runRun(*args); });
+}
+
+}  // namespace props

@@ -1,0 +1,14 @@
+add_library(props_core
+  error.cpp
+  geometry.cpp
+  polyhedron.cpp
+  primitives.cpp
+  kinematics.cpp
+  robot.cpp
+  mesh.cpp
+  workcell.cpp
+)
+add_library(props::core ALIAS props_core)
+target_include_directories(props_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(props_core PUBLIC Eigen3::Eigen PRIVATE props_warnings)
+target_compile_definitions(props_core PUBLIC PROPS_VERSION="${PROJECT_VERSION}")

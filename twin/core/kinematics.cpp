@@ -1,0 +1,73 @@
+#include "twin/core/kinematics.h"
+
+#include <stdexcept>
+
+namespace props {
+namespace {
+
+void requireSize(const KinematicChain& chain, const Eigen::VectorXd& q) {
+  if (q.size() != chain.dof()) {
+    throw std::invalid_argument("expected " + std::to_string(chain.dof()) + " joint values, got " +
+                                std::to_string(q.size()));
+  }
+}
+
+}  // namespace
+
+const char* toString(JointType type) {
+  return type == JointType::kRevolute ? "revolute" : "prismatic";
+}
+
+Iso3 jointScrew(const ZrpJoint& joint, double q) {
+  Iso3 X = Iso3::Identity();
+  if (joint.type == JointType::kPrismatic) {
+    X.translation() = q * joint.u_B;
+    return X;
+  }
+  // Rotation about the line through b with direction u: x -> R (x - b) + b.
+  const Mat3 R = rotationAbout(joint.u_B, q);
+  X.linear() = R;
+  X.translation() = joint.b_B - R * joint.b_B;
+  return X;
+}
+
+Iso3 screwProduct(const KinematicChain& chain, const Eigen::VectorXd& q, int k) {
+  requireSize(chain, q);
+  Iso3 X = Iso3::Identity();
+  for (int j = 0; j < k; ++j) X = X * jointScrew(chain.joints[j], q[j]);
+  return X;
+}
+
+Iso3 forwardKinematics(const KinematicChain& chain, const Eigen::VectorXd& q) {
+  return screwProduct(chain, q, chain.dof()) * chain.X_BT0;
+}
+
+void jacobian(const KinematicChain& chain, const Eigen::VectorXd& q,
+              Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+  requireSize(chain, q);
+  J.resize(6, chain.dof());
+  const Iso3 X_BT = forwardKinematics(chain, q);
+  Iso3 X = Iso3::Identity();  // product of the screws before joint k
+  for (int k = 0; k < chain.dof(); ++k) {
+    const ZrpJoint& joint = chain.joints[k];
+    const Vec3 u = X.linear() * joint.u_B;
+    if (joint.type == JointType::kPrismatic) {
+      J.col(k) << u, Vec3::Zero();
+    } else {
+      const Vec3 b = X * joint.b_B;
+      J.col(k) << u.cross(X_BT.translation() - b), u;
+    }
+    X = X * jointScrew(joint, q[k]);
+  }
+}
+
+bool withinLimits(const KinematicChain& chain, const Eigen::VectorXd& q) {
+  requireSize(chain, q);
+  for (int k = 0; k < chain.dof(); ++k) {
+    const JointLimits& lim = chain.joints[k].limits;
+    if (lim.bounded && (q[k] < lim.lower || q[k] > lim.upper)) return false;
+  }
+  return true;
+}
+
+}  // namespace props

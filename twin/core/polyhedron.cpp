@@ -1,0 +1,133 @@
+#include "twin/core/polyhedron.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace props {
+namespace {
+
+// Newell's normal of a face loop: robust for non-planar noise and any polygon size.
+Vec3 newellNormal(const std::vector<Vec3>& v, const std::vector<int>& face) {
+  Vec3 n = Vec3::Zero();
+  for (std::size_t i = 0; i < face.size(); ++i) {
+    const Vec3& a = v[face[i]];
+    const Vec3& b = v[face[(i + 1) % face.size()]];
+    n.x() += (a.y() - b.y()) * (a.z() + b.z());
+    n.y() += (a.z() - b.z()) * (a.x() + b.x());
+    n.z() += (a.x() - b.x()) * (a.y() + b.y());
+  }
+  return n;
+}
+
+}  // namespace
+
+ConvexPolyhedron ConvexPolyhedron::fromFaces(std::vector<Vec3> vertices,
+                                             const std::vector<std::vector<int>>& faces,
+                                             PlaneFit fit) {
+  if (vertices.size() < 4 || faces.size() < 4) {
+    throw std::invalid_argument("a convex polyhedron needs at least 4 vertices and 4 faces, got " +
+                                std::to_string(vertices.size()) + " and " +
+                                std::to_string(faces.size()));
+  }
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : vertices) mean += p;
+  mean /= static_cast<double>(vertices.size());
+  double scale = 0.0;
+  for (const Vec3& p : vertices) scale = std::max(scale, (p - mean).norm());
+  const double tol = 1e-9 * std::max(scale, 1e-3);
+
+  ConvexPolyhedron out;
+  double volume6 = 0.0;
+  Vec3 moment = Vec3::Zero();
+  for (const auto& face : faces) {
+    if (face.size() < 3) throw std::invalid_argument("a face has fewer than 3 vertices");
+    for (int i : face) {
+      if (i < 0 || static_cast<std::size_t>(i) >= vertices.size()) {
+        throw std::invalid_argument("a face refers to vertex " + std::to_string(i) + " of " +
+                                    std::to_string(vertices.size()));
+      }
+    }
+    Vec3 n = newellNormal(vertices, face);
+    const double area2 = n.norm();
+    if (area2 <= tol * tol) continue;  // a degenerate sliver adds no plane
+    n /= area2;
+    // Orient outward: the vertex mean lies inside a convex solid.
+    if (n.dot(mean) > n.dot(vertices[face[0]])) n = -n;
+    double d = -std::numeric_limits<double>::infinity();
+    for (int i : face) d = std::max(d, n.dot(vertices[i]));
+    // Volume and centroid by a fan of tetrahedra from the (interior) vertex mean.
+    for (std::size_t i = 1; i + 1 < face.size(); ++i) {
+      const Vec3 a = vertices[face[0]] - mean;
+      const Vec3 b = vertices[face[i]] - mean;
+      const Vec3 c = vertices[face[i + 1]] - mean;
+      const double v6 = std::abs(a.dot(b.cross(c)));
+      volume6 += v6;
+      moment += v6 * (a + b + c) / 4.0;
+    }
+    const bool duplicate = std::any_of(out.planes_.begin(), out.planes_.end(), [&](const Plane& p) {
+      return (p.n - n).norm() < 1e-9 && std::abs(p.d - d) < tol;
+    });
+    if (!duplicate) out.planes_.push_back({n, d});
+  }
+  if (out.planes_.size() < 4 || volume6 <= 0.0) {
+    throw std::invalid_argument("the faces do not bound a solid of positive volume");
+  }
+  // Every vertex must lie inside every plane. kExact demands it up to rounding; kSupporting
+  // moves each plane out to the farthest vertex, so the planes contain every vertex even when the
+  // faces came from a hull computed on quantized coordinates.
+  for (Plane& p : out.planes_) {
+    double worst = p.d;
+    for (const Vec3& v : vertices) worst = std::max(worst, p.n.dot(v));
+    if (fit == PlaneFit::kExact && worst - p.d > 1e3 * tol) {
+      throw std::invalid_argument("the faces do not bound a convex solid (a vertex stands " +
+                                  std::to_string(worst - p.d) + " outside a face)");
+    }
+    out.plane_shift_ = std::max(out.plane_shift_, worst - p.d);
+    p.d = worst;
+  }
+  out.volume_ = volume6 / 6.0;
+  out.centroid_ = mean + moment / volume6;
+  out.vertices_ = std::move(vertices);
+  return out;
+}
+
+bool ConvexPolyhedron::contains(const Vec3& p, double margin) const {
+  for (const Plane& plane : planes_) {
+    if (plane.n.dot(p) > plane.d + margin) return false;
+  }
+  return true;
+}
+
+ConvexPolyhedron ConvexPolyhedron::transformed(const Iso3& X) const {
+  ConvexPolyhedron out = *this;
+  for (Vec3& v : out.vertices_) v = X * v;
+  for (Plane& p : out.planes_) {
+    p.n = X.linear() * p.n;
+    p.d += p.n.dot(X.translation());
+  }
+  out.centroid_ = X * centroid_;
+  return out;
+}
+
+Eigen::AlignedBox3d ConvexPolyhedron::bounds() const {
+  Eigen::AlignedBox3d box;
+  for (const Vec3& v : vertices_) box.extend(v);
+  return box;
+}
+
+std::size_t ConvexUnion::planeCount() const {
+  std::size_t n = 0;
+  for (const auto& piece : pieces) n += piece.planes().size();
+  return n;
+}
+
+ConvexUnion ConvexUnion::transformed(const Iso3& X) const {
+  ConvexUnion out;
+  out.pieces.reserve(pieces.size());
+  for (const auto& piece : pieces) out.pieces.push_back(piece.transformed(X));
+  return out;
+}
+
+}  // namespace props

@@ -1,0 +1,36 @@
+#pragma once
+// A scenario: one whole job, as a scenario file describes it.
+
+#include <string>
+
+#include "twin/core/workcell.h"
+
+namespace props {
+
+enum class PathPattern { kZigzag, kOneway, kContour, kSpiral };
+const char* toString(PathPattern pattern);
+
+struct ProcessParams {
+  double feed_rate_m_per_s = 0.03;
+  double approach_height_m = 0.02;
+  PathPattern pattern = PathPattern::kZigzag;
+  double step_over_m = 0.005;
+  double force_target_n = 20.0;
+  double force_tolerance_n = 5.0;  // the band is target +- tolerance
+};
+
+struct OutputOptions {
+  std::string dir;      // empty: results/runs/<scenario>-<UTC time>/
+  bool images = true;   // the four views (once rendering lands)
+  bool video = false;
+};
+
+struct Scenario {
+  std::string name;
+  std::string file;  // where it was read from
+  Workcell cell;
+  ProcessParams process;
+  OutputOptions outputs;
+};
+
+}  // namespace props

@@ -1,0 +1,427 @@
+#include "twin/scenario/scenario_loader.h"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+#include "twin/core/error.h"
+#include "twin/core/primitives.h"
+
+namespace props {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// A length or angle key carries its unit as a suffix; exactly one spelling may appear.
+struct UnitSuffix {
+  const char* suffix;
+  double factor;  // to metres, radians, newtons...
+};
+const std::vector<UnitSuffix> kLength = {{"_m", 1.0}, {"_mm", 1e-3}};
+const std::vector<UnitSuffix> kAngle = {{"_rad", 1.0}, {"_deg", kDeg}};
+const std::vector<UnitSuffix> kSpeed = {{"_m_s", 1.0}, {"_mm_s", 1e-3}};
+
+// One YAML map being read: it knows its key path for messages and which keys were used.
+class MapReader {
+ public:
+  MapReader(const std::string& file, const YAML::Node& node, std::string path)
+      : file_(file), node_(node), path_(std::move(path)) {
+    if (!node_.IsMap()) fail(node_, "expected a mapping of keys");
+  }
+
+  // Rejects every key not in `allowed`.
+  void allow(const std::set<std::string>& allowed) const {
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (allowed.count(key)) continue;
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(where(kv.first) + ": unknown key '" + join(key) + "' (expected one of: " +
+                       list + ")");
+    }
+  }
+
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+  YAML::Node get(const std::string& key) const {
+    YAML::Node n = node_[key];
+    if (!n) fail(node_, "missing required key '" + join(key) + "'");
+    return n;
+  }
+  MapReader map(const std::string& key) const { return MapReader(file_, get(key), join(key)); }
+
+  std::string string(const std::string& key) const {
+    YAML::Node n = get(key);
+    if (!n.IsScalar()) fail(n, "key '" + join(key) + "': expected a string");
+    return n.as<std::string>();
+  }
+  std::string string(const std::string& key, const std::string& fallback) const {
+    return has(key) ? string(key) : fallback;
+  }
+
+  double number(const std::string& key) const { return toNumber(get(key), join(key)); }
+  double number(const std::string& key, double fallback) const {
+    return has(key) ? number(key) : fallback;
+  }
+  double positive(const std::string& key, double fallback) const {
+    const double v = number(key, fallback);
+    if (!(v > 0.0)) fail(get(key), "key '" + join(key) + "': expected a positive number");
+    return v;
+  }
+
+  bool boolean(const std::string& key, bool fallback) const {
+    if (!has(key)) return fallback;
+    YAML::Node n = get(key);
+    bool value = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, value)) {
+      fail(n, "key '" + join(key) + "': expected true or false, got " + describe(n));
+    }
+    return value;
+  }
+
+  // A list of `count` numbers (count 0: any length).
+  std::vector<double> numbers(const std::string& key, std::size_t count) const {
+    YAML::Node n = get(key);
+    if (!n.IsSequence() || (count && n.size() != count)) {
+      fail(n, "key '" + join(key) + "': expected a list of " +
+                  (count ? std::to_string(count) + " numbers" : std::string("numbers")) +
+                  ", got " + describe(n));
+    }
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(toNumber(n[i], join(key)));
+    return out;
+  }
+  Vec3 vec3(const std::string& key) const {
+    const auto v = numbers(key, 3);
+    return {v[0], v[1], v[2]};
+  }
+
+  // `stem` with a unit suffix from `units`, scaled to SI. Exactly one spelling may be present.
+  const UnitSuffix* unitKey(const std::string& stem, const std::vector<UnitSuffix>& units) const {
+    const UnitSuffix* found = nullptr;
+    for (const auto& u : units) {
+      if (!has(stem + u.suffix)) continue;
+      if (found) {
+        fail(node_, "keys '" + join(stem + found->suffix) + "' and '" + join(stem + u.suffix) +
+                        "' both given; use one");
+      }
+      found = &u;
+    }
+    return found;
+  }
+  std::string unitNames(const std::string& stem, const std::vector<UnitSuffix>& units) const {
+    std::string s;
+    for (const auto& u : units) s += (s.empty() ? "'" : " or '") + join(stem + u.suffix) + "'";
+    return s;
+  }
+  double quantity(const std::string& stem, const std::vector<UnitSuffix>& units) const {
+    const UnitSuffix* u = unitKey(stem, units);
+    if (!u) fail(node_, "missing required key " + unitNames(stem, units));
+    return number(stem + u->suffix) * u->factor;
+  }
+  double quantity(const std::string& stem, const std::vector<UnitSuffix>& units,
+                  double fallback) const {
+    return unitKey(stem, units) ? quantity(stem, units) : fallback;
+  }
+  Vec3 vectorQuantity(const std::string& stem, const std::vector<UnitSuffix>& units,
+                      const Vec3& fallback) const {
+    const UnitSuffix* u = unitKey(stem, units);
+    return u ? Vec3(vec3(stem + u->suffix) * u->factor) : fallback;
+  }
+  std::vector<double> listQuantity(const std::string& stem, const std::vector<UnitSuffix>& units,
+                                   std::size_t count) const {
+    const UnitSuffix* u = unitKey(stem, units);
+    if (!u) fail(node_, "missing required key " + unitNames(stem, units));
+    auto v = numbers(stem + u->suffix, count);
+    for (double& x : v) x *= u->factor;
+    return v;
+  }
+
+  // The keys a unit-suffixed stem may take, for allow().
+  static void addUnitKeys(std::set<std::string>& keys, const std::string& stem,
+                          const std::vector<UnitSuffix>& units) {
+    for (const auto& u : units) keys.insert(stem + u.suffix);
+  }
+
+  // A path relative to the scenario file that must name an existing file.
+  std::string existingFile(const std::string& key) const {
+    const std::string value = string(key);
+    fs::path p(value);
+    if (p.is_relative()) p = fs::path(file_).parent_path() / p;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) {
+      fail(get(key), "key '" + join(key) + "': file not found: " + p.lexically_normal().string());
+    }
+    return p.lexically_normal().string();
+  }
+
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const YAML::Node& node() const { return node_; }
+  const std::string& file() const { return file_; }
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
+    throw InputError(where(n) + ": " + what);
+  }
+
+ private:
+  std::string where(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    return m.is_null() ? file_ : placeIn(file_, m.line + 1, m.column + 1);
+  }
+  static std::string describe(const YAML::Node& n) {
+    if (n.IsScalar()) return "'" + n.as<std::string>() + "'";
+    if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+    if (n.IsMap()) return "a mapping";
+    return "nothing";
+  }
+  double toNumber(const YAML::Node& n, const std::string& key) const {
+    double v = 0.0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
+      fail(n, "key '" + key + "': expected a number, got " + describe(n));
+    }
+    return v;
+  }
+
+  std::string file_;
+  YAML::Node node_;
+  std::string path_;
+};
+
+template <typename Enum>
+Enum choice(const MapReader& m, const std::string& key,
+            const std::vector<std::pair<std::string, Enum>>& options, Enum fallback) {
+  if (!m.has(key)) return fallback;
+  const std::string value = m.string(key);
+  std::string list;
+  for (const auto& [name, e] : options) {
+    if (name == value) return e;
+    list += (list.empty() ? "" : ", ") + name;
+  }
+  m.fail(m.get(key), "key '" + m.join(key) + "': expected one of " + list + ", got '" + value + "'");
+}
+
+// pose: {xyz_m|xyz_mm: [x, y, z], rpy_deg|rpy_rad: [r, p, y]}; absent keys are zero.
+Iso3 readPose(const MapReader& parent, const std::string& key) {
+  if (!parent.has(key)) return Iso3::Identity();
+  const MapReader m = parent.map(key);
+  std::set<std::string> keys;
+  MapReader::addUnitKeys(keys, "xyz", kLength);
+  MapReader::addUnitKeys(keys, "rpy", kAngle);
+  m.allow(keys);
+  return poseFromXyzRpy(m.vectorQuantity("xyz", kLength, Vec3::Zero()),
+                        m.vectorQuantity("rpy", kAngle, Vec3::Zero()));
+}
+
+// shapes: a list of {box: {...}} or {pyramid: {...}}, each with an optional pose.
+ConvexUnion readShapes(const MapReader& parent, const std::string& key) {
+  ConvexUnion out;
+  if (!parent.has(key)) return out;
+  const YAML::Node list = parent.get(key);
+  if (!list.IsSequence()) parent.fail(list, "key '" + parent.join(key) + "': expected a list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const MapReader item(parent.file(), list[i], parent.join(key) + "[" + std::to_string(i) + "]");
+    item.allow({"box", "pyramid", "cylinder"});
+    if (item.node().size() != 1) item.fail(list[i], "expected exactly one of box, pyramid, cylinder");
+    try {
+      if (item.has("box")) {
+        const MapReader b = item.map("box");
+        std::set<std::string> keys = {"pose"};
+        MapReader::addUnitKeys(keys, "size", kLength);
+        b.allow(keys);
+        out.pieces.push_back(makeBox(b.vectorQuantity("size", kLength, Vec3::Zero()), readPose(b, "pose")));
+      } else if (item.has("pyramid")) {
+        const MapReader p = item.map("pyramid");
+        std::set<std::string> keys = {"pose"};
+        MapReader::addUnitKeys(keys, "base", kLength);
+        MapReader::addUnitKeys(keys, "top", kLength);
+        MapReader::addUnitKeys(keys, "height", kLength);
+        p.allow(keys);
+        const auto base = p.listQuantity("base", kLength, 2);
+        std::vector<double> top = {0.0, 0.0};
+        if (p.unitKey("top", kLength)) top = p.listQuantity("top", kLength, 2);
+        out.pieces.push_back(makePyramid(base[0], base[1], p.quantity("height", kLength), top[0],
+                                         top[1], readPose(p, "pose")));
+      } else {
+        const MapReader c = item.map("cylinder");
+        std::set<std::string> keys = {"pose"};
+        MapReader::addUnitKeys(keys, "radius", kLength);
+        MapReader::addUnitKeys(keys, "length", kLength);
+        MapReader::addUnitKeys(keys, "tolerance", kLength);
+        c.allow(keys);
+        out.pieces.push_back(makeCylinder(c.quantity("radius", kLength), c.quantity("length", kLength),
+                                          c.quantity("tolerance", kLength, 0.001), readPose(c, "pose")));
+      }
+    } catch (const std::invalid_argument& e) {
+      item.fail(list[i], std::string("shape '") + item.join("") + "': " + e.what());
+    }
+  }
+  return out;
+}
+
+RobotPlacement readRobot(const MapReader& m) {
+  m.allow({"urdf", "package_paths", "base", "tip", "pose"});
+  RobotPlacement r;
+  r.urdf_file = m.existingFile("urdf");
+  if (m.has("package_paths")) {
+    const YAML::Node list = m.get("package_paths");
+    if (!list.IsSequence()) m.fail(list, "key '" + m.join("package_paths") + "': expected a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      fs::path p(list[i].as<std::string>());
+      if (p.is_relative()) p = fs::path(m.file()).parent_path() / p;
+      std::error_code ec;
+      if (!fs::is_directory(p, ec)) {
+        m.fail(list[i], "key '" + m.join("package_paths") + "': not a folder: " + p.string());
+      }
+      r.package_paths.push_back(p.lexically_normal().string());
+    }
+  }
+  r.base_link = m.string("base", "");
+  r.tip_link = m.string("tip", "");
+  r.X_WB = readPose(m, "pose");
+  return r;
+}
+
+DieEntry readDie(const MapReader& m) {
+  m.allow({"name", "file", "unit", "pose"});
+  DieEntry d;
+  d.name = m.string("name", "die");
+  d.cad_file = m.existingFile("file");
+  std::string ext = fs::path(d.cad_file).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".igs" && ext != ".iges" && ext != ".stp" && ext != ".step" && ext != ".stl") {
+    m.fail(m.get("file"), "key '" + m.join("file") +
+                              "': expected a CAD file (.igs, .iges, .stp, .step, .stl), got '" +
+                              ext + "'");
+  }
+  d.unit = choice<LengthUnit>(m, "unit",
+                              {{"m", LengthUnit::kMetre}, {"mm", LengthUnit::kMillimetre},
+                               {"in", LengthUnit::kInch}},
+                              LengthUnit::kMillimetre);
+  d.X_WD = readPose(m, "pose");
+  return d;
+}
+
+Tool readTool(const MapReader& m) {
+  m.allow({"name", "mount", "tcp", "tip", "compliance", "shapes"});
+  Tool t;
+  t.name = m.string("name", "tool");
+  t.X_FT = readPose(m, "mount");
+  t.X_TC = readPose(m, "tcp");
+  if (m.has("tip")) {
+    const MapReader tip = m.map("tip");
+    std::set<std::string> keys = {"shape"};
+    MapReader::addUnitKeys(keys, "radius", kLength);
+    tip.allow(keys);
+    t.tip_shape = choice<TipShape>(tip, "shape", {{"sphere", TipShape::kSphere}, {"disc", TipShape::kDisc}},
+                                   TipShape::kSphere);
+    t.tip_radius_m = tip.quantity("radius", kLength);
+    if (!(t.tip_radius_m > 0.0)) tip.fail(tip.node(), "key '" + tip.join("radius") + "': expected a positive length");
+  }
+  if (m.has("compliance")) {
+    const MapReader c = m.map("compliance");
+    std::set<std::string> keys = {"axis", "stiffness_n_per_m", "preload_n", "damping_n_s_per_m"};
+    MapReader::addUnitKeys(keys, "stroke", kLength);
+    c.allow(keys);
+    Compliance& k = t.compliance;
+    if (c.has("axis")) {
+      k.axis_T = c.vec3("axis");
+      if (k.axis_T.norm() < 1e-12) c.fail(c.get("axis"), "key '" + c.join("axis") + "': expected a non-zero vector");
+      k.axis_T.normalize();
+    }
+    k.stroke_m = c.quantity("stroke", kLength, k.stroke_m);
+    k.stiffness_n_per_m = c.positive("stiffness_n_per_m", k.stiffness_n_per_m);
+    k.preload_n = c.number("preload_n", k.preload_n);
+    k.damping_n_s_per_m = c.number("damping_n_s_per_m", k.damping_n_s_per_m);
+    if (!(k.stroke_m > 0.0)) c.fail(c.node(), "key '" + c.join("stroke") + "': expected a positive length");
+    if (k.preload_n < 0.0 || k.damping_n_s_per_m < 0.0) {
+      c.fail(c.node(), "keys '" + c.join("preload_n") + "' and '" + c.join("damping_n_s_per_m") +
+                           "': expected non-negative numbers");
+    }
+  }
+  t.body_T = readShapes(m, "shapes");
+  return t;
+}
+
+ProcessParams readProcess(const MapReader& m) {
+  std::set<std::string> keys = {"pattern", "force_target_n", "force_tolerance_n"};
+  MapReader::addUnitKeys(keys, "feed_rate", kSpeed);
+  MapReader::addUnitKeys(keys, "approach_height", kLength);
+  MapReader::addUnitKeys(keys, "step_over", kLength);
+  m.allow(keys);
+  ProcessParams p;
+  p.feed_rate_m_per_s = m.quantity("feed_rate", kSpeed, p.feed_rate_m_per_s);
+  p.approach_height_m = m.quantity("approach_height", kLength, p.approach_height_m);
+  p.step_over_m = m.quantity("step_over", kLength, p.step_over_m);
+  p.pattern = choice<PathPattern>(m, "pattern",
+                                  {{"zigzag", PathPattern::kZigzag}, {"oneway", PathPattern::kOneway},
+                                   {"contour", PathPattern::kContour}, {"spiral", PathPattern::kSpiral}},
+                                  p.pattern);
+  p.force_target_n = m.number("force_target_n", p.force_target_n);
+  p.force_tolerance_n = m.number("force_tolerance_n", p.force_tolerance_n);
+  if (!(p.feed_rate_m_per_s > 0.0) || !(p.step_over_m > 0.0) || p.approach_height_m < 0.0) {
+    m.fail(m.node(), "feed rate and step-over must be positive, the approach height not negative");
+  }
+  if (!(p.force_target_n > 0.0) || !(p.force_tolerance_n > 0.0)) {
+    m.fail(m.node(), "keys '" + m.join("force_target_n") + "' and '" + m.join("force_tolerance_n") +
+                         "': expected positive forces");
+  }
+  return p;
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": no such scenario file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(placeIn(path, e.mark.line + 1, e.mark.column + 1) + ": malformed YAML: " + e.msg);
+  }
+  const MapReader m(path, root, "");
+  m.allow({"name", "robot", "die", "parts", "tool", "process", "outputs"});
+  Scenario s;
+  s.file = path;
+  s.name = m.string("name", fs::path(path).stem().string());
+  s.cell.robot = readRobot(m.map("robot"));
+  if (m.has("die")) s.cell.die = readDie(m.map("die"));
+  if (m.has("parts")) {
+    const YAML::Node list = m.get("parts");
+    if (!list.IsSequence()) m.fail(list, "key 'parts': expected a list");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const MapReader p(path, list[i], "parts[" + std::to_string(i) + "]");
+      p.allow({"name", "kind", "pose", "shapes"});
+      CellPart part;
+      part.name = p.string("name");
+      if (!names.insert(part.name).second) p.fail(p.get("name"), "duplicate part name '" + part.name + "'");
+      part.kind = choice<PartKind>(p, "kind",
+                                   {{"table", PartKind::kTable}, {"tool_stand", PartKind::kToolStand},
+                                    {"fixture", PartKind::kFixture}},
+                                   PartKind::kTable);
+      part.X_WP = readPose(p, "pose");
+      part.shape_P = readShapes(p, "shapes");
+      if (part.shape_P.empty()) p.fail(list[i], "part '" + part.name + "' needs at least one shape");
+      s.cell.parts.push_back(std::move(part));
+    }
+  }
+  if (m.has("tool")) s.cell.tool = readTool(m.map("tool"));
+  if (m.has("process")) s.process = readProcess(m.map("process"));
+  if (m.has("outputs")) {
+    const MapReader o = m.map("outputs");
+    o.allow({"dir", "images", "video"});
+    if (o.has("dir")) {
+      fs::path dir(o.string("dir"));
+      if (dir.is_relative()) dir = fs::path(path).parent_path() / dir;
+      s.outputs.dir = dir.lexically_normal().string();
+    }
+    s.outputs.images = o.boolean("images", s.outputs.images);
+    s.outputs.video = o.boolean("video", s.outputs.video);
+  }
+  return s;
+}
+
+}  // namespace props

@@ -1,0 +1,349 @@
+#include "twin/urdf/urdf_loader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "twin/core/error.h"
+#include "twin/core/mesh.h"
+#include "twin/core/primitives.h"
+#include "twin/urdf/package_resolver.h"
+
+namespace props {
+namespace {
+
+// Line numbers of the elements, which urdfdom does not keep, for messages that point at them.
+struct XmlLines {
+  std::map<std::string, int> links;
+  std::map<std::string, int> joints;
+  std::map<std::string, std::vector<int>> collision_meshes;  // per link, in order
+};
+
+XmlLines parseXml(const std::string& path, const std::string& text) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS) {
+    throw InputError(placeIn(path, doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw InputError(path + ": not a URDF: expected a <robot> root element");
+  XmlLines lines;
+  for (auto* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (!name) continue;
+    if (std::string(e->Name()) == "joint") lines.joints[name] = e->GetLineNum();
+    if (std::string(e->Name()) != "link") continue;
+    lines.links[name] = e->GetLineNum();
+    for (auto* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
+      const auto* geometry = c->FirstChildElement("geometry");
+      const auto* mesh = geometry ? geometry->FirstChildElement("mesh") : nullptr;
+      lines.collision_meshes[name].push_back(mesh ? mesh->GetLineNum() : c->GetLineNum());
+    }
+  }
+  return lines;
+}
+
+// urdfdom reports through console_bridge; keep its messages for our own error.
+class CapturedLog : public console_bridge::OutputHandler {
+ public:
+  CapturedLog() { console_bridge::useOutputHandler(this); }
+  ~CapturedLog() override { console_bridge::restorePreviousOutputHandler(); }
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) text_ += (text_.empty() ? "" : "; ") + text;
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
+
+Iso3 toIso3(const urdf::Pose& pose) {
+  Iso3 X = Iso3::Identity();
+  const auto& r = pose.rotation;
+  X.linear() = Quat(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
+  X.translation() = Vec3(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+std::string lowerExtension(const std::string& file) {
+  std::string ext = std::filesystem::path(file).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+struct Loader {
+  std::string path;
+  const UrdfOptions& options;
+  XmlLines lines;
+  urdf::ModelInterfaceSharedPtr model;
+  PackageResolver resolver;
+
+  std::string at(int line) const { return placeIn(path, line); }
+  std::string atLink(const std::string& link) const {
+    auto it = lines.links.find(link);
+    return at(it == lines.links.end() ? 0 : it->second);
+  }
+  std::string atJoint(const std::string& joint) const {
+    auto it = lines.joints.find(joint);
+    return at(it == lines.joints.end() ? 0 : it->second);
+  }
+
+  urdf::LinkConstSharedPtr requireLink(const std::string& name, const char* role) const {
+    auto link = model->getLink(name);
+    if (!link) throw InputError(path + ": " + role + " link '" + name + "' is not in the URDF");
+    return link;
+  }
+
+  // tool0 if it hangs below the base, else the one leaf with the most joints above it.
+  std::string defaultTip(const urdf::LinkConstSharedPtr& base) const {
+    std::vector<std::pair<std::string, int>> leaves;
+    bool has_tool0 = false;
+    std::vector<std::pair<urdf::LinkConstSharedPtr, int>> stack = {{base, 0}};
+    while (!stack.empty()) {
+      auto [link, depth] = stack.back();
+      stack.pop_back();
+      if (link->name == "tool0") has_tool0 = true;
+      if (link->child_links.empty()) leaves.emplace_back(link->name, depth);
+      for (const auto& child : link->child_links) stack.emplace_back(child, depth + 1);
+    }
+    if (has_tool0) return "tool0";
+    int deepest = 0;
+    for (const auto& leaf : leaves) deepest = std::max(deepest, leaf.second);
+    std::vector<std::string> candidates;
+    for (const auto& leaf : leaves) {
+      if (leaf.second == deepest) candidates.push_back(leaf.first);
+    }
+    if (candidates.size() != 1) {
+      std::sort(candidates.begin(), candidates.end());
+      std::string list;
+      for (const auto& c : candidates) list += (list.empty() ? "" : ", ") + c;
+      throw InputError(path + ": the tip link is ambiguous: no 'tool0' and " +
+                       std::to_string(candidates.size()) + " deepest leaves below '" + base->name +
+                       "' (" + list + "); name one with --tip");
+    }
+    return candidates.front();
+  }
+
+  // The joints from base to tip, in order. Throws when the tip does not hang below the base.
+  std::vector<urdf::JointConstSharedPtr> chainJoints(const std::string& base,
+                                                     const std::string& tip) const {
+    std::vector<urdf::JointConstSharedPtr> joints;
+    for (auto link = model->getLink(tip); link->name != base; link = link->getParent()) {
+      if (!link->getParent()) {
+        throw InputError(path + ": no chain from base link '" + base + "' to tip link '" + tip +
+                         "': '" + tip + "' does not hang below '" + base + "'");
+      }
+      joints.push_back(link->parent_joint);
+    }
+    std::reverse(joints.begin(), joints.end());
+    return joints;
+  }
+
+  JointLimits limitsOf(const urdf::Joint& joint) const {
+    JointLimits lim;
+    if (joint.limits) {
+      lim.velocity = joint.limits->velocity;
+      lim.effort = joint.limits->effort;
+      lim.lower = joint.limits->lower;
+      lim.upper = joint.limits->upper;
+    }
+    if (joint.type == urdf::Joint::CONTINUOUS) {
+      lim.bounded = false;
+      lim.lower = -std::numeric_limits<double>::infinity();
+      lim.upper = std::numeric_limits<double>::infinity();
+    } else if (!joint.limits) {
+      throw InputError(atJoint(joint.name) + ": joint '" + joint.name +
+                       "' has no <limit>: revolute and prismatic joints need lower and upper");
+    } else if (lim.lower > lim.upper) {
+      throw InputError(atJoint(joint.name) + ": joint '" + joint.name + "' has lower limit " +
+                       std::to_string(lim.lower) + " above upper limit " + std::to_string(lim.upper));
+    }
+    return lim;
+  }
+
+  ConvexUnion collisionOf(const urdf::Link& link, std::vector<CollisionSource>& sources) const {
+    ConvexUnion out;
+    const auto& mesh_lines = lines.collision_meshes.count(link.name)
+                                 ? lines.collision_meshes.at(link.name)
+                                 : std::vector<int>{};
+    for (std::size_t i = 0; i < link.collision_array.size(); ++i) {
+      const auto& collision = link.collision_array[i];
+      if (!collision || !collision->geometry) continue;
+      const int line = i < mesh_lines.size() ? mesh_lines[i] : lines.links.at(link.name);
+      const Iso3 X_LC = toIso3(collision->origin);
+      const double tol = options.primitive_tolerance_m;
+      CollisionSource source;
+      const urdf::Geometry& g = *collision->geometry;
+      try {
+        switch (g.type) {
+          case urdf::Geometry::BOX: {
+            const auto& box = static_cast<const urdf::Box&>(g);
+            source.kind = "box";
+            out.pieces.push_back(makeBox(Vec3(box.dim.x, box.dim.y, box.dim.z), X_LC));
+            break;
+          }
+          case urdf::Geometry::CYLINDER: {
+            const auto& cyl = static_cast<const urdf::Cylinder&>(g);
+            source.kind = "cylinder";
+            out.pieces.push_back(makeCylinder(cyl.radius, cyl.length, tol, X_LC));
+            break;
+          }
+          case urdf::Geometry::SPHERE: {
+            source.kind = "sphere";
+            out.pieces.push_back(makeSphere(static_cast<const urdf::Sphere&>(g).radius, tol, X_LC));
+            break;
+          }
+          case urdf::Geometry::MESH: {
+            const auto& mesh = static_cast<const urdf::Mesh&>(g);
+            source.kind = "mesh";
+            source.file = meshFile(link.name, mesh.filename, line);
+            TriangleMesh tri = readStl(source.file);
+            const Vec3 scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+            for (Vec3& v : tri.vertices) v = v.cwiseProduct(scale);
+            tri.weld();
+            ConvexPiecesReport report;
+            ConvexUnion pieces = convexPieces(tri, options.decomposition, &report);
+            source.concavity = report.concavity;
+            for (auto& piece : pieces.pieces) out.pieces.push_back(piece.transformed(X_LC));
+            source.pieces = static_cast<int>(pieces.pieces.size());
+            break;
+          }
+        }
+      } catch (const std::invalid_argument& e) {
+        throw InputError(at(line) + ": link '" + link.name + "' collision " + source.kind + ": " +
+                         e.what());
+      }
+      if (source.pieces == 0) source.pieces = 1;
+      sources.push_back(source);
+    }
+    return out;
+  }
+
+  std::string meshFile(const std::string& link, const std::string& uri, int line) const {
+    const std::string ext = lowerExtension(uri);
+    if (ext != ".stl") {
+      throw InputError(at(line) + ": link '" + link + "' collision mesh '" + uri +
+                       "': unsupported mesh format '" + ext + "' (expected STL, binary or ASCII)");
+    }
+    const std::string file = resolver.resolve(uri);
+    if (file.empty()) {
+      throw InputError(at(line) + ": link '" + link + "' collision mesh '" + uri +
+                       "' not found (searched " + resolver.describeSearch() + ")");
+    }
+    return file;
+  }
+
+  std::vector<std::string> missingVisuals(const urdf::Link& link) const {
+    std::vector<std::string> missing;
+    for (const auto& visual : link.visual_array) {
+      if (!visual || !visual->geometry || visual->geometry->type != urdf::Geometry::MESH) continue;
+      const auto& mesh = static_cast<const urdf::Mesh&>(*visual->geometry);
+      if (resolver.resolve(mesh.filename).empty()) missing.push_back(mesh.filename);
+    }
+    return missing;
+  }
+};
+
+std::string readText(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
+  const std::string text = readText(path);
+  Loader L{path, options, parseXml(path, text), nullptr,
+           PackageResolver(path, options.package_paths, options.use_ros_package_path)};
+  {
+    CapturedLog log;
+    L.model = urdf::parseURDF(text);
+    if (!L.model) {
+      throw InputError(path + ": not a valid URDF: " +
+                       (log.text().empty() ? std::string("urdfdom rejected it") : log.text()));
+    }
+  }
+  const auto root = L.model->getRoot();
+  const auto base = options.base_link.empty() ? root : L.requireLink(options.base_link, "base");
+  const std::string tip_name = options.tip_link.empty() ? L.defaultTip(base) : options.tip_link;
+  L.requireLink(tip_name, "tip");
+
+  RobotModel robot;
+  robot.name = L.model->getName();
+  robot.source_file = path;
+  robot.chain.base_link = base->name;
+  robot.chain.tip_link = tip_name;
+
+  // The chain's movable joints, in ZRP form; fixed joints fold into the home poses.
+  std::map<std::string, int> chain_index;  // joint name -> index in the chain
+  for (const auto& joint : L.chainJoints(base->name, tip_name)) {
+    if (joint->type == urdf::Joint::FIXED) continue;
+    if (joint->type != urdf::Joint::REVOLUTE && joint->type != urdf::Joint::CONTINUOUS &&
+        joint->type != urdf::Joint::PRISMATIC) {
+      throw InputError(L.atJoint(joint->name) + ": joint '" + joint->name +
+                       "' on the chain is of an unsupported type (expected revolute, continuous, "
+                       "prismatic or fixed)");
+    }
+    chain_index[joint->name] = robot.chain.dof();
+    ZrpJoint z;
+    z.name = joint->name;
+    z.type = joint->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
+    z.limits = L.limitsOf(*joint);
+    robot.chain.joints.push_back(z);
+  }
+
+  // Walk the tree from the base through chain and fixed joints: every link reached moves with
+  // the last chain joint above it. Home poses X_BL0 compose URDF joint origins at q = 0.
+  struct Item {
+    urdf::LinkConstSharedPtr link;
+    int moved_by;
+    Iso3 X_BL0;
+  };
+  std::vector<Item> stack = {{base, -1, Iso3::Identity()}};
+  while (!stack.empty()) {
+    Item item = stack.back();
+    stack.pop_back();
+    RobotLink link;
+    link.name = item.link->name;
+    link.moved_by = item.moved_by;
+    link.X_BL0 = item.X_BL0;
+    link.collision_L = L.collisionOf(*item.link, link.sources);
+    link.missing_visual_meshes = L.missingVisuals(*item.link);
+    robot.links.push_back(std::move(link));
+    for (const auto& joint : item.link->child_joints) {
+      const Iso3 X_BJ = item.X_BL0 * toIso3(joint->parent_to_joint_origin_transform);
+      int moved_by = item.moved_by;
+      if (auto it = chain_index.find(joint->name); it != chain_index.end()) {
+        ZrpJoint& z = robot.chain.joints[it->second];
+        const Vec3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
+        if (axis.norm() < 1e-12) {
+          throw InputError(L.atJoint(joint->name) + ": joint '" + joint->name + "' has a zero axis");
+        }
+        z.u_B = X_BJ.linear() * axis.normalized();
+        z.b_B = X_BJ.translation();
+        moved_by = it->second;
+      } else if (joint->type != urdf::Joint::FIXED) {
+        continue;  // a branch off the chain that moves on its own is not part of this robot
+      }
+      stack.push_back({L.model->getLink(joint->child_link_name), moved_by, X_BJ});
+      if (joint->child_link_name == tip_name) robot.chain.X_BT0 = X_BJ;
+    }
+  }
+  if (tip_name == base->name) robot.chain.X_BT0 = Iso3::Identity();
+  std::stable_sort(robot.links.begin(), robot.links.end(),
+                   [](const RobotLink& a, const RobotLink& b) { return a.moved_by < b.moved_by; });
+  return robot;
+}
+
+}  // namespace props
