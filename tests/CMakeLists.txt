@@ -1,1 +1,40 @@
-# placeholder until tests are written
+# Tests: unit tests of each layer (tests/unit), the KDL reference test (tests/reference) and the
+# command-line tests (tests/cli), all through ctest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(PROPS_TEST_DEFINITIONS
+    PROPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PROPS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    PROPS_EXE="$<TARGET_FILE:props>")
+
+add_executable(props_unit_tests
+  unit/geometry_test.cpp
+  unit/polyhedron_test.cpp
+  unit/kinematics_test.cpp
+  unit/mesh_test.cpp
+  unit/hull_test.cpp
+  unit/urdf_test.cpp
+  unit/scenario_test.cpp
+)
+target_link_libraries(props_unit_tests PRIVATE props::core props::hull props::urdf props::scenario
+                                               GTest::gtest_main props_warnings)
+target_compile_definitions(props_unit_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+gtest_discover_tests(props_unit_tests DISCOVERY_TIMEOUT 60)
+
+# KDL is a reference for tests only (liborocos-kdl-dev, libkdl-parser-dev); its pkg-config file
+# is broken, so the libraries are named directly.
+find_path(PROPS_KDL_INCLUDE kdl/chain.hpp REQUIRED)
+find_path(PROPS_KDL_PARSER_INCLUDE kdl_parser/kdl_parser.hpp REQUIRED)
+add_executable(props_kdl_tests reference/kdl_fk_test.cpp)
+target_include_directories(props_kdl_tests SYSTEM PRIVATE ${PROPS_KDL_INCLUDE} ${PROPS_KDL_PARSER_INCLUDE})
+target_link_libraries(props_kdl_tests PRIVATE props::core props::urdf -lkdl_parser -lorocos-kdl
+                                              -lurdfdom_model GTest::gtest_main props_warnings)
+target_compile_definitions(props_kdl_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+gtest_discover_tests(props_kdl_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(props_cli_tests cli/cli_test.cpp)
+target_link_libraries(props_cli_tests PRIVATE GTest::gtest_main props_warnings)
+target_compile_definitions(props_cli_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+add_dependencies(props_cli_tests props)
+gtest_discover_tests(props_cli_tests DISCOVERY_TIMEOUT 60)

@@ -53,6 +53,7 @@ nlohmann::json robotJson(const RobotModel& robot) {
       nlohmann::json js = {{"kind", s.kind}, {"pieces", s.pieces}};
       if (!s.file.empty()) {
         js["file"] = s.file;
+        js["closed"] = s.closed;
         js["concavity"] = s.concavity;
       }
       sources.push_back(js);

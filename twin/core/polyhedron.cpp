@@ -56,7 +56,15 @@ ConvexPolyhedron ConvexPolyhedron::fromFaces(std::vector<Vec3> vertices,
     // Orient outward: the vertex mean lies inside a convex solid.
     if (n.dot(mean) > n.dot(vertices[face[0]])) n = -n;
     double d = -std::numeric_limits<double>::infinity();
-    for (int i : face) d = std::max(d, n.dot(vertices[i]));
+    double low = std::numeric_limits<double>::infinity();
+    for (int i : face) {
+      d = std::max(d, n.dot(vertices[i]));
+      low = std::min(low, n.dot(vertices[i]));
+    }
+    if (fit == PlaneFit::kExact && d - low > 1e3 * tol) {
+      throw std::invalid_argument("a face is not planar (its vertices lie " + std::to_string(d - low) +
+                                  " apart across its plane)");
+    }
     // Volume and centroid by a fan of tetrahedra from the (interior) vertex mean.
     for (std::size_t i = 1; i + 1 < face.size(); ++i) {
       const Vec3 a = vertices[face[0]] - mean;

@@ -15,6 +15,7 @@ struct CollisionSource {
   std::string kind;      // box, cylinder, sphere, mesh
   std::string file;      // resolved mesh path, empty for primitives
   int pieces = 0;        // convex polyhedra made from it
+  bool closed = false;   // a mesh that is a closed 2-manifold (its volume is meaningful)
   double concavity = 0;  // 1 - mesh volume / hull volume (closed meshes), else 0
 };
 

@@ -64,9 +64,9 @@ ConvexUnion hacdPieces(const TriangleMesh& mesh, const DecompositionOptions& opt
   hacd.SetCompacityWeight(0.1);
   hacd.SetVolumeWeight(0.0);
   hacd.SetNVerticesPerCH(64);
-  hacd.SetAddExtraDistPoints(false);
+  hacd.SetAddExtraDistPoints(true);
   hacd.SetAddNeighboursDistPoints(false);
-  hacd.SetAddFacesPoints(false);
+  hacd.SetAddFacesPoints(true);
   hacd.SetNClusters(1);
   hacd.SetConcavity(options.max_concavity_fraction * 2.0 * kScale);
   hacd.Compute();
@@ -101,7 +101,8 @@ ConvexUnion convexPieces(const TriangleMesh& mesh, const DecompositionOptions& o
   ConvexUnion hull;
   hull.pieces.push_back(convexHull(mesh.vertices));
   ConvexPiecesReport local;
-  if (mesh.closed()) {
+  local.closed = mesh.closed();
+  if (local.closed) {
     const double mesh_volume = std::abs(mesh.volume());
     local.concavity = std::max(0.0, 1.0 - mesh_volume / hull.pieces.front().volume());
   }

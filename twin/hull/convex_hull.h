@@ -23,6 +23,7 @@ struct DecompositionOptions {
 };
 
 struct ConvexPiecesReport {
+  bool closed = false;     // the mesh is a closed 2-manifold once welded
   double concavity = 0.0;  // 1 - V_mesh / V_hull, 0 when the mesh is open
   bool decomposed = false;
 };

@@ -210,6 +210,7 @@ struct Loader {
             ConvexPiecesReport report;
             ConvexUnion pieces = convexPieces(tri, options.decomposition, &report);
             source.concavity = report.concavity;
+            source.closed = report.closed;
             for (auto& piece : pieces.pieces) out.pieces.push_back(piece.transformed(X_LC));
             source.pieces = static_cast<int>(pieces.pieces.size());
             break;

@@ -1,0 +1,164 @@
+// The `props` program as a user runs it: exit codes, what it prints, what it writes, and that bad
+// input writes nothing.
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = PROPS_SOURCE_DIR;
+const std::string kData = PROPS_TEST_DATA;
+const std::string kExe = PROPS_EXE;
+const std::string kNachi = kSource + "/models/robots/nachi7601/urdf/nachi7601.urdf";
+
+struct Result {
+  int status = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result props(const std::string& args) {
+  const std::string cmd = "cd '" + kSource + "' && '" + kExe + "' " + args + " 2>&1";
+  Result r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("props_cli_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+TEST(Cli, HelpAndVersion) {
+  const Result help = props("--help");
+  EXPECT_EQ(help.status, 0);
+  for (const char* cmd : {"info", "fk", "run"}) EXPECT_TRUE(has(help.out, cmd)) << help.out;
+  const Result version = props("--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_TRUE(has(version.out, "props ")) << version.out;
+  EXPECT_NE(props("").status, 0);  // a subcommand is required
+  EXPECT_NE(props("frobnicate").status, 0);
+}
+
+TEST(Cli, InfoShowsNonIntersectingWristAxesOfTheNachi) {
+  const Result text = props("info " + kNachi);
+  ASSERT_EQ(text.status, 0) << text.out;
+  EXPECT_TRUE(has(text.out, "d(4,5) = 0.035000 m, d(5,6) = 0.020000 m, d(4,6) = 0.060415 m")) << text.out;
+  EXPECT_TRUE(has(text.out, "the last three axes do not meet in a point")) << text.out;
+  const Result json = props("info --json " + kNachi);
+  ASSERT_EQ(json.status, 0) << json.out;
+  for (const char* key : {"\"wrist_axis_distances_m\"", "\"spherical_wrist\": false", "\"joints\"",
+                          "\"b_m\"", "\"polyhedra\"", "\"velocity\""}) {
+    EXPECT_TRUE(has(json.out, key)) << key;
+  }
+}
+
+TEST(Cli, InfoOnAScenario) {
+  const Result r = props("info scenarios/default.yaml");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "scenario default")) << r.out;
+  EXPECT_TRUE(has(r.out, "robot nachi7601")) << r.out;
+}
+
+TEST(Cli, FkPrintsFullPrecisionPoses) {
+  const fs::path in = scratch("joints.csv");
+  std::ofstream(in) << "q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0\n0.1,-0.2,0.3,-0.4,0.5,-0.6\n";
+  const Result r = props("fk --urdf " + kNachi + " --joints " + in.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::istringstream lines(r.out);
+  std::string header, zero, other;
+  std::getline(lines, header);
+  std::getline(lines, zero);
+  std::getline(lines, other);
+  EXPECT_EQ(header, "x,y,z,qw,qx,qy,qz");
+  // At zero the tip is tool0 on the J6 axis: (1.095, 0.025, 1.675), z along base x.
+  double v[7];
+  ASSERT_EQ(std::sscanf(zero.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4,
+                        v + 5, v + 6),
+            7)
+      << zero;
+  EXPECT_NEAR(v[0], 1.095, 1e-12);
+  EXPECT_NEAR(v[1], 0.025, 1e-12);
+  EXPECT_NEAR(v[2], 1.675, 1e-12);
+  EXPECT_NEAR(v[3], std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(v[5], std::sqrt(0.5), 1e-12);
+  EXPECT_GT(other.size(), 7u * 17u) << "full double precision";
+}
+
+TEST(Cli, FkWritesOutFileAndRejectsBadRowsWritingNothing) {
+  const fs::path out = scratch("fk_out.csv");
+  const Result bad = props("fk --urdf " + kNachi + " --joints " + kData + "/bad_joints.csv --out " + out.string());
+  EXPECT_NE(bad.status, 0);
+  EXPECT_TRUE(has(bad.out, "bad_joints.csv:3: expected 6 joint values, got 3")) << bad.out;
+  EXPECT_FALSE(fs::exists(out));
+  const fs::path in = scratch("joints_ok.csv");
+  std::ofstream(in) << "q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0\n";
+  const Result ok = props("fk --urdf " + kNachi + " --joints " + in.string() + " --out " + out.string());
+  ASSERT_EQ(ok.status, 0) << ok.out;
+  EXPECT_TRUE(fs::exists(out));
+  const fs::path wrong_header = scratch("joints_hdr.csv");
+  std::ofstream(wrong_header) << "a,b\n0,0\n";
+  const Result hdr = props("fk --urdf " + kNachi + " --joints " + wrong_header.string());
+  EXPECT_NE(hdr.status, 0);
+  EXPECT_TRUE(has(hdr.out, "joints_hdr.csv:1: expected the header 'q1,q2,q3,q4,q5,q6'")) << hdr.out;
+}
+
+TEST(Cli, BadUrdfsFailWithTheirMessage) {
+  struct Case {
+    std::string file, message;
+  };
+  for (const Case& c : {Case{"missing_mesh.urdf", "missing_mesh.urdf:13: link 'link_1' collision mesh"},
+                        Case{"malformed.urdf", "malformed XML"},
+                        Case{"two_arms.urdf", "the tip link is ambiguous"}}) {
+    const Result r = props("info " + kData + "/" + c.file);
+    EXPECT_EQ(r.status, 1) << c.file;
+    EXPECT_TRUE(has(r.out, "props: error: ")) << r.out;
+    EXPECT_TRUE(has(r.out, c.message)) << r.out;
+  }
+  const Result chain = props("info " + kNachi + " --base link_4 --tip link_2");
+  EXPECT_EQ(chain.status, 1);
+  EXPECT_TRUE(has(chain.out, "no chain from base link 'link_4' to tip link 'link_2'")) << chain.out;
+}
+
+TEST(Cli, RunWritesItsSummaryIntoTheRunFolder) {
+  const fs::path dir = scratch("run_default");
+  const Result r = props("run scenarios/default.yaml --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream in(dir / "summary.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  for (const char* key : {"\"scenario\"", "\"cell\"", "\"cell_bbox_m\"", "\"tcp_at_home_in_world\"",
+                          "\"stages\""}) {
+    EXPECT_TRUE(has(ss.str(), key)) << key;
+  }
+  // A second run into the same, now full, folder is refused and leaves it as it was.
+  const Result again = props("run scenarios/default.yaml --out " + dir.string());
+  EXPECT_NE(again.status, 0);
+  EXPECT_TRUE(has(again.out, "exists and is not empty")) << again.out;
+}
+
+TEST(Cli, BadScenariosFailAndWriteNothing) {
+  for (const char* file : {"unknown_key.yaml", "wrong_type.yaml", "missing_file.yaml"}) {
+    const fs::path dir = scratch(std::string("run_") + file);
+    const Result r = props("run " + kData + "/" + file + " --out " + dir.string());
+    EXPECT_EQ(r.status, 1) << file << ": " << r.out;
+    EXPECT_TRUE(has(r.out, std::string(file) + ":")) << r.out;
+    EXPECT_FALSE(fs::exists(dir)) << file;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,4 @@
+robot:
+  urdf: ../../models/robots/nachi7601/urdf/nachi7601.urdf
+process:
+  feed_rate_mm_s: fast

@@ -1,0 +1,105 @@
+// Scenario files (twin/scenario): values in SI after their unit suffixes, and errors that name
+// the file, the line and the key. Messages are pinned: they are part of the interface.
+
+#include "twin/scenario/scenario_loader.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "twin/core/error.h"
+
+namespace props {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = PROPS_SOURCE_DIR;
+const std::string kData = PROPS_TEST_DATA;
+
+std::string errorOf(const std::string& path) {
+  try {
+    loadScenario(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// A scenario written to a temporary file; `ROOT` in the text stands for the source tree.
+std::string scenarioFile(const std::string& name, std::string text) {
+  for (auto at = text.find("ROOT"); at != std::string::npos; at = text.find("ROOT")) {
+    text.replace(at, 4, kSource);
+  }
+  const std::string path = (fs::temp_directory_path() / ("props_scenario_" + name + ".yaml")).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(Scenario, DefaultLoadsInSiUnits) {
+  const Scenario s = loadScenario(kSource + "/scenarios/default.yaml");
+  EXPECT_EQ(s.name, "default");
+  EXPECT_TRUE(fs::exists(s.cell.robot.urdf_file));
+  EXPECT_DOUBLE_EQ(s.process.feed_rate_m_per_s, 0.03);
+  EXPECT_DOUBLE_EQ(s.process.step_over_m, 0.005);
+  EXPECT_DOUBLE_EQ(s.process.approach_height_m, 0.02);
+  EXPECT_EQ(s.process.pattern, PathPattern::kZigzag);
+  EXPECT_DOUBLE_EQ(s.cell.tool.tip_radius_m, 0.01);
+  EXPECT_DOUBLE_EQ(s.cell.tool.compliance.stroke_m, 0.012);
+  EXPECT_DOUBLE_EQ(s.cell.tool.X_TC.translation().z(), 0.18);
+  EXPECT_EQ(s.cell.die.unit, LengthUnit::kMillimetre);
+  ASSERT_EQ(s.cell.parts.size(), 2u);
+  EXPECT_EQ(s.cell.parts[0].shape_P.pieces.size(), 5u);
+  EXPECT_EQ(s.cell.parts[1].kind, PartKind::kToolStand);
+  EXPECT_EQ(s.cell.tool.body_T.pieces.size(), 2u);
+}
+
+TEST(Scenario, RotationsInDegreesAndRadiansAgree) {
+  const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf, ";
+  const Scenario deg = loadScenario(scenarioFile("deg", robot + "pose: {rpy_deg: [0, 0, 90]}}\n"));
+  const Scenario rad = loadScenario(scenarioFile("rad", robot + "pose: {rpy_rad: [0, 0, 1.5707963267948966]}}\n"));
+  EXPECT_LT((deg.cell.robot.X_WB.matrix() - rad.cell.robot.X_WB.matrix()).norm(), 1e-15);
+}
+
+TEST(Scenario, UnknownKeyIsAnErrorWithFileLineAndKey) {
+  EXPECT_EQ(errorOf(kData + "/unknown_key.yaml"),
+            kData + "/unknown_key.yaml:5:3: unknown key 'process.spindle_speed_rpm' (expected one of: "
+                    "approach_height_m, approach_height_mm, feed_rate_m_s, feed_rate_mm_s, "
+                    "force_target_n, force_tolerance_n, pattern, step_over_m, step_over_mm)");
+}
+
+TEST(Scenario, WrongTypeSaysWhatWasExpected) {
+  EXPECT_EQ(errorOf(kData + "/wrong_type.yaml"),
+            kData + "/wrong_type.yaml:4:19: key 'process.feed_rate_mm_s': expected a number, got 'fast'");
+}
+
+TEST(Scenario, MissingFileNamesTheKey) {
+  const std::string e = errorOf(kData + "/missing_file.yaml");
+  EXPECT_NE(e.find("missing_file.yaml:2:9: key 'robot.urdf': file not found: "), std::string::npos) << e;
+}
+
+TEST(Scenario, OneUnitSpellingOnly) {
+  const std::string e = errorOf(kData + "/both_units.yaml");
+  EXPECT_NE(e.find("keys 'process.step_over_m' and 'process.step_over_mm' both given"), std::string::npos) << e;
+}
+
+TEST(Scenario, MoreBadInput) {
+  EXPECT_NE(errorOf(kData + "/nothing_here.yaml").find("no such scenario file"), std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("yaml", "robot: [unclosed\n")).find("malformed YAML"), std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("norobot", "name: x\n")).find("missing required key 'robot'"), std::string::npos);
+  const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf}\n";
+  EXPECT_NE(errorOf(scenarioFile("pattern", robot + "process: {pattern: circles}\n"))
+                .find("key 'process.pattern': expected one of zigzag, oneway, contour, spiral, got 'circles'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("box", robot + "parts: [{name: t, shapes: [{box: {size_m: [1, 2]}}]}]\n"))
+                .find("key 'parts[0].shapes[0].box.size_m': expected a list of 3 numbers, got a list of 2"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("neg", robot + "parts: [{name: t, shapes: [{box: {size_m: [1, -2, 1]}}]}]\n"))
+                .find("box size y must be positive"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("die", robot + "die: {file: ROOT/README.md}\n")).find("expected a CAD file"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace props

@@ -1,0 +1,161 @@
+// Loading robots from URDF (twin/urdf): chains, ZRP tables, link geometry, and the errors a user
+// gets for bad files. Messages are pinned: they are part of the interface.
+
+#include "twin/urdf/urdf_loader.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "twin/core/error.h"
+#include "twin/urdf/package_resolver.h"
+
+namespace props {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = PROPS_SOURCE_DIR;
+const std::string kData = PROPS_TEST_DATA;
+const std::string kNachi = kSource + "/models/robots/nachi7601/urdf/nachi7601.urdf";
+const std::string kIrb = kSource + "/models/robots/ros-industrial_abb/abb_irb2400_support/urdf/irb2400.urdf";
+
+std::string errorOf(const std::string& path, UrdfOptions options = {}) {
+  try {
+    loadUrdfRobot(path, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+TEST(Urdf, NachiChainAndOffsetWrist) {
+  const RobotModel r = loadUrdfRobot(kNachi);
+  EXPECT_EQ(r.name, "nachi7601");
+  EXPECT_EQ(r.chain.base_link, "base_link");
+  EXPECT_EQ(r.chain.tip_link, "tool0");
+  ASSERT_EQ(r.chain.dof(), 6);
+  EXPECT_LT((r.chain.joints[1].u_B - Vec3::UnitY()).norm(), 1e-15);
+  EXPECT_LT((r.chain.joints[1].b_B - Vec3(0.17, 0, 0.55)).norm(), 1e-15);
+  const WristAxisDistances w = wristAxisDistances(r.chain);
+  EXPECT_NEAR(w.d45, 0.035, 1e-12);
+  EXPECT_NEAR(w.d56, 0.020, 1e-12);
+  EXPECT_NEAR(w.d46, std::hypot(0.025, 0.055), 1e-12);
+  EXPECT_FALSE(w.spherical(1e-3));
+  // tool0 is folded in: the tip at zero carries the fixed joint's rotation (z along base x).
+  EXPECT_LT((r.chain.X_BT0.linear() * Vec3::UnitZ() - Vec3::UnitX()).norm(), 1e-15);
+  EXPECT_NEAR(r.chain.joints[5].limits.upper, 6.2832, 1e-12);
+  EXPECT_NEAR(r.chain.joints[0].limits.velocity, 2.8798, 1e-12);
+}
+
+TEST(Urdf, NachiLinksAreBoxesAndPyramids) {
+  const RobotModel r = loadUrdfRobot(kNachi);
+  std::size_t pieces = 0;
+  for (const RobotLink& link : r.links) {
+    pieces += link.collision_L.pieces.size();
+    for (const auto& piece : link.collision_L.pieces) {
+      EXPECT_LE(piece.planes().size(), 6u) << link.name;  // a box or a (truncated) pyramid
+    }
+  }
+  EXPECT_EQ(pieces, 11u);
+  // Links come in chain order, each moved by the joints before it.
+  for (std::size_t i = 1; i < r.links.size(); ++i) EXPECT_LE(r.links[i - 1].moved_by, r.links[i].moved_by);
+}
+
+TEST(Urdf, RealRobotWithMissingVisualMeshesLoads) {
+  const RobotModel r = loadUrdfRobot(kIrb);
+  EXPECT_EQ(r.chain.dof(), 6);
+  EXPECT_TRUE(wristAxisDistances(r.chain).spherical(1e-9));
+  std::size_t missing = 0, meshes = 0;
+  for (const RobotLink& link : r.links) {
+    missing += link.missing_visual_meshes.size();
+    for (const auto& s : link.sources) meshes += s.kind == "mesh";
+  }
+  EXPECT_EQ(missing, 7u);  // the .dae visual meshes are not shipped: tolerated
+  EXPECT_EQ(meshes, 7u);
+}
+
+TEST(Urdf, TipBaseChoiceAndPrismaticAxes) {
+  UrdfOptions o;
+  o.tip_link = "right_link";
+  const RobotModel r = loadUrdfRobot(kData + "/two_arms.urdf", o);
+  ASSERT_EQ(r.chain.dof(), 1);
+  EXPECT_EQ(r.chain.joints[0].type, JointType::kPrismatic);
+  EXPECT_NEAR(r.chain.joints[0].u_B.norm(), 1.0, 1e-15);  // axis (1 1 0) is normalised
+  // The other arm's link moves by its own joint: not part of this robot.
+  for (const RobotLink& link : r.links) EXPECT_NE(link.name, "left_link");
+  // Cylinder and sphere become polyhedra.
+  const RobotLink& right = r.links.back();
+  EXPECT_EQ(right.name, "right_link");
+  EXPECT_EQ(right.collision_L.pieces.size(), 2u);
+}
+
+TEST(Urdf, MissingCollisionMeshNamesFileLineLinkAndUri) {
+  const std::string e = errorOf(kData + "/missing_mesh.urdf");
+  EXPECT_TRUE(has(e, "missing_mesh.urdf:13: link 'link_1' collision mesh 'meshes/does_not_exist.stl' not found")) << e;
+}
+
+TEST(Urdf, MalformedXmlNamesTheLine) {
+  const std::string e = errorOf(kData + "/malformed.urdf");
+  EXPECT_TRUE(has(e, "malformed.urdf:")) << e;
+  EXPECT_TRUE(has(e, "malformed XML")) << e;
+}
+
+TEST(Urdf, NoChainBetweenBaseAndTip) {
+  UrdfOptions o;
+  o.base_link = "link_3";
+  o.tip_link = "link_1";
+  EXPECT_TRUE(has(errorOf(kNachi, o), "no chain from base link 'link_3' to tip link 'link_1'"));
+  o.base_link = "no_such_link";
+  EXPECT_TRUE(has(errorOf(kNachi, o), "base link 'no_such_link' is not in the URDF"));
+}
+
+TEST(Urdf, AmbiguousDefaultTipListsCandidates) {
+  const std::string e = errorOf(kData + "/two_arms.urdf");
+  EXPECT_TRUE(has(e, "the tip link is ambiguous")) << e;
+  EXPECT_TRUE(has(e, "(left_link, right_link)")) << e;
+}
+
+TEST(Urdf, UnsupportedMeshFormatAndJointType) {
+  EXPECT_TRUE(has(errorOf(kData + "/dae_mesh.urdf"), "dae_mesh.urdf:6: link 'base_link' collision mesh "
+                                                     "'meshes/base.dae': unsupported mesh format '.dae'"));
+  EXPECT_TRUE(has(errorOf(kData + "/floating.urdf"), "floating.urdf:4: joint 'free' on the chain is of an unsupported type"));
+}
+
+TEST(Urdf, MissingFileAndNotARobot) {
+  EXPECT_TRUE(has(errorOf(kData + "/no_such.urdf"), "no_such.urdf: no such file"));
+  EXPECT_TRUE(has(errorOf(kData + "/unknown_key.yaml"), "malformed XML"));
+}
+
+// A URDF outside its package tree finds its meshes through --package-path or ROS_PACKAGE_PATH.
+TEST(Urdf, PackagePathsResolvePackageUris) {
+  const fs::path dir = fs::temp_directory_path() / "props_urdf_pkg";
+  fs::create_directories(dir);
+  const fs::path copy = dir / "irb2400.urdf";
+  fs::copy_file(kIrb, copy, fs::copy_options::overwrite_existing);
+  UrdfOptions o;
+  o.use_ros_package_path = false;
+  const std::string e = errorOf(copy.string(), o);
+  EXPECT_TRUE(has(e, "package://abb_irb2400_support/meshes/irb2400/collision/base_link.stl' not found")) << e;
+  o.package_paths = {kSource + "/models/robots"};  // crawled: the package sits two levels down
+  EXPECT_EQ(loadUrdfRobot(copy.string(), o).chain.dof(), 6);
+  ::setenv("ROS_PACKAGE_PATH", (kSource + "/models/robots/ros-industrial_abb").c_str(), 1);
+  UrdfOptions env;
+  EXPECT_EQ(loadUrdfRobot(copy.string(), env).chain.dof(), 6);
+  ::unsetenv("ROS_PACKAGE_PATH");
+}
+
+TEST(PackageResolver, RelativeAndFileUris) {
+  const PackageResolver r(kNachi, {}, false);
+  EXPECT_TRUE(has(r.resolve("../meshes/base_pyramid.stl"), "nachi7601/meshes/base_pyramid.stl"));
+  EXPECT_TRUE(has(r.resolve("package://nachi7601/meshes/base_pyramid.stl"), "nachi7601/meshes/base_pyramid.stl"));
+  EXPECT_EQ(r.resolve("file://" + kNachi), fs::path(kNachi).lexically_normal().string());
+  EXPECT_EQ(r.resolve("package://no_such_package/x.stl"), "");
+}
+
+}  // namespace
+}  // namespace props
