@@ -41,7 +41,9 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 TEST(Cli, HelpAndVersion) {
   const Result help = props("--help");
@@ -57,7 +59,8 @@ TEST(Cli, HelpAndVersion) {
 TEST(Cli, InfoShowsNonIntersectingWristAxesOfTheNachi) {
   const Result text = props("info " + kNachi);
   ASSERT_EQ(text.status, 0) << text.out;
-  EXPECT_TRUE(has(text.out, "d(4,5) = 0.035000 m, d(5,6) = 0.020000 m, d(4,6) = 0.060415 m")) << text.out;
+  EXPECT_TRUE(has(text.out, "d(4,5) = 0.035000 m, d(5,6) = 0.020000 m, d(4,6) = 0.060415 m"))
+      << text.out;
   EXPECT_TRUE(has(text.out, "the last three axes do not meet in a point")) << text.out;
   const Result json = props("info --json " + kNachi);
   ASSERT_EQ(json.status, 0) << json.out;
@@ -101,13 +104,15 @@ TEST(Cli, FkPrintsFullPrecisionPoses) {
 
 TEST(Cli, FkWritesOutFileAndRejectsBadRowsWritingNothing) {
   const fs::path out = scratch("fk_out.csv");
-  const Result bad = props("fk --urdf " + kNachi + " --joints " + kData + "/bad_joints.csv --out " + out.string());
+  const Result bad =
+      props("fk --urdf " + kNachi + " --joints " + kData + "/bad_joints.csv --out " + out.string());
   EXPECT_NE(bad.status, 0);
   EXPECT_TRUE(has(bad.out, "bad_joints.csv:3: expected 6 joint values, got 3")) << bad.out;
   EXPECT_FALSE(fs::exists(out));
   const fs::path in = scratch("joints_ok.csv");
   std::ofstream(in) << "q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0\n";
-  const Result ok = props("fk --urdf " + kNachi + " --joints " + in.string() + " --out " + out.string());
+  const Result ok =
+      props("fk --urdf " + kNachi + " --joints " + in.string() + " --out " + out.string());
   ASSERT_EQ(ok.status, 0) << ok.out;
   EXPECT_TRUE(fs::exists(out));
   const fs::path wrong_header = scratch("joints_hdr.csv");
@@ -121,14 +126,23 @@ TEST(Cli, BadUrdfsFailWithTheirMessage) {
   struct Case {
     std::string file, message;
   };
-  for (const Case& c : {Case{"missing_mesh.urdf", "missing_mesh.urdf:13: link 'link_1' collision mesh"},
-                        Case{"malformed.urdf", "malformed XML"},
-                        Case{"two_arms.urdf", "the tip link is ambiguous"}}) {
+  for (const Case& c :
+       {Case{"missing_mesh.urdf", "missing_mesh.urdf:13: link 'link_1' collision mesh"},
+        Case{"malformed.urdf", "malformed XML"},
+        Case{"two_arms.urdf", "the tip link is ambiguous"}}) {
     const Result r = props("info " + kData + "/" + c.file);
     EXPECT_EQ(r.status, 1) << c.file;
     EXPECT_TRUE(has(r.out, "props: error: ")) << r.out;
     EXPECT_TRUE(has(r.out, c.message)) << r.out;
   }
+  // fk with a bad URDF writes no output file.
+  const fs::path out = scratch("fk_bad_urdf.csv");
+  const fs::path in = scratch("joints_one.csv");
+  std::ofstream(in) << "q1\n0\n";
+  const Result fk = props("fk --urdf " + kData + "/missing_mesh.urdf --joints " + in.string() +
+                          " --out " + out.string());
+  EXPECT_EQ(fk.status, 1) << fk.out;
+  EXPECT_FALSE(fs::exists(out));
   const Result chain = props("info " + kNachi + " --base link_4 --tip link_2");
   EXPECT_EQ(chain.status, 1);
   EXPECT_TRUE(has(chain.out, "no chain from base link 'link_4' to tip link 'link_2'")) << chain.out;
@@ -141,8 +155,8 @@ TEST(Cli, RunWritesItsSummaryIntoTheRunFolder) {
   std::ifstream in(dir / "summary.json");
   std::stringstream ss;
   ss << in.rdbuf();
-  for (const char* key : {"\"scenario\"", "\"cell\"", "\"cell_bbox_m\"", "\"tcp_at_home_in_world\"",
-                          "\"stages\""}) {
+  for (const char* key :
+       {"\"scenario\"", "\"cell\"", "\"cell_bbox_m\"", "\"tcp_at_home_in_world\"", "\"stages\""}) {
     EXPECT_TRUE(has(ss.str(), key)) << key;
   }
   // A second run into the same, now full, folder is refused and leaves it as it was.

@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 
 std::vector<std::string> referenceUrdfs() {
   std::vector<std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(std::string(PROPS_SOURCE_DIR) + "/models/robots")) {
+  for (const auto& e :
+       fs::recursive_directory_iterator(std::string(PROPS_SOURCE_DIR) + "/models/robots")) {
     if (e.path().extension() == ".urdf") files.push_back(e.path().string());
   }
   std::sort(files.begin(), files.end());
@@ -88,8 +89,9 @@ TEST_P(KdlReference, FkAndJacobianAgreeOnRandomConfigurations) {
   EXPECT_LT(worst_p, 1e-9) << file;
   EXPECT_LT(worst_r, 1e-9) << file;
   EXPECT_LT(worst_j, 1e-9) << file;
-  std::printf("%s: %d joints, worst |dp| %.3g m, |dR| %.3g rad, |dJ| %.3g over 1000 configurations\n",
-              fs::path(file).filename().c_str(), n, worst_p, worst_r, worst_j);
+  std::printf(
+      "%s: %d joints, worst |dp| %.3g m, |dR| %.3g rad, |dJ| %.3g over 1000 configurations\n",
+      fs::path(file).filename().c_str(), n, worst_p, worst_r, worst_j);
 }
 
 std::string testName(const ::testing::TestParamInfo<std::string>& info) {

@@ -14,10 +14,10 @@ constexpr double kPi = 3.14159265358979323846;
 TEST(Geometry, RpyIsFixedAxesXThenYThenZ) {
   // URDF: R = Rz(y) Ry(p) Rx(r).
   const Vec3 rpy(0.3, -0.7, 1.9);
-  const Mat3 expected = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) *
-                         Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-                         Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-                            .toRotationMatrix();
+  const Mat3 expected =
+      (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+       Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+          .toRotationMatrix();
   EXPECT_LT((rotationFromRpy(rpy) - expected).norm(), 1e-15);
 }
 
@@ -52,7 +52,8 @@ TEST(Geometry, LineDistanceSkewParallelAndIntersecting) {
   EXPECT_NEAR(lineDistance(Vec3::UnitX(), Vec3::Zero(), Vec3::UnitX(), Vec3(5, 0.025, 0.055)),
               std::hypot(0.025, 0.055), 1e-15);
   // Intersecting.
-  EXPECT_NEAR(lineDistance(Vec3::UnitX(), Vec3(1, 1, 1), Vec3::UnitZ(), Vec3(3, 1, -4)), 0.0, 1e-15);
+  EXPECT_NEAR(lineDistance(Vec3::UnitX(), Vec3(1, 1, 1), Vec3::UnitZ(), Vec3(3, 1, -4)), 0.0,
+              1e-15);
 }
 
 }  // namespace

@@ -11,7 +11,8 @@ namespace {
 
 TEST(Hull, CubeCornersWithInteriorPointsGiveTheCube) {
   std::vector<Vec3> pts;
-  for (int i = 0; i < 8; ++i) pts.emplace_back(i & 1 ? 0.3 : -0.3, i & 2 ? 0.2 : -0.2, i & 4 ? 0.1 : -0.1);
+  for (int i = 0; i < 8; ++i)
+    pts.emplace_back(i & 1 ? 0.3 : -0.3, i & 2 ? 0.2 : -0.2, i & 4 ? 0.1 : -0.1);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.09, 0.09);
   for (int i = 0; i < 200; ++i) pts.emplace_back(u(rng), u(rng), u(rng));

@@ -122,7 +122,8 @@ TEST(Kinematics, LinkPosesFollowTheirJoints) {
 
 TEST(Kinematics, WristDistancesOfSphericalAndOffsetWrists) {
   KinematicChain c;
-  for (int k = 0; k < 3; ++k) c.joints.push_back({"j", JointType::kRevolute, Vec3::Zero(), Vec3::Zero(), {}});
+  for (int k = 0; k < 3; ++k)
+    c.joints.push_back({"j", JointType::kRevolute, Vec3::Zero(), Vec3::Zero(), {}});
   c.joints[0].u_B = Vec3::UnitX();
   c.joints[1].u_B = Vec3::UnitY();
   c.joints[2].u_B = Vec3::UnitX();

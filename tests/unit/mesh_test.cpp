@@ -27,7 +27,9 @@ std::vector<std::array<Vec3, 3>> cubeTriangles() {
   return out;
 }
 
-fs::path tempFile(const std::string& name) { return fs::temp_directory_path() / ("props_mesh_" + name); }
+fs::path tempFile(const std::string& name) {
+  return fs::temp_directory_path() / ("props_mesh_" + name);
+}
 
 void writeBinary(const fs::path& path, const std::vector<std::array<Vec3, 3>>& tris) {
   std::ofstream out(path, std::ios::binary);

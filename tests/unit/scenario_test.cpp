@@ -31,7 +31,8 @@ std::string scenarioFile(const std::string& name, std::string text) {
   for (auto at = text.find("ROOT"); at != std::string::npos; at = text.find("ROOT")) {
     text.replace(at, 4, kSource);
   }
-  const std::string path = (fs::temp_directory_path() / ("props_scenario_" + name + ".yaml")).string();
+  const std::string path =
+      (fs::temp_directory_path() / ("props_scenario_" + name + ".yaml")).string();
   std::ofstream(path) << text;
   return path;
 }
@@ -57,47 +58,62 @@ TEST(Scenario, DefaultLoadsInSiUnits) {
 TEST(Scenario, RotationsInDegreesAndRadiansAgree) {
   const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf, ";
   const Scenario deg = loadScenario(scenarioFile("deg", robot + "pose: {rpy_deg: [0, 0, 90]}}\n"));
-  const Scenario rad = loadScenario(scenarioFile("rad", robot + "pose: {rpy_rad: [0, 0, 1.5707963267948966]}}\n"));
+  const Scenario rad =
+      loadScenario(scenarioFile("rad", robot + "pose: {rpy_rad: [0, 0, 1.5707963267948966]}}\n"));
   EXPECT_LT((deg.cell.robot.X_WB.matrix() - rad.cell.robot.X_WB.matrix()).norm(), 1e-15);
 }
 
 TEST(Scenario, UnknownKeyIsAnErrorWithFileLineAndKey) {
   EXPECT_EQ(errorOf(kData + "/unknown_key.yaml"),
-            kData + "/unknown_key.yaml:5:3: unknown key 'process.spindle_speed_rpm' (expected one of: "
-                    "approach_height_m, approach_height_mm, feed_rate_m_s, feed_rate_mm_s, "
-                    "force_target_n, force_tolerance_n, pattern, step_over_m, step_over_mm)");
+            kData +
+                "/unknown_key.yaml:5:3: unknown key 'process.spindle_speed_rpm' (expected one of: "
+                "approach_height_m, approach_height_mm, feed_rate_m_s, feed_rate_mm_s, "
+                "force_target_n, force_tolerance_n, pattern, step_over_m, step_over_mm)");
 }
 
 TEST(Scenario, WrongTypeSaysWhatWasExpected) {
-  EXPECT_EQ(errorOf(kData + "/wrong_type.yaml"),
-            kData + "/wrong_type.yaml:4:19: key 'process.feed_rate_mm_s': expected a number, got 'fast'");
+  EXPECT_EQ(
+      errorOf(kData + "/wrong_type.yaml"),
+      kData + "/wrong_type.yaml:4:19: key 'process.feed_rate_mm_s': expected a number, got 'fast'");
 }
 
 TEST(Scenario, MissingFileNamesTheKey) {
   const std::string e = errorOf(kData + "/missing_file.yaml");
-  EXPECT_NE(e.find("missing_file.yaml:2:9: key 'robot.urdf': file not found: "), std::string::npos) << e;
+  EXPECT_NE(e.find("missing_file.yaml:2:9: key 'robot.urdf': file not found: "), std::string::npos)
+      << e;
 }
 
 TEST(Scenario, OneUnitSpellingOnly) {
   const std::string e = errorOf(kData + "/both_units.yaml");
-  EXPECT_NE(e.find("keys 'process.step_over_m' and 'process.step_over_mm' both given"), std::string::npos) << e;
+  EXPECT_NE(e.find("keys 'process.step_over_m' and 'process.step_over_mm' both given"),
+            std::string::npos)
+      << e;
 }
 
 TEST(Scenario, MoreBadInput) {
   EXPECT_NE(errorOf(kData + "/nothing_here.yaml").find("no such scenario file"), std::string::npos);
-  EXPECT_NE(errorOf(scenarioFile("yaml", "robot: [unclosed\n")).find("malformed YAML"), std::string::npos);
-  EXPECT_NE(errorOf(scenarioFile("norobot", "name: x\n")).find("missing required key 'robot'"), std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("yaml", "robot: [unclosed\n")).find("malformed YAML"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("norobot", "name: x\n")).find("missing required key 'robot'"),
+            std::string::npos);
   const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf}\n";
   EXPECT_NE(errorOf(scenarioFile("pattern", robot + "process: {pattern: circles}\n"))
-                .find("key 'process.pattern': expected one of zigzag, oneway, contour, spiral, got 'circles'"),
+                .find("key 'process.pattern': expected one of zigzag, oneway, contour, spiral, got "
+                      "'circles'"),
             std::string::npos);
-  EXPECT_NE(errorOf(scenarioFile("box", robot + "parts: [{name: t, shapes: [{box: {size_m: [1, 2]}}]}]\n"))
-                .find("key 'parts[0].shapes[0].box.size_m': expected a list of 3 numbers, got a list of 2"),
-            std::string::npos);
-  EXPECT_NE(errorOf(scenarioFile("neg", robot + "parts: [{name: t, shapes: [{box: {size_m: [1, -2, 1]}}]}]\n"))
-                .find("box size y must be positive"),
-            std::string::npos);
-  EXPECT_NE(errorOf(scenarioFile("die", robot + "die: {file: ROOT/README.md}\n")).find("expected a CAD file"),
+  EXPECT_NE(
+      errorOf(
+          scenarioFile("box", robot + "parts: [{name: t, shapes: [{box: {size_m: [1, 2]}}]}]\n"))
+          .find(
+              "key 'parts[0].shapes[0].box.size_m': expected a list of 3 numbers, got a list of 2"),
+      std::string::npos);
+  EXPECT_NE(
+      errorOf(scenarioFile("neg",
+                           robot + "parts: [{name: t, shapes: [{box: {size_m: [1, -2, 1]}}]}]\n"))
+          .find("box size y must be positive"),
+      std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("die", robot + "die: {file: ROOT/README.md}\n"))
+                .find("expected a CAD file"),
             std::string::npos);
 }
 

@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 const std::string kSource = PROPS_SOURCE_DIR;
 const std::string kData = PROPS_TEST_DATA;
 const std::string kNachi = kSource + "/models/robots/nachi7601/urdf/nachi7601.urdf";
-const std::string kIrb = kSource + "/models/robots/ros-industrial_abb/abb_irb2400_support/urdf/irb2400.urdf";
+const std::string kIrb =
+    kSource + "/models/robots/ros-industrial_abb/abb_irb2400_support/urdf/irb2400.urdf";
 
 std::string errorOf(const std::string& path, UrdfOptions options = {}) {
   try {
@@ -31,7 +32,9 @@ std::string errorOf(const std::string& path, UrdfOptions options = {}) {
   return "no error";
 }
 
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 TEST(Urdf, NachiChainAndOffsetWrist) {
   const RobotModel r = loadUrdfRobot(kNachi);
@@ -63,7 +66,8 @@ TEST(Urdf, NachiLinksAreBoxesAndPyramids) {
   }
   EXPECT_EQ(pieces, 11u);
   // Links come in chain order, each moved by the joints before it.
-  for (std::size_t i = 1; i < r.links.size(); ++i) EXPECT_LE(r.links[i - 1].moved_by, r.links[i].moved_by);
+  for (std::size_t i = 1; i < r.links.size(); ++i)
+    EXPECT_LE(r.links[i - 1].moved_by, r.links[i].moved_by);
 }
 
 TEST(Urdf, RealRobotWithMissingVisualMeshesLoads) {
@@ -96,7 +100,10 @@ TEST(Urdf, TipBaseChoiceAndPrismaticAxes) {
 
 TEST(Urdf, MissingCollisionMeshNamesFileLineLinkAndUri) {
   const std::string e = errorOf(kData + "/missing_mesh.urdf");
-  EXPECT_TRUE(has(e, "missing_mesh.urdf:13: link 'link_1' collision mesh 'meshes/does_not_exist.stl' not found")) << e;
+  EXPECT_TRUE(has(
+      e,
+      "missing_mesh.urdf:13: link 'link_1' collision mesh 'meshes/does_not_exist.stl' not found"))
+      << e;
 }
 
 TEST(Urdf, MalformedXmlNamesTheLine) {
@@ -121,9 +128,11 @@ TEST(Urdf, AmbiguousDefaultTipListsCandidates) {
 }
 
 TEST(Urdf, UnsupportedMeshFormatAndJointType) {
-  EXPECT_TRUE(has(errorOf(kData + "/dae_mesh.urdf"), "dae_mesh.urdf:6: link 'base_link' collision mesh "
-                                                     "'meshes/base.dae': unsupported mesh format '.dae'"));
-  EXPECT_TRUE(has(errorOf(kData + "/floating.urdf"), "floating.urdf:4: joint 'free' on the chain is of an unsupported type"));
+  EXPECT_TRUE(has(errorOf(kData + "/dae_mesh.urdf"),
+                  "dae_mesh.urdf:6: link 'base_link' collision mesh "
+                  "'meshes/base.dae': unsupported mesh format '.dae'"));
+  EXPECT_TRUE(has(errorOf(kData + "/floating.urdf"),
+                  "floating.urdf:4: joint 'free' on the chain is of an unsupported type"));
 }
 
 TEST(Urdf, MissingFileAndNotARobot) {
@@ -140,7 +149,9 @@ TEST(Urdf, PackagePathsResolvePackageUris) {
   UrdfOptions o;
   o.use_ros_package_path = false;
   const std::string e = errorOf(copy.string(), o);
-  EXPECT_TRUE(has(e, "package://abb_irb2400_support/meshes/irb2400/collision/base_link.stl' not found")) << e;
+  EXPECT_TRUE(
+      has(e, "package://abb_irb2400_support/meshes/irb2400/collision/base_link.stl' not found"))
+      << e;
   o.package_paths = {kSource + "/models/robots"};  // crawled: the package sits two levels down
   EXPECT_EQ(loadUrdfRobot(copy.string(), o).chain.dof(), 6);
   ::setenv("ROS_PACKAGE_PATH", (kSource + "/models/robots/ros-industrial_abb").c_str(), 1);
@@ -152,7 +163,8 @@ TEST(Urdf, PackagePathsResolvePackageUris) {
 TEST(PackageResolver, RelativeAndFileUris) {
   const PackageResolver r(kNachi, {}, false);
   EXPECT_TRUE(has(r.resolve("../meshes/base_pyramid.stl"), "nachi7601/meshes/base_pyramid.stl"));
-  EXPECT_TRUE(has(r.resolve("package://nachi7601/meshes/base_pyramid.stl"), "nachi7601/meshes/base_pyramid.stl"));
+  EXPECT_TRUE(has(r.resolve("package://nachi7601/meshes/base_pyramid.stl"),
+                  "nachi7601/meshes/base_pyramid.stl"));
   EXPECT_EQ(r.resolve("file://" + kNachi), fs::path(kNachi).lexically_normal().string());
   EXPECT_EQ(r.resolve("package://no_such_package/x.stl"), "");
 }

@@ -108,9 +108,11 @@ void runFk(const FkArgs& args) {
 
 void addFkCommand(CLI::App& app) {
   auto args = std::make_shared<FkArgs>();
-  CLI::App* cmd = app.add_subcommand("fk", "Forward kinematics: tip poses for joint configurations");
+  CLI::App* cmd =
+      app.add_subcommand("fk", "Forward kinematics: tip poses for joint configurations");
   cmd->add_option("--urdf", args->urdf, "The robot's URDF")->required();
-  cmd->add_option("--joints", args->joints, "CSV with header q1,...,qN (radians, metres)")->required();
+  cmd->add_option("--joints", args->joints, "CSV with header q1,...,qN (radians, metres)")
+      ->required();
   cmd->add_option("--out", args->out, "Output CSV x,y,z,qw,qx,qy,qz (default: standard output)");
   args->robot.addTo(*cmd);
   cmd->callback([args] { runFk(*args); });

@@ -37,7 +37,8 @@ UrdfOptions scenarioRobotOptions(const Scenario& s, const RobotFlags& flags) {
 void runInfo(const InfoArgs& args) {
   if (isScenario(args.file)) {
     const Scenario s = loadScenario(args.file);
-    const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s, args.robot));
+    const RobotModel robot =
+        loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s, args.robot));
     if (args.json) {
       std::cout << scenarioJson(s, robot).dump(2) << "\n";
       return;
@@ -49,9 +50,9 @@ void runInfo(const InfoArgs& args) {
       std::cout << "part " << p.name << " (" << toString(p.kind) << "): " << p.shape_P.pieces.size()
                 << " polyhedra\n";
     }
-    std::cout << "tool " << s.cell.tool.name << ": " << toString(s.cell.tool.tip_shape) << " tip r = "
-              << s.cell.tool.tip_radius_m << " m, spring " << s.cell.tool.compliance.stiffness_n_per_m
-              << " N/m\n";
+    std::cout << "tool " << s.cell.tool.name << ": " << toString(s.cell.tool.tip_shape)
+              << " tip r = " << s.cell.tool.tip_radius_m << " m, spring "
+              << s.cell.tool.compliance.stiffness_n_per_m << " N/m\n";
     std::cout << "process: " << toString(s.process.pattern) << ", feed "
               << s.process.feed_rate_m_per_s << " m/s, force " << s.process.force_target_n << " +- "
               << s.process.force_tolerance_n << " N\n\n";
@@ -71,7 +72,8 @@ void runInfo(const InfoArgs& args) {
 void addInfoCommand(CLI::App& app) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "info", "Describe a URDF or a scenario: chain, joint limits, ZRP table, link polyhedra, wrist axes");
+      "info",
+      "Describe a URDF or a scenario: chain, joint limits, ZRP table, link polyhedra, wrist axes");
   cmd->add_option("FILE", args->file, "A URDF (.urdf) or a scenario (.yaml)")->required();
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
   args->robot.addTo(*cmd);

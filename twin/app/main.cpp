@@ -1,3 +1,5 @@
 #include "twin/app/commands.h"
 
-int main(int argc, char** argv) { return props::runMain(argc, argv); }
+int main(int argc, char** argv) {
+  return props::runMain(argc, argv);
+}

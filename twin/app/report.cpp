@@ -13,10 +13,14 @@
 namespace props {
 namespace {
 
-nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 // JSON has no infinity: an unbounded limit is null.
-nlohmann::json limit(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json limit(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 }  // namespace
 
@@ -59,8 +63,8 @@ nlohmann::json robotJson(const RobotModel& robot) {
       sources.push_back(js);
     }
     links.push_back({{"name", link.name},
-                     {"moved_by_joint", link.moved_by < 0 ? nlohmann::json()
-                                                          : nlohmann::json(link.moved_by + 1)},
+                     {"moved_by_joint",
+                      link.moved_by < 0 ? nlohmann::json() : nlohmann::json(link.moved_by + 1)},
                      {"polyhedra", link.collision_L.pieces.size()},
                      {"planes", link.collision_L.planeCount()},
                      {"collision", sources},
@@ -107,12 +111,10 @@ nlohmann::json scenarioJson(const Scenario& s, const RobotModel& robot) {
                  {"damping_n_s_per_m", t.compliance.damping_n_s_per_m}}},
                {"body_polyhedra", t.body_T.pieces.size()}};
   const ProcessParams& p = s.process;
-  j["process"] = {{"feed_rate_m_per_s", p.feed_rate_m_per_s},
-                  {"approach_height_m", p.approach_height_m},
-                  {"pattern", toString(p.pattern)},
-                  {"step_over_m", p.step_over_m},
-                  {"force_target_n", p.force_target_n},
-                  {"force_tolerance_n", p.force_tolerance_n}};
+  j["process"] = {
+      {"feed_rate_m_per_s", p.feed_rate_m_per_s}, {"approach_height_m", p.approach_height_m},
+      {"pattern", toString(p.pattern)},           {"step_over_m", p.step_over_m},
+      {"force_target_n", p.force_target_n},       {"force_tolerance_n", p.force_tolerance_n}};
   j["outputs"] = {{"images", s.outputs.images}, {"video", s.outputs.video}};
   return j;
 }
@@ -124,20 +126,23 @@ std::string robotText(const RobotModel& robot) {
   out << "chain " << robot.chain.base_link << " -> " << robot.chain.tip_link << ", "
       << robot.chain.dof() << " joints\n\n";
   out << "zero reference position (base frame, q = 0):\n";
-  out << "  k  joint              type       lower      upper    vel    u_k                      b_k (m)\n";
+  out << "  k  joint              type       lower      upper    vel    u_k                      "
+         "b_k (m)\n";
   for (int k = 0; k < robot.chain.dof(); ++k) {
     const ZrpJoint& z = robot.chain.joints[k];
-    std::snprintf(buf, sizeof buf,
-                  "  %-2d %-18s %-9s %9.4f %9.4f %6.3f   (%6.3f %6.3f %6.3f)   (%8.4f %8.4f %8.4f)\n",
-                  k + 1, z.name.c_str(), toString(z.type), z.limits.bounded ? z.limits.lower : -INFINITY,
-                  z.limits.bounded ? z.limits.upper : INFINITY, z.limits.velocity, z.u_B.x(),
-                  z.u_B.y(), z.u_B.z(), z.b_B.x(), z.b_B.y(), z.b_B.z());
+    std::snprintf(
+        buf, sizeof buf,
+        "  %-2d %-18s %-9s %9.4f %9.4f %6.3f   (%6.3f %6.3f %6.3f)   (%8.4f %8.4f %8.4f)\n", k + 1,
+        z.name.c_str(), toString(z.type), z.limits.bounded ? z.limits.lower : -INFINITY,
+        z.limits.bounded ? z.limits.upper : INFINITY, z.limits.velocity, z.u_B.x(), z.u_B.y(),
+        z.u_B.z(), z.b_B.x(), z.b_B.y(), z.b_B.z());
     out << buf;
   }
   const Vec3 p = robot.chain.X_BT0.translation();
   const Quat q = canonicalQuaternion(robot.chain.X_BT0.linear());
-  std::snprintf(buf, sizeof buf, "  tip at zero: xyz (%.4f %.4f %.4f) m, quat wxyz (%.4f %.4f %.4f %.4f)\n\n",
-                p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
+  std::snprintf(buf, sizeof buf,
+                "  tip at zero: xyz (%.4f %.4f %.4f) m, quat wxyz (%.4f %.4f %.4f %.4f)\n\n", p.x(),
+                p.y(), p.z(), q.w(), q.x(), q.y(), q.z());
   out << buf;
   out << "links (collision geometry as convex polyhedra):\n";
   for (const RobotLink& link : robot.links) {
@@ -149,15 +154,17 @@ std::string robotText(const RobotModel& robot) {
   }
   std::size_t missing = 0;
   for (const RobotLink& link : robot.links) missing += link.missing_visual_meshes.size();
-  if (missing) out << "  (" << missing << " visual meshes not found: tolerated, collision geometry is used)\n";
+  if (missing)
+    out << "  (" << missing << " visual meshes not found: tolerated, collision geometry is used)\n";
   if (robot.chain.dof() >= 3) {
     const WristAxisDistances w = wristAxisDistances(robot.chain);
-    std::snprintf(buf, sizeof buf,
-                  "\nwrist axes, shortest distances: d(4,5) = %.6f m, d(5,6) = %.6f m, d(4,6) = %.6f m"
-                  " -> %s\n",
-                  w.d45, w.d56, w.d46,
-                  w.spherical(1e-9) ? "spherical wrist (the last three axes meet)"
-                                    : "the last three axes do not meet in a point");
+    std::snprintf(
+        buf, sizeof buf,
+        "\nwrist axes, shortest distances: d(4,5) = %.6f m, d(5,6) = %.6f m, d(4,6) = %.6f m"
+        " -> %s\n",
+        w.d45, w.d56, w.d46,
+        w.spherical(1e-9) ? "spherical wrist (the last three axes meet)"
+                          : "the last three axes do not meet in a point");
     out << buf;
   }
   return out.str();
@@ -166,8 +173,8 @@ std::string robotText(const RobotModel& robot) {
 void writeFileAtomically(const std::string& path, const std::string& content) {
   namespace fs = std::filesystem;
   const fs::path target(path);
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp" +
-                                               std::to_string(::getpid()));
+  const fs::path tmp = target.parent_path() /
+                       ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(path + ": cannot write (folder missing or not writable)");

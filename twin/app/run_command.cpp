@@ -51,14 +51,16 @@ nlohmann::json cellJson(const Scenario& s, const RobotModel& robot) {
     for (const auto& piece : p.shape_P.pieces) box.extend(piece.transformed(p.X_WP).bounds());
     all.extend(box);
     parts.push_back({{"name", p.name},
-                     {"bbox_m", {box.min().x(), box.min().y(), box.min().z(), box.max().x(),
-                                 box.max().y(), box.max().z()}}});
+                     {"bbox_m",
+                      {box.min().x(), box.min().y(), box.min().z(), box.max().x(), box.max().y(),
+                       box.max().z()}}});
   }
   auto bbox = [](const Eigen::AlignedBox3d& b) {
     return nlohmann::json{b.min().x(), b.min().y(), b.min().z(),
                           b.max().x(), b.max().y(), b.max().z()};
   };
-  const Iso3 X_WF = s.cell.robot.X_WB * forwardKinematics(robot.chain, Eigen::VectorXd::Zero(robot.chain.dof()));
+  const Iso3 X_WF =
+      s.cell.robot.X_WB * forwardKinematics(robot.chain, Eigen::VectorXd::Zero(robot.chain.dof()));
   return {{"robot_bbox_at_home_m", bbox(robot_box)},
           {"parts", parts},
           {"cell_bbox_m", bbox(all)},
@@ -102,7 +104,8 @@ void runRun(const RunArgs& args) {
   const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
   fs::create_directories(parent, ec);
   if (ec) throw InputError(parent.string() + ": cannot create the folder: " + ec.message());
-  const fs::path staging = parent / ("." + dir.filename().string() + ".partial" + std::to_string(::getpid()));
+  const fs::path staging =
+      parent / ("." + dir.filename().string() + ".partial" + std::to_string(::getpid()));
   fs::create_directories(staging, ec);
   if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
   try {
@@ -128,8 +131,9 @@ void addRunCommand(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario: the whole job, into a run folder");
   cmd->add_option("SCENARIO", args->scenario, "The scenario file (.yaml)")->required();
-  cmd->add_option("--out", args->out,
-                  "Run folder (default: results/runs/<scenario>-<UTC time>/ under the current folder)");
+  cmd->add_option(
+      "--out", args->out,
+      "Run folder (default: results/runs/<scenario>-<UTC time>/ under the current folder)");
   cmd->callback([args] { runRun(*args); });
 }
 

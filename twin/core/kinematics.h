@@ -58,7 +58,8 @@ Iso3 screwProduct(const KinematicChain& chain, const Eigen::VectorXd& q, int k);
 // Geometric Jacobian of the tip origin in the base frame, rows [v; w] (linear on top, as KDL):
 // column k is [u_k x (p_tip - b_k); u_k] for a revolute joint, [u_k; 0] for a prismatic one,
 // with u_k, b_k moved by the joints before k. J is resized to 6 x dof.
-void jacobian(const KinematicChain& chain, const Eigen::VectorXd& q, Eigen::Matrix<double, 6, Eigen::Dynamic>& J);
+void jacobian(const KinematicChain& chain, const Eigen::VectorXd& q,
+              Eigen::Matrix<double, 6, Eigen::Dynamic>& J);
 
 // True when every q_k lies within its limits (unbounded joints always do).
 bool withinLimits(const KinematicChain& chain, const Eigen::VectorXd& q);

@@ -41,7 +41,8 @@ TriangleMesh parseBinary(const std::string& data) {
     float f[12];
     std::memcpy(f, p, sizeof f);
     const int base = static_cast<int>(mesh.vertices.size());
-    for (int k = 0; k < 3; ++k) mesh.vertices.emplace_back(f[3 + 3 * k], f[4 + 3 * k], f[5 + 3 * k]);
+    for (int k = 0; k < 3; ++k)
+      mesh.vertices.emplace_back(f[3 + 3 * k], f[4 + 3 * k], f[5 + 3 * k]);
     mesh.triangles.emplace_back(base, base + 1, base + 2);
   }
   return mesh;

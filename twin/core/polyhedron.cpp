@@ -62,8 +62,8 @@ ConvexPolyhedron ConvexPolyhedron::fromFaces(std::vector<Vec3> vertices,
       low = std::min(low, n.dot(vertices[i]));
     }
     if (fit == PlaneFit::kExact && d - low > 1e3 * tol) {
-      throw std::invalid_argument("a face is not planar (its vertices lie " + std::to_string(d - low) +
-                                  " apart across its plane)");
+      throw std::invalid_argument("a face is not planar (its vertices lie " +
+                                  std::to_string(d - low) + " apart across its plane)");
     }
     // Volume and centroid by a fan of tetrahedra from the (interior) vertex mean.
     for (std::size_t i = 1; i + 1 < face.size(); ++i) {

@@ -65,8 +65,8 @@ ConvexPolyhedron makePyramid(double base_x, double base_y, double height, double
   const std::vector<Vec3> bottom = {{-bx, -by, 0.0}, {bx, -by, 0.0}, {bx, by, 0.0}, {-bx, by, 0.0}};
   if (top_x > 0.0) {
     const double tx = top_x / 2.0, ty = top_y / 2.0;
-    return prism(bottom, {{-tx, -ty, height}, {tx, -ty, height}, {tx, ty, height}, {-tx, ty, height}},
-                 X);
+    return prism(bottom,
+                 {{-tx, -ty, height}, {tx, -ty, height}, {tx, ty, height}, {-tx, ty, height}}, X);
   }
   std::vector<Vec3> v;
   for (const Vec3& p : bottom) v.push_back(X * p);

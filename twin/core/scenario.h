@@ -20,8 +20,8 @@ struct ProcessParams {
 };
 
 struct OutputOptions {
-  std::string dir;      // empty: results/runs/<scenario>-<UTC time>/
-  bool images = true;   // the four views (once rendering lands)
+  std::string dir;     // empty: results/runs/<scenario>-<UTC time>/
+  bool images = true;  // the four views (once rendering lands)
   bool video = false;
 };
 

@@ -4,39 +4,54 @@ namespace props {
 
 const char* toString(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::kMetre: return "m";
-    case LengthUnit::kMillimetre: return "mm";
-    case LengthUnit::kInch: return "in";
+    case LengthUnit::kMetre:
+      return "m";
+    case LengthUnit::kMillimetre:
+      return "mm";
+    case LengthUnit::kInch:
+      return "in";
   }
   return "?";
 }
 
 double metresPer(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::kMetre: return 1.0;
-    case LengthUnit::kMillimetre: return 1e-3;
-    case LengthUnit::kInch: return 0.0254;
+    case LengthUnit::kMetre:
+      return 1.0;
+    case LengthUnit::kMillimetre:
+      return 1e-3;
+    case LengthUnit::kInch:
+      return 0.0254;
   }
   return 1.0;
 }
 
 const char* toString(PartKind kind) {
   switch (kind) {
-    case PartKind::kTable: return "table";
-    case PartKind::kToolStand: return "tool_stand";
-    case PartKind::kFixture: return "fixture";
+    case PartKind::kTable:
+      return "table";
+    case PartKind::kToolStand:
+      return "tool_stand";
+    case PartKind::kFixture:
+      return "fixture";
   }
   return "?";
 }
 
-const char* toString(TipShape shape) { return shape == TipShape::kSphere ? "sphere" : "disc"; }
+const char* toString(TipShape shape) {
+  return shape == TipShape::kSphere ? "sphere" : "disc";
+}
 
 const char* toString(PathPattern pattern) {
   switch (pattern) {
-    case PathPattern::kZigzag: return "zigzag";
-    case PathPattern::kOneway: return "oneway";
-    case PathPattern::kContour: return "contour";
-    case PathPattern::kSpiral: return "spiral";
+    case PathPattern::kZigzag:
+      return "zigzag";
+    case PathPattern::kOneway:
+      return "oneway";
+    case PathPattern::kContour:
+      return "contour";
+    case PathPattern::kSpiral:
+      return "spiral";
   }
   return "?";
 }

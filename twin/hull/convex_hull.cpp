@@ -45,12 +45,13 @@ namespace {
 ConvexUnion hacdPieces(const TriangleMesh& mesh, const DecompositionOptions& options) {
   std::vector<HACD::Vec3<HACD::Real>> points(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    points[i] = HACD::Vec3<HACD::Real>(mesh.vertices[i].x(), mesh.vertices[i].y(),
-                                       mesh.vertices[i].z());
+    points[i] =
+        HACD::Vec3<HACD::Real>(mesh.vertices[i].x(), mesh.vertices[i].y(), mesh.vertices[i].z());
   }
   std::vector<HACD::Vec3<long>> triangles(mesh.triangles.size());
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-    triangles[i] = HACD::Vec3<long>(mesh.triangles[i][0], mesh.triangles[i][1], mesh.triangles[i][2]);
+    triangles[i] =
+        HACD::Vec3<long>(mesh.triangles[i][0], mesh.triangles[i][1], mesh.triangles[i][2]);
   }
   // HACD normalises the mesh so that its bounding-box diagonal spans 2 * scale units and measures
   // concavity in those units.

@@ -39,8 +39,8 @@ class MapReader {
       if (allowed.count(key)) continue;
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(where(kv.first) + ": unknown key '" + join(key) + "' (expected one of: " +
-                       list + ")");
+      throw InputError(where(kv.first) + ": unknown key '" + join(key) +
+                       "' (expected one of: " + list + ")");
     }
   }
 
@@ -86,8 +86,8 @@ class MapReader {
     YAML::Node n = get(key);
     if (!n.IsSequence() || (count && n.size() != count)) {
       fail(n, "key '" + join(key) + "': expected a list of " +
-                  (count ? std::to_string(count) + " numbers" : std::string("numbers")) +
-                  ", got " + describe(n));
+                  (count ? std::to_string(count) + " numbers" : std::string("numbers")) + ", got " +
+                  describe(n));
     }
     std::vector<double> out;
     for (std::size_t i = 0; i < n.size(); ++i) out.push_back(toNumber(n[i], join(key)));
@@ -199,7 +199,8 @@ Enum choice(const MapReader& m, const std::string& key,
     if (name == value) return e;
     list += (list.empty() ? "" : ", ") + name;
   }
-  m.fail(m.get(key), "key '" + m.join(key) + "': expected one of " + list + ", got '" + value + "'");
+  m.fail(m.get(key),
+         "key '" + m.join(key) + "': expected one of " + list + ", got '" + value + "'");
 }
 
 // pose: {xyz_m|xyz_mm: [x, y, z], rpy_deg|rpy_rad: [r, p, y]}; absent keys are zero.
@@ -223,14 +224,16 @@ ConvexUnion readShapes(const MapReader& parent, const std::string& key) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const MapReader item(parent.file(), list[i], parent.join(key) + "[" + std::to_string(i) + "]");
     item.allow({"box", "pyramid", "cylinder"});
-    if (item.node().size() != 1) item.fail(list[i], "expected exactly one of box, pyramid, cylinder");
+    if (item.node().size() != 1)
+      item.fail(list[i], "expected exactly one of box, pyramid, cylinder");
     try {
       if (item.has("box")) {
         const MapReader b = item.map("box");
         std::set<std::string> keys = {"pose"};
         MapReader::addUnitKeys(keys, "size", kLength);
         b.allow(keys);
-        out.pieces.push_back(makeBox(b.vectorQuantity("size", kLength, Vec3::Zero()), readPose(b, "pose")));
+        out.pieces.push_back(
+            makeBox(b.vectorQuantity("size", kLength, Vec3::Zero()), readPose(b, "pose")));
       } else if (item.has("pyramid")) {
         const MapReader p = item.map("pyramid");
         std::set<std::string> keys = {"pose"};
@@ -250,8 +253,9 @@ ConvexUnion readShapes(const MapReader& parent, const std::string& key) {
         MapReader::addUnitKeys(keys, "length", kLength);
         MapReader::addUnitKeys(keys, "tolerance", kLength);
         c.allow(keys);
-        out.pieces.push_back(makeCylinder(c.quantity("radius", kLength), c.quantity("length", kLength),
-                                          c.quantity("tolerance", kLength, 0.001), readPose(c, "pose")));
+        out.pieces.push_back(
+            makeCylinder(c.quantity("radius", kLength), c.quantity("length", kLength),
+                         c.quantity("tolerance", kLength, 0.001), readPose(c, "pose")));
       }
     } catch (const std::invalid_argument& e) {
       item.fail(list[i], std::string("shape '") + item.join("") + "': " + e.what());
@@ -295,10 +299,10 @@ DieEntry readDie(const MapReader& m) {
                               "': expected a CAD file (.igs, .iges, .stp, .step, .stl), got '" +
                               ext + "'");
   }
-  d.unit = choice<LengthUnit>(m, "unit",
-                              {{"m", LengthUnit::kMetre}, {"mm", LengthUnit::kMillimetre},
-                               {"in", LengthUnit::kInch}},
-                              LengthUnit::kMillimetre);
+  d.unit = choice<LengthUnit>(
+      m, "unit",
+      {{"m", LengthUnit::kMetre}, {"mm", LengthUnit::kMillimetre}, {"in", LengthUnit::kInch}},
+      LengthUnit::kMillimetre);
   d.X_WD = readPose(m, "pose");
   return d;
 }
@@ -314,10 +318,12 @@ Tool readTool(const MapReader& m) {
     std::set<std::string> keys = {"shape"};
     MapReader::addUnitKeys(keys, "radius", kLength);
     tip.allow(keys);
-    t.tip_shape = choice<TipShape>(tip, "shape", {{"sphere", TipShape::kSphere}, {"disc", TipShape::kDisc}},
-                                   TipShape::kSphere);
+    t.tip_shape =
+        choice<TipShape>(tip, "shape", {{"sphere", TipShape::kSphere}, {"disc", TipShape::kDisc}},
+                         TipShape::kSphere);
     t.tip_radius_m = tip.quantity("radius", kLength);
-    if (!(t.tip_radius_m > 0.0)) tip.fail(tip.node(), "key '" + tip.join("radius") + "': expected a positive length");
+    if (!(t.tip_radius_m > 0.0))
+      tip.fail(tip.node(), "key '" + tip.join("radius") + "': expected a positive length");
   }
   if (m.has("compliance")) {
     const MapReader c = m.map("compliance");
@@ -327,14 +333,16 @@ Tool readTool(const MapReader& m) {
     Compliance& k = t.compliance;
     if (c.has("axis")) {
       k.axis_T = c.vec3("axis");
-      if (k.axis_T.norm() < 1e-12) c.fail(c.get("axis"), "key '" + c.join("axis") + "': expected a non-zero vector");
+      if (k.axis_T.norm() < 1e-12)
+        c.fail(c.get("axis"), "key '" + c.join("axis") + "': expected a non-zero vector");
       k.axis_T.normalize();
     }
     k.stroke_m = c.quantity("stroke", kLength, k.stroke_m);
     k.stiffness_n_per_m = c.positive("stiffness_n_per_m", k.stiffness_n_per_m);
     k.preload_n = c.number("preload_n", k.preload_n);
     k.damping_n_s_per_m = c.number("damping_n_s_per_m", k.damping_n_s_per_m);
-    if (!(k.stroke_m > 0.0)) c.fail(c.node(), "key '" + c.join("stroke") + "': expected a positive length");
+    if (!(k.stroke_m > 0.0))
+      c.fail(c.node(), "key '" + c.join("stroke") + "': expected a positive length");
     if (k.preload_n < 0.0 || k.damping_n_s_per_m < 0.0) {
       c.fail(c.node(), "keys '" + c.join("preload_n") + "' and '" + c.join("damping_n_s_per_m") +
                            "': expected non-negative numbers");
@@ -355,8 +363,10 @@ ProcessParams readProcess(const MapReader& m) {
   p.approach_height_m = m.quantity("approach_height", kLength, p.approach_height_m);
   p.step_over_m = m.quantity("step_over", kLength, p.step_over_m);
   p.pattern = choice<PathPattern>(m, "pattern",
-                                  {{"zigzag", PathPattern::kZigzag}, {"oneway", PathPattern::kOneway},
-                                   {"contour", PathPattern::kContour}, {"spiral", PathPattern::kSpiral}},
+                                  {{"zigzag", PathPattern::kZigzag},
+                                   {"oneway", PathPattern::kOneway},
+                                   {"contour", PathPattern::kContour},
+                                   {"spiral", PathPattern::kSpiral}},
                                   p.pattern);
   p.force_target_n = m.number("force_target_n", p.force_target_n);
   p.force_tolerance_n = m.number("force_tolerance_n", p.force_tolerance_n);
@@ -379,7 +389,8 @@ Scenario loadScenario(const std::string& path) {
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
-    throw InputError(placeIn(path, e.mark.line + 1, e.mark.column + 1) + ": malformed YAML: " + e.msg);
+    throw InputError(placeIn(path, e.mark.line + 1, e.mark.column + 1) +
+                     ": malformed YAML: " + e.msg);
   }
   const MapReader m(path, root, "");
   m.allow({"name", "robot", "die", "parts", "tool", "process", "outputs"});
@@ -397,14 +408,17 @@ Scenario loadScenario(const std::string& path) {
       p.allow({"name", "kind", "pose", "shapes"});
       CellPart part;
       part.name = p.string("name");
-      if (!names.insert(part.name).second) p.fail(p.get("name"), "duplicate part name '" + part.name + "'");
+      if (!names.insert(part.name).second)
+        p.fail(p.get("name"), "duplicate part name '" + part.name + "'");
       part.kind = choice<PartKind>(p, "kind",
-                                   {{"table", PartKind::kTable}, {"tool_stand", PartKind::kToolStand},
+                                   {{"table", PartKind::kTable},
+                                    {"tool_stand", PartKind::kToolStand},
                                     {"fixture", PartKind::kFixture}},
                                    PartKind::kTable);
       part.X_WP = readPose(p, "pose");
       part.shape_P = readShapes(p, "shapes");
-      if (part.shape_P.empty()) p.fail(list[i], "part '" + part.name + "' needs at least one shape");
+      if (part.shape_P.empty())
+        p.fail(list[i], "part '" + part.name + "' needs at least one shape");
       s.cell.parts.push_back(std::move(part));
     }
   }

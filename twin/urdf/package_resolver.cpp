@@ -51,8 +51,7 @@ std::string crawl(const fs::path& root, const std::string& package, int depth) {
 }  // namespace
 
 PackageResolver::PackageResolver(const std::string& urdf_file,
-                                 std::vector<std::string> search_paths,
-                                 bool use_ros_package_path)
+                                 std::vector<std::string> search_paths, bool use_ros_package_path)
     : roots_(std::move(search_paths)) {
   const fs::path urdf = fs::absolute(fs::path(urdf_file)).lexically_normal();
   urdf_dir_ = urdf.parent_path().string();
@@ -82,8 +81,10 @@ std::string PackageResolver::findPackage(const std::string& package) const {
   // Above the URDF only the folder itself and its children are looked at, not crawled.
   for (std::size_t i = 0; hit.empty() && i < ancestors_.size(); ++i) {
     const fs::path dir(ancestors_[i]);
-    if (isPackage(dir, package)) hit = dir.string();
-    else if (isPackage(dir / package, package)) hit = (dir / package).string();
+    if (isPackage(dir, package))
+      hit = dir.string();
+    else if (isPackage(dir / package, package))
+      hit = (dir / package).string();
   }
   found_[package] = hit;
   return hit;

@@ -55,7 +55,8 @@ class CapturedLog : public console_bridge::OutputHandler {
   CapturedLog() { console_bridge::useOutputHandler(this); }
   ~CapturedLog() override { console_bridge::restorePreviousOutputHandler(); }
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) text_ += (text_.empty() ? "" : "; ") + text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      text_ += (text_.empty() ? "" : "; ") + text;
   }
   const std::string& text() const { return text_; }
 
@@ -73,7 +74,8 @@ Iso3 toIso3(const urdf::Pose& pose) {
 
 std::string lowerExtension(const std::string& file) {
   std::string ext = std::filesystem::path(file).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -162,7 +164,8 @@ struct Loader {
                        "' has no <limit>: revolute and prismatic joints need lower and upper");
     } else if (lim.lower > lim.upper) {
       throw InputError(atJoint(joint.name) + ": joint '" + joint.name + "' has lower limit " +
-                       std::to_string(lim.lower) + " above upper limit " + std::to_string(lim.upper));
+                       std::to_string(lim.lower) + " above upper limit " +
+                       std::to_string(lim.upper));
     }
     return lim;
   }
@@ -329,7 +332,8 @@ RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
         ZrpJoint& z = robot.chain.joints[it->second];
         const Vec3 axis(joint->axis.x, joint->axis.y, joint->axis.z);
         if (axis.norm() < 1e-12) {
-          throw InputError(L.atJoint(joint->name) + ": joint '" + joint->name + "' has a zero axis");
+          throw InputError(L.atJoint(joint->name) + ": joint '" + joint->name +
+                           "' has a zero axis");
         }
         z.u_B = X_BJ.linear() * axis.normalized();
         z.b_B = X_BJ.translation();
