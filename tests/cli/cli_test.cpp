@@ -107,7 +107,7 @@ TEST(Cli, FkWritesOutFileAndRejectsBadRowsWritingNothing) {
   const Result bad =
       props("fk --urdf " + kNachi + " --joints " + kData + "/bad_joints.csv --out " + out.string());
   EXPECT_NE(bad.status, 0);
-  EXPECT_TRUE(has(bad.out, "bad_joints.csv:3: expected 6 joint values, got 3")) << bad.out;
+  EXPECT_TRUE(has(bad.out, "bad_joints.csv:3: expected 6 values, got 3")) << bad.out;
   EXPECT_FALSE(fs::exists(out));
   const fs::path in = scratch("joints_ok.csv");
   std::ofstream(in) << "q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0\n";

@@ -8,9 +8,17 @@ add_library(props_app STATIC
   fk_command.cpp
   run_command.cpp
   report.cpp
+  csv.cpp
+  ik_command.cpp
+  ik_bench_command.cpp
+  ik_convergence_command.cpp
 )
 target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario CLI11::CLI11
                                        nlohmann_json::nlohmann_json PRIVATE props_warnings)
+
+if(PROPS_HAVE_KDL)
+  target_link_libraries(props_app PUBLIC props::kdl_reference)
+endif()
 
 add_executable(props main.cpp)
 target_link_libraries(props PRIVATE props_app props_warnings)

@@ -14,6 +14,9 @@ void buildApp(CLI::App& app) {
   addInfoCommand(app);
   addFkCommand(app);
   addRunCommand(app);
+  addIkCommand(app);
+  addIkBenchCommand(app);
+  addIkConvergenceCommand(app);
 }
 
 int runMain(int argc, char** argv) {

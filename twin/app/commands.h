@@ -9,6 +9,9 @@ namespace props {
 void addInfoCommand(CLI::App& app);
 void addFkCommand(CLI::App& app);
 void addRunCommand(CLI::App& app);
+void addIkCommand(CLI::App& app);
+void addIkBenchCommand(CLI::App& app);
+void addIkConvergenceCommand(CLI::App& app);
 
 // Builds the whole `props` program: its flags and every subcommand.
 void buildApp(CLI::App& app);

@@ -7,6 +7,8 @@ add_library(props_core
   robot.cpp
   mesh.cpp
   workcell.cpp
+  virtual_robot.cpp
+  ik.cpp
 )
 add_library(props::core ALIAS props_core)
 target_include_directories(props_core PUBLIC ${PROJECT_SOURCE_DIR})

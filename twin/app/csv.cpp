@@ -1,0 +1,96 @@
+#include "twin/app/csv.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "twin/core/error.h"
+
+namespace props {
+namespace {
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    const auto first = cell.find_first_not_of(" \t\r");
+    const auto last = cell.find_last_not_of(" \t\r");
+    cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
+  }
+  if (!line.empty() && line.back() == ',') cells.push_back("");
+  return cells;
+}
+
+std::string joined(const std::vector<std::string>& cells) {
+  std::string s;
+  for (const auto& c : cells) s += (s.empty() ? "" : ",") + c;
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> jointHeader(int dof) {
+  std::vector<std::string> h;
+  for (int k = 1; k <= dof; ++k) h.push_back("q" + std::to_string(k));
+  return h;
+}
+
+std::vector<Eigen::VectorXd> readNumericCsv(const std::string& path,
+                                            const std::vector<std::string>& header) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the file");
+  const int width = static_cast<int>(header.size());
+  std::string line;
+  int line_no = 0;
+  bool have_header = false;
+  std::vector<Eigen::VectorXd> rows;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto cells = splitCsv(line);
+    if (!have_header) {
+      if (cells != header) {
+        throw InputError(placeIn(path, line_no) + ": expected the header '" + joined(header) + "'");
+      }
+      have_header = true;
+      continue;
+    }
+    if (static_cast<int>(cells.size()) != width) {
+      throw InputError(placeIn(path, line_no) + ": expected " + std::to_string(width) +
+                       " values, got " + std::to_string(cells.size()));
+    }
+    Eigen::VectorXd row(width);
+    for (int k = 0; k < width; ++k) {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(cells[k], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (cells[k].empty() || used != cells[k].size() || !std::isfinite(v)) {
+        throw InputError(placeIn(path, line_no) + ": column " + header[k] +
+                         ": expected a number, got '" + cells[k] + "'");
+      }
+      row[k] = v;
+    }
+    rows.push_back(row);
+  }
+  if (!have_header) throw InputError(path + ": empty file: expected the header '" + joined(header) + "'");
+  return rows;
+}
+
+std::string csvRow(const double* values, int count) {
+  std::string s;
+  char buf[40];
+  for (int k = 0; k < count; ++k) {
+    std::snprintf(buf, sizeof buf, "%.17g", values[k]);
+    if (k) s += ',';
+    s += buf;
+  }
+  return s;
+}
+
+}  // namespace props

@@ -1,0 +1,5 @@
+// placeholder replaced below
+#include "twin/app/commands.h"
+namespace props {
+void addIkConvergenceCommand(CLI::App&) {}
+}  // namespace props

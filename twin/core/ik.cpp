@@ -1,0 +1,398 @@
+#include "twin/core/ik.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace props {
+namespace {
+
+constexpr double kTwoPi = 6.28318530717958647692;
+// In path mode a step this small is continuous even where the branch label flips (crossing a
+// singular wrist); larger steps must stay on the previous branch.
+constexpr double kContinuousStep = 0.1;
+
+using Mat6 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 12, 12>;
+using Vec6n = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1>;
+
+// The rotation vector of R (axis times angle), accurate near 0 and near pi.
+Vec3 rotationVector(const Mat3& R) {
+  const Vec3 w(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  const double s = 0.5 * w.norm();
+  const double c = 0.5 * (R.trace() - 1.0);
+  if (c < -0.99) {
+    const Eigen::AngleAxisd aa(R);
+    return aa.axis() * aa.angle();
+  }
+  const double angle = std::atan2(s, c);
+  return s < 1e-15 ? Vec3(0.5 * w) : Vec3(w * (0.5 * angle / s));
+}
+
+// e = [p_t - p; rotation vector of R_t R^T]: the twist that would close the gap, base frame.
+Eigen::Matrix<double, 6, 1> poseErrorVector(const Iso3& X_target, const Iso3& X) {
+  Eigen::Matrix<double, 6, 1> e;
+  e.head<3>() = X_target.translation() - X.translation();
+  e.tail<3>() = rotationVector(X_target.linear() * X.linear().transpose());
+  return e;
+}
+
+// A small deterministic generator, so that restarts repeat bit for bit.
+struct SplitMix {
+  std::uint64_t state;
+  double uniform() {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
+  }
+};
+
+}  // namespace
+
+const char* toString(IkStatus status) {
+  switch (status) {
+    case IkStatus::kSolved: return "solved";
+    case IkStatus::kNotConverged: return "not_converged";
+    case IkStatus::kBranchChange: return "branch_change";
+  }
+  return "?";
+}
+
+IkSolver::IkSolver(const KinematicChain& chain) : chain_(chain) {
+  if (chain_.dof() == 0) throw std::invalid_argument("the chain has no joints to solve for");
+  if (VirtualRobot::applicable(chain_)) virtual_.emplace(chain_);
+  // Deviation weights: a rotation of 1 rad counts as much as a displacement of the arm's size.
+  double reach = 0.0;
+  for (const ZrpJoint& j : chain_.joints) reach = std::max(reach, (j.b_B - chain_.joints[0].b_B).norm());
+  reach = std::max({reach, (chain_.X_BT0.translation() - chain_.joints[0].b_B).norm(), 0.1});
+  w_position_ = 1.0 / (reach * reach);
+  w_rotation_ = 1.0;
+  suffix_.resize(chain_.dof());
+  J_.resize(6, chain_.dof());
+}
+
+std::optional<ArmConfig> IkSolver::configOf(const Eigen::VectorXd& q) const {
+  if (!virtual_) return std::nullopt;
+  return virtual_->configOf(q);
+}
+
+void IkSolver::poseError(const Iso3& X_BT, const Eigen::VectorXd& q, double& position_m,
+                         double& rotation_rad) const {
+  const Iso3 X = forwardKinematics(chain_, q);
+  position_m = (X.translation() - X_BT.translation()).norm();
+  rotation_rad = rotationDistance(X.linear(), X_BT.linear());
+}
+
+void IkSolver::clampToLimits(Eigen::VectorXd& q) const {
+  for (int k = 0; k < chain_.dof(); ++k) {
+    const JointLimits& lim = chain_.joints[k].limits;
+    if (lim.bounded) q[k] = std::clamp(q[k], lim.lower, lim.upper);
+  }
+}
+
+bool IkSolver::wrapIntoLimits(Eigen::VectorXd& q, const Eigen::VectorXd& reference) const {
+  bool inside = true;
+  for (int k = 0; k < chain_.dof(); ++k) {
+    const ZrpJoint& j = chain_.joints[k];
+    if (j.type != JointType::kRevolute) continue;
+    // Of q_k + 2 pi m, the one inside the limits nearest the reference.
+    const double m0 = std::round((reference[k] - q[k]) / kTwoPi);
+    double best = q[k] + m0 * kTwoPi;
+    double best_gap = j.limits.bounded ? std::numeric_limits<double>::infinity() : 0.0;
+    if (j.limits.bounded) {
+      for (int dm = -2; dm <= 2; ++dm) {
+        const double v = q[k] + (m0 + dm) * kTwoPi;
+        if (v < j.limits.lower || v > j.limits.upper) continue;
+        const double gap = std::abs(v - reference[k]);
+        if (gap < best_gap) {
+          best_gap = gap;
+          best = v;
+        }
+      }
+      if (!std::isfinite(best_gap)) inside = false;
+    }
+    q[k] = best;
+  }
+  return inside;
+}
+
+bool IkSolver::newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance,
+                      int max_iterations, int& iterations, double lambda_min, double max_step) {
+  const int n = chain_.dof();
+  Iso3 X = forwardKinematics(chain_, q);
+  Eigen::Matrix<double, 6, 1> e = poseErrorVector(X_BT, X);
+  double cost = e.squaredNorm();
+  double lambda = std::max(1e-9, lambda_min);
+  Eigen::VectorXd trial(n), step(n);
+  for (int it = 0; it < max_iterations; ++it) {
+    if (e.head<3>().norm() <= tolerance && e.tail<3>().norm() <= tolerance) return true;
+    jacobian(chain_, q, J_);
+    const Mat6 A = J_.transpose() * J_;
+    const Vec6n g = J_.transpose() * e;
+    bool improved = false;
+    while (lambda < 1e3) {
+      Mat6 damped = A;
+      damped.diagonal().array() += lambda * (1.0 + A.diagonal().array());
+      step = damped.ldlt().solve(g);
+      // A trust region: no joint moves more than max_step in one iteration.
+      const double largest = step.cwiseAbs().maxCoeff();
+      if (largest > max_step) step *= max_step / largest;
+      trial = q + step;
+      clampToLimits(trial);
+      const Iso3 X_trial = forwardKinematics(chain_, trial);
+      const Eigen::Matrix<double, 6, 1> e_trial = poseErrorVector(X_BT, X_trial);
+      const double c = e_trial.squaredNorm();
+      if (c < cost) {
+        q = trial;
+        e = e_trial;
+        cost = c;
+        lambda = std::max(lambda_min, lambda * 0.1);
+        improved = true;
+        break;
+      }
+      lambda *= 10.0;
+    }
+    ++iterations;
+    if (!improved) return false;  // stalled: a limit, a singularity or a local minimum
+  }
+  return e.head<3>().norm() <= tolerance && e.tail<3>().norm() <= tolerance;
+}
+
+void IkSolver::sweep(const Iso3& X_BT, Eigen::VectorXd& q) {
+  // One pass of the deviation-function minimizing method: for each joint k, with the others
+  // fixed, the tip is A_k S_k(q_k) B_k; the deviation
+  //   D(q_k) = w_p |p(q_k) - p_t|^2 + w_r sum_i |r_i(q_k) - t_i|^2   (r_i, t_i frame columns)
+  // is a sinusoid K0 - 2 (Kc cos q_k + Ks sin q_k) of a revolute q_k, least at atan2(Ks, Kc),
+  // and a parabola of a prismatic q_k, least at a projection. Limits are kept exactly.
+  const int n = chain_.dof();
+  suffix_[n - 1] = chain_.X_BT0;
+  for (int k = n - 1; k > 0; --k) suffix_[k - 1] = jointScrew(chain_.joints[k], q[k]) * suffix_[k];
+  Iso3 A = Iso3::Identity();
+  for (int k = 0; k < n; ++k) {
+    const ZrpJoint& j = chain_.joints[k];
+    const Iso3 T = A.inverse() * X_BT;  // the target seen before the joints 0..k-1 move it
+    const Iso3& B = suffix_[k];
+    const JointLimits& lim = j.limits;
+    if (j.type == JointType::kPrismatic) {
+      double d = j.u_B.dot(T.translation() - B.translation());
+      if (lim.bounded) d = std::clamp(d, lim.lower, lim.upper);
+      q[k] = d;
+    } else {
+      const Vec3& u = j.u_B;
+      double kc = 0.0, ks = 0.0;
+      auto add = [&](double w, const Vec3& a, const Vec3& v) {
+        kc += w * (a.dot(v) - a.dot(u) * u.dot(v));
+        ks += w * a.dot(u.cross(v));
+      };
+      add(w_position_, T.translation() - j.b_B, B.translation() - j.b_B);
+      for (int c = 0; c < 3; ++c) add(w_rotation_, T.linear().col(c), B.linear().col(c));
+      if (kc != 0.0 || ks != 0.0) {
+        const double best = std::atan2(ks, kc);
+        // The representative of best + 2 pi m nearest the current value, inside the limits.
+        double v = best + std::round((q[k] - best) / kTwoPi) * kTwoPi;
+        if (lim.bounded && (v < lim.lower || v > lim.upper)) {
+          double chosen = std::numeric_limits<double>::quiet_NaN();
+          for (int m = -2; m <= 2; ++m) {
+            const double w = v + m * kTwoPi;
+            if (w >= lim.lower && w <= lim.upper &&
+                (std::isnan(chosen) || std::abs(w - q[k]) < std::abs(chosen - q[k]))) {
+              chosen = w;
+            }
+          }
+          if (std::isnan(chosen)) {
+            // The free optimum is outside: on a sinusoid the best reachable value is a limit.
+            const double at_lo = kc * std::cos(lim.lower) + ks * std::sin(lim.lower);
+            const double at_hi = kc * std::cos(lim.upper) + ks * std::sin(lim.upper);
+            chosen = at_lo > at_hi ? lim.lower : lim.upper;
+          }
+          v = chosen;
+        }
+        q[k] = v;
+      }
+    }
+    A = A * jointScrew(j, q[k]);
+  }
+}
+
+int IkSolver::deviationSweeps(const Iso3& X_BT, Eigen::VectorXd& q, double criterion,
+                              int max_sweeps) {
+  for (int s = 0; s <= max_sweeps; ++s) {
+    double pe, re;
+    poseError(X_BT, q, pe, re);
+    if (std::max(pe, re) <= criterion) return s;
+    if (s == max_sweeps) break;
+    sweep(X_BT, q);
+  }
+  return max_sweeps + 1;
+}
+
+bool IkSolver::nearPosition(const Iso3& X_BT, const Eigen::VectorXd& seed,
+                            const std::optional<ArmConfig>& config, int corrections,
+                            Eigen::VectorXd& q) {
+  if (!virtual_) return false;
+  Vec3 shift = Vec3::Zero();
+  std::optional<ArmConfig> branch = config;
+  Eigen::VectorXd reference = seed;
+  for (int c = 0; c <= corrections; ++c) {
+    virtual_->solve(X_BT, shift, solutions_);
+    double best = std::numeric_limits<double>::infinity();
+    bool found = false;
+    for (const VirtualSolution& s : solutions_) {
+      if (branch && s.config != *branch) continue;
+      Eigen::VectorXd candidate = s.q;
+      wrapIntoLimits(candidate, reference);
+      const double gap = (candidate - reference).squaredNorm();
+      if (gap < best) {
+        best = gap;
+        q = candidate;
+        found = true;
+        if (!branch) branch.reset();
+      }
+    }
+    if (!found) return c > 0;
+    if (!branch) branch = virtual_->configOf(q);
+    reference = q;
+    if (c < corrections) {
+      // The position-deviation correction: aim the virtual robot past the target by what the
+      // real arm's wrist shifts displace it.
+      shift += X_BT.translation() - forwardKinematics(chain_, q).translation();
+    }
+  }
+  return true;
+}
+
+bool IkSolver::attempt(const Iso3& X_BT, Eigen::VectorXd& q, const IkOptions& options,
+                       int& iterations, bool tracking) {
+  // Tracking a path: damping floor and a small trust region keep the solution nearest the
+  // previous one. Solving from scratch: plain Newton steps, up to a radian a joint.
+  const double lambda_min = tracking ? 1e-7 : 1e-12;
+  const double max_step = tracking ? 0.05 : 1.0;
+  const double tol = std::max(1e-13, 1e-3 * options.tolerance);
+  if (!options.refine) {
+    const int used = deviationSweeps(X_BT, q, tol, options.max_sweeps);
+    iterations += std::min(used, options.max_sweeps);
+    return used <= options.max_sweeps;
+  }
+  if (newton(X_BT, q, tol, options.max_newton_iterations, iterations, lambda_min, max_step)) {
+    return true;
+  }
+  // Newton stalled: sweep towards the basin (the sweeps never need a Jacobian inverse, so
+  // singular wrists and limits do not stop them), then finish with Newton again.
+  for (int round = 0; round < 4; ++round) {
+    const int used = deviationSweeps(X_BT, q, 1e-3, options.max_sweeps / 4);
+    iterations += std::min(used, options.max_sweeps / 4);
+    if (newton(X_BT, q, tol, options.max_newton_iterations, iterations, lambda_min, max_step)) {
+    return true;
+  }
+  }
+  return false;
+}
+
+IkResult IkSolver::finish(const Iso3& X_BT, const Eigen::VectorXd& q, int iterations,
+                          const IkOptions& options) const {
+  IkResult r;
+  r.q = q;
+  r.iterations = iterations;
+  poseError(X_BT, q, r.position_error_m, r.rotation_error_rad);
+  r.ok = r.position_error_m <= options.tolerance && r.rotation_error_rad <= options.tolerance &&
+         withinLimits(chain_, q) && q.allFinite();
+  if (r.ok && options.config && virtual_ && virtual_->configOf(q) != *options.config) r.ok = false;
+  r.status = r.ok ? IkStatus::kSolved : IkStatus::kNotConverged;
+  return r;
+}
+
+IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const IkOptions& options) {
+  if (seed.size() != chain_.dof()) {
+    throw std::invalid_argument("expected " + std::to_string(chain_.dof()) +
+                                " seed joint values, got " + std::to_string(seed.size()));
+  }
+  int iterations = 0;
+  IkResult best;
+  best.q = seed;
+  double best_err = std::numeric_limits<double>::infinity();
+  auto tryFrom = [&](Eigen::VectorXd q) {
+    attempt(X_BT, q, options, iterations);
+    IkResult r = finish(X_BT, q, iterations, options);
+    const double err = std::max(r.position_error_m, r.rotation_error_rad);
+    if (r.ok || err < best_err) {
+      best = r;
+      best_err = err;
+    }
+    return r.ok;
+  };
+
+  // 1. The near-position starts: the virtual robot's branches, nearest the seed first.
+  if (virtual_ && options.near_position) {
+    virtual_->solve(X_BT, Vec3::Zero(), solutions_);
+    std::vector<std::pair<double, Eigen::VectorXd>> starts;
+    for (const VirtualSolution& s : solutions_) {
+      if (options.config && s.config != *options.config) continue;
+      Eigen::VectorXd q = s.q;
+      // A branch whose virtual solution lies outside the limits is tried last.
+      const bool inside = wrapIntoLimits(q, seed);
+      starts.emplace_back((q - seed).squaredNorm() + (inside ? 0.0 : 1e6), q);
+    }
+    std::stable_sort(starts.begin(), starts.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (auto& start : starts) {
+      if (tryFrom(start.second)) return best;
+    }
+  }
+  // 2. The seed itself, then deterministic restarts within the limits.
+  if (tryFrom(seed)) return best;
+  SplitMix rng{0x5eedull};
+  for (int r = 0; r < options.max_restarts; ++r) {
+    Eigen::VectorXd q(chain_.dof());
+    for (int k = 0; k < chain_.dof(); ++k) {
+      const JointLimits& lim = chain_.joints[k].limits;
+      const double lo = lim.bounded ? lim.lower : -kTwoPi / 2, hi = lim.bounded ? lim.upper : kTwoPi / 2;
+      q[k] = lo + (hi - lo) * rng.uniform();
+    }
+    if (tryFrom(q)) return best;
+  }
+  best.iterations = iterations;
+  return best;
+}
+
+IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,
+                             const IkOptions& options) {
+  if (previous.size() != chain_.dof()) {
+    throw std::invalid_argument("expected " + std::to_string(chain_.dof()) +
+                                " joint values, got " + std::to_string(previous.size()));
+  }
+  const std::optional<ArmConfig> branch = configOf(previous);
+  auto continuous = [&](const Eigen::VectorXd& q) {
+    const double step = (q - previous).cwiseAbs().maxCoeff();
+    return step <= kContinuousStep || !branch || configOf(q) == branch;
+  };
+  int iterations = 0;
+  IkOptions local = options;
+  local.config.reset();
+  // From the previous solution: Newton, then the deviation sweeps and Newton.
+  Eigen::VectorXd q = previous;
+  if (attempt(X_BT, q, local, iterations, true)) {
+    IkResult r = finish(X_BT, q, iterations, local);
+    if (r.ok && continuous(q)) return r;
+  }
+  // From the near position on the same branch.
+  if (branch) {
+    Eigen::VectorXd start;
+    if (nearPosition(X_BT, previous, branch, 0, start)) {
+      q = start;
+      if (attempt(X_BT, q, local, iterations, true)) {
+        IkResult r = finish(X_BT, q, iterations, local);
+        if (r.ok && continuous(q)) return r;
+      }
+    }
+  }
+  // Not reachable on this branch: say whether it is reachable at all, and do not switch.
+  IkResult r = finish(X_BT, previous, iterations, local);
+  r.ok = false;
+  const IkResult elsewhere = solve(X_BT, previous, local);
+  r.status = elsewhere.ok ? IkStatus::kBranchChange : IkStatus::kNotConverged;
+  r.iterations = iterations + elsewhere.iterations;
+  return r;
+}
+
+}  // namespace props

@@ -1,0 +1,104 @@
+#pragma once
+// Inverse kinematics for any 6-joint arm, as the paper does it: the near-position start (the
+// virtual simple robot's closed-form branches, virtual_robot.h) and the deviation-function
+// minimizing method (Kazerounian 1987), which sets one joint at a time to the exact minimizer of
+// a weighted position + orientation deviation, without inverting a Jacobian. Near the solution a
+// damped Newton refinement (Levenberg-Marquardt on the geometric Jacobian) finishes in a few
+// steps; wherever it stalls (singular wrist, joint limits) the deviation sweeps take over again.
+//
+// Unreachable poses and poses off the requested branch are results (ok = false), not exceptions.
+
+#include <optional>
+#include <vector>
+
+#include "twin/core/virtual_robot.h"
+
+namespace props {
+
+struct IkOptions {
+  double tolerance = 1e-5;  // ok: position error <= tol (m) and rotation error <= tol (rad)
+  std::optional<ArmConfig> config;  // the branch to solve on; empty: nearest the seed
+  bool near_position = true;        // start from the virtual robot's branches (6R arms)
+  bool refine = true;               // damped Newton near the solution
+  int max_newton_iterations = 30;
+  int max_sweeps = 400;     // deviation-function sweeps per attempt
+  int max_restarts = 24;    // deterministic restarts after the branches fail
+};
+
+enum class IkStatus {
+  kSolved,
+  kNotConverged,   // no attempt reached the tolerance (often: unreachable)
+  kBranchChange,   // path mode: the pose is reachable only on another branch
+};
+const char* toString(IkStatus status);
+
+struct IkResult {
+  bool ok = false;
+  IkStatus status = IkStatus::kNotConverged;
+  Eigen::VectorXd q;
+  int iterations = 0;  // Newton steps plus deviation sweeps
+  double position_error_m = 0.0;
+  double rotation_error_rad = 0.0;
+};
+
+// The solver: a constant chain and its virtual robot, with a workspace. One per thread.
+class IkSolver {
+ public:
+  // Throws std::invalid_argument for a chain without joints.
+  explicit IkSolver(const KinematicChain& chain);
+
+  const KinematicChain& chain() const { return chain_; }
+  bool hasNearPosition() const { return virtual_.has_value(); }
+  const VirtualRobot* virtualRobot() const { return virtual_ ? &*virtual_ : nullptr; }
+
+  // One pose, seeded by `seed` (which also picks the branch when options.config is empty).
+  IkResult solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const IkOptions& options);
+
+  // A path step: seeded by the previous solution, and never onto another branch.
+  IkResult solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous, const IkOptions& options);
+
+  // The branch of a configuration (front/back, up/down, noflip/flip); nullopt without a
+  // virtual robot.
+  std::optional<ArmConfig> configOf(const Eigen::VectorXd& q) const;
+
+  // --- The pieces, for studies such as the paper's Fig. 8 ---
+
+  // The near-position start on one branch: the virtual robot's solution nearest the seed (or
+  // on options.config), corrected `corrections` times by the real arm's position deviation.
+  // False when the virtual robot has no solution there.
+  bool nearPosition(const Iso3& X_BT, const Eigen::VectorXd& seed,
+                    const std::optional<ArmConfig>& config, int corrections, Eigen::VectorXd& q);
+
+  // Deviation-function sweeps from q until max(position, rotation error) <= criterion; returns
+  // the sweeps used (max_sweeps + 1 when it did not converge).
+  int deviationSweeps(const Iso3& X_BT, Eigen::VectorXd& q, double criterion, int max_sweeps);
+
+  // Pose error of q: position (m) and rotation angle (rad).
+  void poseError(const Iso3& X_BT, const Eigen::VectorXd& q, double& position_m,
+                 double& rotation_rad) const;
+
+ private:
+  bool attempt(const Iso3& X_BT, Eigen::VectorXd& q, const IkOptions& options, int& iterations,
+               bool tracking = false);
+  // Levenberg-Marquardt: (J^T J + lambda (1 + diag J^T J)) dq = J^T e, lambda >= lambda_min,
+  // steps capped at max_step per joint. A floor on lambda keeps near-singular directions still:
+  // in path mode the solution nearest the previous one is the one wanted.
+  bool newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, int max_iterations,
+              int& iterations, double lambda_min, double max_step);
+  void sweep(const Iso3& X_BT, Eigen::VectorXd& q);
+  bool wrapIntoLimits(Eigen::VectorXd& q, const Eigen::VectorXd& reference) const;
+  void clampToLimits(Eigen::VectorXd& q) const;
+  IkResult finish(const Iso3& X_BT, const Eigen::VectorXd& q, int iterations,
+                  const IkOptions& options) const;
+
+  KinematicChain chain_;
+  std::optional<VirtualRobot> virtual_;
+  double w_position_ = 1.0;  // deviation weights: 1/m^2 and 1/rad^2
+  double w_rotation_ = 1.0;
+  // Workspace (no allocation per pose).
+  std::vector<VirtualSolution> solutions_;
+  std::vector<Iso3> suffix_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_;
+};
+
+}  // namespace props
