@@ -118,11 +118,11 @@ void runBench(const BenchArgs& args) {
     Eigen::VectorXd delta(chain.dof());
     for (int k = 0; k < chain.dof(); ++k) delta[k] = std::uniform_real_distribution<double>(-step_max, step_max)(rng);
     const double true_step = delta.cwiseAbs().maxCoeff();
-    Eigen::VectorXd previous = q_a;
+    Eigen::VectorXd previous = q_a, before;
     for (int i = 1; i <= steps; ++i) {
       const Iso3 X = forwardKinematics(chain, q_a + i * delta);
       const double t0 = now_us();
-      const IkResult r = solver.solveStep(X, previous, options);
+      const IkResult r = solver.solveStep(X, previous, options, i > 1 ? &before : nullptr);
       path_time += now_us() - t0;
       double pos, rot;
       if (!(r.ok && checked(chain, X, r.q, args.tol, pos, rot))) {
@@ -132,6 +132,7 @@ void runBench(const BenchArgs& args) {
       const double step = (r.q - previous).cwiseAbs().maxCoeff();
       if (step > 0.1) ++path_jumps;
       max_ratio = std::max(max_ratio, step / true_step);
+      before = previous;
       previous = r.q;
     }
   }

@@ -90,18 +90,26 @@ void runIk(const IkArgs& args) {
   text += "\n";
 
   Eigen::VectorXd previous = seeds.empty() ? midRange(chain) : seeds.front();
+  Eigen::VectorXd before;
+  bool have_before = false;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
     IkResult r;
     if (args.path && i > 0) {
-      r = solver.solveStep(targets[i], previous, options);
+      r = solver.solveStep(targets[i], previous, options, have_before ? &before : nullptr);
     } else {
       const Eigen::VectorXd seed = seeds.size() > 1 ? seeds[i] : previous;
       r = solver.solve(targets[i], args.path ? seed : (seeds.empty() ? midRange(chain) : seed), options);
     }
     const double us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-    if (args.path && r.ok) previous = r.q;
+    if (args.path && r.ok) {
+      have_before = i > 0;
+      before = previous;
+      previous = r.q;
+    } else if (args.path) {
+      have_before = false;  // a failed step breaks the extrapolation
+    }
     text += (r.ok ? "1," : "0,") + csvRow(r.q.data(), chain.dof()) + "," +
             std::to_string(r.iterations) + "," + csvRow(&us, 1) + "\n";
   }

@@ -11,6 +11,9 @@ constexpr double kTwoPi = 6.28318530717958647692;
 // In path mode a step this small is continuous even where the branch label flips (crossing a
 // singular wrist); larger steps must stay on the previous branch.
 constexpr double kContinuousStep = 0.1;
+// Newton from a good start converges in a handful of steps; the first pass over the branches
+// gives up on one after this many, before trying the slower full method.
+constexpr int kQuickNewtonIterations = 12;
 
 using Mat6 = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 12, 12>;
 using Vec6n = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1>;
@@ -266,15 +269,19 @@ bool IkSolver::attempt(const Iso3& X_BT, Eigen::VectorXd& q, const IkOptions& op
                        int& iterations, bool tracking) {
   // Tracking a path: damping floor and a small trust region keep the solution nearest the
   // previous one. Solving from scratch: plain Newton steps, up to a radian a joint.
-  const double lambda_min = tracking ? 1e-7 : 1e-12;
+  const double lambda_min = tracking ? 1e-10 : 1e-12;
   const double max_step = tracking ? 0.05 : 1.0;
+  const int newton_iterations = tracking ? 2 * options.max_newton_iterations : options.max_newton_iterations;
+  // Converge well past the tolerance (Newton's last steps are cheap): a solution left at the
+  // tolerance sits off the true one by tolerance / sigma_min near a singularity, and along a
+  // path that offset would accumulate into a drift.
   const double tol = std::max(1e-13, 1e-3 * options.tolerance);
   if (!options.refine) {
     const int used = deviationSweeps(X_BT, q, tol, options.max_sweeps);
     iterations += std::min(used, options.max_sweeps);
     return used <= options.max_sweeps;
   }
-  if (newton(X_BT, q, tol, options.max_newton_iterations, iterations, lambda_min, max_step)) {
+  if (newton(X_BT, q, tol, newton_iterations, iterations, lambda_min, max_step)) {
     return true;
   }
   // Newton stalled: sweep towards the basin (the sweeps never need a Jacobian inverse, so
@@ -282,7 +289,7 @@ bool IkSolver::attempt(const Iso3& X_BT, Eigen::VectorXd& q, const IkOptions& op
   for (int round = 0; round < 4; ++round) {
     const int used = deviationSweeps(X_BT, q, 1e-3, options.max_sweeps / 4);
     iterations += std::min(used, options.max_sweeps / 4);
-    if (newton(X_BT, q, tol, options.max_newton_iterations, iterations, lambda_min, max_step)) {
+    if (newton(X_BT, q, tol, newton_iterations, iterations, lambda_min, max_step)) {
     return true;
   }
   }
@@ -335,6 +342,15 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     }
     std::stable_sort(starts.begin(), starts.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
+    // First Newton alone from every branch (a branch whose real solution lies outside the
+    // limits fails fast), then the full method from each.
+    for (auto& start : starts) {
+      Eigen::VectorXd q = start.second;
+      newton(X_BT, q, std::max(1e-13, 1e-3 * options.tolerance), kQuickNewtonIterations,
+             iterations, 1e-12, 1.0);
+      IkResult r = finish(X_BT, q, iterations, options);
+      if (r.ok) return r;
+    }
     for (auto& start : starts) {
       if (tryFrom(start.second)) return best;
     }
@@ -356,30 +372,53 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
 }
 
 IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,
-                             const IkOptions& options) {
+                             const IkOptions& options, const Eigen::VectorXd* before_previous) {
   if (previous.size() != chain_.dof()) {
     throw std::invalid_argument("expected " + std::to_string(chain_.dof()) +
                                 " joint values, got " + std::to_string(previous.size()));
   }
   const std::optional<ArmConfig> branch = configOf(previous);
+  // The joint step the pose step asks for, to first order (damped least squares at the previous
+  // solution). A solution much farther than that is another solution, not the path's next one.
+  jacobian(chain_, previous, J_);
+  const Eigen::Matrix<double, 6, 1> e0 = poseErrorVector(X_BT, forwardKinematics(chain_, previous));
+  Mat6 A = J_.transpose() * J_;
+  A.diagonal().array() += 1e-6;
+  const double predicted = Eigen::VectorXd(A.ldlt().solve(J_.transpose() * e0)).cwiseAbs().maxCoeff();
+  // The predictor: the last joint step repeated, when the previous two solutions are known.
+  Eigen::VectorXd start = previous;
+  double extrapolated = 0.0;
+  if (before_previous && before_previous->size() == previous.size()) {
+    start = 2.0 * previous - *before_previous;
+    clampToLimits(start);
+    extrapolated = (start - previous).cwiseAbs().maxCoeff();
+  }
   auto continuous = [&](const Eigen::VectorXd& q) {
     const double step = (q - previous).cwiseAbs().maxCoeff();
+    if (step > 2.0 * std::max(predicted, extrapolated) + 0.02) return false;
     return step <= kContinuousStep || !branch || configOf(q) == branch;
   };
   int iterations = 0;
   IkOptions local = options;
   local.config.reset();
-  // From the previous solution: Newton, then the deviation sweeps and Newton.
-  Eigen::VectorXd q = previous;
+  // From the predicted (else the previous) solution: Newton, then the deviation sweeps and Newton.
+  Eigen::VectorXd q = start;
   if (attempt(X_BT, q, local, iterations, true)) {
     IkResult r = finish(X_BT, q, iterations, local);
     if (r.ok && continuous(q)) return r;
   }
+  if (before_previous) {
+    q = previous;
+    if (attempt(X_BT, q, local, iterations, true)) {
+      IkResult r = finish(X_BT, q, iterations, local);
+      if (r.ok && continuous(q)) return r;
+    }
+  }
   // From the near position on the same branch.
   if (branch) {
-    Eigen::VectorXd start;
-    if (nearPosition(X_BT, previous, branch, 0, start)) {
-      q = start;
+    Eigen::VectorXd near;
+    if (nearPosition(X_BT, previous, branch, 0, near)) {
+      q = near;
       if (attempt(X_BT, q, local, iterations, true)) {
         IkResult r = finish(X_BT, q, iterations, local);
         if (r.ok && continuous(q)) return r;

@@ -54,8 +54,12 @@ class IkSolver {
   // One pose, seeded by `seed` (which also picks the branch when options.config is empty).
   IkResult solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const IkOptions& options);
 
-  // A path step: seeded by the previous solution, and never onto another branch.
-  IkResult solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous, const IkOptions& options);
+  // A path step: seeded by the previous solution, and never onto another branch. With the
+  // solution before it too, the start is extrapolated (a predictor-corrector continuation), which
+  // carries the path through near-singular wrists where the pose alone leaves joints 4 and 6
+  // undetermined.
+  IkResult solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous, const IkOptions& options,
+                     const Eigen::VectorXd* before_previous = nullptr);
 
   // The branch of a configuration (front/back, up/down, noflip/flip); nullopt without a
   // virtual robot.

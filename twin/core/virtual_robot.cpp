@@ -114,6 +114,25 @@ class TrigPoly4 {
     return n;
   }
 
+  // Where F comes nearest zero without reaching it: its positive local minima. Used when F has
+  // no root (a target just out of the virtual robot's reach) to give an approximate start.
+  int nearMisses(std::array<double, 8>& out) const {
+    const Tables& t = tables();
+    int n = 0;
+    double fa, da;
+    evalCs(t.cell_c[0], t.cell_s[0], fa, da);
+    for (int i = 1; i <= kCells && n < 4; ++i) {
+      const double a = -kPi + 2.0 * kPi * (i - 1) / kCells;
+      const double b = -kPi + 2.0 * kPi * i / kCells;
+      double fb, db;
+      evalCs(t.cell_c[i], t.cell_s[i], fb, db);
+      if (da < 0.0 && db > 0.0) out[n++] = root(a, b, da, true);
+      fa = fb;
+      da = db;
+    }
+    return n;
+  }
+
  private:
   struct Tables {
     double fit_c[kFit], fit_s[kFit], cell_c[kCells + 1], cell_s[kCells + 1];
@@ -284,6 +303,7 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
   std::array<double, 8> roots;
   int count = 0;
   int n = 0;
+  bool approximate = false;  // no exact solution: the nearest approaches instead
   std::array<Eigen::Vector2d, 8> q23;
   if (!degenerate) {
     const TrigPoly4 F([&](double cs, double sn) {
@@ -293,6 +313,10 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
       return x * x + y * y - d * d;
     });
     count = F.roots(roots);
+    if (count == 0) {
+      count = F.nearMisses(roots);
+      approximate = count > 0;
+    }
     for (int r = 0; r < count; ++r) {
       const double cs = std::cos(roots[r]), sn = std::sin(roots[r]);
       const double a1 = A1.at(cs, sn), b1 = B1.at(cs, sn), c1 = C1.at(cs, sn);
@@ -311,19 +335,31 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
     const Trig& Ao = use2 ? A1 : A2;
     const Trig& Bo = use2 ? B1 : B2;
     const Trig& Co = use2 ? C1 : C2;
-    count = trigRoots(
-        [&](double phi) {
-          const double cs = std::cos(phi), sn = std::sin(phi);
-          const double aq = Aq.at(cs, sn), bq = Bq.at(cs, sn);
-          const double lambda = (Ao.at(cs, sn) * aq + Bo.at(cs, sn) * bq) / (aq * aq + bq * bq);
-          return Co.at(cs, sn) - lambda * Cq.at(cs, sn);
-        },
-        roots);
+    auto G = [&](double phi) {
+      const double cs = std::cos(phi), sn = std::sin(phi);
+      const double aq = Aq.at(cs, sn), bq = Bq.at(cs, sn);
+      const double lambda = (Ao.at(cs, sn) * aq + Bo.at(cs, sn) * bq) / (aq * aq + bq * bq);
+      return Co.at(cs, sn) - lambda * Cq.at(cs, sn);
+    };
+    count = trigRoots(G, roots);
+    if (count == 0) {
+      // Out of the virtual robot's reach: the nearest approaches, the local minima of |G|.
+      constexpr int kSamples = 64;
+      double g[kSamples];
+      for (int i = 0; i < kSamples; ++i) g[i] = std::abs(G(-kPi + 2 * kPi * i / kSamples));
+      for (int i = 0; i < kSamples && count < 4; ++i) {
+        if (g[i] <= g[(i + kSamples - 1) % kSamples] && g[i] < g[(i + 1) % kSamples]) {
+          roots[count++] = -kPi + 2 * kPi * i / kSamples;
+        }
+      }
+      approximate = count > 0;
+    }
     for (int r = 0; r < count && n < 7; ++r) {
       const double cs = std::cos(roots[r]), sn = std::sin(roots[r]);
       const double aq = Aq.at(cs, sn), bq = Bq.at(cs, sn), cq = Cq.at(cs, sn);
       const double rr = std::hypot(aq, bq);
-      if (rr < 1e-14 || std::abs(cq) > rr * (1 + 1e-9)) continue;
+      if (rr < 1e-14) continue;
+      if (std::abs(cq) > rr * (1 + 1e-9)) approximate = true;  // out of reach: nearest approach
       const double base = std::atan2(bq, aq);
       const double spread = std::acos(std::clamp(cq / rr, -1.0, 1.0));
       q23[n++] = Eigen::Vector2d(base + spread, roots[r]);
@@ -338,7 +374,7 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
     const Vec3 fh = horizontal(f, z), ph = horizontal(P, z);
     const double q1 = fh.norm() < 1e-12 ? 0.0 : std::atan2(z.dot(fh.cross(ph)), fh.dot(ph));
     const Vec3 reached = jointScrew(j1, q1) * (f + j1.b_B);
-    if ((reached - p_w).norm() > 1e-7 * scale_) continue;
+    if (!approximate && (reached - p_w).norm() > 1e-7 * scale_) continue;
     q123[out++] = Eigen::Vector3d(q1, q23[i][0], q23[i][1]);
   }
   return out;
