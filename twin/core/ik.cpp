@@ -331,40 +331,54 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
 
   // 1. The near-position starts: the virtual robot's branches, nearest the seed first.
   if (virtual_ && options.near_position) {
-    virtual_->solve(X_BT, Vec3::Zero(), solutions_);
+    virtual_->solve(X_BT, Vec3::Zero(), solutions_, options.config.has_value());
     std::vector<std::pair<double, Eigen::VectorXd>> starts;
     for (const VirtualSolution& s : solutions_) {
       if (options.config && s.config != *options.config) continue;
       Eigen::VectorXd q = s.q;
       // A branch whose virtual solution lies outside the limits is tried last.
       const bool inside = wrapIntoLimits(q, seed);
-      starts.emplace_back((q - seed).squaredNorm() + (inside ? 0.0 : 1e6), q);
+      starts.emplace_back((q - seed).squaredNorm() + (inside ? 0.0 : 1e6) + (s.exact ? 0.0 : 1e3), q);
     }
     std::stable_sort(starts.begin(), starts.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
     // First Newton alone from every branch (a branch whose real solution lies outside the
     // limits fails fast), then the full method from each.
+    const double tol = std::max(1e-13, 1e-3 * options.tolerance);
     for (auto& start : starts) {
-      Eigen::VectorXd q = start.second;
-      newton(X_BT, q, std::max(1e-13, 1e-3 * options.tolerance), kQuickNewtonIterations,
-             iterations, 1e-12, 1.0);
-      IkResult r = finish(X_BT, q, iterations, options);
+      newton(X_BT, start.second, tol, kQuickNewtonIterations, iterations, 1e-12, 1.0);
+      IkResult r = finish(X_BT, start.second, iterations, options);
+      if (r.ok) return r;
+    }
+    // Then more Newton steps from where each stopped, and only then the deviation sweeps.
+    for (auto& start : starts) {
+      newton(X_BT, start.second, tol, options.max_newton_iterations, iterations, 1e-12, 1.0);
+      IkResult r = finish(X_BT, start.second, iterations, options);
       if (r.ok) return r;
     }
     for (auto& start : starts) {
       if (tryFrom(start.second)) return best;
     }
   }
-  // 2. The seed itself, then deterministic restarts within the limits.
-  if (tryFrom(seed)) return best;
+  // 2. The seed itself, then deterministic restarts within the limits: Newton alone from each
+  // first (cheap when it fails), then the full method from each.
   SplitMix rng{0x5eedull};
-  for (int r = 0; r < options.max_restarts; ++r) {
+  std::vector<Eigen::VectorXd> restarts;
+  const double tol = std::max(1e-13, 1e-3 * options.tolerance);
+  for (int r = -1; r < options.max_restarts; ++r) {
     Eigen::VectorXd q(chain_.dof());
     for (int k = 0; k < chain_.dof(); ++k) {
       const JointLimits& lim = chain_.joints[k].limits;
       const double lo = lim.bounded ? lim.lower : -kTwoPi / 2, hi = lim.bounded ? lim.upper : kTwoPi / 2;
       q[k] = lo + (hi - lo) * rng.uniform();
     }
+    if (r < 0) q = seed;
+    newton(X_BT, q, tol, options.max_newton_iterations, iterations, 1e-12, 1.0);
+    IkResult r_quick = finish(X_BT, q, iterations, options);
+    if (r_quick.ok) return r_quick;
+    restarts.push_back(q);
+  }
+  for (const Eigen::VectorXd& q : restarts) {
     if (tryFrom(q)) return best;
   }
   best.iterations = iterations;

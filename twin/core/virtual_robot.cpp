@@ -153,12 +153,18 @@ class TrigPoly4 {
   }
 
   void evalCs(double c1, double s1, double& value, double& slope) const {
+    double curvature;
+    evalCs(c1, s1, value, slope, curvature);
+  }
+  void evalCs(double c1, double s1, double& value, double& slope, double& curvature) const {
     double ck = c1, sk = s1;
     value = a_[0];
     slope = 0.0;
+    curvature = 0.0;
     for (int k = 1; k <= 4; ++k) {
       value += a_[k] * ck + b_[k] * sk;
       slope += k * (b_[k] * ck - a_[k] * sk);
+      curvature -= k * k * (a_[k] * ck + b_[k] * sk);
       const double c = ck * c1 - sk * s1;
       sk = sk * c1 + ck * s1;
       ck = c;
@@ -170,17 +176,10 @@ class TrigPoly4 {
   double root(double lo, double hi, double glo, bool of_slope) const {
     double x = 0.5 * (lo + hi);
     for (int it = 0; it < 60; ++it) {
-      double f, d;
-      eval(x, f, d);
-      double g = f, dg = d;
-      if (of_slope) {
-        // F'' by a central difference of F': only the extremum's place is needed.
-        double f1, d1, f2, d2;
-        eval(x + 1e-7, f1, d1);
-        eval(x - 1e-7, f2, d2);
-        g = d;
-        dg = (d1 - d2) / 2e-7;
-      }
+      double f, d, dd;
+      evalCs(std::cos(x), std::sin(x), f, d, dd);
+      const double g = of_slope ? d : f;
+      const double dg = of_slope ? dd : d;
       if (g == 0.0) return x;
       if ((g < 0.0) == (glo < 0.0)) {
         lo = x;
@@ -257,18 +256,13 @@ VirtualRobot::VirtualRobot(const KinematicChain& chain) : real_(chain), virtual_
   if (reach_dir_.norm() < 1e-9) reach_dir_ = horizontal(chain.joints[1].u_B.cross(z), z);
   reach_dir_.normalize();
   scale_ = std::max(1e-3, (W_ - chain.joints[0].b_B).norm());
-}
 
-int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>& q123) const {
-  // S1 S2 S3 W = p_w. Rotation about axis 1 keeps |f|^2 and z.f of f = S2 S3 W - o, which gives
-  // two equations A cos(q2) + B sin(q2) = C whose coefficients are sinusoids of q3.
-  const ZrpJoint& j1 = real_.joints[0];
-  const ZrpJoint& j2 = real_.joints[1];
-  const ZrpJoint& j3 = real_.joints[2];
-  const Vec3& z = j1.u_B;
+  // The position equations' coefficients (solvePosition), all but the target's two terms.
+  const ZrpJoint& j1 = chain.joints[0];
+  const ZrpJoint& j2 = chain.joints[1];
+  const ZrpJoint& j3 = chain.joints[2];
   const Vec3& u2 = j2.u_B;
   const Vec3& u3 = j3.u_B;
-  const Vec3 P = p_w - j1.b_B;
   const Vec3 c = j2.b_B - j1.b_B;
   const Vec3 m = W_ - j3.b_B;
   const Vec3 m_par = u3 * u3.dot(m);
@@ -277,33 +271,57 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
   const Vec3 h2 = u3.cross(m);
   auto lin = [&](const Vec3& a) { return Trig{a.dot(h0), a.dot(h1), a.dot(h2)}; };
   const double cu2 = c.dot(u2), zu2 = z.dot(u2);
-  const Trig A1 = lin(2.0 * (c - cu2 * u2));
-  const Trig B1 = lin(2.0 * c.cross(u2));
-  const Trig A2 = lin(z - zu2 * u2);
-  const Trig B2 = lin(z.cross(u2));
   const Trig hu2 = lin(u2);
-  Trig C1;
-  C1.k0 = P.squaredNorm() - c.squaredNorm() - h0.squaredNorm() - h1.squaredNorm() - 2 * cu2 * hu2.k0;
-  C1.kc = -2.0 * h0.dot(h1) - 2 * cu2 * hu2.kc;
-  C1.ks = -2.0 * h0.dot(h2) - 2 * cu2 * hu2.ks;
-  const Trig C2{z.dot(P) - z.dot(c) - zu2 * hu2.k0, -zu2 * hu2.kc, -zu2 * hu2.ks};
-
-  // Is the pair of equations degenerate (the two are proportional in q2, as when axis 2 meets
-  // axis 1)? Then one combination is free of q2 and gives q3 alone.
+  Trig terms[6];
+  terms[0] = lin(2.0 * (c - cu2 * u2));  // A1
+  terms[1] = lin(2.0 * c.cross(u2));     // B1
+  terms[2] = Trig{-c.squaredNorm() - h0.squaredNorm() - h1.squaredNorm() - 2 * cu2 * hu2.k0,
+                  -2.0 * h0.dot(h1) - 2 * cu2 * hu2.kc, -2.0 * h0.dot(h2) - 2 * cu2 * hu2.ks};  // C1 - |P|^2
+  terms[3] = lin(z - zu2 * u2);  // A2
+  terms[4] = lin(z.cross(u2));   // B2
+  terms[5] = Trig{-z.dot(c) - zu2 * hu2.k0, -zu2 * hu2.kc, -zu2 * hu2.ks};  // C2 - z.P
+  for (int i = 0; i < 6; ++i) {
+    eq_[i][0] = terms[i].k0;
+    eq_[i][1] = terms[i].kc;
+    eq_[i][2] = terms[i].ks;
+  }
+  // Are the two equations proportional in q2 (as when axis 2 meets axis 1)? Then one
+  // combination is free of q2 and gives q3 alone.
   double max_d = 0.0, max_norm = 0.0;
   for (int i = 0; i < 16; ++i) {
     const double phi = -kPi + 2 * kPi * i / 16;
     const double cs = std::cos(phi), sn = std::sin(phi);
-    const double a1 = A1.at(cs, sn), b1 = B1.at(cs, sn), a2 = A2.at(cs, sn), b2 = B2.at(cs, sn);
+    const double a1 = terms[0].at(cs, sn), b1 = terms[1].at(cs, sn);
+    const double a2 = terms[3].at(cs, sn), b2 = terms[4].at(cs, sn);
     max_d = std::max(max_d, std::abs(a1 * b2 - a2 * b1));
     max_norm = std::max(max_norm, std::hypot(a1, b1) * std::hypot(a2, b2));
   }
-  const bool degenerate = max_d < 1e-9 * std::max(max_norm, 1e-12);
+  degenerate_ = max_d < 1e-9 * std::max(max_norm, 1e-12);
+}
+
+int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>& q123,
+                                std::array<bool, 8>& exact_out) const {
+  // S1 S2 S3 W = p_w. Rotation about axis 1 keeps |f|^2 and z.f of f = S2 S3 W - o, which gives
+  // two equations A cos(q2) + B sin(q2) = C whose coefficients are sinusoids of q3.
+  const ZrpJoint& j1 = real_.joints[0];
+  const ZrpJoint& j2 = real_.joints[1];
+  const ZrpJoint& j3 = real_.joints[2];
+  const Vec3& z = j1.u_B;
+  const Vec3 P = p_w - j1.b_B;
+  auto term = [this](int i) { return Trig{eq_[i][0], eq_[i][1], eq_[i][2]}; };
+  const Trig A1 = term(0), B1 = term(1), A2 = term(3), B2 = term(4);
+  Trig C1 = term(2), C2 = term(5);
+  C1.k0 += P.squaredNorm();  // only these two depend on the target
+  C2.k0 += z.dot(P);
+  const bool degenerate = degenerate_;
 
   std::array<double, 8> roots;
   int count = 0;
   int n = 0;
   bool approximate = false;  // no exact solution: the nearest approaches instead
+  int exact_count = 0;
+  std::array<bool, 8> exact;
+  exact.fill(true);
   std::array<Eigen::Vector2d, 8> q23;
   if (!degenerate) {
     const TrigPoly4 F([&](double cs, double sn) {
@@ -313,16 +331,19 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
       return x * x + y * y - d * d;
     });
     count = F.roots(roots);
-    if (count == 0) {
-      count = F.nearMisses(roots);
-      approximate = count > 0;
-    }
+    // The nearest approaches too (F's positive minima): where a branch is just out of the
+    // virtual robot's reach, the real arm may still reach it, and they are its start.
+    exact_count = count;
+    std::array<double, 8> misses;
+    const int near_misses = count < 4 ? F.nearMisses(misses) : 0;
+    for (int i = 0; i < near_misses && count < 8; ++i) roots[count++] = misses[i];
     for (int r = 0; r < count; ++r) {
       const double cs = std::cos(roots[r]), sn = std::sin(roots[r]);
       const double a1 = A1.at(cs, sn), b1 = B1.at(cs, sn), c1 = C1.at(cs, sn);
       const double a2 = A2.at(cs, sn), b2 = B2.at(cs, sn), c2 = C2.at(cs, sn);
       const double d = a1 * b2 - a2 * b1;
       if (std::abs(d) < 1e-14) continue;
+      exact[n] = r < exact_count;
       q23[n++] = Eigen::Vector2d(std::atan2((a1 * c2 - a2 * c1) / d, (c1 * b2 - c2 * b1) / d), roots[r]);
     }
   } else {
@@ -362,6 +383,7 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
       if (std::abs(cq) > rr * (1 + 1e-9)) approximate = true;  // out of reach: nearest approach
       const double base = std::atan2(bq, aq);
       const double spread = std::acos(std::clamp(cq / rr, -1.0, 1.0));
+      exact[n] = exact[n + 1] = !approximate;
       q23[n++] = Eigen::Vector2d(base + spread, roots[r]);
       q23[n++] = Eigen::Vector2d(base - spread, roots[r]);
     }
@@ -374,7 +396,8 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
     const Vec3 fh = horizontal(f, z), ph = horizontal(P, z);
     const double q1 = fh.norm() < 1e-12 ? 0.0 : std::atan2(z.dot(fh.cross(ph)), fh.dot(ph));
     const Vec3 reached = jointScrew(j1, q1) * (f + j1.b_B);
-    if (!approximate && (reached - p_w).norm() > 1e-7 * scale_) continue;
+    if (exact[i] && (reached - p_w).norm() > 1e-7 * scale_) continue;
+    exact_out[out] = exact[i];
     q123[out++] = Eigen::Vector3d(q1, q23[i][0], q23[i][1]);
   }
   return out;
@@ -410,13 +433,14 @@ int VirtualRobot::solveOrientation(const Mat3& M, std::array<Eigen::Vector3d, 2>
 }
 
 void VirtualRobot::solve(const Iso3& X_BT, const Vec3& position_shift,
-                         std::vector<VirtualSolution>& out) const {
+                         std::vector<VirtualSolution>& out, bool with_config) const {
   out.clear();
   const Mat3& R_t = X_BT.linear();
   const Vec3 p_t = X_BT.translation() + position_shift;
   const Vec3 p_w = p_t + R_t * w_T_;
   std::array<Eigen::Vector3d, 8> q123;
-  const int n = solvePosition(p_w, q123);
+  std::array<bool, 8> exact;
+  const int n = solvePosition(p_w, q123, exact);
   const Mat3 R0t = real_.X_BT0.linear().transpose();
   for (int i = 0; i < n; ++i) {
     const Mat3 R123 = rotationAbout(real_.joints[0].u_B, q123[i][0]) *
@@ -427,7 +451,8 @@ void VirtualRobot::solve(const Iso3& X_BT, const Vec3& position_shift,
     for (int k = 0; k < m; ++k) {
       VirtualSolution s;
       s.q << q123[i], q456[k];
-      s.config = configOf(s.q);
+      if (with_config) s.config = configOf(s.q);
+      s.exact = exact[i];
       out.push_back(s);
     }
   }

@@ -35,6 +35,7 @@ std::vector<std::string> allArmConfigNames();
 struct VirtualSolution {
   Eigen::Matrix<double, 6, 1> q;
   ArmConfig config;
+  bool exact = true;  // false: the nearest approach to a target out of the virtual reach
 };
 
 class VirtualRobot {
@@ -46,10 +47,12 @@ class VirtualRobot {
   static bool applicable(const KinematicChain& chain);
 
   // Every analytic solution (up to 8) of the virtual robot for the tip pose X_BT, with the
-  // target position moved by `position_shift` (the position-deviation correction). Angles are
-  // raw (not wrapped into the joint limits).
-  void solve(const Iso3& X_BT, const Vec3& position_shift,
-             std::vector<VirtualSolution>& out) const;
+  // target position moved by `position_shift` (the position-deviation correction), and the
+  // nearest approaches of branches just out of its reach (exact = false). Angles are raw (not
+  // wrapped into the joint limits).
+  // `config` is filled only when with_config (it costs a third of the solve).
+  void solve(const Iso3& X_BT, const Vec3& position_shift, std::vector<VirtualSolution>& out,
+             bool with_config = true) const;
 
   // The branch a configuration of the real arm lies on (computed on the virtual geometry).
   ArmConfig configOf(const Eigen::VectorXd& q) const;
@@ -61,7 +64,8 @@ class VirtualRobot {
   const KinematicChain& virtualChain() const { return virtual_; }
 
  private:
-  int solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>& q123) const;
+  int solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>& q123,
+                    std::array<bool, 8>& exact) const;
   int solveOrientation(const Mat3& M, std::array<Eigen::Vector3d, 2>& q456) const;
 
   KinematicChain real_;
@@ -71,6 +75,10 @@ class VirtualRobot {
   Vec3 reach_dir_ = Vec3::UnitX();  // horizontal direction of the arm at home (shoulder test)
   double shift5_ = 0.0, shift6_ = 0.0;
   double scale_ = 1.0;
+  // Position equations A_i cos q2 + B_i sin q2 = C_i, coefficients k0 + kc cos q3 + ks sin q3:
+  // rows A1, B1, C1 (less |P|^2), A2, B2, C2 (less z.P).
+  double eq_[6][3] = {};
+  bool degenerate_ = false;
 };
 
 }  // namespace props
