@@ -16,6 +16,7 @@ add_executable(props_unit_tests
   unit/hull_test.cpp
   unit/urdf_test.cpp
   unit/scenario_test.cpp
+  unit/ik_test.cpp
 )
 target_link_libraries(props_unit_tests PRIVATE props::core props::hull props::urdf props::scenario
                                                GTest::gtest_main props_warnings)

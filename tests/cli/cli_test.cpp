@@ -175,4 +175,92 @@ TEST(Cli, BadScenariosFailAndWriteNothing) {
   }
 }
 
+TEST(Cli, IkSolvesPosesFromFkAndMarksTheUnreachable) {
+  // Poses made by `props fk` are solved by `props ik`; a pose 6 m away is ok = 0.
+  const fs::path joints = scratch("ik_joints.csv");
+  std::ofstream(joints)
+      << "q1,q2,q3,q4,q5,q6\n0.1,0.2,0.3,0.4,0.5,0.6\n-0.5,0.4,-0.3,1.0,-0.7,2.0\n";
+  const fs::path poses = scratch("ik_poses.csv");
+  ASSERT_EQ(
+      props("fk --urdf " + kNachi + " --joints " + joints.string() + " --out " + poses.string())
+          .status,
+      0);
+  std::ofstream(poses, std::ios::app) << "6,0,1,1,0,0,0\n";
+  const fs::path out = scratch("ik_out.csv");
+  const Result r =
+      props("ik --urdf " + kNachi + " --poses " + poses.string() + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream in(out);
+  std::string header, a, b, c;
+  std::getline(in, header);
+  std::getline(in, a);
+  std::getline(in, b);
+  std::getline(in, c);
+  EXPECT_EQ(header, "ok,q1,q2,q3,q4,q5,q6,iters,us");
+  EXPECT_EQ(a.substr(0, 2), "1,");
+  EXPECT_EQ(b.substr(0, 2), "1,");
+  EXPECT_EQ(c.substr(0, 2), "0,");
+  // Path mode with a seed and a configuration name.
+  const fs::path seed = scratch("ik_seed.csv");
+  std::ofstream(seed) << "q1,q2,q3,q4,q5,q6\n0.1,0.2,0.3,0.4,0.5,0.6\n";
+  const Result path =
+      props("ik --urdf " + kNachi + " --poses " + poses.string() + " --seed-joints " +
+            seed.string() + " --path --config front-up-noflip --out " + out.string());
+  EXPECT_EQ(path.status, 0) << path.out;
+}
+
+TEST(Cli, IkBadInputWritesNothing) {
+  const fs::path out = scratch("ik_bad_out.csv");
+  const fs::path poses = scratch("ik_bad_poses.csv");
+  std::ofstream(poses) << "x,y,z,qw,qx,qy,qz\n1,0,1,2,0,0,0\n";
+  const Result quat =
+      props("ik --urdf " + kNachi + " --poses " + poses.string() + " --out " + out.string());
+  EXPECT_EQ(quat.status, 1);
+  EXPECT_TRUE(has(quat.out, "pose 1: expected a unit quaternion")) << quat.out;
+  std::ofstream(poses) << "x,y,z,qw,qx,qy,qz\n1,0,1,1,0,0,0\n";
+  const Result config = props("ik --urdf " + kNachi + " --poses " + poses.string() +
+                              " --config upside-down --out " + out.string());
+  EXPECT_EQ(config.status, 1);
+  EXPECT_TRUE(has(config.out, "--config 'upside-down': expected one of front-up-noflip"))
+      << config.out;
+  const fs::path seeds = scratch("ik_bad_seeds.csv");
+  std::ofstream(seeds) << "q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0\n0,0,0,0,0,0\n";
+  std::ofstream(poses) << "x,y,z,qw,qx,qy,qz\n1,0,1,1,0,0,0\n1,0,1,1,0,0,0\n1,0,1,1,0,0,0\n";
+  const Result count = props("ik --urdf " + kNachi + " --poses " + poses.string() +
+                             " --seed-joints " + seeds.string() + " --out " + out.string());
+  EXPECT_EQ(count.status, 1);
+  EXPECT_TRUE(has(count.out, "expected 1 seed row or one per pose (3), got 2")) << count.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, IkBenchPrintsTheProtocolsFields) {
+  const Result r = props("ik-bench --urdf " + kNachi + " --samples 50 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* key :
+       {"\"samples\"", "\"solve_rate\"", "\"mean_us\"", "\"p50_us\"", "\"p99_us\"",
+        "\"mean_iters\"", "\"max_pos_err_m\"", "\"max_rot_err_rad\"", "\"path_steps\"",
+        "\"path_failures\"", "\"path_jumps\"", "\"path_max_step_ratio\"", "\"path_us_per_step\"",
+        "\"kdl_lma_solve_rate\"", "\"kdl_lma_mean_us\""}) {
+    EXPECT_TRUE(has(r.out, key)) << key;
+  }
+  EXPECT_TRUE(has(r.out, "\"path_failures\": 0")) << r.out;
+  EXPECT_TRUE(has(r.out, "\"path_jumps\": 0")) << r.out;
+}
+
+TEST(Cli, IkConvergenceWritesCsvAndPng) {
+  const fs::path dir = scratch("ik_convergence");
+  const Result r = props("ik-convergence --urdf " + kNachi + " --samples 10 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "ik_convergence.csv"));
+  ASSERT_TRUE(fs::exists(dir / "ik_convergence.png"));
+  std::ifstream png(dir / "ik_convergence.png", std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  std::ifstream csv(dir / "ik_convergence.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 10);  // header and the criteria 1e-2 ... 1e-10
+}
+
 }  // namespace

@@ -78,7 +78,8 @@ std::vector<Eigen::VectorXd> readNumericCsv(const std::string& path,
     }
     rows.push_back(row);
   }
-  if (!have_header) throw InputError(path + ": empty file: expected the header '" + joined(header) + "'");
+  if (!have_header)
+    throw InputError(path + ": empty file: expected the header '" + joined(header) + "'");
   return rows;
 }
 

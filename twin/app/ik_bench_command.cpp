@@ -40,7 +40,8 @@ struct BenchArgs {
 };
 
 double now_us() {
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration<double, std::micro>(
+             std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -66,7 +67,8 @@ bool checked(const KinematicChain& chain, const Iso3& X, const Eigen::VectorXd& 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
+  const std::size_t i =
+      std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
   return v[i];
 }
 
@@ -86,7 +88,8 @@ void runBench(const BenchArgs& args) {
   // Random reachable poses.
   std::mt19937_64 rng(args.rng_seed);
   std::vector<Iso3> poses;
-  for (int i = 0; i < args.samples; ++i) poses.push_back(forwardKinematics(chain, randomWithin(chain, rng, 0.0)));
+  for (int i = 0; i < args.samples; ++i)
+    poses.push_back(forwardKinematics(chain, randomWithin(chain, rng, 0.0)));
   std::vector<double> times;
   int solved = 0;
   double iters = 0.0, max_pos = 0.0, max_rot = 0.0;
@@ -116,7 +119,8 @@ void runBench(const BenchArgs& args) {
   for (int s = 0; s < segments; ++s) {
     const Eigen::VectorXd q_a = randomWithin(chain, rng, steps * step_max);
     Eigen::VectorXd delta(chain.dof());
-    for (int k = 0; k < chain.dof(); ++k) delta[k] = std::uniform_real_distribution<double>(-step_max, step_max)(rng);
+    for (int k = 0; k < chain.dof(); ++k)
+      delta[k] = std::uniform_real_distribution<double>(-step_max, step_max)(rng);
     const double true_step = delta.cwiseAbs().maxCoeff();
     Eigen::VectorXd previous = q_a, before;
     for (int i = 1; i <= steps; ++i) {
@@ -189,12 +193,14 @@ void runBench(const BenchArgs& args) {
   }
   std::printf("%s (%d joints, near position %s), tol %g, %d samples\n", robot.name.c_str(),
               chain.dof(), solver.hasNearPosition() ? "on" : "off", args.tol, args.samples);
-  std::printf("  random poses: solve rate %.5f, mean %.2f us, p50 %.2f us, p99 %.2f us, %.2f iterations\n",
-              j["solve_rate"].get<double>(), mean, j["p50_us"].get<double>(), j["p99_us"].get<double>(),
-              j["mean_iters"].get<double>());
+  std::printf(
+      "  random poses: solve rate %.5f, mean %.2f us, p50 %.2f us, p99 %.2f us, %.2f iterations\n",
+      j["solve_rate"].get<double>(), mean, j["p50_us"].get<double>(), j["p99_us"].get<double>(),
+      j["mean_iters"].get<double>());
   std::printf("  worst error of solved poses: %.3g m, %.3g rad\n", max_pos, max_rot);
   std::printf("  paths: %d steps, %d failures, %d jumps, max step ratio %.3f, %.2f us per step\n",
-              segments * steps, path_failures, path_jumps, max_ratio, path_time / (segments * steps));
+              segments * steps, path_failures, path_jumps, max_ratio,
+              path_time / (segments * steps));
   if (!j["kdl_lma_solve_rate"].is_null()) {
     std::printf("  KDL LMA with restarts: solve rate %.5f, mean %.1f us (%.1fx slower)\n",
                 j["kdl_lma_solve_rate"].get<double>(), j["kdl_lma_mean_us"].get<double>(),
@@ -206,11 +212,14 @@ void runBench(const BenchArgs& args) {
 
 void addIkBenchCommand(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* cmd = app.add_subcommand("ik-bench", "Benchmark the IK on random poses and paths, beside KDL");
+  CLI::App* cmd =
+      app.add_subcommand("ik-bench", "Benchmark the IK on random poses and paths, beside KDL");
   cmd->add_option("--urdf", args->urdf, "The robot's URDF")->required();
   cmd->add_option("--samples", args->samples, "Random poses")->capture_default_str();
-  cmd->add_option("--rng-seed", args->rng_seed, "Seed of the pose generator")->capture_default_str();
-  cmd->add_option("--tol", args->tol, "Position (m) and rotation (rad) tolerance")->capture_default_str();
+  cmd->add_option("--rng-seed", args->rng_seed, "Seed of the pose generator")
+      ->capture_default_str();
+  cmd->add_option("--tol", args->tol, "Position (m) and rotation (rad) tolerance")
+      ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object");
   cmd->add_flag("--no-kdl", args->no_kdl, "Skip the KDL reference");
   args->robot.addTo(*cmd);

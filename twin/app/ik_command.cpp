@@ -29,7 +29,8 @@ Iso3 poseFromRow(const Eigen::VectorXd& row, const std::string& file, int index)
   const double norm = q.norm();
   if (std::abs(norm - 1.0) > 1e-3) {
     throw InputError(file + ": pose " + std::to_string(index + 1) +
-                     ": expected a unit quaternion qw,qx,qy,qz, got one of norm " + std::to_string(norm));
+                     ": expected a unit quaternion qw,qx,qy,qz, got one of norm " +
+                     std::to_string(norm));
   }
   q.normalize();
   Iso3 X = Iso3::Identity();
@@ -53,7 +54,8 @@ void runIk(const IkArgs& args) {
   const KinematicChain& chain = robot.chain;
   const auto rows = readNumericCsv(args.poses, kPoseHeader);
   std::vector<Iso3> targets;
-  for (std::size_t i = 0; i < rows.size(); ++i) targets.push_back(poseFromRow(rows[i], args.poses, static_cast<int>(i)));
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    targets.push_back(poseFromRow(rows[i], args.poses, static_cast<int>(i)));
 
   std::vector<Eigen::VectorXd> seeds;
   if (!args.seeds.empty()) {
@@ -99,7 +101,8 @@ void runIk(const IkArgs& args) {
       r = solver.solveStep(targets[i], previous, options, have_before ? &before : nullptr);
     } else {
       const Eigen::VectorXd seed = seeds.size() > 1 ? seeds[i] : previous;
-      r = solver.solve(targets[i], args.path ? seed : (seeds.empty() ? midRange(chain) : seed), options);
+      r = solver.solve(targets[i], args.path ? seed : (seeds.empty() ? midRange(chain) : seed),
+                       options);
     }
     const double us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
@@ -122,15 +125,18 @@ void addIkCommand(CLI::App& app) {
   auto args = std::make_shared<IkArgs>();
   CLI::App* cmd = app.add_subcommand("ik", "Inverse kinematics: joint solutions for tip poses");
   cmd->add_option("--urdf", args->urdf, "The robot's URDF")->required();
-  cmd->add_option("--poses", args->poses, "CSV with header x,y,z,qw,qx,qy,qz (m, unit quaternion, base frame)")
+  cmd->add_option("--poses", args->poses,
+                  "CSV with header x,y,z,qw,qx,qy,qz (m, unit quaternion, base frame)")
       ->required();
-  cmd->add_option("--seed-joints", args->seeds,
-                  "CSV q1,...,qN: one row seeds every pose (the first in path mode), or one per pose");
+  cmd->add_option(
+      "--seed-joints", args->seeds,
+      "CSV q1,...,qN: one row seeds every pose (the first in path mode), or one per pose");
   cmd->add_flag("--path", args->path,
                 "Path mode: each pose seeded by the previous solution, never switching branch");
   cmd->add_option("--config", args->config,
                   "Branch: front|back-up|down-noflip|flip, e.g. front-up-noflip");
-  cmd->add_option("--tol", args->tol, "Position (m) and rotation (rad) tolerance for ok")->capture_default_str();
+  cmd->add_option("--tol", args->tol, "Position (m) and rotation (rad) tolerance for ok")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Output CSV ok,q1,...,qN,iters,us")->required();
   args->robot.addTo(*cmd);
   cmd->callback([args] { runIk(*args); });

@@ -55,9 +55,12 @@ struct SplitMix {
 
 const char* toString(IkStatus status) {
   switch (status) {
-    case IkStatus::kSolved: return "solved";
-    case IkStatus::kNotConverged: return "not_converged";
-    case IkStatus::kBranchChange: return "branch_change";
+    case IkStatus::kSolved:
+      return "solved";
+    case IkStatus::kNotConverged:
+      return "not_converged";
+    case IkStatus::kBranchChange:
+      return "branch_change";
   }
   return "?";
 }
@@ -67,7 +70,8 @@ IkSolver::IkSolver(const KinematicChain& chain) : chain_(chain) {
   if (VirtualRobot::applicable(chain_)) virtual_.emplace(chain_);
   // Deviation weights: a rotation of 1 rad counts as much as a displacement of the arm's size.
   double reach = 0.0;
-  for (const ZrpJoint& j : chain_.joints) reach = std::max(reach, (j.b_B - chain_.joints[0].b_B).norm());
+  for (const ZrpJoint& j : chain_.joints)
+    reach = std::max(reach, (j.b_B - chain_.joints[0].b_B).norm());
   reach = std::max({reach, (chain_.X_BT0.translation() - chain_.joints[0].b_B).norm(), 0.1});
   w_position_ = 1.0 / (reach * reach);
   w_rotation_ = 1.0;
@@ -120,24 +124,42 @@ bool IkSolver::wrapIntoLimits(Eigen::VectorXd& q, const Eigen::VectorXd& referen
   return inside;
 }
 
-bool IkSolver::newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance,
-                      int max_iterations, int& iterations, double lambda_min, double max_step) {
+bool IkSolver::newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, int max_iterations,
+                      int& iterations, double lambda_min, double max_step) {
   const int n = chain_.dof();
-  Iso3 X = forwardKinematics(chain_, q);
+  Iso3 X;
+  forwardKinematicsAndJacobian(chain_, q, X, J_);
   Eigen::Matrix<double, 6, 1> e = poseErrorVector(X_BT, X);
   double cost = e.squaredNorm();
   double lambda = std::max(1e-9, lambda_min);
   Eigen::VectorXd trial(n), step(n);
   for (int it = 0; it < max_iterations; ++it) {
     if (e.head<3>().norm() <= tolerance && e.tail<3>().norm() <= tolerance) return true;
-    jacobian(chain_, q, J_);
-    const Mat6 A = J_.transpose() * J_;
-    const Vec6n g = J_.transpose() * e;
+    if (it > 0) forwardKinematicsAndJacobian(chain_, q, X, J_);
+    // Normal equations; a 6-joint arm gets fixed-size matrices (several times faster).
+    Eigen::Matrix<double, 6, 6> A6;
+    Eigen::Matrix<double, 6, 1> g6;
+    Mat6 A;
+    Vec6n g;
+    if (n == 6) {
+      const Eigen::Matrix<double, 6, 6> J6 = J_;
+      A6.noalias() = J6.transpose() * J6;
+      g6.noalias() = J6.transpose() * e;
+    } else {
+      A = J_.transpose() * J_;
+      g = J_.transpose() * e;
+    }
     bool improved = false;
     while (lambda < 1e3) {
-      Mat6 damped = A;
-      damped.diagonal().array() += lambda * (1.0 + A.diagonal().array());
-      step = damped.ldlt().solve(g);
+      if (n == 6) {
+        Eigen::Matrix<double, 6, 6> damped = A6;
+        damped.diagonal().array() += lambda * (1.0 + A6.diagonal().array());
+        step = damped.ldlt().solve(g6);
+      } else {
+        Mat6 damped = A;
+        damped.diagonal().array() += lambda * (1.0 + A.diagonal().array());
+        step = damped.ldlt().solve(g);
+      }
       // A trust region: no joint moves more than max_step in one iteration.
       const double largest = step.cwiseAbs().maxCoeff();
       if (largest > max_step) step *= max_step / largest;
@@ -271,7 +293,8 @@ bool IkSolver::attempt(const Iso3& X_BT, Eigen::VectorXd& q, const IkOptions& op
   // previous one. Solving from scratch: plain Newton steps, up to a radian a joint.
   const double lambda_min = tracking ? 1e-10 : 1e-12;
   const double max_step = tracking ? 0.05 : 1.0;
-  const int newton_iterations = tracking ? 2 * options.max_newton_iterations : options.max_newton_iterations;
+  const int newton_iterations =
+      tracking ? 2 * options.max_newton_iterations : options.max_newton_iterations;
   // Converge well past the tolerance (Newton's last steps are cheap): a solution left at the
   // tolerance sits off the true one by tolerance / sigma_min near a singularity, and along a
   // path that offset would accumulate into a drift.
@@ -290,8 +313,8 @@ bool IkSolver::attempt(const Iso3& X_BT, Eigen::VectorXd& q, const IkOptions& op
     const int used = deviationSweeps(X_BT, q, 1e-3, options.max_sweeps / 4);
     iterations += std::min(used, options.max_sweeps / 4);
     if (newton(X_BT, q, tol, newton_iterations, iterations, lambda_min, max_step)) {
-    return true;
-  }
+      return true;
+    }
   }
   return false;
 }
@@ -330,15 +353,16 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
   };
 
   // 1. The near-position starts: the virtual robot's branches, nearest the seed first.
+  std::vector<std::pair<double, Eigen::VectorXd>> starts;
   if (virtual_ && options.near_position) {
     virtual_->solve(X_BT, Vec3::Zero(), solutions_, options.config.has_value());
-    std::vector<std::pair<double, Eigen::VectorXd>> starts;
     for (const VirtualSolution& s : solutions_) {
       if (options.config && s.config != *options.config) continue;
       Eigen::VectorXd q = s.q;
       // A branch whose virtual solution lies outside the limits is tried last.
       const bool inside = wrapIntoLimits(q, seed);
-      starts.emplace_back((q - seed).squaredNorm() + (inside ? 0.0 : 1e6) + (s.exact ? 0.0 : 1e3), q);
+      starts.emplace_back((q - seed).squaredNorm() + (inside ? 0.0 : 1e6) + (s.exact ? 0.0 : 1e3),
+                          q);
     }
     std::stable_sort(starts.begin(), starts.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -356,12 +380,10 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
       IkResult r = finish(X_BT, start.second, iterations, options);
       if (r.ok) return r;
     }
-    for (auto& start : starts) {
-      if (tryFrom(start.second)) return best;
-    }
   }
-  // 2. The seed itself, then deterministic restarts within the limits: Newton alone from each
-  // first (cheap when it fails), then the full method from each.
+  // 2. The seed itself, then deterministic restarts within the limits, Newton alone from each
+  // (cheap when it fails); 3. the full method (deviation sweeps) from the branches, then from
+  // the restarts.
   SplitMix rng{0x5eedull};
   std::vector<Eigen::VectorXd> restarts;
   const double tol = std::max(1e-13, 1e-3 * options.tolerance);
@@ -369,7 +391,8 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     Eigen::VectorXd q(chain_.dof());
     for (int k = 0; k < chain_.dof(); ++k) {
       const JointLimits& lim = chain_.joints[k].limits;
-      const double lo = lim.bounded ? lim.lower : -kTwoPi / 2, hi = lim.bounded ? lim.upper : kTwoPi / 2;
+      const double lo = lim.bounded ? lim.lower : -kTwoPi / 2,
+                   hi = lim.bounded ? lim.upper : kTwoPi / 2;
       q[k] = lo + (hi - lo) * rng.uniform();
     }
     if (r < 0) q = seed;
@@ -377,6 +400,9 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     IkResult r_quick = finish(X_BT, q, iterations, options);
     if (r_quick.ok) return r_quick;
     restarts.push_back(q);
+  }
+  for (auto& start : starts) {
+    if (tryFrom(start.second)) return best;
   }
   for (const Eigen::VectorXd& q : restarts) {
     if (tryFrom(q)) return best;
@@ -388,8 +414,8 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
 IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,
                              const IkOptions& options, const Eigen::VectorXd* before_previous) {
   if (previous.size() != chain_.dof()) {
-    throw std::invalid_argument("expected " + std::to_string(chain_.dof()) +
-                                " joint values, got " + std::to_string(previous.size()));
+    throw std::invalid_argument("expected " + std::to_string(chain_.dof()) + " joint values, got " +
+                                std::to_string(previous.size()));
   }
   const std::optional<ArmConfig> branch = configOf(previous);
   // The joint step the pose step asks for, to first order (damped least squares at the previous
@@ -398,7 +424,8 @@ IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,
   const Eigen::Matrix<double, 6, 1> e0 = poseErrorVector(X_BT, forwardKinematics(chain_, previous));
   Mat6 A = J_.transpose() * J_;
   A.diagonal().array() += 1e-6;
-  const double predicted = Eigen::VectorXd(A.ldlt().solve(J_.transpose() * e0)).cwiseAbs().maxCoeff();
+  const double predicted =
+      Eigen::VectorXd(A.ldlt().solve(J_.transpose() * e0)).cwiseAbs().maxCoeff();
   // The predictor: the last joint step repeated, when the previous two solutions are known.
   Eigen::VectorXd start = previous;
   double extrapolated = 0.0;

@@ -16,19 +16,19 @@
 namespace props {
 
 struct IkOptions {
-  double tolerance = 1e-5;  // ok: position error <= tol (m) and rotation error <= tol (rad)
+  double tolerance = 1e-5;          // ok: position error <= tol (m) and rotation error <= tol (rad)
   std::optional<ArmConfig> config;  // the branch to solve on; empty: nearest the seed
   bool near_position = true;        // start from the virtual robot's branches (6R arms)
   bool refine = true;               // damped Newton near the solution
   int max_newton_iterations = 30;
-  int max_sweeps = 400;     // deviation-function sweeps per attempt
-  int max_restarts = 24;    // deterministic restarts after the branches fail
+  int max_sweeps = 400;   // deviation-function sweeps per attempt
+  int max_restarts = 24;  // deterministic restarts after the branches fail
 };
 
 enum class IkStatus {
   kSolved,
-  kNotConverged,   // no attempt reached the tolerance (often: unreachable)
-  kBranchChange,   // path mode: the pose is reachable only on another branch
+  kNotConverged,  // no attempt reached the tolerance (often: unreachable)
+  kBranchChange,  // path mode: the pose is reachable only on another branch
 };
 const char* toString(IkStatus status);
 
@@ -76,6 +76,13 @@ class IkSolver {
   // Deviation-function sweeps from q until max(position, rotation error) <= criterion; returns
   // the sweeps used (max_sweeps + 1 when it did not converge).
   int deviationSweeps(const Iso3& X_BT, Eigen::VectorXd& q, double criterion, int max_sweeps);
+
+  // Damped Newton (Levenberg-Marquardt) steps from q until both errors are <= tolerance; adds
+  // the steps taken to `iterations`. False when it stalls or runs out of steps.
+  bool newtonRefine(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, int max_iterations,
+                    int& iterations) {
+    return newton(X_BT, q, tolerance, max_iterations, iterations, 1e-12, 1.0);
+  }
 
   // Pose error of q: position (m) and rotation angle (rad).
   void poseError(const Iso3& X_BT, const Eigen::VectorXd& q, double& position_m,

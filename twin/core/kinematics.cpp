@@ -44,9 +44,16 @@ Iso3 forwardKinematics(const KinematicChain& chain, const Eigen::VectorXd& q) {
 
 void jacobian(const KinematicChain& chain, const Eigen::VectorXd& q,
               Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+  Iso3 X_BT;
+  forwardKinematicsAndJacobian(chain, q, X_BT, J);
+}
+
+void forwardKinematicsAndJacobian(const KinematicChain& chain, const Eigen::VectorXd& q, Iso3& X_BT,
+                                  Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
   requireSize(chain, q);
   J.resize(6, chain.dof());
-  const Iso3 X_BT = forwardKinematics(chain, q);
+  // First pass: each joint's moved axis (u, b) into J's columns; the tip is known only at the end,
+  // so the linear parts u x (p_tip - b) = u x p_tip - u x b are finished in a second, cheap pass.
   Iso3 X = Iso3::Identity();  // product of the screws before joint k
   for (int k = 0; k < chain.dof(); ++k) {
     const ZrpJoint& joint = chain.joints[k];
@@ -54,10 +61,16 @@ void jacobian(const KinematicChain& chain, const Eigen::VectorXd& q,
     if (joint.type == JointType::kPrismatic) {
       J.col(k) << u, Vec3::Zero();
     } else {
-      const Vec3 b = X * joint.b_B;
-      J.col(k) << u.cross(X_BT.translation() - b), u;
+      J.col(k) << -u.cross(X * joint.b_B), u;
     }
     X = X * jointScrew(joint, q[k]);
+  }
+  X_BT = X * chain.X_BT0;
+  const Vec3 p = X_BT.translation();
+  for (int k = 0; k < chain.dof(); ++k) {
+    if (chain.joints[k].type == JointType::kRevolute) {
+      J.col(k).head<3>() += J.col(k).tail<3>().cross(p);
+    }
   }
 }
 

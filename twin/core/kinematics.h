@@ -61,6 +61,10 @@ Iso3 screwProduct(const KinematicChain& chain, const Eigen::VectorXd& q, int k);
 void jacobian(const KinematicChain& chain, const Eigen::VectorXd& q,
               Eigen::Matrix<double, 6, Eigen::Dynamic>& J);
 
+// Both at once, from one pass over the screws (what Newton's method needs each step).
+void forwardKinematicsAndJacobian(const KinematicChain& chain, const Eigen::VectorXd& q, Iso3& X_BT,
+                                  Eigen::Matrix<double, 6, Eigen::Dynamic>& J);
+
 // True when every q_k lies within its limits (unbounded joints always do).
 bool withinLimits(const KinematicChain& chain, const Eigen::VectorXd& q);
 

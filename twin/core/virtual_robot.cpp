@@ -198,7 +198,9 @@ class TrigPoly4 {
   double scale_ = 0.0;
 };
 
-Vec3 horizontal(const Vec3& v, const Vec3& z) { return v - z * z.dot(v); }
+Vec3 horizontal(const Vec3& v, const Vec3& z) {
+  return v - z * z.dot(v);
+}
 
 }  // namespace
 
@@ -217,7 +219,8 @@ std::optional<ArmConfig> parseArmConfig(const std::string& name) {
 
 std::vector<std::string> allArmConfigNames() {
   std::vector<std::string> names;
-  for (int i = 0; i < 8; ++i) names.push_back(ArmConfig{(i & 4) == 0, (i & 2) == 0, (i & 1) == 0}.name());
+  for (int i = 0; i < 8; ++i)
+    names.push_back(ArmConfig{(i & 4) == 0, (i & 2) == 0, (i & 1) == 0}.name());
   return names;
 }
 
@@ -233,8 +236,9 @@ bool VirtualRobot::applicable(const KinematicChain& chain) {
 
 VirtualRobot::VirtualRobot(const KinematicChain& chain) : real_(chain), virtual_(chain) {
   if (!applicable(chain)) {
-    throw std::invalid_argument("the near-position method needs 6 revolute joints with axes 1-2, "
-                                "4-5 and 5-6 not parallel");
+    throw std::invalid_argument(
+        "the near-position method needs 6 revolute joints with axes 1-2, "
+        "4-5 and 5-6 not parallel");
   }
   const ZrpJoint& j4 = chain.joints[3];
   const ZrpJoint& j5 = chain.joints[4];
@@ -252,7 +256,8 @@ VirtualRobot::VirtualRobot(const KinematicChain& chain) : real_(chain), virtual_
   w_T_ = chain.X_BT0.linear().transpose() * (W_ - chain.X_BT0.translation());
   const Vec3& z = chain.joints[0].u_B;
   reach_dir_ = horizontal(W_ - chain.joints[0].b_B, z);
-  if (reach_dir_.norm() < 1e-9) reach_dir_ = horizontal(chain.joints[1].b_B - chain.joints[0].b_B, z);
+  if (reach_dir_.norm() < 1e-9)
+    reach_dir_ = horizontal(chain.joints[1].b_B - chain.joints[0].b_B, z);
   if (reach_dir_.norm() < 1e-9) reach_dir_ = horizontal(chain.joints[1].u_B.cross(z), z);
   reach_dir_.normalize();
   scale_ = std::max(1e-3, (W_ - chain.joints[0].b_B).norm());
@@ -276,9 +281,10 @@ VirtualRobot::VirtualRobot(const KinematicChain& chain) : real_(chain), virtual_
   terms[0] = lin(2.0 * (c - cu2 * u2));  // A1
   terms[1] = lin(2.0 * c.cross(u2));     // B1
   terms[2] = Trig{-c.squaredNorm() - h0.squaredNorm() - h1.squaredNorm() - 2 * cu2 * hu2.k0,
-                  -2.0 * h0.dot(h1) - 2 * cu2 * hu2.kc, -2.0 * h0.dot(h2) - 2 * cu2 * hu2.ks};  // C1 - |P|^2
-  terms[3] = lin(z - zu2 * u2);  // A2
-  terms[4] = lin(z.cross(u2));   // B2
+                  -2.0 * h0.dot(h1) - 2 * cu2 * hu2.kc,
+                  -2.0 * h0.dot(h2) - 2 * cu2 * hu2.ks};                    // C1 - |P|^2
+  terms[3] = lin(z - zu2 * u2);                                             // A2
+  terms[4] = lin(z.cross(u2));                                              // B2
   terms[5] = Trig{-z.dot(c) - zu2 * hu2.k0, -zu2 * hu2.kc, -zu2 * hu2.ks};  // C2 - z.P
   for (int i = 0; i < 6; ++i) {
     eq_[i][0] = terms[i].k0;
@@ -344,7 +350,8 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
       const double d = a1 * b2 - a2 * b1;
       if (std::abs(d) < 1e-14) continue;
       exact[n] = r < exact_count;
-      q23[n++] = Eigen::Vector2d(std::atan2((a1 * c2 - a2 * c1) / d, (c1 * b2 - c2 * b1) / d), roots[r]);
+      q23[n++] =
+          Eigen::Vector2d(std::atan2((a1 * c2 - a2 * c1) / d, (c1 * b2 - c2 * b1) / d), roots[r]);
     }
   } else {
     // Use the equation with the larger q2 coefficients for q2, the other's remainder for q3.
@@ -414,7 +421,8 @@ int VirtualRobot::solveOrientation(const Mat3& M, std::array<Eigen::Vector3d, 2>
   const double alpha = (c12 * w2.dot(p) - w1.dot(q)) / den;
   const double beta = (c12 * w1.dot(q) - w2.dot(p)) / den;
   const Vec3 w12 = w1.cross(w2);
-  double g2 = (p.squaredNorm() - alpha * alpha - beta * beta - 2 * alpha * beta * c12) / w12.squaredNorm();
+  double g2 =
+      (p.squaredNorm() - alpha * alpha - beta * beta - 2 * alpha * beta * c12) / w12.squaredNorm();
   if (g2 < -1e-9) return 0;
   g2 = std::max(0.0, g2);
   const int count = g2 > 0.0 ? 2 : 1;

@@ -70,8 +70,8 @@ class VirtualRobot {
 
   KinematicChain real_;
   KinematicChain virtual_;
-  Vec3 W_ = Vec3::Zero();        // wrist centre, base frame, q = 0
-  Vec3 w_T_ = Vec3::Zero();      // wrist centre in the tip frame
+  Vec3 W_ = Vec3::Zero();           // wrist centre, base frame, q = 0
+  Vec3 w_T_ = Vec3::Zero();         // wrist centre in the tip frame
   Vec3 reach_dir_ = Vec3::UnitX();  // horizontal direction of the arm at home (shoulder test)
   double shift5_ = 0.0, shift6_ = 0.0;
   double scale_ = 1.0;

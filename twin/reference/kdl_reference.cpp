@@ -30,8 +30,8 @@ KdlLmaReference::KdlLmaReference(const std::string& urdf_file, const KinematicCh
                              chain.tip_link);
   }
   Eigen::Matrix<double, 6, 1> weights = Eigen::Matrix<double, 6, 1>::Ones();  // equal weights
-  impl_->lma = std::make_unique<KDL::ChainIkSolverPos_LMA>(impl_->kdl_chain, weights, 1e-7, 500,
-                                                           1e-15);
+  impl_->lma =
+      std::make_unique<KDL::ChainIkSolverPos_LMA>(impl_->kdl_chain, weights, 1e-7, 500, 1e-15);
 }
 
 KdlLmaReference::~KdlLmaReference() = default;

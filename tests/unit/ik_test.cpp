@@ -1,0 +1,269 @@
+// The inverse kinematics (twin/core/ik.h, virtual_robot.h): the near-position start, the
+// deviation-function method, configurations, path mode, and the results for poses that cannot
+// be reached. Never timed: the speed is ik-bench's business.
+
+#include "twin/core/ik.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "twin/urdf/urdf_loader.h"
+
+namespace props {
+namespace {
+
+const std::string kRobots = std::string(PROPS_SOURCE_DIR) + "/models/robots/";
+const std::string kNachi = kRobots + "nachi7601/urdf/nachi7601.urdf";
+const std::string kUr5 = kRobots + "ros-industrial_universal_robot/ur_description/urdf/ur5.urdf";
+const std::string kIrb = kRobots + "ros-industrial_abb/abb_irb2400_support/urdf/irb2400.urdf";
+
+Eigen::VectorXd randomConfig(const KinematicChain& chain, std::mt19937_64& rng) {
+  Eigen::VectorXd q(chain.dof());
+  for (int k = 0; k < chain.dof(); ++k) {
+    const JointLimits& l = chain.joints[k].limits;
+    q[k] = std::uniform_real_distribution<double>(l.bounded ? l.lower : -3.14,
+                                                  l.bounded ? l.upper : 3.14)(rng);
+  }
+  return q;
+}
+
+Eigen::VectorXd midRange(const KinematicChain& chain) {
+  Eigen::VectorXd q(chain.dof());
+  for (int k = 0; k < chain.dof(); ++k) {
+    const JointLimits& l = chain.joints[k].limits;
+    q[k] = l.bounded ? 0.5 * (l.lower + l.upper) : 0.0;
+  }
+  return q;
+}
+
+// FK of the answer, independently of the solver's own error report.
+void expectSolves(const KinematicChain& chain, const Iso3& X, const IkResult& r, double tol) {
+  ASSERT_TRUE(r.ok) << toString(r.status);
+  const Iso3 Y = forwardKinematics(chain, r.q);
+  EXPECT_LE((Y.translation() - X.translation()).norm(), tol);
+  EXPECT_LE(rotationDistance(Y.linear(), X.linear()), tol);
+  EXPECT_TRUE(withinLimits(chain, r.q));
+}
+
+TEST(VirtualRobot, DerivedFromTheZrpTableAlone) {
+  const RobotModel nachi = loadUrdfRobot(kNachi);
+  const VirtualRobot v(nachi.chain);
+  EXPECT_NEAR(v.shift5(), 0.035, 1e-12);
+  EXPECT_NEAR(v.shift6(), std::hypot(0.025, 0.055), 1e-12);
+  EXPECT_TRUE(wristAxisDistances(v.virtualChain()).spherical(1e-12));
+  const RobotModel irb = loadUrdfRobot(kIrb);
+  const VirtualRobot spherical(irb.chain);
+  EXPECT_LT(spherical.shift5() + spherical.shift6(), 1e-12);  // already spherical
+}
+
+TEST(VirtualRobot, EveryBranchIsFoundInClosedForm) {
+  // On the virtual robot itself the closed form is exact: the configuration that made a pose is
+  // among the solutions, on its own branch.
+  for (const std::string& file : {kNachi, kUr5, kIrb}) {
+    const RobotModel robot = loadUrdfRobot(file);
+    const VirtualRobot v(robot.chain);
+    std::mt19937_64 rng(5);
+    std::vector<VirtualSolution> sols;
+    int found = 0;
+    for (int i = 0; i < 300; ++i) {
+      const Eigen::VectorXd q = randomConfig(robot.chain, rng);
+      v.solve(forwardKinematics(v.virtualChain(), q), Vec3::Zero(), sols);
+      for (const VirtualSolution& s : sols) {
+        double gap = 0.0;
+        for (int k = 0; k < 6; ++k)
+          gap = std::max(gap, std::abs(std::remainder(s.q[k] - q[k], 2 * M_PI)));
+        if (gap < 1e-6 && s.exact) {
+          ++found;
+          EXPECT_EQ(s.config, v.configOf(q));
+          break;
+        }
+      }
+    }
+    EXPECT_GE(found, 298) << file;
+  }
+}
+
+TEST(Ik, SphericalWristNeedsNoIteration) {
+  const RobotModel robot = loadUrdfRobot(kIrb);
+  IkSolver solver(robot.chain);
+  std::mt19937_64 rng(2);
+  for (int i = 0; i < 100; ++i) {
+    const Iso3 X = forwardKinematics(robot.chain, randomConfig(robot.chain, rng));
+    const IkResult r = solver.solve(X, midRange(robot.chain), IkOptions{});
+    expectSolves(robot.chain, X, r, 1e-9);
+  }
+}
+
+TEST(Ik, OffsetWristArmsSolveRandomReachablePoses) {
+  for (const std::string& file : {kNachi, kUr5}) {
+    const RobotModel robot = loadUrdfRobot(file);
+    IkSolver solver(robot.chain);
+    std::mt19937_64 rng(3);
+    for (int i = 0; i < 300; ++i) {
+      const Iso3 X = forwardKinematics(robot.chain, randomConfig(robot.chain, rng));
+      expectSolves(robot.chain, X, solver.solve(X, midRange(robot.chain), IkOptions{}), 1e-5);
+    }
+  }
+}
+
+TEST(Ik, DeviationMethodAloneConvergesFromTheNearPosition) {
+  // Kazerounian's sweeps without the Newton refinement still reach the tolerance.
+  const RobotModel robot = loadUrdfRobot(kNachi);
+  IkSolver solver(robot.chain);
+  IkOptions options;
+  options.refine = false;
+  options.max_sweeps = 5000;
+  options.tolerance = 1e-4;
+  std::mt19937_64 rng(4);
+  int solved = 0;
+  for (int i = 0; i < 20; ++i) {
+    const Iso3 X = forwardKinematics(robot.chain, randomConfig(robot.chain, rng));
+    const IkResult r = solver.solve(X, midRange(robot.chain), options);
+    solved += r.ok;
+    EXPECT_GT(r.iterations, 0);
+  }
+  EXPECT_GE(solved, 18);
+}
+
+TEST(Ik, UnreachablePoseIsANotOkResult) {
+  const RobotModel robot = loadUrdfRobot(kNachi);
+  IkSolver solver(robot.chain);
+  Iso3 X = Iso3::Identity();
+  X.translation() = Vec3(6.0, 0.0, 1.0);  // far beyond a 1.9 m reach
+  IkOptions options;
+  options.max_restarts = 2;
+  IkResult r;
+  EXPECT_NO_THROW(r = solver.solve(X, midRange(robot.chain), options));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.status, IkStatus::kNotConverged);
+  EXPECT_GT(r.position_error_m, 1.0);
+}
+
+TEST(Ik, PoseAtAJointLimit) {
+  const RobotModel robot = loadUrdfRobot(kNachi);
+  IkSolver solver(robot.chain);
+  Eigen::VectorXd q = midRange(robot.chain);
+  q << 0.3, robot.chain.joints[1].limits.lower, 0.4, 0.2, 0.9, -0.5;
+  const Iso3 X = forwardKinematics(robot.chain, q);
+  expectSolves(robot.chain, X, solver.solve(X, midRange(robot.chain), IkOptions{}), 1e-5);
+  q[4] = robot.chain.joints[4].limits.upper;
+  const Iso3 Y = forwardKinematics(robot.chain, q);
+  expectSolves(robot.chain, Y, solver.solve(Y, midRange(robot.chain), IkOptions{}), 1e-5);
+}
+
+TEST(Ik, SingularWristAxesFourAndSixAligned) {
+  // q5 = 0 lines up axes 4 and 6 on the spherical-wrist IRB 2400; the Nachi's offset wrist has
+  // its own near-singular pose there. Both must solve; the Jacobian is singular (or nearly).
+  for (const std::string& file : {kIrb, kNachi}) {
+    const RobotModel robot = loadUrdfRobot(file);
+    IkSolver solver(robot.chain);
+    Eigen::VectorXd q(6);
+    q << 0.2, 0.3, -0.2, 0.7, 0.0, -0.4;
+    const Iso3 X = forwardKinematics(robot.chain, q);
+    expectSolves(robot.chain, X, solver.solve(X, midRange(robot.chain), IkOptions{}), 1e-5);
+    // And from a seed right at the singular configuration.
+    expectSolves(robot.chain, X, solver.solve(X, q, IkOptions{}), 1e-5);
+  }
+}
+
+TEST(Ik, ChainsOtherThanSixJointsAreSolvedNumerically) {
+  UrdfOptions o;
+  o.tip_link = "right_link";
+  const RobotModel one = loadUrdfRobot(std::string(PROPS_TEST_DATA) + "/two_arms.urdf", o);
+  IkSolver solver(one.chain);
+  EXPECT_FALSE(solver.hasNearPosition());
+  EXPECT_FALSE(solver.configOf(Eigen::VectorXd::Zero(1)).has_value());
+  Eigen::VectorXd q(1);
+  q << 0.2;
+  const Iso3 X = forwardKinematics(one.chain, q);
+  const IkResult r = solver.solve(X, Eigen::VectorXd::Zero(1), IkOptions{});
+  expectSolves(one.chain, X, r, 1e-9);
+  EXPECT_NEAR(r.q[0], 0.2, 1e-9);
+  EXPECT_THROW(solver.solve(X, Eigen::VectorXd::Zero(2), IkOptions{}), std::invalid_argument);
+}
+
+TEST(Ik, RequestedConfigurationIsHonoured) {
+  const RobotModel robot = loadUrdfRobot(kIrb);
+  IkSolver solver(robot.chain);
+  Eigen::VectorXd q(6);
+  q << 0.1, 0.4, 0.2, 0.5, 0.8, 0.3;
+  const Iso3 X = forwardKinematics(robot.chain, q);
+  // Of the eight branches of this pose only front-up-flip and front-up-noflip lie within the
+  // IRB 2400's limits (its axis 3 allows -60..65 degrees).
+  for (const std::string& name : allArmConfigNames()) {
+    IkOptions options;
+    options.config = parseArmConfig(name);
+    options.max_restarts = 4;
+    const IkResult r = solver.solve(X, midRange(robot.chain), options);
+    const bool reachable = name == "front-up-flip" || name == "front-up-noflip";
+    EXPECT_EQ(r.ok, reachable) << name;
+    if (!r.ok) continue;
+    EXPECT_EQ(solver.configOf(r.q)->name(), name);
+    expectSolves(robot.chain, X, r, 1e-5);
+  }
+  EXPECT_FALSE(parseArmConfig("sideways").has_value());
+}
+
+TEST(Ik, PathModeFollowsAPathWithoutJumps) {
+  const RobotModel robot = loadUrdfRobot(kNachi);
+  IkSolver solver(robot.chain);
+  Eigen::VectorXd q_a(6), delta(6);
+  q_a << 0.2, 0.3, 0.4, -0.3, 0.05, 0.5;  // passes q5 = 0 (near the wrist singularity)
+  delta << 0.002, -0.001, 0.0015, 0.0025, -0.0025, -0.002;
+  Eigen::VectorXd previous = q_a, before;
+  for (int i = 1; i <= 200; ++i) {
+    const Eigen::VectorXd truth = q_a + i * delta;
+    const Iso3 X = forwardKinematics(robot.chain, truth);
+    const IkResult r = solver.solveStep(X, previous, IkOptions{}, i > 1 ? &before : nullptr);
+    expectSolves(robot.chain, X, r, 1e-5);
+    EXPECT_LE((r.q - previous).cwiseAbs().maxCoeff(), 2.0 * delta.cwiseAbs().maxCoeff()) << i;
+    before = previous;
+    previous = r.q;
+  }
+}
+
+TEST(Ik, PathModeRefusesToSwitchBranches) {
+  // A pose reachable only on another branch than the previous solution's: path mode reports it
+  // (branch_change) and does not return the other branch's solution.
+  const RobotModel robot = loadUrdfRobot(kNachi);
+  IkSolver solver(robot.chain);
+  std::mt19937_64 rng(9);
+  const Eigen::VectorXd previous = (Eigen::VectorXd(6) << 0.0, 0.2, 0.3, 0.0, 0.6, 0.0).finished();
+  const ArmConfig branch = *solver.configOf(previous);
+  IkOptions on_branch;
+  on_branch.config = branch;
+  on_branch.max_restarts = 2;
+  bool tested = false;
+  for (int i = 0; i < 400 && !tested; ++i) {
+    const Eigen::VectorXd q = randomConfig(robot.chain, rng);
+    if (*solver.configOf(q) == branch) continue;
+    const Iso3 X = forwardKinematics(robot.chain, q);
+    if (solver.solve(X, previous, on_branch).ok) continue;  // reachable on the branch too
+    const IkResult r = solver.solveStep(X, previous, IkOptions{});
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.status, IkStatus::kBranchChange);
+    EXPECT_TRUE(r.q.isApprox(previous));
+    tested = true;
+  }
+  EXPECT_TRUE(tested) << "no pose reachable only off the branch was found";
+}
+
+TEST(Ik, SameInputGivesBitIdenticalOutput) {
+  const RobotModel robot = loadUrdfRobot(kUr5);
+  IkSolver a(robot.chain), b(robot.chain);
+  std::mt19937_64 rng(8);
+  for (int i = 0; i < 50; ++i) {
+    const Iso3 X = forwardKinematics(robot.chain, randomConfig(robot.chain, rng));
+    const IkResult ra = a.solve(X, midRange(robot.chain), IkOptions{});
+    const IkResult rb = b.solve(X, midRange(robot.chain), IkOptions{});
+    const IkResult rc = a.solve(X, midRange(robot.chain), IkOptions{});
+    EXPECT_EQ(ra.q, rb.q);
+    EXPECT_EQ(ra.q, rc.q);
+    EXPECT_EQ(ra.iterations, rb.iterations);
+  }
+}
+
+}  // namespace
+}  // namespace props
