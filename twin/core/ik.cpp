@@ -373,8 +373,12 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
       newton(X_BT, start.second, tol, kQuickNewtonIterations, iterations, 1e-12, 1.0);
       IkResult r = finish(X_BT, start.second, iterations, options);
       if (r.ok) return r;
+      start.first = std::max(r.position_error_m, r.rotation_error_rad);
     }
-    // Then more Newton steps from where each stopped, and only then the deviation sweeps.
+    // Then more Newton steps from where each stopped, nearest the goal first, and only then the
+    // deviation sweeps.
+    std::stable_sort(starts.begin(), starts.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     for (auto& start : starts) {
       newton(X_BT, start.second, tol, options.max_newton_iterations, iterations, 1e-12, 1.0);
       IkResult r = finish(X_BT, start.second, iterations, options);

@@ -324,7 +324,6 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
   std::array<double, 8> roots;
   int count = 0;
   int n = 0;
-  bool approximate = false;  // no exact solution: the nearest approaches instead
   int exact_count = 0;
   std::array<bool, 8> exact;
   exact.fill(true);
@@ -370,27 +369,32 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
       return Co.at(cs, sn) - lambda * Cq.at(cs, sn);
     };
     count = trigRoots(G, roots);
-    if (count == 0) {
-      // Out of the virtual robot's reach: the nearest approaches, the local minima of |G|.
+    exact_count = count;
+    if (count < 2) {
+      // A branch out of the virtual robot's reach: its nearest approaches, the local minima of
+      // |G| that are not roots.
       constexpr int kSamples = 64;
       double g[kSamples];
       for (int i = 0; i < kSamples; ++i) g[i] = std::abs(G(-kPi + 2 * kPi * i / kSamples));
       for (int i = 0; i < kSamples && count < 4; ++i) {
-        if (g[i] <= g[(i + kSamples - 1) % kSamples] && g[i] < g[(i + 1) % kSamples]) {
-          roots[count++] = -kPi + 2 * kPi * i / kSamples;
+        const double phi = -kPi + 2 * kPi * i / kSamples;
+        bool near_root = false;
+        for (int r = 0; r < exact_count; ++r) {
+          near_root = near_root || std::abs(std::remainder(phi - roots[r], 2 * kPi)) < 0.2;
+        }
+        if (!near_root && g[i] <= g[(i + kSamples - 1) % kSamples] && g[i] < g[(i + 1) % kSamples]) {
+          roots[count++] = phi;
         }
       }
-      approximate = count > 0;
     }
     for (int r = 0; r < count && n < 7; ++r) {
       const double cs = std::cos(roots[r]), sn = std::sin(roots[r]);
       const double aq = Aq.at(cs, sn), bq = Bq.at(cs, sn), cq = Cq.at(cs, sn);
       const double rr = std::hypot(aq, bq);
       if (rr < 1e-14) continue;
-      if (std::abs(cq) > rr * (1 + 1e-9)) approximate = true;  // out of reach: nearest approach
       const double base = std::atan2(bq, aq);
       const double spread = std::acos(std::clamp(cq / rr, -1.0, 1.0));
-      exact[n] = exact[n + 1] = !approximate;
+      exact[n] = exact[n + 1] = r < exact_count && std::abs(cq) <= rr * (1 + 1e-9);
       q23[n++] = Eigen::Vector2d(base + spread, roots[r]);
       q23[n++] = Eigen::Vector2d(base - spread, roots[r]);
     }
