@@ -382,7 +382,8 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
         for (int r = 0; r < exact_count; ++r) {
           near_root = near_root || std::abs(std::remainder(phi - roots[r], 2 * kPi)) < 0.2;
         }
-        if (!near_root && g[i] <= g[(i + kSamples - 1) % kSamples] && g[i] < g[(i + 1) % kSamples]) {
+        if (!near_root && g[i] <= g[(i + kSamples - 1) % kSamples] &&
+            g[i] < g[(i + 1) % kSamples]) {
           roots[count++] = phi;
         }
       }
