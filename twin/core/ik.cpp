@@ -135,7 +135,6 @@ bool IkSolver::newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, in
   Eigen::VectorXd trial(n), step(n);
   for (int it = 0; it < max_iterations; ++it) {
     if (e.head<3>().norm() <= tolerance && e.tail<3>().norm() <= tolerance) return true;
-    if (it > 0) forwardKinematicsAndJacobian(chain_, q, X, J_);
     // Normal equations; a 6-joint arm gets fixed-size matrices (several times faster).
     Eigen::Matrix<double, 6, 6> A6;
     Eigen::Matrix<double, 6, 1> g6;
@@ -165,13 +164,16 @@ bool IkSolver::newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, in
       if (largest > max_step) step *= max_step / largest;
       trial = q + step;
       clampToLimits(trial);
-      const Iso3 X_trial = forwardKinematics(chain_, trial);
+      // The trial's FK and Jacobian in one pass: an accepted step has its Jacobian ready.
+      Iso3 X_trial;
+      forwardKinematicsAndJacobian(chain_, trial, X_trial, J_trial_);
       const Eigen::Matrix<double, 6, 1> e_trial = poseErrorVector(X_BT, X_trial);
       const double c = e_trial.squaredNorm();
       if (c < cost) {
         q = trial;
         e = e_trial;
         cost = c;
+        J_.swap(J_trial_);
         lambda = std::max(lambda_min, lambda * 0.1);
         improved = true;
         break;

@@ -109,7 +109,7 @@ class IkSolver {
   // Workspace (no allocation per pose).
   std::vector<VirtualSolution> solutions_;
   std::vector<Iso3> suffix_;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_, J_trial_;
 };
 
 }  // namespace props
