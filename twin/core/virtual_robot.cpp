@@ -394,8 +394,13 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
       const double rr = std::hypot(aq, bq);
       if (rr < 1e-14) continue;
       const double base = std::atan2(bq, aq);
-      const double spread = std::acos(std::clamp(cq / rr, -1.0, 1.0));
-      exact[n] = exact[n + 1] = r < exact_count && std::abs(cq) <= rr * (1 + 1e-9);
+      const bool within = std::abs(cq) <= rr * (1 + 1e-9);
+      // Out of reach the nearest approach is the stretched (singular) elbow; start a little
+      // bent to either side instead, where Newton's method has a Jacobian to work with.
+      constexpr double kBend = 0.3;
+      const double spread = within ? std::acos(std::clamp(cq / rr, -1.0, 1.0))
+                                   : (cq > 0.0 ? kBend : kPi - kBend);
+      exact[n] = exact[n + 1] = r < exact_count && within;
       q23[n++] = Eigen::Vector2d(base + spread, roots[r]);
       q23[n++] = Eigen::Vector2d(base - spread, roots[r]);
     }
