@@ -265,5 +265,42 @@ TEST(Ik, SameInputGivesBitIdenticalOutput) {
   }
 }
 
+// Arms no file describes: industrial topologies with random offsets, wrist shifts and axis
+// signs, built straight in ZRP form. The near position is derived for each, not tuned to it.
+TEST(Ik, RandomArmsNeverSeenBefore) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto sign = [&]() { return u(rng) < 0.0 ? -1.0 : 1.0; };
+  for (int arm = 0; arm < 6; ++arm) {
+    KinematicChain c;
+    const double h = 0.3 + 0.3 * std::abs(u(rng)), a1 = 0.2 * std::abs(u(rng));
+    const double l2 = 0.4 + 0.5 * std::abs(u(rng)), l3 = 0.4 + 0.5 * std::abs(u(rng));
+    const double s5 = 0.05 * u(rng), s6 = 0.05 * u(rng), s6y = 0.05 * u(rng);
+    const Vec3 b[6] = {{0, 0, 0},
+                       {a1, 0.05 * u(rng), h},
+                       {a1, 0, h + l2},
+                       {a1, 0, h + l2 + 0.1},
+                       {a1 + l3, 0, h + l2 + 0.1 + s5},
+                       {a1 + l3 + 0.1, s6y, h + l2 + 0.1 + s5 + s6}};
+    const Vec3 axis[6] = {Vec3::UnitZ(), Vec3::UnitY(), Vec3::UnitY(),
+                          Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitX()};
+    for (int k = 0; k < 6; ++k) {
+      ZrpJoint j;
+      j.name = "j" + std::to_string(k + 1);
+      j.u_B = sign() * axis[k];
+      j.b_B = b[k];
+      j.limits = {true, -3.0, 3.0, 1.0, 1.0};
+      c.joints.push_back(j);
+    }
+    c.X_BT0 = poseFromXyzRpy(b[5] + Vec3(0.1, 0.02, -0.01), Vec3(0.1, 1.5, 0.2));
+    IkSolver solver(c);
+    ASSERT_TRUE(solver.hasNearPosition());
+    for (int i = 0; i < 150; ++i) {
+      const Iso3 X = forwardKinematics(c, randomConfig(c, rng));
+      expectSolves(c, X, solver.solve(X, Eigen::VectorXd::Zero(6), IkOptions{}), 1e-5);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace props

@@ -125,7 +125,7 @@ bool IkSolver::wrapIntoLimits(Eigen::VectorXd& q, const Eigen::VectorXd& referen
 }
 
 bool IkSolver::newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, int max_iterations,
-                      int& iterations, double lambda_min, double max_step) {
+                      int& iterations, double lambda_min, double max_step, bool clamp) {
   const int n = chain_.dof();
   Iso3 X;
   forwardKinematicsAndJacobian(chain_, q, X, J_);
@@ -163,7 +163,7 @@ bool IkSolver::newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, in
       const double largest = step.cwiseAbs().maxCoeff();
       if (largest > max_step) step *= max_step / largest;
       trial = q + step;
-      clampToLimits(trial);
+      if (clamp) clampToLimits(trial);
       // The trial's FK and Jacobian in one pass: an accepted step has its Jacobian ready.
       Iso3 X_trial;
       forwardKinematicsAndJacobian(chain_, trial, X_trial, J_trial_);
@@ -371,8 +371,15 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     // First Newton alone from every branch (a branch whose real solution lies outside the
     // limits fails fast), then the full method from each.
     const double tol = std::max(1e-13, 1e-3 * options.tolerance);
+    // Newton runs free of the limits here: a branch's virtual start may lie outside them while
+    // its real solution lies inside (it is wrapped and checked at the end).
+    auto freeNewton = [&](Eigen::VectorXd& q, int max_iterations) {
+      newton(X_BT, q, tol, max_iterations, iterations, 1e-12, 1.0, false);
+      Eigen::VectorXd wrapped = q;
+      if (wrapIntoLimits(wrapped, seed)) q = wrapped;
+    };
     for (auto& start : starts) {
-      newton(X_BT, start.second, tol, kQuickNewtonIterations, iterations, 1e-12, 1.0);
+      freeNewton(start.second, kQuickNewtonIterations);
       IkResult r = finish(X_BT, start.second, iterations, options);
       if (r.ok) return r;
       start.first = std::max(r.position_error_m, r.rotation_error_rad);
@@ -382,7 +389,7 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     std::stable_sort(starts.begin(), starts.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
     for (auto& start : starts) {
-      newton(X_BT, start.second, tol, options.max_newton_iterations, iterations, 1e-12, 1.0);
+      freeNewton(start.second, options.max_newton_iterations);
       IkResult r = finish(X_BT, start.second, iterations, options);
       if (r.ok) return r;
     }

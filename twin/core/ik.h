@@ -95,7 +95,7 @@ class IkSolver {
   // steps capped at max_step per joint. A floor on lambda keeps near-singular directions still:
   // in path mode the solution nearest the previous one is the one wanted.
   bool newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, int max_iterations,
-              int& iterations, double lambda_min, double max_step);
+              int& iterations, double lambda_min, double max_step, bool clamp = true);
   void sweep(const Iso3& X_BT, Eigen::VectorXd& q);
   bool wrapIntoLimits(Eigen::VectorXd& q, const Eigen::VectorXd& reference) const;
   void clampToLimits(Eigen::VectorXd& q) const;

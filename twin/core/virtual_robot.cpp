@@ -341,7 +341,12 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
     exact_count = count;
     std::array<double, 8> misses;
     const int near_misses = count < 4 ? F.nearMisses(misses) : 0;
-    for (int i = 0; i < near_misses && count < 8; ++i) roots[count++] = misses[i];
+    // The nearest approach is a stretched (singular) arm; start a little bent to either side.
+    constexpr double kBend = 0.3;
+    for (int i = 0; i < near_misses && count < 7; ++i) {
+      roots[count++] = misses[i] - kBend;
+      roots[count++] = misses[i] + kBend;
+    }
     for (int r = 0; r < count; ++r) {
       const double cs = std::cos(roots[r]), sn = std::sin(roots[r]);
       const double a1 = A1.at(cs, sn), b1 = B1.at(cs, sn), c1 = C1.at(cs, sn);
@@ -398,8 +403,8 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
       // Out of reach the nearest approach is the stretched (singular) elbow; start a little
       // bent to either side instead, where Newton's method has a Jacobian to work with.
       constexpr double kBend = 0.3;
-      const double spread = within ? std::acos(std::clamp(cq / rr, -1.0, 1.0))
-                                   : (cq > 0.0 ? kBend : kPi - kBend);
+      const double spread =
+          within ? std::acos(std::clamp(cq / rr, -1.0, 1.0)) : (cq > 0.0 ? kBend : kPi - kBend);
       exact[n] = exact[n + 1] = r < exact_count && within;
       q23[n++] = Eigen::Vector2d(base + spread, roots[r]);
       q23[n++] = Eigen::Vector2d(base - spread, roots[r]);
