@@ -29,15 +29,6 @@ Eigen::VectorXd randomConfig(const KinematicChain& chain, std::mt19937_64& rng) 
   return q;
 }
 
-Eigen::VectorXd midRange(const KinematicChain& chain) {
-  Eigen::VectorXd q(chain.dof());
-  for (int k = 0; k < chain.dof(); ++k) {
-    const JointLimits& l = chain.joints[k].limits;
-    q[k] = l.bounded ? 0.5 * (l.lower + l.upper) : 0.0;
-  }
-  return q;
-}
-
 // FK of the answer, independently of the solver's own error report.
 void expectSolves(const KinematicChain& chain, const Iso3& X, const IkResult& r, double tol) {
   ASSERT_TRUE(r.ok) << toString(r.status);

@@ -79,11 +79,7 @@ void runBench(const BenchArgs& args) {
   IkSolver solver(chain);
   IkOptions options;
   options.tolerance = args.tol;
-  Eigen::VectorXd mid(chain.dof());
-  for (int k = 0; k < chain.dof(); ++k) {
-    const JointLimits& lim = chain.joints[k].limits;
-    mid[k] = lim.bounded ? 0.5 * (lim.lower + lim.upper) : 0.0;
-  }
+  const Eigen::VectorXd mid = midRange(chain);  // TRAC-IK's neutral seed
 
   // Random reachable poses.
   std::mt19937_64 rng(args.rng_seed);

@@ -39,16 +39,6 @@ Iso3 poseFromRow(const Eigen::VectorXd& row, const std::string& file, int index)
   return X;
 }
 
-// The middle of each joint's range (0 for an unbounded joint): TRAC-IK's neutral seed.
-Eigen::VectorXd midRange(const KinematicChain& chain) {
-  Eigen::VectorXd q(chain.dof());
-  for (int k = 0; k < chain.dof(); ++k) {
-    const JointLimits& lim = chain.joints[k].limits;
-    q[k] = lim.bounded ? 0.5 * (lim.lower + lim.upper) : 0.0;
-  }
-  return q;
-}
-
 void runIk(const IkArgs& args) {
   const RobotModel robot = loadUrdfRobot(args.urdf, args.robot.options());
   const KinematicChain& chain = robot.chain;
@@ -91,7 +81,9 @@ void runIk(const IkArgs& args) {
   for (std::size_t i = 0; i < header.size(); ++i) text += (i ? "," : "") + header[i];
   text += "\n";
 
-  Eigen::VectorXd previous = seeds.empty() ? midRange(chain) : seeds.front();
+  // Without seeds: the middle of the joint ranges. In path mode only the first pose uses a seed.
+  const Eigen::VectorXd base_seed = seeds.empty() ? midRange(chain) : seeds.front();
+  Eigen::VectorXd previous = base_seed;
   Eigen::VectorXd before;
   bool have_before = false;
   for (std::size_t i = 0; i < targets.size(); ++i) {
@@ -100,9 +92,7 @@ void runIk(const IkArgs& args) {
     if (args.path && i > 0) {
       r = solver.solveStep(targets[i], previous, options, have_before ? &before : nullptr);
     } else {
-      const Eigen::VectorXd seed = seeds.size() > 1 ? seeds[i] : previous;
-      r = solver.solve(targets[i], args.path ? seed : (seeds.empty() ? midRange(chain) : seed),
-                       options);
+      r = solver.solve(targets[i], seeds.size() > 1 ? seeds[i] : base_seed, options);
     }
     const double us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();

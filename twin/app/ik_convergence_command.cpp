@@ -86,11 +86,7 @@ void runConvergence(const ConvergenceArgs& args) {
     throw InputError(args.urdf + ": the near-position method needs 6 revolute joints");
   }
   if (args.samples <= 0) throw InputError("--samples: expected a positive count");
-  Eigen::VectorXd mid(chain.dof());
-  for (int k = 0; k < chain.dof(); ++k) {
-    const JointLimits& lim = chain.joints[k].limits;
-    mid[k] = lim.bounded ? 0.5 * (lim.lower + lim.upper) : 0.0;
-  }
+  const Eigen::VectorXd mid = midRange(chain);
   std::mt19937_64 rng(args.rng_seed);
   Tally near, plain, newton;
   int it[kCriteria];

@@ -74,6 +74,15 @@ void forwardKinematicsAndJacobian(const KinematicChain& chain, const Eigen::Vect
   }
 }
 
+Eigen::VectorXd midRange(const KinematicChain& chain) {
+  Eigen::VectorXd q(chain.dof());
+  for (int k = 0; k < chain.dof(); ++k) {
+    const JointLimits& lim = chain.joints[k].limits;
+    q[k] = lim.bounded ? 0.5 * (lim.lower + lim.upper) : 0.0;
+  }
+  return q;
+}
+
 bool withinLimits(const KinematicChain& chain, const Eigen::VectorXd& q) {
   requireSize(chain, q);
   for (int k = 0; k < chain.dof(); ++k) {

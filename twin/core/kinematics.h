@@ -65,6 +65,9 @@ void jacobian(const KinematicChain& chain, const Eigen::VectorXd& q,
 void forwardKinematicsAndJacobian(const KinematicChain& chain, const Eigen::VectorXd& q, Iso3& X_BT,
                                   Eigen::Matrix<double, 6, Eigen::Dynamic>& J);
 
+// The middle of each joint's range (0 for an unbounded joint): the neutral seed.
+Eigen::VectorXd midRange(const KinematicChain& chain);
+
 // True when every q_k lies within its limits (unbounded joints always do).
 bool withinLimits(const KinematicChain& chain, const Eigen::VectorXd& q);
 
