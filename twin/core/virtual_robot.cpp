@@ -84,9 +84,12 @@ class TrigPoly4 {
     evalCs(std::cos(phi), std::sin(phi), value, slope);
   }
 
-  int roots(std::array<double, 8>& out) const {
+  // The roots, and where F comes nearest zero without reaching it (its positive local minima:
+  // a branch just out of the virtual robot's reach, whose nearest approach is still a start).
+  int roots(std::array<double, 8>& out, std::array<double, 4>& misses, int& miss_count) const {
     const Tables& t = tables();
     int n = 0;
+    miss_count = 0;
     double fa, da;
     evalCs(t.cell_c[0], t.cell_s[0], fa, da);
     for (int i = 1; i <= kCells && n < 8; ++i) {
@@ -106,27 +109,10 @@ class TrigPoly4 {
         } else if ((fx < 0.0) != (fa < 0.0)) {
           out[n++] = root(a, x, fa, false);
           if (n < 8) out[n++] = root(x, b, fx, false);
+        } else if (fa > 0.0 && miss_count < 4) {
+          misses[miss_count++] = x;
         }
       }
-      fa = fb;
-      da = db;
-    }
-    return n;
-  }
-
-  // Where F comes nearest zero without reaching it: its positive local minima. Used when F has
-  // no root (a target just out of the virtual robot's reach) to give an approximate start.
-  int nearMisses(std::array<double, 8>& out) const {
-    const Tables& t = tables();
-    int n = 0;
-    double fa, da;
-    evalCs(t.cell_c[0], t.cell_s[0], fa, da);
-    for (int i = 1; i <= kCells && n < 4; ++i) {
-      const double a = -kPi + 2.0 * kPi * (i - 1) / kCells;
-      const double b = -kPi + 2.0 * kPi * i / kCells;
-      double fb, db;
-      evalCs(t.cell_c[i], t.cell_s[i], fb, db);
-      if (da < 0.0 && db > 0.0) out[n++] = root(a, b, da, true);
       fa = fb;
       da = db;
     }
@@ -335,12 +321,13 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
       const double d = a1 * b2 - a2 * b1, x = c1 * b2 - c2 * b1, y = a1 * c2 - a2 * c1;
       return x * x + y * y - d * d;
     });
-    count = F.roots(roots);
-    // The nearest approaches too (F's positive minima): where a branch is just out of the
-    // virtual robot's reach, the real arm may still reach it, and they are its start.
+    std::array<double, 4> misses;
+    int near_misses = 0;
+    count = F.roots(roots, misses, near_misses);
+    // The nearest approaches too: where a branch is just out of the virtual robot's reach, the
+    // real arm may still reach it, and they are its start.
     exact_count = count;
-    std::array<double, 8> misses;
-    const int near_misses = count < 4 ? F.nearMisses(misses) : 0;
+    if (count >= 4) near_misses = 0;
     // The nearest approach is a stretched (singular) arm; start a little bent to either side.
     constexpr double kBend = 0.3;
     for (int i = 0; i < near_misses && count < 7; ++i) {
