@@ -358,7 +358,8 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
   std::vector<std::pair<double, Eigen::VectorXd>> starts;
   if (virtual_ && options.near_position) {
     virtual_->solve(X_BT, Vec3::Zero(), solutions_, options.config.has_value());
-    for (const VirtualSolution& s : solutions_) {
+    branches_ = solutions_;
+    for (const VirtualSolution& s : branches_) {
       if (options.config && s.config != *options.config) continue;
       Eigen::VectorXd q = s.q;
       // A branch whose virtual solution lies outside the limits is tried last.
@@ -391,6 +392,17 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     for (auto& start : starts) {
       freeNewton(start.second, options.max_newton_iterations);
       IkResult r = finish(X_BT, start.second, iterations, options);
+      if (r.ok) return r;
+    }
+    // Large wrist shifts leave some branches' starts far off: the position-deviation correction
+    // (the paper's second step of the near-position method) re-aims each branch of the virtual
+    // robot by the real arm's miss, and Newton goes again from the corrected starts.
+    for (const VirtualSolution& s : branches_) {
+      if (options.config && s.config != *options.config) continue;
+      Eigen::VectorXd q;
+      if (!nearPosition(X_BT, s.q, virtual_->configOf(s.q), 2, q)) continue;
+      freeNewton(q, options.max_newton_iterations);
+      IkResult r = finish(X_BT, q, iterations, options);
       if (r.ok) return r;
     }
   }

@@ -108,6 +108,7 @@ class IkSolver {
   double w_rotation_ = 1.0;
   // Workspace (no allocation per pose).
   std::vector<VirtualSolution> solutions_;
+  std::vector<VirtualSolution> branches_;  // the virtual robot's solutions for the pose at hand
   std::vector<Iso3> suffix_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> J_, J_trial_;
 };

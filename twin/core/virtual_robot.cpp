@@ -84,8 +84,9 @@ class TrigPoly4 {
     evalCs(std::cos(phi), std::sin(phi), value, slope);
   }
 
-  // The roots, and where F comes nearest zero without reaching it (its positive local minima:
-  // a branch just out of the virtual robot's reach, whose nearest approach is still a start).
+  // The roots, and F's local minima that are not roots: where it comes nearest zero without
+  // reaching it (a branch just out of the virtual robot's reach, whose nearest approach is still
+  // a start) and its deepest points between roots.
   int roots(std::array<double, 8>& out, std::array<double, 4>& misses, int& miss_count) const {
     const Tables& t = tables();
     int n = 0;
@@ -112,6 +113,9 @@ class TrigPoly4 {
         } else if (fa > 0.0 && miss_count < 4) {
           misses[miss_count++] = x;
         }
+      } else if (da < 0.0 && db > 0.0 && miss_count < 4) {
+        // A minimum below zero, between two roots: the branch's deepest point is a start too.
+        misses[miss_count++] = root(a, b, da, true);
       }
       fa = fb;
       da = db;
