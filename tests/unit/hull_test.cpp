@@ -41,6 +41,22 @@ TEST(Hull, RandomCloudIsContainedAndVerticesAreInputPoints) {
   }
 }
 
+TEST(Hull, RealCollisionMeshesAreHuggedWithinBulletsRounding) {
+  // Bullet finds the hull on rounded coordinates; the planes come out within 0.1 mm of the
+  // exact vertices and contain every one of them.
+  const std::string dir = std::string(PROPS_SOURCE_DIR) + "/models/robots/";
+  for (const char* file :
+       {"ros-industrial_kuka_experimental/kuka_kr6_support/meshes/kr6_agilus/collision/link_3.stl",
+        "ros-industrial_fanuc/fanuc_m10ia_support/meshes/m10ia/collision/link_4.stl",
+        "ros-industrial_motoman/motoman_mh5_support/meshes/mh5/collision/MH5_BASE_AXIS.stl"}) {
+    TriangleMesh m = readStl(dir + file);
+    m.weld();
+    const ConvexPolyhedron h = convexHull(m.vertices);
+    EXPECT_LT(h.planeShift(), 1e-4) << file;
+    for (const Vec3& v : m.vertices) ASSERT_TRUE(h.contains(v, 1e-12)) << file;
+  }
+}
+
 TEST(Hull, FlatPointsAreRejected) {
   const std::vector<Vec3> pts = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.5, 0}};
   EXPECT_THROW(convexHull(pts), std::invalid_argument);

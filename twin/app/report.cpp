@@ -1,5 +1,6 @@
 #include "twin/app/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -62,7 +63,11 @@ nlohmann::json robotJson(const RobotModel& robot) {
       }
       sources.push_back(js);
     }
+    double hull_tolerance = 0.0;
+    for (const auto& piece : link.collision_L.pieces)
+      hull_tolerance = std::max(hull_tolerance, piece.planeShift());
     links.push_back({{"name", link.name},
+                     {"hull_tolerance_m", hull_tolerance},
                      {"moved_by_joint",
                       link.moved_by < 0 ? nlohmann::json() : nlohmann::json(link.moved_by + 1)},
                      {"polyhedra", link.collision_L.pieces.size()},

@@ -25,7 +25,11 @@ Vec3 newellNormal(const std::vector<Vec3>& v, const std::vector<int>& face) {
 
 ConvexPolyhedron ConvexPolyhedron::fromFaces(std::vector<Vec3> vertices,
                                              const std::vector<std::vector<int>>& faces,
-                                             PlaneFit fit) {
+                                             PlaneFit fit,
+                                             const std::vector<Vec3>* normal_vertices) {
+  if (normal_vertices && normal_vertices->size() != vertices.size()) {
+    throw std::invalid_argument("expected as many normal vertices as vertices");
+  }
   if (vertices.size() < 4 || faces.size() < 4) {
     throw std::invalid_argument("a convex polyhedron needs at least 4 vertices and 4 faces, got " +
                                 std::to_string(vertices.size()) + " and " +
@@ -49,7 +53,7 @@ ConvexPolyhedron ConvexPolyhedron::fromFaces(std::vector<Vec3> vertices,
                                     std::to_string(vertices.size()));
       }
     }
-    Vec3 n = newellNormal(vertices, face);
+    Vec3 n = newellNormal(normal_vertices ? *normal_vertices : vertices, face);
     const double area2 = n.norm();
     if (area2 <= tol * tol) continue;  // a degenerate sliver adds no plane
     n /= area2;
@@ -106,6 +110,17 @@ bool ConvexPolyhedron::contains(const Vec3& p, double margin) const {
     if (plane.n.dot(p) > plane.d + margin) return false;
   }
   return true;
+}
+
+ConvexPolyhedron ConvexPolyhedron::grownToContain(const std::vector<Vec3>& points) const {
+  ConvexPolyhedron out = *this;
+  for (Plane& p : out.planes_) {
+    double worst = p.d;
+    for (const Vec3& v : points) worst = std::max(worst, p.n.dot(v));
+    out.plane_shift_ = std::max(out.plane_shift_, worst - p.d);
+    p.d = worst;
+  }
+  return out;
 }
 
 ConvexPolyhedron ConvexPolyhedron::transformed(const Iso3& X) const {

@@ -27,9 +27,12 @@ class ConvexPolyhedron {
   // From vertices and faces (each a vertex index loop, any winding): the plane of each face is
   // fitted (Newell's method) and oriented outward; coplanar faces merge into one plane. Throws
   // std::invalid_argument when the faces do not bound a convex solid of positive volume.
+  // `normal_vertices`, when given, are the coordinates the faces are planar in (a hull found on
+  // rounded coordinates): the normals come from them, the offsets from `vertices`.
   static ConvexPolyhedron fromFaces(std::vector<Vec3> vertices,
                                     const std::vector<std::vector<int>>& faces,
-                                    PlaneFit fit = PlaneFit::kExact);
+                                    PlaneFit fit = PlaneFit::kExact,
+                                    const std::vector<Vec3>* normal_vertices = nullptr);
 
   const std::vector<Vec3>& vertices() const { return vertices_; }
   const std::vector<Plane>& planes() const { return planes_; }
@@ -40,6 +43,10 @@ class ConvexPolyhedron {
 
   // True when p satisfies n_j.p <= d_j + margin for every plane (eq. 4-5 with margin eps_d).
   bool contains(const Vec3& p, double margin = 0.0) const;
+
+  // The same polyhedron with each plane moved out, where needed, to contain every point (for
+  // hulls whose inner points were classified on rounded coordinates). Updates planeShift().
+  ConvexPolyhedron grownToContain(const std::vector<Vec3>& points) const;
 
   // The same solid seen in another frame: X maps this polyhedron's frame into the new one.
   ConvexPolyhedron transformed(const Iso3& X) const;

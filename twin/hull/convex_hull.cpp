@@ -20,9 +20,13 @@ ConvexPolyhedron convexHull(const std::vector<Vec3>& points) {
     throw std::invalid_argument("the points span no volume: their hull is flat");
   }
   // Bullet finds the hull on quantized coordinates; take each hull vertex back from the input.
-  std::vector<Vec3> vertices(hull.vertices.size());
+  // The faces are planar in Bullet's own (rounded) coordinates, which give the normals; the
+  // offsets and the vertices come from the exact input.
+  std::vector<Vec3> vertices(hull.vertices.size()), rounded(hull.vertices.size());
   for (int i = 0; i < hull.vertices.size(); ++i) {
     vertices[i] = points[hull.original_vertex_index[i]];
+    const btVector3& v = hull.vertices[i];
+    rounded[i] = Vec3(v.x(), v.y(), v.z());
   }
   std::vector<std::vector<int>> faces;
   faces.reserve(hull.faces.size());
@@ -36,8 +40,10 @@ ConvexPolyhedron convexHull(const std::vector<Vec3>& points) {
     } while (e != first && loop.size() <= vertices.size());
     faces.push_back(std::move(loop));
   }
+  // Points Bullet put inside on rounded coordinates may stand a hair outside exactly.
   return ConvexPolyhedron::fromFaces(std::move(vertices), faces,
-                                     ConvexPolyhedron::PlaneFit::kSupporting);
+                                     ConvexPolyhedron::PlaneFit::kSupporting, &rounded)
+      .grownToContain(points);
 }
 
 namespace {
