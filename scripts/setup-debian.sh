@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml2-dev
   libbullet-dev libbullet-extras-dev libpng-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libkdl-parser-dev
 )

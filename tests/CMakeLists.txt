@@ -17,8 +17,11 @@ add_executable(props_unit_tests
   unit/urdf_test.cpp
   unit/scenario_test.cpp
   unit/ik_test.cpp
+  unit/db_test.cpp
 )
-target_link_libraries(props_unit_tests PRIVATE props::core props::hull props::urdf props::scenario
+pkg_check_modules(PROPS_TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+target_link_libraries(props_unit_tests PRIVATE props::core props::hull props::urdf props::scenario props::db
+                                               PkgConfig::PROPS_TEST_SQLITE3
                                                GTest::gtest_main props_warnings)
 target_compile_definitions(props_unit_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_unit_tests DISCOVERY_TIMEOUT 60)
@@ -39,3 +42,8 @@ target_link_libraries(props_cli_tests PRIVATE GTest::gtest_main props_warnings)
 target_compile_definitions(props_cli_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 add_dependencies(props_cli_tests props)
 gtest_discover_tests(props_cli_tests DISCOVERY_TIMEOUT 60)
+
+# Benchmarks: programs that print numbers (not run by ctest).
+add_executable(props_db_bench bench/db_bench.cpp)
+target_link_libraries(props_db_bench PRIVATE props::db props_warnings)
+set_target_properties(props_db_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -150,7 +150,9 @@ TEST(Cli, BadUrdfsFailWithTheirMessage) {
 
 TEST(Cli, RunWritesItsSummaryIntoTheRunFolder) {
   const fs::path dir = scratch("run_default");
-  const Result r = props("run scenarios/default.yaml --out " + dir.string());
+  const fs::path db = scratch("run_default.db");
+  const Result r =
+      props("run scenarios/default.yaml --db " + db.string() + " --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
   std::ifstream in(dir / "summary.json");
   std::stringstream ss;
@@ -159,19 +161,51 @@ TEST(Cli, RunWritesItsSummaryIntoTheRunFolder) {
        {"\"scenario\"", "\"cell\"", "\"cell_bbox_m\"", "\"tcp_at_home_in_world\"", "\"stages\""}) {
     EXPECT_TRUE(has(ss.str(), key)) << key;
   }
+  EXPECT_TRUE(has(ss.str(), "\"task_id\": 1")) << ss.str();
   // A second run into the same, now full, folder is refused and leaves it as it was.
-  const Result again = props("run scenarios/default.yaml --out " + dir.string());
+  const Result again =
+      props("run scenarios/default.yaml --db " + db.string() + " --out " + dir.string());
   EXPECT_NE(again.status, 0);
   EXPECT_TRUE(has(again.out, "exists and is not empty")) << again.out;
+  // Another run is a new task; the first stays complete.
+  const fs::path dir2 = scratch("run_irb");
+  ASSERT_EQ(
+      props("run scenarios/irb2400.yaml --db " + db.string() + " --out " + dir2.string()).status,
+      0);
+  const Result tasks = props("db " + db.string() + " tasks --json");
+  ASSERT_EQ(tasks.status, 0) << tasks.out;
+  EXPECT_TRUE(has(tasks.out, "\"scenario\": \"default\"")) << tasks.out;
+  EXPECT_TRUE(has(tasks.out, "\"scenario\": \"irb2400\"")) << tasks.out;
+  EXPECT_FALSE(has(tasks.out, "\"running\"")) << tasks.out;
+  const Result show = props("db " + db.string() + " show 1 --json");
+  EXPECT_TRUE(has(show.out, "\"robot_joint\": 6")) << show.out;
+  EXPECT_TRUE(has(show.out, "\"cell_part\": 2")) << show.out;
+  const Result csv = props("db " + db.string() + " export-csv 2 robot_joint");
+  EXPECT_EQ(csv.out.substr(0, 20), "robot_id,k,name,type") << csv.out;
+  const Result bad_table = props("db " + db.string() + " export-csv 2 passwords");
+  EXPECT_EQ(bad_table.status, 1);
+  EXPECT_TRUE(has(bad_table.out, "table 'passwords': expected one of task, robot"))
+      << bad_table.out;
+  const Result no_task = props("db " + db.string() + " show 99");
+  EXPECT_EQ(no_task.status, 1);
+  EXPECT_TRUE(has(no_task.out, "no task 99")) << no_task.out;
+  const fs::path text = scratch("not_a.db");
+  std::ofstream(text) << "hello\n";
+  const Result not_db = props("db " + text.string() + " tasks");
+  EXPECT_EQ(not_db.status, 1);
+  EXPECT_TRUE(has(not_db.out, "not an SQLite database")) << not_db.out;
 }
 
 TEST(Cli, BadScenariosFailAndWriteNothing) {
   for (const char* file : {"unknown_key.yaml", "wrong_type.yaml", "missing_file.yaml"}) {
     const fs::path dir = scratch(std::string("run_") + file);
-    const Result r = props("run " + kData + "/" + file + " --out " + dir.string());
+    const fs::path db = scratch(std::string("run_") + file + ".db");
+    const Result r =
+        props("run " + kData + "/" + file + " --db " + db.string() + " --out " + dir.string());
     EXPECT_EQ(r.status, 1) << file << ": " << r.out;
     EXPECT_TRUE(has(r.out, std::string(file) + ":")) << r.out;
     EXPECT_FALSE(fs::exists(dir)) << file;
+    EXPECT_FALSE(fs::exists(db)) << file;
   }
 }
 

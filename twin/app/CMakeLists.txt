@@ -12,8 +12,9 @@ add_library(props_app STATIC
   ik_command.cpp
   ik_bench_command.cpp
   ik_convergence_command.cpp
+  db_command.cpp
 )
-target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::png CLI11::CLI11
+target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png CLI11::CLI11
                                        nlohmann_json::nlohmann_json PRIVATE props_warnings)
 
 if(PROPS_HAVE_KDL)

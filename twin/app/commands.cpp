@@ -17,6 +17,7 @@ void buildApp(CLI::App& app) {
   addIkCommand(app);
   addIkBenchCommand(app);
   addIkConvergenceCommand(app);
+  addDbCommand(app);
 }
 
 int runMain(int argc, char** argv) {

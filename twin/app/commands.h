@@ -12,6 +12,7 @@ void addRunCommand(CLI::App& app);
 void addIkCommand(CLI::App& app);
 void addIkBenchCommand(CLI::App& app);
 void addIkConvergenceCommand(CLI::App& app);
+void addDbCommand(CLI::App& app);
 
 // Builds the whole `props` program: its flags and every subcommand.
 void buildApp(CLI::App& app);

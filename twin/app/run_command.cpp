@@ -13,6 +13,7 @@
 #include "twin/app/report.h"
 #include "twin/app/robot_options.h"
 #include "twin/core/error.h"
+#include "twin/db/database.h"
 #include "twin/scenario/scenario_loader.h"
 
 namespace props {
@@ -22,6 +23,7 @@ namespace {
 struct RunArgs {
   std::string scenario;
   std::string out;
+  std::string db = "results/props.db";
 };
 
 std::string utcStamp() {
@@ -86,43 +88,89 @@ void runRun(const RunArgs& args) {
   options.tip_link = s.cell.robot.tip_link;
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, options);
 
-  nlohmann::json summary;
-  summary["props_version"] = PROPS_VERSION;
-  summary["scenario"] = scenarioJson(s, robot);
-  summary["cell"] = cellJson(s, robot);
-  summary["stages"] = {{{"name", "load"}, {"status", "ok"}}, {{"name", "cell"}, {"status", "ok"}}};
-  summary["utc"] = utcStamp();
-  summary["elapsed_s"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-
-  // Everything is computed before the folder appears; it is filled beside and renamed in whole.
+  // Everything is checked before anything is written: the run folder must be new.
   const fs::path dir = runFolder(s, args.out);
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
     throw InputError(dir.string() + ": the run folder exists and is not empty");
   }
-  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-  fs::create_directories(parent, ec);
-  if (ec) throw InputError(parent.string() + ": cannot create the folder: " + ec.message());
-  const fs::path staging =
-      parent / ("." + dir.filename().string() + ".partial" + std::to_string(::getpid()));
-  fs::create_directories(staging, ec);
-  if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
-  try {
-    writeFileAtomically((staging / "summary.json").string(), summary.dump(2) + "\n");
-  } catch (...) {
-    fs::remove_all(staging, ec);
-    throw;
+
+  // The task and its stages, each in one transaction: a failed stage rolls back, and a task
+  // that does not reach the end stays marked as not complete.
+  const fs::path db_path(args.db);
+  if (db_path.has_parent_path()) fs::create_directories(db_path.parent_path(), ec);
+  Database db(args.db);
+  std::int64_t task = 0;
+  {
+    Database::Transaction t(db);
+    task = db.createTask(s, utcStamp());
+    t.commit();
   }
-  fs::remove(dir, ec);  // an empty folder given with --out
-  fs::rename(staging, dir, ec);
-  if (ec) {
-    fs::remove_all(staging, ec);
-    throw InputError(dir.string() + ": cannot create the run folder");
+  nlohmann::json stages = nlohmann::json::array();
+  try {
+    {
+      Database::Transaction t(db);
+      db.storeRobot(task, robot);
+      db.storeTool(task, s.cell.tool);
+      if (!s.cell.die.cad_file.empty()) db.storeDie(task, s.cell.die);
+      t.commit();
+      stages.push_back({{"name", "devices"}, {"status", "ok"}});
+    }
+    {
+      Database::Transaction t(db);
+      db.storeCell(task, s);
+      t.commit();
+      stages.push_back({{"name", "cell"}, {"status", "ok"}});
+    }
+
+    nlohmann::json summary;
+    summary["props_version"] = PROPS_VERSION;
+    summary["task_id"] = task;
+    summary["database"] = fs::absolute(db_path).lexically_normal().string();
+    summary["scenario"] = scenarioJson(s, robot);
+    summary["cell"] = cellJson(s, robot);
+    summary["stages"] = stages;
+    summary["utc"] = utcStamp();
+    summary["elapsed_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+    // The folder is filled beside its final name and renamed in whole.
+    const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+    fs::create_directories(parent, ec);
+    if (ec) throw InputError(parent.string() + ": cannot create the folder: " + ec.message());
+    const fs::path staging =
+        parent / ("." + dir.filename().string() + ".partial" + std::to_string(::getpid()));
+    fs::create_directories(staging, ec);
+    if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
+    try {
+      writeFileAtomically((staging / "summary.json").string(), summary.dump(2) + "\n");
+    } catch (...) {
+      fs::remove_all(staging, ec);
+      throw;
+    }
+    fs::remove(dir, ec);  // an empty folder given with --out
+    fs::rename(staging, dir, ec);
+    if (ec) {
+      fs::remove_all(staging, ec);
+      throw InputError(dir.string() + ": cannot create the run folder");
+    }
+    Database::Transaction t(db);
+    db.finishTask(task, "complete", utcStamp(), dir.string());
+    t.commit();
+  } catch (...) {
+    try {
+      Database::Transaction t(db);
+      db.finishTask(task, "failed", utcStamp(), "");
+      t.commit();
+    } catch (...) {
+      // The task stays 'running': not complete either way.
+    }
+    throw;
   }
   std::cout << "props run: " << s.name << ": " << robot.name << " (" << robot.chain.dof()
             << " joints), " << s.cell.parts.size() << " parts, tool " << s.cell.tool.name << "\n";
-  std::cout << "wrote " << (dir / "summary.json").string() << "\n";
+  std::cout << "task " << task << " in " << args.db << "; wrote " << (dir / "summary.json").string()
+            << "\n";
 }
 
 }  // namespace
@@ -134,6 +182,7 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option(
       "--out", args->out,
       "Run folder (default: results/runs/<scenario>-<UTC time>/ under the current folder)");
+  cmd->add_option("--db", args->db, "The database the task is stored in")->capture_default_str();
   cmd->callback([args] { runRun(*args); });
 }
 

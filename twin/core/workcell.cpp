@@ -1,4 +1,5 @@
 #include "twin/core/scenario.h"
+#include "twin/core/tool_path.h"
 
 namespace props {
 
@@ -52,6 +53,20 @@ const char* toString(PathPattern pattern) {
       return "contour";
     case PathPattern::kSpiral:
       return "spiral";
+  }
+  return "?";
+}
+
+const char* toString(MoveKind kind) {
+  switch (kind) {
+    case MoveKind::kApproach:
+      return "approach";
+    case MoveKind::kPolish:
+      return "polish";
+    case MoveKind::kLink:
+      return "link";
+    case MoveKind::kRetract:
+      return "retract";
   }
   return "?";
 }

@@ -1,0 +1,267 @@
+// The database (twin/db): the schema, round trips, stage transactions, a process killed in the
+// middle of a stage, and bad files. Messages are pinned: they are part of the interface.
+
+#include "twin/db/database.h"
+
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "twin/core/error.h"
+#include "twin/scenario/scenario_loader.h"
+#include "twin/urdf/urdf_loader.h"
+
+namespace props {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string freshPath(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("props_db_" + name + ".db");
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
+  return p.string();
+}
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<ToolPath> randomPaths(int paths, int points, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<ToolPath> out(paths);
+  for (int k = 0; k < paths; ++k) {
+    out[k].face_index = k % 3 == 0 ? -1 : k;
+    out[k].pattern = k % 2 ? "zigzag" : "contour";
+    for (int i = 0; i < points; ++i) {
+      ToolPathPoint p;
+      p.p_W = Vec3(u(rng), u(rng), u(rng));
+      p.axis_W = Vec3(u(rng), u(rng), u(rng)).normalized();
+      p.feed_m_per_s = std::abs(u(rng)) * 0.05;
+      p.kind = static_cast<MoveKind>(i % 4);
+      p.pass = i / 50;
+      out[k].points.push_back(p);
+    }
+  }
+  return out;
+}
+
+Scenario defaultScenario() {
+  return loadScenario(std::string(PROPS_SOURCE_DIR) + "/scenarios/default.yaml");
+}
+
+TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
+  const std::string path = freshPath("schema");
+  Database db(path);
+  EXPECT_EQ(db.schemaVersion(), 1);
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  for (const char* table : {"die",
+                            "die_face",
+                            "die_mesh",
+                            "robot",
+                            "robot_joint",
+                            "tool",
+                            "tool_tip",
+                            "cell_part",
+                            "part_polyhedron",
+                            "task",
+                            "layout",
+                            "tool_path",
+                            "tool_path_point",
+                            "tooling_sequence",
+                            "good_path",
+                            "good_path_point",
+                            "collision_mark",
+                            "run",
+                            "run_sample",
+                            "export"}) {
+    sqlite3_stmt* s = nullptr;
+    sqlite3_prepare_v2(raw, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = ?1",
+                       -1, &s, nullptr);
+    sqlite3_bind_text(s, 1, table, -1, SQLITE_STATIC);
+    ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+    EXPECT_EQ(sqlite3_column_int(s, 0), 1) << table;
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(raw);
+}
+
+TEST(Database, TaskRoundTripIsBitIdentical) {
+  const std::string path = freshPath("roundtrip");
+  const Scenario s = defaultScenario();
+  const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file);
+  const auto paths = randomPaths(5, 1000, 3);
+  std::int64_t task = 0, robot_id = 0;
+  {
+    Database db(path);
+    Database::Transaction t(db);
+    task = db.createTask(s, "20261213T000000Z");
+    robot_id = db.storeRobot(task, robot);
+    db.storeTool(task, s.cell.tool);
+    db.storeCell(task, s);
+    db.storeToolPaths(task, paths);
+    t.commit();
+  }
+  Database db(path, false);
+  const auto loaded = db.loadToolPaths(task);
+  ASSERT_EQ(loaded.size(), paths.size());
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    EXPECT_EQ(loaded[k].face_index, paths[k].face_index);
+    EXPECT_EQ(loaded[k].pattern, paths[k].pattern);
+    ASSERT_EQ(loaded[k].points.size(), paths[k].points.size());
+    for (std::size_t i = 0; i < paths[k].points.size(); ++i) {
+      const ToolPathPoint& a = paths[k].points[i];
+      const ToolPathPoint& b = loaded[k].points[i];
+      // Bit for bit: a REAL column is an IEEE double.
+      EXPECT_EQ(std::memcmp(a.p_W.data(), b.p_W.data(), sizeof(double) * 3), 0);
+      EXPECT_EQ(std::memcmp(a.axis_W.data(), b.axis_W.data(), sizeof(double) * 3), 0);
+      EXPECT_EQ(a.feed_m_per_s, b.feed_m_per_s);
+      EXPECT_EQ(a.kind, b.kind);
+      EXPECT_EQ(a.pass, b.pass);
+    }
+  }
+  const KinematicChain c = db.loadChain(robot_id);
+  ASSERT_EQ(c.dof(), robot.chain.dof());
+  for (int k = 0; k < c.dof(); ++k) {
+    EXPECT_EQ(c.joints[k].u_B, robot.chain.joints[k].u_B);
+    EXPECT_EQ(c.joints[k].b_B, robot.chain.joints[k].b_B);
+    EXPECT_EQ(c.joints[k].limits.lower, robot.chain.joints[k].limits.lower);
+  }
+  EXPECT_LT((c.X_BT0.matrix() - robot.chain.X_BT0.matrix()).norm(), 1e-15);
+  const TaskDetail d = db.taskDetail(task);
+  EXPECT_EQ(d.task.status, "running");
+  std::ostringstream csv;
+  db.exportCsv(task, "tool_path", csv);
+  EXPECT_EQ(csv.str().substr(0, csv.str().find('\n')), "id,task_id,seq,face_index,pattern");
+  EXPECT_THROW(db.exportCsv(task, "sqlite_master", csv), InputError);
+}
+
+TEST(Database, AStageThatFailsRollsBack) {
+  const std::string path = freshPath("rollback");
+  Database db(path);
+  std::int64_t task = 0;
+  {
+    Database::Transaction t(db);
+    task = db.createTask(defaultScenario(), "t0");
+    t.commit();
+  }
+  try {
+    Database::Transaction t(db);
+    db.storeToolPaths(task, randomPaths(2, 100, 1));
+    throw std::runtime_error("the stage fails");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_TRUE(db.loadToolPaths(task).empty());
+  EXPECT_EQ(db.tasks().size(), 1u);
+}
+
+TEST(Database, KilledInTheMiddleOfAStage) {
+  const std::string path = freshPath("killed");
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // A first task completes; the second dies while its tool paths are being written. The child
+    // never returns into the test framework.
+    try {
+      Database db(path);
+      {
+        Database::Transaction t(db);
+        const std::int64_t done = db.createTask(defaultScenario(), "t1");
+        db.storeToolPaths(done, randomPaths(2, 1000, 1));
+        db.finishTask(done, "complete", "t1", "");
+        t.commit();
+      }
+      std::int64_t task = 0;
+      {
+        Database::Transaction t(db);
+        task = db.createTask(defaultScenario(), "t2");
+        t.commit();
+      }
+      Database::Transaction t(db);
+      const char byte = 1;
+      if (write(ready[1], &byte, 1) != 1) _exit(2);
+      for (int i = 0; i < 1000; ++i) db.storeToolPaths(task, randomPaths(1, 20000, i));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "child: %s\n", e.what());
+      _exit(4);
+    }
+    _exit(3);  // not reached: the parent kills first
+  }
+  char byte = 0;
+  ASSERT_EQ(read(ready[0], &byte, 1), 1);
+  usleep(300000);  // well inside the stage
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGKILL);
+
+  Database db(path, false);
+  EXPECT_EQ(db.integrityCheck(), "ok");
+  EXPECT_EQ(db.foreignKeyViolations(), 0);
+  const auto tasks = db.tasks();
+  ASSERT_EQ(tasks.size(), 2u);
+  EXPECT_EQ(tasks[0].status, "complete");
+  EXPECT_EQ(db.loadToolPaths(tasks[0].id).size(), 2u);
+  EXPECT_EQ(tasks[1].status, "running");  // never marked complete
+  EXPECT_TRUE(db.loadToolPaths(tasks[1].id).empty());
+}
+
+TEST(Database, NotAnSqliteFileIsLeftAlone) {
+  const std::string path = freshPath("text");
+  std::ofstream(path) << "robot program, not a database\n";
+  try {
+    Database db(path);
+    FAIL() << "opened";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": not an SQLite database (expected the header 'SQLite format 3')");
+  }
+  EXPECT_EQ(readBytes(path), "robot program, not a database\n");
+}
+
+TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
+  const std::string path = freshPath("newer");
+  { Database db(path); }
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA journal_mode = DELETE; PRAGMA user_version = 7;", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  const std::string before = readBytes(path);
+  try {
+    Database db(path);
+    FAIL() << "opened";
+  } catch (const InputError& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        path +
+            ": database schema version 7 is newer than this program's (1); it was left untouched");
+  }
+  EXPECT_EQ(readBytes(path), before);
+}
+
+TEST(Database, UnwritablePathsAreClearErrors) {
+  EXPECT_THROW(Database("/no/such/folder/props.db"), InputError);
+  EXPECT_THROW(Database("/proc/props.db"), InputError);  // a folder nobody may create files in
+  EXPECT_THROW(Database(freshPath("absent"), false), InputError);
+}
+
+}  // namespace
+}  // namespace props

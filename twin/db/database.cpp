@@ -1,0 +1,471 @@
+#include "twin/db/database.h"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+
+#include <sqlite3.h>
+
+#include "twin/core/error.h"
+#include "twin/db/schema.h"
+
+namespace props {
+namespace fs = std::filesystem;
+
+// A prepared statement, finalized on destruction; binds by position (1-based).
+struct Database::Statement {
+  Statement(const Database& owner, const std::string& sql) : db(owner) {
+    if (sqlite3_prepare_v2(db.db_, sql.c_str(), static_cast<int>(sql.size()), &stmt, nullptr) !=
+        SQLITE_OK) {
+      db.fail("cannot prepare a statement");
+    }
+  }
+  ~Statement() { sqlite3_finalize(stmt); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, double v) { return check(sqlite3_bind_double(stmt, i, v)); }
+  Statement& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(stmt, i, v)); }
+  Statement& bind(int i, int v) { return check(sqlite3_bind_int(stmt, i, v)); }
+  Statement& bind(int i, const std::string& v) {
+    return check(
+        sqlite3_bind_text(stmt, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  Statement& bindBlob(int i, const void* data, std::size_t bytes) {
+    return check(sqlite3_bind_blob(stmt, i, data, static_cast<int>(bytes), SQLITE_TRANSIENT));
+  }
+  Statement& bindNull(int i) { return check(sqlite3_bind_null(stmt, i)); }
+  // Binds a pose as x, y, z, qw, qx, qy, qz at i .. i + 6.
+  Statement& bindPose(int i, const Iso3& X) {
+    const Quat q = canonicalQuaternion(X.linear());
+    bind(i, X.translation().x()).bind(i + 1, X.translation().y()).bind(i + 2, X.translation().z());
+    return bind(i + 3, q.w()).bind(i + 4, q.x()).bind(i + 5, q.y()).bind(i + 6, q.z());
+  }
+
+  // One step: true while there is a row to read.
+  bool step() {
+    const int rc = sqlite3_step(stmt);
+    if (rc == SQLITE_ROW) return true;
+    if (rc != SQLITE_DONE) db.fail("a statement failed");
+    return false;
+  }
+  // Executes and resets; the next row binds every parameter again.
+  void run() {
+    step();
+    sqlite3_reset(stmt);
+  }
+  void reset() {
+    sqlite3_reset(stmt);
+    sqlite3_clear_bindings(stmt);
+  }
+  double real(int c) const { return sqlite3_column_double(stmt, c); }
+  std::int64_t integer(int c) const { return sqlite3_column_int64(stmt, c); }
+  std::string text(int c) const {
+    const unsigned char* t = sqlite3_column_text(stmt, c);
+    return t ? reinterpret_cast<const char*>(t) : "";
+  }
+
+  Statement& check(int rc) {
+    if (rc != SQLITE_OK) db.fail("cannot bind a value");
+    return *this;
+  }
+
+  const Database& db;
+  sqlite3_stmt* stmt = nullptr;
+};
+
+void Database::fail(const std::string& what) const {
+  throw InputError(path_ + ": database error: " + what + ": " +
+                   (db_ ? sqlite3_errmsg(db_) : "not open"));
+}
+
+void Database::exec(const std::string& sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string m = message ? message : "unknown error";
+    sqlite3_free(message);
+    throw InputError(path_ + ": database error: " + m);
+  }
+}
+
+Database::Database(const std::string& path, bool create) : path_(path) {
+  std::error_code ec;
+  const bool exists = fs::exists(path, ec);
+  if (!exists && !create) throw InputError(path + ": no such database");
+  if (exists) {
+    // Read the header before SQLite touches anything: a file that is not a database is left
+    // exactly as it is.
+    std::ifstream in(path, std::ios::binary);
+    char header[16] = {};
+    in.read(header, 16);
+    const auto size = fs::file_size(path, ec);
+    if (size > 0 && (in.gcount() < 16 || std::memcmp(header, "SQLite format 3", 16) != 0)) {
+      throw InputError(path + ": not an SQLite database (expected the header 'SQLite format 3')");
+    }
+  } else {
+    const fs::path parent = fs::path(path).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent, ec)) {
+      throw InputError(path + ": cannot create the database: folder " + parent.string() +
+                       " does not exist");
+    }
+  }
+  const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
+  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+    const std::string m = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError(path + ": cannot open the database: " + m);
+  }
+  sqlite3_busy_timeout(db_, 5000);
+  try {
+    const int version = schemaVersion();
+    if (version > db::schemaVersion()) {
+      throw InputError(path + ": database schema version " + std::to_string(version) +
+                       " is newer than this program's (" + std::to_string(db::schemaVersion()) +
+                       "); it was left untouched");
+    }
+    exec("PRAGMA foreign_keys = ON");
+    exec("PRAGMA journal_mode = WAL");
+    exec("PRAGMA synchronous = NORMAL");
+    exec("PRAGMA cache_size = -65536");  // 64 MiB: a million tool-path points stay in memory
+    for (int v = version; v < db::schemaVersion(); ++v) {
+      Transaction t(*this);
+      exec(db::migrations()[v]);
+      exec("PRAGMA user_version = " + std::to_string(v + 1));
+      t.commit();
+    }
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+Database::~Database() {
+  sqlite3_close(db_);
+}
+
+Database::Transaction::Transaction(Database& db) : db_(db) {
+  db_.exec("BEGIN IMMEDIATE");
+}
+Database::Transaction::~Transaction() {
+  if (open_) sqlite3_exec(db_.db_, "ROLLBACK", nullptr, nullptr, nullptr);
+}
+void Database::Transaction::commit() {
+  db_.exec("COMMIT");
+  open_ = false;
+}
+
+int Database::schemaVersion() const {
+  Statement s(*this, "PRAGMA user_version");
+  return s.step() ? static_cast<int>(s.integer(0)) : 0;
+}
+
+std::int64_t Database::createTask(const Scenario& scenario, const std::string& started_utc) {
+  Statement s(*this,
+              "INSERT INTO task (scenario_name, scenario_file, status, started_utc) "
+              "VALUES (?1, ?2, 'running', ?3)");
+  s.bind(1, scenario.name).bind(2, scenario.file).bind(3, started_utc).run();
+  return sqlite3_last_insert_rowid(db_);
+}
+
+void Database::finishTask(std::int64_t task, const std::string& status,
+                          const std::string& finished_utc, const std::string& run_dir) {
+  Statement s(*this, "UPDATE task SET status = ?2, finished_utc = ?3, run_dir = ?4 WHERE id = ?1");
+  s.bind(1, task).bind(2, status).bind(3, finished_utc).bind(4, run_dir).run();
+}
+
+std::int64_t Database::storeRobot(std::int64_t task, const RobotModel& robot) {
+  const KinematicChain& c = robot.chain;
+  Statement r(*this,
+              "INSERT INTO robot (name, urdf_file, base_link, tip_link, dof, tip_x_m, tip_y_m, "
+              "tip_z_m, tip_qw, tip_qx, tip_qy, tip_qz) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
+              "?9, ?10, ?11, ?12)");
+  r.bind(1, robot.name).bind(2, robot.source_file).bind(3, c.base_link).bind(4, c.tip_link);
+  r.bind(5, c.dof()).bindPose(6, c.X_BT0).run();
+  const std::int64_t id = sqlite3_last_insert_rowid(db_);
+  Statement j(*this,
+              "INSERT INTO robot_joint (robot_id, k, name, type, ux, uy, uz, bx_m, by_m, bz_m, "
+              "bounded, lower_limit, upper_limit, velocity_limit, effort_limit) VALUES (?1, ?2, "
+              "?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)");
+  for (int k = 0; k < c.dof(); ++k) {
+    const ZrpJoint& z = c.joints[k];
+    j.bind(1, id).bind(2, k + 1).bind(3, z.name).bind(4, std::string(toString(z.type)));
+    j.bind(5, z.u_B.x()).bind(6, z.u_B.y()).bind(7, z.u_B.z());
+    j.bind(8, z.b_B.x()).bind(9, z.b_B.y()).bind(10, z.b_B.z()).bind(11, z.limits.bounded ? 1 : 0);
+    if (z.limits.bounded) {
+      j.bind(12, z.limits.lower).bind(13, z.limits.upper);
+    } else {
+      j.bindNull(12).bindNull(13);
+    }
+    j.bind(14, z.limits.velocity).bind(15, z.limits.effort).run();
+  }
+  Statement t(*this, "UPDATE task SET robot_id = ?2 WHERE id = ?1");
+  t.bind(1, task).bind(2, id).run();
+  return id;
+}
+
+std::int64_t Database::storeTool(std::int64_t task, const Tool& tool) {
+  const Compliance& k = tool.compliance;
+  Statement s(*this,
+              "INSERT INTO tool (name, mount_x_m, mount_y_m, mount_z_m, mount_qw, mount_qx, "
+              "mount_qy, mount_qz, tcp_x_m, tcp_y_m, tcp_z_m, tcp_qw, tcp_qx, tcp_qy, tcp_qz, "
+              "axis_x, axis_y, axis_z, stroke_m, stiffness_n_per_m, preload_n, damping_n_s_per_m) "
+              "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, "
+              "?18, ?19, ?20, ?21, ?22)");
+  s.bind(1, tool.name).bindPose(2, tool.X_FT).bindPose(9, tool.X_TC);
+  s.bind(16, k.axis_T.x()).bind(17, k.axis_T.y()).bind(18, k.axis_T.z()).bind(19, k.stroke_m);
+  s.bind(20, k.stiffness_n_per_m).bind(21, k.preload_n).bind(22, k.damping_n_s_per_m).run();
+  const std::int64_t id = sqlite3_last_insert_rowid(db_);
+  Statement tip(*this, "INSERT INTO tool_tip (tool_id, shape, radius_m) VALUES (?1, ?2, ?3)");
+  tip.bind(1, id).bind(2, std::string(toString(tool.tip_shape))).bind(3, tool.tip_radius_m).run();
+  Statement t(*this, "UPDATE task SET tool_id = ?2 WHERE id = ?1");
+  t.bind(1, task).bind(2, id).run();
+  return id;
+}
+
+std::int64_t Database::storeDie(std::int64_t task, const DieEntry& die) {
+  Statement s(*this, "INSERT INTO die (name, cad_file, unit) VALUES (?1, ?2, ?3)");
+  s.bind(1, die.name).bind(2, die.cad_file).bind(3, std::string(toString(die.unit))).run();
+  const std::int64_t id = sqlite3_last_insert_rowid(db_);
+  Statement t(*this, "UPDATE task SET die_id = ?2 WHERE id = ?1");
+  t.bind(1, task).bind(2, id).run();
+  return id;
+}
+
+void Database::storeCell(std::int64_t task, const Scenario& scenario) {
+  Statement layout(*this,
+                   "INSERT INTO layout (task_id, object, name, x_m, y_m, z_m, qw, qx, qy, qz) "
+                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  layout.bind(1, task).bind(2, std::string("robot")).bind(3, scenario.cell.robot.urdf_file);
+  layout.bindPose(4, scenario.cell.robot.X_WB).run();
+  if (!scenario.cell.die.cad_file.empty()) {
+    layout.bind(1, task).bind(2, std::string("die")).bind(3, scenario.cell.die.name);
+    layout.bindPose(4, scenario.cell.die.X_WD).run();
+  }
+  Statement part(*this, "INSERT INTO cell_part (task_id, name, kind) VALUES (?1, ?2, ?3)");
+  Statement poly(*this,
+                 "INSERT INTO part_polyhedron (part_id, piece, plane_count, planes, vertices_m) "
+                 "VALUES (?1, ?2, ?3, ?4, ?5)");
+  std::vector<double> planes, vertices;
+  for (const CellPart& p : scenario.cell.parts) {
+    const std::string kind = toString(p.kind);
+    part.bind(1, task).bind(2, p.name).bind(3, kind).run();
+    const std::int64_t part_id = sqlite3_last_insert_rowid(db_);
+    layout.bind(1, task).bind(2, kind).bind(3, p.name).bindPose(4, p.X_WP).run();
+    for (std::size_t i = 0; i < p.shape_P.pieces.size(); ++i) {
+      const ConvexPolyhedron& c = p.shape_P.pieces[i];
+      planes.clear();
+      vertices.clear();
+      for (const Plane& pl : c.planes())
+        planes.insert(planes.end(), {pl.n.x(), pl.n.y(), pl.n.z(), pl.d});
+      for (const Vec3& v : c.vertices()) vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
+      poly.bind(1, part_id)
+          .bind(2, static_cast<int>(i))
+          .bind(3, static_cast<int>(c.planes().size()));
+      poly.bindBlob(4, planes.data(), planes.size() * sizeof(double));
+      poly.bindBlob(5, vertices.data(), vertices.size() * sizeof(double)).run();
+    }
+  }
+}
+
+std::vector<std::int64_t> Database::storeToolPaths(std::int64_t task,
+                                                   const std::vector<ToolPath>& paths) {
+  Statement head(
+      *this, "INSERT INTO tool_path (task_id, seq, face_index, pattern) VALUES (?1, ?2, ?3, ?4)");
+  Statement point(*this,
+                  "INSERT INTO tool_path_point (tool_path_id, i, x_m, y_m, z_m, axis_x, axis_y, "
+                  "axis_z, feed_m_per_s, kind, pass) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+                  "?10, ?11)");
+  Statement order(
+      *this, "INSERT INTO tooling_sequence (task_id, position, tool_path_id) VALUES (?1, ?2, ?3)");
+  // Appends after the task's paths already stored.
+  Statement next(*this, "SELECT COALESCE(MAX(seq) + 1, 0) FROM tool_path WHERE task_id = ?1");
+  next.bind(1, task);
+  next.step();
+  const std::int64_t first = next.integer(0);
+  std::vector<std::int64_t> ids;
+  for (std::size_t s = 0; s < paths.size(); ++s) {
+    const ToolPath& path = paths[s];
+    const std::int64_t seq = first + static_cast<std::int64_t>(s);
+    head.bind(1, task).bind(2, seq);
+    if (path.face_index >= 0) {
+      head.bind(3, path.face_index);
+    } else {
+      head.bindNull(3);
+    }
+    head.bind(4, path.pattern).run();
+    const std::int64_t id = sqlite3_last_insert_rowid(db_);
+    ids.push_back(id);
+    for (std::size_t i = 0; i < path.points.size(); ++i) {
+      const ToolPathPoint& p = path.points[i];
+      point.bind(1, id).bind(2, static_cast<std::int64_t>(i));
+      point.bind(3, p.p_W.x()).bind(4, p.p_W.y()).bind(5, p.p_W.z());
+      point.bind(6, p.axis_W.x()).bind(7, p.axis_W.y()).bind(8, p.axis_W.z());
+      point.bind(9, p.feed_m_per_s).bind(10, static_cast<int>(p.kind)).bind(11, p.pass).run();
+    }
+    order.bind(1, task).bind(2, seq).bind(3, id).run();
+  }
+  return ids;
+}
+
+std::vector<ToolPath> Database::loadToolPaths(std::int64_t task) {
+  Statement head(*this,
+                 "SELECT tp.id, tp.face_index, tp.pattern FROM tooling_sequence ts JOIN tool_path "
+                 "tp ON tp.id = ts.tool_path_id WHERE ts.task_id = ?1 ORDER BY ts.position");
+  Statement point(*this,
+                  "SELECT x_m, y_m, z_m, axis_x, axis_y, axis_z, feed_m_per_s, kind, pass FROM "
+                  "tool_path_point WHERE tool_path_id = ?1 ORDER BY i");
+  std::vector<ToolPath> out;
+  head.bind(1, task);
+  while (head.step()) {
+    ToolPath path;
+    path.face_index =
+        sqlite3_column_type(head.stmt, 1) == SQLITE_NULL ? -1 : static_cast<int>(head.integer(1));
+    path.pattern = head.text(2);
+    point.bind(1, head.integer(0));
+    while (point.step()) {
+      ToolPathPoint p;
+      p.p_W = Vec3(point.real(0), point.real(1), point.real(2));
+      p.axis_W = Vec3(point.real(3), point.real(4), point.real(5));
+      p.feed_m_per_s = point.real(6);
+      p.kind = static_cast<MoveKind>(point.integer(7));
+      p.pass = static_cast<int>(point.integer(8));
+      path.points.push_back(p);
+    }
+    point.reset();
+    out.push_back(std::move(path));
+  }
+  return out;
+}
+
+KinematicChain Database::loadChain(std::int64_t robot_id) {
+  Statement r(*this,
+              "SELECT base_link, tip_link, tip_x_m, tip_y_m, tip_z_m, tip_qw, tip_qx, tip_qy, "
+              "tip_qz FROM robot WHERE id = ?1");
+  r.bind(1, robot_id);
+  if (!r.step()) throw InputError(path_ + ": no robot " + std::to_string(robot_id));
+  KinematicChain c;
+  c.base_link = r.text(0);
+  c.tip_link = r.text(1);
+  c.X_BT0 = Iso3::Identity();
+  c.X_BT0.translation() = Vec3(r.real(2), r.real(3), r.real(4));
+  c.X_BT0.linear() =
+      Quat(r.real(5), r.real(6), r.real(7), r.real(8)).normalized().toRotationMatrix();
+  Statement j(*this,
+              "SELECT name, type, ux, uy, uz, bx_m, by_m, bz_m, bounded, lower_limit, "
+              "upper_limit, velocity_limit, effort_limit FROM robot_joint WHERE robot_id = ?1 "
+              "ORDER BY k");
+  j.bind(1, robot_id);
+  while (j.step()) {
+    ZrpJoint z;
+    z.name = j.text(0);
+    z.type = j.text(1) == "prismatic" ? JointType::kPrismatic : JointType::kRevolute;
+    z.u_B = Vec3(j.real(2), j.real(3), j.real(4));
+    z.b_B = Vec3(j.real(5), j.real(6), j.real(7));
+    z.limits.bounded = j.integer(8) != 0;
+    if (z.limits.bounded) {
+      z.limits.lower = j.real(9);
+      z.limits.upper = j.real(10);
+    }
+    z.limits.velocity = j.real(11);
+    z.limits.effort = j.real(12);
+    c.joints.push_back(z);
+  }
+  return c;
+}
+
+std::vector<TaskRow> Database::tasks() {
+  Statement s(*this,
+              "SELECT id, scenario_name, scenario_file, status, started_utc, "
+              "COALESCE(finished_utc, ''), COALESCE(run_dir, ''), COALESCE(robot_id, 0), "
+              "COALESCE(die_id, 0), COALESCE(tool_id, 0) FROM task ORDER BY id");
+  std::vector<TaskRow> out;
+  while (s.step()) {
+    out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6),
+                   s.integer(7), s.integer(8), s.integer(9)});
+  }
+  return out;
+}
+
+TaskDetail Database::taskDetail(std::int64_t task) {
+  TaskDetail d;
+  bool found = false;
+  for (const TaskRow& t : tasks()) {
+    if (t.id == task) {
+      d.task = t;
+      found = true;
+    }
+  }
+  if (!found) throw InputError(path_ + ": no task " + std::to_string(task));
+  for (const auto& table : db::exportableTables()) {
+    Statement s(*this,
+                std::string("SELECT COUNT(*) FROM ") + table.name + " WHERE " + table.task_filter);
+    s.bind(1, task);
+    s.step();
+    d.row_counts.emplace_back(table.name, s.integer(0));
+  }
+  return d;
+}
+
+void Database::exportCsv(std::int64_t task, const std::string& table, std::ostream& out) {
+  const db::ExportableTable* found = nullptr;
+  std::string names;
+  for (const auto& t : db::exportableTables()) {
+    if (table == t.name) found = &t;
+    names += (names.empty() ? "" : ", ") + std::string(t.name);
+  }
+  if (!found) throw InputError("table '" + table + "': expected one of " + names);
+  taskDetail(task);  // throws for an unknown task
+  Statement s(*this, std::string("SELECT * FROM ") + found->name + " WHERE " + found->task_filter);
+  s.bind(1, task);
+  const int n = sqlite3_column_count(s.stmt);
+  for (int c = 0; c < n; ++c) out << (c ? "," : "") << sqlite3_column_name(s.stmt, c);
+  out << "\n";
+  char buf[40];
+  while (s.step()) {
+    for (int c = 0; c < n; ++c) {
+      if (c) out << ",";
+      switch (sqlite3_column_type(s.stmt, c)) {
+        case SQLITE_NULL:
+          break;
+        case SQLITE_INTEGER:
+          out << s.integer(c);
+          break;
+        case SQLITE_FLOAT:
+          std::snprintf(buf, sizeof buf, "%.17g", s.real(c));
+          out << buf;
+          break;
+        case SQLITE_BLOB:
+          out << "<blob " << sqlite3_column_bytes(s.stmt, c) << " bytes>";
+          break;
+        default: {
+          std::string t = s.text(c);
+          if (t.find_first_of(",\"\n") != std::string::npos) {
+            std::string q = "\"";
+            for (char ch : t) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+            t = q + "\"";
+          }
+          out << t;
+        }
+      }
+    }
+    out << "\n";
+  }
+}
+
+std::string Database::integrityCheck() {
+  Statement s(*this, "PRAGMA integrity_check");
+  return s.step() ? s.text(0) : "";
+}
+
+std::int64_t Database::foreignKeyViolations() {
+  Statement s(*this, "PRAGMA foreign_key_check");
+  std::int64_t n = 0;
+  while (s.step()) ++n;
+  return n;
+}
+
+}  // namespace props

@@ -1,0 +1,94 @@
+#pragma once
+// The repository: typed store and load of each aggregate in the SQLite database. No SQL lives
+// anywhere else; every statement is prepared and bound. Each pipeline stage writes inside one
+// Transaction: a stage that fails (or a process that dies) leaves the database as it was.
+
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "twin/core/robot.h"
+#include "twin/core/scenario.h"
+#include "twin/core/tool_path.h"
+
+struct sqlite3;
+
+namespace props {
+
+struct TaskRow {
+  std::int64_t id = 0;
+  std::string scenario_name, scenario_file, status, started_utc, finished_utc, run_dir;
+  std::int64_t robot_id = 0, die_id = 0, tool_id = 0;  // 0: none
+};
+
+// How many rows of each table belong to a task.
+struct TaskDetail {
+  TaskRow task;
+  std::vector<std::pair<std::string, std::int64_t>> row_counts;
+};
+
+class Database {
+ public:
+  // Opens (creating when `create` and the file is missing) and migrates to the current schema.
+  // Throws InputError naming the file for a file that is not an SQLite database, one of a newer
+  // schema than this program knows (left untouched), or a path that cannot be written.
+  explicit Database(const std::string& path, bool create = true);
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  // A transaction: committed by commit(), rolled back by the destructor otherwise.
+  class Transaction {
+   public:
+    explicit Transaction(Database& db);
+    ~Transaction();
+    void commit();
+    Transaction(const Transaction&) = delete;
+    Transaction& operator=(const Transaction&) = delete;
+
+   private:
+    Database& db_;
+    bool open_ = true;
+  };
+
+  int schemaVersion() const;
+  const std::string& path() const { return path_; }
+
+  // --- Stores (call inside a Transaction) ---
+  std::int64_t createTask(const Scenario& scenario, const std::string& started_utc);
+  void finishTask(std::int64_t task, const std::string& status, const std::string& finished_utc,
+                  const std::string& run_dir);
+  std::int64_t storeRobot(std::int64_t task, const RobotModel& robot);
+  std::int64_t storeTool(std::int64_t task, const Tool& tool);
+  std::int64_t storeDie(std::int64_t task, const DieEntry& die);
+  void storeCell(std::int64_t task, const Scenario& scenario);  // parts, polyhedra, layout
+  // Tool paths in order, after those the task already has; their order is also stored as the
+  // tooling sequence.
+  std::vector<std::int64_t> storeToolPaths(std::int64_t task, const std::vector<ToolPath>& paths);
+
+  // --- Loads ---
+  std::vector<TaskRow> tasks();
+  TaskDetail taskDetail(std::int64_t task);
+  KinematicChain loadChain(std::int64_t robot_id);
+  std::vector<ToolPath> loadToolPaths(std::int64_t task);  // in tooling-sequence order
+  // A table's rows that belong to the task, as CSV with a header. Throws InputError for a table
+  // that is not one of the task's tables.
+  void exportCsv(std::int64_t task, const std::string& table, std::ostream& out);
+
+  // PRAGMA integrity_check and foreign_key_check, for tests and `props db`.
+  std::string integrityCheck();
+  std::int64_t foreignKeyViolations();
+
+ private:
+  friend class Transaction;
+  struct Statement;
+  void exec(const std::string& sql);
+  [[noreturn]] void fail(const std::string& what) const;
+
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+}  // namespace props

@@ -1,0 +1,234 @@
+#include "twin/db/schema.h"
+
+namespace props::db {
+
+const std::vector<std::string>& migrations() {
+  static const std::vector<std::string> m = {
+      // Version 1.
+      R"sql(
+-- Dies.
+CREATE TABLE die (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  cad_file TEXT NOT NULL,
+  unit TEXT NOT NULL CHECK (unit IN ('m', 'mm', 'in'))
+);
+CREATE TABLE die_face (
+  id INTEGER PRIMARY KEY,
+  die_id INTEGER NOT NULL REFERENCES die(id) ON DELETE CASCADE,
+  face_index INTEGER NOT NULL CHECK (face_index >= 0),
+  surface_type TEXT NOT NULL,
+  u_degree INTEGER CHECK (u_degree >= 0),
+  v_degree INTEGER CHECK (v_degree >= 0),
+  trimmed INTEGER NOT NULL CHECK (trimmed IN (0, 1)),
+  area_m2 REAL CHECK (area_m2 >= 0),
+  UNIQUE (die_id, face_index)
+);
+CREATE TABLE die_mesh (
+  id INTEGER PRIMARY KEY,
+  die_id INTEGER NOT NULL REFERENCES die(id) ON DELETE CASCADE,
+  face_index INTEGER NOT NULL CHECK (face_index >= 0),
+  chordal_tolerance_m REAL NOT NULL CHECK (chordal_tolerance_m > 0),
+  max_deviation_m REAL CHECK (max_deviation_m >= 0),
+  vertices_m BLOB NOT NULL,
+  triangles BLOB NOT NULL
+);
+
+-- Devices and parts of the cell.
+CREATE TABLE robot (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  urdf_file TEXT NOT NULL,
+  base_link TEXT NOT NULL,
+  tip_link TEXT NOT NULL,
+  dof INTEGER NOT NULL CHECK (dof >= 0),
+  tip_x_m REAL NOT NULL, tip_y_m REAL NOT NULL, tip_z_m REAL NOT NULL,
+  tip_qw REAL NOT NULL, tip_qx REAL NOT NULL, tip_qy REAL NOT NULL, tip_qz REAL NOT NULL
+);
+CREATE TABLE robot_joint (
+  robot_id INTEGER NOT NULL REFERENCES robot(id) ON DELETE CASCADE,
+  k INTEGER NOT NULL CHECK (k >= 1),
+  name TEXT NOT NULL,
+  type TEXT NOT NULL CHECK (type IN ('revolute', 'prismatic')),
+  ux REAL NOT NULL, uy REAL NOT NULL, uz REAL NOT NULL,
+  bx_m REAL NOT NULL, by_m REAL NOT NULL, bz_m REAL NOT NULL,
+  bounded INTEGER NOT NULL CHECK (bounded IN (0, 1)),
+  lower_limit REAL, upper_limit REAL,
+  velocity_limit REAL NOT NULL CHECK (velocity_limit >= 0),
+  effort_limit REAL NOT NULL CHECK (effort_limit >= 0),
+  CHECK (bounded = 0 OR lower_limit <= upper_limit),
+  PRIMARY KEY (robot_id, k)
+) WITHOUT ROWID;
+CREATE TABLE tool (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  mount_x_m REAL NOT NULL, mount_y_m REAL NOT NULL, mount_z_m REAL NOT NULL,
+  mount_qw REAL NOT NULL, mount_qx REAL NOT NULL, mount_qy REAL NOT NULL, mount_qz REAL NOT NULL,
+  tcp_x_m REAL NOT NULL, tcp_y_m REAL NOT NULL, tcp_z_m REAL NOT NULL,
+  tcp_qw REAL NOT NULL, tcp_qx REAL NOT NULL, tcp_qy REAL NOT NULL, tcp_qz REAL NOT NULL,
+  axis_x REAL NOT NULL, axis_y REAL NOT NULL, axis_z REAL NOT NULL,
+  stroke_m REAL NOT NULL CHECK (stroke_m > 0),
+  stiffness_n_per_m REAL NOT NULL CHECK (stiffness_n_per_m > 0),
+  preload_n REAL NOT NULL CHECK (preload_n >= 0),
+  damping_n_s_per_m REAL NOT NULL CHECK (damping_n_s_per_m >= 0)
+);
+CREATE TABLE tool_tip (
+  id INTEGER PRIMARY KEY,
+  tool_id INTEGER NOT NULL REFERENCES tool(id) ON DELETE CASCADE,
+  shape TEXT NOT NULL CHECK (shape IN ('sphere', 'disc')),
+  radius_m REAL NOT NULL CHECK (radius_m > 0)
+);
+
+-- Simulation data, tied together by a task.
+CREATE TABLE task (
+  id INTEGER PRIMARY KEY,
+  scenario_name TEXT NOT NULL,
+  scenario_file TEXT NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('running', 'complete', 'failed')),
+  started_utc TEXT NOT NULL,
+  finished_utc TEXT,
+  run_dir TEXT,
+  robot_id INTEGER REFERENCES robot(id) ON DELETE RESTRICT,
+  die_id INTEGER REFERENCES die(id) ON DELETE RESTRICT,
+  tool_id INTEGER REFERENCES tool(id) ON DELETE RESTRICT
+);
+CREATE TABLE cell_part (
+  id INTEGER PRIMARY KEY,
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  name TEXT NOT NULL,
+  kind TEXT NOT NULL CHECK (kind IN ('table', 'tool_stand', 'fixture')),
+  UNIQUE (task_id, name)
+);
+CREATE TABLE part_polyhedron (
+  id INTEGER PRIMARY KEY,
+  part_id INTEGER NOT NULL REFERENCES cell_part(id) ON DELETE CASCADE,
+  piece INTEGER NOT NULL CHECK (piece >= 0),
+  plane_count INTEGER NOT NULL CHECK (plane_count >= 4),
+  planes BLOB NOT NULL,     -- plane_count x (nx, ny, nz, d_m), float64, part frame
+  vertices_m BLOB NOT NULL  -- (x, y, z) float64, part frame
+);
+CREATE TABLE layout (
+  id INTEGER PRIMARY KEY,
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  object TEXT NOT NULL CHECK (object IN ('robot', 'die', 'table', 'tool_stand', 'fixture')),
+  name TEXT NOT NULL,
+  x_m REAL NOT NULL, y_m REAL NOT NULL, z_m REAL NOT NULL,
+  qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL
+);
+CREATE TABLE tool_path (
+  id INTEGER PRIMARY KEY,
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL CHECK (seq >= 0),
+  face_index INTEGER,
+  pattern TEXT NOT NULL,
+  UNIQUE (task_id, seq)
+);
+CREATE TABLE tool_path_point (
+  tool_path_id INTEGER NOT NULL REFERENCES tool_path(id) ON DELETE CASCADE,
+  i INTEGER NOT NULL CHECK (i >= 0),
+  x_m REAL NOT NULL, y_m REAL NOT NULL, z_m REAL NOT NULL,
+  axis_x REAL NOT NULL, axis_y REAL NOT NULL, axis_z REAL NOT NULL,
+  feed_m_per_s REAL NOT NULL CHECK (feed_m_per_s >= 0),
+  kind INTEGER NOT NULL CHECK (kind BETWEEN 0 AND 3),  -- approach, polish, link, retract
+  pass INTEGER NOT NULL,
+  PRIMARY KEY (tool_path_id, i)
+) WITHOUT ROWID;
+CREATE TABLE tooling_sequence (
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  position INTEGER NOT NULL CHECK (position >= 0),
+  tool_path_id INTEGER NOT NULL REFERENCES tool_path(id) ON DELETE CASCADE,
+  PRIMARY KEY (task_id, position)
+) WITHOUT ROWID;
+CREATE TABLE good_path (
+  id INTEGER PRIMARY KEY,
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  tool_path_id INTEGER REFERENCES tool_path(id) ON DELETE CASCADE,
+  exportable INTEGER NOT NULL DEFAULT 0 CHECK (exportable IN (0, 1))
+);
+CREATE TABLE good_path_point (
+  good_path_id INTEGER NOT NULL REFERENCES good_path(id) ON DELETE CASCADE,
+  i INTEGER NOT NULL CHECK (i >= 0),
+  x_m REAL NOT NULL, y_m REAL NOT NULL, z_m REAL NOT NULL,
+  axis_x REAL NOT NULL, axis_y REAL NOT NULL, axis_z REAL NOT NULL,
+  feed_m_per_s REAL NOT NULL CHECK (feed_m_per_s >= 0),
+  kind INTEGER NOT NULL CHECK (kind BETWEEN 0 AND 3),
+  joints_rad BLOB,
+  PRIMARY KEY (good_path_id, i)
+) WITHOUT ROWID;
+CREATE TABLE collision_mark (
+  id INTEGER PRIMARY KEY,
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  face_index INTEGER NOT NULL CHECK (face_index >= 0),
+  u REAL NOT NULL, v REAL NOT NULL,
+  x_m REAL NOT NULL, y_m REAL NOT NULL, z_m REAL NOT NULL,
+  collides INTEGER NOT NULL CHECK (collides IN (0, 1))
+);
+CREATE TABLE run (
+  id INTEGER PRIMARY KEY,
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  substep_s REAL NOT NULL CHECK (substep_s > 0),
+  force_target_n REAL NOT NULL CHECK (force_target_n > 0),
+  force_tolerance_n REAL NOT NULL CHECK (force_tolerance_n > 0),
+  passed INTEGER CHECK (passed IN (0, 1)),
+  metrics_json TEXT
+);
+CREATE TABLE run_sample (
+  run_id INTEGER NOT NULL REFERENCES run(id) ON DELETE CASCADE,
+  i INTEGER NOT NULL CHECK (i >= 0),
+  t_s REAL NOT NULL CHECK (t_s >= 0),
+  path_index INTEGER,
+  force_n REAL, lateral_force_n REAL, compression_m REAL,
+  contacts INTEGER CHECK (contacts >= 0),
+  PRIMARY KEY (run_id, i)
+) WITHOUT ROWID;
+CREATE TABLE export (
+  id INTEGER PRIMARY KEY,
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  language TEXT NOT NULL,
+  file TEXT NOT NULL,
+  created_utc TEXT NOT NULL
+);
+
+CREATE INDEX task_status ON task(status);
+CREATE INDEX die_face_die ON die_face(die_id);
+CREATE INDEX die_mesh_die ON die_mesh(die_id);
+CREATE INDEX tool_tip_tool ON tool_tip(tool_id);
+CREATE INDEX cell_part_task ON cell_part(task_id);
+CREATE INDEX part_polyhedron_part ON part_polyhedron(part_id);
+CREATE INDEX layout_task ON layout(task_id);
+CREATE INDEX tool_path_task ON tool_path(task_id);
+CREATE INDEX tooling_sequence_path ON tooling_sequence(tool_path_id);
+CREATE INDEX good_path_task ON good_path(task_id);
+CREATE INDEX collision_mark_task ON collision_mark(task_id);
+CREATE INDEX run_task ON run(task_id);
+CREATE INDEX export_task ON export(task_id);
+)sql",
+  };
+  return m;
+}
+
+const std::vector<ExportableTable>& exportableTables() {
+  static const std::vector<ExportableTable> t = {
+      {"task", "id = ?1"},
+      {"robot", "id = (SELECT robot_id FROM task WHERE id = ?1)"},
+      {"robot_joint", "robot_id = (SELECT robot_id FROM task WHERE id = ?1)"},
+      {"tool", "id = (SELECT tool_id FROM task WHERE id = ?1)"},
+      {"tool_tip", "tool_id = (SELECT tool_id FROM task WHERE id = ?1)"},
+      {"die", "id = (SELECT die_id FROM task WHERE id = ?1)"},
+      {"die_face", "die_id = (SELECT die_id FROM task WHERE id = ?1)"},
+      {"cell_part", "task_id = ?1"},
+      {"layout", "task_id = ?1"},
+      {"tool_path", "task_id = ?1"},
+      {"tool_path_point", "tool_path_id IN (SELECT id FROM tool_path WHERE task_id = ?1)"},
+      {"tooling_sequence", "task_id = ?1"},
+      {"good_path", "task_id = ?1"},
+      {"good_path_point", "good_path_id IN (SELECT id FROM good_path WHERE task_id = ?1)"},
+      {"collision_mark", "task_id = ?1"},
+      {"run", "task_id = ?1"},
+      {"run_sample", "run_id IN (SELECT id FROM run WHERE task_id = ?1)"},
+      {"export", "task_id = ?1"},
+  };
+  return t;
+}
+
+}  // namespace props::db
