@@ -141,6 +141,30 @@ TEST(Database, TaskRoundTripIsBitIdentical) {
     EXPECT_EQ(c.joints[k].limits.lower, robot.chain.joints[k].limits.lower);
   }
   EXPECT_LT((c.X_BT0.matrix() - robot.chain.X_BT0.matrix()).norm(), 1e-15);
+  const Tool tool = db.loadTool(db.taskDetail(task).task.tool_id);
+  EXPECT_EQ(tool.name, s.cell.tool.name);
+  EXPECT_EQ(tool.tip_radius_m, s.cell.tool.tip_radius_m);
+  EXPECT_EQ(tool.compliance.stiffness_n_per_m, s.cell.tool.compliance.stiffness_n_per_m);
+  EXPECT_LT((tool.X_TC.matrix() - s.cell.tool.X_TC.matrix()).norm(), 1e-15);
+  const auto parts = db.loadCellParts(task);
+  ASSERT_EQ(parts.size(), s.cell.parts.size());
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    EXPECT_EQ(parts[i].name, s.cell.parts[i].name);
+    EXPECT_EQ(parts[i].kind, s.cell.parts[i].kind);
+    EXPECT_LT((parts[i].X_WP.matrix() - s.cell.parts[i].X_WP.matrix()).norm(), 1e-15);
+    ASSERT_EQ(parts[i].shape_P.pieces.size(), s.cell.parts[i].shape_P.pieces.size());
+    for (std::size_t k = 0; k < parts[i].shape_P.pieces.size(); ++k) {
+      const auto& a = parts[i].shape_P.pieces[k];
+      const auto& b = s.cell.parts[i].shape_P.pieces[k];
+      ASSERT_EQ(a.planes().size(), b.planes().size());
+      for (std::size_t j = 0; j < a.planes().size(); ++j) {
+        EXPECT_EQ(a.planes()[j].n, b.planes()[j].n);
+        EXPECT_EQ(a.planes()[j].d, b.planes()[j].d);
+      }
+      EXPECT_EQ(a.vertices(), b.vertices());
+      EXPECT_NEAR(a.volume(), b.volume(), 1e-12);
+    }
+  }
   const TaskDetail d = db.taskDetail(task);
   EXPECT_EQ(d.task.status, "running");
   std::ostringstream csv;

@@ -105,6 +105,37 @@ ConvexPolyhedron ConvexPolyhedron::fromFaces(std::vector<Vec3> vertices,
   return out;
 }
 
+ConvexPolyhedron ConvexPolyhedron::fromPlanesAndVertices(std::vector<Plane> planes,
+                                                         std::vector<Vec3> vertices) {
+  double scale = 0.0;
+  for (const Vec3& v : vertices) scale = std::max(scale, v.cwiseAbs().maxCoeff());
+  const double tol = 1e-7 * std::max(scale, 1e-3);
+  std::vector<std::vector<int>> faces;
+  for (const Plane& p : planes) {
+    std::vector<int> face;
+    Vec3 c = Vec3::Zero();
+    for (int i = 0; i < static_cast<int>(vertices.size()); ++i) {
+      if (std::abs(p.n.dot(vertices[i]) - p.d) <= tol) {
+        face.push_back(i);
+        c += vertices[i];
+      }
+    }
+    if (face.size() < 3) continue;
+    c /= static_cast<double>(face.size());
+    // Order the face's vertices by angle about its normal.
+    const Vec3 e1 = (vertices[face[0]] - c).normalized();
+    const Vec3 e2 = p.n.cross(e1);
+    std::sort(face.begin(), face.end(), [&](int a, int b) {
+      const Vec3 da = vertices[a] - c, db = vertices[b] - c;
+      return std::atan2(da.dot(e2), da.dot(e1)) < std::atan2(db.dot(e2), db.dot(e1));
+    });
+    faces.push_back(face);
+  }
+  ConvexPolyhedron out = fromFaces(std::move(vertices), faces, PlaneFit::kSupporting);
+  out.planes_ = std::move(planes);
+  return out;
+}
+
 bool ConvexPolyhedron::contains(const Vec3& p, double margin) const {
   for (const Plane& plane : planes_) {
     if (plane.n.dot(p) > plane.d + margin) return false;

@@ -34,6 +34,11 @@ class ConvexPolyhedron {
                                     PlaneFit fit = PlaneFit::kExact,
                                     const std::vector<Vec3>* normal_vertices = nullptr);
 
+  // From stored planes and vertices (a round trip): the planes are kept exactly; the faces,
+  // volume and centroid are rebuilt from the vertices lying on each plane.
+  static ConvexPolyhedron fromPlanesAndVertices(std::vector<Plane> planes,
+                                                std::vector<Vec3> vertices);
+
   const std::vector<Vec3>& vertices() const { return vertices_; }
   const std::vector<Plane>& planes() const { return planes_; }
   const Vec3& centroid() const { return centroid_; }

@@ -119,6 +119,11 @@ Database::Database(const std::string& path, bool create) : path_(path) {
     throw InputError(path + ": cannot open the database: " + m);
   }
   sqlite3_busy_timeout(db_, 5000);
+  if (sqlite3_db_readonly(db_, "main") == 1) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError(path + ": the database is read-only (no permission to write it)");
+  }
   try {
     const int version = schemaVersion();
     if (version > db::schemaVersion()) {
@@ -375,6 +380,104 @@ KinematicChain Database::loadChain(std::int64_t robot_id) {
     c.joints.push_back(z);
   }
   return c;
+}
+
+namespace {
+
+Iso3 poseFrom(const Database::Statement& s, int c) {
+  Iso3 X = Iso3::Identity();
+  X.translation() = Vec3(s.real(c), s.real(c + 1), s.real(c + 2));
+  X.linear() = Quat(s.real(c + 3), s.real(c + 4), s.real(c + 5), s.real(c + 6))
+                   .normalized()
+                   .toRotationMatrix();
+  return X;
+}
+
+}  // namespace
+
+Tool Database::loadTool(std::int64_t tool_id) {
+  Statement s(
+      *this,
+      "SELECT name, mount_x_m, mount_y_m, mount_z_m, mount_qw, mount_qx, mount_qy, "
+      "mount_qz, tcp_x_m, tcp_y_m, tcp_z_m, tcp_qw, tcp_qx, tcp_qy, tcp_qz, axis_x, axis_y, "
+      "axis_z, stroke_m, stiffness_n_per_m, preload_n, damping_n_s_per_m FROM tool WHERE id = ?1");
+  s.bind(1, tool_id);
+  if (!s.step()) throw InputError(path_ + ": no tool " + std::to_string(tool_id));
+  Tool t;
+  t.name = s.text(0);
+  t.X_FT = poseFrom(s, 1);
+  t.X_TC = poseFrom(s, 8);
+  t.compliance.axis_T = Vec3(s.real(15), s.real(16), s.real(17));
+  t.compliance.stroke_m = s.real(18);
+  t.compliance.stiffness_n_per_m = s.real(19);
+  t.compliance.preload_n = s.real(20);
+  t.compliance.damping_n_s_per_m = s.real(21);
+  Statement tip(*this,
+                "SELECT shape, radius_m FROM tool_tip WHERE tool_id = ?1 ORDER BY id LIMIT 1");
+  tip.bind(1, tool_id);
+  if (tip.step()) {
+    t.tip_shape = tip.text(0) == "disc" ? TipShape::kDisc : TipShape::kSphere;
+    t.tip_radius_m = tip.real(1);
+  }
+  return t;
+}
+
+DieEntry Database::loadDie(std::int64_t die_id) {
+  Statement s(*this, "SELECT name, cad_file, unit FROM die WHERE id = ?1");
+  s.bind(1, die_id);
+  if (!s.step()) throw InputError(path_ + ": no die " + std::to_string(die_id));
+  DieEntry d;
+  d.name = s.text(0);
+  d.cad_file = s.text(1);
+  const std::string unit = s.text(2);
+  d.unit = unit == "m"    ? LengthUnit::kMetre
+           : unit == "in" ? LengthUnit::kInch
+                          : LengthUnit::kMillimetre;
+  Statement pose(*this,
+                 "SELECT l.x_m, l.y_m, l.z_m, l.qw, l.qx, l.qy, l.qz FROM layout l JOIN task t ON "
+                 "t.id = l.task_id WHERE t.die_id = ?1 AND l.object = 'die' LIMIT 1");
+  pose.bind(1, die_id);
+  if (pose.step()) d.X_WD = poseFrom(pose, 0);
+  return d;
+}
+
+std::vector<CellPart> Database::loadCellParts(std::int64_t task) {
+  Statement part(*this,
+                 "SELECT p.id, p.name, p.kind, l.x_m, l.y_m, l.z_m, l.qw, l.qx, l.qy, l.qz FROM "
+                 "cell_part p JOIN layout l ON l.task_id = p.task_id AND l.name = p.name AND "
+                 "l.object = p.kind WHERE p.task_id = ?1 ORDER BY p.id");
+  Statement poly(
+      *this, "SELECT planes, vertices_m FROM part_polyhedron WHERE part_id = ?1 ORDER BY piece");
+  std::vector<CellPart> out;
+  part.bind(1, task);
+  while (part.step()) {
+    CellPart p;
+    p.name = part.text(1);
+    const std::string kind = part.text(2);
+    p.kind = kind == "tool_stand" ? PartKind::kToolStand
+             : kind == "fixture"  ? PartKind::kFixture
+                                  : PartKind::kTable;
+    p.X_WP = poseFrom(part, 3);
+    poly.bind(1, part.integer(0));
+    while (poly.step()) {
+      // Vertices and planes are stored; the faces are the hull of the vertices, so the solid is
+      // rebuilt as the intersection of its stored planes around its stored vertices.
+      const auto* v = static_cast<const double*>(sqlite3_column_blob(poly.stmt, 1));
+      const int nv = sqlite3_column_bytes(poly.stmt, 1) / static_cast<int>(3 * sizeof(double));
+      std::vector<Vec3> vertices;
+      for (int i = 0; i < nv; ++i) vertices.emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+      const auto* pl = static_cast<const double*>(sqlite3_column_blob(poly.stmt, 0));
+      const int np = sqlite3_column_bytes(poly.stmt, 0) / static_cast<int>(4 * sizeof(double));
+      std::vector<Plane> planes;
+      for (int i = 0; i < np; ++i)
+        planes.push_back({Vec3(pl[4 * i], pl[4 * i + 1], pl[4 * i + 2]), pl[4 * i + 3]});
+      p.shape_P.pieces.push_back(
+          ConvexPolyhedron::fromPlanesAndVertices(std::move(planes), std::move(vertices)));
+    }
+    poly.reset();
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 std::vector<TaskRow> Database::tasks() {

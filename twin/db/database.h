@@ -72,6 +72,9 @@ class Database {
   std::vector<TaskRow> tasks();
   TaskDetail taskDetail(std::int64_t task);
   KinematicChain loadChain(std::int64_t robot_id);
+  Tool loadTool(std::int64_t tool_id);  // without the body geometry (it is not stored yet)
+  DieEntry loadDie(std::int64_t die_id);
+  std::vector<CellPart> loadCellParts(std::int64_t task);
   std::vector<ToolPath> loadToolPaths(std::int64_t task);  // in tooling-sequence order
   // A table's rows that belong to the task, as CSV with a header. Throws InputError for a table
   // that is not one of the task's tables.
@@ -81,9 +84,10 @@ class Database {
   std::string integrityCheck();
   std::int64_t foreignKeyViolations();
 
+  struct Statement;  // a prepared statement (database.cpp)
+
  private:
   friend class Transaction;
-  struct Statement;
   void exec(const std::string& sql);
   [[noreturn]] void fail(const std::string& what) const;
 
