@@ -132,6 +132,7 @@ Database::Database(const std::string& path, bool create) : path_(path) {
                        "); it was left untouched");
     }
     exec("PRAGMA foreign_keys = ON");
+    if (version == 0) exec("PRAGMA page_size = 16384");  // a new file: larger pages, fewer splits
     exec("PRAGMA journal_mode = WAL");
     exec("PRAGMA synchronous = NORMAL");
     exec("PRAGMA cache_size = -65536");  // 64 MiB: a million tool-path points stay in memory
