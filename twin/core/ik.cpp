@@ -289,6 +289,23 @@ bool IkSolver::nearPosition(const Iso3& X_BT, const Eigen::VectorXd& seed,
   return true;
 }
 
+bool IkSolver::continuation(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance,
+                            int& iterations) {
+  // Track the target along the straight path (position lerp, rotation slerp) from the pose q
+  // already has: each step is small, so Newton stays in its basin, and within the limits.
+  constexpr int kSteps = 8;
+  const Iso3 X_0 = forwardKinematics(chain_, q);
+  const Quat r0(X_0.linear()), r1(X_BT.linear());
+  for (int s = 1; s < kSteps; ++s) {
+    const double t = static_cast<double>(s) / kSteps;
+    Iso3 X = Iso3::Identity();
+    X.linear() = r0.slerp(t, r1).toRotationMatrix();
+    X.translation() = (1.0 - t) * X_0.translation() + t * X_BT.translation();
+    newton(X, q, 1e-4, 4, iterations, 1e-9, 0.3, true);
+  }
+  return newton(X_BT, q, tolerance, 20, iterations, 1e-12, 0.3, true);
+}
+
 bool IkSolver::attempt(const Iso3& X_BT, Eigen::VectorXd& q, const IkOptions& options,
                        int& iterations, bool tracking) {
   // Tracking a path: damping floor and a small trust region keep the solution nearest the
@@ -406,9 +423,9 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
       if (r.ok) return r;
     }
   }
-  // 2. The seed itself, then deterministic restarts within the limits, Newton alone from each
-  // (cheap when it fails); 3. the full method (deviation sweeps) from the branches, then from
-  // the restarts.
+  // 2. The seed itself, then deterministic restarts within the limits, each carried to the
+  // target by continuation (cheap when it fails); 3. the full method (deviation sweeps) from the
+  // branches, then from the restarts.
   SplitMix rng{0x5eedull};
   std::vector<Eigen::VectorXd> restarts;
   const double tol = std::max(1e-13, 1e-3 * options.tolerance);
@@ -421,8 +438,15 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
       q[k] = lo + (hi - lo) * rng.uniform();
     }
     if (r < 0) q = seed;
-    newton(X_BT, q, tol, options.max_newton_iterations, iterations, 1e-12, 1.0);
+    const Eigen::VectorXd start = q;
+    newton(X_BT, q, tol, options.max_newton_iterations, iterations, 1e-12, 1.0, false);
+    Eigen::VectorXd wrapped = q;
+    if (wrapIntoLimits(wrapped, seed)) q = wrapped;
     IkResult r_quick = finish(X_BT, q, iterations, options);
+    if (r_quick.ok) return r_quick;
+    Eigen::VectorXd tracked = start;
+    continuation(X_BT, tracked, tol, iterations);
+    r_quick = finish(X_BT, tracked, iterations, options);
     if (r_quick.ok) return r_quick;
     restarts.push_back(q);
   }

@@ -97,6 +97,7 @@ class IkSolver {
   bool newton(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, int max_iterations,
               int& iterations, double lambda_min, double max_step, bool clamp = true);
   void sweep(const Iso3& X_BT, Eigen::VectorXd& q);
+  bool continuation(const Iso3& X_BT, Eigen::VectorXd& q, double tolerance, int& iterations);
   bool wrapIntoLimits(Eigen::VectorXd& q, const Eigen::VectorXd& reference) const;
   void clampToLimits(Eigen::VectorXd& q) const;
   IkResult finish(const Iso3& X_BT, const Eigen::VectorXd& q, int iterations,
