@@ -68,12 +68,15 @@ const char* toString(IkStatus status) {
 IkSolver::IkSolver(const KinematicChain& chain) : chain_(chain) {
   if (chain_.dof() == 0) throw std::invalid_argument("the chain has no joints to solve for");
   if (VirtualRobot::applicable(chain_)) virtual_.emplace(chain_);
-  // Deviation weights: a rotation of 1 rad counts as much as a displacement of the arm's size.
+  // Deviation weights: a rotation of 1 rad counts as much as a displacement of an eighth of the
+  // arm's size. Measured on the Nachi-like arm (100 poses from the near position): weights of
+  // 1, 4, 16, 64 and 256 / reach^2 converged to 1e-8 for 63, 79, 84, 85 and 86 % of the poses
+  // within 3,000 sweeps, in 734, 582, 320, 226 and 264 sweeps on average.
   double reach = 0.0;
   for (const ZrpJoint& j : chain_.joints)
     reach = std::max(reach, (j.b_B - chain_.joints[0].b_B).norm());
   reach = std::max({reach, (chain_.X_BT0.translation() - chain_.joints[0].b_B).norm(), 0.1});
-  w_position_ = 1.0 / (reach * reach);
+  w_position_ = 64.0 / (reach * reach);
   w_rotation_ = 1.0;
   suffix_.resize(chain_.dof());
   J_.resize(6, chain_.dof());
