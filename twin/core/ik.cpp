@@ -277,7 +277,6 @@ bool IkSolver::nearPosition(const Iso3& X_BT, const Eigen::VectorXd& seed,
         best = gap;
         q = candidate;
         found = true;
-        if (!branch) branch.reset();
       }
     }
     if (!found) return c > 0;
