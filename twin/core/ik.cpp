@@ -399,6 +399,7 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
       if (wrapIntoLimits(wrapped, seed)) q = wrapped;
     };
     for (auto& start : starts) {
+      if (!options.refine) break;  // the deviation-function method alone: step 3 only
       freeNewton(start.second, kQuickNewtonIterations);
       IkResult r = finish(X_BT, start.second, iterations, options);
       if (r.ok) return r;
@@ -406,9 +407,12 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     }
     // Then more Newton steps from where each stopped, nearest the goal first, and only then the
     // deviation sweeps.
-    std::stable_sort(starts.begin(), starts.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (options.refine) {
+      std::stable_sort(starts.begin(), starts.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
     for (auto& start : starts) {
+      if (!options.refine) break;
       freeNewton(start.second, options.max_newton_iterations);
       IkResult r = finish(X_BT, start.second, iterations, options);
       if (r.ok) return r;
@@ -417,6 +421,7 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     // (the paper's second step of the near-position method) re-aims each branch of the virtual
     // robot by the real arm's miss, and Newton goes again from the corrected starts.
     for (const VirtualSolution& s : branches_) {
+      if (!options.refine) break;
       if (options.config && s.config != *options.config) continue;
       Eigen::VectorXd q;
       if (!nearPosition(X_BT, s.q, virtual_->configOf(s.q), 2, q)) continue;
@@ -440,6 +445,10 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
       q[k] = lo + (hi - lo) * rng.uniform();
     }
     if (r < 0) q = seed;
+    if (!options.refine) {
+      restarts.push_back(q);
+      continue;
+    }
     const Eigen::VectorXd start = q;
     newton(X_BT, q, tol, options.max_newton_iterations, iterations, 1e-12, 1.0, false);
     Eigen::VectorXd wrapped = q;

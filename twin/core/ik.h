@@ -51,7 +51,11 @@ class IkSolver {
   bool hasNearPosition() const { return virtual_.has_value(); }
   const VirtualRobot* virtualRobot() const { return virtual_ ? &*virtual_ : nullptr; }
 
-  // One pose, seeded by `seed` (which also picks the branch when options.config is empty).
+  // One pose, seeded by `seed` (which also picks the branch when options.config is empty). In
+  // order, until one is ok: Newton from each branch of the virtual robot (nearest the seed
+  // first), more Newton from the best of them, Newton from the position-deviation-corrected
+  // branches, then the seed and deterministic restarts (Newton, continuation), and last the
+  // deviation sweeps from all of these. With options.refine = false only the sweeps run.
   IkResult solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const IkOptions& options);
 
   // A path step: seeded by the previous solution, and never onto another branch. With the
