@@ -24,16 +24,6 @@ bool isScenario(const std::string& file) {
   return ext == ".yaml" || ext == ".yml";
 }
 
-// A scenario's robot: the scenario's choices, unless the command line names others.
-UrdfOptions scenarioRobotOptions(const Scenario& s, const RobotFlags& flags) {
-  UrdfOptions o = flags.options();
-  o.package_paths.insert(o.package_paths.end(), s.cell.robot.package_paths.begin(),
-                         s.cell.robot.package_paths.end());
-  if (o.base_link.empty()) o.base_link = s.cell.robot.base_link;
-  if (o.tip_link.empty()) o.tip_link = s.cell.robot.tip_link;
-  return o;
-}
-
 void runInfo(const InfoArgs& args) {
   if (isScenario(args.file)) {
     const Scenario s = loadScenario(args.file);

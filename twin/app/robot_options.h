@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "twin/core/scenario.h"
 #include "twin/urdf/urdf_loader.h"
 
 namespace props {
@@ -30,5 +31,15 @@ struct RobotFlags {
     return o;
   }
 };
+
+// A scenario's robot: the scenario's choices, unless the command line names others.
+inline UrdfOptions scenarioRobotOptions(const Scenario& s, const RobotFlags& flags = {}) {
+  UrdfOptions o = flags.options();
+  o.package_paths.insert(o.package_paths.end(), s.cell.robot.package_paths.begin(),
+                         s.cell.robot.package_paths.end());
+  if (o.base_link.empty()) o.base_link = s.cell.robot.base_link;
+  if (o.tip_link.empty()) o.tip_link = s.cell.robot.tip_link;
+  return o;
+}
 
 }  // namespace props

@@ -82,11 +82,7 @@ fs::path runFolder(const Scenario& s, const std::string& out) {
 void runRun(const RunArgs& args) {
   const auto started = std::chrono::steady_clock::now();
   const Scenario s = loadScenario(args.scenario);
-  UrdfOptions options;
-  options.package_paths = s.cell.robot.package_paths;
-  options.base_link = s.cell.robot.base_link;
-  options.tip_link = s.cell.robot.tip_link;
-  const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, options);
+  const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s));
 
   // Everything is checked before anything is written: the run folder must be new.
   const fs::path dir = runFolder(s, args.out);

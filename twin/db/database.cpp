@@ -347,6 +347,19 @@ std::vector<ToolPath> Database::loadToolPaths(std::int64_t task) {
   return out;
 }
 
+namespace {
+
+Iso3 poseFrom(const Database::Statement& s, int c) {
+  Iso3 X = Iso3::Identity();
+  X.translation() = Vec3(s.real(c), s.real(c + 1), s.real(c + 2));
+  X.linear() = Quat(s.real(c + 3), s.real(c + 4), s.real(c + 5), s.real(c + 6))
+                   .normalized()
+                   .toRotationMatrix();
+  return X;
+}
+
+}  // namespace
+
 KinematicChain Database::loadChain(std::int64_t robot_id) {
   Statement r(*this,
               "SELECT base_link, tip_link, tip_x_m, tip_y_m, tip_z_m, tip_qw, tip_qx, tip_qy, "
@@ -356,10 +369,7 @@ KinematicChain Database::loadChain(std::int64_t robot_id) {
   KinematicChain c;
   c.base_link = r.text(0);
   c.tip_link = r.text(1);
-  c.X_BT0 = Iso3::Identity();
-  c.X_BT0.translation() = Vec3(r.real(2), r.real(3), r.real(4));
-  c.X_BT0.linear() =
-      Quat(r.real(5), r.real(6), r.real(7), r.real(8)).normalized().toRotationMatrix();
+  c.X_BT0 = poseFrom(r, 2);
   Statement j(*this,
               "SELECT name, type, ux, uy, uz, bx_m, by_m, bz_m, bounded, lower_limit, "
               "upper_limit, velocity_limit, effort_limit FROM robot_joint WHERE robot_id = ?1 "
@@ -382,19 +392,6 @@ KinematicChain Database::loadChain(std::int64_t robot_id) {
   }
   return c;
 }
-
-namespace {
-
-Iso3 poseFrom(const Database::Statement& s, int c) {
-  Iso3 X = Iso3::Identity();
-  X.translation() = Vec3(s.real(c), s.real(c + 1), s.real(c + 2));
-  X.linear() = Quat(s.real(c + 3), s.real(c + 4), s.real(c + 5), s.real(c + 6))
-                   .normalized()
-                   .toRotationMatrix();
-  return X;
-}
-
-}  // namespace
 
 Tool Database::loadTool(std::int64_t tool_id) {
   Statement s(
