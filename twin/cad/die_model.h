@@ -1,0 +1,66 @@
+#pragma once
+// The die from its CAD file (IGES, STEP, STL) through OpenCASCADE: the faces (the polishing
+// patches, in TopExp_Explorer order), their exact surfaces for tool paths, and a triangle mesh
+// of them for collision checking, physics and display. Metres inside, whatever the file's unit.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "twin/core/mesh.h"
+#include "twin/core/tool_path.h"
+#include "twin/core/scenario.h"
+
+namespace props {
+
+struct CadImportOptions {
+  double chordal_tol_m = 1e-4;   // BRepMesh_IncrementalMesh linear deflection
+  double angular_tol_rad = 0.2;  // and angular deflection
+  // The file's own unit is honoured; this is used only where the file states none (STL).
+  std::optional<LengthUnit> unit_if_unstated;
+};
+
+struct DieFace {
+  int index = 0;                  // TopExp_Explorer face order
+  std::string surface_type;       // bspline, plane, cylinder, ..., from the OCCT adaptor
+  bool trimmed = false;           // bounded by more than its natural parameter rectangle
+  double area_m2 = 0.0;           // OCCT's surface integral (BRepGProp)
+  int first_triangle = 0;         // this face's triangles in DieModel::mesh
+  int triangle_count = 0;
+  double mesh_max_dev_m = 0.0;    // largest distance of the face's mesh from its surface
+};
+
+class CadShape;  // the OpenCASCADE shape, opaque outside twin/cad
+
+struct DieModel {
+  std::string file;
+  std::string format;  // iges, step, stl
+  std::vector<DieFace> faces;
+  TriangleMesh mesh;   // every face, die frame, metres; triangles grouped by face
+  double area_m2 = 0.0;
+  Eigen::AlignedBox3d bounds;
+  double mesh_max_dev_m = 0.0;
+  std::shared_ptr<const CadShape> shape;  // null for STL (no exact surfaces)
+};
+
+// Throws InputError naming the file (and, where known, the entity or line) for unreadable,
+// truncated or unit-less files and for files without faces.
+DieModel importDie(const std::string& path, const CadImportOptions& options = {});
+
+struct ToolPathOptions {
+  PathPattern pattern = PathPattern::kZigzag;
+  std::vector<int> faces;        // empty: every face
+  double step_over_m = 0.005;
+  double spacing_m = 0.002;      // largest distance between consecutive polish points
+  double approach_height_m = 0.02;
+  double feed_m_per_s = 0.03;
+  double tip_radius_m = 0.01;
+  double lead_rad = 0.0, tilt_rad = 0.0;
+};
+
+// Tool paths on the die's exact faces, ordered to shorten air moves, in the die frame: ToolPath
+// points carry the tip position p and the tool axis (along -n, n the face's outward normal).
+std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& options);
+
+}  // namespace props
