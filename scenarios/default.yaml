@@ -1,5 +1,5 @@
 # The default job: the paper's robot (a Nachi-7601-like arm with wrist link shifts) polishing a
-# die on a working table. Units are in the keys (_m, _mm, _deg, _mm_s, _n...); paths are
+# phone-cover cavity die (models/dies/phone_cover) on a working table. Units are in the keys (_m, _mm, _deg, _mm_s, _n...); paths are
 # relative to this file. `props run scenarios/default.yaml` runs it.
 name: default
 
@@ -10,8 +10,8 @@ robot:
   pose: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
 
 die:
-  name: rounded_cube
-  file: ../models/dies/rounded_cube/single_rounded_cube.iges
+  name: phone_cover
+  file: ../models/dies/phone_cover/phone_cover.step
   unit: mm
   pose: {xyz_m: [1.25, 0.0, 0.75], rpy_deg: [0, 0, 0]}
 

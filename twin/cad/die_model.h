@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "twin/core/mesh.h"
+#include "twin/core/die.h"
 #include "twin/core/tool_path.h"
 #include "twin/core/scenario.h"
 
@@ -19,29 +19,6 @@ struct CadImportOptions {
   double angular_tol_rad = 0.2;  // and angular deflection
   // The file's own unit is honoured; this is used only where the file states none (STL).
   std::optional<LengthUnit> unit_if_unstated;
-};
-
-struct DieFace {
-  int index = 0;                  // TopExp_Explorer face order
-  std::string surface_type;       // bspline, plane, cylinder, ..., from the OCCT adaptor
-  bool trimmed = false;           // bounded by more than its natural parameter rectangle
-  double area_m2 = 0.0;           // OCCT's surface integral (BRepGProp)
-  int first_triangle = 0;         // this face's triangles in DieModel::mesh
-  int triangle_count = 0;
-  double mesh_max_dev_m = 0.0;    // largest distance of the face's mesh from its surface
-};
-
-class CadShape;  // the OpenCASCADE shape, opaque outside twin/cad
-
-struct DieModel {
-  std::string file;
-  std::string format;  // iges, step, stl
-  std::vector<DieFace> faces;
-  TriangleMesh mesh;   // every face, die frame, metres; triangles grouped by face
-  double area_m2 = 0.0;
-  Eigen::AlignedBox3d bounds;
-  double mesh_max_dev_m = 0.0;
-  std::shared_ptr<const CadShape> shape;  // null for STL (no exact surfaces)
 };
 
 // Throws InputError naming the file (and, where known, the entity or line) for unreadable,

@@ -1,0 +1,20 @@
+# The die from CAD: IGES, STEP and STL through OpenCASCADE, meshing, and tool paths on the exact
+# surfaces. OpenCASCADE's CMake config needs libtbb-dev to be installed to link.
+find_package(OpenCASCADE REQUIRED)
+
+set(PROPS_OCCT_LIBRARIES TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKPrim
+                         TKBO TKBool TKFillet TKOffset TKMesh TKShHealing TKXSBase TKIGES TKSTEP
+                         TKSTEPBase TKSTL)
+
+add_library(props_cad die_import.cpp)
+add_library(props::cad ALIAS props_cad)
+target_include_directories(props_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(props_cad PUBLIC props::core PRIVATE ${PROPS_OCCT_LIBRARIES} props_warnings)
+
+# The phone-cover die of models/dies/phone_cover, modelled with OpenCASCADE.
+
+# The phone-cover die of models/dies/phone_cover, modelled with OpenCASCADE.
+add_executable(props_make_phone_cover make_phone_cover.cpp)
+target_include_directories(props_make_phone_cover SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(props_make_phone_cover PRIVATE ${PROPS_OCCT_LIBRARIES} props_warnings)
+set_target_properties(props_make_phone_cover PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,438 @@
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepBndLib.hxx>
+#include <BRepGProp.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
+#include <Extrema_GenLocateExtPS.hxx>
+#include <GProp_GProps.hxx>
+#include <Geom2d_Curve.hxx>
+#include <Geom_Surface.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <IGESControl_Reader.hxx>
+#include <IGESData_GlobalSection.hxx>
+#include <IGESData_IGESModel.hxx>
+#include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_Printer.hxx>
+#include <Poly_Triangulation.hxx>
+#include <STEPControl_Reader.hxx>
+#include <Standard_Failure.hxx>
+#include <TColStd_SequenceOfAsciiString.hxx>
+#include <TCollection_HAsciiString.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "twin/cad/cad_shape.h"
+#include "twin/cad/die_model.h"
+#include "twin/core/error.h"
+
+namespace props {
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string extensionOf(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  return dot == std::string::npos ? std::string() : lower(path.substr(dot + 1));
+}
+
+// OpenCASCADE prints its translation messages to stdout; the program's output is its own.
+void silenceOcct() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const Handle(Message_Messenger)& m = Message::DefaultMessenger();
+    m->RemovePrinters(STANDARD_TYPE(Message_Printer));
+  });
+}
+
+// IGES is a fixed-format file of 80-column records whose column 73 names the section (S, G, D,
+// P, T) and whose columns 74-80 number the records of each section. A file cut short lacks the
+// Terminate record or has fewer records than it counts; OpenCASCADE reads such a file in part
+// without complaint, so the structure is checked here first.
+void checkIgesStructure(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::string line;
+  int n = 0;
+  char last = 0;
+  std::map<char, int> counts;
+  std::string terminate;
+  const std::string order = "SGDPT";
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() && in.peek() == EOF) break;
+    if (line.size() < 73) {
+      throw InputError(placeIn(path, n) + ": not an IGES record (" + std::to_string(line.size()) +
+                       " columns; fixed-format IGES has 80)");
+    }
+    const char section = line[72];
+    if (order.find(section) == std::string::npos) {
+      if (section == 'C') {
+        throw InputError(placeIn(path, n) + ": compressed IGES is not supported");
+      }
+      throw InputError(placeIn(path, n) + ": unknown IGES section letter '" +
+                       std::string(1, section) + "' in column 73");
+    }
+    if (last && order.find(section) < order.find(last)) {
+      throw InputError(placeIn(path, n) + ": IGES section " + std::string(1, section) +
+                       " after section " + std::string(1, last));
+    }
+    last = section;
+    ++counts[section];
+    if (section == 'T') terminate = line;
+  }
+  if (n == 0) throw InputError(path + ": the file is empty");
+  if (terminate.empty()) {
+    throw InputError(path + ": truncated IGES file: no Terminate (T) record after line " +
+                     std::to_string(n) + " (the file ends in section " + std::string(1, last) +
+                     ")");
+  }
+  // The Terminate record: S0000012G0000004D0000094P0000233 (letter and count, 8 columns each).
+  for (int k = 0; k < 4; ++k) {
+    const std::string field = terminate.substr(static_cast<std::size_t>(8 * k), 8);
+    const char letter = field.empty() ? 0 : field[0];
+    int stated = -1;
+    try {
+      stated = std::stoi(field.substr(1));
+    } catch (const std::exception&) {
+    }
+    if (letter != order[static_cast<std::size_t>(k)] || stated < 0) {
+      throw InputError(placeIn(path, n) + ": malformed IGES Terminate record");
+    }
+    if (stated != counts[letter]) {
+      throw InputError(path + ": truncated or damaged IGES file: the Terminate record counts " +
+                       std::to_string(stated) + " " + std::string(1, letter) +
+                       " records, the file has " + std::to_string(counts[letter]));
+    }
+  }
+}
+
+// IGES global parameter 14 (units flag) and 15 (units name), IGES 5.3 table 3.
+std::string igesUnit(const IGESData_GlobalSection& g, const std::string& path) {
+  static const char* const kFlagNames[] = {nullptr, "in", "mm", nullptr, "ft", "mi", "m", "km",
+                                           "mil",   "um", "cm", "uin"};
+  const int flag = g.UnitFlag();
+  std::string name = g.UnitName().IsNull() ? "" : lower(g.UnitName()->ToCString());
+  if (flag == 3) {
+    static const std::map<std::string, std::string> kNames = {
+        {"in", "in"}, {"inch", "in"}, {"mm", "mm"}, {"ft", "ft"}, {"mi", "mi"}, {"m", "m"},
+        {"km", "km"}, {"mil", "mil"}, {"um", "um"}, {"cm", "cm"}, {"uin", "uin"}};
+    const auto it = kNames.find(name);
+    if (it == kNames.end()) {
+      throw InputError(path + ": global section parameter 15: unknown unit name '" + name + "'");
+    }
+    return it->second;
+  }
+  if (flag < 1 || flag > 11) {
+    throw InputError(path + ": global section parameter 14: unknown units flag " +
+                     std::to_string(flag) + " (IGES defines 1 to 11)");
+  }
+  return kFlagNames[flag];
+}
+
+TopoDS_Shape readIges(const std::string& path, std::string& unit) {
+  checkIgesStructure(path);
+  IGESControl_Reader reader;
+  Interface_Static::SetCVal("xstep.cascade.unit", "M");
+  if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) {
+    throw InputError(path + ": OpenCASCADE could not read the IGES file");
+  }
+  unit = igesUnit(reader.IGESModel()->GlobalSection(), path);
+  reader.SetReadVisible(Standard_True);  // the entities the file shows, not construction ones
+  reader.TransferRoots();
+  if (reader.NbShapes() == 0) throw InputError(path + ": no IGES entity gave a shape");
+  return reader.OneShape();
+}
+
+TopoDS_Shape readStep(const std::string& path, std::string& unit) {
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot open the file");
+    std::string head(13, '\0');
+    in.read(&head[0], 13);
+    if (head != "ISO-10303-21;") {
+      throw InputError(placeIn(path, 1) + ": not a STEP file (it must begin 'ISO-10303-21;')");
+    }
+    std::stringstream all;
+    all << in.rdbuf();
+    if (all.str().find("END-ISO-10303-21;") == std::string::npos) {
+      throw InputError(path + ": truncated STEP file: no 'END-ISO-10303-21;'");
+    }
+  }
+  STEPControl_Reader reader;
+  Interface_Static::SetCVal("xstep.cascade.unit", "M");
+  if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) {
+    throw InputError(path + ": OpenCASCADE could not read the STEP file");
+  }
+  TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
+  reader.FileUnits(lengths, angles, solid_angles);
+  if (lengths.IsEmpty()) {
+    throw InputError(path + ": the STEP file states no length unit");
+  }
+  static const std::map<std::string, std::string> kNames = {
+      {"millimetre", "mm"}, {"millimeter", "mm"}, {"metre", "m"},      {"meter", "m"},
+      {"inch", "in"},       {"foot", "ft"},       {"centimetre", "cm"}, {"centimeter", "cm"},
+      {"micrometre", "um"}, {"micrometer", "um"}, {"kilometre", "km"}, {"kilometer", "km"},
+      {"mile", "mi"}};
+  const std::string name = lower(lengths.First().ToCString());
+  const auto it = kNames.find(name);
+  if (it == kNames.end()) {
+    throw InputError(path + ": unknown STEP length unit '" + name + "'");
+  }
+  unit = it->second;
+  reader.TransferRoots();
+  if (reader.NbShapes() == 0) throw InputError(path + ": no STEP entity gave a shape");
+  return reader.OneShape();
+}
+
+std::string surfaceTypeName(GeomAbs_SurfaceType t) {
+  switch (t) {
+    case GeomAbs_Plane:
+      return "plane";
+    case GeomAbs_Cylinder:
+      return "cylinder";
+    case GeomAbs_Cone:
+      return "cone";
+    case GeomAbs_Sphere:
+      return "sphere";
+    case GeomAbs_Torus:
+      return "torus";
+    case GeomAbs_BezierSurface:
+      return "bezier";
+    case GeomAbs_BSplineSurface:
+      return "bspline";
+    case GeomAbs_SurfaceOfRevolution:
+      return "revolution";
+    case GeomAbs_SurfaceOfExtrusion:
+      return "extrusion";
+    case GeomAbs_OffsetSurface:
+      return "offset";
+    default:
+      return "other";
+  }
+}
+
+// A face is untrimmed when its one wire runs along the natural boundary of a bounded surface
+// (every edge an iso-line at a parameter bound) and covers its whole parameter rectangle.
+bool isTrimmed(const TopoDS_Face& face) {
+  const Handle(Geom_Surface) s = BRep_Tool::Surface(face);
+  double u1, u2, v1, v2;
+  s->Bounds(u1, u2, v1, v2);
+  if (Precision::IsInfinite(u1) || Precision::IsInfinite(u2) || Precision::IsInfinite(v1) ||
+      Precision::IsInfinite(v2)) {
+    return true;
+  }
+  int wires = 0;
+  for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next()) ++wires;
+  if (wires != 1) return true;
+  double fu1, fu2, fv1, fv2;
+  BRepTools::UVBounds(face, fu1, fu2, fv1, fv2);
+  const double tu = 1e-7 * std::max(1.0, u2 - u1), tv = 1e-7 * std::max(1.0, v2 - v1);
+  if (std::abs(fu1 - u1) > tu || std::abs(fu2 - u2) > tu || std::abs(fv1 - v1) > tv ||
+      std::abs(fv2 - v2) > tv) {
+    return true;
+  }
+  for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+    const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
+    if (BRep_Tool::Degenerated(edge)) continue;
+    double f, l;
+    const Handle(Geom2d_Curve) c = BRep_Tool::CurveOnSurface(edge, face, f, l);
+    if (c.IsNull()) return true;
+    bool on_boundary = false;
+    const gp_Pnt2d a = c->Value(f), m = c->Value(0.5 * (f + l)), b = c->Value(l);
+    for (double u : {u1, u2}) {
+      if (std::abs(a.X() - u) < tu && std::abs(m.X() - u) < tu && std::abs(b.X() - u) < tu) {
+        on_boundary = true;
+      }
+    }
+    for (double v : {v1, v2}) {
+      if (std::abs(a.Y() - v) < tv && std::abs(m.Y() - v) < tv && std::abs(b.Y() - v) < tv) {
+        on_boundary = true;
+      }
+    }
+    if (!on_boundary) return true;
+  }
+  return false;
+}
+
+// Appends the face's triangulation to `mesh` (outward wound) and measures its deviation from
+// the surface: at each triangle's centroid and edge midpoints, the distance to the surface
+// (local projection from the interpolated parameters).
+double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangles) {
+  TopLoc_Location loc;
+  const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+  triangles = 0;
+  if (tri.IsNull()) return 0.0;
+  const gp_Trsf X = loc.Transformation();
+  const int base = static_cast<int>(mesh.vertices.size());
+  for (int i = 1; i <= tri->NbNodes(); ++i) {
+    const gp_Pnt p = tri->Node(i).Transformed(X);
+    mesh.vertices.emplace_back(p.X(), p.Y(), p.Z());
+  }
+  const bool reversed = face.Orientation() == TopAbs_REVERSED;
+  BRepAdaptor_Surface surface(face, Standard_True);  // with the face's location
+  const bool has_uv = tri->HasUVNodes();
+  Extrema_GenLocateExtPS locate(surface, 1e-10, 1e-10);
+  double worst = 0.0;
+  for (int t = 1; t <= tri->NbTriangles(); ++t) {
+    int a, b, c;
+    tri->Triangle(t).Get(a, b, c);
+    if (reversed) std::swap(b, c);
+    mesh.triangles.emplace_back(base + a - 1, base + b - 1, base + c - 1);
+    ++triangles;
+    if (!has_uv) continue;
+    const int idx[3] = {a, b, c};
+    const double weights[4][3] = {{1.0 / 3, 1.0 / 3, 1.0 / 3}, {0.5, 0.5, 0}, {0, 0.5, 0.5},
+                                  {0.5, 0, 0.5}};
+    for (const auto& w : weights) {
+      gp_XYZ p(0, 0, 0);
+      gp_XY uv(0, 0);
+      for (int k = 0; k < 3; ++k) {
+        p += w[k] * tri->Node(idx[k]).Transformed(X).XYZ();
+        uv += w[k] * tri->UVNode(idx[k]).XY();
+      }
+      const gp_Pnt P(p);
+      double d = P.Distance(surface.Value(uv.X(), uv.Y()));  // an upper bound
+      try {
+        locate.Perform(P, uv.X(), uv.Y());
+        if (locate.IsDone()) d = std::min(d, std::sqrt(locate.SquareDistance()));
+      } catch (const Standard_Failure&) {
+      }
+      worst = std::max(worst, d);
+    }
+  }
+  return worst;
+}
+
+double metresPerUnit(const std::string& unit) {
+  static const std::map<std::string, double> kMetres = {
+      {"m", 1.0},     {"mm", 1e-3},   {"cm", 1e-2},       {"km", 1e3},    {"in", 0.0254},
+      {"ft", 0.3048}, {"mi", 1609.344}, {"mil", 2.54e-5}, {"um", 1e-6}, {"uin", 2.54e-8}};
+  return kMetres.at(unit);
+}
+
+DieModel importStl(const std::string& path, const CadImportOptions& options) {
+  DieModel die;
+  die.file = path;
+  die.format = "stl";
+  const LengthUnit unit = options.unit_if_unstated.value_or(LengthUnit::kMillimetre);
+  die.file_unit = toString(unit);
+  die.mesh = readStl(path);
+  die.mesh.weld();
+  const double s = metresPer(unit);
+  for (Vec3& v : die.mesh.vertices) v *= s;
+  if (die.mesh.triangles.empty()) throw InputError(path + ": the STL file has no triangles");
+  DieFace f;
+  f.surface_type = "mesh";
+  f.triangle_count = static_cast<int>(die.mesh.triangles.size());
+  for (const auto& t : die.mesh.triangles) {
+    const Vec3& a = die.mesh.vertices[static_cast<std::size_t>(t[0])];
+    const Vec3& b = die.mesh.vertices[static_cast<std::size_t>(t[1])];
+    const Vec3& c = die.mesh.vertices[static_cast<std::size_t>(t[2])];
+    f.area_m2 += 0.5 * (b - a).cross(c - a).norm();
+  }
+  die.area_m2 = f.area_m2;
+  die.faces.push_back(f);
+  for (const Vec3& v : die.mesh.vertices) die.bounds.extend(v);
+  return die;
+}
+
+}  // namespace
+
+DieModel importDie(const std::string& path, const CadImportOptions& options) {
+  if (!(options.chordal_tol_m > 0) || !(options.angular_tol_rad > 0)) {
+    throw InputError("the mesh tolerances must be positive");
+  }
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InputError(path + ": cannot open the file");
+  }
+  const std::string ext = extensionOf(path);
+  if (ext == "stl") return importStl(path, options);
+  silenceOcct();
+
+  DieModel die;
+  die.file = path;
+  TopoDS_Shape shape;
+  try {
+    if (ext == "igs" || ext == "iges") {
+      die.format = "iges";
+      shape = readIges(path, die.file_unit);
+    } else if (ext == "stp" || ext == "step") {
+      die.format = "step";
+      shape = readStep(path, die.file_unit);
+    } else {
+      throw InputError(path + ": unknown CAD format '." + ext +
+                       "' (expected .iges/.igs, .step/.stp or .stl)");
+    }
+  } catch (const Standard_Failure& e) {
+    throw InputError(path + ": OpenCASCADE failed to read the file: " +
+                     std::string(e.GetMessageString()));
+  }
+  (void)metresPerUnit(die.file_unit);  // every unit named above converts
+
+  auto cad = std::make_shared<CadShape>();
+  cad->shape = shape;
+  for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    cad->faces.push_back(TopoDS::Face(ex.Current()));
+  }
+  if (cad->faces.empty()) throw InputError(path + ": the file has no faces (surfaces) to polish");
+
+  die.chordal_tol_m = options.chordal_tol_m;
+  die.angular_tol_rad = options.angular_tol_rad;
+  try {
+    BRepMesh_IncrementalMesh mesher(shape, options.chordal_tol_m, Standard_False,
+                                    options.angular_tol_rad, Standard_False);
+    (void)mesher;
+  } catch (const Standard_Failure& e) {
+    throw InputError(path + ": meshing failed: " + std::string(e.GetMessageString()));
+  }
+
+  for (std::size_t i = 0; i < cad->faces.size(); ++i) {
+    const TopoDS_Face& face = cad->faces[i];
+    DieFace f;
+    f.index = static_cast<int>(i);
+    BRepAdaptor_Surface surface(face, Standard_False);
+    f.surface_type = surfaceTypeName(surface.GetType());
+    if (surface.GetType() == GeomAbs_BSplineSurface || surface.GetType() == GeomAbs_BezierSurface) {
+      f.u_degree = surface.UDegree();
+      f.v_degree = surface.VDegree();
+    }
+    f.trimmed = isTrimmed(face);
+    GProp_GProps props;
+    BRepGProp::SurfaceProperties(face, props);
+    f.area_m2 = props.Mass();
+    f.first_triangle = static_cast<int>(die.mesh.triangles.size());
+    f.mesh_max_dev_m = appendFaceMesh(face, die.mesh, f.triangle_count);
+    if (f.triangle_count == 0) {
+      throw InputError(path + ": face " + std::to_string(i) + " (" + f.surface_type +
+                       ") could not be meshed");
+    }
+    die.area_m2 += f.area_m2;
+    die.mesh_max_dev_m = std::max(die.mesh_max_dev_m, f.mesh_max_dev_m);
+    die.faces.push_back(f);
+  }
+  Bnd_Box box;
+  BRepBndLib::AddOptimal(shape, box, Standard_False, Standard_False);
+  double x1, y1, z1, x2, y2, z2;
+  box.Get(x1, y1, z1, x2, y2, z2);
+  die.bounds = Eigen::AlignedBox3d(Vec3(x1, y1, z1), Vec3(x2, y2, z2));
+  die.shape = cad;
+  return die;
+}
+
+}  // namespace props

@@ -1,0 +1,40 @@
+#pragma once
+// The die as the rest of the system sees it: its faces (the polishing patches) and a triangle
+// mesh of them, in metres in the die frame. The CAD adapter (twin/cad) builds it from IGES, STEP
+// or STL and keeps the exact surfaces behind `shape` for the tool paths.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "twin/core/mesh.h"
+
+namespace props {
+
+struct DieFace {
+  int index = 0;             // TopExp_Explorer face order
+  std::string surface_type;  // bspline, bezier, plane, cylinder, cone, sphere, torus, ...
+  int u_degree = -1, v_degree = -1;  // B-spline and Bezier faces, else -1
+  bool trimmed = false;      // bounded by more than the natural boundary of its surface
+  double area_m2 = 0.0;      // OpenCASCADE's surface integral (BRepGProp)
+  int first_triangle = 0;    // this face's triangles in DieModel::mesh
+  int triangle_count = 0;
+  double mesh_max_dev_m = 0.0;  // largest measured distance of the face's mesh from its surface
+};
+
+class CadShape;  // the exact B-rep, defined and used only by the CAD adapter
+
+struct DieModel {
+  std::string file;
+  std::string format;  // iges, step, stl
+  std::string file_unit;  // the unit the file states (or was given), e.g. mm, in, m
+  std::vector<DieFace> faces;
+  TriangleMesh mesh;  // every face, die frame, metres; triangles grouped by face, outward wound
+  double chordal_tol_m = 0.0, angular_tol_rad = 0.0;  // the meshing tolerances
+  double area_m2 = 0.0;
+  Eigen::AlignedBox3d bounds;  // of the exact faces (metres)
+  double mesh_max_dev_m = 0.0;
+  std::shared_ptr<const CadShape> shape;  // null for STL (no exact surfaces)
+};
+
+}  // namespace props
