@@ -1,6 +1,6 @@
-# The default job: the paper's robot (a Nachi-7601-like arm with wrist link shifts) polishing a
-# phone-cover cavity die (models/dies/phone_cover) on a working table. Units are in the keys (_m, _mm, _deg, _mm_s, _n...); paths are
-# relative to this file. `props run scenarios/default.yaml` runs it.
+# The default job: the paper's robot (a Nachi-7601-like arm with wrist link shifts) polishing the
+# phone-cover cavity die (models/dies/phone_cover) on a working table. Units are in the keys (_m,
+# _mm, _deg, _mm_s, _n...); paths are relative to this file. `props run scenarios/default.yaml` runs it.
 name: default
 
 robot:
