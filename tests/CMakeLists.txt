@@ -47,3 +47,8 @@ gtest_discover_tests(props_cli_tests DISCOVERY_TIMEOUT 60)
 add_executable(props_db_bench bench/db_bench.cpp)
 target_link_libraries(props_db_bench PRIVATE props::db props_warnings)
 set_target_properties(props_db_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(props_toolpath_bench bench/toolpath_bench.cpp)
+target_link_libraries(props_toolpath_bench PRIVATE props::cad props_warnings)
+target_compile_definitions(props_toolpath_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
+set_target_properties(props_toolpath_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -14,6 +14,7 @@ add_library(props_app STATIC
   ik_convergence_command.cpp
   db_command.cpp
   import_command.cpp
+  toolpath_command.cpp
 
 )
 target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png props::cad CLI11::CLI11

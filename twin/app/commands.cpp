@@ -19,6 +19,7 @@ void buildApp(CLI::App& app) {
   addIkConvergenceCommand(app);
   addDbCommand(app);
   addImportCommand(app);
+  addToolpathCommand(app);
 
 }
 

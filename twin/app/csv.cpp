@@ -94,4 +94,33 @@ std::string csvRow(const double* values, int count) {
   return s;
 }
 
+std::string toolPathCsv(const std::vector<ToolPath>& paths) {
+  std::string out = "seq,face,pass,idx,kind,x,y,z,nx,ny,nz,feed\n";
+  std::size_t seq = 0;
+  char line[512];
+  for (const ToolPath& path : paths) {
+    int pass = -1, idx = 0;
+    for (const ToolPathPoint& p : path.points) {
+      idx = p.pass == pass ? idx + 1 : 0;
+      pass = p.pass;
+      std::snprintf(line, sizeof line, "%zu,%d,%d,%d,%s,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.9g\n",
+                    seq++, path.face_index, p.pass, idx, toString(p.kind), p.p_W.x(), p.p_W.y(),
+                    p.p_W.z(), p.n_W.x(), p.n_W.y(), p.n_W.z(), p.feed_m_per_s);
+      out += line;
+    }
+  }
+  return out;
+}
+
+std::string surfaceGridCsv(const std::vector<SurfaceGridPoint>& grid) {
+  std::string out = "face,u,v,x,y,z,nx,ny,nz\n";
+  char line[512];
+  for (const SurfaceGridPoint& g : grid) {
+    std::snprintf(line, sizeof line, "%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", g.face,
+                  g.u, g.v, g.p.x(), g.p.y(), g.p.z(), g.n.x(), g.n.y(), g.n.z());
+    out += line;
+  }
+  return out;
+}
+
 }  // namespace props

@@ -7,6 +7,9 @@
 
 #include <Eigen/Core>
 
+#include "twin/core/die.h"
+#include "twin/core/tool_path.h"
+
 namespace props {
 
 // The header must be exactly `header` (spaces around cells ignored); blank lines are skipped.
@@ -20,5 +23,12 @@ std::vector<std::string> jointHeader(int dof);
 
 // "%.17g" of each value, comma separated: full double precision.
 std::string csvRow(const double* values, int count);
+
+// The tool-path CSV: seq,face,pass,idx,kind,x,y,z,nx,ny,nz,feed (metres, m/s; n the face's unit
+// outward normal; idx the point's index in its pass).
+std::string toolPathCsv(const std::vector<ToolPath>& paths);
+
+// The surface-grid CSV: face,u,v,x,y,z,nx,ny,nz.
+std::string surfaceGridCsv(const std::vector<SurfaceGridPoint>& grid);
 
 }  // namespace props

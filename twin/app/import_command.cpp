@@ -84,9 +84,8 @@ void runImport(const ImportArgs& args) {
   if (args.faces) {
     for (const DieFace& f : die.faces) {
       std::cout << "  face " << std::setw(3) << f.index << "  " << std::setw(10) << f.surface_type
-                << (f.trimmed ? "  trimmed  " : "           ") << "area " << f.area_m2
-                << " m^2, " << f.triangle_count << " triangles, dev " << f.mesh_max_dev_m
-                << " m\n";
+                << (f.trimmed ? "  trimmed  " : "           ") << "area " << f.area_m2 << " m^2, "
+                << f.triangle_count << " triangles, dev " << f.mesh_max_dev_m << " m\n";
     }
   }
 }

@@ -6,7 +6,7 @@ set(PROPS_OCCT_LIBRARIES TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo
                          TKBO TKBool TKFillet TKOffset TKMesh TKShHealing TKXSBase TKIGES TKSTEP
                          TKSTEPBase TKSTL)
 
-add_library(props_cad die_import.cpp)
+add_library(props_cad die_import.cpp face_geometry.cpp tool_paths.cpp)
 add_library(props::cad ALIAS props_cad)
 target_include_directories(props_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(props_cad PUBLIC props::core PRIVATE ${PROPS_OCCT_LIBRARIES} props_warnings)

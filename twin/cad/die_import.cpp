@@ -123,13 +123,13 @@ void checkIgesStructure(const std::string& path) {
 
 // IGES global parameter 14 (units flag) and 15 (units name), IGES 5.3 table 3.
 std::string igesUnit(const IGESData_GlobalSection& g, const std::string& path) {
-  static const char* const kFlagNames[] = {nullptr, "in", "mm", nullptr, "ft", "mi", "m", "km",
-                                           "mil",   "um", "cm", "uin"};
+  static const char* const kFlagNames[] = {nullptr, "in", "mm",  nullptr, "ft", "mi",
+                                           "m",     "km", "mil", "um",    "cm", "uin"};
   const int flag = g.UnitFlag();
   std::string name = g.UnitName().IsNull() ? "" : lower(g.UnitName()->ToCString());
   if (flag == 3) {
     static const std::map<std::string, std::string> kNames = {
-        {"in", "in"}, {"inch", "in"}, {"mm", "mm"}, {"ft", "ft"}, {"mi", "mi"}, {"m", "m"},
+        {"in", "in"}, {"inch", "in"}, {"mm", "mm"}, {"ft", "ft"}, {"mi", "mi"},  {"m", "m"},
         {"km", "km"}, {"mil", "mil"}, {"um", "um"}, {"cm", "cm"}, {"uin", "uin"}};
     const auto it = kNames.find(name);
     if (it == kNames.end()) {
@@ -184,9 +184,9 @@ TopoDS_Shape readStep(const std::string& path, std::string& unit) {
     throw InputError(path + ": the STEP file states no length unit");
   }
   static const std::map<std::string, std::string> kNames = {
-      {"millimetre", "mm"}, {"millimeter", "mm"}, {"metre", "m"},      {"meter", "m"},
+      {"millimetre", "mm"}, {"millimeter", "mm"}, {"metre", "m"},       {"meter", "m"},
       {"inch", "in"},       {"foot", "ft"},       {"centimetre", "cm"}, {"centimeter", "cm"},
-      {"micrometre", "um"}, {"micrometer", "um"}, {"kilometre", "km"}, {"kilometer", "km"},
+      {"micrometre", "um"}, {"micrometer", "um"}, {"kilometre", "km"},  {"kilometer", "km"},
       {"mile", "mi"}};
   const std::string name = lower(lengths.First().ToCString());
   const auto it = kNames.find(name);
@@ -296,8 +296,8 @@ double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangle
     ++triangles;
     if (!has_uv) continue;
     const int idx[3] = {a, b, c};
-    const double weights[4][3] = {{1.0 / 3, 1.0 / 3, 1.0 / 3}, {0.5, 0.5, 0}, {0, 0.5, 0.5},
-                                  {0.5, 0, 0.5}};
+    const double weights[4][3] = {
+        {1.0 / 3, 1.0 / 3, 1.0 / 3}, {0.5, 0.5, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}};
     for (const auto& w : weights) {
       gp_XYZ p(0, 0, 0);
       gp_XY uv(0, 0);
@@ -320,7 +320,7 @@ double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangle
 
 double metresPerUnit(const std::string& unit) {
   static const std::map<std::string, double> kMetres = {
-      {"m", 1.0},     {"mm", 1e-3},   {"cm", 1e-2},       {"km", 1e3},    {"in", 0.0254},
+      {"m", 1.0},     {"mm", 1e-3},     {"cm", 1e-2},     {"km", 1e3},  {"in", 0.0254},
       {"ft", 0.3048}, {"mi", 1609.344}, {"mil", 2.54e-5}, {"um", 1e-6}, {"uin", 2.54e-8}};
   return kMetres.at(unit);
 }
@@ -380,8 +380,8 @@ DieModel importDie(const std::string& path, const CadImportOptions& options) {
                        "' (expected .iges/.igs, .step/.stp or .stl)");
     }
   } catch (const Standard_Failure& e) {
-    throw InputError(path + ": OpenCASCADE failed to read the file: " +
-                     std::string(e.GetMessageString()));
+    throw InputError(path +
+                     ": OpenCASCADE failed to read the file: " + std::string(e.GetMessageString()));
   }
   (void)metresPerUnit(die.file_unit);  // every unit named above converts
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "twin/core/die.h"
-#include "twin/core/tool_path.h"
 #include "twin/core/scenario.h"
+#include "twin/core/tool_path.h"
 
 namespace props {
 
@@ -27,9 +27,10 @@ DieModel importDie(const std::string& path, const CadImportOptions& options = {}
 
 struct ToolPathOptions {
   PathPattern pattern = PathPattern::kZigzag;
-  std::vector<int> faces;        // empty: every face
+  std::vector<int> faces;  // empty: every face
   double step_over_m = 0.005;
-  double spacing_m = 0.002;      // largest distance between consecutive polish points
+  double spacing_m = 0.002;   // largest distance between consecutive polish points
+  double chord_tol_m = 1e-5;  // largest distance of the path between points from the surface
   double approach_height_m = 0.02;
   double feed_m_per_s = 0.03;
   double tip_radius_m = 0.01;
@@ -39,5 +40,15 @@ struct ToolPathOptions {
 // Tool paths on the die's exact faces, ordered to shorten air moves, in the die frame: ToolPath
 // points carry the tip position p and the tool axis (along -n, n the face's outward normal).
 std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& options);
+
+// The step-over that gives `overlap` (0 to 1) between neighbouring passes of a tip of `radius`.
+inline double stepOverFor(double radius, double overlap) {
+  return 2.0 * radius * (1.0 - overlap);
+}
+
+// Grid points on each listed face at most `spacing` apart (evenly in both directions), inside
+// the trim, with the outward normals; die frame.
+std::vector<SurfaceGridPoint> surfaceGrid(const DieModel& die, double spacing,
+                                          const std::vector<int>& faces);
 
 }  // namespace props

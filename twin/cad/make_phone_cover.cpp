@@ -41,15 +41,15 @@ namespace {
 // The die's dimensions, millimetres.
 constexpr double kBlockLength = 220, kBlockWidth = 140, kBlockHeight = 60;
 constexpr double kOpeningLength = 160, kOpeningWidth = 86, kOpeningCorner = 14;
-constexpr double kDepth = 32;         // from the top face to the floor's lowest point
-constexpr double kDraftDeg = 6;       // side-wall draft from the vertical
-constexpr double kFloorDome = 4;      // the floor rises this much from the centre to the ends
-constexpr double kFilletRadius = 6;   // between floor and walls
+constexpr double kDepth = 32;        // from the top face to the floor's lowest point
+constexpr double kDraftDeg = 6;      // side-wall draft from the vertical
+constexpr double kFloorDome = 4;     // the floor rises this much from the centre to the ends
+constexpr double kFilletRadius = 6;  // between floor and walls
 
 // A rounded rectangle of half-sizes (a, b) and corner radius r at height z.
 TopoDS_Wire roundedRectangle(double a, double b, double r, double z) {
-  const gp_Pnt c[4] = {gp_Pnt(a - r, b - r, z), gp_Pnt(-a + r, b - r, z),
-                       gp_Pnt(-a + r, -b + r, z), gp_Pnt(a - r, -b + r, z)};
+  const gp_Pnt c[4] = {gp_Pnt(a - r, b - r, z), gp_Pnt(-a + r, b - r, z), gp_Pnt(-a + r, -b + r, z),
+                       gp_Pnt(a - r, -b + r, z)};
   BRepBuilderAPI_MakeWire wire;
   // Counter-clockwise from the +x side: line, arc, line, arc, ...
   auto arc = [&](int k, double ang0) {

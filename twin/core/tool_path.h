@@ -16,6 +16,7 @@ const char* toString(MoveKind kind);
 struct ToolPathPoint {
   Vec3 p_W = Vec3::Zero();       // tool tip, world frame, metres
   Vec3 axis_W = -Vec3::UnitZ();  // tool axis (from flange to tip: along -n of the surface)
+  Vec3 n_W = Vec3::UnitZ();      // the face's unit outward normal at the contact point
   double feed_m_per_s = 0.0;
   MoveKind kind = MoveKind::kPolish;
   int pass = 0;  // raster pass or contour ring
@@ -26,5 +27,21 @@ struct ToolPath {
   std::string pattern;  // zigzag, oneway, contour, spiral
   std::vector<ToolPathPoint> points;
 };
+
+// Lengths of a sequence of tool paths, walked in order (the moves between paths included). The
+// tool is on the surface at polish points only (the short moves that join zigzag passes along
+// the boundary are polish points of the next pass); approach, link and retract points are in the
+// air, and a move is an air move when either end is.
+struct ToolPathStats {
+  std::size_t points = 0, polish_points = 0;
+  int passes = 0;                // polish passes (distinct (path, pass) with polish points)
+  double length_m = 0.0;         // every move
+  double polish_length_m = 0.0;  // moves between two polish points
+  double air_length_m = 0.0;     // the other moves
+};
+ToolPathStats toolPathStats(const std::vector<ToolPath>& paths);
+
+// Moves every point into another frame: X maps the paths' frame into the new one.
+void transformToolPaths(std::vector<ToolPath>& paths, const Iso3& X);
 
 }  // namespace props
