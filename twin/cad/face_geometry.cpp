@@ -5,6 +5,7 @@
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
 #include <GCPnts_AbscissaPoint.hxx>
+#include <Geom2dAdaptor_Curve.hxx>
 #include <Geom2d_Curve.hxx>
 #include <Precision.hxx>
 #include <Standard_Failure.hxx>
@@ -37,14 +38,14 @@ double faceV(const TopoDS_Face& face, bool upper) {
 }  // namespace
 
 TrimPolygon::TrimPolygon(const TopoDS_Face& face, double v1, double v2) : v1_(v1), v2_(v2) {
-  // Each edge's p-curve, finely sampled: 512 chords per edge keeps the polygon within about
-  // 1e-6 of the parameter range of the trim for the curvatures of real trims.
-  constexpr int kChords = 512;
+  // Each edge's p-curve: a line is one chord; any other curve 256 chords, which keeps the polygon
+  // within about 1e-6 of the parameter range of real trims (chordError() says how close).
   for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
     const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
     double f = 0, l = 0;
     const Handle(Geom2d_Curve) c = BRep_Tool::CurveOnSurface(edge, face, f, l);
     if (c.IsNull()) continue;
+    const int kChords = Geom2dAdaptor_Curve(c).GetType() == GeomAbs_Line ? 1 : 256;
     gp_Pnt2d prev = c->Value(f);
     for (int i = 1; i <= kChords; ++i) {
       const gp_Pnt2d p = c->Value(f + (l - f) * i / kChords);

@@ -408,28 +408,38 @@ double signedArea(const UvCurve& c) {
   return 0.5 * a;
 }
 
-// Rings of the contour pattern, outermost first: level sets of the boundary distance at
-// step_over / 2, 3 step_over / 2, ..., and the deepest point when it is left uncovered.
-std::vector<std::vector<UvCurve>> contourRings(const FaceGeometry& f, const ToolPathOptions& o,
-                                               DistanceField& df) {
-  df = distanceField(f, 0.25 * o.step_over_m);
-  std::vector<std::vector<UvCurve>> levels;
-  for (double level = 0.5 * o.step_over_m; level < df.max; level += o.step_over_m) {
-    std::vector<UvCurve> curves = levelCurves(df.d, df.nu, df.nv, level, f);
-    for (UvCurve& c : curves) {
-      if (c.closed && signedArea(c) < 0) std::reverse(c.uv.begin(), c.uv.end());
+// Rings of the contour pattern, outermost first: level sets of the boundary distance, N of them
+// evenly spaced by g = d_max / N <= step-over at (k + 1/2) g, so that no point of the face is
+// farther than g / 2 from a ring (a strip narrower than the step-over gets one ring).
+struct ContourLevels {
+  std::vector<std::vector<UvCurve>> rings;
+  double gap = 0.0;
+};
+
+ContourLevels contourRings(const FaceGeometry& f, const ToolPathOptions& o, DistanceField& df) {
+  // Half the step-over, and at least 60 nodes along the face's longer side.
+  const double extent =
+      std::max(lineLength(rasterFrame(f, true)), lineLength(rasterFrame(f, false)));
+  df = distanceField(f, std::min(0.5 * o.step_over_m, extent / 60.0));
+  ContourLevels c;
+  if (!(df.max > 0.0)) return c;
+  const int n = std::max(1, static_cast<int>(std::ceil(df.max / o.step_over_m)));
+  c.gap = df.max / n;
+  for (int k = 0; k < n; ++k) {
+    std::vector<UvCurve> curves = levelCurves(df.d, df.nu, df.nv, (k + 0.5) * c.gap, f);
+    for (UvCurve& curve : curves) {
+      if (curve.closed && signedArea(curve) < 0) std::reverse(curve.uv.begin(), curve.uv.end());
     }
-    if (!curves.empty()) levels.push_back(std::move(curves));
+    if (!curves.empty()) c.rings.push_back(std::move(curves));
   }
-  return levels;
+  return c;
 }
 
-// A face narrower than the first level, or a centre left farther than half the tip radius from
-// the innermost ring, gets its deepest point as a pass of its own.
-void addDeepestPoint(const FaceGeometry& f, const ToolPathOptions& o, std::size_t levels,
+// A centre left farther than half the tip radius from the innermost ring (or a face too small
+// for a ring) gets its deepest point as a pass of its own.
+void addDeepestPoint(const FaceGeometry& f, const ToolPathOptions& o, const ContourLevels& c,
                      const DistanceField& df, std::vector<Pass>& passes) {
-  const double last = levels == 0 ? 0.0 : (static_cast<double>(levels) - 0.5) * o.step_over_m;
-  if ((levels == 0 || df.max - last > 0.5 * o.tip_radius_m) && df.max > 0.0 &&
+  if ((c.rings.empty() || 0.5 * c.gap > 0.5 * o.tip_radius_m) && df.max > 0.0 &&
       f.inside(df.deepest.u, df.deepest.v)) {
     passes.push_back({evaluate(f, df.deepest.u, df.deepest.v)});
   }
@@ -437,14 +447,14 @@ void addDeepestPoint(const FaceGeometry& f, const ToolPathOptions& o, std::size_
 
 std::vector<Pass> contourPasses(const FaceGeometry& f, const ToolPathOptions& o) {
   DistanceField df;
-  const auto levels = contourRings(f, o, df);
+  const ContourLevels levels_info = contourRings(f, o, df);
   std::vector<Pass> passes;
-  for (const auto& level : levels) {
+  for (const auto& level : levels_info.rings) {
     for (const UvCurve& c : level) {
       for (Pass& p : curvePasses(f, c, o.spacing_m, o.chord_tol_m)) passes.push_back(std::move(p));
     }
   }
-  addDeepestPoint(f, o, levels.size(), df, passes);
+  addDeepestPoint(f, o, levels_info, df, passes);
   return passes;
 }
 
@@ -477,7 +487,8 @@ RingParam ringParam(const FaceGeometry& f, const UvCurve& c, std::size_t start) 
 
 std::vector<Pass> spiralPasses(const FaceGeometry& f, const ToolPathOptions& o) {
   DistanceField df;
-  const auto levels = contourRings(f, o, df);
+  const ContourLevels levels_info = contourRings(f, o, df);
+  const auto& levels = levels_info.rings;
   // One spiral through the levels that are a single closed ring each; where a level splits (or
   // is open) the spiral ends and the rest is polished as contour rings.
   std::size_t nested = 0;
@@ -506,6 +517,11 @@ std::vector<Pass> spiralPasses(const FaceGeometry& f, const ToolPathOptions& o) 
       };
       const RingParam a = ringParam(f, ring, nearestIndex(ring, start));
       const int samples = std::max(16, static_cast<int>(4 * a.uv.size()));
+      if (k == 0 && nested > 1) {
+        // The outermost ring whole first, so the boundary is covered all round.
+        for (int i = 0; i < samples; ++i)
+          spiral.uv.push_back(a.at(static_cast<double>(i) / samples));
+      }
       if (k + 1 < nested) {
         const UvCurve& inner = levels[k + 1][0];
         const RingParam b = ringParam(f, inner, nearestIndex(inner, a.uv[0]));
@@ -529,7 +545,7 @@ std::vector<Pass> spiralPasses(const FaceGeometry& f, const ToolPathOptions& o) 
       for (Pass& p : curvePasses(f, c, o.spacing_m, o.chord_tol_m)) passes.push_back(std::move(p));
     }
   }
-  addDeepestPoint(f, o, levels.size(), df, passes);
+  addDeepestPoint(f, o, levels_info, df, passes);
   return passes;
 }
 
