@@ -52,3 +52,10 @@ add_executable(props_toolpath_bench bench/toolpath_bench.cpp)
 target_link_libraries(props_toolpath_bench PRIVATE props::cad props_warnings)
 target_compile_definitions(props_toolpath_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
 set_target_properties(props_toolpath_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The CAD adapter, checked against OpenCASCADE's own evaluation.
+add_executable(props_cad_tests unit/cad_test.cpp)
+target_link_libraries(props_cad_tests PRIVATE props::cad props_occt GTest::gtest_main
+                                              props_warnings)
+target_compile_definitions(props_cad_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+gtest_discover_tests(props_cad_tests DISCOVERY_TIMEOUT 60)

@@ -11,8 +11,6 @@
 #include <Geom_Surface.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESControl_Reader.hxx>
-#include <IGESData_GlobalSection.hxx>
-#include <IGESData_IGESModel.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
@@ -121,12 +119,83 @@ void checkIgesStructure(const std::string& path) {
   }
 }
 
-// IGES global parameter 14 (units flag) and 15 (units name), IGES 5.3 table 3.
-std::string igesUnit(const IGESData_GlobalSection& g, const std::string& path) {
+// The IGES global section's parameters, read from the file itself (OpenCASCADE quietly
+// replaces a units flag it does not know): the G records' columns 1-72 joined, split at the
+// parameter delimiter outside Hollerith strings (nH...).
+std::vector<std::string> igesGlobalParameters(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line, text;
+  while (std::getline(in, line)) {
+    if (line.size() >= 73 && line[72] == 'G') text += line.substr(0, 72);
+  }
+  char delimiter = ',', end = ';';
+  std::size_t i = 0;
+  // Parameters 1 and 2 name the delimiters: "1H," "1H;", or empty for the defaults.
+  auto readDelimiter = [&](char& d) {
+    if (i + 2 < text.size() && text[i] == '1' && text[i + 1] == 'H') {
+      d = text[i + 2];
+      i += 3;
+    }
+  };
+  readDelimiter(delimiter);
+  std::vector<std::string> params{std::string(1, delimiter)};
+  if (i < text.size() && text[i] == delimiter) ++i;
+  readDelimiter(end);
+  params.push_back(std::string(1, end));
+  if (i < text.size() && text[i] == delimiter) ++i;
+  std::string current;
+  while (i < text.size()) {
+    const char c = text[i];
+    if (std::isdigit(static_cast<unsigned char>(c)) &&
+        current.find_first_not_of(" ") == std::string::npos) {
+      // A Hollerith string: digits, H, then that many characters.
+      std::size_t j = i;
+      while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
+      if (j < text.size() && text[j] == 'H') {
+        const std::size_t n = std::stoul(text.substr(i, j - i));
+        current = text.substr(j + 1, n);
+        i = j + 1 + n;
+        continue;
+      }
+    }
+    if (c == delimiter || c == end) {
+      params.push_back(current);
+      current.clear();
+      ++i;
+      if (c == end) break;
+      continue;
+    }
+    current += c;
+    ++i;
+  }
+  return params;
+}
+
+// IGES global parameters 14 (units flag) and 15 (units name), IGES 5.3 section 2.2.4.3.
+std::string igesUnit(const std::string& path) {
+  const std::vector<std::string> g = igesGlobalParameters(path);
+  if (g.size() < 15) {
+    throw InputError(path + ": the IGES global section has " + std::to_string(g.size()) +
+                     " parameters; the units are parameters 14 and 15");
+  }
+  auto trim = [](std::string t) {
+    const auto a = t.find_first_not_of(' '), b = t.find_last_not_of(' ');
+    return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+  };
+  const std::string flag_text = trim(g[13]);
+  const std::string name = lower(trim(g[14]));
+  int flag = 1;  // the standard's default: inches
+  if (!flag_text.empty()) {
+    try {
+      std::size_t used = 0;
+      flag = std::stoi(flag_text, &used);
+      if (used != flag_text.size()) flag = -1;
+    } catch (const std::exception&) {
+      flag = -1;
+    }
+  }
   static const char* const kFlagNames[] = {nullptr, "in", "mm",  nullptr, "ft", "mi",
                                            "m",     "km", "mil", "um",    "cm", "uin"};
-  const int flag = g.UnitFlag();
-  std::string name = g.UnitName().IsNull() ? "" : lower(g.UnitName()->ToCString());
   if (flag == 3) {
     static const std::map<std::string, std::string> kNames = {
         {"in", "in"}, {"inch", "in"}, {"mm", "mm"}, {"ft", "ft"}, {"mi", "mi"},  {"m", "m"},
@@ -138,20 +207,20 @@ std::string igesUnit(const IGESData_GlobalSection& g, const std::string& path) {
     return it->second;
   }
   if (flag < 1 || flag > 11) {
-    throw InputError(path + ": global section parameter 14: unknown units flag " +
-                     std::to_string(flag) + " (IGES defines 1 to 11)");
+    throw InputError(path + ": global section parameter 14: unknown units flag '" + flag_text +
+                     "' (IGES defines 1 to 11)");
   }
   return kFlagNames[flag];
 }
 
 TopoDS_Shape readIges(const std::string& path, std::string& unit) {
   checkIgesStructure(path);
+  unit = igesUnit(path);
   IGESControl_Reader reader;
   Interface_Static::SetCVal("xstep.cascade.unit", "M");
   if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) {
     throw InputError(path + ": OpenCASCADE could not read the IGES file");
   }
-  unit = igesUnit(reader.IGESModel()->GlobalSection(), path);
   reader.SetReadVisible(Standard_True);  // the entities the file shows, not construction ones
   reader.TransferRoots();
   if (reader.NbShapes() == 0) throw InputError(path + ": no IGES entity gave a shape");

@@ -168,10 +168,30 @@ std::vector<Pass> clipLine(const RasterFrame& r, double t, double spacing, doubl
     const double s_end = s_in + inward * margin;
     return r.inside(s_end, t) ? s_end : s_in;
   };
+  // The intervals between crossings, each classified at its middle by the exact classifier, and
+  // neighbours inside merged: a crossing the polygon counts twice (a seam, a gap between p-curves)
+  // cannot turn the rest of the line inside out.
+  std::vector<double> cuts{r.s1};
+  for (double c : x) {
+    if (c > cuts.back() && c < r.s2) cuts.push_back(c);
+  }
+  cuts.push_back(r.s2);
+  std::vector<std::pair<double, double>> intervals;
+  bool open = false;
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+    const bool in =
+        cuts[k + 1] - cuts[k] > 1e-12 * range && r.inside(0.5 * (cuts[k] + cuts[k + 1]), t);
+    if (in && open) {
+      intervals.back().second = cuts[k + 1];
+    } else if (in) {
+      intervals.push_back({cuts[k], cuts[k + 1]});
+    }
+    open = in;
+  }
   std::vector<Pass> passes;
-  for (std::size_t k = 0; k + 1 < x.size(); k += 2) {
-    const double a = exactEnd(std::max(x[k], r.s1), +1.0);
-    const double b = exactEnd(std::min(x[k + 1], r.s2), -1.0);
+  for (const auto& [x0, x1] : intervals) {
+    const double a = x0 == r.s1 && r.inside(x0, t) ? x0 : exactEnd(x0, +1.0);
+    const double b = x1 == r.s2 && r.inside(x1, t) ? x1 : exactEnd(x1, -1.0);
     if (!(a < b)) continue;
     // Dense samples, thinned to the spacing and the chord tolerance.
     double length = 0.0;
@@ -596,22 +616,31 @@ ToolPathPoint pathPoint(const Vec3& p, const SurfacePoint& at, const Vec3& axis,
 // Can the tool go from the end of one pass to the start of the next along the surface? When the
 // straight parameter-plane segment between them stays inside the face and is short.
 bool surfaceLink(const FaceGeometry& f, const SurfacePoint& a, const SurfacePoint& b,
-                 double max_length, std::vector<SurfacePoint>& link) {
-  link.clear();
+                 double max_length, double spacing, std::vector<SurfacePoint>& link) {
   if ((b.p - a.p).norm() > max_length) return false;
-  const int n = 8;
-  double length = 0.0;
-  Vec3 prev = a.p;
-  for (int i = 1; i < n; ++i) {
-    const double w = static_cast<double>(i) / n;
-    const double u = a.u + w * (b.u - a.u), v = a.v + w * (b.v - a.v);
-    if (!f.insideFast(u, v)) return false;
-    link.push_back(evaluate(f, u, v));
-    length += (link.back().p - prev).norm();
-    prev = link.back().p;
+  // Points at most `spacing` apart: as many as the straight distance needs, doubled while the
+  // surface bends the link longer.
+  for (int n = std::max(2, static_cast<int>(std::ceil((b.p - a.p).norm() / spacing)) + 1);
+       n <= 4096; n *= 2) {
+    link.clear();
+    double length = 0.0, longest = 0.0;
+    Vec3 prev = a.p;
+    for (int i = 1; i <= n; ++i) {
+      const double w = static_cast<double>(i) / n;
+      const double u = a.u + w * (b.u - a.u), v = a.v + w * (b.v - a.v);
+      const Vec3 p = i == n ? b.p : f.point(u, v);
+      if (i < n) {
+        if (!f.insideFast(u, v)) return false;
+        link.push_back(evaluate(f, u, v));
+      }
+      length += (p - prev).norm();
+      longest = std::max(longest, (p - prev).norm());
+      prev = p;
+    }
+    if (length > max_length) return false;
+    if (longest <= spacing) return true;
   }
-  length += (b.p - prev).norm();
-  return length <= max_length;
+  return false;
 }
 
 ToolPath assemble(const FaceGeometry& f, const FacePlan& plan, const ToolPathOptions& o,
@@ -620,10 +649,6 @@ ToolPath assemble(const FaceGeometry& f, const FacePlan& plan, const ToolPathOpt
   path.face_index = plan.face;
   path.pattern = toString(pattern);
   const double h = o.approach_height_m, feed = o.feed_m_per_s;
-  auto axisAt = [&](const Pass& pass, std::size_t i) {
-    const std::size_t a = i > 0 ? i - 1 : i, b = i + 1 < pass.size() ? i + 1 : i;
-    return toolAxis(pass[i].n, pass[b].p - pass[a].p, o.lead_rad, o.tilt_rad);
-  };
   const SurfacePoint& first = plan.passes.front().front();
   if (previous) {
     // From the previous face: over the die at the safe height.
@@ -640,7 +665,7 @@ ToolPath assemble(const FaceGeometry& f, const FacePlan& plan, const ToolPathOpt
     const int pass_no = static_cast<int>(k);
     const bool joined = k > 0 && !lift_always &&
                         surfaceLink(f, plan.passes[k - 1].back(), pass.front(),
-                                    2.0 * o.step_over_m + o.spacing_m, link);
+                                    2.0 * o.step_over_m + o.spacing_m, o.spacing_m, link);
     if (joined) {
       for (const SurfacePoint& s : link) {
         path.points.push_back(pathPoint(s.p, s, -s.n, MoveKind::kPolish, pass_no, feed));
@@ -654,14 +679,33 @@ ToolPath assemble(const FaceGeometry& f, const FacePlan& plan, const ToolPathOpt
       path.points.push_back(pathPoint(pass.front().p + h * pass.front().n, pass.front(),
                                       -pass.front().n, MoveKind::kApproach, pass_no, feed));
     }
-    for (std::size_t i = 0; i < pass.size(); ++i) {
-      path.points.push_back(
-          pathPoint(pass[i].p, pass[i], axisAt(pass, i), MoveKind::kPolish, pass_no, feed));
+    for (const SurfacePoint& s : pass) {
+      path.points.push_back(pathPoint(s.p, s, -s.n, MoveKind::kPolish, pass_no, feed));
     }
   }
   const SurfacePoint& last = plan.passes.back().back();
   path.points.push_back(pathPoint(last.p + h * last.n, last, -last.n, MoveKind::kRetract,
                                   static_cast<int>(plan.passes.size()) - 1, feed));
+  // Lead and tilt from the direction of travel along each run in contact; the moves onto and off
+  // the surface keep the axis the tool has in contact.
+  auto& pts = path.points;
+  if (o.lead_rad != 0.0 || o.tilt_rad != 0.0) {
+    auto polish = [&](std::size_t i) { return pts[i].kind == MoveKind::kPolish; };
+    std::vector<Vec3> axes(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (!polish(i)) continue;
+      const std::size_t a = i > 0 && polish(i - 1) ? i - 1 : i;
+      const std::size_t b = i + 1 < pts.size() && polish(i + 1) ? i + 1 : i;
+      axes[i] = toolAxis(pts[i].n_W, pts[b].p_W - pts[a].p_W, o.lead_rad, o.tilt_rad);
+    }
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (polish(i)) pts[i].axis_W = axes[i];
+    }
+  }
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (pts[i].kind == MoveKind::kApproach && i + 1 < pts.size()) pts[i].axis_W = pts[i + 1].axis_W;
+    if (pts[i].kind == MoveKind::kRetract && i > 0) pts[i].axis_W = pts[i - 1].axis_W;
+  }
   return path;
 }
 

@@ -31,7 +31,7 @@ std::vector<double> faceCoverage(const DieModel& die, const std::vector<ToolPath
       const Vec3& b = die.mesh.vertices[static_cast<std::size_t>(tri[1])];
       const Vec3& c = die.mesh.vertices[static_cast<std::size_t>(tri[2])];
       const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-      const int m = std::max(1, static_cast<int>(std::ceil(longest / (0.25 * radius))));
+      const int m = std::max(1, static_cast<int>(std::ceil(longest / (radius / 3.0))));
       const double area = 0.5 * (b - a).cross(c - a).norm() / (m * m);
       // The m^2 sub-triangles of a regular subdivision, each sampled at its centroid.
       for (int i = 0; i < m; ++i) {

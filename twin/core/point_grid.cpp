@@ -61,7 +61,23 @@ int PointGrid::nearest(const Vec3& q, double max_distance, double* distance) con
 }
 
 bool PointGrid::anyWithin(const Vec3& q, double radius) const {
-  return nearest(q, radius) >= 0;
+  const double r2 = radius * radius;
+  const std::int64_t reach = static_cast<std::int64_t>(std::ceil(radius / cell_));
+  const std::int64_t ci = static_cast<std::int64_t>(std::floor(q.x() / cell_));
+  const std::int64_t cj = static_cast<std::int64_t>(std::floor(q.y() / cell_));
+  const std::int64_t ck = static_cast<std::int64_t>(std::floor(q.z() / cell_));
+  for (std::int64_t i = ci - reach; i <= ci + reach; ++i) {
+    for (std::int64_t j = cj - reach; j <= cj + reach; ++j) {
+      for (std::int64_t k = ck - reach; k <= ck + reach; ++k) {
+        const auto it = cells_.find(key(i, j, k));
+        if (it == cells_.end()) continue;
+        for (int n : it->second) {
+          if ((points_[static_cast<std::size_t>(n)] - q).squaredNorm() <= r2) return true;
+        }
+      }
+    }
+  }
+  return false;
 }
 
 }  // namespace props

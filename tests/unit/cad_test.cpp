@@ -1,0 +1,315 @@
+// The CAD adapter against OpenCASCADE used as an independent reference: the file re-read here,
+// points projected on each face's surface (ShapeAnalysis_Surface), normals from
+// GeomLProp_SLProps, and the trim from BRepClass_FaceClassifier (not the classifier the tool
+// paths use).
+
+#include <gtest/gtest.h>
+#include <BRepClass_FaceClassifier.hxx>
+#include <BRepGProp.hxx>
+#include <BRep_Tool.hxx>
+#include <GProp_GProps.hxx>
+#include <GeomAPI_ProjectPointOnSurf.hxx>
+#include <GeomLProp_SLProps.hxx>
+#include <Geom_Surface.hxx>
+#include <IGESControl_Reader.hxx>
+#include <Interface_Static.hxx>
+#include <STEPControl_Reader.hxx>
+#include <ShapeAnalysis_Surface.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+#include "twin/cad/die_model.h"
+#include "twin/core/error.h"
+
+namespace props {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSource = PROPS_SOURCE_DIR;
+const std::string kCube = kSource + "/models/dies/rounded_cube/single_rounded_cube.iges";
+const std::string kPhoneStep = kSource + "/models/dies/phone_cover/phone_cover.step";
+const std::string kPhoneIges = kSource + "/models/dies/phone_cover/phone_cover.iges";
+const std::vector<int> kPocket = {6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22};
+
+std::vector<TopoDS_Face> referenceFaces(const std::string& path) {
+  TopoDS_Shape shape;
+  if (path.size() > 5 && path.substr(path.size() - 5) == ".step") {
+    STEPControl_Reader r;
+    Interface_Static::SetCVal("xstep.cascade.unit", "M");
+    r.ReadFile(path.c_str());
+    r.TransferRoots();
+    shape = r.OneShape();
+  } else {
+    IGESControl_Reader r;
+    Interface_Static::SetCVal("xstep.cascade.unit", "M");
+    r.ReadFile(path.c_str());
+    r.SetReadVisible(Standard_True);
+    r.TransferRoots();
+    shape = r.OneShape();
+  }
+  std::vector<TopoDS_Face> faces;
+  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) {
+    faces.push_back(TopoDS::Face(e.Current()));
+  }
+  return faces;
+}
+
+std::string tempFile(const std::string& name, const std::string& content) {
+  const fs::path p = fs::temp_directory_path() / ("props_cad_test_" + name);
+  std::ofstream(p, std::ios::binary) << content;
+  return p.string();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CadImport, RoundedCubeMatchesOpenCascadeAreasAndBounds) {
+  const DieModel die = importDie(kCube);
+  EXPECT_EQ(die.format, "iges");
+  EXPECT_EQ(die.file_unit, "mm");
+  ASSERT_EQ(die.faces.size(), 7u);
+  const auto ref = referenceFaces(kCube);
+  ASSERT_EQ(ref.size(), 7u);
+  double total = 0.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    GProp_GProps g;
+    BRepGProp::SurfaceProperties(ref[i], g);
+    EXPECT_NEAR(die.faces[i].area_m2, g.Mass(), 1e-12);
+    total += g.Mass();
+    EXPECT_GT(die.faces[i].triangle_count, 0);
+    EXPECT_LE(die.faces[i].mesh_max_dev_m, 1.5 * die.chordal_tol_m);
+  }
+  EXPECT_NEAR(die.area_m2, total, 1e-3 * total);
+  EXPECT_NEAR(die.bounds.min().x(), -0.025, 1e-6);
+  EXPECT_NEAR(die.bounds.max().z(), 0.025, 1e-6);
+  int bspline = 0;
+  for (const DieFace& f : die.faces) bspline += f.surface_type == "bspline";
+  EXPECT_EQ(bspline, 6);
+  EXPECT_TRUE(die.faces[6].trimmed);  // the fillet, a surface of revolution trimmed by 144
+}
+
+TEST(CadImport, InchFileIsConvertedToMetres) {
+  const DieModel die = importDie(std::string(PROPS_TEST_DATA) + "/cad/128-000.igs");
+  EXPECT_EQ(die.file_unit, "in");
+  // Its control points run from x = 7.5 to 8.5 inch.
+  EXPECT_NEAR(die.bounds.max().x(), 8.5 * 0.0254, 1e-6);
+}
+
+TEST(CadImport, PhoneCoverStepAndIgesAgree) {
+  const DieModel step = importDie(kPhoneStep), iges = importDie(kPhoneIges);
+  ASSERT_EQ(step.faces.size(), iges.faces.size());
+  EXPECT_GE(step.faces.size(), 20u);
+  EXPECT_NEAR(step.area_m2, iges.area_m2, 1e-6 * step.area_m2);
+  EXPECT_EQ(step.faces[22].surface_type, "bspline");  // the free-form floor
+  for (int f : kPocket) {
+    EXPECT_NEAR(step.faces[static_cast<std::size_t>(f)].area_m2,
+                iges.faces[static_cast<std::size_t>(f)].area_m2, 1e-6);
+  }
+  // The pocket: 32 mm deep below the top face at 60 mm, the block 220 x 140.
+  EXPECT_NEAR(step.bounds.max().x() - step.bounds.min().x(), 0.22, 1e-6);
+  EXPECT_NEAR(step.bounds.max().z(), 0.06, 1e-6);
+}
+
+TEST(CadImport, BadFilesAreClearErrors) {
+  const std::string cube = slurp(kCube);
+  // Truncated: cut in the parameter data.
+  const std::string truncated = tempFile("truncated.iges", cube.substr(0, cube.size() * 2 / 3));
+  EXPECT_NE(errorOf([&] { importDie(truncated); }).find("truncated"), std::string::npos);
+  // Unknown units: flag 3 with a name IGES does not know, and a flag out of range.
+  std::string named = cube;
+  named.replace(named.find("1.,2,2HMM,"), 10, "1.,3,2HXX,");
+  EXPECT_NE(errorOf([&] { importDie(tempFile("unit_name.iges", named)); }).find("unit name 'xx'"),
+            std::string::npos);
+  std::string flag = cube;
+  flag.replace(flag.find("1.,2,2HMM,"), 10, "1.,0,2HMM,");
+  EXPECT_NE(errorOf([&] { importDie(tempFile("unit_flag.iges", flag)); }).find("units flag '0'"),
+            std::string::npos);
+  // A STEP file with a point and no faces.
+  const std::string no_faces = tempFile("no_faces.step",
+                                        "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\n"
+                                        "FILE_NAME('','',(''),(''),'','','');\n"
+                                        "FILE_SCHEMA(('AUTOMOTIVE_DESIGN'));\nENDSEC;\nDATA;\n"
+                                        "#1=CARTESIAN_POINT('',(0.,0.,0.));\nENDSEC;\n"
+                                        "END-ISO-10303-21;\n");
+  const std::string e = errorOf([&] { importDie(no_faces); });
+  EXPECT_NE(e.find("no_faces.step"), std::string::npos) << e;
+  EXPECT_FALSE(e.empty());
+  EXPECT_NE(errorOf([&] {
+              importDie(tempFile("cut.step", "ISO-10303-21;\nHEADER;\n"));
+            }).find("truncated"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { importDie("/does/not/exist.iges"); }).find("cannot open"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { importDie(tempFile("x.obj", "v 0 0 0\n")); }).find("unknown CAD format"),
+            std::string::npos);
+}
+
+TEST(CadToolPaths, FaceOutOfRangeIsAnError) {
+  const DieModel die = importDie(kCube);
+  ToolPathOptions o;
+  o.faces = {0, 7};
+  EXPECT_NE(errorOf([&] { planToolPaths(die, o); }).find("face 7 is out of range"),
+            std::string::npos);
+}
+
+// Every polish point on its face's exact surface, its normal the surface's outward normal and
+// the point inside the trim, by OpenCASCADE's own evaluation.
+void expectOnTheExactFaces(const std::string& file, const DieModel& die,
+                           const std::vector<ToolPath>& paths) {
+  const auto ref = referenceFaces(file);
+  ASSERT_EQ(ref.size(), die.faces.size());
+  double worst_d = 0.0, worst_angle = 0.0;
+  int outside = 0, points = 0, worst_face = -1;
+  Vec3 worst_point = Vec3::Zero();
+  for (const ToolPath& path : paths) {
+    const TopoDS_Face& face = ref[static_cast<std::size_t>(path.face_index)];
+    const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
+    ShapeAnalysis_Surface analysis(surface);
+    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    for (const ToolPathPoint& p : path.points) {
+      if (p.kind != MoveKind::kPolish) continue;
+      ++points;
+      const gp_Pnt P(p.p_W.x(), p.p_W.y(), p.p_W.z());
+      // ShapeAnalysis_Surface projects onto the bounded surface, its borders included (where
+      // GeomAPI_ProjectPointOnSurf only finds interior extrema).
+      const gp_Pnt2d uv = analysis.ValueOfUV(P, 1e-9);
+      const double gap = analysis.Gap();
+      if (gap > worst_d) {
+        worst_d = gap;
+        worst_face = path.face_index;
+        worst_point = p.p_W;
+      }
+      const double u = uv.X(), v = uv.Y();
+      GeomLProp_SLProps props(surface, u, v, 1, 1e-9);
+      if (props.IsNormalDefined()) {
+        gp_Dir n = props.Normal();
+        if (reversed) n.Reverse();
+        const Vec3 nr(n.X(), n.Y(), n.Z());
+        worst_angle = std::max(worst_angle, std::acos(std::clamp(nr.dot(p.n_W), -1.0, 1.0)));
+        EXPECT_NEAR((p.axis_W + p.n_W).norm(), 0.0, 1e-12);  // no lead or tilt: along -n
+      }
+      BRepClass_FaceClassifier classify(face, P, 1e-7);
+      if (classify.State() == TopAbs_OUT) ++outside;
+    }
+  }
+  EXPECT_GT(points, 0);
+  EXPECT_LE(worst_d, 1e-6) << file << " face " << worst_face << " at " << worst_point.transpose();
+  EXPECT_LE(worst_angle * 180.0 / M_PI, 0.01) << file;
+  EXPECT_EQ(outside, 0) << file;
+}
+
+TEST(CadToolPaths, EveryPatternOnThePhoneCoverPocket) {
+  const DieModel die = importDie(kPhoneStep);
+  for (PathPattern pattern :
+       {PathPattern::kZigzag, PathPattern::kOneway, PathPattern::kContour, PathPattern::kSpiral}) {
+    SCOPED_TRACE(toString(pattern));
+    ToolPathOptions o;
+    o.pattern = pattern;
+    o.faces = kPocket;
+    o.tip_radius_m = 0.008;
+    o.step_over_m = stepOverFor(o.tip_radius_m, 0.25);  // 12 mm
+    o.spacing_m = 0.002;
+    const std::vector<ToolPath> paths = planToolPaths(die, o);
+    expectOnTheExactFaces(kPhoneStep, die, paths);
+    const std::vector<double> coverage = faceCoverage(die, paths, kPocket, o.tip_radius_m);
+    for (std::size_t k = 0; k < kPocket.size(); ++k) {
+      EXPECT_GE(coverage[k], 0.995) << "face " << kPocket[k];
+    }
+    // Every face once, each path starting in the air and ending with a retract.
+    std::set<int> faces;
+    for (const ToolPath& p : paths) {
+      EXPECT_TRUE(faces.insert(p.face_index).second);
+      EXPECT_EQ(p.points.back().kind, MoveKind::kRetract);
+      EXPECT_NE(p.points.front().kind, MoveKind::kPolish);
+      for (std::size_t i = 1; i < p.points.size(); ++i) {
+        if (p.points[i].kind == MoveKind::kPolish && p.points[i - 1].kind == MoveKind::kPolish) {
+          EXPECT_LE((p.points[i].p_W - p.points[i - 1].p_W).norm(), o.spacing_m + 1e-9);
+        }
+      }
+    }
+    EXPECT_EQ(faces.size(), kPocket.size());
+  }
+}
+
+TEST(CadToolPaths, TrimmedFacesOfTheRoundedCube) {
+  const DieModel die = importDie(kCube);
+  for (PathPattern pattern : {PathPattern::kZigzag, PathPattern::kContour}) {
+    ToolPathOptions o;
+    o.pattern = pattern;
+    o.tip_radius_m = 0.003;
+    o.step_over_m = 0.004;
+    o.spacing_m = 0.001;
+    const std::vector<ToolPath> paths = planToolPaths(die, o);
+    expectOnTheExactFaces(kCube, die, paths);
+    std::vector<int> all(die.faces.size());
+    std::iota(all.begin(), all.end(), 0);
+    for (double c : faceCoverage(die, paths, all, o.tip_radius_m)) EXPECT_GE(c, 0.995);
+  }
+}
+
+TEST(CadToolPaths, LeadAndTiltTurnTheAxis) {
+  const DieModel die = importDie(kPhoneStep);
+  ToolPathOptions o;
+  o.faces = {22};
+  o.lead_rad = 10.0 * M_PI / 180.0;
+  const std::vector<ToolPath> paths = planToolPaths(die, o);
+  int n = 0;
+  for (const ToolPathPoint& p : paths[0].points) {
+    if (p.kind != MoveKind::kPolish) continue;
+    EXPECT_NEAR(std::acos(std::clamp(-p.axis_W.dot(p.n_W), -1.0, 1.0)), o.lead_rad, 1e-6);
+    ++n;
+  }
+  EXPECT_GT(n, 100);
+}
+
+TEST(CadToolPaths, Deterministic) {
+  const DieModel die = importDie(kPhoneStep);
+  ToolPathOptions o;
+  o.pattern = PathPattern::kSpiral;
+  o.faces = kPocket;
+  const auto a = planToolPaths(die, o), b = planToolPaths(die, o);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].points.size(), b[i].points.size());
+    for (std::size_t k = 0; k < a[i].points.size(); ++k) {
+      EXPECT_EQ(a[i].points[k].p_W, b[i].points[k].p_W);
+    }
+  }
+}
+
+TEST(CadSurfaceGrid, PointsOnTheFacesWithNormals) {
+  const DieModel die = importDie(kPhoneStep);
+  const auto grid = surfaceGrid(die, 0.005, {22});
+  // The floor is about 0.0099 m^2: some 400 points at 5 mm.
+  EXPECT_GT(grid.size(), 300u);
+  EXPECT_LT(grid.size(), 600u);
+  for (const SurfaceGridPoint& g : grid) {
+    EXPECT_EQ(g.face, 22);
+    EXPECT_GT(g.n.z(), 0.9);  // the floor faces up, out of the steel
+  }
+}
+
+}  // namespace
+}  // namespace props
