@@ -1,6 +1,7 @@
 # The default job: the paper's robot (a Nachi-7601-like arm with wrist link shifts) polishing the
 # phone-cover cavity die (models/dies/phone_cover) on a working table. Units are in the keys (_m,
-# _mm, _deg, _mm_s, _n...); paths are relative to this file. `props run scenarios/default.yaml` runs it.
+# _mm, _deg, _mm_s, _n...); paths are relative to this file.
+# `props run scenarios/default.yaml` runs it.
 name: default
 
 robot:
@@ -51,7 +52,9 @@ process:
   feed_rate_mm_s: 30
   approach_height_mm: 20
   pattern: zigzag
+  faces: [6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22]  # the pocket
   step_over_mm: 5
+  spacing_mm: 2
   force_target_n: 20
   force_tolerance_n: 5
 

@@ -10,8 +10,10 @@
 #include <unistd.h>
 
 #include "twin/app/commands.h"
+#include "twin/app/csv.h"
 #include "twin/app/report.h"
 #include "twin/app/robot_options.h"
+#include "twin/cad/die_model.h"
 #include "twin/core/error.h"
 #include "twin/db/database.h"
 #include "twin/scenario/scenario_loader.h"
@@ -83,6 +85,16 @@ void runRun(const RunArgs& args) {
   const auto started = std::chrono::steady_clock::now();
   const Scenario s = loadScenario(args.scenario);
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s));
+  // The die and its tool paths (world frame), before anything is written.
+  const DieModel die = importScenarioDie(s);
+  std::vector<ToolPath> paths = planToolPaths(die, toolPathOptions(s));
+  std::vector<int> polished = s.process.faces;
+  if (polished.empty()) {
+    for (const DieFace& f : die.faces) polished.push_back(f.index);
+  }
+  const std::vector<double> coverage = faceCoverage(die, paths, polished, s.cell.tool.tip_radius_m);
+  transformToolPaths(paths, s.cell.die.X_WD);
+  const ToolPathStats path_stats = toolPathStats(paths);
 
   // Everything is checked before anything is written: the run folder must be new.
   const fs::path dir = runFolder(s, args.out);
@@ -108,7 +120,8 @@ void runRun(const RunArgs& args) {
       Database::Transaction t(db);
       db.storeRobot(task, robot);
       db.storeTool(task, s.cell.tool);
-      if (!s.cell.die.cad_file.empty()) db.storeDie(task, s.cell.die);
+      const std::int64_t die_id = db.storeDie(task, s.cell.die);
+      db.storeDieGeometry(die_id, die);
       t.commit();
       stages.push_back({{"name", "devices"}, {"status", "ok"}});
     }
@@ -118,6 +131,12 @@ void runRun(const RunArgs& args) {
       t.commit();
       stages.push_back({{"name", "cell"}, {"status", "ok"}});
     }
+    {
+      Database::Transaction t(db);
+      db.storeToolPaths(task, paths);
+      t.commit();
+      stages.push_back({{"name", "toolpaths"}, {"status", "ok"}});
+    }
 
     nlohmann::json summary;
     summary["props_version"] = PROPS_VERSION;
@@ -126,6 +145,24 @@ void runRun(const RunArgs& args) {
     summary["scenario"] = scenarioJson(s, robot);
     summary["cell"] = cellJson(s, robot);
     summary["stages"] = stages;
+    double min_cov = 1.0;
+    for (double c : coverage) min_cov = std::min(min_cov, c);
+    summary["die"] = {{"file", die.file},
+                      {"format", die.format},
+                      {"file_unit", die.file_unit},
+                      {"faces", die.faces.size()},
+                      {"area_m2", die.area_m2},
+                      {"triangles", die.mesh.triangles.size()},
+                      {"mesh_max_dev_m", die.mesh_max_dev_m}};
+    summary["toolpaths"] = {{"file", "toolpath.csv"},
+                            {"pattern", toString(s.process.pattern)},
+                            {"faces", polished},
+                            {"points", path_stats.points},
+                            {"polish_points", path_stats.polish_points},
+                            {"passes", path_stats.passes},
+                            {"path_length_m", path_stats.length_m},
+                            {"air_move_length_m", path_stats.air_length_m},
+                            {"coverage_min_face", min_cov}};
     summary["utc"] = utcStamp();
     summary["elapsed_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -139,6 +176,7 @@ void runRun(const RunArgs& args) {
     fs::create_directories(staging, ec);
     if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
     try {
+      writeFileAtomically((staging / "toolpath.csv").string(), toolPathCsv(paths));
       writeFileAtomically((staging / "summary.json").string(), summary.dump(2) + "\n");
     } catch (...) {
       fs::remove_all(staging, ec);

@@ -51,4 +51,13 @@ inline double stepOverFor(double radius, double overlap) {
 std::vector<SurfaceGridPoint> surfaceGrid(const DieModel& die, double spacing,
                                           const std::vector<int>& faces);
 
+// The scenario's die, imported with the scenario's unit for files that state none.
+DieModel importScenarioDie(const Scenario& scenario, const CadImportOptions& options = {});
+
+// The tool-path options a scenario asks for: its process and its tool's tip radius.
+ToolPathOptions toolPathOptions(const Scenario& scenario);
+
+// The scenario's tool paths on its die, in the world (cell) frame.
+std::vector<ToolPath> planScenarioToolPaths(const Scenario& scenario, const DieModel& die);
+
 }  // namespace props

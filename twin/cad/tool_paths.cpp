@@ -870,4 +870,32 @@ std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& 
   return paths;
 }
 
+DieModel importScenarioDie(const Scenario& scenario, const CadImportOptions& options) {
+  if (scenario.cell.die.cad_file.empty()) {
+    throw InputError(scenario.file + ": the scenario names no die file");
+  }
+  CadImportOptions o = options;
+  if (!o.unit_if_unstated) o.unit_if_unstated = scenario.cell.die.unit;
+  return importDie(scenario.cell.die.cad_file, o);
+}
+
+ToolPathOptions toolPathOptions(const Scenario& scenario) {
+  ToolPathOptions o;
+  const ProcessParams& p = scenario.process;
+  o.pattern = p.pattern;
+  o.faces = p.faces;
+  o.step_over_m = p.step_over_m;
+  o.spacing_m = p.spacing_m;
+  o.approach_height_m = p.approach_height_m;
+  o.feed_m_per_s = p.feed_rate_m_per_s;
+  o.tip_radius_m = scenario.cell.tool.tip_radius_m;
+  return o;
+}
+
+std::vector<ToolPath> planScenarioToolPaths(const Scenario& scenario, const DieModel& die) {
+  std::vector<ToolPath> paths = planToolPaths(die, toolPathOptions(scenario));
+  transformToolPaths(paths, scenario.cell.die.X_WD);
+  return paths;
+}
+
 }  // namespace props

@@ -2,6 +2,7 @@
 // A scenario: one whole job, as a scenario file describes it.
 
 #include <string>
+#include <vector>
 
 #include "twin/core/workcell.h"
 
@@ -15,6 +16,8 @@ struct ProcessParams {
   double approach_height_m = 0.02;
   PathPattern pattern = PathPattern::kZigzag;
   double step_over_m = 0.005;
+  double spacing_m = 0.002;  // largest distance between polish points
+  std::vector<int> faces;    // the die faces to polish (empty: every face)
   double force_target_n = 20.0;
   double force_tolerance_n = 5.0;  // the band is target +- tolerance
 };

@@ -1,9 +1,11 @@
 #include "twin/db/database.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <ostream>
 
 #include <sqlite3.h>
@@ -65,6 +67,15 @@ struct Database::Statement {
   std::string text(int c) const {
     const unsigned char* t = sqlite3_column_text(stmt, c);
     return t ? reinterpret_cast<const char*>(t) : "";
+  }
+  bool isNull(int c) const { return sqlite3_column_type(stmt, c) == SQLITE_NULL; }
+  template <typename T>
+  std::vector<T> blobOf(int c) const {
+    const auto* data = static_cast<const unsigned char*>(sqlite3_column_blob(stmt, c));
+    const std::size_t bytes = static_cast<std::size_t>(sqlite3_column_bytes(stmt, c));
+    std::vector<T> out(bytes / sizeof(T));
+    if (data && bytes) std::memcpy(out.data(), data, out.size() * sizeof(T));
+    return out;
   }
 
   Statement& check(int rc) {
@@ -239,6 +250,93 @@ std::int64_t Database::storeDie(std::int64_t task, const DieEntry& die) {
   Statement t(*this, "UPDATE task SET die_id = ?2 WHERE id = ?1");
   t.bind(1, task).bind(2, id).run();
   return id;
+}
+
+void Database::storeDieGeometry(std::int64_t die_id, const DieModel& die) {
+  Statement face(*this,
+                 "INSERT INTO die_face (die_id, face_index, surface_type, u_degree, v_degree, "
+                 "trimmed, area_m2) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+  Statement mesh(*this,
+                 "INSERT INTO die_mesh (die_id, face_index, chordal_tolerance_m, max_deviation_m, "
+                 "vertices_m, triangles) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  std::vector<double> vertices;
+  std::vector<std::int32_t> triangles;
+  for (const DieFace& f : die.faces) {
+    face.bind(1, die_id).bind(2, f.index).bind(3, f.surface_type);
+    if (f.u_degree >= 0) {
+      face.bind(4, f.u_degree).bind(5, f.v_degree);
+    } else {
+      face.bindNull(4).bindNull(5);
+    }
+    face.bind(6, f.trimmed ? 1 : 0).bind(7, f.area_m2).run();
+    // Each face's triangles with its own vertices, renumbered from 0.
+    std::map<int, std::int32_t> local;
+    vertices.clear();
+    triangles.clear();
+    for (int t = f.first_triangle; t < f.first_triangle + f.triangle_count; ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const int v = die.mesh.triangles[static_cast<std::size_t>(t)][k];
+        auto [it, fresh] = local.emplace(v, static_cast<std::int32_t>(local.size()));
+        if (fresh) {
+          const Vec3& p = die.mesh.vertices[static_cast<std::size_t>(v)];
+          vertices.insert(vertices.end(), {p.x(), p.y(), p.z()});
+        }
+        triangles.push_back(it->second);
+      }
+    }
+    mesh.bind(1, die_id).bind(2, f.index).bind(3, die.chordal_tol_m > 0 ? die.chordal_tol_m : 1e-9);
+    mesh.bind(4, f.mesh_max_dev_m);
+    mesh.bindBlob(5, vertices.data(), vertices.size() * sizeof(double));
+    mesh.bindBlob(6, triangles.data(), triangles.size() * sizeof(std::int32_t)).run();
+  }
+}
+
+DieModel Database::loadDieGeometry(std::int64_t die_id) {
+  DieModel die;
+  const DieEntry entry = loadDie(die_id);
+  die.file = entry.cad_file;
+  Statement face(*this,
+                 "SELECT face_index, surface_type, u_degree, v_degree, trimmed, area_m2 FROM "
+                 "die_face WHERE die_id = ?1 ORDER BY face_index");
+  face.bind(1, die_id);
+  while (face.step()) {
+    DieFace f;
+    f.index = static_cast<int>(face.integer(0));
+    f.surface_type = face.text(1);
+    f.u_degree = face.isNull(2) ? -1 : static_cast<int>(face.integer(2));
+    f.v_degree = face.isNull(3) ? -1 : static_cast<int>(face.integer(3));
+    f.trimmed = face.integer(4) != 0;
+    f.area_m2 = face.real(5);
+    die.area_m2 += f.area_m2;
+    die.faces.push_back(f);
+  }
+  Statement mesh(*this,
+                 "SELECT face_index, chordal_tolerance_m, max_deviation_m, vertices_m, triangles "
+                 "FROM die_mesh WHERE die_id = ?1 ORDER BY face_index");
+  mesh.bind(1, die_id);
+  while (mesh.step()) {
+    const int index = static_cast<int>(mesh.integer(0));
+    const auto it = std::find_if(die.faces.begin(), die.faces.end(),
+                                 [&](const DieFace& f) { return f.index == index; });
+    if (it == die.faces.end()) throw InputError(path_ + ": die_mesh of a face not in die_face");
+    die.chordal_tol_m = mesh.real(1);
+    it->mesh_max_dev_m = mesh.real(2);
+    die.mesh_max_dev_m = std::max(die.mesh_max_dev_m, it->mesh_max_dev_m);
+    const std::vector<double> v = mesh.blobOf<double>(3);
+    const std::vector<std::int32_t> t = mesh.blobOf<std::int32_t>(4);
+    if (v.size() % 3 || t.size() % 3) throw InputError(path_ + ": die_mesh blob of a wrong size");
+    const int base = static_cast<int>(die.mesh.vertices.size());
+    for (std::size_t k = 0; k < v.size(); k += 3) {
+      die.mesh.vertices.emplace_back(v[k], v[k + 1], v[k + 2]);
+      die.bounds.extend(die.mesh.vertices.back());
+    }
+    it->first_triangle = static_cast<int>(die.mesh.triangles.size());
+    it->triangle_count = static_cast<int>(t.size() / 3);
+    for (std::size_t k = 0; k < t.size(); k += 3) {
+      die.mesh.triangles.emplace_back(base + t[k], base + t[k + 1], base + t[k + 2]);
+    }
+  }
+  return die;
 }
 
 void Database::storeCell(std::int64_t task, const Scenario& scenario) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "twin/core/die.h"
 #include "twin/core/robot.h"
 #include "twin/core/scenario.h"
 #include "twin/core/tool_path.h"
@@ -63,6 +64,10 @@ class Database {
   std::int64_t storeRobot(std::int64_t task, const RobotModel& robot);
   std::int64_t storeTool(std::int64_t task, const Tool& tool);
   std::int64_t storeDie(std::int64_t task, const DieEntry& die);
+  // The imported die's faces (die_face) and each face's mesh (die_mesh), metres, die frame.
+  void storeDieGeometry(std::int64_t die_id, const DieModel& die);
+  // The faces and the whole mesh back (face order kept); the exact surfaces are not stored.
+  DieModel loadDieGeometry(std::int64_t die_id);
   void storeCell(std::int64_t task, const Scenario& scenario);  // parts, polyhedra, layout
   // Tool paths in order, after those the task already has; their order is also stored as the
   // tooling sequence.

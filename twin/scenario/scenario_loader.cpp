@@ -353,7 +353,8 @@ Tool readTool(const MapReader& m) {
 }
 
 ProcessParams readProcess(const MapReader& m) {
-  std::set<std::string> keys = {"pattern", "force_target_n", "force_tolerance_n"};
+  std::set<std::string> keys = {"pattern", "faces", "force_target_n", "force_tolerance_n"};
+  MapReader::addUnitKeys(keys, "spacing", kLength);
   MapReader::addUnitKeys(keys, "feed_rate", kSpeed);
   MapReader::addUnitKeys(keys, "approach_height", kLength);
   MapReader::addUnitKeys(keys, "step_over", kLength);
@@ -362,6 +363,15 @@ ProcessParams readProcess(const MapReader& m) {
   p.feed_rate_m_per_s = m.quantity("feed_rate", kSpeed, p.feed_rate_m_per_s);
   p.approach_height_m = m.quantity("approach_height", kLength, p.approach_height_m);
   p.step_over_m = m.quantity("step_over", kLength, p.step_over_m);
+  p.spacing_m = m.quantity("spacing", kLength, p.spacing_m);
+  if (m.has("faces")) {
+    for (double f : m.numbers("faces", 0)) {
+      if (f < 0 || f != std::floor(f)) {
+        m.fail(m.get("faces"), "key '" + m.join("faces") + "': expected face indices (0, 1, ...)");
+      }
+      p.faces.push_back(static_cast<int>(f));
+    }
+  }
   p.pattern = choice<PathPattern>(m, "pattern",
                                   {{"zigzag", PathPattern::kZigzag},
                                    {"oneway", PathPattern::kOneway},
@@ -370,8 +380,10 @@ ProcessParams readProcess(const MapReader& m) {
                                   p.pattern);
   p.force_target_n = m.number("force_target_n", p.force_target_n);
   p.force_tolerance_n = m.number("force_tolerance_n", p.force_tolerance_n);
-  if (!(p.feed_rate_m_per_s > 0.0) || !(p.step_over_m > 0.0) || p.approach_height_m < 0.0) {
-    m.fail(m.node(), "feed rate and step-over must be positive, the approach height not negative");
+  if (!(p.feed_rate_m_per_s > 0.0) || !(p.step_over_m > 0.0) || !(p.spacing_m > 0.0) ||
+      p.approach_height_m < 0.0) {
+    m.fail(m.node(),
+           "feed rate, step-over and spacing must be positive, the approach height not negative");
   }
   if (!(p.force_target_n > 0.0) || !(p.force_tolerance_n > 0.0)) {
     m.fail(m.node(), "keys '" + m.join("force_target_n") + "' and '" + m.join("force_tolerance_n") +
