@@ -67,8 +67,9 @@ TEST(Scenario, UnknownKeyIsAnErrorWithFileLineAndKey) {
   EXPECT_EQ(errorOf(kData + "/unknown_key.yaml"),
             kData +
                 "/unknown_key.yaml:5:3: unknown key 'process.spindle_speed_rpm' (expected one of: "
-                "approach_height_m, approach_height_mm, feed_rate_m_s, feed_rate_mm_s, "
-                "force_target_n, force_tolerance_n, pattern, step_over_m, step_over_mm)");
+                "approach_height_m, approach_height_mm, faces, feed_rate_m_s, feed_rate_mm_s, "
+                "force_target_n, force_tolerance_n, pattern, spacing_m, spacing_mm, step_over_m, "
+                "step_over_mm)");
 }
 
 TEST(Scenario, WrongTypeSaysWhatWasExpected) {
