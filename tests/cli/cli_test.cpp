@@ -297,4 +297,103 @@ TEST(Cli, IkConvergenceWritesCsvAndPng) {
   EXPECT_EQ(lines, 10);  // header and the criteria 1e-2 ... 1e-10
 }
 
+// --- The die and its tool paths ---
+
+const std::string kPhone = kSource + "/models/dies/phone_cover/phone_cover.step";
+
+std::string readAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Cli, ImportPrintsTheIssuesFields) {
+  const Result r = props("import " + kPhone + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* key : {"\"faces\": 23", "\"bspline_faces\"", "\"trimmed_faces\"", "\"area_m2\"",
+                          "\"bbox_m\"", "\"triangles\"", "\"mesh_max_dev_m\""}) {
+    EXPECT_TRUE(has(r.out, key)) << key << "\n" << r.out;
+  }
+  const Result missing = props("import /no/such/die.step");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_TRUE(has(missing.out, "/no/such/die.step: cannot open")) << missing.out;
+}
+
+TEST(Cli, ToolpathWritesTheCsvAndRejectsBadFacesWritingNothing) {
+  const fs::path out = scratch("toolpath.csv");
+  const std::string common =
+      " --pattern zigzag --stepover 0.005 --spacing 0.002 --approach-height 0.02 --feed 0.03 ";
+  const Result r =
+      props("toolpath " + kPhone + " --faces 22,7" + common + "--out " + out.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* key :
+       {"\"points\"", "\"passes\"", "\"path_length_m\"", "\"air_move_length_m\"", "\"coverage\""}) {
+    EXPECT_TRUE(has(r.out, key)) << key << "\n" << r.out;
+  }
+  const std::string csv = readAll(out);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "seq,face,pass,idx,kind,x,y,z,nx,ny,nz,feed");
+  for (const char* kind : {",approach,", ",polish,", ",retract,", ",link,"}) {
+    EXPECT_TRUE(has(csv, kind)) << kind;
+  }
+  const fs::path bad = scratch("bad_toolpath.csv");
+  const Result range =
+      props("toolpath " + kPhone + " --faces 3,40" + common + "--out " + bad.string());
+  EXPECT_EQ(range.status, 1);
+  EXPECT_TRUE(has(range.out, "face 40 is out of range (the die has 23 faces, 0 to 22)"))
+      << range.out;
+  EXPECT_FALSE(fs::exists(bad));
+  const Result pattern = props("toolpath " + kPhone +
+                               " --pattern wiggle --stepover 0.005 "
+                               "--spacing 0.002 --approach-height 0.02 --feed 0.03 --out " +
+                               bad.string());
+  EXPECT_EQ(pattern.status, 1);
+  EXPECT_TRUE(has(pattern.out, "--pattern: expected zigzag, oneway, contour or spiral"))
+      << pattern.out;
+  EXPECT_FALSE(fs::exists(bad));
+  // A mesh has no exact surfaces to plan on.
+  const fs::path stl = scratch("part.stl");
+  std::ofstream(stl) << "solid p\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                        "vertex 0 1 0\nendloop\nendfacet\nendsolid p\n";
+  const Result mesh = props("toolpath " + stl.string() + common + "--out " + bad.string());
+  EXPECT_EQ(mesh.status, 1);
+  EXPECT_TRUE(has(mesh.out, "no exact surfaces")) << mesh.out;
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+TEST(Cli, RunPlansAndStoresTheToolPaths) {
+  const fs::path dir = scratch("run_paths");
+  const fs::path db = scratch("run_paths.db");
+  const Result r =
+      props("run scenarios/default.yaml --db " + db.string() + " --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string summary = readAll(dir / "summary.json");
+  EXPECT_TRUE(has(summary, "\"toolpaths\"")) << summary;
+  EXPECT_TRUE(has(summary, "\"format\": \"step\"")) << summary;
+  const std::string csv = readAll(dir / "toolpath.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "seq,face,pass,idx,kind,x,y,z,nx,ny,nz,feed");
+  const Result show = props("db " + db.string() + " show 1 --json");
+  EXPECT_TRUE(has(show.out, "\"die_face\": 23")) << show.out;
+  EXPECT_TRUE(has(show.out, "\"tool_path\": 17")) << show.out;
+}
+
+TEST(Cli, RunWithATruncatedDieWritesNothing) {
+  const fs::path work = scratch("bad_die");
+  fs::create_directories(work);
+  const std::string cube = readAll(kSource + "/models/dies/rounded_cube/single_rounded_cube.iges");
+  std::ofstream(work / "cut.iges", std::ios::binary) << cube.substr(0, cube.size() / 2);
+  std::string scenario = readAll(kSource + "/scenarios/default.yaml");
+  const std::string from = "../models/dies/phone_cover/phone_cover.step";
+  scenario.replace(scenario.find(from), from.size(), (work / "cut.iges").string());
+  const std::string urdf = "../models/robots";
+  scenario.replace(scenario.find(urdf), urdf.size(), kSource + "/models/robots");
+  std::ofstream(work / "s.yaml") << scenario;
+  const Result r = props("run " + (work / "s.yaml").string() + " --db " + (work / "x.db").string() +
+                         " --out " + (work / "run").string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_TRUE(has(r.out, "cut.iges:198: truncated IGES file")) << r.out;
+  EXPECT_FALSE(fs::exists(work / "run"));
+  EXPECT_FALSE(fs::exists(work / "x.db"));
+}
+
 }  // namespace

@@ -173,6 +173,62 @@ TEST(Database, TaskRoundTripIsBitIdentical) {
   EXPECT_THROW(db.exportCsv(task, "sqlite_master", csv), InputError);
 }
 
+TEST(Database, DieFacesAndMeshesRoundTrip) {
+  const std::string path = freshPath("die_geometry");
+  DieModel die;
+  die.chordal_tol_m = 1e-4;
+  // Two faces: a square of two triangles and a triangle sharing none of its vertices.
+  die.mesh.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0),
+                       Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(0, 1, 1)};
+  die.mesh.triangles = {Eigen::Vector3i(0, 1, 2), Eigen::Vector3i(0, 2, 3),
+                        Eigen::Vector3i(4, 5, 6)};
+  DieFace a;
+  a.index = 0;
+  a.surface_type = "plane";
+  a.trimmed = true;
+  a.area_m2 = 1.0;
+  a.first_triangle = 0;
+  a.triangle_count = 2;
+  DieFace b;
+  b.index = 1;
+  b.surface_type = "bspline";
+  b.u_degree = 3;
+  b.v_degree = 2;
+  b.area_m2 = 0.5;
+  b.first_triangle = 2;
+  b.triangle_count = 1;
+  b.mesh_max_dev_m = 2.5e-5;
+  die.faces = {a, b};
+  const Scenario s = defaultScenario();
+  std::int64_t die_id = 0;
+  {
+    Database db(path);
+    Database::Transaction t(db);
+    const std::int64_t task = db.createTask(s, "20261213T000000Z");
+    die_id = db.storeDie(task, s.cell.die);
+    db.storeDieGeometry(die_id, die);
+    t.commit();
+  }
+  Database db(path, false);
+  const DieModel loaded = db.loadDieGeometry(die_id);
+  ASSERT_EQ(loaded.faces.size(), 2u);
+  EXPECT_EQ(loaded.faces[1].surface_type, "bspline");
+  EXPECT_EQ(loaded.faces[1].u_degree, 3);
+  EXPECT_EQ(loaded.faces[0].u_degree, -1);
+  EXPECT_TRUE(loaded.faces[0].trimmed);
+  EXPECT_FALSE(loaded.faces[1].trimmed);
+  EXPECT_EQ(loaded.faces[1].mesh_max_dev_m, 2.5e-5);
+  EXPECT_DOUBLE_EQ(loaded.area_m2, 1.5);
+  ASSERT_EQ(loaded.mesh.triangles.size(), 3u);
+  EXPECT_EQ(loaded.faces[1].first_triangle, 2);
+  for (std::size_t t = 0; t < 3; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(loaded.mesh.vertices[static_cast<std::size_t>(loaded.mesh.triangles[t][k])],
+                die.mesh.vertices[static_cast<std::size_t>(die.mesh.triangles[t][k])]);
+    }
+  }
+}
+
 TEST(Database, AStageThatFailsRollsBack) {
   const std::string path = freshPath("rollback");
   Database db(path);

@@ -74,8 +74,11 @@ void checkIgesStructure(const std::string& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() && in.peek() == EOF) break;
     if (line.size() < 73) {
-      throw InputError(placeIn(path, n) + ": not an IGES record (" + std::to_string(line.size()) +
-                       " columns; fixed-format IGES has 80)");
+      const bool final_record = in.peek() == EOF;
+      throw InputError(placeIn(path, n) +
+                       (final_record ? ": truncated IGES file: its last record has "
+                                     : ": not an IGES record: it has ") +
+                       std::to_string(line.size()) + " columns (fixed-format IGES has 80)");
     }
     const char section = line[72];
     if (order.find(section) == std::string::npos) {

@@ -569,6 +569,35 @@ std::vector<Pass> spiralPasses(const FaceGeometry& f, const ToolPathOptions& o) 
   return passes;
 }
 
+// Rasters clipped by an oblique trim leave its corners (and the tips of sliver faces) farther
+// than the tip radius from any polish point. Where they leave more than 0.1 % of the face's area
+// so, a finishing ring along the boundary is added: the level set of the boundary distance at
+// half the tip radius (or half the step-over, if less).
+void finishRasters(const DieModel& die, const FaceGeometry& f, int face, const ToolPathOptions& o,
+                   std::vector<Pass>& passes) {
+  auto coverage = [&] {
+    ToolPath probe;
+    probe.face_index = face;
+    for (const Pass& p : passes) {
+      for (const SurfacePoint& s : p) {
+        ToolPathPoint q;
+        q.p_W = s.p;
+        probe.points.push_back(q);
+      }
+    }
+    return faceCoverage(die, {probe}, {face}, o.tip_radius_m)[0];
+  };
+  if (coverage() >= 0.999) return;
+  const double extent =
+      std::max(lineLength(rasterFrame(f, true)), lineLength(rasterFrame(f, false)));
+  const DistanceField df = distanceField(f, std::min(0.25 * o.tip_radius_m, extent / 60.0));
+  const double level = std::min(0.5 * o.tip_radius_m, std::min(0.5 * o.step_over_m, 0.5 * df.max));
+  if (!(level > 0.0)) return;
+  for (UvCurve& c : levelCurves(df.d, df.nu, df.nv, level, f)) {
+    for (Pass& p : curvePasses(f, c, o.spacing_m, o.chord_tol_m)) passes.push_back(std::move(p));
+  }
+}
+
 // --- Assembly: moves between passes, tool axes, the sequence of faces --------------------------
 
 struct FacePlan {
@@ -837,9 +866,11 @@ std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& 
       switch (o.pattern) {
         case PathPattern::kZigzag:
           plan.passes = rasterPasses(*g, o, true);
+          finishRasters(die, *g, f, o, plan.passes);
           break;
         case PathPattern::kOneway:
           plan.passes = rasterPasses(*g, o, false);
+          finishRasters(die, *g, f, o, plan.passes);
           break;
         case PathPattern::kContour:
           plan.passes = contourPasses(*g, o);

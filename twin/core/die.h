@@ -47,7 +47,7 @@ struct SurfaceGridPoint {
   Vec3 n = Vec3::UnitZ();
 };
 
-// The share of each face's area (sampled on its mesh, finer than radius / 3) that lies within
+// The share of each face's area (sampled on its mesh, radius / 3 apart) that lies within
 // `radius` of a polish point of a tool path on that face: one entry per face in `faces`.
 std::vector<double> faceCoverage(const DieModel& die, const std::vector<ToolPath>& paths,
                                  const std::vector<int>& faces, double radius);
