@@ -269,6 +269,24 @@ TEST(CadToolPaths, TrimmedFacesOfTheRoundedCube) {
   }
 }
 
+TEST(CadToolPaths, HammerPointsStayInsideTheTrims) {
+  const std::string hammer = std::string(PROPS_TEST_DATA) + "/cad/hammer.iges";
+  CadImportOptions io;
+  io.chordal_tol_m = 0.01;  // the hammer is some 38 m long
+  const DieModel die = importDie(hammer, io);
+  ASSERT_EQ(die.faces.size(), 45u);
+  for (const DieFace& f : die.faces) EXPECT_TRUE(f.trimmed);
+  for (PathPattern pattern : {PathPattern::kZigzag, PathPattern::kContour}) {
+    ToolPathOptions o;
+    o.pattern = pattern;
+    o.tip_radius_m = 0.3;
+    o.step_over_m = 0.4;
+    o.spacing_m = 0.25;
+    o.approach_height_m = 0.3;
+    expectOnTheExactFaces(hammer, die, planToolPaths(die, o));
+  }
+}
+
 TEST(CadToolPaths, LeadAndTiltTurnTheAxis) {
   const DieModel die = importDie(kPhoneStep);
   ToolPathOptions o;
