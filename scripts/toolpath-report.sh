@@ -20,6 +20,8 @@ for pattern in zigzag oneway contour spiral; do
 done
 build/props_toolpath_bench > "$out/bench.txt"
 build/props_toolpath_bench --spacing 0.0005 --stepover 0.002 >> "$out/bench.txt"
+build/props_toolpath_bench tests/data/cad/hammer.iges --stepover 0.1 --spacing 0.05 \
+  --tip-radius 0.06 >> "$out/bench.txt"
 rm -f /tmp/props_tp.csv
 for f in "$out"/*.json; do
   python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(sys.argv[1], d['points'], d['passes'], round(d['coverage'],5), round(d['coverage_min_face'],5), round(d['air_move_length_m'],3))" "$f"

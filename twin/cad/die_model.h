@@ -35,6 +35,7 @@ struct ToolPathOptions {
   double feed_m_per_s = 0.03;
   double tip_radius_m = 0.01;
   double lead_rad = 0.0, tilt_rad = 0.0;
+  bool order_faces = true;  // false: the faces in the order given, each as planned (for comparison)
 };
 
 // Tool paths on the die's exact faces, ordered to shorten air moves, in the die frame: ToolPath

@@ -890,7 +890,7 @@ std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& 
   }
   const Vec3 home(die.bounds.center().x(), die.bounds.center().y(),
                   die.bounds.max().z() + o.approach_height_m);
-  orderPlans(plans, home);
+  if (o.order_faces) orderPlans(plans, home);
   const double safe_z = die.bounds.max().z() + o.approach_height_m;
   std::vector<ToolPath> paths;
   for (const FacePlan& plan : plans) {
