@@ -2,6 +2,7 @@
 # reverse (../shared/STYLE.md).
 add_subdirectory(core)
 add_subdirectory(hull)
+add_subdirectory(collision)
 add_subdirectory(urdf)
 add_subdirectory(scenario)
 add_subdirectory(db)

@@ -2,6 +2,7 @@ add_library(props_core
   error.cpp
   geometry.cpp
   polyhedron.cpp
+  pierce_point.cpp
   primitives.cpp
   kinematics.cpp
   robot.cpp

@@ -136,6 +136,97 @@ ConvexPolyhedron ConvexPolyhedron::fromPlanesAndVertices(std::vector<Plane> plan
   return out;
 }
 
+ConvexPolyhedron ConvexPolyhedron::fromPlanes(std::vector<Plane> planes) {
+  if (planes.size() < 4) {
+    throw std::invalid_argument("a bounded convex polyhedron needs at least 4 planes, got " +
+                                std::to_string(planes.size()));
+  }
+  double scale = 0.0;
+  for (std::size_t j = 0; j < planes.size(); ++j) {
+    Plane& p = planes[j];
+    const double norm = p.n.norm();
+    if (!std::isfinite(norm) || !std::isfinite(p.d)) {
+      throw std::invalid_argument("plane " + std::to_string(j) + " is not finite");
+    }
+    if (norm < 1e-12) throw std::invalid_argument("plane " + std::to_string(j) + " has a zero normal");
+    p.n /= norm;
+    p.d /= norm;
+    scale = std::max(scale, std::abs(p.d));
+  }
+  // A box far outside every sensible part closes an unbounded set; a vertex on it proves the
+  // half-spaces are open in that direction.
+  const double far = 1e3 * std::max(scale, 1.0);
+  std::vector<Plane> all = planes;
+  const std::size_t n_input = planes.size();
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double sign : {1.0, -1.0}) {
+      all.push_back({sign * Vec3::Unit(axis), far});
+    }
+  }
+  const double tol = 1e-9 * std::max(scale, 1e-3);
+  std::vector<Vec3> vertices;
+  bool open = false;
+  Vec3 open_towards = Vec3::Zero();
+  for (std::size_t a = 0; a < all.size(); ++a) {
+    for (std::size_t b = a + 1; b < all.size(); ++b) {
+      const Vec3 nab = all[a].n.cross(all[b].n);
+      if (nab.squaredNorm() < 1e-20) continue;
+      for (std::size_t c = b + 1; c < all.size(); ++c) {
+        const double det = nab.dot(all[c].n);
+        if (std::abs(det) < 1e-10) continue;
+        // Cramer's rule for the point on all three planes.
+        const Vec3 x = (all[a].d * all[b].n.cross(all[c].n) + all[b].d * all[c].n.cross(all[a].n) +
+                        all[c].d * nab) /
+                       det;
+        bool inside = true;
+        for (const Plane& p : all) {
+          if (p.n.dot(x) > p.d + tol) {
+            inside = false;
+            break;
+          }
+        }
+        if (!inside) continue;
+        if (c >= n_input) {
+          open = true;
+          open_towards = x;
+          continue;
+        }
+        const bool known = std::any_of(vertices.begin(), vertices.end(),
+                                       [&](const Vec3& v) { return (v - x).norm() <= 10 * tol; });
+        if (!known) vertices.push_back(x);
+      }
+    }
+  }
+  if (open) {
+    const Vec3 u = open_towards.normalized();
+    throw std::invalid_argument("the half-spaces are unbounded (open towards (" +
+                                std::to_string(u.x()) + ", " + std::to_string(u.y()) + ", " +
+                                std::to_string(u.z()) + "))");
+  }
+  if (vertices.empty()) {
+    throw std::invalid_argument("the half-spaces are empty (no point satisfies all of them)");
+  }
+  // Keep the planes that carry a face (3 or more vertices); the others are redundant.
+  std::vector<Plane> faces;
+  for (const Plane& p : planes) {
+    int on = 0;
+    for (const Vec3& v : vertices) on += std::abs(p.n.dot(v) - p.d) <= 10 * tol ? 1 : 0;
+    const bool duplicate = std::any_of(faces.begin(), faces.end(), [&](const Plane& f) {
+      return (f.n - p.n).norm() < 1e-12 && std::abs(f.d - p.d) <= tol;
+    });
+    if (on >= 3 && !duplicate) faces.push_back(p);
+  }
+  if (vertices.size() < 4 || faces.size() < 4) {
+    throw std::invalid_argument("the half-spaces bound no volume (their intersection is flat, " +
+                                std::to_string(vertices.size()) + " vertices)");
+  }
+  try {
+    return fromPlanesAndVertices(std::move(faces), std::move(vertices));
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("the half-spaces bound no volume (their intersection is flat)");
+  }
+}
+
 bool ConvexPolyhedron::contains(const Vec3& p, double margin) const {
   for (const Plane& plane : planes_) {
     if (plane.n.dot(p) > plane.d + margin) return false;

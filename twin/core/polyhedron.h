@@ -39,6 +39,12 @@ class ConvexPolyhedron {
   static ConvexPolyhedron fromPlanesAndVertices(std::vector<Plane> planes,
                                                 std::vector<Vec3> vertices);
 
+  // From half-spaces alone (the paper's form, eq. 1): the vertices are enumerated from every
+  // triple of planes, redundant planes are dropped and normals are normalized. Throws
+  // std::invalid_argument naming the plane for a zero or non-finite normal, and saying so when the
+  // half-spaces are unbounded, empty, or bound no volume (flat).
+  static ConvexPolyhedron fromPlanes(std::vector<Plane> planes);
+
   const std::vector<Vec3>& vertices() const { return vertices_; }
   const std::vector<Plane>& planes() const { return planes_; }
   const Vec3& centroid() const { return centroid_; }

@@ -1,0 +1,14 @@
+# Collision checking: the exact check (Bullet's GJK/EPA), the hybrid with the core's pierce-point
+# test, the cell's broad phase (btDbvt) and the motion check. Bullet's collision library and
+# LinearMath only.
+pkg_check_modules(PROPS_COLLISION_BULLET REQUIRED bullet)
+
+add_library(props_collision
+  exact_check.cpp
+  pair_check.cpp
+  cell_collision.cpp
+)
+add_library(props::collision ALIAS props_collision)
+target_include_directories(props_collision SYSTEM PRIVATE ${PROPS_COLLISION_BULLET_INCLUDE_DIRS})
+target_link_libraries(props_collision PUBLIC props::core PRIVATE BulletCollision LinearMath
+                                                                 props_warnings)

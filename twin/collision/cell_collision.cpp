@@ -1,0 +1,516 @@
+#include "twin/collision/cell_collision.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
+
+#include "twin/core/primitives.h"
+
+namespace props {
+namespace {
+
+// Float boxes are padded by this much so that rounding never drops a candidate.
+constexpr double kBoxPadM = 1e-5;
+
+btDbvtVolume boxVolume(const Vec3& low, const Vec3& high, double grow) {
+  const Vec3 pad = Vec3::Constant(grow + kBoxPadM) + 1e-7 * low.cwiseAbs().cwiseMax(high.cwiseAbs());
+  const Vec3 lo = low - pad, hi = high + pad;
+  return btDbvtVolume::FromMM(btVector3(static_cast<btScalar>(lo.x()), static_cast<btScalar>(lo.y()),
+                                        static_cast<btScalar>(lo.z())),
+                              btVector3(static_cast<btScalar>(hi.x()), static_cast<btScalar>(hi.y()),
+                                        static_cast<btScalar>(hi.z())));
+}
+
+// The world box of a local box (centre c, half sizes h) posed at X.
+void posedBox(const Iso3& X, const Vec3& c, const Vec3& h, Vec3& low, Vec3& high) {
+  const Vec3 centre = X * c;
+  const Vec3 half = X.linear().cwiseAbs() * h;
+  low = centre - half;
+  high = centre + half;
+}
+
+// A triangle as a flat polytope: its two faces and three edge planes (half-space form).
+void trianglePlanes(const Vec3& a, const Vec3& b, const Vec3& c, Plane* out) {
+  const Vec3 n = (b - a).cross(c - a).normalized();
+  out[0] = {n, n.dot(a)};
+  out[1] = {-n, -n.dot(a)};
+  const Vec3 v[3] = {a, b, c};
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 e = v[(i + 1) % 3] - v[i];
+    const Vec3 m = e.cross(n).normalized();  // outward for a counter-clockwise triangle about n
+    out[2 + i] = {m, m.dot(v[i])};
+  }
+}
+
+}  // namespace
+
+struct CellCollision::Impl {
+  struct Piece {
+    ConvexPolyhedron shape_L;
+    ExactShape exact;
+    Vec3 box_c = Vec3::Zero(), box_h = Vec3::Zero();
+    int plane_offset = 0, vertex_offset = 0;
+    double radius = 0.0;
+    std::vector<double> reach;  // per joint j <= group: bound on |p - b_j| over the piece
+  };
+  struct Static {
+    ConvexPolyhedron shape_W;
+    ConvexView view;
+    ExactShape exact;
+  };
+  std::vector<Piece> pieces;
+  std::vector<Static> statics;
+  std::vector<Plane> tri_planes;  // 5 per triangle
+  std::vector<Vec3> tri_vertices;  // 3 per triangle
+  std::vector<ConvexView> tri_views;
+  std::vector<ExactShape> tri_exact;
+  btDbvt tree;  // every static piece (id < statics.size()) and die triangle (the rest)
+  std::vector<double> eps_static, eps_die, eps_self;
+  int plane_total = 0, vertex_total = 0;
+
+  ~Impl() { tree.clear(); }
+};
+
+class CellCollisionData {
+ public:
+  std::vector<Iso3> X_BL;
+  std::vector<Iso3> X_W;      // per robot piece: its link frame in the world
+  std::vector<Vec3> low, high;  // per robot piece: world box
+  std::vector<char> posed;
+  std::vector<ConvexView> views;
+  std::vector<Plane> planes;
+  std::vector<Vec3> vertices;
+  btAlignedObjectArray<const btDbvtNode*> stack;
+  Eigen::VectorXd q;
+};
+
+CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
+                             const TriangleMesh& die_W, CellCollisionOptions options)
+    : robot_(robot), options_(options), X_WB_(cell.robot.X_WB), impl_(std::make_unique<Impl>()) {
+  const int dof = robot.chain.dof();
+  // Robot pieces: each link's, then the tool's on the flange's link, then the tool tip.
+  std::vector<ConvexPolyhedron> shapes;
+  auto addPiece = [&](const std::string& body, int index, int link, ConvexPolyhedron O_L,
+                      bool tip) {
+    RobotPiece p;
+    p.body = body;
+    p.index = index;
+    p.link = link;
+    p.group = robot.links[link].moved_by;
+    p.tool_tip = tip;
+    robot_pieces_.push_back(p);
+    shapes.push_back(std::move(O_L));
+  };
+  for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
+    const auto& pieces = robot.links[l].collision_L.pieces;
+    for (int k = 0; k < static_cast<int>(pieces.size()); ++k) {
+      addPiece(robot.links[l].name, k, l, pieces[k], false);
+    }
+  }
+  int flange = -1;
+  for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
+    if (robot.links[l].moved_by == dof - 1) flange = l;
+  }
+  if (flange >= 0) {
+    const Iso3 X_LT = robot.links[flange].X_BL0.inverse() * robot.chain.X_BT0 * cell.tool.X_FT;
+    const auto& body = cell.tool.body_T.pieces;
+    for (int k = 0; k < static_cast<int>(body.size()); ++k) {
+      addPiece("tool:" + cell.tool.name, k, flange, body[k].transformed(X_LT), false);
+    }
+    if (cell.tool.tip_radius_m > 0.0) {
+      addPiece("tool_tip", 0, flange,
+               makeSphere(cell.tool.tip_radius_m, options_.tip_sphere_tolerance_m,
+                          X_LT * cell.tool.X_TC),
+               true);
+    }
+  }
+  // Joint axis points at q = 0 and the distances between consecutive ones (invariant under q).
+  std::vector<Vec3> b(dof);
+  for (int j = 0; j < dof; ++j) b[j] = robot.chain.joints[j].b_B;
+  for (std::size_t r = 0; r < shapes.size(); ++r) {
+    ExactShape exact(shapes[r]);
+    Impl::Piece piece{std::move(shapes[r]), std::move(exact), Vec3::Zero(), Vec3::Zero(),
+                      impl_->plane_total, impl_->vertex_total, 0.0, {}};
+    const Eigen::AlignedBox3d box = piece.shape_L.bounds();
+    piece.box_c = box.center();
+    piece.box_h = box.sizes() / 2.0;
+    for (const Vec3& v : piece.shape_L.vertices()) {
+      piece.radius = std::max(piece.radius, (v - piece.shape_L.centroid()).norm());
+    }
+    impl_->plane_total += static_cast<int>(piece.shape_L.planes().size());
+    impl_->vertex_total += static_cast<int>(piece.shape_L.vertices().size());
+    const int g = robot_pieces_[r].group;
+    const Iso3& X_BL0 = robot.links[robot_pieces_[r].link].X_BL0;
+    piece.reach.assign(std::max(g + 1, 0), 0.0);
+    if (g >= 0) {
+      double far = 0.0;
+      for (const Vec3& v : piece.shape_L.vertices()) far = std::max(far, (X_BL0 * v - b[g]).norm());
+      for (int j = g; j >= 0; --j) {
+        if (j < g) far += (b[j + 1] - b[j]).norm();
+        piece.reach[j] = far;
+        if (robot.chain.joints[j].type == JointType::kPrismatic) {
+          const JointLimits& lim = robot.chain.joints[j].limits;
+          far += lim.bounded ? std::max(std::abs(lim.lower), std::abs(lim.upper)) : 1e3;
+        }
+      }
+    }
+    impl_->pieces.push_back(std::move(piece));
+  }
+  // Static pieces and die triangles, in one tree.
+  for (const CellPart& part : cell.parts) {
+    for (std::size_t k = 0; k < part.shape_P.pieces.size(); ++k) {
+      ConvexPolyhedron O_W = part.shape_P.pieces[k].transformed(part.X_WP);
+      impl_->statics.push_back({O_W, ConvexView{}, ExactShape(O_W)});
+      static_names_.push_back(part.name + "#" + std::to_string(k));
+    }
+  }
+  for (Impl::Static& s : impl_->statics) s.view = viewOf(s.shape_W);
+  for (const Eigen::Vector3i& t : die_W.triangles) {
+    const Vec3 &a = die_W.vertices[t[0]], &b2 = die_W.vertices[t[1]], &c = die_W.vertices[t[2]];
+    if ((b2 - a).cross(c - a).norm() < 1e-14) continue;  // no area: nothing to hit
+    impl_->tri_vertices.insert(impl_->tri_vertices.end(), {a, b2, c});
+    impl_->tri_planes.resize(impl_->tri_planes.size() + 5);
+    trianglePlanes(a, b2, c, &impl_->tri_planes[impl_->tri_planes.size() - 5]);
+    impl_->tri_exact.emplace_back(a, b2, c);
+  }
+  const int triangles = static_cast<int>(impl_->tri_exact.size());
+  for (int i = 0; i < triangles; ++i) {
+    ConvexView v;
+    v.planes = &impl_->tri_planes[5 * i];
+    v.plane_count = 5;
+    v.vertices = &impl_->tri_vertices[3 * i];
+    v.vertex_count = 3;
+    v.centroid = (v.vertices[0] + v.vertices[1] + v.vertices[2]) / 3.0;
+    for (int k = 0; k < 3; ++k) v.radius = std::max(v.radius, (v.vertices[k] - v.centroid).norm());
+    impl_->tri_views.push_back(v);
+  }
+  const int statics = static_cast<int>(impl_->statics.size());
+  for (int s = 0; s < statics; ++s) {
+    const Eigen::AlignedBox3d box = impl_->statics[s].shape_W.bounds();
+    impl_->tree.insert(boxVolume(box.min(), box.max(), 0.0),
+                       reinterpret_cast<void*>(static_cast<std::intptr_t>(s)));
+  }
+  for (int i = 0; i < triangles; ++i) {
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 3; ++k) box.extend(impl_->tri_vertices[3 * i + k]);
+    impl_->tree.insert(boxVolume(box.min(), box.max(), 0.0),
+                       reinterpret_cast<void*>(static_cast<std::intptr_t>(statics + i)));
+  }
+  impl_->tree.optimizeTopDown();
+  // Self pairs: pieces on links far enough apart in the chain.
+  const int n = static_cast<int>(robot_pieces_.size());
+  if (options_.self) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        if (std::abs(robot_pieces_[i].group - robot_pieces_[j].group) > options_.adjacent_gap) {
+          self_pairs_.emplace_back(i, j);
+        }
+      }
+    }
+  }
+  impl_->eps_static.assign(static_cast<std::size_t>(n) * statics, 0.0);
+  impl_->eps_die.assign(n, 0.0);
+  impl_->eps_self.assign(static_cast<std::size_t>(n) * n, 0.0);
+}
+
+CellCollision::~CellCollision() = default;
+
+std::unique_ptr<CellCollisionData> CellCollision::makeData() const {
+  auto d = std::make_unique<CellCollisionData>();
+  const std::size_t n = robot_pieces_.size();
+  d->X_BL.resize(robot_.links.size());
+  d->X_W.resize(n);
+  d->low.resize(n);
+  d->high.resize(n);
+  d->posed.assign(n, 0);
+  d->views.resize(n);
+  d->planes.resize(impl_->plane_total);
+  d->vertices.resize(impl_->vertex_total);
+  d->stack.reserve(256);
+  d->q.resize(robot_.chain.dof());
+  return d;
+}
+
+int CellCollision::dieTriangleCount() const { return static_cast<int>(impl_->tri_exact.size()); }
+
+std::string CellCollision::describe(const CellContact& c) const {
+  const RobotPiece& a = robot_pieces_[c.robot_piece];
+  std::string s = a.body + "#" + std::to_string(a.index) + " vs ";
+  switch (c.other_kind) {
+    case CellBody::kPart:
+      return s + static_names_[c.other];
+    case CellBody::kDie:
+      return s + "die triangle " + std::to_string(c.other);
+    case CellBody::kRobot: {
+      const RobotPiece& b = robot_pieces_[c.other];
+      return s + b.body + "#" + std::to_string(b.index);
+    }
+  }
+  return s;
+}
+
+void CellCollision::setPierceMargin(int robot_piece, CellBody other_kind, int other,
+                                    double eps_d) {
+  const std::size_t n = robot_pieces_.size();
+  switch (other_kind) {
+    case CellBody::kPart:
+      impl_->eps_static[robot_piece * impl_->statics.size() + other] = eps_d;
+      break;
+    case CellBody::kDie:
+      impl_->eps_die[robot_piece] = eps_d;
+      break;
+    case CellBody::kRobot:
+      impl_->eps_self[robot_piece * n + other] = eps_d;
+      impl_->eps_self[other * n + robot_piece] = eps_d;
+      break;
+  }
+}
+
+double CellCollision::pierceMargin(int robot_piece, CellBody other_kind, int other) const {
+  switch (other_kind) {
+    case CellBody::kPart:
+      return impl_->eps_static[robot_piece * impl_->statics.size() + other];
+    case CellBody::kDie:
+      return impl_->eps_die[robot_piece];
+    case CellBody::kRobot:
+      return impl_->eps_self[robot_piece * robot_pieces_.size() + other];
+  }
+  return 0.0;
+}
+
+template <class Visit>
+void CellCollision::visitCandidates(const Eigen::VectorXd& q, double clearance,
+                                    CellCollisionData& data, Visit&& visit) const {
+  robot_.linkPoses(q, data.X_BL);
+  const int n = static_cast<int>(robot_pieces_.size());
+  for (int r = 0; r < n; ++r) {
+    data.X_W[r] = X_WB_ * data.X_BL[robot_pieces_[r].link];
+    posedBox(data.X_W[r], impl_->pieces[r].box_c, impl_->pieces[r].box_h, data.low[r],
+             data.high[r]);
+    data.posed[r] = 0;
+  }
+  const int statics = static_cast<int>(impl_->statics.size());
+  // Robot pieces against the static tree (a stack walk of Bullet's btDbvt that may stop early).
+  if (impl_->tree.m_root) {
+    for (int r = 0; r < n; ++r) {
+      const btDbvtVolume box = boxVolume(data.low[r], data.high[r], clearance);
+      const bool tip = robot_pieces_[r].tool_tip;
+      data.stack.resize(0);
+      data.stack.push_back(impl_->tree.m_root);
+      while (data.stack.size() > 0) {
+        const btDbvtNode* node = data.stack[data.stack.size() - 1];
+        data.stack.pop_back();
+        if (!Intersect(node->volume, box)) continue;
+        if (node->isinternal()) {
+          data.stack.push_back(node->childs[0]);
+          data.stack.push_back(node->childs[1]);
+          continue;
+        }
+        const int id = static_cast<int>(reinterpret_cast<std::intptr_t>(node->data));
+        if (id < statics) {
+          if (visit(CellContact{r, CellBody::kPart, id})) return;
+        } else if (!tip) {  // the tip's intended contact with the die is no collision
+          if (visit(CellContact{r, CellBody::kDie, id - statics})) return;
+        }
+      }
+    }
+  }
+  // Non-adjacent robot pieces against each other: both move, so twice the clearance.
+  for (const auto& [i, j] : self_pairs_) {
+    const double grow = 2.0 * clearance + kBoxPadM;
+    if ((data.low[i].array() - grow > data.high[j].array()).any() ||
+        (data.low[j].array() - grow > data.high[i].array()).any()) {
+      continue;
+    }
+    if (visit(CellContact{i, CellBody::kRobot, j})) return;
+  }
+}
+
+namespace {
+
+// The robot piece r posed in the world, transformed once per query into the data's arrays.
+const ConvexView& posedView(const ConvexPolyhedron& O_L, int plane_offset, int vertex_offset,
+                            double radius, int r, CellCollisionData& d) {
+  if (d.posed[r]) return d.views[r];
+  const Iso3& X = d.X_W[r];
+  Plane* planes = &d.planes[plane_offset];
+  Vec3* vertices = &d.vertices[vertex_offset];
+  const auto& pl = O_L.planes();
+  for (std::size_t j = 0; j < pl.size(); ++j) {
+    planes[j].n = X.linear() * pl[j].n;
+    planes[j].d = pl[j].d + planes[j].n.dot(X.translation());
+  }
+  const auto& vl = O_L.vertices();
+  for (std::size_t i = 0; i < vl.size(); ++i) vertices[i] = X * vl[i];
+  ConvexView& v = d.views[r];
+  v.planes = planes;
+  v.plane_count = static_cast<int>(pl.size());
+  v.vertices = vertices;
+  v.vertex_count = static_cast<int>(vl.size());
+  v.centroid = X * O_L.centroid();
+  v.radius = radius;
+  d.posed[r] = 1;
+  return v;
+}
+
+}  // namespace
+
+void CellCollision::candidates(const Eigen::VectorXd& q, CellCollisionData& data,
+                               std::vector<Candidate>& out) const {
+  out.clear();
+  visitCandidates(q, 0.0, data, [&](const CellContact& c) {
+    const Impl::Piece& pa = impl_->pieces[c.robot_piece];
+    Candidate k;
+    k.pair = c;
+    k.view_a = posedView(pa.shape_L, pa.plane_offset, pa.vertex_offset, pa.radius,
+                         c.robot_piece, data);
+    k.shape_a = &pa.exact;
+    k.X_WA = data.X_W[c.robot_piece];
+    switch (c.other_kind) {
+      case CellBody::kPart:
+        k.view_b = impl_->statics[c.other].view;
+        k.shape_b = &impl_->statics[c.other].exact;
+        break;
+      case CellBody::kDie:
+        k.view_b = impl_->tri_views[c.other];
+        k.shape_b = &impl_->tri_exact[c.other];
+        break;
+      case CellBody::kRobot: {
+        const Impl::Piece& pb = impl_->pieces[c.other];
+        k.view_b = posedView(pb.shape_L, pb.plane_offset, pb.vertex_offset, pb.radius, c.other,
+                             data);
+        k.shape_b = &pb.exact;
+        k.X_WB = data.X_W[c.other];
+        break;
+      }
+    }
+    out.push_back(k);
+    return false;
+  });
+}
+
+bool CellCollision::query(const Eigen::VectorXd& q, double clearance, CellCollisionData& data,
+                          std::vector<CellContact>* contacts) const {
+  bool any = false;
+  const Iso3 I = Iso3::Identity();
+  const CollisionMethod method = clearance > 0.0 ? CollisionMethod::kHybrid : options_.method;
+  const double tol = std::max(clearance, kContactTolM);
+  visitCandidates(q, clearance, data, [&](const CellContact& c) {
+    const Impl::Piece& pa = impl_->pieces[c.robot_piece];
+    const ConvexView& va =
+        posedView(pa.shape_L, pa.plane_offset, pa.vertex_offset, pa.radius, c.robot_piece, data);
+    const ConvexView* vb = nullptr;
+    const ExactShape* sb = nullptr;
+    const Iso3* X_WB = &I;
+    double self_tol = tol;
+    switch (c.other_kind) {
+      case CellBody::kPart:
+        vb = &impl_->statics[c.other].view;
+        sb = &impl_->statics[c.other].exact;
+        break;
+      case CellBody::kDie:
+        vb = &impl_->tri_views[c.other];
+        sb = &impl_->tri_exact[c.other];
+        break;
+      case CellBody::kRobot: {
+        const Impl::Piece& pb = impl_->pieces[c.other];
+        vb = &posedView(pb.shape_L, pb.plane_offset, pb.vertex_offset, pb.radius, c.other, data);
+        sb = &pb.exact;
+        X_WB = &data.X_W[c.other];
+        self_tol = std::max(2.0 * clearance, kContactTolM);
+        break;
+      }
+    }
+    bool hit;
+    if (method == CollisionMethod::kPierce) {
+      hit = pierceCollide(va, *vb, pierceMargin(c.robot_piece, c.other_kind, c.other));
+    } else if (method == CollisionMethod::kExact) {
+      hit = exactWithin(pa.exact, data.X_W[c.robot_piece], *sb, *X_WB, self_tol);
+    } else {
+      const PierceVerdict v = pierceScreen(va, *vb, self_tol);
+      hit = v == PierceVerdict::kCollide ||
+            (v == PierceVerdict::kUnsure &&
+             exactWithin(pa.exact, data.X_W[c.robot_piece], *sb, *X_WB, self_tol));
+    }
+    if (!hit) return false;
+    any = true;
+    if (!contacts) return true;  // the first is enough
+    contacts->push_back(c);
+    return false;
+  });
+  return any;
+}
+
+bool CellCollision::collides(const Eigen::VectorXd& q, CellCollisionData& data,
+                             std::vector<CellContact>& contacts) const {
+  contacts.clear();
+  return query(q, 0.0, data, &contacts);
+}
+
+bool CellCollision::inCollision(const Eigen::VectorXd& q, CellCollisionData& data) const {
+  return query(q, 0.0, data, nullptr);
+}
+
+double CellCollision::motionBound(const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b) const {
+  const int dof = robot_.chain.dof();
+  if (q_a.size() != dof || q_b.size() != dof) {
+    throw std::invalid_argument("expected " + std::to_string(dof) + " joint values, got " +
+                                std::to_string(q_a.size()) + " and " + std::to_string(q_b.size()));
+  }
+  double bound = 0.0;
+  for (const Impl::Piece& p : impl_->pieces) {
+    double move = 0.0;
+    for (std::size_t j = 0; j < p.reach.size(); ++j) {
+      const double dq = std::abs(q_b[j] - q_a[j]);
+      move += robot_.chain.joints[j].type == JointType::kPrismatic ? dq : dq * p.reach[j];
+    }
+    bound = std::max(bound, move);
+  }
+  return bound;
+}
+
+MotionResult CellCollision::checkMotion(const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
+                                        CellCollisionData& data,
+                                        const MotionOptions& options) const {
+  MotionResult result;
+  const double total = motionBound(q_a, q_b);
+  ++result.queries;
+  if (query(q_a, 0.0, data, nullptr)) {
+    result.collides = true;
+    result.s = 0.0;
+    return result;
+  }
+  // Depth-first bisection, left half first, so the first colliding stretch is found first. A
+  // stretch [s0, s1] is free when its middle is clear by the most any point moves in half of it.
+  struct Stretch {
+    double s0, s1;
+  };
+  std::vector<Stretch> todo = {{0.0, 1.0}};
+  while (!todo.empty()) {
+    const Stretch st = todo.back();
+    todo.pop_back();
+    const double sm = 0.5 * (st.s0 + st.s1);
+    const double reach = 0.5 * (st.s1 - st.s0) * total;
+    data.q = q_a + sm * (q_b - q_a);
+    ++result.queries;
+    if (!query(data.q, reach, data, nullptr)) continue;  // clear: the stretch is free
+    ++result.queries;
+    if (query(data.q, 0.0, data, nullptr) || reach < options.resolution_m) {
+      result.collides = true;
+      result.s = sm;
+      return result;
+    }
+    todo.push_back({sm, st.s1});
+    todo.push_back({st.s0, sm});
+  }
+  ++result.queries;
+  if (query(q_b, 0.0, data, nullptr)) {
+    result.collides = true;
+    result.s = 1.0;
+  }
+  return result;
+}
+
+}  // namespace props

@@ -1,0 +1,133 @@
+#pragma once
+// The whole cell's collision query: the robot's links (posed by FK) and its tool against the
+// cell's parts, against the die's triangle mesh, and against each other (non-adjacent links).
+// A broad phase (Bullet's btDbvt over every static piece and die triangle) finds the candidate
+// pairs; each is then decided by the pierce points, the exact check or the hybrid.
+//
+// The model (CellCollision) is constant once built and may serve many threads; each thread
+// queries with its own CellCollisionData (Pinocchio's Model/Data split). Queries allocate
+// nothing once the data has grown to the cell's size.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "twin/collision/pair_check.h"
+#include "twin/core/mesh.h"
+#include "twin/core/robot.h"
+#include "twin/core/workcell.h"
+
+namespace props {
+
+enum class CellBody { kRobot, kPart, kDie };
+
+struct CellCollisionOptions {
+  CollisionMethod method = CollisionMethod::kHybrid;
+  bool self = true;  // links against each other
+  // Links moved by joints this close in the chain (|i - j| <= gap) are adjacent: not checked.
+  int adjacent_gap = 1;
+  double tip_sphere_tolerance_m = 0.001;  // the tool tip's circumscribed polyhedron
+};
+
+// A robot piece: one convex polyhedron of a link or of the tool, fixed in a link frame.
+struct RobotPiece {
+  std::string body;  // link name, "tool:<name>" or "tool_tip"
+  int index = 0;     // the piece's number within its body
+  int link = 0;      // index into RobotModel::links
+  int group = -1;    // the link's moved_by (-1: the base)
+  bool tool_tip = false;
+};
+
+// One colliding pair: a robot piece against a part piece, a die triangle or another robot piece.
+struct CellContact {
+  int robot_piece = 0;
+  CellBody other_kind = CellBody::kPart;
+  int other = 0;  // static piece, die triangle or robot piece index
+};
+
+class CellCollisionData;
+
+struct MotionOptions {
+  // Below this bound on how far any point may move between two checked configurations the
+  // checker stops refining and reports the stretch as colliding (too close to call safe).
+  double resolution_m = 1e-4;
+};
+
+struct MotionResult {
+  bool collides = false;
+  double s = 1.0;      // first colliding fraction of the segment found (1 when free)
+  long queries = 0;    // configurations checked
+};
+
+class CellCollision {
+ public:
+  // The die mesh is given in the world frame (DieModel::mesh moved by the cell's X_WD); it may be
+  // empty. Cell parts are posed by their X_WP, the robot by the cell's X_WB, the tool by X_FT.
+  CellCollision(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
+                CellCollisionOptions options = {});
+  ~CellCollision();
+  CellCollision(const CellCollision&) = delete;
+  CellCollision& operator=(const CellCollision&) = delete;
+
+  std::unique_ptr<CellCollisionData> makeData() const;
+
+  // Every colliding pair at q (contacts is cleared first); true when there is any.
+  bool collides(const Eigen::VectorXd& q, CellCollisionData& data,
+                std::vector<CellContact>& contacts) const;
+  // Stops at the first colliding pair.
+  bool inCollision(const Eigen::VectorXd& q, CellCollisionData& data) const;
+
+  // The straight joint-space segment from q_a to q_b. Bisection with a bound on how far any
+  // point of any piece moves (from the joint axes' distances): a stretch whose middle
+  // configuration is clear by more than that bound is free, so no obstacle is stepped over.
+  MotionResult checkMotion(const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b,
+                           CellCollisionData& data, const MotionOptions& options = {}) const;
+
+  // Bound on how far any point of any robot piece moves along the segment q_a -> q_b.
+  double motionBound(const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b) const;
+
+  // The pierce-point method's eps_d per pair of parts (eq. 3-5), from calibration; 0 until set.
+  void setPierceMargin(int robot_piece, CellBody other_kind, int other, double eps_d);
+  double pierceMargin(int robot_piece, CellBody other_kind, int other) const;
+
+  // Every broad-phase candidate pair at q (AABBs within `clearance`), posed: for calibration and
+  // benchmarks. The views stay valid until the next query with the same data.
+  struct Candidate {
+    CellContact pair;
+    ConvexView view_a, view_b;
+    const ExactShape* shape_a = nullptr;
+    const ExactShape* shape_b = nullptr;
+    Iso3 X_WA = Iso3::Identity(), X_WB = Iso3::Identity();
+  };
+  void candidates(const Eigen::VectorXd& q, CellCollisionData& data,
+                  std::vector<Candidate>& out) const;
+
+  const CellCollisionOptions& options() const { return options_; }
+  void setMethod(CollisionMethod method) { options_.method = method; }
+  const std::vector<RobotPiece>& robotPieces() const { return robot_pieces_; }
+  int staticPieceCount() const { return static_cast<int>(static_names_.size()); }
+  int dieTriangleCount() const;
+  int selfPairCount() const { return static_cast<int>(self_pairs_.size()); }
+  std::string describe(const CellContact& c) const;  // "link_2#0 vs working_table#1"
+
+  struct Impl;
+
+ private:
+  template <class Visit>
+  void visitCandidates(const Eigen::VectorXd& q, double clearance, CellCollisionData& data,
+                       Visit&& visit) const;
+  bool query(const Eigen::VectorXd& q, double clearance, CellCollisionData& data,
+             std::vector<CellContact>* contacts) const;
+
+  const RobotModel& robot_;
+  CellCollisionOptions options_;
+  Iso3 X_WB_;
+  std::vector<RobotPiece> robot_pieces_;
+  std::vector<std::string> static_names_;  // "part#piece"
+  std::vector<std::pair<int, int>> self_pairs_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace props

@@ -1,0 +1,68 @@
+#pragma once
+// The exact check: Bullet's GJK with EPA for penetration (margin 0) on convex polytopes, and, in
+// the band where Bullet's single-precision build cannot decide, the separating-axis theorem in
+// double precision (face normals and edge-pair cross products: exact for convex polyhedra).
+
+#include <memory>
+#include <vector>
+
+#include "twin/core/polyhedron.h"
+
+class btConvexShape;
+
+namespace props {
+
+// Two solids collide when their distance is at most the contact tolerance: touching counts.
+constexpr double kContactTolM = 1e-9;
+
+// Bullet's single-precision distances are trusted only outside this band (measured: boxes and
+// hulls of 0.01-2 m at gaps down to 1e-7 m; see tests/unit/collision_test.cpp).
+constexpr double kBulletBandM = 2e-4;
+
+// One convex polytope prepared for Bullet and for the separating-axis test, in its own frame
+// (the frame its vertices are given in). Built once; checking allocates nothing.
+class ExactShape {
+ public:
+  // A solid polyhedron (Bullet: btConvexHullShape of its vertices, margin 0).
+  explicit ExactShape(const ConvexPolyhedron& O);
+  // A triangle, a flat polytope (Bullet: btTriangleShape, margin 0).
+  ExactShape(const Vec3& a, const Vec3& b, const Vec3& c);
+  ~ExactShape();
+  ExactShape(ExactShape&&) noexcept;
+  ExactShape& operator=(ExactShape&&) noexcept;
+
+  const Vec3& centre() const { return centre_; }  // the vertex mean, Bullet's local origin
+  const std::vector<Vec3>& vertices() const { return vertices_; }
+  const std::vector<Vec3>& normals() const { return normals_; }  // unit face normals
+  const std::vector<Vec3>& edges() const { return edges_; }      // unit edge directions
+  const btConvexShape& bullet() const { return *shape_; }
+
+ private:
+  void finish();
+
+  Vec3 centre_ = Vec3::Zero();
+  std::vector<Vec3> vertices_, normals_, edges_;
+  std::unique_ptr<btConvexShape> shape_;
+};
+
+// Bullet's signed distance (negative: penetration depth) of the shapes posed at X_WA and X_WB,
+// computed about their midpoint so that single precision loses the least. NaN when Bullet gives
+// no result.
+double bulletDistance(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, const Iso3& X_WB);
+
+// The largest separation of the two posed shapes over the separating-axis candidates (positive:
+// a gap that large exists along some axis; <= 0: they intersect). Exact in double precision for
+// the yes/no question; a lower bound on the distance when positive.
+double satSeparation(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, const Iso3& X_WB);
+
+struct ExactCounters {
+  long gjk = 0;  // Bullet calls
+  long sat = 0;  // band cases decided by the separating-axis test
+};
+
+// True when the posed shapes are within `clearance` of each other (kContactTolM: collide).
+// Bullet decides outside its band; the separating-axis test inside it.
+bool exactWithin(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, const Iso3& X_WB,
+                 double clearance = kContactTolM, ExactCounters* counters = nullptr);
+
+}  // namespace props

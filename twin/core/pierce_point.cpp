@@ -1,0 +1,111 @@
+#include "twin/core/pierce_point.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace props {
+namespace {
+
+// Where the ray C + t u (t >= 0) leaves O: the smallest t over the planes it runs towards. The
+// centroid is inside, so every such t is >= 0 (clamped for a flat O whose centroid is on a face).
+double exitFraction(const ConvexView& O, const Vec3& C, const Vec3& u, int& face) {
+  double t = std::numeric_limits<double>::infinity();
+  face = -1;
+  for (int j = 0; j < O.plane_count; ++j) {
+    const double nu = O.planes[j].n.dot(u);
+    if (nu <= 0.0) continue;
+    const double tj = (O.planes[j].d - O.planes[j].n.dot(C)) / nu;
+    if (tj < t) {
+      t = tj;
+      face = j;
+    }
+  }
+  return std::max(t, 0.0);
+}
+
+bool containsGrown(const ConvexView& O, const Vec3& p, double eps_d) {
+  for (int j = 0; j < O.plane_count; ++j) {
+    if (O.planes[j].n.dot(p) > O.planes[j].d + eps_d) return false;
+  }
+  return true;
+}
+
+// Separation of O2 from the half-space n.x <= d (positive: every vertex of O2 is beyond it).
+double beyondPlane(const Plane& p, const ConvexView& O2) {
+  double low = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < O2.vertex_count; ++i) low = std::min(low, p.n.dot(O2.vertices[i]));
+  return low - p.d;
+}
+
+}  // namespace
+
+ConvexView viewOf(const ConvexPolyhedron& O) {
+  ConvexView v;
+  v.planes = O.planes().data();
+  v.plane_count = static_cast<int>(O.planes().size());
+  v.vertices = O.vertices().data();
+  v.vertex_count = static_cast<int>(O.vertices().size());
+  v.centroid = O.centroid();
+  for (const Vec3& p : O.vertices()) v.radius = std::max(v.radius, (p - v.centroid).norm());
+  return v;
+}
+
+PiercePoints piercePoints(const ConvexView& O1, const ConvexView& O2) {
+  PiercePoints r;
+  const Vec3 u = O2.centroid - O1.centroid;
+  r.length = u.norm();
+  r.t1 = std::min(exitFraction(O1, O1.centroid, u, r.face1), 1.0);
+  r.t2 = std::min(exitFraction(O2, O2.centroid, -u, r.face2), 1.0);
+  if (r.t1 >= 1.0) r.face1 = -1;
+  if (r.t2 >= 1.0) r.face2 = -1;
+  r.X1 = O1.centroid + r.t1 * u;
+  r.X2 = O2.centroid - r.t2 * u;
+  return r;
+}
+
+bool pierceCollide(const ConvexView& O1, const ConvexView& O2, double eps_d) {
+  const PiercePoints p = piercePoints(O1, O2);
+  if (p.t1 + p.t2 >= 1.0) return true;  // the stretches overlap (or a centroid is inside)
+  return containsGrown(O2, p.X1, eps_d) || containsGrown(O1, p.X2, eps_d);
+}
+
+bool pierceCollide(const ConvexUnion& K1, const ConvexUnion& K2, double eps_d) {
+  for (const ConvexPolyhedron& a : K1.pieces) {
+    const ConvexView va = viewOf(a);
+    for (const ConvexPolyhedron& b : K2.pieces) {
+      if (pierceCollide(va, viewOf(b), eps_d)) return true;
+    }
+  }
+  return false;
+}
+
+double separationAlong(const Vec3& u, const ConvexView& O1, const ConvexView& O2) {
+  double high1 = -std::numeric_limits<double>::infinity();
+  double low2 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < O1.vertex_count; ++i) high1 = std::max(high1, u.dot(O1.vertices[i]));
+  for (int i = 0; i < O2.vertex_count; ++i) low2 = std::min(low2, u.dot(O2.vertices[i]));
+  return low2 - high1;
+}
+
+PierceVerdict pierceScreen(const ConvexView& O1, const ConvexView& O2, double contact_tol) {
+  const Vec3 u = O2.centroid - O1.centroid;
+  const double length = u.norm();
+  // Bounding spheres: the cheapest certain separation.
+  if (length > O1.radius + O2.radius + contact_tol) return PierceVerdict::kSeparate;
+  const PiercePoints p = piercePoints(O1, O2);
+  // X1 (or X2) is a point of both objects, up to the contact tolerance along the segment.
+  if (p.gap() <= contact_tol) return PierceVerdict::kCollide;
+  // The exit faces are the likeliest separating planes; the centroid axis next.
+  if (p.face1 >= 0 && beyondPlane(O1.planes[p.face1], O2) > contact_tol) {
+    return PierceVerdict::kSeparate;
+  }
+  if (p.face2 >= 0 && beyondPlane(O2.planes[p.face2], O1) > contact_tol) {
+    return PierceVerdict::kSeparate;
+  }
+  if (length > 0.0 && separationAlong(u / length, O1, O2) > contact_tol) {
+    return PierceVerdict::kSeparate;
+  }
+  return PierceVerdict::kUnsure;
+}
+
+}  // namespace props
