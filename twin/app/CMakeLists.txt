@@ -13,8 +13,10 @@ add_library(props_app STATIC
   ik_bench_command.cpp
   ik_convergence_command.cpp
   db_command.cpp
+  collide_command.cpp
+  collide_bench_command.cpp
 )
-target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png CLI11::CLI11
+target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png props::collision CLI11::CLI11
                                        nlohmann_json::nlohmann_json PRIVATE props_warnings)
 
 if(PROPS_HAVE_KDL)

@@ -18,6 +18,8 @@ void buildApp(CLI::App& app) {
   addIkBenchCommand(app);
   addIkConvergenceCommand(app);
   addDbCommand(app);
+  addCollideCommand(app);
+  addCollideBenchCommand(app);
 }
 
 int runMain(int argc, char** argv) {

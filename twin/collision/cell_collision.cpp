@@ -73,18 +73,6 @@ struct CellCollision::Impl {
   ~Impl() { tree.clear(); }
 };
 
-class CellCollisionData {
- public:
-  std::vector<Iso3> X_BL;
-  std::vector<Iso3> X_W;      // per robot piece: its link frame in the world
-  std::vector<Vec3> low, high;  // per robot piece: world box
-  std::vector<char> posed;
-  std::vector<ConvexView> views;
-  std::vector<Plane> planes;
-  std::vector<Vec3> vertices;
-  btAlignedObjectArray<const btDbvtNode*> stack;
-  Eigen::VectorXd q;
-};
 
 CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
                              const TriangleMesh& die_W, CellCollisionOptions options)
@@ -297,10 +285,10 @@ void CellCollision::visitCandidates(const Eigen::VectorXd& q, double clearance,
     for (int r = 0; r < n; ++r) {
       const btDbvtVolume box = boxVolume(data.low[r], data.high[r], clearance);
       const bool tip = robot_pieces_[r].tool_tip;
-      data.stack.resize(0);
+      data.stack.clear();
       data.stack.push_back(impl_->tree.m_root);
-      while (data.stack.size() > 0) {
-        const btDbvtNode* node = data.stack[data.stack.size() - 1];
+      while (!data.stack.empty()) {
+        const btDbvtNode* node = data.stack.back();
         data.stack.pop_back();
         if (!Intersect(node->volume, box)) continue;
         if (node->isinternal()) {

@@ -19,6 +19,8 @@
 #include "twin/core/robot.h"
 #include "twin/core/workcell.h"
 
+struct btDbvtNode;
+
 namespace props {
 
 enum class CellBody { kRobot, kPart, kDie };
@@ -47,7 +49,19 @@ struct CellContact {
   int other = 0;  // static piece, die triangle or robot piece index
 };
 
-class CellCollisionData;
+// A query's workspace: poses, posed pieces and the broad phase's stack. One per thread.
+class CellCollisionData {
+ public:
+  std::vector<Iso3> X_BL;
+  std::vector<Iso3> X_W;        // per robot piece: its link frame in the world
+  std::vector<Vec3> low, high;  // per robot piece: its world box
+  std::vector<char> posed;
+  std::vector<ConvexView> views;
+  std::vector<Plane> planes;
+  std::vector<Vec3> vertices;
+  std::vector<const btDbvtNode*> stack;
+  Eigen::VectorXd q;
+};
 
 struct MotionOptions {
   // Below this bound on how far any point may move between two checked configurations the

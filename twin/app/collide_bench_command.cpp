@@ -1,0 +1,493 @@
+// props collide-bench [--scenario FILE] [--json]: the pierce-point method (at its calibrated
+// eps_d), the hybrid and the exact check in one run, on two workloads:
+//  - random convex polytope pairs (tangent planes of ellipsoids of aspect 1 to 5, 0.05-0.5 m),
+//    most placed near contact (touching distance found along a random direction, then moved by
+//    up to 2 % of the smaller part's radius either way), the rest anywhere from deep overlap to
+//    half a radius apart;
+//  - the scenario's robot links and tool against its die and cell parts and each other, at random
+//    configurations within the joint limits (the broad phase's candidate pairs).
+// Each workload is split: the first part calibrates eps_d (the largest margin a colliding pair
+// needed, eq. 3-5), the rest is scored. Confusion matrices are against the exact check.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "twin/app/commands.h"
+#include "twin/app/robot_options.h"
+#include "twin/collision/cell_collision.h"
+#include "twin/core/error.h"
+#include "twin/scenario/scenario_loader.h"
+
+namespace props {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kPool = 400;              // random polytopes
+constexpr int kCalibrationPairs = 20000;
+constexpr int kScoredPairs = 100000;
+constexpr int kCalibrationConfigs = 10000;
+constexpr int kScoredConfigs = 20000;
+constexpr int kChunk = 5000;  // pairs (or configurations) posed at a time
+constexpr double kSafety = 1.2;  // eps_d = 1.2 x the largest margin a calibration pair needed
+
+struct BenchArgs {
+  std::string scenario = "scenarios/default.yaml";
+  bool json = false;
+};
+
+// A posed copy of a polytope, so that timing loops read prepared data only.
+struct Posed {
+  std::vector<Plane> planes;
+  std::vector<Vec3> vertices;
+  ConvexView view;
+};
+
+Posed pose(const ConvexView& v_L, const Iso3& X) {
+  Posed p;
+  for (int j = 0; j < v_L.plane_count; ++j) {
+    const Vec3 n = X.linear() * v_L.planes[j].n;
+    p.planes.push_back({n, v_L.planes[j].d + n.dot(X.translation())});
+  }
+  for (int i = 0; i < v_L.vertex_count; ++i) p.vertices.push_back(X * v_L.vertices[i]);
+  p.view = v_L;
+  p.view.planes = p.planes.data();
+  p.view.vertices = p.vertices.data();
+  p.view.centroid = X * v_L.centroid;
+  return p;
+}
+
+struct BenchPair {
+  ConvexView a, b;
+  const ExactShape* sa = nullptr;
+  const ExactShape* sb = nullptr;
+  Iso3 X_WA = Iso3::Identity(), X_WB = Iso3::Identity();
+  double eps = 0.0;
+};
+
+// The margin eps_d that eq. 4-5 needs to report this pair as colliding (0 when the pierce
+// points already overlap): X1 must enter O2 grown by it, or X2 enter O1.
+double neededMargin(const ConvexView& a, const ConvexView& b) {
+  const PiercePoints p = piercePoints(a, b);
+  if (p.t1 + p.t2 >= 1.0) return 0.0;
+  double m1 = -1e300, m2 = -1e300;
+  for (int j = 0; j < b.plane_count; ++j) m1 = std::max(m1, b.planes[j].n.dot(p.X1) - b.planes[j].d);
+  for (int j = 0; j < a.plane_count; ++j) m2 = std::max(m2, a.planes[j].n.dot(p.X2) - a.planes[j].d);
+  return std::max(0.0, std::min(m1, m2));
+}
+
+struct Confusion {
+  long tp = 0, fn = 0, fp = 0, tn = 0;
+  void add(bool got, bool truth) { (truth ? (got ? tp : fn) : (got ? fp : tn))++; }
+  json toJson() const {
+    const long negatives = fp + tn, total = tp + fn + fp + tn;
+    return {{"collide_and_reported", tp},
+            {"missed", fn},
+            {"false_alarms", fp},
+            {"free_and_clear", tn},
+            {"false_alarm_rate_of_free", negatives ? double(fp) / double(negatives) : 0.0},
+            {"false_alarm_rate_of_all", total ? double(fp) / double(total) : 0.0}};
+  }
+};
+
+struct MethodScore {
+  Confusion confusion;
+  double ns = 0.0;
+  long pairs = 0;
+  double nsPerPair() const { return pairs ? ns / double(pairs) : 0.0; }
+};
+
+// Times one method over prepared pairs, best of three, and scores it against `truth`.
+void score(const std::vector<BenchPair>& pairs, CollisionMethod method,
+           const std::vector<char>& truth, MethodScore& s) {
+  std::vector<char> got(pairs.size());
+  double best = 1e300;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto t0 = Clock::now();
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const BenchPair& p = pairs[i];
+      got[i] = membersCollide(p.a, *p.sa, p.X_WA, p.b, *p.sb, p.X_WB, method, p.eps);
+    }
+    best = std::min(best, std::chrono::duration<double, std::nano>(Clock::now() - t0).count());
+  }
+  s.ns += best;
+  s.pairs += static_cast<long>(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) s.confusion.add(got[i], truth[i]);
+}
+
+json quantiles(std::vector<double> v) {
+  if (v.empty()) return json::object();
+  std::sort(v.begin(), v.end());
+  auto q = [&](double p) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(p * double(v.size() - 1) + 0.5))];
+  };
+  return {{"count", v.size()}, {"p50", q(0.5)},   {"p90", q(0.9)},
+          {"p99", q(0.99)},    {"p999", q(0.999)}, {"max", v.back()}};
+}
+
+// Tangent planes of an ellipsoid of semi-axes (size, size / a2, size / a3), a in [1, 5].
+ConvexPolyhedron randomPolytope(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), aspect(1.0, 5.0);
+  const double size = 0.05 * std::pow(10.0, std::uniform_real_distribution<double>(0, 1)(rng));
+  const Vec3 axes(size, size / aspect(rng), size / aspect(rng));
+  const int count = 8 + static_cast<int>(rng() % 33);
+  std::vector<Plane> planes;
+  for (int i = 0; i < count; ++i) {
+    Vec3 d = i < 6 ? Vec3((i % 2 ? -1.0 : 1.0) * Vec3::Unit(i / 2)) : Vec3(u(rng), u(rng), u(rng));
+    d.normalize();
+    // The ellipsoid's point in direction d and its tangent plane there.
+    const Vec3 p = d / d.cwiseQuotient(axes).norm();
+    const Vec3 n = p.cwiseQuotient(axes.cwiseProduct(axes)).normalized();
+    planes.push_back({n, n.dot(p)});
+  }
+  const ConvexPolyhedron O = ConvexPolyhedron::fromPlanes(planes);
+  Iso3 X = poseFromXyzRpy(Vec3::Zero(), Vec3(M_PI * u(rng), M_PI * u(rng), M_PI * u(rng)));
+  X.translation() = -(X.linear() * O.centroid());  // centroid at the origin
+  return O.transformed(X);
+}
+
+struct PoolItem {
+  ConvexPolyhedron O;
+  ConvexView view;
+  ExactShape exact;
+};
+
+json randomWorkload() {
+  std::mt19937_64 rng(20261213);
+  std::vector<PoolItem> pool;
+  pool.reserve(kPool);
+  for (int i = 0; i < kPool; ++i) {
+    ConvexPolyhedron O = randomPolytope(rng);
+    ExactShape s(O);
+    pool.push_back({std::move(O), ConvexView{}, std::move(s)});
+    pool.back().view = viewOf(pool.back().O);
+  }
+  std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.0, 1.0);
+  const Iso3 I = Iso3::Identity();
+  // A pair: a at the origin, b moved along a random direction to touching, then offset.
+  auto makePair = [&](int& ia, int& ib, Iso3& X_B) {
+    ia = static_cast<int>(rng() % kPool);
+    ib = static_cast<int>(rng() % kPool);
+    const Vec3 dir = Vec3(u(rng), u(rng), u(rng)).normalized();
+    const double ra = pool[ia].view.radius, rb = pool[ib].view.radius;
+    double t = ra + rb + 1e-3;
+    X_B = Iso3::Identity();
+    for (int k = 0; k < 40; ++k) {  // conservative advancement to contact
+      X_B.translation() = t * dir;
+      const double d = bulletDistance(pool[ia].exact, I, pool[ib].exact, X_B);
+      if (!(d > 1e-6)) break;
+      t -= d;
+    }
+    const double r = std::min(ra, rb);
+    t += unit(rng) < 0.6 ? 0.02 * r * u(rng) : r * (0.5 * unit(rng) - 0.5 * unit(rng));
+    X_B.translation() = t * dir;
+  };
+  // Calibration: the margin each colliding pair needs, relative to the smaller radius.
+  std::vector<double> needed;
+  for (int k = 0; k < kCalibrationPairs; ++k) {
+    int ia, ib;
+    Iso3 X_B;
+    makePair(ia, ib, X_B);
+    if (!exactWithin(pool[ia].exact, I, pool[ib].exact, X_B)) continue;
+    const Posed b = pose(pool[ib].view, X_B);
+    needed.push_back(neededMargin(pool[ia].view, b.view) /
+                     std::min(pool[ia].view.radius, pool[ib].view.radius));
+  }
+  const double kappa = kSafety * *std::max_element(needed.begin(), needed.end());
+  // Scoring, a chunk at a time.
+  MethodScore pierce, hybrid, exact;
+  std::vector<double> error_m, error_rel;
+  for (int done = 0; done < kScoredPairs; done += kChunk) {
+    std::vector<Posed> posed;
+    posed.reserve(kChunk);
+    std::vector<BenchPair> pairs;
+    std::vector<char> truth;
+    for (int k = 0; k < kChunk; ++k) {
+      int ia, ib;
+      Iso3 X_B;
+      makePair(ia, ib, X_B);
+      posed.push_back(pose(pool[ib].view, X_B));
+      BenchPair p;
+      p.a = pool[ia].view;
+      p.b = posed.back().view;
+      p.sa = &pool[ia].exact;
+      p.sb = &pool[ib].exact;
+      p.X_WB = X_B;
+      const double r = std::min(pool[ia].view.radius, pool[ib].view.radius);
+      p.eps = kappa * r;
+      pairs.push_back(p);
+      truth.push_back(exactWithin(*p.sa, I, *p.sb, X_B));
+      // Eq. 3 for pairs near contact: the pierce points' gap less the true distance.
+      const double dist = std::max(0.0, bulletDistance(*p.sa, I, *p.sb, X_B));
+      if (dist <= 0.05 * r) {
+        const double e = piercePoints(p.a, p.b).gap() - (truth.back() ? 0.0 : dist);
+        error_m.push_back(e);
+        error_rel.push_back(e / r);
+      }
+    }
+    score(pairs, CollisionMethod::kPierce, truth, pierce);
+    score(pairs, CollisionMethod::kHybrid, truth, hybrid);
+    score(pairs, CollisionMethod::kExact, truth, exact);
+  }
+  json j;
+  j["pairs_scored"] = kScoredPairs;
+  j["pairs_calibration"] = kCalibrationPairs;
+  j["eps_d"] = {{"rule", "eps_d = kappa x the smaller part's bounding radius"},
+                {"kappa", kappa},
+                {"needed_margin_relative", quantiles(needed)}};
+  j["near_miss_error_m"] = quantiles(error_m);
+  j["near_miss_error_relative"] = quantiles(error_rel);
+  auto method = [&](const MethodScore& s) {
+    return json{{"confusion", s.confusion.toJson()}, {"ns_per_pair", s.nsPerPair()}};
+  };
+  j["pierce"] = method(pierce);
+  j["hybrid"] = method(hybrid);
+  j["exact"] = method(exact);
+  return j;
+}
+
+TriangleMesh standInDie(const Iso3& X_WD);
+
+json cellWorkload(const std::string& scenario_file) {
+  const Scenario scenario = loadScenario(scenario_file);
+  const RobotModel robot = loadUrdfRobot(scenario.cell.robot.urdf_file, scenarioRobotOptions(scenario));
+  const TriangleMesh die_W = standInDie(scenario.cell.die.X_WD);
+  CellCollision cell(robot, scenario.cell, die_W);
+  auto data = cell.makeData();
+  std::mt19937_64 rng(1213);
+  const KinematicChain& chain = robot.chain;
+  auto randomQ = [&] {
+    Eigen::VectorXd q(chain.dof());
+    for (int k = 0; k < chain.dof(); ++k) {
+      const JointLimits& lim = chain.joints[k].limits;
+      const double lo = lim.bounded ? lim.lower : -M_PI, hi = lim.bounded ? lim.upper : M_PI;
+      q[k] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    return q;
+  };
+  // Calibration of eps_d per pair of parts (robot piece x part piece, x die, x robot piece).
+  std::map<std::tuple<int, int, int>, double> needed;
+  double needed_max = 0.0;
+  std::vector<CellCollision::Candidate> cands;
+  for (int i = 0; i < kCalibrationConfigs; ++i) {
+    cell.candidates(randomQ(), *data, cands);
+    for (const auto& c : cands) {
+      if (!exactWithin(*c.shape_a, c.X_WA, *c.shape_b, c.X_WB)) continue;
+      const double m = neededMargin(c.view_a, c.view_b);
+      const auto key = std::make_tuple(c.pair.robot_piece, static_cast<int>(c.pair.other_kind),
+                                       c.pair.other_kind == CellBody::kDie ? 0 : c.pair.other);
+      needed[key] = std::max(needed[key], m);
+      needed_max = std::max(needed_max, m);
+    }
+  }
+  const int pieces = static_cast<int>(cell.robotPieces().size());
+  json eps_table = json::array();
+  for (int r = 0; r < pieces; ++r) {
+    auto set = [&](CellBody kind, int other) {
+      const auto it = needed.find({r, static_cast<int>(kind), kind == CellBody::kDie ? 0 : other});
+      const double eps = kSafety * (it != needed.end() ? it->second : needed_max);
+      cell.setPierceMargin(r, kind, other, eps);
+      if (it != needed.end()) {
+        eps_table.push_back({{"pair", cell.describe({r, kind, other})}, {"eps_d_m", eps}});
+      }
+    };
+    for (int s = 0; s < cell.staticPieceCount(); ++s) set(CellBody::kPart, s);
+    set(CellBody::kDie, 0);
+    for (int o = r + 1; o < pieces; ++o) set(CellBody::kRobot, o);
+  }
+  // Scoring: pairs (posed copies, a chunk of configurations at a time) and whole queries.
+  std::vector<Eigen::VectorXd> configs;
+  for (int i = 0; i < kScoredConfigs; ++i) configs.push_back(randomQ());
+  MethodScore pierce, hybrid, exact;
+  std::vector<double> error_m;
+  for (int done = 0; done < kScoredConfigs; done += kChunk / 5) {
+    std::vector<Posed> posed;
+    std::vector<BenchPair> pairs;
+    std::vector<char> truth;
+    posed.reserve(2 * 64 * (kChunk / 5));
+    for (int i = done; i < std::min(kScoredConfigs, done + kChunk / 5); ++i) {
+      cell.candidates(configs[i], *data, cands);
+      for (const auto& c : cands) {
+        BenchPair p;
+        posed.push_back(pose(c.view_a, Iso3::Identity()));
+        p.a = posed.back().view;
+        if (c.pair.other_kind == CellBody::kRobot) {
+          posed.push_back(pose(c.view_b, Iso3::Identity()));
+          p.b = posed.back().view;
+        } else {
+          p.b = c.view_b;  // static: stays valid
+        }
+        p.sa = c.shape_a;
+        p.sb = c.shape_b;
+        p.X_WA = c.X_WA;
+        p.X_WB = c.X_WB;
+        p.eps = cell.pierceMargin(c.pair.robot_piece, c.pair.other_kind, c.pair.other);
+        pairs.push_back(p);
+        truth.push_back(exactWithin(*p.sa, p.X_WA, *p.sb, p.X_WB));
+        const double dist = std::max(0.0, bulletDistance(*p.sa, p.X_WA, *p.sb, p.X_WB));
+        if (dist <= 0.01) error_m.push_back(piercePoints(p.a, p.b).gap() - (truth.back() ? 0.0 : dist));
+      }
+    }
+    score(pairs, CollisionMethod::kPierce, truth, pierce);
+    score(pairs, CollisionMethod::kHybrid, truth, hybrid);
+    score(pairs, CollisionMethod::kExact, truth, exact);
+  }
+  // Whole queries: collides(q) per method over the same configurations, best of three.
+  json queries;
+  std::vector<CellContact> contacts;
+  std::vector<char> in_collision(configs.size());
+  long colliding = 0;
+  for (CollisionMethod m : {CollisionMethod::kExact, CollisionMethod::kHybrid, CollisionMethod::kPierce}) {
+    cell.setMethod(m);
+    double best = 1e300;
+    Confusion conf;
+    for (int rep = 0; rep < 3; ++rep) {
+      const auto t0 = Clock::now();
+      for (std::size_t i = 0; i < configs.size(); ++i) {
+        const bool hit = cell.collides(configs[i], *data, contacts);
+        if (rep == 0 && m == CollisionMethod::kExact) in_collision[i] = hit;
+        if (rep == 0) conf.add(hit, in_collision[i]);
+      }
+      best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    if (m == CollisionMethod::kExact) colliding = std::count(in_collision.begin(), in_collision.end(), 1);
+    queries[toString(m)] = {{"configs_per_s", double(configs.size()) / best},
+                            {"us_per_config", 1e6 * best / double(configs.size())},
+                            {"configurations", conf.toJson()}};
+  }
+  json j;
+  j["scenario"] = scenario_file;
+  j["die"] = "stand-in rounded cube mesh at the die pose (importDie is not on this branch yet)";
+  j["robot_pieces"] = pieces;
+  j["static_pieces"] = cell.staticPieceCount();
+  j["die_triangles"] = cell.dieTriangleCount();
+  j["self_pairs"] = cell.selfPairCount();
+  j["configurations_calibration"] = kCalibrationConfigs;
+  j["configurations_scored"] = kScoredConfigs;
+  j["configurations_colliding"] = colliding;
+  j["pairs_scored"] = pierce.pairs;
+  j["eps_d"] = {{"rule", "per pair of parts: 1.2 x the largest margin a colliding calibration "
+                         "pair needed (the largest of all where a pair never collided)"},
+                {"largest_needed_m", needed_max},
+                {"pairs", eps_table}};
+  j["near_miss_error_m"] = quantiles(error_m);
+  auto method = [&](const MethodScore& s) {
+    return json{{"confusion", s.confusion.toJson()}, {"ns_per_pair", s.nsPerPair()}};
+  };
+  j["pierce"] = method(pierce);
+  j["hybrid"] = method(hybrid);
+  j["exact"] = method(exact);
+  j["collides_q"] = queries;
+  return j;
+}
+
+// A rounded cube (0.30 x 0.30 x 0.15 m, 30 mm fillets) standing on the die frame's origin, 12
+// triangles per grid cell face: the stand-in for DieModel::mesh until the CAD import lands.
+TriangleMesh standInDie(const Iso3& X_WD) {
+  const Vec3 half(0.15, 0.15, 0.075);
+  const double fillet = 0.03;
+  const int n = 24;
+  TriangleMesh m;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double sign : {-1.0, 1.0}) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      const int base = static_cast<int>(m.vertices.size());
+      for (int i = 0; i <= n; ++i) {
+        for (int k = 0; k <= n; ++k) {
+          Vec3 p;
+          p[axis] = sign * half[axis];
+          p[a] = half[a] * (2.0 * i / n - 1.0);
+          p[b] = half[b] * (2.0 * k / n - 1.0);
+          const Vec3 inner = p.cwiseMax(-(half.array() - fillet).matrix())
+                                 .cwiseMin((half.array() - fillet).matrix());
+          const Vec3 out = p - inner;
+          if (out.norm() > 0) p = inner + fillet * out.normalized();
+          m.vertices.push_back(X_WD * (p + Vec3(0, 0, half.z())));
+        }
+      }
+      for (int i = 0; i < n; ++i) {
+        for (int k = 0; k < n; ++k) {
+          const int v = base + i * (n + 1) + k;
+          m.triangles.emplace_back(v, v + n + 1, v + 1);
+          m.triangles.emplace_back(v + 1, v + n + 1, v + n + 2);
+        }
+      }
+    }
+  }
+  m.weld();
+  return m;
+}
+
+void printMethod(const char* name, const json& m, double exact_ns) {
+  const json& c = m["confusion"];
+  std::printf("  %-7s missed %6ld  false %6ld (%.3f %% of free)  of %ld colliding, %ld free;  "
+              "%8.1f ns/pair (%.1fx exact)\n",
+              name, c["missed"].get<long>(), c["false_alarms"].get<long>(),
+              100.0 * c["false_alarm_rate_of_free"].get<double>(),
+              c["collide_and_reported"].get<long>() + c["missed"].get<long>(),
+              c["false_alarms"].get<long>() + c["free_and_clear"].get<long>(),
+              m["ns_per_pair"].get<double>(), exact_ns / m["ns_per_pair"].get<double>());
+}
+
+void runBench(const BenchArgs& args) {
+  json out;
+  out["random_pairs"] = randomWorkload();
+  out["cell"] = cellWorkload(args.scenario);
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  for (const char* w : {"random_pairs", "cell"}) {
+    const json& j = out[w];
+    std::printf("%s: %ld pairs scored\n", w, j["pairs_scored"].get<long>());
+    const double exact_ns = j["exact"]["ns_per_pair"].get<double>();
+    for (const char* m : {"pierce", "hybrid", "exact"}) printMethod(m, j[m], exact_ns);
+    const json& e = j["near_miss_error_m"];
+    if (!e.empty()) {
+      std::printf("  near-miss error (eq. 3), m: p50 %.2e  p90 %.2e  p99 %.2e  max %.2e (%ld pairs)\n",
+                  e["p50"].get<double>(), e["p90"].get<double>(), e["p99"].get<double>(),
+                  e["max"].get<double>(), e["count"].get<long>());
+    }
+  }
+  std::printf("random eps_d = %.3f x smaller radius\n",
+              out["random_pairs"]["eps_d"]["kappa"].get<double>());
+  const json& c = out["cell"];
+  std::printf("cell: %d robot pieces, %d static pieces, %d die triangles (%s), %d self pairs\n",
+              c["robot_pieces"].get<int>(), c["static_pieces"].get<int>(),
+              c["die_triangles"].get<int>(), c["die"].get<std::string>().c_str(),
+              c["self_pairs"].get<int>());
+  std::printf("  %ld of %d configurations collide; largest eps_d needed %.4f m\n",
+              c["configurations_colliding"].get<long>(), c["configurations_scored"].get<int>(),
+              c["eps_d"]["largest_needed_m"].get<double>());
+  for (const char* m : {"exact", "hybrid", "pierce"}) {
+    const json& q = c["collides_q"][m];
+    std::printf("  collides(q) %-7s %10.0f configurations/s (%.2f us), missed %ld, false %ld\n", m,
+                q["configs_per_s"].get<double>(), q["us_per_config"].get<double>(),
+                q["configurations"]["missed"].get<long>(),
+                q["configurations"]["false_alarms"].get<long>());
+  }
+}
+
+}  // namespace
+
+void addCollideBenchCommand(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "collide-bench",
+      "Pierce-point, hybrid and exact collision checks: confusion against exact, ns per pair");
+  cmd->add_option("--scenario", args->scenario, "Scenario whose cell is checked")
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json, "Print JSON instead of text");
+  cmd->callback([args] { runBench(*args); });
+}
+
+}  // namespace props
