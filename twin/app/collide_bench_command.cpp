@@ -34,9 +34,9 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kPool = 400;              // random polytopes
 constexpr int kCalibrationPairs = 20000;
-constexpr int kScoredPairs = 100000;
+const int kScoredPairs = getenv("PROPS_DEBUG") ? 10000 : 100000;
 constexpr int kCalibrationConfigs = 10000;
-constexpr int kScoredConfigs = 20000;
+const int kScoredConfigs = getenv("PROPS_DEBUG") ? 2000 : 20000;
 constexpr int kChunk = 5000;  // pairs (or configurations) posed at a time
 constexpr double kSafety = 1.2;  // eps_d = 1.2 x the largest margin a calibration pair needed
 
@@ -121,7 +121,16 @@ void score(const std::vector<BenchPair>& pairs, CollisionMethod method,
   }
   s.ns += best;
   s.pairs += static_cast<long>(pairs.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i) s.confusion.add(got[i], truth[i]);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    s.confusion.add(got[i], truth[i]);
+    if (getenv("PROPS_DEBUG") && method == CollisionMethod::kHybrid && got[i] != truth[i]) {
+      const BenchPair& p = pairs[i];
+      std::fprintf(stderr, "DISAGREE hybrid %d bullet %.3e sat %.3e gap %.3e nv %d %d\n", got[i],
+                   bulletDistance(*p.sa, p.X_WA, *p.sb, p.X_WB),
+                   satSeparation(*p.sa, p.X_WA, *p.sb, p.X_WB), piercePoints(p.a, p.b).gap(),
+                   p.a.vertex_count, p.b.vertex_count);
+    }
+  }
 }
 
 json quantiles(std::vector<double> v) {

@@ -2,14 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
 
+#include "twin/core/pierce_point.h"
 #include "twin/core/primitives.h"
 
 namespace props {
 namespace {
+
+enum class VisitNext { kNext, kStop, kSkip };
 
 // Float boxes are padded by this much so that rounding never drops a candidate.
 constexpr double kBoxPadM = 1e-5;
@@ -66,11 +70,15 @@ struct CellCollision::Impl {
   std::vector<Vec3> tri_vertices;  // 3 per triangle
   std::vector<ConvexView> tri_views;
   std::vector<ExactShape> tri_exact;
-  btDbvt tree;  // every static piece (id < statics.size()) and die triangle (the rest)
+  btDbvt parts_tree;  // the static pieces
+  btDbvt die_tree;    // the die's triangles
   std::vector<double> eps_static, eps_die, eps_self;
   int plane_total = 0, vertex_total = 0;
 
-  ~Impl() { tree.clear(); }
+  ~Impl() {
+    parts_tree.clear();
+    die_tree.clear();
+  }
 };
 
 
@@ -80,16 +88,23 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
   const int dof = robot.chain.dof();
   // Robot pieces: each link's, then the tool's on the flange's link, then the tool tip.
   std::vector<ConvexPolyhedron> shapes;
-  auto addPiece = [&](const std::string& body, int index, int link, ConvexPolyhedron O_L,
+  std::map<std::string, int> counts;
+  auto split = [&](const ConvexPolyhedron& O) {
+    return options_.split_aspect > 0.0 ? splitToAspect(O, options_.split_aspect)
+                                       : ConvexUnion{{O}};
+  };
+  auto addPiece = [&](const std::string& body, int /*index*/, int link, ConvexPolyhedron O_L,
                       bool tip) {
-    RobotPiece p;
-    p.body = body;
-    p.index = index;
-    p.link = link;
-    p.group = robot.links[link].moved_by;
-    p.tool_tip = tip;
-    robot_pieces_.push_back(p);
-    shapes.push_back(std::move(O_L));
+    for (ConvexPolyhedron& member : split(O_L).pieces) {
+      RobotPiece p;
+      p.body = body;
+      p.index = counts[body]++;
+      p.link = link;
+      p.group = robot.links[link].moved_by;
+      p.tool_tip = tip;
+      robot_pieces_.push_back(p);
+      shapes.push_back(std::move(member));
+    }
   };
   for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
     const auto& pieces = robot.links[l].collision_L.pieces;
@@ -146,12 +161,16 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
     }
     impl_->pieces.push_back(std::move(piece));
   }
-  // Static pieces and die triangles, in one tree.
+  // Static pieces and die triangles, each in a tree.
   for (const CellPart& part : cell.parts) {
-    for (std::size_t k = 0; k < part.shape_P.pieces.size(); ++k) {
-      ConvexPolyhedron O_W = part.shape_P.pieces[k].transformed(part.X_WP);
-      impl_->statics.push_back({O_W, ConvexView{}, ExactShape(O_W)});
-      static_names_.push_back(part.name + "#" + std::to_string(k));
+    int k = 0;
+    for (const ConvexPolyhedron& piece : part.shape_P.pieces) {
+      for (const ConvexPolyhedron& member : split(piece).pieces) {
+        ConvexPolyhedron O_W = member.transformed(part.X_WP);
+        ExactShape exact(O_W);
+        impl_->statics.push_back({std::move(O_W), ConvexView{}, std::move(exact)});
+        static_names_.push_back(part.name + "#" + std::to_string(k++));
+      }
     }
   }
   for (Impl::Static& s : impl_->statics) s.view = viewOf(s.shape_W);
@@ -177,16 +196,17 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
   const int statics = static_cast<int>(impl_->statics.size());
   for (int s = 0; s < statics; ++s) {
     const Eigen::AlignedBox3d box = impl_->statics[s].shape_W.bounds();
-    impl_->tree.insert(boxVolume(box.min(), box.max(), 0.0),
-                       reinterpret_cast<void*>(static_cast<std::intptr_t>(s)));
+    impl_->parts_tree.insert(boxVolume(box.min(), box.max(), 0.0),
+                             reinterpret_cast<void*>(static_cast<std::intptr_t>(s)));
   }
   for (int i = 0; i < triangles; ++i) {
     Eigen::AlignedBox3d box;
     for (int k = 0; k < 3; ++k) box.extend(impl_->tri_vertices[3 * i + k]);
-    impl_->tree.insert(boxVolume(box.min(), box.max(), 0.0),
-                       reinterpret_cast<void*>(static_cast<std::intptr_t>(statics + i)));
+    impl_->die_tree.insert(boxVolume(box.min(), box.max(), 0.0),
+                           reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
   }
-  impl_->tree.optimizeTopDown();
+  impl_->parts_tree.optimizeTopDown();
+  impl_->die_tree.optimizeTopDown();
   // Self pairs: pieces on links far enough apart in the chain.
   const int n = static_cast<int>(robot_pieces_.size());
   if (options_.self) {
@@ -279,31 +299,33 @@ void CellCollision::visitCandidates(const Eigen::VectorXd& q, double clearance,
              data.high[r]);
     data.posed[r] = 0;
   }
-  const int statics = static_cast<int>(impl_->statics.size());
-  // Robot pieces against the static tree (a stack walk of Bullet's btDbvt that may stop early).
-  if (impl_->tree.m_root) {
-    for (int r = 0; r < n; ++r) {
-      const btDbvtVolume box = boxVolume(data.low[r], data.high[r], clearance);
-      const bool tip = robot_pieces_[r].tool_tip;
-      data.stack.clear();
-      data.stack.push_back(impl_->tree.m_root);
-      while (!data.stack.empty()) {
-        const btDbvtNode* node = data.stack.back();
-        data.stack.pop_back();
-        if (!Intersect(node->volume, box)) continue;
-        if (node->isinternal()) {
-          data.stack.push_back(node->childs[0]);
-          data.stack.push_back(node->childs[1]);
-          continue;
-        }
-        const int id = static_cast<int>(reinterpret_cast<std::intptr_t>(node->data));
-        if (id < statics) {
-          if (visit(CellContact{r, CellBody::kPart, id})) return;
-        } else if (!tip) {  // the tip's intended contact with the die is no collision
-          if (visit(CellContact{r, CellBody::kDie, id - statics})) return;
-        }
+  // Robot pieces against the trees: a stack walk of Bullet's btDbvt that may stop early. The
+  // visitor answers kNext to go on, kStop to end the query, kSkip to leave this tree for this
+  // piece (once a piece is known to hit the die, its other triangles change nothing).
+  auto walk = [&](const btDbvt& tree, const btDbvtVolume& box, int r, CellBody kind) {
+    data.stack.clear();
+    if (tree.m_root) data.stack.push_back(tree.m_root);
+    while (!data.stack.empty()) {
+      const btDbvtNode* node = data.stack.back();
+      data.stack.pop_back();
+      if (!Intersect(node->volume, box)) continue;
+      if (node->isinternal()) {
+        data.stack.push_back(node->childs[0]);
+        data.stack.push_back(node->childs[1]);
+        continue;
       }
+      const int id = static_cast<int>(reinterpret_cast<std::intptr_t>(node->data));
+      const VisitNext next = visit(CellContact{r, kind, id});
+      if (next == VisitNext::kStop) return false;
+      if (next == VisitNext::kSkip) return true;
     }
+    return true;
+  };
+  for (int r = 0; r < n; ++r) {
+    const btDbvtVolume box = boxVolume(data.low[r], data.high[r], clearance);
+    if (!walk(impl_->parts_tree, box, r, CellBody::kPart)) return;
+    // The tip's intended contact with the die is no collision.
+    if (!robot_pieces_[r].tool_tip && !walk(impl_->die_tree, box, r, CellBody::kDie)) return;
   }
   // Non-adjacent robot pieces against each other: both move, so twice the clearance.
   for (const auto& [i, j] : self_pairs_) {
@@ -312,7 +334,7 @@ void CellCollision::visitCandidates(const Eigen::VectorXd& q, double clearance,
         (data.low[j].array() - grow > data.high[i].array()).any()) {
       continue;
     }
-    if (visit(CellContact{i, CellBody::kRobot, j})) return;
+    if (visit(CellContact{i, CellBody::kRobot, j}) == VisitNext::kStop) return;
   }
 }
 
@@ -375,7 +397,7 @@ void CellCollision::candidates(const Eigen::VectorXd& q, CellCollisionData& data
       }
     }
     out.push_back(k);
-    return false;
+    return VisitNext::kNext;
   });
 }
 
@@ -422,11 +444,12 @@ bool CellCollision::query(const Eigen::VectorXd& q, double clearance, CellCollis
             (v == PierceVerdict::kUnsure &&
              exactWithin(pa.exact, data.X_W[c.robot_piece], *sb, *X_WB, self_tol));
     }
-    if (!hit) return false;
+    if (!hit) return VisitNext::kNext;
     any = true;
-    if (!contacts) return true;  // the first is enough
+    if (!contacts) return VisitNext::kStop;  // the first is enough
     contacts->push_back(c);
-    return false;
+    // One contact per robot piece and die: the die is one part, its triangles only its surface.
+    return c.other_kind == CellBody::kDie ? VisitNext::kSkip : VisitNext::kNext;
   });
   return any;
 }

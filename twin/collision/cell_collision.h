@@ -31,18 +31,23 @@ struct CellCollisionOptions {
   // Links moved by joints this close in the chain (|i - j| <= gap) are adjacent: not checked.
   int adjacent_gap = 1;
   double tip_sphere_tolerance_m = 0.001;  // the tool tip's circumscribed polyhedron
+  // Pieces are split into members no longer than this times their thickness (splitToAspect),
+  // which keeps the pierce points honest (the paper's method wants near-spherical objects) and
+  // the broad phase tight. 0: pieces as given.
+  double split_aspect = 0.0;
 };
 
 // A robot piece: one convex polyhedron of a link or of the tool, fixed in a link frame.
 struct RobotPiece {
   std::string body;  // link name, "tool:<name>" or "tool_tip"
-  int index = 0;     // the piece's number within its body
+  int index = 0;     // the piece's number within its body (after splitting)
   int link = 0;      // index into RobotModel::links
   int group = -1;    // the link's moved_by (-1: the base)
   bool tool_tip = false;
 };
 
-// One colliding pair: a robot piece against a part piece, a die triangle or another robot piece.
+// One colliding pair: a robot piece against a part piece, the die (other: the first triangle
+// found; one contact per piece and die) or another robot piece.
 struct CellContact {
   int robot_piece = 0;
   CellBody other_kind = CellBody::kPart;

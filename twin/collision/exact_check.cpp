@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdio>
+#include <cstdlib>
 
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleShape.h>
-#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
-#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
-#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
-#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpa2.h>
 
 namespace props {
 namespace {
@@ -65,7 +64,7 @@ double separationOn(const Vec3& u_W, const ExactShape& a, const Iso3& X_WA, cons
 
 }  // namespace
 
-ExactShape::ExactShape(const ConvexPolyhedron& O) : vertices_(O.vertices()) {
+ExactShape::ExactShape(const ConvexPolyhedron& O) : vertices_(O.vertices()), planes_(O.planes()) {
   for (const Plane& p : O.planes()) addDirection(normals_, p.n);
   // An edge lies where two planes share at least two vertices.
   const double tol = 1e-7 * std::max(1e-3, O.bounds().sizes().maxCoeff());
@@ -79,7 +78,9 @@ ExactShape::ExactShape(const ConvexPolyhedron& O) : vertices_(O.vertices()) {
           ++shared;
         }
       }
-      if (shared >= 2) addDirection(edges_, planes[i].n.cross(planes[j].n));
+      if (shared >= 2) {
+        edges_.push_back({planes[i].n.cross(planes[j].n).normalized(), planes[i].n, planes[j].n});
+      }
     }
   }
   finish();
@@ -92,9 +93,9 @@ ExactShape::ExactShape(const ConvexPolyhedron& O) : vertices_(O.vertices()) {
 
 ExactShape::ExactShape(const Vec3& a, const Vec3& b, const Vec3& c) : vertices_{a, b, c} {
   addDirection(normals_, (b - a).cross(c - a));
-  addDirection(edges_, b - a);
-  addDirection(edges_, c - b);
-  addDirection(edges_, a - c);
+  for (const Vec3& e : {Vec3(b - a), Vec3(c - b), Vec3(a - c)}) {
+    edges_.push_back({e.normalized(), Vec3::Zero(), Vec3::Zero()});
+  }
   finish();
   auto tri = std::make_unique<btTriangleShape>(toBt(Vec3(a - centre_)), toBt(Vec3(b - centre_)),
                                                toBt(Vec3(c - centre_)));
@@ -112,8 +113,8 @@ ExactShape::~ExactShape() = default;
 ExactShape::ExactShape(ExactShape&&) noexcept = default;
 ExactShape& ExactShape::operator=(ExactShape&&) noexcept = default;
 
-double bulletDistance(const ExactShape& a, const Iso3& X_WA, const ExactShape& b,
-                      const Iso3& X_WB) {
+BulletResult bulletGjk(const ExactShape& a, const Iso3& X_WA, const ExactShape& b,
+                       const Iso3& X_WB) {
   // Bullet's local origins are the shapes' centres; the world is shifted to their midpoint.
   const Vec3 ca = X_WA * a.centre(), cb = X_WB * b.centre();
   const Vec3 mid = 0.5 * (ca + cb);
@@ -122,27 +123,60 @@ double bulletDistance(const ExactShape& a, const Iso3& X_WA, const ExactShape& b
   XA.translation() = ca - mid;
   XB.linear() = X_WB.linear();
   XB.translation() = cb - mid;
-  btVoronoiSimplexSolver simplex;
-  btGjkEpaPenetrationDepthSolver epa;
-  btGjkPairDetector gjk(&a.bullet(), &b.bullet(), &simplex, &epa);
-  btDiscreteCollisionDetectorInterface::ClosestPointInput input;
-  input.m_transformA = toBt(XA);
-  input.m_transformB = toBt(XB);
-  btPointCollector result;
-  gjk.getClosestPoints(input, result, nullptr);
-  if (!result.m_hasResult) return std::numeric_limits<double>::quiet_NaN();
-  return static_cast<double>(result.m_distance);
+  const btTransform TA = toBt(XA), TB = toBt(XB);
+  const btVector3 guess = toBt(Vec3(cb - ca));
+  btGjkEpaSolver2::sResults res;
+  BulletResult out;
+  if (btGjkEpaSolver2::Distance(&a.bullet(), TA, &b.bullet(), TB, guess, res)) {
+    out.status = BulletResult::kSeparated;
+    out.distance = static_cast<double>(res.distance);
+    const btVector3 w = res.witnesses[1] - res.witnesses[0];
+    out.axis_W = Vec3(w.x(), w.y(), w.z());
+    out.witness_a = mid + Vec3(res.witnesses[0].x(), res.witnesses[0].y(), res.witnesses[0].z());
+    out.witness_b = mid + Vec3(res.witnesses[1].x(), res.witnesses[1].y(), res.witnesses[1].z());
+    return out;
+  }
+  if (res.status == btGjkEpaSolver2::sResults::GJK_Failed) return out;  // kFailed
+  // GJK says the shapes overlap (or lie within its tolerance): EPA for the depth.
+  if (btGjkEpaSolver2::Penetration(&a.bullet(), TA, &b.bullet(), TB, guess, res, false) &&
+      res.status == btGjkEpaSolver2::sResults::Penetrating) {
+    out.status = BulletResult::kPenetrating;
+    out.distance = static_cast<double>(res.distance);  // negative: the depth
+    out.witness_a = mid + Vec3(res.witnesses[0].x(), res.witnesses[0].y(), res.witnesses[0].z());
+    out.witness_b = mid + Vec3(res.witnesses[1].x(), res.witnesses[1].y(), res.witnesses[1].z());
+  }
+  return out;
+}
+
+double bulletDistance(const ExactShape& a, const Iso3& X_WA, const ExactShape& b,
+                      const Iso3& X_WB) {
+  const BulletResult r = bulletGjk(a, X_WA, b, X_WB);
+  return r.status == BulletResult::kFailed ? std::numeric_limits<double>::quiet_NaN() : r.distance;
 }
 
 double satSeparation(const ExactShape& a, const Iso3& X_WA, const ExactShape& b,
                      const Iso3& X_WB) {
   double best = -std::numeric_limits<double>::infinity();
-  for (const Vec3& n : a.normals()) best = std::max(best, separationOn(X_WA.linear() * n, a, X_WA, b, X_WB));
-  for (const Vec3& n : b.normals()) best = std::max(best, separationOn(X_WB.linear() * n, a, X_WA, b, X_WB));
-  for (const Vec3& ea : a.edges()) {
-    const Vec3 ea_W = X_WA.linear() * ea;
-    for (const Vec3& eb : b.edges()) {
-      const Vec3 axis = ea_W.cross(X_WB.linear() * eb);
+  for (const Vec3& n : a.normals()) {
+    best = std::max(best, separationOn(X_WA.linear() * n, a, X_WA, b, X_WB));
+  }
+  for (const Vec3& n : b.normals()) {
+    best = std::max(best, separationOn(X_WB.linear() * n, a, X_WA, b, X_WB));
+  }
+  const bool prune = !a.flat() && !b.flat();
+  for (const ExactShape::Edge& ea : a.edges()) {
+    const Vec3 da = X_WA.linear() * ea.dir;
+    const Vec3 na1 = X_WA.linear() * ea.n1, na2 = X_WA.linear() * ea.n2;
+    for (const ExactShape::Edge& eb : b.edges()) {
+      if (prune) {
+        // Only edge pairs whose Gauss-map arcs cross (a face of the Minkowski difference A - B)
+        // can give the separating axis (Gregorius, GDC 2013).
+        const Vec3 c = -(X_WB.linear() * eb.n1), d = -(X_WB.linear() * eb.n2);
+        const Vec3 bxa = na2.cross(na1), dxc = d.cross(c);
+        const double cba = c.dot(bxa), dba = d.dot(bxa), adc = na1.dot(dxc), bdc = na2.dot(dxc);
+        if (!(cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0)) continue;
+      }
+      const Vec3 axis = da.cross(X_WB.linear() * eb.dir);
       const double n = axis.norm();
       if (n < 1e-9) continue;  // parallel edges: covered by the face normals
       best = std::max(best, separationOn(axis / n, a, X_WA, b, X_WB));
@@ -151,14 +185,46 @@ double satSeparation(const ExactShape& a, const Iso3& X_WA, const ExactShape& b,
   return best;
 }
 
+namespace {
+
+// True when p (world) satisfies every plane of s posed at X within tol (a triangle: never).
+bool insidePosed(const ExactShape& s, const Iso3& X, const Vec3& p, double tol) {
+  if (s.flat()) return false;
+  const Vec3 p_L = X.inverse() * p;
+  for (const Plane& pl : s.planes()) {
+    if (pl.n.dot(p_L) > pl.d + tol) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 bool exactWithin(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, const Iso3& X_WB,
                  double clearance, ExactCounters* counters) {
   if (counters) ++counters->gjk;
-  const double d = bulletDistance(a, X_WA, b, X_WB);
+  const BulletResult r = bulletGjk(a, X_WA, b, X_WB);
   const double band = kBulletBandM;
-  if (std::isfinite(d) && d > clearance + band) return false;
-  if (std::isfinite(d) && d < clearance - band) return true;
+  if (r.status == BulletResult::kSeparated) {
+    // Bullet's separating direction, checked in double precision, proves the gap.
+    const double n = r.axis_W.norm();
+    if (n > 0.0 && separationOn(r.axis_W / n, a, X_WA, b, X_WB) > clearance) return false;
+    if (r.distance < clearance - band) return true;
+  } else if (r.status == BulletResult::kPenetrating && r.distance < std::min(clearance, 0.0) - band) {
+    return true;
+  }
+  // A point of both, checked in double precision, proves contact: Bullet's witness points and
+  // their midpoint.
+  if (r.status != BulletResult::kFailed && clearance <= kContactTolM) {
+    for (const Vec3& p : {r.witness_a, r.witness_b, Vec3(0.5 * (r.witness_a + r.witness_b))}) {
+      if (insidePosed(a, X_WA, p, clearance) && insidePosed(b, X_WB, p, clearance)) return true;
+    }
+  }
   if (counters) ++counters->sat;
+  if (getenv("PROPS_DEBUG2")) {
+    const double n = r.axis_W.norm();
+    std::fprintf(stderr, "SAT status %d d %.3e cert %.3e sat %.3e\n", int(r.status), r.distance,
+                 n > 0 ? separationOn(r.axis_W / n, a, X_WA, b, X_WB) : 0.0, satSeparation(a, X_WA, b, X_WB));
+  }
   return satSeparation(a, X_WA, b, X_WB) <= clearance;
 }
 

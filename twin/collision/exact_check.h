@@ -1,7 +1,10 @@
 #pragma once
-// The exact check: Bullet's GJK with EPA for penetration (margin 0) on convex polytopes, and, in
-// the band where Bullet's single-precision build cannot decide, the separating-axis theorem in
-// double precision (face normals and edge-pair cross products: exact for convex polyhedra).
+// The exact check: Bullet's GJK with EPA for penetration (margin 0) on convex polytopes. Debian's
+// Bullet is single precision, and its GJK with zero margins can report a gap of a few mm for
+// shapes that overlap by as much; so a gap counts only when the separating direction Bullet
+// found, checked in double precision, proves it, and a penetration only when deeper than a band.
+// The rest is decided by the separating-axis theorem in double precision (face normals and
+// edge-pair cross products: exact for convex polyhedra).
 
 #include <memory>
 #include <vector>
@@ -34,20 +37,38 @@ class ExactShape {
   const Vec3& centre() const { return centre_; }  // the vertex mean, Bullet's local origin
   const std::vector<Vec3>& vertices() const { return vertices_; }
   const std::vector<Vec3>& normals() const { return normals_; }  // unit face normals
-  const std::vector<Vec3>& edges() const { return edges_; }      // unit edge directions
+  // An edge: its unit direction and the outward normals of its two faces (for a triangle, both
+  // zero: its Gauss-map arcs are half circles, so every edge pair is tested).
+  struct Edge {
+    Vec3 dir, n1, n2;
+  };
+  const std::vector<Edge>& edges() const { return edges_; }
+  const std::vector<Plane>& planes() const { return planes_; }  // empty for a triangle
+  bool flat() const { return planes_.empty(); }
   const btConvexShape& bullet() const { return *shape_; }
 
  private:
   void finish();
 
   Vec3 centre_ = Vec3::Zero();
-  std::vector<Vec3> vertices_, normals_, edges_;
+  std::vector<Vec3> vertices_, normals_;
+  std::vector<Edge> edges_;
+  std::vector<Plane> planes_;
   std::unique_ptr<btConvexShape> shape_;
 };
 
-// Bullet's signed distance (negative: penetration depth) of the shapes posed at X_WA and X_WB,
-// computed about their midpoint so that single precision loses the least. NaN when Bullet gives
-// no result.
+// What Bullet's GJK (btGjkEpaSolver2::Distance) and, for overlapping shapes, EPA (::Penetration)
+// say about the shapes posed at X_WA and X_WB, computed about their midpoint so that single
+// precision loses the least.
+struct BulletResult {
+  enum Status { kFailed, kSeparated, kPenetrating } status = kFailed;
+  double distance = 0.0;       // the gap (separated) or minus the depth (penetrating)
+  Vec3 axis_W = Vec3::Zero();  // separated: from a's witness point to b's
+  Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // world
+};
+BulletResult bulletGjk(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, const Iso3& X_WB);
+
+// Bullet's signed distance (negative: penetration depth); NaN when Bullet gives no result.
 double bulletDistance(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, const Iso3& X_WB);
 
 // The largest separation of the two posed shapes over the separating-axis candidates (positive:

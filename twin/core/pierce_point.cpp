@@ -79,6 +79,31 @@ bool pierceCollide(const ConvexUnion& K1, const ConvexUnion& K2, double eps_d) {
   return false;
 }
 
+ConvexUnion splitToAspect(const ConvexPolyhedron& O, double max_aspect, int max_pieces) {
+  ConvexUnion out;
+  std::vector<ConvexPolyhedron> todo = {O};
+  while (!todo.empty()) {
+    ConvexPolyhedron piece = std::move(todo.back());
+    todo.pop_back();
+    const Eigen::AlignedBox3d box = piece.bounds();
+    Eigen::Index axis;
+    const double longest = box.sizes().maxCoeff(&axis);
+    const double shortest = box.sizes().minCoeff();
+    const int pending = static_cast<int>(out.pieces.size() + todo.size()) + 1;
+    if (longest <= max_aspect * shortest || pending >= max_pieces) {
+      out.pieces.push_back(std::move(piece));
+      continue;
+    }
+    const double cut = box.center()[axis];
+    for (double sign : {1.0, -1.0}) {
+      std::vector<Plane> planes = piece.planes();
+      planes.push_back({sign * Vec3::Unit(axis), sign * cut});
+      todo.push_back(ConvexPolyhedron::fromPlanes(std::move(planes)));
+    }
+  }
+  return out;
+}
+
 double separationAlong(const Vec3& u, const ConvexView& O1, const ConvexView& O2) {
   double high1 = -std::numeric_limits<double>::infinity();
   double low2 = std::numeric_limits<double>::infinity();
