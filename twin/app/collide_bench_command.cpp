@@ -34,9 +34,9 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kPool = 400;              // random polytopes
 constexpr int kCalibrationPairs = 20000;
-const int kScoredPairs = getenv("PROPS_DEBUG") ? 10000 : 100000;
+constexpr int kScoredPairs = 100000;
 constexpr int kCalibrationConfigs = 10000;
-const int kScoredConfigs = getenv("PROPS_DEBUG") ? 2000 : 20000;
+constexpr int kScoredConfigs = 20000;
 constexpr int kChunk = 5000;  // pairs (or configurations) posed at a time
 constexpr double kSafety = 1.2;  // eps_d = 1.2 x the largest margin a calibration pair needed
 
@@ -108,7 +108,7 @@ struct MethodScore {
 
 // Times one method over prepared pairs, best of three, and scores it against `truth`.
 void score(const std::vector<BenchPair>& pairs, CollisionMethod method,
-           const std::vector<char>& truth, MethodScore& s) {
+           const std::vector<char>& truth, MethodScore& s, std::vector<char>* verdicts = nullptr) {
   std::vector<char> got(pairs.size());
   double best = 1e300;
   for (int rep = 0; rep < 3; ++rep) {
@@ -121,16 +121,8 @@ void score(const std::vector<BenchPair>& pairs, CollisionMethod method,
   }
   s.ns += best;
   s.pairs += static_cast<long>(pairs.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    s.confusion.add(got[i], truth[i]);
-    if (getenv("PROPS_DEBUG") && method == CollisionMethod::kHybrid && got[i] != truth[i]) {
-      const BenchPair& p = pairs[i];
-      std::fprintf(stderr, "DISAGREE hybrid %d bullet %.3e sat %.3e gap %.3e nv %d %d\n", got[i],
-                   bulletDistance(*p.sa, p.X_WA, *p.sb, p.X_WB),
-                   satSeparation(*p.sa, p.X_WA, *p.sb, p.X_WB), piercePoints(p.a, p.b).gap(),
-                   p.a.vertex_count, p.b.vertex_count);
-    }
-  }
+  for (std::size_t i = 0; i < pairs.size(); ++i) s.confusion.add(got[i], truth[i]);
+  if (verdicts) *verdicts = std::move(got);
 }
 
 json quantiles(std::vector<double> v) {
@@ -318,10 +310,12 @@ json cellWorkload(const std::string& scenario_file) {
   for (int i = 0; i < kScoredConfigs; ++i) configs.push_back(randomQ());
   MethodScore pierce, hybrid, exact;
   std::vector<double> error_m;
+  Confusion pierce_by_kind[3];
   for (int done = 0; done < kScoredConfigs; done += kChunk / 5) {
     std::vector<Posed> posed;
     std::vector<BenchPair> pairs;
-    std::vector<char> truth;
+    std::vector<char> truth, verdicts;
+    std::vector<int> kinds;
     posed.reserve(2 * 64 * (kChunk / 5));
     for (int i = done; i < std::min(kScoredConfigs, done + kChunk / 5); ++i) {
       cell.candidates(configs[i], *data, cands);
@@ -341,12 +335,14 @@ json cellWorkload(const std::string& scenario_file) {
         p.X_WB = c.X_WB;
         p.eps = cell.pierceMargin(c.pair.robot_piece, c.pair.other_kind, c.pair.other);
         pairs.push_back(p);
+        kinds.push_back(static_cast<int>(c.pair.other_kind));
         truth.push_back(exactWithin(*p.sa, p.X_WA, *p.sb, p.X_WB));
         const double dist = std::max(0.0, bulletDistance(*p.sa, p.X_WA, *p.sb, p.X_WB));
         if (dist <= 0.01) error_m.push_back(piercePoints(p.a, p.b).gap() - (truth.back() ? 0.0 : dist));
       }
     }
-    score(pairs, CollisionMethod::kPierce, truth, pierce);
+    score(pairs, CollisionMethod::kPierce, truth, pierce, &verdicts);
+    for (std::size_t i = 0; i < pairs.size(); ++i) pierce_by_kind[kinds[i]].add(verdicts[i], truth[i]);
     score(pairs, CollisionMethod::kHybrid, truth, hybrid);
     score(pairs, CollisionMethod::kExact, truth, exact);
   }
@@ -393,6 +389,9 @@ json cellWorkload(const std::string& scenario_file) {
     return json{{"confusion", s.confusion.toJson()}, {"ns_per_pair", s.nsPerPair()}};
   };
   j["pierce"] = method(pierce);
+  j["pierce"]["by_other_body"] = {{"robot", pierce_by_kind[0].toJson()},
+                                  {"part", pierce_by_kind[1].toJson()},
+                                  {"die", pierce_by_kind[2].toJson()}};
   j["hybrid"] = method(hybrid);
   j["exact"] = method(exact);
   j["collides_q"] = queries;

@@ -28,9 +28,11 @@ struct CollideArgs {
 };
 
 // The pierce-point method's eps_d for a pair without --eps-d: this fraction of the smaller
-// part's bounding radius (calibrated by `props collide-bench` on random polytope pairs of aspect
-// 1-5: the largest margin a colliding pair needed, see README).
-constexpr double kPierceEpsFraction = 0.35;
+// part's bounding radius. Calibrated by `props collide-bench` on random polytope pairs of aspect
+// 1-5 near contact: 1.2 x the largest margin a colliding pair needed was 1.00 x the radius (see
+// README). So large a margin makes pierce alone report nearly every near pair: it is the price
+// of never missing a collision with elongated parts.
+constexpr double kPierceEpsFraction = 1.0;
 
 using nlohmann::json;
 
@@ -149,8 +151,8 @@ void addCollideCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--method", args->method, "pierce, exact or hybrid")->capture_default_str();
   cmd->add_option("--eps-d", args->eps_d,
-                  "Pierce-point margin eps_d (m); default: 0.35 x the smaller part's bounding "
-                  "radius, as calibrated");
+                  "Pierce-point margin eps_d (m); default: the smaller part's bounding radius, "
+                  "as calibrated");
   cmd->add_option("--out", args->out, "Output JSON {method, collide, ns_per_pair}")->required();
   cmd->callback([args] { runCollide(*args); });
 }

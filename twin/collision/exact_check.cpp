@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
 
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleShape.h>
@@ -220,11 +218,6 @@ bool exactWithin(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, con
     }
   }
   if (counters) ++counters->sat;
-  if (getenv("PROPS_DEBUG2")) {
-    const double n = r.axis_W.norm();
-    std::fprintf(stderr, "SAT status %d d %.3e cert %.3e sat %.3e\n", int(r.status), r.distance,
-                 n > 0 ? separationOn(r.axis_W / n, a, X_WA, b, X_WB) : 0.0, satSeparation(a, X_WA, b, X_WB));
-  }
   return satSeparation(a, X_WA, b, X_WB) <= clearance;
 }
 

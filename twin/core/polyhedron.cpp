@@ -165,8 +165,8 @@ ConvexPolyhedron ConvexPolyhedron::fromPlanes(std::vector<Plane> planes) {
   }
   const double tol = 1e-9 * std::max(scale, 1e-3);
   std::vector<Vec3> vertices;
-  bool open = false;
-  Vec3 open_towards = Vec3::Zero();
+  int open = 0;
+  Vec3 open_sum = Vec3::Zero();
   for (std::size_t a = 0; a < all.size(); ++a) {
     for (std::size_t b = a + 1; b < all.size(); ++b) {
       const Vec3 nab = all[a].n.cross(all[b].n);
@@ -187,8 +187,8 @@ ConvexPolyhedron ConvexPolyhedron::fromPlanes(std::vector<Plane> planes) {
         }
         if (!inside) continue;
         if (c >= n_input) {
-          open = true;
-          open_towards = x;
+          ++open;
+          open_sum += x;
           continue;
         }
         const bool known = std::any_of(vertices.begin(), vertices.end(),
@@ -197,8 +197,13 @@ ConvexPolyhedron ConvexPolyhedron::fromPlanes(std::vector<Plane> planes) {
       }
     }
   }
-  if (open) {
-    const Vec3 u = open_towards.normalized();
+  if (open > 0) {
+    // Where the far box cuts the set, seen from the set's bounded corners.
+    Vec3 inner = Vec3::Zero();
+    for (const Vec3& v : vertices) inner += v;
+    if (!vertices.empty()) inner /= static_cast<double>(vertices.size());
+    Vec3 u = (open_sum / open - inner).normalized();
+    for (int k = 0; k < 3; ++k) u[k] = std::round(u[k] * 1e6) / 1e6 + 0.0;
     throw std::invalid_argument("the half-spaces are unbounded (open towards (" +
                                 std::to_string(u.x()) + ", " + std::to_string(u.y()) + ", " +
                                 std::to_string(u.z()) + "))");
