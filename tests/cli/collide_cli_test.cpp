@@ -61,7 +61,8 @@ const std::string kUnit = box(-0.5, -0.5, -0.5, 0.5, 0.5, 0.5);
 // Pairs: faces touching, 1 um apart, one inside the other, two bars of aspect 10 crossing near
 // an end, an L-shaped union with a box in its corner (clear) and on its leg (touching).
 std::string casePairs() {
-  const std::string L = "[" + box(0, -0.1, 0, 1, 0.1, 0.2) + "," + box(0, -0.1, 0, 0.2, 0.1, 1) + "]";
+  const std::string L =
+      "[" + box(0, -0.1, 0, 1, 0.1, 0.2) + "," + box(0, -0.1, 0, 0.2, 0.1, 1) + "]";
   return "{\"a\": [" + kUnit + "], \"b\": [" + box(0.5, -0.2, -0.2, 1.5, 0.2, 0.2) + "]}," +
          "{\"a\": [" + kUnit + "], \"b\": [" + box(0.500001, -0.2, -0.2, 1.5, 0.2, 0.2) + "]}," +
          "{\"a\": [" + kUnit + "], \"b\": [" + box(-0.1, -0.1, -0.1, 0.1, 0.0, 0.1) + "]}," +
@@ -127,7 +128,8 @@ TEST(CliCollide, DegenerateHalfSpacesAreRefusedAndNothingIsWritten) {
     EXPECT_FALSE(fs::exists(out));
   }
   const fs::path in = writePairs("ok.json", "{\"a\": [" + kUnit + "], \"b\": [" + kUnit + "]}");
-  const Result method = props("collide --pairs " + in.string() + " --method gjk --out " + out.string());
+  const Result method =
+      props("collide --pairs " + in.string() + " --method gjk --out " + out.string());
   EXPECT_EQ(method.status, 1);
   EXPECT_NE(method.out.find("--method 'gjk': expected pierce, exact or hybrid"), std::string::npos);
   EXPECT_EQ(props("collide --out " + out.string()).status, 2);  // --pairs is required

@@ -68,7 +68,7 @@ std::vector<Plane> unitCubePlanes() {
 TEST(Collision, PolyhedronFromPlanesEnumeratesVerticesAndDropsRedundantPlanes) {
   std::vector<Plane> planes = unitCubePlanes();
   planes.push_back({Vec3(1, 1, 1).normalized(), 5.0});  // far away: redundant
-  planes[0].n *= 3.0;                                     // not unit: normalized, d too
+  planes[0].n *= 3.0;                                   // not unit: normalized, d too
   planes[0].d *= 3.0;
   const ConvexPolyhedron O = ConvexPolyhedron::fromPlanes(planes);
   EXPECT_EQ(O.vertices().size(), 8u);
@@ -118,7 +118,8 @@ TEST(Collision, FacesTouchingCollideAndAGapDoesNot) {
   EXPECT_TRUE(referenceCollide(a.pieces[0], touching.pieces[0]));
   EXPECT_FALSE(referenceCollide(a.pieces[0], apart.pieces[0]));
   // Touching along an edge only, at an angle.
-  const ConvexUnion edge = box(Vec3(1, 1, 1), Vec3(0.5 + std::sqrt(0.5), 0, 0), Vec3(0, 0, 0.25 * M_PI));
+  const ConvexUnion edge =
+      box(Vec3(1, 1, 1), Vec3(0.5 + std::sqrt(0.5), 0, 0), Vec3(0, 0, 0.25 * M_PI));
   EXPECT_TRUE(check(a, edge, CollisionMethod::kHybrid));
   EXPECT_TRUE(check(a, edge, CollisionMethod::kExact));
 }
@@ -175,7 +176,8 @@ ConvexPolyhedron randomPolytope(std::mt19937_64& rng, double size) {
     if (i < 6) d = (i % 2 ? -1.0 : 1.0) * Vec3::Unit(i / 2);
     d.normalize();
     // The tangent plane of the ellipsoid at the point in direction d.
-    const Vec3 p = axes.cwiseProduct(d) / axes.cwiseProduct(d).norm() * axes.norm() / std::sqrt(3.0);
+    const Vec3 p =
+        axes.cwiseProduct(d) / axes.cwiseProduct(d).norm() * axes.norm() / std::sqrt(3.0);
     const Vec3 n = p.cwiseQuotient(axes.cwiseProduct(axes)).normalized();
     planes.push_back({n, n.dot(p)});
   }
@@ -258,8 +260,8 @@ Vec3 tipAt(const DefaultCell& c, const Eigen::VectorXd& q) {
          c.scenario.cell.tool.X_FT * c.scenario.cell.tool.X_TC.translation();
 }
 
-bool anyWithBody(const CellCollision& cc, const std::vector<CellContact>& contacts,
-                 CellBody kind, const std::string& body) {
+bool anyWithBody(const CellCollision& cc, const std::vector<CellContact>& contacts, CellBody kind,
+                 const std::string& body) {
   for (const CellContact& c : contacts) {
     if (c.other_kind == kind && cc.robotPieces()[c.robot_piece].body.rfind(body, 0) == 0) {
       return true;

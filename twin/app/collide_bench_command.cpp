@@ -32,13 +32,13 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-constexpr int kPool = 400;              // random polytopes
+constexpr int kPool = 400;  // random polytopes
 constexpr int kCalibrationPairs = 20000;
 constexpr int kScoredPairs = 100000;
-constexpr int kCalibrationConfigs = 10000;
+constexpr int kCalibrationConfigs = 40000;
 constexpr int kScoredConfigs = 20000;
-constexpr int kChunk = 5000;  // pairs (or configurations) posed at a time
-constexpr double kSafety = 1.2;  // eps_d = 1.2 x the largest margin a calibration pair needed
+constexpr int kChunk = 5000;     // pairs (or configurations) posed at a time
+constexpr double kSafety = 1.5;  // eps_d = 1.5 x the largest margin a calibration pair needed
 
 struct BenchArgs {
   std::string scenario = "scenarios/default.yaml";
@@ -80,8 +80,10 @@ double neededMargin(const ConvexView& a, const ConvexView& b) {
   const PiercePoints p = piercePoints(a, b);
   if (p.t1 + p.t2 >= 1.0) return 0.0;
   double m1 = -1e300, m2 = -1e300;
-  for (int j = 0; j < b.plane_count; ++j) m1 = std::max(m1, b.planes[j].n.dot(p.X1) - b.planes[j].d);
-  for (int j = 0; j < a.plane_count; ++j) m2 = std::max(m2, a.planes[j].n.dot(p.X2) - a.planes[j].d);
+  for (int j = 0; j < b.plane_count; ++j)
+    m1 = std::max(m1, b.planes[j].n.dot(p.X1) - b.planes[j].d);
+  for (int j = 0; j < a.plane_count; ++j)
+    m2 = std::max(m2, a.planes[j].n.dot(p.X2) - a.planes[j].d);
   return std::max(0.0, std::min(m1, m2));
 }
 
@@ -131,7 +133,7 @@ json quantiles(std::vector<double> v) {
   auto q = [&](double p) {
     return v[std::min(v.size() - 1, static_cast<std::size_t>(p * double(v.size() - 1) + 0.5))];
   };
-  return {{"count", v.size()}, {"p50", q(0.5)},   {"p90", q(0.9)},
+  return {{"count", v.size()}, {"p50", q(0.5)},    {"p90", q(0.9)},
           {"p99", q(0.99)},    {"p999", q(0.999)}, {"max", v.back()}};
 }
 
@@ -260,7 +262,8 @@ TriangleMesh standInDie(const Iso3& X_WD);
 
 json cellWorkload(const std::string& scenario_file) {
   const Scenario scenario = loadScenario(scenario_file);
-  const RobotModel robot = loadUrdfRobot(scenario.cell.robot.urdf_file, scenarioRobotOptions(scenario));
+  const RobotModel robot =
+      loadUrdfRobot(scenario.cell.robot.urdf_file, scenarioRobotOptions(scenario));
   const TriangleMesh die_W = standInDie(scenario.cell.die.X_WD);
   CellCollision cell(robot, scenario.cell, die_W);
   auto data = cell.makeData();
@@ -338,11 +341,13 @@ json cellWorkload(const std::string& scenario_file) {
         kinds.push_back(static_cast<int>(c.pair.other_kind));
         truth.push_back(exactWithin(*p.sa, p.X_WA, *p.sb, p.X_WB));
         const double dist = std::max(0.0, bulletDistance(*p.sa, p.X_WA, *p.sb, p.X_WB));
-        if (dist <= 0.01) error_m.push_back(piercePoints(p.a, p.b).gap() - (truth.back() ? 0.0 : dist));
+        if (dist <= 0.01)
+          error_m.push_back(piercePoints(p.a, p.b).gap() - (truth.back() ? 0.0 : dist));
       }
     }
     score(pairs, CollisionMethod::kPierce, truth, pierce, &verdicts);
-    for (std::size_t i = 0; i < pairs.size(); ++i) pierce_by_kind[kinds[i]].add(verdicts[i], truth[i]);
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      pierce_by_kind[kinds[i]].add(verdicts[i], truth[i]);
     score(pairs, CollisionMethod::kHybrid, truth, hybrid);
     score(pairs, CollisionMethod::kExact, truth, exact);
   }
@@ -351,7 +356,8 @@ json cellWorkload(const std::string& scenario_file) {
   std::vector<CellContact> contacts;
   std::vector<char> in_collision(configs.size());
   long colliding = 0;
-  for (CollisionMethod m : {CollisionMethod::kExact, CollisionMethod::kHybrid, CollisionMethod::kPierce}) {
+  for (CollisionMethod m :
+       {CollisionMethod::kExact, CollisionMethod::kHybrid, CollisionMethod::kPierce}) {
     cell.setMethod(m);
     double best = 1e300;
     Confusion conf;
@@ -364,7 +370,8 @@ json cellWorkload(const std::string& scenario_file) {
       }
       best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
     }
-    if (m == CollisionMethod::kExact) colliding = std::count(in_collision.begin(), in_collision.end(), 1);
+    if (m == CollisionMethod::kExact)
+      colliding = std::count(in_collision.begin(), in_collision.end(), 1);
     queries[toString(m)] = {{"configs_per_s", double(configs.size()) / best},
                             {"us_per_config", 1e6 * best / double(configs.size())},
                             {"configurations", conf.toJson()}};
@@ -380,8 +387,9 @@ json cellWorkload(const std::string& scenario_file) {
   j["configurations_scored"] = kScoredConfigs;
   j["configurations_colliding"] = colliding;
   j["pairs_scored"] = pierce.pairs;
-  j["eps_d"] = {{"rule", "per pair of parts: 1.2 x the largest margin a colliding calibration "
-                         "pair needed (the largest of all where a pair never collided)"},
+  j["eps_d"] = {{"rule",
+                 "per pair of parts: 1.5 x the largest margin a colliding calibration "
+                 "pair needed (the largest of all where a pair never collided)"},
                 {"largest_needed_m", needed_max},
                 {"pairs", eps_table}};
   j["near_miss_error_m"] = quantiles(error_m);
@@ -437,13 +445,14 @@ TriangleMesh standInDie(const Iso3& X_WD) {
 
 void printMethod(const char* name, const json& m, double exact_ns) {
   const json& c = m["confusion"];
-  std::printf("  %-7s missed %6ld  false %6ld (%.3f %% of free)  of %ld colliding, %ld free;  "
-              "%8.1f ns/pair (%.1fx exact)\n",
-              name, c["missed"].get<long>(), c["false_alarms"].get<long>(),
-              100.0 * c["false_alarm_rate_of_free"].get<double>(),
-              c["collide_and_reported"].get<long>() + c["missed"].get<long>(),
-              c["false_alarms"].get<long>() + c["free_and_clear"].get<long>(),
-              m["ns_per_pair"].get<double>(), exact_ns / m["ns_per_pair"].get<double>());
+  std::printf(
+      "  %-7s missed %6ld  false %6ld (%.3f %% of free)  of %ld colliding, %ld free;  "
+      "%8.1f ns/pair (%.1fx exact)\n",
+      name, c["missed"].get<long>(), c["false_alarms"].get<long>(),
+      100.0 * c["false_alarm_rate_of_free"].get<double>(),
+      c["collide_and_reported"].get<long>() + c["missed"].get<long>(),
+      c["false_alarms"].get<long>() + c["free_and_clear"].get<long>(),
+      m["ns_per_pair"].get<double>(), exact_ns / m["ns_per_pair"].get<double>());
 }
 
 void runBench(const BenchArgs& args) {
@@ -461,9 +470,10 @@ void runBench(const BenchArgs& args) {
     for (const char* m : {"pierce", "hybrid", "exact"}) printMethod(m, j[m], exact_ns);
     const json& e = j["near_miss_error_m"];
     if (!e.empty()) {
-      std::printf("  near-miss error (eq. 3), m: p50 %.2e  p90 %.2e  p99 %.2e  max %.2e (%ld pairs)\n",
-                  e["p50"].get<double>(), e["p90"].get<double>(), e["p99"].get<double>(),
-                  e["max"].get<double>(), e["count"].get<long>());
+      std::printf(
+          "  near-miss error (eq. 3), m: p50 %.2e  p90 %.2e  p99 %.2e  max %.2e (%ld pairs)\n",
+          e["p50"].get<double>(), e["p90"].get<double>(), e["p99"].get<double>(),
+          e["max"].get<double>(), e["count"].get<long>());
     }
   }
   std::printf("random eps_d = %.3f x smaller radius\n",

@@ -52,8 +52,7 @@ Plane planeFrom(const json& j, const std::string& where) {
   const double norm = p.n.norm();
   if (norm < 1e-12) throw InputError(where + ": zero normal [0, 0, 0]");
   if (std::abs(norm - 1.0) > 1e-4) {
-    throw InputError(where + ": expected a unit normal, got one of length " +
-                     std::to_string(norm));
+    throw InputError(where + ": expected a unit normal, got one of length " + std::to_string(norm));
   }
   return p;
 }
@@ -94,7 +93,8 @@ double boundingRadius(const PreparedPart& p) {
 
 void runCollide(const CollideArgs& args) {
   const CollisionMethod method = methodFrom(args.method);
-  if (args.eps_d >= 0.0 && !std::isfinite(args.eps_d)) throw InputError("--eps-d: expected a finite length");
+  if (args.eps_d >= 0.0 && !std::isfinite(args.eps_d))
+    throw InputError("--eps-d: expected a finite length");
   std::ifstream in(args.pairs);
   if (!in) throw InputError(args.pairs + ": cannot read");
   json doc;
@@ -117,8 +117,8 @@ void runCollide(const CollideArgs& args) {
     a.emplace_back(partFrom(list[i]["a"], at + ".a"));
     b.emplace_back(partFrom(list[i]["b"], at + ".b"));
     eps.push_back(args.eps_d >= 0.0 ? args.eps_d
-                                    : kPierceEpsFraction *
-                                          std::min(boundingRadius(a.back()), boundingRadius(b.back())));
+                                    : kPierceEpsFraction * std::min(boundingRadius(a.back()),
+                                                                    boundingRadius(b.back())));
   }
   // The checks alone, repeated until the clock can resolve them.
   std::vector<bool> verdicts(list.size());
@@ -126,10 +126,11 @@ void runCollide(const CollideArgs& args) {
   long checked = 0;
   double elapsed_ns = 0.0;
   do {
-    for (std::size_t i = 0; i < a.size(); ++i) verdicts[i] = partsCollide(a[i], b[i], method, eps[i]);
+    for (std::size_t i = 0; i < a.size(); ++i)
+      verdicts[i] = partsCollide(a[i], b[i], method, eps[i]);
     checked += static_cast<long>(a.size());
-    elapsed_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start)
-                     .count();
+    elapsed_ns =
+        std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
   } while (!a.empty() && elapsed_ns < 2e7);
   json out;
   out["method"] = toString(method);

@@ -19,12 +19,14 @@ enum class VisitNext { kNext, kStop, kSkip };
 constexpr double kBoxPadM = 1e-5;
 
 btDbvtVolume boxVolume(const Vec3& low, const Vec3& high, double grow) {
-  const Vec3 pad = Vec3::Constant(grow + kBoxPadM) + 1e-7 * low.cwiseAbs().cwiseMax(high.cwiseAbs());
+  const Vec3 pad =
+      Vec3::Constant(grow + kBoxPadM) + 1e-7 * low.cwiseAbs().cwiseMax(high.cwiseAbs());
   const Vec3 lo = low - pad, hi = high + pad;
-  return btDbvtVolume::FromMM(btVector3(static_cast<btScalar>(lo.x()), static_cast<btScalar>(lo.y()),
-                                        static_cast<btScalar>(lo.z())),
-                              btVector3(static_cast<btScalar>(hi.x()), static_cast<btScalar>(hi.y()),
-                                        static_cast<btScalar>(hi.z())));
+  return btDbvtVolume::FromMM(
+      btVector3(static_cast<btScalar>(lo.x()), static_cast<btScalar>(lo.y()),
+                static_cast<btScalar>(lo.z())),
+      btVector3(static_cast<btScalar>(hi.x()), static_cast<btScalar>(hi.y()),
+                static_cast<btScalar>(hi.z())));
 }
 
 // The world box of a local box (centre c, half sizes h) posed at X.
@@ -66,7 +68,7 @@ struct CellCollision::Impl {
   };
   std::vector<Piece> pieces;
   std::vector<Static> statics;
-  std::vector<Plane> tri_planes;  // 5 per triangle
+  std::vector<Plane> tri_planes;   // 5 per triangle
   std::vector<Vec3> tri_vertices;  // 3 per triangle
   std::vector<ConvexView> tri_views;
   std::vector<ExactShape> tri_exact;
@@ -81,7 +83,6 @@ struct CellCollision::Impl {
   }
 };
 
-
 CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
                              const TriangleMesh& die_W, CellCollisionOptions options)
     : robot_(robot), options_(options), X_WB_(cell.robot.X_WB), impl_(std::make_unique<Impl>()) {
@@ -90,8 +91,7 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
   std::vector<ConvexPolyhedron> shapes;
   std::map<std::string, int> counts;
   auto split = [&](const ConvexPolyhedron& O) {
-    return options_.split_aspect > 0.0 ? splitToAspect(O, options_.split_aspect)
-                                       : ConvexUnion{{O}};
+    return options_.split_aspect > 0.0 ? splitToAspect(O, options_.split_aspect) : ConvexUnion{{O}};
   };
   auto addPiece = [&](const std::string& body, int /*index*/, int link, ConvexPolyhedron O_L,
                       bool tip) {
@@ -134,8 +134,8 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
   for (int j = 0; j < dof; ++j) b[j] = robot.chain.joints[j].b_B;
   for (std::size_t r = 0; r < shapes.size(); ++r) {
     ExactShape exact(shapes[r]);
-    Impl::Piece piece{std::move(shapes[r]), std::move(exact), Vec3::Zero(), Vec3::Zero(),
-                      impl_->plane_total, impl_->vertex_total, 0.0, {}};
+    Impl::Piece piece{std::move(shapes[r]), std::move(exact),    Vec3::Zero(), Vec3::Zero(),
+                      impl_->plane_total,   impl_->vertex_total, 0.0,          {}};
     const Eigen::AlignedBox3d box = piece.shape_L.bounds();
     piece.box_c = box.center();
     piece.box_h = box.sizes() / 2.0;
@@ -241,7 +241,9 @@ std::unique_ptr<CellCollisionData> CellCollision::makeData() const {
   return d;
 }
 
-int CellCollision::dieTriangleCount() const { return static_cast<int>(impl_->tri_exact.size()); }
+int CellCollision::dieTriangleCount() const {
+  return static_cast<int>(impl_->tri_exact.size());
+}
 
 std::string CellCollision::describe(const CellContact& c) const {
   const RobotPiece& a = robot_pieces_[c.robot_piece];
@@ -259,8 +261,7 @@ std::string CellCollision::describe(const CellContact& c) const {
   return s;
 }
 
-void CellCollision::setPierceMargin(int robot_piece, CellBody other_kind, int other,
-                                    double eps_d) {
+void CellCollision::setPierceMargin(int robot_piece, CellBody other_kind, int other, double eps_d) {
   const std::size_t n = robot_pieces_.size();
   switch (other_kind) {
     case CellBody::kPart:
@@ -374,8 +375,8 @@ void CellCollision::candidates(const Eigen::VectorXd& q, CellCollisionData& data
     const Impl::Piece& pa = impl_->pieces[c.robot_piece];
     Candidate k;
     k.pair = c;
-    k.view_a = posedView(pa.shape_L, pa.plane_offset, pa.vertex_offset, pa.radius,
-                         c.robot_piece, data);
+    k.view_a =
+        posedView(pa.shape_L, pa.plane_offset, pa.vertex_offset, pa.radius, c.robot_piece, data);
     k.shape_a = &pa.exact;
     k.X_WA = data.X_W[c.robot_piece];
     switch (c.other_kind) {
@@ -389,8 +390,8 @@ void CellCollision::candidates(const Eigen::VectorXd& q, CellCollisionData& data
         break;
       case CellBody::kRobot: {
         const Impl::Piece& pb = impl_->pieces[c.other];
-        k.view_b = posedView(pb.shape_L, pb.plane_offset, pb.vertex_offset, pb.radius, c.other,
-                             data);
+        k.view_b =
+            posedView(pb.shape_L, pb.plane_offset, pb.vertex_offset, pb.radius, c.other, data);
         k.shape_b = &pb.exact;
         k.X_WB = data.X_W[c.other];
         break;

@@ -76,8 +76,8 @@ struct MotionOptions {
 
 struct MotionResult {
   bool collides = false;
-  double s = 1.0;      // first colliding fraction of the segment found (1 when free)
-  long queries = 0;    // configurations checked
+  double s = 1.0;    // first colliding fraction of the segment found (1 when free)
+  long queries = 0;  // configurations checked
 };
 
 class CellCollision {

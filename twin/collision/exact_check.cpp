@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleShape.h>
@@ -64,22 +65,26 @@ double separationOn(const Vec3& u_W, const ExactShape& a, const Iso3& X_WA, cons
 
 ExactShape::ExactShape(const ConvexPolyhedron& O) : vertices_(O.vertices()), planes_(O.planes()) {
   for (const Plane& p : O.planes()) addDirection(normals_, p.n);
-  // An edge lies where two planes share at least two vertices.
+  // An edge lies where two planes share at least two vertices: count the plane pairs at each
+  // vertex (O(planes x vertices), not O(planes^2 x vertices)).
   const double tol = 1e-7 * std::max(1e-3, O.bounds().sizes().maxCoeff());
   const auto& planes = O.planes();
-  for (std::size_t i = 0; i < planes.size(); ++i) {
-    for (std::size_t j = i + 1; j < planes.size(); ++j) {
-      int shared = 0;
-      for (const Vec3& v : vertices_) {
-        if (std::abs(planes[i].n.dot(v) - planes[i].d) <= tol &&
-            std::abs(planes[j].n.dot(v) - planes[j].d) <= tol) {
-          ++shared;
-        }
-      }
-      if (shared >= 2) {
-        edges_.push_back({planes[i].n.cross(planes[j].n).normalized(), planes[i].n, planes[j].n});
-      }
+  std::map<std::pair<int, int>, int> shared;
+  std::vector<int> at;
+  for (const Vec3& v : vertices_) {
+    at.clear();
+    for (int k = 0; k < static_cast<int>(planes.size()); ++k) {
+      if (std::abs(planes[k].n.dot(v) - planes[k].d) <= tol) at.push_back(k);
     }
+    for (std::size_t x = 0; x < at.size(); ++x) {
+      for (std::size_t y = x + 1; y < at.size(); ++y) ++shared[{at[x], at[y]}];
+    }
+  }
+  for (const auto& [key, count] : shared) {
+    if (count < 2) continue;
+    const Vec3 dir = planes[key.first].n.cross(planes[key.second].n);
+    if (dir.norm() < 1e-12) continue;
+    edges_.push_back({dir.normalized(), planes[key.first].n, planes[key.second].n});
   }
   finish();
   auto hull = std::make_unique<btConvexHullShape>();
@@ -152,8 +157,7 @@ double bulletDistance(const ExactShape& a, const Iso3& X_WA, const ExactShape& b
   return r.status == BulletResult::kFailed ? std::numeric_limits<double>::quiet_NaN() : r.distance;
 }
 
-double satSeparation(const ExactShape& a, const Iso3& X_WA, const ExactShape& b,
-                     const Iso3& X_WB) {
+double satSeparation(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, const Iso3& X_WB) {
   double best = -std::numeric_limits<double>::infinity();
   for (const Vec3& n : a.normals()) {
     best = std::max(best, separationOn(X_WA.linear() * n, a, X_WA, b, X_WB));
@@ -207,7 +211,8 @@ bool exactWithin(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, con
     const double n = r.axis_W.norm();
     if (n > 0.0 && separationOn(r.axis_W / n, a, X_WA, b, X_WB) > clearance) return false;
     if (r.distance < clearance - band) return true;
-  } else if (r.status == BulletResult::kPenetrating && r.distance < std::min(clearance, 0.0) - band) {
+  } else if (r.status == BulletResult::kPenetrating &&
+             r.distance < std::min(clearance, 0.0) - band) {
     return true;
   }
   // A point of both, checked in double precision, proves contact: Bullet's witness points and

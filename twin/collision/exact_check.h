@@ -66,7 +66,8 @@ struct BulletResult {
   Vec3 axis_W = Vec3::Zero();  // separated: from a's witness point to b's
   Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // world
 };
-BulletResult bulletGjk(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, const Iso3& X_WB);
+BulletResult bulletGjk(const ExactShape& a, const Iso3& X_WA, const ExactShape& b,
+                       const Iso3& X_WB);
 
 // Bullet's signed distance (negative: penetration depth); NaN when Bullet gives no result.
 double bulletDistance(const ExactShape& a, const Iso3& X_WA, const ExactShape& b, const Iso3& X_WB);

@@ -148,57 +148,67 @@ ConvexPolyhedron ConvexPolyhedron::fromPlanes(std::vector<Plane> planes) {
     if (!std::isfinite(norm) || !std::isfinite(p.d)) {
       throw std::invalid_argument("plane " + std::to_string(j) + " is not finite");
     }
-    if (norm < 1e-12) throw std::invalid_argument("plane " + std::to_string(j) + " has a zero normal");
+    if (norm < 1e-12) {
+      throw std::invalid_argument("plane " + std::to_string(j) + " has a zero normal");
+    }
     p.n /= norm;
     p.d /= norm;
     scale = std::max(scale, std::abs(p.d));
   }
-  // A box far outside every sensible part closes an unbounded set; a vertex on it proves the
-  // half-spaces are open in that direction.
-  const double far = 1e3 * std::max(scale, 1.0);
-  std::vector<Plane> all = planes;
-  const std::size_t n_input = planes.size();
-  for (int axis = 0; axis < 3; ++axis) {
-    for (double sign : {1.0, -1.0}) {
-      all.push_back({sign * Vec3::Unit(axis), far});
-    }
-  }
   const double tol = 1e-9 * std::max(scale, 1e-3);
+  // Each plane's face: a square far larger than any sensible part, lying in the plane, clipped
+  // by every other half-space (Sutherland-Hodgman on a convex polygon: O(planes x face size)).
+  // A face corner left on the square proves the set unbounded; no face at all, empty.
+  const double far = 1e3 * std::max(scale, 1.0);
+  std::vector<Plane> faces;
   std::vector<Vec3> vertices;
-  int open = 0;
+  std::vector<Vec3> poly, next;
   Vec3 open_sum = Vec3::Zero();
-  for (std::size_t a = 0; a < all.size(); ++a) {
-    for (std::size_t b = a + 1; b < all.size(); ++b) {
-      const Vec3 nab = all[a].n.cross(all[b].n);
-      if (nab.squaredNorm() < 1e-20) continue;
-      for (std::size_t c = b + 1; c < all.size(); ++c) {
-        const double det = nab.dot(all[c].n);
-        if (std::abs(det) < 1e-10) continue;
-        // Cramer's rule for the point on all three planes.
-        const Vec3 x = (all[a].d * all[b].n.cross(all[c].n) + all[b].d * all[c].n.cross(all[a].n) +
-                        all[c].d * nab) /
-                       det;
-        bool inside = true;
-        for (const Plane& p : all) {
-          if (p.n.dot(x) > p.d + tol) {
-            inside = false;
-            break;
-          }
+  int open = 0;
+  for (std::size_t i = 0; i < planes.size(); ++i) {
+    const Plane& pi = planes[i];
+    const bool duplicate = std::any_of(faces.begin(), faces.end(), [&](const Plane& f) {
+      return (f.n - pi.n).norm() < 1e-12 && std::abs(f.d - pi.d) <= tol;
+    });
+    if (duplicate) continue;
+    const Vec3 e1 = pi.n.unitOrthogonal(), e2 = pi.n.cross(e1), o = pi.d * pi.n;
+    poly = {o + far * (e1 + e2), o + far * (-e1 + e2), o + far * (-e1 - e2), o + far * (e1 - e2)};
+    for (std::size_t j = 0; j < planes.size() && poly.size() >= 3; ++j) {
+      if (j == i) continue;
+      const Plane& pj = planes[j];
+      next.clear();
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        const Vec3& a = poly[k];
+        const Vec3& b = poly[(k + 1) % poly.size()];
+        const double sa = pj.n.dot(a) - pj.d, sb = pj.n.dot(b) - pj.d;
+        if (sa <= tol) next.push_back(a);
+        if ((sa < -tol && sb > tol) || (sa > tol && sb < -tol)) {
+          next.push_back(a + (sa / (sa - sb)) * (b - a));
         }
-        if (!inside) continue;
-        if (c >= n_input) {
-          ++open;
-          open_sum += x;
-          continue;
-        }
-        const bool known = std::any_of(vertices.begin(), vertices.end(),
-                                       [&](const Vec3& v) { return (v - x).norm() <= 10 * tol; });
-        if (!known) vertices.push_back(x);
       }
+      poly.swap(next);
+    }
+    if (poly.size() < 3) continue;
+    // A face of positive area (twice the area of the fan).
+    Vec3 area = Vec3::Zero();
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+      area += (poly[k] - poly[0]).cross(poly[k + 1] - poly[0]);
+    }
+    if (area.norm() <= tol * tol) continue;
+    faces.push_back(pi);
+    for (const Vec3& x : poly) {
+      if (x.cwiseAbs().maxCoeff() > 0.5 * far) {
+        ++open;
+        open_sum += x;
+        continue;
+      }
+      const bool known = std::any_of(vertices.begin(), vertices.end(),
+                                     [&](const Vec3& v) { return (v - x).norm() <= 10 * tol; });
+      if (!known) vertices.push_back(x);
     }
   }
   if (open > 0) {
-    // Where the far box cuts the set, seen from the set's bounded corners.
+    // The direction the set runs off in, seen from its bounded corners.
     Vec3 inner = Vec3::Zero();
     for (const Vec3& v : vertices) inner += v;
     if (!vertices.empty()) inner /= static_cast<double>(vertices.size());
@@ -208,18 +218,8 @@ ConvexPolyhedron ConvexPolyhedron::fromPlanes(std::vector<Plane> planes) {
                                 std::to_string(u.x()) + ", " + std::to_string(u.y()) + ", " +
                                 std::to_string(u.z()) + "))");
   }
-  if (vertices.empty()) {
+  if (faces.empty()) {
     throw std::invalid_argument("the half-spaces are empty (no point satisfies all of them)");
-  }
-  // Keep the planes that carry a face (3 or more vertices); the others are redundant.
-  std::vector<Plane> faces;
-  for (const Plane& p : planes) {
-    int on = 0;
-    for (const Vec3& v : vertices) on += std::abs(p.n.dot(v) - p.d) <= 10 * tol ? 1 : 0;
-    const bool duplicate = std::any_of(faces.begin(), faces.end(), [&](const Plane& f) {
-      return (f.n - p.n).norm() < 1e-12 && std::abs(f.d - p.d) <= tol;
-    });
-    if (on >= 3 && !duplicate) faces.push_back(p);
   }
   if (vertices.size() < 4 || faces.size() < 4) {
     throw std::invalid_argument("the half-spaces bound no volume (their intersection is flat, " +
