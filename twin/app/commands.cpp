@@ -18,6 +18,8 @@ void buildApp(CLI::App& app) {
   addIkBenchCommand(app);
   addIkConvergenceCommand(app);
   addDbCommand(app);
+  addImportCommand(app);
+  addToolpathCommand(app);
   addCollideCommand(app);
   addCollideBenchCommand(app);
 }

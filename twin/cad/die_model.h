@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "twin/core/mesh.h"
-#include "twin/core/tool_path.h"
+#include "twin/core/die.h"
 #include "twin/core/scenario.h"
+#include "twin/core/tool_path.h"
 
 namespace props {
 
@@ -21,38 +21,16 @@ struct CadImportOptions {
   std::optional<LengthUnit> unit_if_unstated;
 };
 
-struct DieFace {
-  int index = 0;                  // TopExp_Explorer face order
-  std::string surface_type;       // bspline, plane, cylinder, ..., from the OCCT adaptor
-  bool trimmed = false;           // bounded by more than its natural parameter rectangle
-  double area_m2 = 0.0;           // OCCT's surface integral (BRepGProp)
-  int first_triangle = 0;         // this face's triangles in DieModel::mesh
-  int triangle_count = 0;
-  double mesh_max_dev_m = 0.0;    // largest distance of the face's mesh from its surface
-};
-
-class CadShape;  // the OpenCASCADE shape, opaque outside twin/cad
-
-struct DieModel {
-  std::string file;
-  std::string format;  // iges, step, stl
-  std::vector<DieFace> faces;
-  TriangleMesh mesh;   // every face, die frame, metres; triangles grouped by face
-  double area_m2 = 0.0;
-  Eigen::AlignedBox3d bounds;
-  double mesh_max_dev_m = 0.0;
-  std::shared_ptr<const CadShape> shape;  // null for STL (no exact surfaces)
-};
-
 // Throws InputError naming the file (and, where known, the entity or line) for unreadable,
 // truncated or unit-less files and for files without faces.
 DieModel importDie(const std::string& path, const CadImportOptions& options = {});
 
 struct ToolPathOptions {
   PathPattern pattern = PathPattern::kZigzag;
-  std::vector<int> faces;        // empty: every face
+  std::vector<int> faces;  // empty: every face
   double step_over_m = 0.005;
-  double spacing_m = 0.002;      // largest distance between consecutive polish points
+  double spacing_m = 0.002;   // largest distance between consecutive polish points
+  double chord_tol_m = 1e-5;  // largest distance of the path between points from the surface
   double approach_height_m = 0.02;
   double feed_m_per_s = 0.03;
   double tip_radius_m = 0.01;
@@ -62,5 +40,15 @@ struct ToolPathOptions {
 // Tool paths on the die's exact faces, ordered to shorten air moves, in the die frame: ToolPath
 // points carry the tip position p and the tool axis (along -n, n the face's outward normal).
 std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& options);
+
+// The step-over that gives `overlap` (0 to 1) between neighbouring passes of a tip of `radius`.
+inline double stepOverFor(double radius, double overlap) {
+  return 2.0 * radius * (1.0 - overlap);
+}
+
+// Grid points on each listed face at most `spacing` apart (evenly in both directions), inside
+// the trim, with the outward normals; die frame.
+std::vector<SurfaceGridPoint> surfaceGrid(const DieModel& die, double spacing,
+                                          const std::vector<int>& faces);
 
 }  // namespace props
