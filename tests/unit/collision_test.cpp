@@ -299,7 +299,7 @@ TEST(Collision, CellExcludesTheTipsContactWithTheDieButNotTheHolders) {
   EXPECT_FALSE(anyWithBody(cell2, contacts, CellBody::kDie, "tool_tip"));
 }
 
-TEST(Collision, CellHybridAndPierceAgreeWithExactOverRandomConfigurations) {
+TEST(Collision, CellHybridAgreesWithExactOverRandomConfigurations) {
   const DefaultCell c;
   const Vec3 die = c.scenario.cell.die.X_WD.translation();
   const TriangleMesh die_W = boxMesh(die - Vec3(0.2, 0.2, 0.0), die + Vec3(0.2, 0.2, 0.15));

@@ -22,6 +22,7 @@
 
 #include "twin/app/commands.h"
 #include "twin/app/robot_options.h"
+#include "twin/cad/die_model.h"
 #include "twin/collision/cell_collision.h"
 #include "twin/core/error.h"
 #include "twin/scenario/scenario_loader.h"
@@ -258,13 +259,16 @@ json randomWorkload() {
   return j;
 }
 
-TriangleMesh standInDie(const Iso3& X_WD);
-
 json cellWorkload(const std::string& scenario_file) {
   const Scenario scenario = loadScenario(scenario_file);
   const RobotModel robot =
       loadUrdfRobot(scenario.cell.robot.urdf_file, scenarioRobotOptions(scenario));
-  const TriangleMesh die_W = standInDie(scenario.cell.die.X_WD);
+  // The die: its CAD file through the CAD adapter, its mesh moved into the cell by X_WD.
+  CadImportOptions import;
+  import.unit_if_unstated = scenario.cell.die.unit;
+  const DieModel die = importDie(scenario.cell.die.cad_file, import);
+  TriangleMesh die_W = die.mesh;
+  for (Vec3& v : die_W.vertices) v = scenario.cell.die.X_WD * v;
   CellCollision cell(robot, scenario.cell, die_W);
   auto data = cell.makeData();
   std::mt19937_64 rng(1213);
@@ -378,7 +382,7 @@ json cellWorkload(const std::string& scenario_file) {
   }
   json j;
   j["scenario"] = scenario_file;
-  j["die"] = "stand-in rounded cube mesh at the die pose (importDie is not on this branch yet)";
+  j["die"] = scenario.cell.die.cad_file;
   j["robot_pieces"] = pieces;
   j["static_pieces"] = cell.staticPieceCount();
   j["die_triangles"] = cell.dieTriangleCount();
@@ -404,43 +408,6 @@ json cellWorkload(const std::string& scenario_file) {
   j["exact"] = method(exact);
   j["collides_q"] = queries;
   return j;
-}
-
-// A rounded cube (0.30 x 0.30 x 0.15 m, 30 mm fillets) standing on the die frame's origin, 12
-// triangles per grid cell face: the stand-in for DieModel::mesh until the CAD import lands.
-TriangleMesh standInDie(const Iso3& X_WD) {
-  const Vec3 half(0.15, 0.15, 0.075);
-  const double fillet = 0.03;
-  const int n = 24;
-  TriangleMesh m;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (double sign : {-1.0, 1.0}) {
-      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-      const int base = static_cast<int>(m.vertices.size());
-      for (int i = 0; i <= n; ++i) {
-        for (int k = 0; k <= n; ++k) {
-          Vec3 p;
-          p[axis] = sign * half[axis];
-          p[a] = half[a] * (2.0 * i / n - 1.0);
-          p[b] = half[b] * (2.0 * k / n - 1.0);
-          const Vec3 inner = p.cwiseMax(-(half.array() - fillet).matrix())
-                                 .cwiseMin((half.array() - fillet).matrix());
-          const Vec3 out = p - inner;
-          if (out.norm() > 0) p = inner + fillet * out.normalized();
-          m.vertices.push_back(X_WD * (p + Vec3(0, 0, half.z())));
-        }
-      }
-      for (int i = 0; i < n; ++i) {
-        for (int k = 0; k < n; ++k) {
-          const int v = base + i * (n + 1) + k;
-          m.triangles.emplace_back(v, v + n + 1, v + 1);
-          m.triangles.emplace_back(v + 1, v + n + 1, v + n + 2);
-        }
-      }
-    }
-  }
-  m.weld();
-  return m;
 }
 
 void printMethod(const char* name, const json& m, double exact_ns) {

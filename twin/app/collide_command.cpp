@@ -29,10 +29,10 @@ struct CollideArgs {
 
 // The pierce-point method's eps_d for a pair without --eps-d: this fraction of the smaller
 // part's bounding radius. Calibrated by `props collide-bench` on random polytope pairs of aspect
-// 1-5 near contact: 1.2 x the largest margin a colliding pair needed was 1.00 x the radius (see
+// 1-5 near contact: 1.5 x the largest margin a colliding pair needed was 1.25 x the radius (see
 // README). So large a margin makes pierce alone report nearly every near pair: it is the price
 // of never missing a collision with elongated parts.
-constexpr double kPierceEpsFraction = 1.0;
+constexpr double kPierceEpsFraction = 1.25;
 
 using nlohmann::json;
 
@@ -151,9 +151,10 @@ void addCollideCommand(CLI::App& app) {
                   "each a list of planes [nx, ny, nz, d] (m)")
       ->required();
   cmd->add_option("--method", args->method, "pierce, exact or hybrid")->capture_default_str();
-  cmd->add_option("--eps-d", args->eps_d,
-                  "Pierce-point margin eps_d (m); default: the smaller part's bounding radius, "
-                  "as calibrated");
+  cmd->add_option(
+      "--eps-d", args->eps_d,
+      "Pierce-point margin eps_d (m); default: 1.25 x the smaller part's bounding radius, "
+      "as calibrated");
   cmd->add_option("--out", args->out, "Output JSON {method, collide, ns_per_pair}")->required();
   cmd->callback([args] { runCollide(*args); });
 }

@@ -1,6 +1,7 @@
 #include "twin/collision/cell_collision.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -174,13 +175,39 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
     }
   }
   for (Impl::Static& s : impl_->statics) s.view = viewOf(s.shape_W);
+  // Die triangles, long ones halved across their longest edge until no edge exceeds
+  // die_max_edge_m: the same surface, in members that suit the pierce points and the broad phase.
+  std::vector<std::array<Vec3, 3>> todo;
   for (const Eigen::Vector3i& t : die_W.triangles) {
-    const Vec3 &a = die_W.vertices[t[0]], &b2 = die_W.vertices[t[1]], &c = die_W.vertices[t[2]];
-    if ((b2 - a).cross(c - a).norm() < 1e-14) continue;  // no area: nothing to hit
-    impl_->tri_vertices.insert(impl_->tri_vertices.end(), {a, b2, c});
-    impl_->tri_planes.resize(impl_->tri_planes.size() + 5);
-    trianglePlanes(a, b2, c, &impl_->tri_planes[impl_->tri_planes.size() - 5]);
-    impl_->tri_exact.emplace_back(a, b2, c);
+    todo.push_back({die_W.vertices[t[0]], die_W.vertices[t[1]], die_W.vertices[t[2]]});
+    while (!todo.empty()) {
+      const std::array<Vec3, 3> tri = todo.back();
+      todo.pop_back();
+      const Vec3 &a = tri[0], &b2 = tri[1], &c = tri[2];
+      if ((b2 - a).cross(c - a).norm() < 1e-14) continue;  // no area: nothing to hit
+      int longest = 0;
+      double edge = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const double e = (tri[(k + 1) % 3] - tri[k]).norm();
+        if (e > edge) {
+          edge = e;
+          longest = k;
+        }
+      }
+      if (options_.die_max_edge_m > 0.0 && edge > options_.die_max_edge_m) {
+        const Vec3& p = tri[longest];
+        const Vec3& q = tri[(longest + 1) % 3];
+        const Vec3& o = tri[(longest + 2) % 3];
+        const Vec3 m = 0.5 * (p + q);
+        todo.push_back({p, m, o});
+        todo.push_back({m, q, o});
+        continue;
+      }
+      impl_->tri_vertices.insert(impl_->tri_vertices.end(), {a, b2, c});
+      impl_->tri_planes.resize(impl_->tri_planes.size() + 5);
+      trianglePlanes(a, b2, c, &impl_->tri_planes[impl_->tri_planes.size() - 5]);
+      impl_->tri_exact.emplace_back(a, b2, c);
+    }
   }
   const int triangles = static_cast<int>(impl_->tri_exact.size());
   for (int i = 0; i < triangles; ++i) {

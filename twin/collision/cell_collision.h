@@ -35,6 +35,10 @@ struct CellCollisionOptions {
   // which keeps the pierce points honest (the paper's method wants near-spherical objects) and
   // the broad phase tight. 0: pieces as given.
   double split_aspect = 0.0;
+  // Die triangles are halved across their longest edge until no edge is longer than this (CAD
+  // meshes of flat faces are long slivers, useless to the pierce points and loose in the broad
+  // phase). 0: triangles as given.
+  double die_max_edge_m = 0.02;
 };
 
 // A robot piece: one convex polyhedron of a link or of the tool, fixed in a link frame.
