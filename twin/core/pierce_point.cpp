@@ -6,6 +6,9 @@
 namespace props {
 namespace {
 
+// Plane-vertex products up to which the hybrid's screen tries every face and vertex.
+constexpr int kSmallWork = 512;
+
 // Where the ray C + t u (t >= 0) leaves O: the smallest t over the planes it runs towards. The
 // centroid is inside, so every such t is >= 0 (clamped for a flat O whose centroid is on a face).
 double exitFraction(const ConvexView& O, const Vec3& C, const Vec3& u, int& face) {
@@ -129,6 +132,23 @@ PierceVerdict pierceScreen(const ConvexView& O1, const ConvexView& O2, double co
   }
   if (length > 0.0 && separationAlong(u / length, O1, O2) > contact_tol) {
     return PierceVerdict::kSeparate;
+  }
+  // For small polytopes (a link box against a die triangle), every face plane and every vertex
+  // is still cheaper than an exact check: a face plane that separates, or a vertex of one inside
+  // the other, settles the pair.
+  if (O1.plane_count * O2.vertex_count + O2.plane_count * O1.vertex_count <= kSmallWork) {
+    for (int j = 0; j < O1.plane_count; ++j) {
+      if (beyondPlane(O1.planes[j], O2) > contact_tol) return PierceVerdict::kSeparate;
+    }
+    for (int j = 0; j < O2.plane_count; ++j) {
+      if (beyondPlane(O2.planes[j], O1) > contact_tol) return PierceVerdict::kSeparate;
+    }
+    for (int i = 0; i < O2.vertex_count; ++i) {
+      if (containsGrown(O1, O2.vertices[i], contact_tol)) return PierceVerdict::kCollide;
+    }
+    for (int i = 0; i < O1.vertex_count; ++i) {
+      if (containsGrown(O2, O1.vertices[i], contact_tol)) return PierceVerdict::kCollide;
+    }
   }
   return PierceVerdict::kUnsure;
 }
