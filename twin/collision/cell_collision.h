@@ -1,8 +1,8 @@
 #pragma once
 // The whole cell's collision query: the robot's links (posed by FK) and its tool against the
 // cell's parts, against the die's triangle mesh, and against each other (non-adjacent links).
-// A broad phase (Bullet's btDbvt over every static piece and die triangle) finds the candidate
-// pairs; each is then decided by the pierce points, the exact check or the hybrid.
+// A broad phase (Bullet's btDbvt, one over the static pieces, one over the die's triangles) finds
+// the candidate pairs; each is then decided by the pierce points, the exact check or the hybrid.
 //
 // The model (CellCollision) is constant once built and may serve many threads; each thread
 // queries with its own CellCollisionData (Pinocchio's Model/Data split). Queries allocate
@@ -87,7 +87,8 @@ struct MotionResult {
 class CellCollision {
  public:
   // The die mesh is given in the world frame (DieModel::mesh moved by the cell's X_WD); it may be
-  // empty. Cell parts are posed by their X_WP, the robot by the cell's X_WB, the tool by X_FT.
+  // empty. The robot must outlive this model (it is referred to, not copied). Cell parts are posed
+  // by their X_WP, the robot by the cell's X_WB, the tool by X_FT.
   CellCollision(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
                 CellCollisionOptions options = {});
   ~CellCollision();
