@@ -20,7 +20,8 @@ void buildApp(CLI::App& app) {
   addDbCommand(app);
   addImportCommand(app);
   addToolpathCommand(app);
-
+  addCollideCommand(app);
+  addCollideBenchCommand(app);
 }
 
 int runMain(int argc, char** argv) {

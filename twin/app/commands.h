@@ -15,6 +15,8 @@ void addIkConvergenceCommand(CLI::App& app);
 void addDbCommand(CLI::App& app);
 void addImportCommand(CLI::App& app);
 void addToolpathCommand(CLI::App& app);
+void addCollideCommand(CLI::App& app);
+void addCollideBenchCommand(CLI::App& app);
 
 // Builds the whole `props` program: its flags and every subcommand.
 void buildApp(CLI::App& app);
