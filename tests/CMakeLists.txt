@@ -26,6 +26,14 @@ target_link_libraries(props_unit_tests PRIVATE props::core props::hull props::ur
 target_compile_definitions(props_unit_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_unit_tests DISCOVERY_TIMEOUT 60)
 
+# The physics twin: Bullet runs of synthetic dies (tests/unit/physics_fixtures.h).
+add_executable(props_physics_tests unit/physics_test.cpp unit/force_run_test.cpp)
+target_include_directories(props_physics_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(props_physics_tests PRIVATE props::physics props::urdf props::scenario
+                                                  GTest::gtest_main props_warnings)
+target_compile_definitions(props_physics_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+gtest_discover_tests(props_physics_tests DISCOVERY_TIMEOUT 60)
+
 # KDL is a reference for tests only (liborocos-kdl-dev, libkdl-parser-dev); its pkg-config file
 # is broken, so the libraries are named directly.
 find_path(PROPS_KDL_INCLUDE kdl/chain.hpp REQUIRED)
@@ -47,3 +55,10 @@ gtest_discover_tests(props_cli_tests DISCOVERY_TIMEOUT 60)
 add_executable(props_db_bench bench/db_bench.cpp)
 target_link_libraries(props_db_bench PRIVATE props::db props_warnings)
 set_target_properties(props_db_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(props_physics_bench bench/physics_bench.cpp)
+target_include_directories(props_physics_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(props_physics_bench PRIVATE props::physics props::urdf props::scenario
+                                                  props_warnings)
+target_compile_definitions(props_physics_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
+set_target_properties(props_physics_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

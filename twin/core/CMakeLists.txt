@@ -9,6 +9,8 @@ add_library(props_core
   workcell.cpp
   virtual_robot.cpp
   ik.cpp
+  trajectory.cpp
+  force_run.cpp
 )
 add_library(props::core ALIAS props_core)
 target_include_directories(props_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -26,6 +26,11 @@ struct RobotLink {
   int moved_by = -1;
   Iso3 X_BL0 = Iso3::Identity();  // link frame in the base frame at q = 0
   ConvexUnion collision_L;        // in the link frame
+  // Mass properties from the URDF's <inertial> (zero when it has none): the centre of mass in
+  // the link frame and the inertia about it, in the link frame's axes.
+  double mass_kg = 0.0;
+  Vec3 p_LCm = Vec3::Zero();
+  Mat3 I_Cm_L = Mat3::Zero();
   std::vector<CollisionSource> sources;
   std::vector<std::string> missing_visual_meshes;  // tolerated, reported
 };

@@ -323,6 +323,16 @@ RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
     link.moved_by = item.moved_by;
     link.X_BL0 = item.X_BL0;
     link.collision_L = L.collisionOf(*item.link, link.sources);
+    if (const auto& inertial = item.link->inertial) {
+      // URDF gives the inertia in the <inertial> origin's frame; turn it into the link's axes.
+      const Iso3 X_LI = toIso3(inertial->origin);
+      Mat3 I_I;
+      I_I << inertial->ixx, inertial->ixy, inertial->ixz, inertial->ixy, inertial->iyy,
+          inertial->iyz, inertial->ixz, inertial->iyz, inertial->izz;
+      link.mass_kg = inertial->mass;
+      link.p_LCm = X_LI.translation();
+      link.I_Cm_L = X_LI.linear() * I_I * X_LI.linear().transpose();
+    }
     link.missing_visual_meshes = L.missingVisuals(*item.link);
     robot.links.push_back(std::move(link));
     for (const auto& joint : item.link->child_joints) {

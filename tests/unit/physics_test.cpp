@@ -1,0 +1,173 @@
+// The physics twin (twin/physics): the Bullet multibody matches the robot model's kinematics, a
+// static press on a flat plate gives stiffness x compression + preload, sliding passes stay in
+// their force band, paths that dig in or lift off fail on the right passes, and two runs record
+// bit-identical samples.
+
+#include "twin/physics/simulate.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "twin/core/error.h"
+#include "twin/scenario/scenario_loader.h"
+#include "twin/urdf/urdf_loader.h"
+#include "tests/unit/physics_fixtures.h"
+
+namespace props {
+namespace {
+
+const std::string kSource = PROPS_SOURCE_DIR;
+
+struct Cell {
+  Scenario s = loadScenario(kSource + "/scenarios/default.yaml");
+  RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, [this] {
+    UrdfOptions o;
+    o.base_link = s.cell.robot.base_link;
+    o.tip_link = s.cell.robot.tip_link;
+    return o;
+  }());
+};
+
+const Cell& cell() {
+  static const Cell c;
+  return c;
+}
+
+TEST(Physics, MultibodyFollowsTheRobotModel) {
+  // Bullet's link poses equal RobotModel::linkPoses in the world at several q (float precision).
+  const Cell& c = cell();
+  PhysicsCell world(c.robot, c.s.cell, TriangleMesh{});
+  std::vector<Iso3> X_BL, X_WL;
+  for (int trial = 0; trial < 4; ++trial) {
+    Eigen::VectorXd q(6);
+    q << 0.3 * trial, 0.2 - 0.1 * trial, -0.4 + 0.2 * trial, 0.7 * trial, -0.5 + 0.3 * trial,
+        0.9 - 0.5 * trial;
+    world.reset(q);
+    c.robot.linkPoses(q, X_BL);
+    world.linkPoses(X_WL);
+    ASSERT_EQ(X_WL.size(), X_BL.size());
+    for (std::size_t l = 0; l < X_BL.size(); ++l) {
+      const Iso3 expected = c.s.cell.robot.X_WB * X_BL[l];
+      EXPECT_LT((X_WL[l].translation() - expected.translation()).norm(), 2e-6) << l;
+      EXPECT_LT(rotationDistance(X_WL[l].linear(), expected.linear()), 2e-6) << l;
+    }
+    // The tip's centre sits one radius behind the TCP on the axis, plus the compression.
+    const Iso3 X_WC = c.s.cell.robot.X_WB * forwardKinematics(c.robot.chain, q) *
+                      c.s.cell.tool.X_FT * c.s.cell.tool.X_TC;
+    const Vec3 axis_W = X_WC.linear() * c.s.cell.tool.compliance.axis_T;
+    const double r = c.s.cell.tool.tip_radius_m;
+    EXPECT_LT((world.tipCentre() - (X_WC.translation() - r * axis_W)).norm(), 2e-6);
+    world.setCompression(0.004);
+    EXPECT_LT((world.tipCentre() - (X_WC.translation() - (r + 0.004) * axis_W)).norm(), 2e-6);
+  }
+}
+
+TEST(Physics, StaticPressOnAFlatPlateMatchesTheSpringModel) {
+  // Pressed straight down at a known compression, the contact force equals k x + preload within
+  // 0.1 %, and the compression is the commanded one.
+  const Cell& c = cell();
+  const Plate plate = flatPlate();
+  for (const double depth : {0.002, 0.005, 0.008}) {
+    PhysicsCell world(c.robot, c.s.cell, plate.mesh_W);
+    const Eigen::VectorXd q = pressPose(c.robot, c.s.cell, plate.centre_W - depth * Vec3::UnitZ());
+    world.reset(q);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+    PhysicsState state;
+    for (int i = 0; i < 1500; ++i) world.step(q, zero);
+    world.read(state);
+    const Compliance& k = c.s.cell.tool.compliance;
+    const double force = state.f_W_die.dot(state.axis_W);
+    const double model = k.stiffness_n_per_m * state.compression_m + k.preload_n;
+    const double nominal = k.stiffness_n_per_m * depth + k.preload_n;
+    EXPECT_LT(std::abs(force - model), 1e-3 * model) << depth;
+    EXPECT_LT(std::abs(force - nominal), 1e-3 * nominal) << depth;
+    EXPECT_GT(state.contacts, 0);
+    EXPECT_NEAR(state.compression_m, depth, 1e-5);
+  }
+}
+
+TEST(Physics, SlidingPassesStayInTheirBand) {
+  // Three raster passes over the plate at 30 mm/s and 1 kHz: in band, in contact, and the spring
+  // model within 1 % of the target.
+  const Cell& c = cell();
+  const Plate plate = flatPlate();
+  SimulationOptions o;
+  o.band = {20.0, 5.0};
+  const RunRecord rec =
+      simulateRun(c.robot, c.s.cell, plate.mesh_W, {raster(plate, 3, {0, 0, 0})}, o);
+  ASSERT_TRUE(rec.ok) << rec.failure;
+  const RunValidation& v = rec.validation;
+  EXPECT_TRUE(v.validated);
+  ASSERT_EQ(v.passes.size(), 3u);
+  EXPECT_EQ(v.stats.contact_loss, 0);
+  EXPECT_GE(v.stats.in_band_fraction(), 0.99);
+  EXPECT_LE(v.stats.spring_rms_err_n, 0.01 * o.band.target_n);
+  EXPECT_NEAR(v.stats.mean_n, 20.0, 0.2);
+  EXPECT_TRUE(v.failed.empty());
+  EXPECT_LT(v.max_tcp_error_m, 1e-4);
+}
+
+TEST(Physics, DigInAndLiftOffFailTheirPasses) {
+  // Pass 1 is commanded 10 mm into the plate (compression past the 12 mm stroke), pass 2 10 mm
+  // above it: the run fails on those two passes, with the reasons, and pass 0 passes.
+  const Cell& c = cell();
+  const Plate plate = flatPlate();
+  SimulationOptions o;
+  const RunRecord rec =
+      simulateRun(c.robot, c.s.cell, plate.mesh_W, {raster(plate, 3, {0, -0.010, 0.010})}, o);
+  ASSERT_TRUE(rec.ok) << rec.failure;
+  const RunValidation& v = rec.validation;
+  EXPECT_FALSE(v.validated);
+  ASSERT_EQ(v.passes.size(), 3u);
+  EXPECT_TRUE(v.passes[0].ok);
+  EXPECT_FALSE(v.passes[1].ok);
+  EXPECT_TRUE(v.passes[1].stroke_hit);
+  EXPECT_FALSE(v.passes[2].ok);
+  EXPECT_EQ(v.passes[2].stats.contact_loss, v.passes[2].stats.samples);
+  bool stroke = false, lost = false;
+  for (const FailedSegment& f : v.failed) {
+    EXPECT_NE(f.pass, 0) << f.reason;
+    stroke |= f.pass == 1 && f.reason == "stroke limit";
+    lost |= f.pass == 2 && f.reason == "contact loss";
+  }
+  EXPECT_TRUE(stroke);
+  EXPECT_TRUE(lost);
+}
+
+TEST(Physics, TwoRunsRecordBitIdenticalSamples) {
+  const Cell& c = cell();
+  const Plate plate = flatPlate();
+  SimulationOptions o;
+  const std::vector<ToolPath> paths = {raster(plate, 2, {0, 0})};
+  const RunRecord a = simulateRun(c.robot, c.s.cell, plate.mesh_W, paths, o);
+  const RunRecord b = simulateRun(c.robot, c.s.cell, plate.mesh_W, paths, o);
+  ASSERT_TRUE(a.ok && b.ok);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  int differing = 0;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    const RunSample &x = a.samples[i], &y = b.samples[i];
+    const double ax[] = {x.t_s, x.force_n, x.lateral_force_n, x.compression_m, x.p_WC.x(),
+                         x.p_WC.y(), x.p_WC.z(), x.p_W_contact.x(), x.joint_error_rad};
+    const double bx[] = {y.t_s, y.force_n, y.lateral_force_n, y.compression_m, y.p_WC.x(),
+                         y.p_WC.y(), y.p_WC.z(), y.p_W_contact.x(), y.joint_error_rad};
+    differing += std::memcmp(ax, bx, sizeof ax) != 0 || x.contacts != y.contacts;
+  }
+  EXPECT_EQ(differing, 0);
+}
+
+TEST(Physics, BadComplianceIsAnInputError) {
+  const Cell& c = cell();
+  Workcell w = c.s.cell;
+  w.tool.compliance.stiffness_n_per_m = 0.0;
+  try {
+    PhysicsCell world(c.robot, w, TriangleMesh{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "tool 'compliant_spindle' compliance: expected a positive stiffness");
+  }
+}
+
+}  // namespace
+}  // namespace props

@@ -1,0 +1,72 @@
+#pragma once
+// A time-parameterized joint trajectory from tool paths: each path point becomes a commanded
+// tool-centre-point pose (the tool axis along the path's axis, the roll carried along the path by
+// parallel transport), long moves are cut into short Cartesian steps, the project's IK follows
+// them point by point (IkSolver::solveStep), and each step takes the longer of its feed time and
+// the time the slowest joint needs at its velocity limit.
+//
+// Polish points are pressed into the surface by `press_depth_m` along the tool axis: that is the
+// compression the compliant tool needs for the target force. Unreachable points are results.
+
+#include <string>
+#include <vector>
+
+#include "twin/core/ik.h"
+#include "twin/core/robot.h"
+#include "twin/core/tool_path.h"
+#include "twin/core/workcell.h"
+
+namespace props {
+
+struct TrajectoryOptions {
+  double press_depth_m = 0.0;    // polish points: commanded this far past the surface
+  double default_feed_m_per_s = 0.03;  // for points whose feed is 0
+  double max_step_m = 0.001;     // longest Cartesian step between knots
+  double max_step_rad = 0.01;    // and largest tool-axis turn
+  double joint_speed_fraction = 0.5;  // of each joint's velocity limit
+  double dwell_s = 0.05;         // held still at the start and the end
+  // Where a path point sits: true, the tip sphere's (or disc's) centre; false, the tool's
+  // front point on the axis (the contact point on a face normal to the axis).
+  bool points_at_tip_centre = false;
+  IkOptions ik;
+};
+
+// One knot: the arm is at q at time t, after moving there from the knot before.
+struct TrajectoryKnot {
+  double t_s = 0.0;
+  Eigen::VectorXd q;
+  Iso3 X_WC = Iso3::Identity();  // commanded TCP (zero compression)
+  int path = -1;                 // the ToolPath, and the point this knot moves towards
+  int point = -1;
+  int global_point = -1;         // the point's index counted over every path
+  int pass = 0;
+  MoveKind kind = MoveKind::kLink;  // of the move ending here (see segmentKind)
+};
+
+struct Trajectory {
+  bool ok = false;
+  std::string failure;  // why not: the path, point and IK status
+  std::vector<TrajectoryKnot> knots;
+  double duration_s() const { return knots.empty() ? 0.0 : knots.back().t_s; }
+};
+
+// The move from a point of kind `from` to one of kind `to`: polish between polish points,
+// approach into the first polish point, retract out of the last, else the kind it starts from.
+MoveKind segmentKind(MoveKind from, MoveKind to);
+
+// The TCP orientation whose compliance axis (Compliance::axis_T seen in the TCP frame) points
+// along axis_W, turned from R_WC_ref by the smallest rotation.
+Mat3 alignAxis(const Mat3& R_WC_ref, const Vec3& axis_C, const Vec3& axis_W);
+
+// Builds the trajectory for paths given in the world frame. The first point is solved from
+// `seed` (IkSolver::solve), every later one along the path.
+Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
+                           const std::vector<ToolPath>& paths_W, const Eigen::VectorXd& seed,
+                           const TrajectoryOptions& options);
+
+// The commanded joint position and velocity at t (linear between knots), from knot `hint` on;
+// returns the knot index the time falls before, for the next call's hint (times increasing).
+std::size_t sampleTrajectory(const Trajectory& trajectory, double t, std::size_t hint,
+                             Eigen::VectorXd& q, Eigen::VectorXd& qd);
+
+}  // namespace props

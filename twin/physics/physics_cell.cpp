@@ -1,0 +1,453 @@
+#include "twin/physics/physics_cell.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+
+#include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
+#include <BulletCollision/CollisionShapes/btTriangleMesh.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+
+#include "twin/core/error.h"
+
+namespace props {
+namespace {
+
+// Collision groups: only the tip meets anything.
+constexpr int kArmGroup = 1 << 6;
+constexpr int kTipGroup = 1 << 7;
+constexpr int kDieGroup = 1 << 8;
+constexpr int kStaticGroup = 1 << 9;
+constexpr btScalar kHullMargin = btScalar(0.001);
+
+btVector3 bt(const Vec3& v) {
+  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
+}
+Vec3 ei(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+
+btQuaternion btQuat(const Mat3& R) {
+  const Quat q(R);
+  return btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w()));
+}
+
+btTransform btPose(const Iso3& X) { return btTransform(btQuat(X.linear()), bt(X.translation())); }
+
+// A body of the multibody: every robot link that one chain joint moves, lumped.
+struct BodyFrame {
+  double mass = 0.0;
+  Vec3 c_B = Vec3::Zero();      // centre of mass, base frame, q = 0
+  Mat3 I_B = Mat3::Zero();      // about c_B, base axes
+  Iso3 X_BF = Iso3::Identity(); // the body's Bullet frame: at c_B, along the principal axes
+  Vec3 inertia = Vec3::Zero();  // principal moments
+};
+
+// Adds a mass m at p_B with inertia I_B (about p_B) to the body (parallel-axis theorem).
+void addMass(BodyFrame& b, double m, const Vec3& p_B, const Mat3& I_B) {
+  if (!(m > 0.0)) return;
+  const double total = b.mass + m;
+  const Vec3 c = (b.mass * b.c_B + m * p_B) / total;
+  auto shift = [](double mass, const Vec3& r) {
+    return Mat3(mass * (r.squaredNorm() * Mat3::Identity() - r * r.transpose()));
+  };
+  b.I_B = b.I_B + shift(b.mass, b.c_B - c) + I_B + shift(m, p_B - c);
+  b.c_B = c;
+  b.mass = total;
+}
+
+// Principal axes (a right-handed frame) and moments; tiny moments are raised for Bullet.
+void principalFrame(BodyFrame& b) {
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 * (b.I_B + b.I_B.transpose()));
+  Mat3 R = eig.eigenvectors();
+  if (R.determinant() < 0.0) R.col(2) = -R.col(2);
+  b.X_BF.linear() = R;
+  b.X_BF.translation() = b.c_B;
+  const double floor = std::max(1e-6, 1e-4 * eig.eigenvalues().maxCoeff());
+  b.inertia = eig.eigenvalues().cwiseMax(floor);
+}
+
+}  // namespace
+
+struct PhysicsCell::Impl {
+  PhysicsOptions options;
+  Compliance compliance;
+  double dt = 1e-3;
+  int n_arm = 0;  // arm links; the tip is link n_arm
+  Iso3 X_WB = Iso3::Identity();
+  std::vector<int> body_of_link;  // RobotModel link -> multibody link (-1 base)
+  std::vector<Iso3> X_F_L;        // RobotModel link in its body's frame
+  std::vector<BodyFrame> bodies;  // arm bodies
+  Iso3 X_Flast_F = Iso3::Identity();  // the flange in the last arm body's frame
+  Vec3 axis_tipframe = Vec3::UnitZ();
+
+  // Bullet, in the order it is torn down (reverse).
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::unique_ptr<btTriangleMesh> die_mesh;  // outlives the shape that reads it
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> statics;
+  std::unique_ptr<btMultiBody> mb;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  btMultiBodyLinkCollider* tip = nullptr;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+  std::vector<btMultiBodyJointMotor*> motors;
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+
+  ~Impl() {
+    for (auto& c : constraints) world.removeMultiBodyConstraint(c.get());
+    for (auto& c : colliders) world.removeCollisionObject(c.get());
+    for (auto& s : statics) world.removeCollisionObject(s.get());
+    if (mb) world.removeMultiBody(mb.get());
+  }
+
+  btCollisionShape* own(btCollisionShape* s) {
+    shapes.emplace_back(s);
+    return s;
+  }
+
+  // A compound of convex hulls, the pieces moved by X (piece frame -> shape frame).
+  btCompoundShape* hulls(const ConvexUnion& u, const Iso3& X) {
+    auto* compound = static_cast<btCompoundShape*>(own(new btCompoundShape()));
+    for (const auto& piece : u.pieces) {
+      auto* hull = static_cast<btConvexHullShape*>(own(new btConvexHullShape()));
+      for (const Vec3& v : piece.vertices()) hull->addPoint(bt(X * v), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(kHullMargin);
+      btTransform identity;
+      identity.setIdentity();
+      compound->addChildShape(identity, hull);
+    }
+    return compound;
+  }
+
+  void addStatic(btCollisionShape* shape, const btTransform& X, int group, int mask) {
+    auto obj = std::make_unique<btCollisionObject>();
+    obj->setCollisionShape(shape);
+    obj->setWorldTransform(X);
+    obj->setFriction(btScalar(options.friction));
+    world.addCollisionObject(obj.get(), group, mask);
+    statics.push_back(std::move(obj));
+  }
+
+  void addCollider(int link, btCollisionShape* shape, int group, int mask, double friction) {
+    auto col = std::make_unique<btMultiBodyLinkCollider>(mb.get(), link);
+    col->setCollisionShape(shape);
+    col->setFriction(btScalar(friction));
+    world.addCollisionObject(col.get(), group, mask);
+    if (link < 0) {
+      mb->setBaseCollider(col.get());
+    } else {
+      mb->getLink(link).m_collider = col.get();
+    }
+    if (group == kTipGroup) tip = col.get();
+    colliders.push_back(std::move(col));
+  }
+
+  void build(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W);
+  Iso3 bodyPose(int link) const;
+};
+
+namespace {
+
+void checkCompliance(const Tool& tool) {
+  const Compliance& c = tool.compliance;
+  const std::string at = "tool '" + tool.name + "' compliance: ";
+  if (!(c.axis_T.norm() > 1e-9)) throw InputError(at + "the axis is zero");
+  if (!(c.stroke_m > 0.0)) throw InputError(at + "expected a positive stroke");
+  if (!(c.stiffness_n_per_m > 0.0)) throw InputError(at + "expected a positive stiffness");
+  if (!(c.preload_n >= 0.0) || !(c.damping_n_s_per_m >= 0.0))
+    throw InputError(at + "expected a preload and a damping >= 0");
+  if (!(tool.tip_radius_m > 0.0)) throw InputError(at + "expected a positive tip radius");
+}
+
+}  // namespace
+
+void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
+                              const TriangleMesh& die_W) {
+  const KinematicChain& chain = robot.chain;
+  n_arm = chain.dof();
+  X_WB = cell.robot.X_WB;
+  const Tool& tool = cell.tool;
+
+  // Lump each chain joint's links into one body at their centre of mass.
+  bodies.assign(n_arm, BodyFrame{});
+  for (const RobotLink& link : robot.links) {
+    if (link.moved_by < 0) continue;
+    addMass(bodies[link.moved_by], link.mass_kg, link.X_BL0 * link.p_LCm,
+            link.X_BL0.linear() * link.I_Cm_L * link.X_BL0.linear().transpose());
+  }
+  // The tool's holder and spindle ride on the flange: a box of the body's bounds.
+  const Iso3 X_BT0 = chain.X_BT0 * tool.X_FT;
+  if (n_arm > 0 && options.tool_body_mass_kg > 0.0 && !tool.body_T.empty()) {
+    Eigen::AlignedBox3d box;
+    for (const auto& piece : tool.body_T.pieces) box.extend(piece.bounds());
+    const Vec3 s = box.sizes();
+    const double m = options.tool_body_mass_kg;
+    const Vec3 I_diag = m / 12.0 *
+                        Vec3(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
+                             s.x() * s.x() + s.y() * s.y());
+    addMass(bodies[n_arm - 1], m, X_BT0 * box.center(),
+            X_BT0.linear() * I_diag.asDiagonal() * X_BT0.linear().transpose());
+  }
+  for (BodyFrame& b : bodies) {
+    if (!(b.mass > 0.0)) {
+      b.mass = 0.0;
+      b.I_B.setZero();
+      addMass(b, options.default_link_mass_kg, b.c_B,
+              Mat3::Identity() * 0.01 * options.default_link_mass_kg);
+    }
+    principalFrame(b);
+  }
+
+  // The tip body: its centre on the tool axis behind the TCP, its z along the axis.
+  const Iso3 X_BC0 = X_BT0 * tool.X_TC;
+  const Vec3 axis_B = (X_BT0.linear() * compliance.axis_T).normalized();
+  const double tip_offset =
+      tool.tip_shape == TipShape::kSphere ? tool.tip_radius_m : 0.5 * options.disc_thickness_m;
+  Iso3 X_B_tip = Iso3::Identity();
+  X_B_tip.linear() = Quat::FromTwoVectors(X_BC0.linear() * Vec3::UnitZ(), axis_B)
+                         .toRotationMatrix() *
+                     X_BC0.linear();
+  X_B_tip.translation() = X_BC0.translation() - tip_offset * axis_B;
+
+  // The multibody: fixed base in the robot's base frame, one revolute or prismatic link per
+  // chain joint, then the tool's prismatic joint (compression along -axis).
+  mb = std::make_unique<btMultiBody>(n_arm + 1, btScalar(1), btVector3(1, 1, 1), true, false);
+  mb->setBaseWorldTransform(btPose(X_WB));
+  auto setup = [&](int i, int parent, const Iso3& X_BP, const Iso3& X_BF, double mass,
+                   const Vec3& inertia, JointType type, const Vec3& u_B, const Vec3& b_B) {
+    const Mat3 R_FP = X_BF.linear().transpose() * X_BP.linear();  // parent -> this
+    const Vec3 axis_F = X_BF.linear().transpose() * u_B;
+    const Vec3 parent_to_pivot_P = X_BP.linear().transpose() * (b_B - X_BP.translation());
+    const Vec3 pivot_to_com_F = X_BF.linear().transpose() * (X_BF.translation() - b_B);
+    if (type == JointType::kRevolute) {
+      mb->setupRevolute(i, btScalar(mass), bt(inertia), parent, btQuat(R_FP), bt(axis_F),
+                        bt(parent_to_pivot_P), bt(pivot_to_com_F), true);
+    } else {
+      mb->setupPrismatic(i, btScalar(mass), bt(inertia), parent, btQuat(R_FP), bt(axis_F),
+                         bt(parent_to_pivot_P), bt(pivot_to_com_F), true);
+    }
+  };
+  Iso3 X_B_parent = Iso3::Identity();
+  for (int k = 0; k < n_arm; ++k) {
+    const ZrpJoint& j = chain.joints[k];
+    setup(k, k - 1, X_B_parent, bodies[k].X_BF, bodies[k].mass, bodies[k].inertia, j.type, j.u_B,
+          j.b_B);
+    X_B_parent = bodies[k].X_BF;
+  }
+  const double m_tip = options.tip_mass_kg;
+  const double r = tool.tip_radius_m;
+  const double h = options.disc_thickness_m;
+  const Vec3 tip_inertia =
+      tool.tip_shape == TipShape::kSphere
+          ? Vec3::Constant(0.4 * m_tip * r * r)
+          : Vec3(m_tip * (3 * r * r + h * h) / 12, m_tip * (3 * r * r + h * h) / 12,
+                 0.5 * m_tip * r * r);
+  setup(n_arm, n_arm - 1, X_B_parent, X_B_tip, m_tip, tip_inertia, JointType::kPrismatic, -axis_B,
+        X_B_tip.translation());
+  axis_tipframe = Vec3::UnitZ();
+  mb->finalizeMultiDof();
+  mb->setHasSelfCollision(false);
+  mb->setCanSleep(false);
+  mb->setLinearDamping(0);
+  mb->setAngularDamping(0);
+  mb->setUseGyroTerm(true);
+  world.addMultiBody(mb.get(), kArmGroup, 0);
+
+  // Where each robot link sits in its body.
+  for (const RobotLink& link : robot.links) {
+    body_of_link.push_back(link.moved_by);
+    X_F_L.push_back(link.moved_by < 0 ? link.X_BL0
+                                      : bodies[link.moved_by].X_BF.inverse() * link.X_BL0);
+  }
+  X_Flast_F = n_arm > 0 ? bodies[n_arm - 1].X_BF.inverse() * chain.X_BT0 : chain.X_BT0;
+
+  // Colliders: the arm's pieces (colliding with nothing), the tool body, the tip.
+  for (int k = -1; k < n_arm; ++k) {
+    ConvexUnion u;
+    for (std::size_t l = 0; l < robot.links.size(); ++l) {
+      if (body_of_link[l] != k) continue;
+      for (const auto& piece : robot.links[l].collision_L.pieces)
+        u.pieces.push_back(piece.transformed(X_F_L[l]));
+    }
+    if (k == n_arm - 1) {
+      const Iso3 X_F_T = (n_arm > 0 ? bodies[k].X_BF.inverse() : Iso3::Identity()) * X_BT0;
+      for (const auto& piece : tool.body_T.pieces) u.pieces.push_back(piece.transformed(X_F_T));
+    }
+    if (u.empty()) continue;
+    addCollider(k, hulls(u, Iso3::Identity()), kArmGroup, 0, 1.0);
+  }
+  btCollisionShape* tip_shape =
+      tool.tip_shape == TipShape::kSphere
+          ? own(new btSphereShape(btScalar(r)))
+          : own(new btCylinderShapeZ(btVector3(btScalar(r), btScalar(r), btScalar(0.5 * h))));
+  addCollider(n_arm, tip_shape, kTipGroup, kDieGroup | kStaticGroup, 1.0);
+
+  // Stroke limits of the tool's slide.
+  auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), n_arm, btScalar(0),
+                                                                  btScalar(compliance.stroke_m));
+  world.addMultiBodyConstraint(limit.get());
+  constraints.push_back(std::move(limit));
+  // The arm's servos, each limited to its joint's effort.
+  for (int k = 0; k < n_arm; ++k) {
+    const double effort = chain.joints[k].limits.effort > 0 ? chain.joints[k].limits.effort : 1e4;
+    auto motor = std::make_unique<btMultiBodyJointMotor>(mb.get(), k, btScalar(0),
+                                                         btScalar(effort * dt));
+    motors.push_back(motor.get());
+    world.addMultiBodyConstraint(motor.get());
+    constraints.push_back(std::move(motor));
+  }
+
+  // The die and the static parts.
+  if (!die_W.triangles.empty()) {
+    die_mesh = std::make_unique<btTriangleMesh>(true, false);
+    for (const auto& t : die_W.triangles) {
+      die_mesh->addTriangle(bt(die_W.vertices[t[0]]), bt(die_W.vertices[t[1]]),
+                            bt(die_W.vertices[t[2]]), false);
+    }
+    auto* shape = new btBvhTriangleMeshShape(die_mesh.get(), true);
+    own(shape);
+    btTransform identity;
+    identity.setIdentity();
+    addStatic(shape, identity, kDieGroup, kTipGroup);
+  }
+  for (const CellPart& part : cell.parts) {
+    if (part.shape_P.empty()) continue;
+    addStatic(hulls(part.shape_P, Iso3::Identity()), btPose(part.X_WP), kStaticGroup, kTipGroup);
+  }
+
+  world.setGravity(btVector3(0, 0, btScalar(-options.gravity_m_s2)));
+  world.getSolverInfo().m_numIterations = options.solver_iterations;
+}
+
+Iso3 PhysicsCell::Impl::bodyPose(int link) const {
+  if (link < 0) return X_WB;
+  const btVector3 o = mb->localPosToWorld(link, btVector3(0, 0, 0));
+  Iso3 X = Iso3::Identity();
+  for (int c = 0; c < 3; ++c) {
+    btVector3 e(0, 0, 0);
+    e[c] = 1;
+    X.linear().col(c) = ei(mb->localDirToWorld(link, e));
+  }
+  X.translation() = ei(o);
+  return X;
+}
+
+PhysicsCell::PhysicsCell(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
+                         const PhysicsOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  checkCompliance(cell.tool);
+  if (!(options.substep_hz > 0.0))
+    throw InputError("physics: expected a positive substep rate, got " +
+                     std::to_string(options.substep_hz) + " Hz");
+  impl_->options = options;
+  impl_->compliance = cell.tool.compliance;
+  impl_->dt = 1.0 / options.substep_hz;
+  impl_->build(robot, cell, die_W);
+  reset(Eigen::VectorXd::Zero(robot.chain.dof()));
+}
+
+PhysicsCell::~PhysicsCell() = default;
+
+double PhysicsCell::substep_s() const { return impl_->dt; }
+
+void PhysicsCell::reset(const Eigen::VectorXd& q) {
+  Impl& m = *impl_;
+  PROPS_DEMAND(q.size() == m.n_arm);
+  for (int k = 0; k < m.n_arm; ++k) {
+    m.mb->setJointPos(k, btScalar(q[k]));
+    m.mb->setJointVel(k, 0);
+  }
+  m.mb->setJointPos(m.n_arm, 0);
+  m.mb->setJointVel(m.n_arm, 0);
+  m.mb->clearForcesAndTorques();
+  m.mb->forwardKinematics(m.scratch_q, m.scratch_m);
+  m.mb->updateCollisionObjectWorldTransforms(m.scratch_q, m.scratch_m);
+}
+
+void PhysicsCell::setCompression(double x_m) {
+  Impl& m = *impl_;
+  m.mb->setJointPos(m.n_arm, btScalar(x_m));
+  m.mb->forwardKinematics(m.scratch_q, m.scratch_m);
+  m.mb->updateCollisionObjectWorldTransforms(m.scratch_q, m.scratch_m);
+}
+
+void PhysicsCell::step(const Eigen::VectorXd& q_target, const Eigen::VectorXd& qd_target) {
+  Impl& m = *impl_;
+  for (int k = 0; k < m.n_arm; ++k) {
+    m.motors[k]->setPositionTarget(btScalar(q_target[k]), 1);
+    m.motors[k]->setVelocityTarget(btScalar(qd_target[k]), 1);
+  }
+  // The spring, preload and damping push the tip out (against +q, the compression); the
+  // actuator also carries the slide's weight when the tool compensates it.
+  const Compliance& c = m.compliance;
+  const double x = m.mb->getJointPos(m.n_arm);
+  const double xd = m.mb->getJointVel(m.n_arm);
+  double f = -(c.preload_n + c.stiffness_n_per_m * x + c.damping_n_s_per_m * xd);
+  if (m.options.tip_weight_compensated) {
+    const Vec3 plus_q_W = -ei(m.mb->localDirToWorld(m.n_arm, btVector3(0, 0, 1)));
+    f -= m.options.tip_mass_kg * Vec3(0, 0, -m.options.gravity_m_s2).dot(plus_q_W);
+  }
+  m.mb->clearForcesAndTorques();
+  m.mb->addJointTorque(m.n_arm, btScalar(f));
+  m.world.stepSimulation(btScalar(m.dt), 0, btScalar(m.dt));
+}
+
+void PhysicsCell::read(PhysicsState& s) const {
+  const Impl& m = *impl_;
+  s.q.resize(m.n_arm);
+  for (int k = 0; k < m.n_arm; ++k) s.q[k] = m.mb->getJointPos(k);
+  s.compression_m = m.mb->getJointPos(m.n_arm);
+  s.compression_rate_m_s = m.mb->getJointVel(m.n_arm);
+  s.X_WF = m.bodyPose(m.n_arm - 1) * m.X_Flast_F;
+  s.axis_W = ei(m.mb->localDirToWorld(m.n_arm, btVector3(0, 0, 1)));
+  // The substep's contact impulses on the tip, from every manifold it is in.
+  Vec3 f_tip = Vec3::Zero(), p_sum = Vec3::Zero();
+  double weight = 0.0;
+  int count = 0;
+  const int manifolds = m.dispatcher.getNumManifolds();
+  const btCollisionDispatcher& dispatcher = m.dispatcher;
+  for (int i = 0; i < manifolds; ++i) {
+    const btPersistentManifold* pm = dispatcher.getManifoldByIndexInternal(i);
+    const bool tip0 = pm->getBody0() == m.tip;
+    if (!tip0 && pm->getBody1() != m.tip) continue;
+    const double sign = tip0 ? 1.0 : -1.0;  // the normal points from body 1 to body 0
+    for (int j = 0; j < pm->getNumContacts(); ++j) {
+      const btManifoldPoint& pt = pm->getContactPoint(j);
+      const double impulse = pt.getAppliedImpulse();
+      if (!(impulse > 0.0)) continue;
+      const Vec3 J = impulse * ei(pt.m_normalWorldOnB) +
+                     double(pt.m_appliedImpulseLateral1) * ei(pt.m_lateralFrictionDir1) +
+                     double(pt.m_appliedImpulseLateral2) * ei(pt.m_lateralFrictionDir2);
+      f_tip += sign * J / m.dt;
+      p_sum += impulse * ei(tip0 ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA());
+      weight += impulse;
+      ++count;
+    }
+  }
+  s.f_W_die = -f_tip;
+  s.contacts = count;
+  s.p_W_contact = weight > 0.0 ? Vec3(p_sum / weight) : Vec3::Zero();
+}
+
+void PhysicsCell::linkPoses(std::vector<Iso3>& X_WL) const {
+  const Impl& m = *impl_;
+  X_WL.resize(m.body_of_link.size());
+  for (std::size_t l = 0; l < X_WL.size(); ++l)
+    X_WL[l] = m.bodyPose(m.body_of_link[l]) * m.X_F_L[l];
+}
+
+Vec3 PhysicsCell::tipCentre() const { return impl_->bodyPose(impl_->n_arm).translation(); }
+
+}  // namespace props

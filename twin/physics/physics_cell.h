@@ -1,0 +1,84 @@
+#pragma once
+// The cell in Bullet (3.24, single precision): the robot as a fixed-base btMultiBody built from
+// the project's RobotModel (one body per chain joint, at its links' combined centre of mass and
+// principal axes), the polishing tool as a prismatic link between flange and tip with a spring
+// (stiffness, preload, damping) applied as a joint force every substep and stroke limits, the die
+// as a static triangle mesh, and tables and stands as static convex hulls.
+//
+// Only the tip collides, with the die and the static parts (collision filtering); the arm's
+// links carry their convex pieces for display but collide with nothing: collision checking is
+// the pierce-point checker's job. The arm joints follow commanded positions and velocities
+// through btMultiBodyJointMotor constraints limited to each joint's effort.
+//
+// Bullet is hidden behind this class: nothing outside twin/physics includes its headers.
+
+#include <memory>
+#include <vector>
+
+#include "twin/core/mesh.h"
+#include "twin/core/robot.h"
+#include "twin/core/workcell.h"
+
+namespace props {
+
+struct PhysicsOptions {
+  double substep_hz = 1000.0;
+  double gravity_m_s2 = 9.81;           // along the world's -z
+  double tip_mass_kg = 0.5;             // the tool's moving part: tip and slide
+  bool tip_weight_compensated = true;   // the tool's actuator carries its own moving weight
+  double tool_body_mass_kg = 3.0;       // holder and spindle, on the flange
+  double disc_thickness_m = 0.005;      // a disc tip's thickness along the axis
+  double friction = 0.2;                // tip on die (and on the static parts)
+  int solver_iterations = 20;
+  double default_link_mass_kg = 1.0;    // for links without an <inertial>
+};
+
+// The tool and contact state after a substep. Forces are the contact impulses of the substep
+// divided by its length; "on the die" is minus the force on the tip.
+struct PhysicsState {
+  Eigen::VectorXd q;               // the arm's joints
+  double compression_m = 0.0;      // of the tool's prismatic joint (0: on the outer stop)
+  double compression_rate_m_s = 0.0;
+  Iso3 X_WF = Iso3::Identity();    // flange (the chain's tip link)
+  Vec3 axis_W = Vec3::UnitZ();     // tool axis, flange to tip
+  Vec3 f_W_die = Vec3::Zero();     // total contact force on the die and static parts
+  int contacts = 0;                // contact points carrying force
+  Vec3 p_W_contact = Vec3::Zero(); // their force-weighted mean
+};
+
+class PhysicsCell {
+ public:
+  // die_W: the die's mesh in the world frame (may be empty). Throws InputError for a tool whose
+  // compliance is unusable (zero axis, stroke or stiffness not positive).
+  PhysicsCell(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
+              const PhysicsOptions& options = {});
+  ~PhysicsCell();
+  PhysicsCell(const PhysicsCell&) = delete;
+  PhysicsCell& operator=(const PhysicsCell&) = delete;
+
+  double substep_s() const;
+
+  // Puts the arm at q at rest, the tool on its outer stop.
+  void reset(const Eigen::VectorXd& q);
+
+  // One substep: each arm motor drives its joint to reach q_target + qd_target * dt at the
+  // substep's end, and the tool's spring pushes the tip out.
+  void step(const Eigen::VectorXd& q_target, const Eigen::VectorXd& qd_target);
+
+  // The state after the last substep, into a preallocated `state`.
+  void read(PhysicsState& state) const;
+
+  // Poses of the robot's links (RobotModel::links order) in the world, as simulated.
+  void linkPoses(std::vector<Iso3>& X_WL) const;
+  // The tip body's centre (sphere centre, disc centre) in the world.
+  Vec3 tipCentre() const;
+
+  // Sets the tool's compression directly (tests of the kinematics).
+  void setCompression(double x_m);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace props

@@ -1,0 +1,81 @@
+#include "twin/physics/simulate.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace props {
+
+RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
+                      const std::vector<ToolPath>& paths_W, const SimulationOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  RunRecord rec;
+  const Compliance& c = cell.tool.compliance;
+  rec.press_depth_m = options.press_depth_m >= 0.0
+                          ? options.press_depth_m
+                          : (options.band.target_n - c.preload_n) / c.stiffness_n_per_m;
+
+  // The trajectory first: a path the arm cannot follow is not simulated.
+  TrajectoryOptions topt = options.trajectory;
+  topt.press_depth_m = rec.press_depth_m;
+  const Eigen::VectorXd seed =
+      options.seed.size() == robot.chain.dof() ? options.seed : midRange(robot.chain);
+  const Trajectory traj = buildTrajectory(robot, cell, paths_W, seed, topt);
+  rec.knots = static_cast<int>(traj.knots.size());
+  if (!traj.ok) {
+    rec.failure = traj.failure;
+    return rec;
+  }
+
+  PhysicsCell world(robot, cell, die_W, options.physics);
+  const double dt = world.substep_s();
+  rec.substep_s = dt;
+  world.reset(traj.knots.front().q);
+  const Iso3 X_FC = cell.tool.X_FT * cell.tool.X_TC;
+  const std::size_t steps = static_cast<std::size_t>(std::ceil(traj.duration_s() / dt));
+  rec.samples.reserve(steps);
+
+  // The substeps: command the end of each substep, then record what the world did.
+  const int n = robot.chain.dof();
+  Eigen::VectorXd q(n), qd(n), q_target(n);
+  PhysicsState state;
+  std::size_t hint = 1;
+  for (std::size_t s = 1; s <= steps; ++s) {
+    const double t = static_cast<double>(s) * dt;
+    hint = sampleTrajectory(traj, t, hint, q, qd);
+    q_target = q - dt * qd;  // the motor reaches q_target + qd dt at the substep's end
+    world.step(q_target, qd);
+    world.read(state);
+
+    const std::size_t k = std::min(hint, traj.knots.size() - 1);
+    const TrajectoryKnot& to = traj.knots[k];
+    const TrajectoryKnot& from = traj.knots[k - 1];
+    RunSample x;
+    x.t_s = t;
+    x.path = to.path;
+    x.point = to.point;
+    x.global_point = to.global_point;
+    x.pass = to.pass;
+    x.kind = to.kind;
+    const double span = to.t_s - from.t_s;
+    const double u = span > 0.0 ? std::clamp((t - from.t_s) / span, 0.0, 1.0) : 1.0;
+    x.p_WC_cmd = from.X_WC.translation() + u * (to.X_WC.translation() - from.X_WC.translation());
+    x.p_WC = (state.X_WF * X_FC).translation();
+    x.joint_error_rad = (state.q - q).cwiseAbs().maxCoeff();
+    x.compression_m = state.compression_m;
+    x.force_n = state.f_W_die.dot(state.axis_W);
+    x.lateral_force_n = (state.f_W_die - x.force_n * state.axis_W).norm();
+    x.spring_force_n = c.stiffness_n_per_m * state.compression_m + c.preload_n;
+    x.contacts = state.contacts;
+    x.p_W_contact = state.p_W_contact;
+    rec.samples.push_back(x);
+  }
+  rec.sim_time_s = static_cast<double>(steps) * dt;
+  rec.validation = validateRun(rec.samples, options.band, c.stroke_m);
+  rec.ok = true;
+  rec.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  rec.real_time_factor = rec.wall_time_s > 0.0 ? rec.sim_time_s / rec.wall_time_s : 0.0;
+  return rec;
+}
+
+}  // namespace props
