@@ -1,1 +1,125 @@
-int main() { return 0; }
+// The physics benchmark: prints numbers, asserts nothing. Runs raster passes over a synthetic die
+// (a flat plate, or with --crown a plate with a 20 mm cylindrical crown) in the default cell and
+// prints, for each substep rate and feed rate, the force error against the target, the spring
+// model's error, contact loss, in-band fraction and the real-time factor (one thread).
+//
+//   props_physics_bench [--hz 100,240,500,1000,2000] [--feed 10,30,50,100] [--passes 5]
+//                       [--crown] [--disc] [--csv FILE]   (--csv: the samples of the last run)
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/unit/physics_fixtures.h"
+#include "twin/physics/simulate.h"
+#include "twin/scenario/scenario_loader.h"
+#include "twin/urdf/urdf_loader.h"
+
+namespace {
+
+std::vector<double> numbers(const std::string& list) {
+  std::vector<double> out;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(std::stod(item));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace props;
+  std::vector<double> rates = {100, 240, 500, 1000, 2000}, feeds = {10, 30, 50, 100};
+  int passes = 5;
+  bool crown = false, disc = false;
+  std::string csv;
+  double friction = -1;
+  bool raw_edges = false;
+  int iterations = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+    if (a == "--hz") rates = numbers(next());
+    else if (a == "--feed") feeds = numbers(next());
+    else if (a == "--passes") passes = std::atoi(next().c_str());
+    else if (a == "--crown") crown = true;
+    else if (a == "--disc") disc = true;
+    else if (a == "--csv") csv = next();
+    else if (a == "--friction") friction = std::atof(next().c_str());
+    else if (a == "--raw-edges") raw_edges = true;
+    else if (a == "--iterations") iterations = std::atoi(next().c_str());
+    else {
+      std::cerr << "usage: props_physics_bench [--hz LIST] [--feed LIST] [--passes N] [--crown] "
+                   "[--disc] [--csv FILE]\n";
+      return 2;
+    }
+  }
+  Scenario s = loadScenario(std::string(PROPS_SOURCE_DIR) + "/scenarios/default.yaml");
+  if (disc) s.cell.tool.tip_shape = TipShape::kDisc;
+  UrdfOptions uo;
+  uo.base_link = s.cell.robot.base_link;
+  uo.tip_link = s.cell.robot.tip_link;
+  const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, uo);
+  const Plate plate = flatPlate(Vec3(1.2, 0.0, 0.80), 0.3, crown ? 60 : 12, crown ? 0.02 : 0.0);
+
+  std::printf("die: %s, %zu triangles; tip: %s r = %.0f mm; %d passes of 60 mm; target %.1f N "
+              "+- %.1f N\n",
+              crown ? "crowned plate" : "flat plate", plate.mesh_W.triangles.size(),
+              toString(s.cell.tool.tip_shape), s.cell.tool.tip_radius_m * 1e3, passes,
+              s.process.force_target_n, s.process.force_tolerance_n);
+  std::printf("%8s %9s %8s %10s %10s %10s %10s %8s %8s %9s %8s\n", "hz", "feed_mm_s", "samples",
+              "mean_n", "rms_err_n", "max_err_n", "spring_rms", "loss", "in_band", "overshoot",
+              "rtf");
+  RunRecord last;
+  for (const double hz : rates) {
+    for (const double feed : feeds) {
+      SimulationOptions o;
+      o.physics.substep_hz = hz;
+      if (friction >= 0) o.physics.friction = friction;
+      o.physics.smooth_internal_edges = !raw_edges;
+      if (iterations > 0) o.physics.solver_iterations = iterations;
+      o.band = {s.process.force_target_n, s.process.force_tolerance_n};
+      std::vector<double> offsets(passes, 0.0);
+      ToolPath path = raster(plate, passes, offsets, feed * 1e-3);
+      if (crown) {
+        // Onto the crown: each point's height and normal from the cylinder's surface.
+        const double h = 0.15, b = 0.02;
+        for (ToolPathPoint& p : path.points) {
+          const double y = p.p_W.y() - plate.centre_W.y();
+          const double up = p.kind == MoveKind::kPolish ? 0.0 : 0.02;
+          p.p_W.z() = plate.centre_W.z() - b + b * (1 - (y / h) * (y / h)) + up;
+          p.axis_W = -Vec3(0, -2 * b * y / (h * h), 1).normalized();
+        }
+      }
+      last = simulateRun(robot, s.cell, plate.mesh_W, {path}, o);
+      if (!last.ok) {
+        std::printf("%8.0f %9.0f failed: %s\n", hz, feed, last.failure.c_str());
+        continue;
+      }
+      const RunValidation& v = last.validation;
+      double overshoot = 0;
+      for (const auto& p : v.passes) overshoot = std::max(overshoot, p.overshoot_n);
+      std::printf("%8.0f %9.0f %8zu %10.4f %10.4f %10.4f %10.4f %8d %8.4f %9.2f %8.1f\n", hz, feed,
+                  last.samples.size(), v.stats.mean_n, v.stats.rms_err_n, v.stats.max_err_n,
+                  v.stats.spring_rms_err_n, v.stats.contact_loss, v.stats.in_band_fraction(),
+                  overshoot, last.real_time_factor);
+      std::fflush(stdout);
+    }
+  }
+  if (!csv.empty() && last.ok) {
+    std::ofstream out(csv);
+    out << "t_s,path,point,pass,kind,force_n,spring_n,lateral_n,compression_m,contacts,x_cmd,y_cmd,"
+           "z_cmd,x,y,z,joint_err\n";
+    for (const RunSample& x : last.samples) {
+      out << x.t_s << ',' << x.path << ',' << x.point << ',' << x.pass << ',' << toString(x.kind)
+          << ',' << x.force_n << ',' << x.spring_force_n << ',' << x.lateral_force_n << ','
+          << x.compression_m << ',' << x.contacts << ',' << x.p_WC_cmd.x() << ','
+          << x.p_WC_cmd.y() << ',' << x.p_WC_cmd.z() << ',' << x.p_WC.x() << ',' << x.p_WC.y()
+          << ',' << x.p_WC.z() << ',' << x.joint_error_rad << '\n';
+    }
+  }
+  return 0;
+}

@@ -6,7 +6,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
 #include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
+#include <BulletCollision/CollisionShapes/btTriangleInfoMap.h>
 #include <BulletCollision/CollisionShapes/btTriangleMesh.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -39,6 +41,19 @@ btQuaternion btQuat(const Mat3& R) {
 }
 
 btTransform btPose(const Iso3& X) { return btTransform(btQuat(X.linear()), bt(X.translation())); }
+
+// Bullet's one contact-added hook (a global): contacts with a mesh that carries internal-edge
+// information get the face normal where they fall on an edge between coplanar-ish triangles.
+bool adjustInternalEdges(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int part_a,
+                         int index_a, const btCollisionObjectWrapper* b, int part_b, int index_b) {
+  const int flag = btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK;
+  if (b->getCollisionObject()->getCollisionFlags() & flag) {
+    btAdjustInternalEdgeContacts(cp, b, a, part_b, index_b);
+  } else if (a->getCollisionObject()->getCollisionFlags() & flag) {
+    btAdjustInternalEdgeContacts(cp, a, b, part_a, index_a);
+  }
+  return true;
+}
 
 // A body of the multibody: every robot link that one chain joint moves, lumped.
 struct BodyFrame {
@@ -94,6 +109,7 @@ struct PhysicsCell::Impl {
   btMultiBodyConstraintSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   std::unique_ptr<btTriangleMesh> die_mesh;  // outlives the shape that reads it
+  std::unique_ptr<btTriangleInfoMap> die_edges;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btCollisionObject>> statics;
   std::unique_ptr<btMultiBody> mb;
@@ -321,6 +337,13 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
     btTransform identity;
     identity.setIdentity();
     addStatic(shape, identity, kDieGroup, kTipGroup);
+    if (options.smooth_internal_edges) {
+      die_edges = std::make_unique<btTriangleInfoMap>();
+      btGenerateInternalEdgeInfo(shape, die_edges.get());
+      statics.back()->setCollisionFlags(statics.back()->getCollisionFlags() |
+                                        btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+      gContactAddedCallback = adjustInternalEdges;
+    }
   }
   for (const CellPart& part : cell.parts) {
     if (part.shape_P.empty()) continue;

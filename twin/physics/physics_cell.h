@@ -30,6 +30,9 @@ struct PhysicsOptions {
   double disc_thickness_m = 0.005;      // a disc tip's thickness along the axis
   double friction = 0.2;                // tip on die (and on the static parts)
   int solver_iterations = 20;
+  // Bullet's internal-edge utility on the die mesh: a tip sliding over the edge between two
+  // triangles of one smooth surface sees the surface's normal, not the edge's.
+  bool smooth_internal_edges = true;
   double default_link_mass_kg = 1.0;    // for links without an <inertial>
 };
 
