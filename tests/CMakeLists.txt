@@ -27,10 +27,11 @@ target_compile_definitions(props_unit_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The physics twin: Bullet runs of synthetic dies (tests/unit/physics_fixtures.h).
-add_executable(props_physics_tests unit/physics_test.cpp unit/force_run_test.cpp)
+add_executable(props_physics_tests unit/physics_test.cpp unit/force_run_test.cpp
+                                   unit/simulate_stage_test.cpp)
 target_include_directories(props_physics_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(props_physics_tests PRIVATE props::physics props::urdf props::scenario
-                                                  GTest::gtest_main props_warnings)
+target_link_libraries(props_physics_tests PRIVATE props_app props::physics props::urdf
+                                                  props::scenario GTest::gtest_main props_warnings)
 target_compile_definitions(props_physics_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_physics_tests DISCOVERY_TIMEOUT 60)
 

@@ -2,7 +2,9 @@
 // middle of a stage, and bad files. Messages are pinned: they are part of the interface.
 
 #include "twin/db/database.h"
+#include "twin/db/schema.h"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -65,7 +67,7 @@ Scenario defaultScenario() {
 TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
   const std::string path = freshPath("schema");
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 1);
+  EXPECT_EQ(db.schemaVersion(), 2);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   for (const char* table : {"die",
@@ -87,6 +89,7 @@ TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
                             "collision_mark",
                             "run",
                             "run_sample",
+                            "run_failed_segment",
                             "export"}) {
     sqlite3_stmt* s = nullptr;
     sqlite3_prepare_v2(raw, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = ?1",
@@ -276,9 +279,53 @@ TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
     EXPECT_EQ(
         std::string(e.what()),
         path +
-            ": database schema version 7 is newer than this program's (1); it was left untouched");
+            ": database schema version 7 is newer than this program's (2); it was left untouched");
   }
   EXPECT_EQ(readBytes(path), before);
+}
+
+TEST(Database, VersionOneFilesMigrateWithTheirData) {
+  // A file made by the version-1 program keeps its task and gains the run columns.
+  const std::string path = freshPath("v1");
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, db::migrations()[0].c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw,
+                         "INSERT INTO task (scenario_name, scenario_file, status, started_utc) "
+                         "VALUES ('old', 'old.yaml', 'complete', 'T'); PRAGMA user_version = 1;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  Database db(path);
+  EXPECT_EQ(db.schemaVersion(), 2);
+  ASSERT_EQ(db.tasks().size(), 1u);
+  EXPECT_EQ(db.tasks()[0].scenario_name, "old");
+  EXPECT_EQ(db.integrityCheck(), "ok");
+}
+
+TEST(Database, RunsStoreSamplesAndFailedSegments) {
+  const std::string path = freshPath("run");
+  Database db(path);
+  Database::Transaction t(db);
+  const std::int64_t task = db.createTask(defaultScenario(), "T");
+  std::vector<RunSample> samples(3);
+  for (int i = 0; i < 3; ++i) {
+    samples[i].t_s = 0.001 * (i + 1);
+    samples[i].kind = MoveKind::kPolish;
+    samples[i].force_n = 20.0 + i;
+    samples[i].contacts = i;
+  }
+  RunValidation v;
+  v.failed.push_back({0, 1, 4, 9, 0.1, 0.2, 100, "contact loss", 0.0});
+  db.storeRun(task, 0.001, 0.003, 0.0001, samples, v, "{}");
+  t.commit();
+  std::ostringstream csv;
+  db.exportCsv(task, "run_sample", csv);
+  EXPECT_EQ(std::count(csv.str().begin(), csv.str().end(), '\n'), 4);
+  std::ostringstream seg;
+  db.exportCsv(task, "run_failed_segment", seg);
+  EXPECT_NE(seg.str().find("contact loss"), std::string::npos);
+  EXPECT_EQ(db.foreignKeyViolations(), 0);
 }
 
 TEST(Database, UnwritablePathsAreClearErrors) {

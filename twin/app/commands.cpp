@@ -19,6 +19,7 @@ void buildApp(CLI::App& app) {
   addIkConvergenceCommand(app);
   addDbCommand(app);
   addImportCommand(app);
+  addSimulateCommand(app);
 
 }
 
@@ -30,6 +31,8 @@ int runMain(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  } catch (const ExitStatus& e) {
+    return e.code;
   } catch (const InputError& e) {
     std::cerr << "props: error: " << e.what() << "\n";
     return 1;

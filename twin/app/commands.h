@@ -13,6 +13,13 @@ void addIkCommand(CLI::App& app);
 void addIkBenchCommand(CLI::App& app);
 void addIkConvergenceCommand(CLI::App& app);
 void addDbCommand(CLI::App& app);
+void addSimulateCommand(CLI::App& app);
+
+// Thrown by a subcommand that finished but must exit with `code` (e.g. 3: a run that fails
+// validation); its report is already printed.
+struct ExitStatus {
+  int code = 0;
+};
 void addImportCommand(CLI::App& app);
 void addToolpathCommand(CLI::App& app);
 

@@ -317,6 +317,51 @@ std::vector<std::int64_t> Database::storeToolPaths(std::int64_t task,
   return ids;
 }
 
+std::int64_t Database::storeRun(std::int64_t task, double substep_s, double sim_time_s,
+                               double wall_time_s, const std::vector<RunSample>& samples,
+                               const RunValidation& v, const std::string& metrics_json) {
+  Statement run(*this,
+                "INSERT INTO run (task_id, substep_s, force_target_n, force_tolerance_n, passed, "
+                "metrics_json, sim_time_s, wall_time_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  run.bind(1, task).bind(2, substep_s).bind(3, v.band.target_n).bind(4, v.band.tolerance_n);
+  run.bind(5, v.validated ? 1 : 0).bind(6, metrics_json).bind(7, sim_time_s).bind(8, wall_time_s);
+  run.run();
+  const std::int64_t id = sqlite3_last_insert_rowid(db_);
+  Statement sample(*this,
+                   "INSERT INTO run_sample (run_id, i, t_s, path_index, force_n, lateral_force_n, "
+                   "compression_m, contacts, pass, kind, cmd_x_m, cmd_y_m, cmd_z_m, tcp_x_m, "
+                   "tcp_y_m, tcp_z_m, spring_force_n, contact_x_m, contact_y_m, contact_z_m, "
+                   "joint_error_rad) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
+                   "?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)");
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const RunSample& x = samples[i];
+    sample.bind(1, id).bind(2, static_cast<std::int64_t>(i)).bind(3, x.t_s);
+    sample.bind(4, x.global_point).bind(5, x.force_n).bind(6, x.lateral_force_n);
+    sample.bind(7, x.compression_m).bind(8, x.contacts).bind(9, x.pass);
+    sample.bind(10, static_cast<int>(x.kind));
+    sample.bind(11, x.p_WC_cmd.x()).bind(12, x.p_WC_cmd.y()).bind(13, x.p_WC_cmd.z());
+    sample.bind(14, x.p_WC.x()).bind(15, x.p_WC.y()).bind(16, x.p_WC.z());
+    sample.bind(17, x.spring_force_n);
+    if (x.contacts > 0) {
+      sample.bind(18, x.p_W_contact.x()).bind(19, x.p_W_contact.y()).bind(20, x.p_W_contact.z());
+    } else {
+      sample.bindNull(18).bindNull(19).bindNull(20);
+    }
+    sample.bind(21, x.joint_error_rad).run();
+  }
+  Statement seg(*this,
+                "INSERT INTO run_failed_segment (run_id, seq, path, pass, first_point, "
+                "last_point, t_begin_s, t_end_s, samples, reason, worst_force_n) VALUES (?1, ?2, "
+                "?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+  for (std::size_t k = 0; k < v.failed.size(); ++k) {
+    const FailedSegment& f = v.failed[k];
+    seg.bind(1, id).bind(2, static_cast<std::int64_t>(k)).bind(3, f.path).bind(4, f.pass);
+    seg.bind(5, f.first_point).bind(6, f.last_point).bind(7, f.t_begin_s).bind(8, f.t_end_s);
+    seg.bind(9, f.samples).bind(10, f.reason).bind(11, f.worst_force_n).run();
+  }
+  return id;
+}
+
 std::vector<ToolPath> Database::loadToolPaths(std::int64_t task) {
   Statement head(*this,
                  "SELECT tp.id, tp.face_index, tp.pattern FROM tooling_sequence ts JOIN tool_path "

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "twin/core/force_run.h"
 #include "twin/core/robot.h"
 #include "twin/core/scenario.h"
 #include "twin/core/tool_path.h"
@@ -67,6 +68,10 @@ class Database {
   // Tool paths in order, after those the task already has; their order is also stored as the
   // tooling sequence.
   std::vector<std::int64_t> storeToolPaths(std::int64_t task, const std::vector<ToolPath>& paths);
+  // A physics run: its samples, validation (passed, the failed segments) and metrics (JSON).
+  std::int64_t storeRun(std::int64_t task, double substep_s, double sim_time_s, double wall_time_s,
+                        const std::vector<RunSample>& samples, const RunValidation& validation,
+                        const std::string& metrics_json);
 
   // --- Loads ---
   std::vector<TaskRow> tasks();

@@ -203,6 +203,38 @@ CREATE INDEX collision_mark_task ON collision_mark(task_id);
 CREATE INDEX run_task ON run(task_id);
 CREATE INDEX export_task ON export(task_id);
 )sql",
+      // Version 2: what a physics run records per substep, and where its force left the band.
+      R"sql(
+ALTER TABLE run ADD COLUMN sim_time_s REAL;
+ALTER TABLE run ADD COLUMN wall_time_s REAL;
+ALTER TABLE run_sample ADD COLUMN pass INTEGER;
+ALTER TABLE run_sample ADD COLUMN kind INTEGER CHECK (kind BETWEEN 0 AND 3);
+ALTER TABLE run_sample ADD COLUMN cmd_x_m REAL;
+ALTER TABLE run_sample ADD COLUMN cmd_y_m REAL;
+ALTER TABLE run_sample ADD COLUMN cmd_z_m REAL;
+ALTER TABLE run_sample ADD COLUMN tcp_x_m REAL;
+ALTER TABLE run_sample ADD COLUMN tcp_y_m REAL;
+ALTER TABLE run_sample ADD COLUMN tcp_z_m REAL;
+ALTER TABLE run_sample ADD COLUMN spring_force_n REAL;
+ALTER TABLE run_sample ADD COLUMN contact_x_m REAL;
+ALTER TABLE run_sample ADD COLUMN contact_y_m REAL;
+ALTER TABLE run_sample ADD COLUMN contact_z_m REAL;
+ALTER TABLE run_sample ADD COLUMN joint_error_rad REAL;
+CREATE TABLE run_failed_segment (
+  run_id INTEGER NOT NULL REFERENCES run(id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL CHECK (seq >= 0),
+  path INTEGER NOT NULL,
+  pass INTEGER NOT NULL,
+  first_point INTEGER NOT NULL,
+  last_point INTEGER NOT NULL,
+  t_begin_s REAL NOT NULL,
+  t_end_s REAL NOT NULL,
+  samples INTEGER NOT NULL CHECK (samples > 0),
+  reason TEXT NOT NULL,
+  worst_force_n REAL NOT NULL,
+  PRIMARY KEY (run_id, seq)
+) WITHOUT ROWID;
+)sql",
   };
   return m;
 }
@@ -226,6 +258,7 @@ const std::vector<ExportableTable>& exportableTables() {
       {"collision_mark", "task_id = ?1"},
       {"run", "task_id = ?1"},
       {"run_sample", "run_id IN (SELECT id FROM run WHERE task_id = ?1)"},
+      {"run_failed_segment", "run_id IN (SELECT id FROM run WHERE task_id = ?1)"},
       {"export", "task_id = ?1"},
   };
   return t;

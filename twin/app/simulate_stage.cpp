@@ -1,0 +1,209 @@
+#include "twin/app/simulate_stage.h"
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "twin/app/csv.h"
+#include "twin/app/report.h"
+#include "twin/core/error.h"
+#include "twin/db/database.h"
+
+namespace props {
+namespace fs = std::filesystem;
+namespace {
+
+std::string utcStamp() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+fs::path runFolder(const Scenario& s, const std::string& out) {
+  if (!out.empty()) return fs::path(out);
+  const fs::path base = fs::path("results") / "runs" / (s.name + "-sim-" + utcStamp());
+  fs::path dir = base;
+  for (int k = 2; fs::exists(dir); ++k) dir = base.string() + "-" + std::to_string(k);
+  return dir;
+}
+
+nlohmann::json segmentJson(const FailedSegment& f) {
+  return {{"path", f.path},           {"pass", f.pass},
+          {"first_point", f.first_point}, {"last_point", f.last_point},
+          {"t_begin_s", f.t_begin_s}, {"t_end_s", f.t_end_s},
+          {"samples", f.samples},     {"reason", f.reason},
+          {"worst_force_n", f.worst_force_n}};
+}
+
+std::string samplesCsv(const std::vector<RunSample>& samples) {
+  std::ostringstream out;
+  out << "t_s,path,point,path_index,pass,kind,force_n,spring_force_n,lateral_force_n,"
+         "compression_m,contacts,contact_x_m,contact_y_m,contact_z_m,cmd_x_m,cmd_y_m,cmd_z_m,"
+         "tcp_x_m,tcp_y_m,tcp_z_m,joint_error_rad\n";
+  for (const RunSample& x : samples) {
+    const double head[] = {x.t_s};
+    out << csvRow(head, 1) << ',' << x.path << ',' << x.point << ',' << x.global_point << ','
+        << x.pass << ',' << toString(x.kind) << ',';
+    const double v[] = {x.force_n,         x.spring_force_n,  x.lateral_force_n,
+                        x.compression_m,   double(x.contacts), x.p_W_contact.x(),
+                        x.p_W_contact.y(), x.p_W_contact.z(), x.p_WC_cmd.x(),
+                        x.p_WC_cmd.y(),    x.p_WC_cmd.z(),    x.p_WC.x(),
+                        x.p_WC.y(),        x.p_WC.z(),        x.joint_error_rad};
+    out << csvRow(v, 15) << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace
+
+nlohmann::json runMetricsJson(const RunRecord& rec) {
+  const RunValidation& v = rec.validation;
+  nlohmann::json failed = nlohmann::json::array();
+  for (const FailedSegment& f : v.failed) failed.push_back(segmentJson(f));
+  nlohmann::json passes = nlohmann::json::array();
+  for (const PassResult& p : v.passes) {
+    passes.push_back({{"path", p.path},
+                      {"pass", p.pass},
+                      {"ok", p.ok},
+                      {"samples", p.stats.samples},
+                      {"force_mean_n", p.stats.mean_n},
+                      {"force_rms_err_n", p.stats.rms_err_n},
+                      {"force_max_err_n", p.stats.max_err_n},
+                      {"in_band_fraction", p.stats.in_band_fraction()},
+                      {"contact_loss_samples", p.stats.contact_loss},
+                      {"spring_model_rms_err_n", p.stats.spring_rms_err_n},
+                      {"overshoot_n", p.overshoot_n},
+                      {"settling_s", p.settling_s},
+                      {"stroke_hit", p.stroke_hit}});
+  }
+  return {{"samples", rec.samples.size()},
+          {"substep_s", rec.substep_s},
+          {"sim_time_s", rec.sim_time_s},
+          {"wall_time_s", rec.wall_time_s},
+          {"real_time_factor", rec.real_time_factor},
+          {"press_depth_m", rec.press_depth_m},
+          {"force_target_n", v.band.target_n},
+          {"force_band_n", {v.band.low(), v.band.high()}},
+          {"polish_samples", v.stats.samples},
+          {"force_mean_n", v.stats.mean_n},
+          {"force_rms_err_n", v.stats.rms_err_n},
+          {"force_max_err_n", v.stats.max_err_n},
+          {"in_band_fraction", v.stats.in_band_fraction()},
+          {"contact_loss_samples", v.stats.contact_loss},
+          {"spring_model_rms_err_n", v.stats.spring_rms_err_n},
+          {"max_joint_tracking_err_rad", v.max_joint_error_rad},
+          {"max_tcp_tracking_err_m", v.max_tcp_error_m},
+          {"validated", v.validated},
+          {"exportable", v.validated},
+          {"failed_segments", failed},
+          {"passes", passes}};
+}
+
+SimulateStageResult runSimulateStage(const Scenario& s, const RobotModel& robot,
+                                     const TriangleMesh& die_mesh_D,
+                                     const std::vector<ToolPath>& paths_D,
+                                     const SimulateStageOptions& options) {
+  // The die and its paths in the world.
+  const Iso3& X_WD = s.cell.die.X_WD;
+  TriangleMesh die_W = die_mesh_D;
+  for (Vec3& v : die_W.vertices) v = X_WD * v;
+  std::vector<ToolPath> paths_W = paths_D;
+  for (ToolPath& path : paths_W) {
+    for (ToolPathPoint& p : path.points) {
+      p.p_W = X_WD * p.p_W;
+      p.axis_W = X_WD.linear() * p.axis_W;
+    }
+  }
+  const fs::path dir = runFolder(s, options.out);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_empty(dir, ec))
+    throw InputError(dir.string() + ": the run folder exists and is not empty");
+
+  SimulationOptions sim;
+  sim.physics.substep_hz = options.substep_hz;
+  sim.band = {s.process.force_target_n, s.process.force_tolerance_n};
+  sim.trajectory.default_feed_m_per_s = s.process.feed_rate_m_per_s;
+  SimulateStageResult r;
+  r.record = simulateRun(robot, s.cell, die_W, paths_W, sim);
+  if (!r.record.ok)
+    throw InputError(s.file + ": the robot cannot follow the tool path: " + r.record.failure);
+  r.metrics = runMetricsJson(r.record);
+  r.validated = r.record.validation.validated;
+
+  // The run folder, filled beside its final name and renamed whole.
+  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  if (ec) throw InputError(parent.string() + ": cannot create the folder: " + ec.message());
+  const fs::path staging =
+      parent / ("." + dir.filename().string() + ".partial" + std::to_string(::getpid()));
+  fs::create_directories(staging, ec);
+  if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
+  try {
+    writeFileAtomically((staging / "run.csv").string(), samplesCsv(r.record.samples));
+    writeFileAtomically((staging / "run.json").string(), r.metrics.dump(2) + "\n");
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+
+  // The task: devices, the paths as simulated (world frame) and the run, in one transaction.
+  try {
+    const fs::path db_path(options.db);
+    if (db_path.has_parent_path()) fs::create_directories(db_path.parent_path(), ec);
+    Database db(options.db);
+    Database::Transaction t(db);
+    r.task = db.createTask(s, utcStamp());
+    db.storeRobot(r.task, robot);
+    db.storeTool(r.task, s.cell.tool);
+    db.storeDie(r.task, s.cell.die);
+    db.storeToolPaths(r.task, paths_W);
+    r.run = db.storeRun(r.task, r.record.substep_s, r.record.sim_time_s, r.record.wall_time_s,
+                        r.record.samples, r.record.validation, r.metrics.dump());
+    db.finishTask(r.task, "complete", utcStamp(), dir.string());
+    t.commit();
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  fs::remove(dir, ec);  // an empty folder given with --out
+  fs::rename(staging, dir, ec);
+  if (ec) {
+    fs::remove_all(staging, ec);
+    throw InputError(dir.string() + ": cannot create the run folder");
+  }
+  r.run_dir = dir.string();
+  r.metrics["task_id"] = r.task;
+  r.metrics["run_id"] = r.run;
+  r.metrics["run_dir"] = r.run_dir;
+  return r;
+}
+
+std::string simulateText(const SimulateStageResult& r) {
+  const RunRecord& rec = r.record;
+  const RunValidation& v = rec.validation;
+  std::ostringstream out;
+  out << "props simulate: " << rec.samples.size() << " samples at " << 1.0 / rec.substep_s
+      << " Hz, " << rec.sim_time_s << " s simulated in " << rec.wall_time_s << " s (x"
+      << rec.real_time_factor << ")\n"
+      << "force " << v.stats.mean_n << " N mean, " << v.stats.rms_err_n << " N RMS error, "
+      << v.stats.max_err_n << " N max error; " << 100.0 * v.stats.in_band_fraction()
+      << " % in band [" << v.band.low() << ", " << v.band.high() << "] N; "
+      << v.stats.contact_loss << " contact-loss samples; spring model " << v.stats.spring_rms_err_n
+      << " N RMS\n";
+  for (const FailedSegment& f : v.failed) {
+    out << "  pass " << f.pass << " of path " << f.path << ": " << f.reason << " at points "
+        << f.first_point << ".." << f.last_point << " (t " << f.t_begin_s << ".." << f.t_end_s
+        << " s, worst " << f.worst_force_n << " N)\n";
+  }
+  out << (v.validated ? "validated: exportable" : "NOT validated: not exportable") << "; task "
+      << r.task << ", run " << r.run << "; wrote " << r.run_dir << "\n";
+  return out.str();
+}
+
+}  // namespace props
