@@ -321,7 +321,8 @@ TEST(Database, RunsStoreSamplesAndFailedSegments) {
   t.commit();
   std::ostringstream csv;
   db.exportCsv(task, "run_sample", csv);
-  EXPECT_EQ(std::count(csv.str().begin(), csv.str().end(), '\n'), 4);
+  const std::string rows = csv.str();
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 4);
   std::ostringstream seg;
   db.exportCsv(task, "run_failed_segment", seg);
   EXPECT_NE(seg.str().find("contact loss"), std::string::npos);

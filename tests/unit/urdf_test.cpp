@@ -70,6 +70,42 @@ TEST(Urdf, NachiLinksAreBoxesAndPyramids) {
     EXPECT_LE(r.links[i - 1].moved_by, r.links[i].moved_by);
 }
 
+TEST(Urdf, InertialsAreReadIntoTheLinkFrame) {
+  // Mass, centre of mass and inertia from <inertial>; a rotated inertial origin turns the
+  // inertia into the link's axes (here a quarter turn about z swaps ixx and iyy).
+  const RobotModel r = loadUrdfRobot(kNachi);
+  const RobotLink* link_1 = nullptr;
+  for (const RobotLink& l : r.links) link_1 = l.name == "link_1" ? &l : link_1;
+  ASSERT_NE(link_1, nullptr);
+  EXPECT_DOUBLE_EQ(link_1->mass_kg, 80.0);
+  EXPECT_LT((link_1->p_LCm - Vec3(0.05, 0, 0.12)).norm(), 1e-15);
+  EXPECT_DOUBLE_EQ(link_1->I_Cm_L(1, 1), 1.8);
+  const fs::path path = fs::temp_directory_path() / "props_inertial.urdf";
+  std::ofstream(path) << R"(<robot name="r">
+  <link name="base"/>
+  <link name="arm">
+    <inertial>
+      <origin xyz="0.1 0.2 0.3" rpy="0 0 1.5707963267948966"/>
+      <mass value="2.5"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="2" iyz="0" izz="3"/>
+    </inertial>
+  </link>
+  <joint name="j" type="revolute">
+    <parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>)";
+  const RobotModel a = loadUrdfRobot(path.string());
+  ASSERT_EQ(a.links.size(), 2u);
+  EXPECT_EQ(a.links[0].mass_kg, 0.0);  // no <inertial>
+  EXPECT_DOUBLE_EQ(a.links[1].mass_kg, 2.5);
+  EXPECT_LT((a.links[1].p_LCm - Vec3(0.1, 0.2, 0.3)).norm(), 1e-15);
+  EXPECT_NEAR(a.links[1].I_Cm_L(0, 0), 2.0, 1e-12);
+  EXPECT_NEAR(a.links[1].I_Cm_L(1, 1), 1.0, 1e-12);
+  EXPECT_NEAR(a.links[1].I_Cm_L(2, 2), 3.0, 1e-12);
+  EXPECT_NEAR(a.links[1].I_Cm_L(0, 1), 0.0, 1e-12);
+}
+
 TEST(Urdf, RealRobotWithMissingVisualMeshesLoads) {
   const RobotModel r = loadUrdfRobot(kIrb);
   EXPECT_EQ(r.chain.dof(), 6);
