@@ -42,15 +42,24 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
-    if (a == "--hz") rates = numbers(next());
-    else if (a == "--feed") feeds = numbers(next());
-    else if (a == "--passes") passes = std::atoi(next().c_str());
-    else if (a == "--crown") crown = true;
-    else if (a == "--disc") disc = true;
-    else if (a == "--csv") csv = next();
-    else if (a == "--friction") friction = std::atof(next().c_str());
-    else if (a == "--raw-edges") raw_edges = true;
-    else if (a == "--iterations") iterations = std::atoi(next().c_str());
+    if (a == "--hz")
+      rates = numbers(next());
+    else if (a == "--feed")
+      feeds = numbers(next());
+    else if (a == "--passes")
+      passes = std::atoi(next().c_str());
+    else if (a == "--crown")
+      crown = true;
+    else if (a == "--disc")
+      disc = true;
+    else if (a == "--csv")
+      csv = next();
+    else if (a == "--friction")
+      friction = std::atof(next().c_str());
+    else if (a == "--raw-edges")
+      raw_edges = true;
+    else if (a == "--iterations")
+      iterations = std::atoi(next().c_str());
     else {
       std::cerr << "usage: props_physics_bench [--hz LIST] [--feed LIST] [--passes N] [--crown] "
                    "[--disc] [--csv FILE]\n";
@@ -65,11 +74,12 @@ int main(int argc, char** argv) {
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, uo);
   const Plate plate = flatPlate(Vec3(1.2, 0.0, 0.80), 0.3, crown ? 60 : 12, crown ? 0.02 : 0.0);
 
-  std::printf("die: %s, %zu triangles; tip: %s r = %.0f mm; %d passes of 60 mm; target %.1f N "
-              "+- %.1f N\n",
-              crown ? "crowned plate" : "flat plate", plate.mesh_W.triangles.size(),
-              toString(s.cell.tool.tip_shape), s.cell.tool.tip_radius_m * 1e3, passes,
-              s.process.force_target_n, s.process.force_tolerance_n);
+  std::printf(
+      "die: %s, %zu triangles; tip: %s r = %.0f mm; %d passes of 60 mm; target %.1f N "
+      "+- %.1f N\n",
+      crown ? "crowned plate" : "flat plate", plate.mesh_W.triangles.size(),
+      toString(s.cell.tool.tip_shape), s.cell.tool.tip_radius_m * 1e3, passes,
+      s.process.force_target_n, s.process.force_tolerance_n);
   std::printf("%8s %9s %8s %10s %10s %10s %10s %8s %8s %9s %8s\n", "hz", "feed_mm_s", "samples",
               "mean_n", "rms_err_n", "max_err_n", "spring_rms", "loss", "in_band", "overshoot",
               "rtf");
@@ -116,9 +126,9 @@ int main(int argc, char** argv) {
     for (const RunSample& x : last.samples) {
       out << x.t_s << ',' << x.path << ',' << x.point << ',' << x.pass << ',' << toString(x.kind)
           << ',' << x.force_n << ',' << x.spring_force_n << ',' << x.lateral_force_n << ','
-          << x.compression_m << ',' << x.contacts << ',' << x.p_WC_cmd.x() << ','
-          << x.p_WC_cmd.y() << ',' << x.p_WC_cmd.z() << ',' << x.p_WC.x() << ',' << x.p_WC.y()
-          << ',' << x.p_WC.z() << ',' << x.joint_error_rad << '\n';
+          << x.compression_m << ',' << x.contacts << ',' << x.p_WC_cmd.x() << ',' << x.p_WC_cmd.y()
+          << ',' << x.p_WC_cmd.z() << ',' << x.p_WC.x() << ',' << x.p_WC.y() << ',' << x.p_WC.z()
+          << ',' << x.joint_error_rad << '\n';
     }
   }
   return 0;

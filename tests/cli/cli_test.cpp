@@ -298,3 +298,14 @@ TEST(Cli, IkConvergenceWritesCsvAndPng) {
 }
 
 }  // namespace
+
+TEST(Cli, SimulateRefusesBadInputWritingNothing) {
+  const fs::path dir = scratch("simulate_bad");
+  const std::string db = (dir / "props.db").string();
+  const Result missing = props("simulate tests/data/missing_file.yaml --db " + db);
+  EXPECT_EQ(missing.status, 1) << missing.out;
+  const Result rate = props("simulate scenarios/default.yaml --substep-hz 0 --db " + db);
+  EXPECT_EQ(rate.status, 2) << rate.out;
+  EXPECT_TRUE(has(rate.out, "--substep-hz")) << rate.out;
+  EXPECT_FALSE(fs::exists(db));
+}

@@ -24,11 +24,10 @@ RunSample sample(double t, int pass, MoveKind kind, double force, int point, int
 }
 
 TEST(ForceRun, PassesInBandValidate) {
-  std::vector<RunSample> s = {sample(0.0, 0, MoveKind::kApproach, 0, 0, 0),
-                              sample(0.1, 0, MoveKind::kApproach, 31, 0),
-                              sample(0.2, 0, MoveKind::kPolish, 20.5, 1),
-                              sample(0.3, 0, MoveKind::kPolish, 19.5, 2),
-                              sample(0.4, 0, MoveKind::kPolish, 20.1, 3)};
+  std::vector<RunSample> s = {
+      sample(0.0, 0, MoveKind::kApproach, 0, 0, 0), sample(0.1, 0, MoveKind::kApproach, 31, 0),
+      sample(0.2, 0, MoveKind::kPolish, 20.5, 1), sample(0.3, 0, MoveKind::kPolish, 19.5, 2),
+      sample(0.4, 0, MoveKind::kPolish, 20.1, 3)};
   const RunValidation v = validateRun(s, {20, 5}, 0.012);
   EXPECT_TRUE(v.validated);
   ASSERT_EQ(v.passes.size(), 1u);

@@ -22,8 +22,8 @@ struct Plate {
 
 // A flat plate's top face, a grid of n x n squares of `size_m`, at `centre_W`; with `bump_m`
 // the face is a cylindrical crown along x (height bump_m at y = 0, 0 at the edges).
-inline Plate flatPlate(const Vec3& centre_W = Vec3(1.2, 0.0, 0.80), double size_m = 0.3,
-                       int n = 12, double bump_m = 0.0) {
+inline Plate flatPlate(const Vec3& centre_W = Vec3(1.2, 0.0, 0.80), double size_m = 0.3, int n = 12,
+                       double bump_m = 0.0) {
   Plate p;
   p.centre_W = centre_W + bump_m * Vec3::UnitZ();
   const double h = size_m / 2;
@@ -77,8 +77,8 @@ inline Eigen::VectorXd pressPose(const RobotModel& robot, const Workcell& cell, 
   const Iso3 X_FC = cell.tool.X_FT * cell.tool.X_TC;
   const Mat3 R_ref = (cell.robot.X_WB * forwardKinematics(robot.chain, seed) * X_FC).linear();
   Iso3 X_WC = Iso3::Identity();
-  X_WC.linear() = alignAxis(R_ref, cell.tool.X_TC.linear().transpose() * cell.tool.compliance.axis_T,
-                            -Vec3::UnitZ());
+  X_WC.linear() = alignAxis(
+      R_ref, cell.tool.X_TC.linear().transpose() * cell.tool.compliance.axis_T, -Vec3::UnitZ());
   X_WC.translation() = p_W;
   const IkResult r = ik.solve(cell.robot.X_WB.inverse() * X_WC * X_FC.inverse(), seed, {});
   if (!r.ok) throw std::runtime_error("the press pose is out of reach");

@@ -10,10 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/physics_fixtures.h"
 #include "twin/core/error.h"
 #include "twin/scenario/scenario_loader.h"
 #include "twin/urdf/urdf_loader.h"
-#include "tests/unit/physics_fixtures.h"
 
 namespace props {
 namespace {
@@ -148,9 +148,9 @@ TEST(Physics, TwoRunsRecordBitIdenticalSamples) {
   int differing = 0;
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     const RunSample &x = a.samples[i], &y = b.samples[i];
-    const double ax[] = {x.t_s, x.force_n, x.lateral_force_n, x.compression_m, x.p_WC.x(),
+    const double ax[] = {x.t_s,      x.force_n,  x.lateral_force_n, x.compression_m,  x.p_WC.x(),
                          x.p_WC.y(), x.p_WC.z(), x.p_W_contact.x(), x.joint_error_rad};
-    const double bx[] = {y.t_s, y.force_n, y.lateral_force_n, y.compression_m, y.p_WC.x(),
+    const double bx[] = {y.t_s,      y.force_n,  y.lateral_force_n, y.compression_m,  y.p_WC.x(),
                          y.p_WC.y(), y.p_WC.z(), y.p_W_contact.x(), y.joint_error_rad};
     differing += std::memcmp(ax, bx, sizeof ax) != 0 || x.contacts != y.contacts;
   }

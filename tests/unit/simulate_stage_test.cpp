@@ -55,13 +55,13 @@ std::string text(const fs::path& p) {
 TEST(SimulateStage, WritesTheRunFolderAndTheDatabase) {
   const Stage st;
   const SimulateStageOptions o = st.options("ok");
-  const SimulateStageResult r = runSimulateStage(st.s, st.robot, st.plate_D.mesh_W,
-                                                 {raster(st.plate_D, 2, {0, 0})}, o);
+  const SimulateStageResult r =
+      runSimulateStage(st.s, st.robot, st.plate_D.mesh_W, {raster(st.plate_D, 2, {0, 0})}, o);
   EXPECT_TRUE(r.validated);
-  for (const char* key : {"samples", "sim_time_s", "wall_time_s", "real_time_factor",
-                          "force_target_n", "force_band_n", "force_mean_n", "force_rms_err_n",
-                          "force_max_err_n", "in_band_fraction", "contact_loss_samples",
-                          "spring_model_rms_err_n", "validated", "failed_segments"}) {
+  for (const char* key :
+       {"samples", "sim_time_s", "wall_time_s", "real_time_factor", "force_target_n",
+        "force_band_n", "force_mean_n", "force_rms_err_n", "force_max_err_n", "in_band_fraction",
+        "contact_loss_samples", "spring_model_rms_err_n", "validated", "failed_segments"}) {
     EXPECT_TRUE(r.metrics.contains(key)) << key;
   }
   EXPECT_TRUE(r.metrics["validated"].is_boolean());
@@ -87,8 +87,8 @@ TEST(SimulateStage, WritesTheRunFolderAndTheDatabase) {
 TEST(SimulateStage, ADigInFailsWithItsPassNamed) {
   const Stage st;
   const SimulateStageOptions o = st.options("dig");
-  const SimulateStageResult r = runSimulateStage(st.s, st.robot, st.plate_D.mesh_W,
-                                                 {raster(st.plate_D, 2, {0, -0.010})}, o);
+  const SimulateStageResult r =
+      runSimulateStage(st.s, st.robot, st.plate_D.mesh_W, {raster(st.plate_D, 2, {0, -0.010})}, o);
   EXPECT_FALSE(r.validated);
   EXPECT_EQ(r.metrics["validated"], false);
   ASSERT_FALSE(r.metrics["failed_segments"].empty());

@@ -20,7 +20,6 @@ void buildApp(CLI::App& app) {
   addDbCommand(app);
   addImportCommand(app);
   addSimulateCommand(app);
-
 }
 
 int runMain(int argc, char** argv) {

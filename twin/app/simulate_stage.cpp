@@ -34,10 +34,14 @@ fs::path runFolder(const Scenario& s, const std::string& out) {
 }
 
 nlohmann::json segmentJson(const FailedSegment& f) {
-  return {{"path", f.path},           {"pass", f.pass},
-          {"first_point", f.first_point}, {"last_point", f.last_point},
-          {"t_begin_s", f.t_begin_s}, {"t_end_s", f.t_end_s},
-          {"samples", f.samples},     {"reason", f.reason},
+  return {{"path", f.path},
+          {"pass", f.pass},
+          {"first_point", f.first_point},
+          {"last_point", f.last_point},
+          {"t_begin_s", f.t_begin_s},
+          {"t_end_s", f.t_end_s},
+          {"samples", f.samples},
+          {"reason", f.reason},
           {"worst_force_n", f.worst_force_n}};
 }
 
@@ -50,11 +54,10 @@ std::string samplesCsv(const std::vector<RunSample>& samples) {
     const double head[] = {x.t_s};
     out << csvRow(head, 1) << ',' << x.path << ',' << x.point << ',' << x.global_point << ','
         << x.pass << ',' << toString(x.kind) << ',';
-    const double v[] = {x.force_n,         x.spring_force_n,  x.lateral_force_n,
-                        x.compression_m,   double(x.contacts), x.p_W_contact.x(),
-                        x.p_W_contact.y(), x.p_W_contact.z(), x.p_WC_cmd.x(),
-                        x.p_WC_cmd.y(),    x.p_WC_cmd.z(),    x.p_WC.x(),
-                        x.p_WC.y(),        x.p_WC.z(),        x.joint_error_rad};
+    const double v[] = {x.force_n,          x.spring_force_n,  x.lateral_force_n, x.compression_m,
+                        double(x.contacts), x.p_W_contact.x(), x.p_W_contact.y(), x.p_W_contact.z(),
+                        x.p_WC_cmd.x(),     x.p_WC_cmd.y(),    x.p_WC_cmd.z(),    x.p_WC.x(),
+                        x.p_WC.y(),         x.p_WC.z(),        x.joint_error_rad};
     out << csvRow(v, 15) << '\n';
   }
   return out.str();
@@ -193,9 +196,8 @@ std::string simulateText(const SimulateStageResult& r) {
       << rec.real_time_factor << ")\n"
       << "force " << v.stats.mean_n << " N mean, " << v.stats.rms_err_n << " N RMS error, "
       << v.stats.max_err_n << " N max error; " << 100.0 * v.stats.in_band_fraction()
-      << " % in band [" << v.band.low() << ", " << v.band.high() << "] N; "
-      << v.stats.contact_loss << " contact-loss samples; spring model " << v.stats.spring_rms_err_n
-      << " N RMS\n";
+      << " % in band [" << v.band.low() << ", " << v.band.high() << "] N; " << v.stats.contact_loss
+      << " contact-loss samples; spring model " << v.stats.spring_rms_err_n << " N RMS\n";
   for (const FailedSegment& f : v.failed) {
     out << "  pass " << f.pass << " of path " << f.path << ": " << f.reason << " at points "
         << f.first_point << ".." << f.last_point << " (t " << f.t_begin_s << ".." << f.t_end_s

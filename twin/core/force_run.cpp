@@ -135,8 +135,8 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
   }
   closePass();
   v.stats = all.finish();
-  v.validated = !v.passes.empty() &&
-                std::all_of(v.passes.begin(), v.passes.end(), [](const PassResult& p) { return p.ok; });
+  v.validated = !v.passes.empty() && std::all_of(v.passes.begin(), v.passes.end(),
+                                                 [](const PassResult& p) { return p.ok; });
   return v;
 }
 

@@ -14,7 +14,7 @@ namespace props {
 // One substep of a run.
 struct RunSample {
   double t_s = 0.0;
-  int path = -1;          // the ToolPath and its point the move heads for
+  int path = -1;  // the ToolPath and its point the move heads for
   int point = -1;
   int global_point = -1;  // that point counted over every path (run_sample.path_index)
   int pass = 0;

@@ -59,8 +59,8 @@ struct Builder {
     const Quat r0(last.X_WC.linear()), r1(R_WC);
     const double distance = (p_WC - p0).norm();
     const double angle = r0.angularDistance(r1);
-    const int n = std::max(1, static_cast<int>(std::ceil(std::max(
-                                  distance / options.max_step_m, angle / options.max_step_rad))));
+    const int n = std::max(1, static_cast<int>(std::ceil(std::max(distance / options.max_step_m,
+                                                                  angle / options.max_step_rad))));
     for (int j = 1; j <= n; ++j) {
       const double s = static_cast<double>(j) / n;
       TrajectoryKnot k = info;

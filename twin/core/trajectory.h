@@ -19,12 +19,12 @@
 namespace props {
 
 struct TrajectoryOptions {
-  double press_depth_m = 0.0;    // polish points: commanded this far past the surface
+  double press_depth_m = 0.0;          // polish points: commanded this far past the surface
   double default_feed_m_per_s = 0.03;  // for points whose feed is 0
-  double max_step_m = 0.001;     // longest Cartesian step between knots
-  double max_step_rad = 0.01;    // and largest tool-axis turn
-  double joint_speed_fraction = 0.5;  // of each joint's velocity limit
-  double dwell_s = 0.05;         // held still at the start and the end
+  double max_step_m = 0.001;           // longest Cartesian step between knots
+  double max_step_rad = 0.01;          // and largest tool-axis turn
+  double joint_speed_fraction = 0.5;   // of each joint's velocity limit
+  double dwell_s = 0.05;               // held still at the start and the end
   // Where a path point sits: true, the tip sphere's (or disc's) centre; false, the tool's
   // front point on the axis (the contact point on a face normal to the axis).
   bool points_at_tip_centre = false;
@@ -38,7 +38,7 @@ struct TrajectoryKnot {
   Iso3 X_WC = Iso3::Identity();  // commanded TCP (zero compression)
   int path = -1;                 // the ToolPath, and the point this knot moves towards
   int point = -1;
-  int global_point = -1;         // the point's index counted over every path
+  int global_point = -1;  // the point's index counted over every path
   int pass = 0;
   MoveKind kind = MoveKind::kLink;  // of the move ending here (see segmentKind)
 };

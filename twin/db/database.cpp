@@ -318,8 +318,8 @@ std::vector<std::int64_t> Database::storeToolPaths(std::int64_t task,
 }
 
 std::int64_t Database::storeRun(std::int64_t task, double substep_s, double sim_time_s,
-                               double wall_time_s, const std::vector<RunSample>& samples,
-                               const RunValidation& v, const std::string& metrics_json) {
+                                double wall_time_s, const std::vector<RunSample>& samples,
+                                const RunValidation& v, const std::string& metrics_json) {
   Statement run(*this,
                 "INSERT INTO run (task_id, substep_s, force_target_n, force_tolerance_n, passed, "
                 "metrics_json, sim_time_s, wall_time_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");

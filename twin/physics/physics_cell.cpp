@@ -33,14 +33,18 @@ constexpr btScalar kHullMargin = btScalar(0.001);
 btVector3 bt(const Vec3& v) {
   return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
 }
-Vec3 ei(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+Vec3 ei(const btVector3& v) {
+  return Vec3(v.x(), v.y(), v.z());
+}
 
 btQuaternion btQuat(const Mat3& R) {
   const Quat q(R);
   return btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w()));
 }
 
-btTransform btPose(const Iso3& X) { return btTransform(btQuat(X.linear()), bt(X.translation())); }
+btTransform btPose(const Iso3& X) {
+  return btTransform(btQuat(X.linear()), bt(X.translation()));
+}
 
 // Bullet's one contact-added hook (a global): contacts with a mesh that carries internal-edge
 // information get the face normal where they fall on an edge between coplanar-ish triangles.
@@ -58,10 +62,10 @@ bool adjustInternalEdges(btManifoldPoint& cp, const btCollisionObjectWrapper* a,
 // A body of the multibody: every robot link that one chain joint moves, lumped.
 struct BodyFrame {
   double mass = 0.0;
-  Vec3 c_B = Vec3::Zero();      // centre of mass, base frame, q = 0
-  Mat3 I_B = Mat3::Zero();      // about c_B, base axes
-  Iso3 X_BF = Iso3::Identity(); // the body's Bullet frame: at c_B, along the principal axes
-  Vec3 inertia = Vec3::Zero();  // principal moments
+  Vec3 c_B = Vec3::Zero();       // centre of mass, base frame, q = 0
+  Mat3 I_B = Mat3::Zero();       // about c_B, base axes
+  Iso3 X_BF = Iso3::Identity();  // the body's Bullet frame: at c_B, along the principal axes
+  Vec3 inertia = Vec3::Zero();   // principal moments
 };
 
 // Adds a mass m at p_B with inertia I_B (about p_B) to the body (parallel-axis theorem).
@@ -96,9 +100,9 @@ struct PhysicsCell::Impl {
   double dt = 1e-3;
   int n_arm = 0;  // arm links; the tip is link n_arm
   Iso3 X_WB = Iso3::Identity();
-  std::vector<int> body_of_link;  // RobotModel link -> multibody link (-1 base)
-  std::vector<Iso3> X_F_L;        // RobotModel link in its body's frame
-  std::vector<BodyFrame> bodies;  // arm bodies
+  std::vector<int> body_of_link;      // RobotModel link -> multibody link (-1 base)
+  std::vector<Iso3> X_F_L;            // RobotModel link in its body's frame
+  std::vector<BodyFrame> bodies;      // arm bodies
   Iso3 X_Flast_F = Iso3::Identity();  // the flange in the last arm body's frame
   Vec3 axis_tipframe = Vec3::UnitZ();
 
@@ -232,9 +236,9 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
   const double tip_offset =
       tool.tip_shape == TipShape::kSphere ? tool.tip_radius_m : 0.5 * options.disc_thickness_m;
   Iso3 X_B_tip = Iso3::Identity();
-  X_B_tip.linear() = Quat::FromTwoVectors(X_BC0.linear() * Vec3::UnitZ(), axis_B)
-                         .toRotationMatrix() *
-                     X_BC0.linear();
+  X_B_tip.linear() =
+      Quat::FromTwoVectors(X_BC0.linear() * Vec3::UnitZ(), axis_B).toRotationMatrix() *
+      X_BC0.linear();
   X_B_tip.translation() = X_BC0.translation() - tip_offset * axis_B;
 
   // The multibody: fixed base in the robot's base frame, one revolute or prismatic link per
@@ -265,11 +269,10 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
   const double m_tip = options.tip_mass_kg;
   const double r = tool.tip_radius_m;
   const double h = options.disc_thickness_m;
-  const Vec3 tip_inertia =
-      tool.tip_shape == TipShape::kSphere
-          ? Vec3::Constant(0.4 * m_tip * r * r)
-          : Vec3(m_tip * (3 * r * r + h * h) / 12, m_tip * (3 * r * r + h * h) / 12,
-                 0.5 * m_tip * r * r);
+  const Vec3 tip_inertia = tool.tip_shape == TipShape::kSphere
+                               ? Vec3::Constant(0.4 * m_tip * r * r)
+                               : Vec3(m_tip * (3 * r * r + h * h) / 12,
+                                      m_tip * (3 * r * r + h * h) / 12, 0.5 * m_tip * r * r);
   setup(n_arm, n_arm - 1, X_B_parent, X_B_tip, m_tip, tip_inertia, JointType::kPrismatic, -axis_B,
         X_B_tip.translation());
   axis_tipframe = Vec3::UnitZ();
@@ -312,14 +315,14 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
 
   // Stroke limits of the tool's slide.
   auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), n_arm, btScalar(0),
-                                                                  btScalar(compliance.stroke_m));
+                                                                 btScalar(compliance.stroke_m));
   world.addMultiBodyConstraint(limit.get());
   constraints.push_back(std::move(limit));
   // The arm's servos, each limited to its joint's effort.
   for (int k = 0; k < n_arm; ++k) {
     const double effort = chain.joints[k].limits.effort > 0 ? chain.joints[k].limits.effort : 1e4;
-    auto motor = std::make_unique<btMultiBodyJointMotor>(mb.get(), k, btScalar(0),
-                                                         btScalar(effort * dt));
+    auto motor =
+        std::make_unique<btMultiBodyJointMotor>(mb.get(), k, btScalar(0), btScalar(effort * dt));
     motors.push_back(motor.get());
     world.addMultiBodyConstraint(motor.get());
     constraints.push_back(std::move(motor));
@@ -383,7 +386,9 @@ PhysicsCell::PhysicsCell(const RobotModel& robot, const Workcell& cell, const Tr
 
 PhysicsCell::~PhysicsCell() = default;
 
-double PhysicsCell::substep_s() const { return impl_->dt; }
+double PhysicsCell::substep_s() const {
+  return impl_->dt;
+}
 
 void PhysicsCell::reset(const Eigen::VectorXd& q) {
   Impl& m = *impl_;
@@ -471,6 +476,8 @@ void PhysicsCell::linkPoses(std::vector<Iso3>& X_WL) const {
     X_WL[l] = m.bodyPose(m.body_of_link[l]) * m.X_F_L[l];
 }
 
-Vec3 PhysicsCell::tipCentre() const { return impl_->bodyPose(impl_->n_arm).translation(); }
+Vec3 PhysicsCell::tipCentre() const {
+  return impl_->bodyPose(impl_->n_arm).translation();
+}
 
 }  // namespace props

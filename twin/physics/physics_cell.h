@@ -23,30 +23,30 @@ namespace props {
 
 struct PhysicsOptions {
   double substep_hz = 1000.0;
-  double gravity_m_s2 = 9.81;           // along the world's -z
-  double tip_mass_kg = 0.5;             // the tool's moving part: tip and slide
-  bool tip_weight_compensated = true;   // the tool's actuator carries its own moving weight
-  double tool_body_mass_kg = 3.0;       // holder and spindle, on the flange
-  double disc_thickness_m = 0.005;      // a disc tip's thickness along the axis
-  double friction = 0.2;                // tip on die (and on the static parts)
+  double gravity_m_s2 = 9.81;          // along the world's -z
+  double tip_mass_kg = 0.5;            // the tool's moving part: tip and slide
+  bool tip_weight_compensated = true;  // the tool's actuator carries its own moving weight
+  double tool_body_mass_kg = 3.0;      // holder and spindle, on the flange
+  double disc_thickness_m = 0.005;     // a disc tip's thickness along the axis
+  double friction = 0.2;               // tip on die (and on the static parts)
   int solver_iterations = 20;
   // Bullet's internal-edge utility on the die mesh: a tip sliding over the edge between two
   // triangles of one smooth surface sees the surface's normal, not the edge's.
   bool smooth_internal_edges = true;
-  double default_link_mass_kg = 1.0;    // for links without an <inertial>
+  double default_link_mass_kg = 1.0;  // for links without an <inertial>
 };
 
 // The tool and contact state after a substep. Forces are the contact impulses of the substep
 // divided by its length; "on the die" is minus the force on the tip.
 struct PhysicsState {
-  Eigen::VectorXd q;               // the arm's joints
-  double compression_m = 0.0;      // of the tool's prismatic joint (0: on the outer stop)
+  Eigen::VectorXd q;           // the arm's joints
+  double compression_m = 0.0;  // of the tool's prismatic joint (0: on the outer stop)
   double compression_rate_m_s = 0.0;
-  Iso3 X_WF = Iso3::Identity();    // flange (the chain's tip link)
-  Vec3 axis_W = Vec3::UnitZ();     // tool axis, flange to tip
-  Vec3 f_W_die = Vec3::Zero();     // total contact force on the die and static parts
-  int contacts = 0;                // contact points carrying force
-  Vec3 p_W_contact = Vec3::Zero(); // their force-weighted mean
+  Iso3 X_WF = Iso3::Identity();     // flange (the chain's tip link)
+  Vec3 axis_W = Vec3::UnitZ();      // tool axis, flange to tip
+  Vec3 f_W_die = Vec3::Zero();      // total contact force on the die and static parts
+  int contacts = 0;                 // contact points carrying force
+  Vec3 p_W_contact = Vec3::Zero();  // their force-weighted mean
 };
 
 class PhysicsCell {
