@@ -5,6 +5,7 @@
 //
 //   props_physics_bench [--hz 100,240,500,1000,2000] [--feed 10,30,50,100] [--passes 5]
 //                       [--crown] [--disc] [--csv FILE]   (--csv: the samples of the last run)
+//   props_physics_bench --static   (pressing still on the plate at 2, 5 and 8 mm compression)
 
 #include <cstdio>
 #include <cstdlib>
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   using namespace props;
   std::vector<double> rates = {100, 240, 500, 1000, 2000}, feeds = {10, 30, 50, 100};
   int passes = 5;
-  bool crown = false, disc = false;
+  bool crown = false, disc = false, still = false;
   std::string csv;
   double friction = -1;
   bool raw_edges = false;
@@ -52,6 +53,8 @@ int main(int argc, char** argv) {
       crown = true;
     else if (a == "--disc")
       disc = true;
+    else if (a == "--static")
+      still = true;
     else if (a == "--csv")
       csv = next();
     else if (a == "--friction")
@@ -74,6 +77,28 @@ int main(int argc, char** argv) {
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, uo);
   const Plate plate = flatPlate(Vec3(1.2, 0.0, 0.80), 0.3, crown ? 60 : 12, crown ? 0.02 : 0.0);
 
+  if (still) {
+    // The static press: from touching, down to the depth in 0.5 s, held 1 s (1 kHz).
+    const Compliance& k = s.cell.tool.compliance;
+    std::printf("%12s %12s %14s %14s %12s\n", "depth_mm", "force_n", "model_n", "rel_err",
+                "compr_err_um");
+    for (const double depth : {0.002, 0.005, 0.008}) {
+      PhysicsCell world(robot, s.cell, plate.mesh_W);
+      const Eigen::VectorXd q0 = pressPose(robot, s.cell, plate.centre_W);
+      const Eigen::VectorXd q = pressPose(robot, s.cell, plate.centre_W - depth * Vec3::UnitZ());
+      world.reset(q0);
+      PhysicsState st;
+      const Eigen::VectorXd rate = (q - q0) / 0.5;
+      for (int i = 1; i <= 500; ++i) world.step(q0 + (i - 1) / 500.0 * (q - q0), rate);
+      for (int i = 0; i < 1000; ++i) world.step(q, Eigen::VectorXd::Zero(q.size()));
+      world.read(st);
+      const double f = st.f_W_die.dot(st.axis_W);
+      const double model = k.stiffness_n_per_m * st.compression_m + k.preload_n;
+      std::printf("%12.1f %12.6f %14.6f %14.3e %12.3f\n", depth * 1e3, f, model,
+                  (f - model) / model, (st.compression_m - depth) * 1e6);
+    }
+    return 0;
+  }
   std::printf(
       "die: %s, %zu triangles; tip: %s r = %.0f mm; %d passes of 60 mm; target %.1f N "
       "+- %.1f N\n",

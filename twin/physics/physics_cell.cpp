@@ -307,10 +307,14 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
     if (u.empty()) continue;
     addCollider(k, hulls(u, Iso3::Identity()), kArmGroup, 0, 1.0);
   }
-  btCollisionShape* tip_shape =
-      tool.tip_shape == TipShape::kSphere
-          ? own(new btSphereShape(btScalar(r)))
-          : own(new btCylinderShapeZ(btVector3(btScalar(r), btScalar(r), btScalar(0.5 * h))));
+  btCollisionShape* tip_shape = nullptr;
+  if (tool.tip_shape == TipShape::kSphere) {
+    tip_shape = own(new btSphereShape(btScalar(r)));
+  } else {
+    // A cylinder's default margin (4 cm) is larger than a disc: keep it well inside.
+    tip_shape = own(new btCylinderShapeZ(btVector3(btScalar(r), btScalar(r), btScalar(0.5 * h))));
+    tip_shape->setMargin(btScalar(std::min(0.0005, 0.2 * h)));
+  }
   addCollider(n_arm, tip_shape, kTipGroup, kDieGroup | kStaticGroup, 1.0);
 
   // Stroke limits of the tool's slide.
