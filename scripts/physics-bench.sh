@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs the physics benchmark (build/props_physics_bench) three times on the flat plate and on the
-# crowned plate, into results/physics_bench/. Build first:
+# Runs the physics benchmark (build/props_physics_bench) three times on the flat plate, the crowned
+# plate and the default scenario's CAD die, into results/physics_bench/. Build first:
 #   cmake --build build -j1 --target props_physics_bench
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,4 +8,5 @@ mkdir -p results/physics_bench
 for i in 1 2 3; do
   build/props_physics_bench > "results/physics_bench/flat-run$i.txt"
   build/props_physics_bench --crown > "results/physics_bench/crown-run$i.txt"
+  build/props_physics_bench --die > "results/physics_bench/die-run$i.txt"
 done

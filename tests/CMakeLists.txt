@@ -59,7 +59,7 @@ set_target_properties(props_db_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJE
 
 add_executable(props_physics_bench bench/physics_bench.cpp)
 target_include_directories(props_physics_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(props_physics_bench PRIVATE props::physics props::urdf props::scenario
-                                                  props_warnings)
+target_link_libraries(props_physics_bench PRIVATE props::physics props::cad props::urdf
+                                                  props::scenario props_warnings)
 target_compile_definitions(props_physics_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
 set_target_properties(props_physics_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -5,6 +5,8 @@
 //
 //   props_physics_bench [--hz 100,240,500,1000,2000] [--feed 10,30,50,100] [--passes 5]
 //                       [--crown] [--disc] [--csv FILE]   (--csv: the samples of the last run)
+//   props_physics_bench --die      (raster passes over the default scenario's CAD die, found by
+//                                   casting down onto its mesh, normals from vertex normals)
 //   props_physics_bench --static   (pressing still on the plate at 2, 5 and 8 mm compression)
 
 #include <cstdio>
@@ -16,11 +18,74 @@
 #include <vector>
 
 #include "tests/unit/physics_fixtures.h"
+#include "twin/cad/die_model.h"
 #include "twin/physics/simulate.h"
 #include "twin/scenario/scenario_loader.h"
 #include "twin/urdf/urdf_loader.h"
 
 namespace {
+
+// The topmost hit of the vertical line through (x, y) on the mesh, with the normal interpolated
+// from area-weighted vertex normals; false when the line misses.
+bool castDown(const props::TriangleMesh& m, const std::vector<props::Vec3>& vertex_normals,
+              double x, double y, props::Vec3& p, props::Vec3& n) {
+  using props::Vec3;
+  bool hit = false;
+  for (const auto& t : m.triangles) {
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    const double d = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+    if (std::abs(d) < 1e-14) continue;
+    const double u = ((x - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (y - a.y())) / d;
+    const double v = ((b.x() - a.x()) * (y - a.y()) - (x - a.x()) * (b.y() - a.y())) / d;
+    if (u < 0 || v < 0 || u + v > 1) continue;
+    const Vec3 q = a + u * (b - a) + v * (c - a);
+    if (hit && q.z() <= p.z()) continue;
+    hit = true;
+    p = q;
+    n = ((1 - u - v) * vertex_normals[t[0]] + u * vertex_normals[t[1]] + v * vertex_normals[t[2]])
+            .normalized();
+  }
+  return hit;
+}
+
+// Raster passes along x over the die's top, 5 mm apart, 2 mm spacing, with approach and
+// retract 20 mm along the normal; points where the surface is steeper than 45 degrees are left
+// out.
+props::ToolPath dieRaster(const props::TriangleMesh& m, const props::Vec3& centre, int passes) {
+  using namespace props;
+  std::vector<Vec3> vn(m.vertices.size(), Vec3::Zero());
+  for (const auto& t : m.triangles) {
+    const Vec3 f = (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
+    for (int k = 0; k < 3; ++k) vn[t[k]] += f;
+  }
+  for (Vec3& v : vn) v.normalize();
+  ToolPath path;
+  path.pattern = "oneway";
+  for (int k = 0; k < passes; ++k) {
+    const double y = centre.y() + (k - 0.5 * (passes - 1)) * 0.005 + 0.0013;
+    std::vector<ToolPathPoint> pass;
+    for (double x = centre.x() - 0.05; x <= centre.x() + 0.05 + 1e-9; x += 0.002) {
+      Vec3 p, n;
+      if (!castDown(m, vn, x, y, p, n) || n.z() < 0.97) continue;
+      ToolPathPoint pt;
+      pt.p_W = p;
+      pt.axis_W = -n;
+      pt.kind = MoveKind::kPolish;
+      pt.pass = k;
+      pass.push_back(pt);
+    }
+    if (pass.empty()) continue;
+    ToolPathPoint in = pass.front(), out = pass.back();
+    in.p_W -= 0.02 * in.axis_W;
+    in.kind = MoveKind::kApproach;
+    out.p_W -= 0.02 * out.axis_W;
+    out.kind = MoveKind::kRetract;
+    path.points.push_back(in);
+    path.points.insert(path.points.end(), pass.begin(), pass.end());
+    path.points.push_back(out);
+  }
+  return path;
+}
 
 std::vector<double> numbers(const std::string& list) {
   std::vector<double> out;
@@ -35,7 +100,7 @@ int main(int argc, char** argv) {
   using namespace props;
   std::vector<double> rates = {100, 240, 500, 1000, 2000}, feeds = {10, 30, 50, 100};
   int passes = 5;
-  bool crown = false, disc = false, still = false;
+  bool crown = false, disc = false, still = false, cad_die = false;
   std::string csv;
   double friction = -1;
   bool raw_edges = false;
@@ -55,6 +120,8 @@ int main(int argc, char** argv) {
       disc = true;
     else if (a == "--static")
       still = true;
+    else if (a == "--die")
+      cad_die = true;
     else if (a == "--csv")
       csv = next();
     else if (a == "--friction")
@@ -75,7 +142,16 @@ int main(int argc, char** argv) {
   uo.base_link = s.cell.robot.base_link;
   uo.tip_link = s.cell.robot.tip_link;
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, uo);
-  const Plate plate = flatPlate(Vec3(1.2, 0.0, 0.80), 0.3, crown ? 60 : 12, crown ? 0.02 : 0.0);
+  Plate plate = flatPlate(Vec3(1.2, 0.0, 0.80), 0.3, crown ? 60 : 12, crown ? 0.02 : 0.0);
+  ToolPath die_path;
+  if (cad_die) {
+    CadImportOptions co;
+    co.unit_if_unstated = s.cell.die.unit;
+    const DieModel die = importDie(s.cell.die.cad_file, co);
+    plate.mesh_W = die.mesh;
+    for (Vec3& v : plate.mesh_W.vertices) v = s.cell.die.X_WD * v;
+    die_path = dieRaster(plate.mesh_W, s.cell.die.X_WD.translation(), passes);
+  }
 
   if (still) {
     // The static press: from touching, down to the depth in 0.5 s, held 1 s (1 kHz).
@@ -100,11 +176,14 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf(
-      "die: %s, %zu triangles; tip: %s r = %.0f mm; %d passes of 60 mm; target %.1f N "
-      "+- %.1f N\n",
-      crown ? "crowned plate" : "flat plate", plate.mesh_W.triangles.size(),
-      toString(s.cell.tool.tip_shape), s.cell.tool.tip_radius_m * 1e3, passes,
-      s.process.force_target_n, s.process.force_tolerance_n);
+      "die: %s, %zu triangles; tip: %s r = %.0f mm; %d passes (60 mm; 100 mm on the CAD die); "
+      "target %.1f N +- %.1f N\n",
+      cad_die ? "the default scenario's CAD die (cavity floor)"
+      : crown ? "crowned plate"
+              : "flat plate",
+      plate.mesh_W.triangles.size(), toString(s.cell.tool.tip_shape),
+      s.cell.tool.tip_radius_m * 1e3, passes, s.process.force_target_n,
+      s.process.force_tolerance_n);
   std::printf("%8s %9s %8s %10s %10s %10s %10s %8s %8s %9s %8s\n", "hz", "feed_mm_s", "samples",
               "mean_n", "rms_err_n", "max_err_n", "spring_rms", "loss", "in_band", "overshoot",
               "rtf");
@@ -118,7 +197,8 @@ int main(int argc, char** argv) {
       if (iterations > 0) o.physics.solver_iterations = iterations;
       o.band = {s.process.force_target_n, s.process.force_tolerance_n};
       std::vector<double> offsets(passes, 0.0);
-      ToolPath path = raster(plate, passes, offsets, feed * 1e-3);
+      ToolPath path = cad_die ? die_path : raster(plate, passes, offsets, feed * 1e-3);
+      for (ToolPathPoint& p : path.points) p.feed_m_per_s = feed * 1e-3;
       if (crown) {
         // Onto the crown: each point's height and normal from the cylinder's surface.
         const double h = 0.15, b = 0.02;
