@@ -16,6 +16,7 @@ add_library(props_app STATIC
   simulate_command.cpp
   simulate_stage.cpp
   import_command.cpp
+  toolpath_command.cpp
 
 )
 target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png props::cad props::physics CLI11::CLI11

@@ -20,6 +20,7 @@ void buildApp(CLI::App& app) {
   addDbCommand(app);
   addImportCommand(app);
   addSimulateCommand(app);
+  addToolpathCommand(app);
 }
 
 int runMain(int argc, char** argv) {

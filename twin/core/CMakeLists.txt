@@ -11,6 +11,9 @@ add_library(props_core
   ik.cpp
   trajectory.cpp
   force_run.cpp
+  tool_path.cpp
+  point_grid.cpp
+  die.cpp
 )
 add_library(props::core ALIAS props_core)
 target_include_directories(props_core PUBLIC ${PROJECT_SOURCE_DIR})
