@@ -309,3 +309,23 @@ TEST(Cli, SimulateRefusesBadInputWritingNothing) {
   EXPECT_TRUE(has(rate.out, "--substep-hz")) << rate.out;
   EXPECT_FALSE(fs::exists(db));
 }
+
+TEST(Cli, SimulateTheDefaultScenario) {
+  // The whole stage on the default die at 200 Hz (quick): the JSON keys, `validated` a boolean
+  // that agrees with the exit status (0 validated, 3 not), and the run folder's two files.
+  const fs::path dir = scratch("simulate_default");
+  const Result r = props("simulate scenarios/default.yaml --substep-hz 200 --json --out " +
+                         (dir / "run").string() + " --db " + (dir / "props.db").string());
+  ASSERT_TRUE(r.status == 0 || r.status == 3) << r.out;
+  const std::string json = r.out.substr(r.out.find('{'));
+  for (const char* key :
+       {"\"samples\"", "\"sim_time_s\"", "\"wall_time_s\"", "\"real_time_factor\"",
+        "\"force_target_n\"", "\"force_band_n\"", "\"force_mean_n\"", "\"force_rms_err_n\"",
+        "\"force_max_err_n\"", "\"in_band_fraction\"", "\"contact_loss_samples\"",
+        "\"spring_model_rms_err_n\"", "\"failed_segments\""}) {
+    EXPECT_TRUE(has(json, key)) << key;
+  }
+  EXPECT_TRUE(has(json, r.status == 0 ? "\"validated\": true" : "\"validated\": false")) << json;
+  EXPECT_TRUE(fs::exists(dir / "run" / "run.csv"));
+  EXPECT_TRUE(fs::exists(dir / "run" / "run.json"));
+}

@@ -136,6 +136,29 @@ TEST(Physics, DigInAndLiftOffFailTheirPasses) {
   EXPECT_TRUE(lost);
 }
 
+TEST(Physics, APathOutOfReachIsLeftOutAndFailsTheGate) {
+  // Three paths, the middle one 3 m away: it is not simulated, it is named as unreachable, and
+  // the other two are run and pass.
+  const Cell& c = cell();
+  const Plate plate = flatPlate();
+  ToolPath far = raster(plate, 1, {0});
+  for (ToolPathPoint& p : far.points) p.p_W += Vec3(3.0, 0, 0);
+  SimulationOptions o;
+  const RunRecord rec = simulateRun(c.robot, c.s.cell, plate.mesh_W,
+                                    {raster(plate, 1, {0}), far, raster(plate, 1, {0})}, o);
+  ASSERT_TRUE(rec.ok) << rec.failure;
+  EXPECT_EQ(rec.skipped_paths, 1);
+  const RunValidation& v = rec.validation;
+  EXPECT_FALSE(v.validated);
+  ASSERT_EQ(v.passes.size(), 2u);
+  EXPECT_TRUE(v.passes[0].ok && v.passes[1].ok);
+  EXPECT_EQ(v.passes[1].path, 2);
+  ASSERT_EQ(v.failed.size(), 1u);
+  EXPECT_EQ(v.failed[0].reason, "unreachable");
+  EXPECT_EQ(v.failed[0].path, 1);
+  EXPECT_EQ(v.failed[0].first_point, static_cast<int>(far.points.size()));
+}
+
 TEST(Physics, TwoRunsRecordBitIdenticalSamples) {
   const Cell& c = cell();
   const Plate plate = flatPlate();

@@ -29,16 +29,3 @@ endif()
 add_executable(props main.cpp)
 target_link_libraries(props PRIVATE props_app props_warnings)
 set_target_properties(props PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-
-# Until planToolPaths (twin/cad) is implemented, `props simulate` builds without it and says so.
-# A configure-time look for its definition; drop this once the CAD issue's tool paths are in.
-file(GLOB PROPS_CAD_SOURCES ${PROJECT_SOURCE_DIR}/twin/cad/*.cpp)
-set(PROPS_HAVE_TOOL_PATHS 0)
-foreach(source ${PROPS_CAD_SOURCES})
-  file(STRINGS ${source} definition REGEX "^std::vector<ToolPath> planToolPaths\\(")
-  if(definition)
-    set(PROPS_HAVE_TOOL_PATHS 1)
-  endif()
-endforeach()
-set_source_files_properties(simulate_command.cpp PROPERTIES COMPILE_DEFINITIONS
-                            PROPS_HAVE_TOOL_PATHS=${PROPS_HAVE_TOOL_PATHS})

@@ -38,13 +38,7 @@ void runSimulate(const SimulateArgs& args) {
   tp.approach_height_m = s.process.approach_height_m;
   tp.feed_m_per_s = s.process.feed_rate_m_per_s;
   tp.tip_radius_m = s.cell.tool.tip_radius_m;
-#if PROPS_HAVE_TOOL_PATHS
   const std::vector<ToolPath> paths_D = planToolPaths(die, tp);
-#else
-  const std::vector<ToolPath> paths_D;
-  throw InputError(args.scenario +
-                   ": no tool paths: planToolPaths (twin/cad) is not in this build yet");
-#endif
 
   SimulateStageOptions o;
   o.substep_hz = args.substep_hz;

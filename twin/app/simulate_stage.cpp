@@ -42,7 +42,8 @@ nlohmann::json segmentJson(const FailedSegment& f) {
           {"t_end_s", f.t_end_s},
           {"samples", f.samples},
           {"reason", f.reason},
-          {"worst_force_n", f.worst_force_n}};
+          {"worst_force_n", f.worst_force_n},
+          {"detail", f.detail}};
 }
 
 std::string samplesCsv(const std::vector<RunSample>& samples) {
@@ -102,6 +103,7 @@ nlohmann::json runMetricsJson(const RunRecord& rec) {
           {"spring_model_rms_err_n", v.stats.spring_rms_err_n},
           {"max_joint_tracking_err_rad", v.max_joint_error_rad},
           {"max_tcp_tracking_err_m", v.max_tcp_error_m},
+          {"unreachable_paths", rec.skipped_paths},
           {"validated", v.validated},
           {"exportable", v.validated},
           {"failed_segments", failed},
@@ -134,8 +136,7 @@ SimulateStageResult runSimulateStage(const Scenario& s, const RobotModel& robot,
   sim.trajectory.default_feed_m_per_s = s.process.feed_rate_m_per_s;
   SimulateStageResult r;
   r.record = simulateRun(robot, s.cell, die_W, paths_W, sim);
-  if (!r.record.ok)
-    throw InputError(s.file + ": the robot cannot follow the tool path: " + r.record.failure);
+  if (!r.record.ok) throw InputError(s.file + ": " + r.record.failure);
   r.metrics = runMetricsJson(r.record);
   r.validated = r.record.validation.validated;
 
@@ -199,6 +200,10 @@ std::string simulateText(const SimulateStageResult& r) {
       << " % in band [" << v.band.low() << ", " << v.band.high() << "] N; " << v.stats.contact_loss
       << " contact-loss samples; spring model " << v.stats.spring_rms_err_n << " N RMS\n";
   for (const FailedSegment& f : v.failed) {
+    if (f.reason == "unreachable") {
+      out << "  path " << f.path << ": unreachable: " << f.detail << "\n";
+      continue;
+    }
     out << "  pass " << f.pass << " of path " << f.path << ": " << f.reason << " at points "
         << f.first_point << ".." << f.last_point << " (t " << f.t_begin_s << ".." << f.t_end_s
         << " s, worst " << f.worst_force_n << " N)\n";

@@ -38,15 +38,16 @@ struct ForceBand {
 };
 
 // A stretch of a polish pass where the force left its band, or the tool lost contact or ran
-// onto its stroke limit.
+// onto its stroke limit; or a path the arm cannot follow ("unreachable", no samples).
 struct FailedSegment {
   int path = -1;
   int pass = 0;
   int first_point = -1, last_point = -1;  // global point indices
   double t_begin_s = 0.0, t_end_s = 0.0;
   int samples = 0;
-  std::string reason;  // "above band", "below band", "contact loss", "stroke limit"
+  std::string reason;  // "above band", "below band", "contact loss", "stroke limit", "unreachable"
   double worst_force_n = 0.0;
+  std::string detail;  // for "unreachable": the point and the IK status
 };
 
 struct ForceStats {

@@ -44,7 +44,11 @@ struct Builder {
     return X_BW * X_WC * X_CF;
   }
 
+  int failure_point = -1, failure_pass = 0;
+
   void fail(const TrajectoryKnot& where, const IkResult& r) {
+    failure_point = where.global_point;
+    failure_pass = where.pass;
     std::ostringstream m;
     m << "path " << where.path << " point " << where.point << " (" << toString(where.kind)
       << ", pass " << where.pass << "): IK " << toString(r.status) << ", position error "
@@ -102,12 +106,15 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
       options.points_at_tip_centre && tool.tip_shape == TipShape::kSphere ? tool.tip_radius_m : 0;
   Mat3 R_WC =
       (cell.robot.X_WB * forwardKinematics(robot.chain, seed) * tool.X_FT * tool.X_TC).linear();
-  bool first = true;
   int global = 0;
-  MoveKind previous_kind = MoveKind::kLink;
   for (std::size_t pi = 0; pi < paths_W.size(); ++pi) {
     const auto& points = paths_W[pi].points;
-    for (std::size_t i = 0; i < points.size(); ++i, ++global) {
+    // A path the arm cannot follow is left out whole; the arm goes on to the next one.
+    const std::size_t knots_before = b.out.knots.size();
+    const Mat3 R_before = R_WC;
+    MoveKind previous_kind = MoveKind::kLink;
+    bool ok = true;
+    for (std::size_t i = 0; i < points.size() && ok; ++i) {
       const ToolPathPoint& pt = points[i];
       const Vec3 axis_W = pt.axis_W.normalized();
       const double depth = pt.kind == MoveKind::kPolish ? options.press_depth_m : 0.0;
@@ -116,31 +123,64 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
       TrajectoryKnot info;
       info.path = static_cast<int>(pi);
       info.point = static_cast<int>(i);
-      info.global_point = global;
+      info.global_point = global + static_cast<int>(i);
       info.pass = pt.pass;
-      info.kind = first ? pt.kind : segmentKind(previous_kind, pt.kind);
+      info.kind = i == 0 ? MoveKind::kLink : segmentKind(previous_kind, pt.kind);
       previous_kind = pt.kind;
-      if (first) {
-        const IkResult r = b.ik.solve(b.flangeInBase(p_WC, R_WC), seed, options.ik);
-        if (!r.ok) {
-          b.fail(info, r);
-          return b.out;
-        }
-        info.q = r.q;
-        info.X_WC.linear() = R_WC;
-        info.X_WC.translation() = p_WC;
-        b.out.knots.push_back(info);
-        info.t_s = options.dwell_s;  // held still while the arm settles
-        b.out.knots.push_back(info);
-        first = false;
+      if (i > 0) {
+        const double feed = pt.feed_m_per_s > 0.0 ? pt.feed_m_per_s : options.default_feed_m_per_s;
+        ok = b.moveTo(p_WC, R_WC, feed, info);
         continue;
       }
-      const double feed = pt.feed_m_per_s > 0.0 ? pt.feed_m_per_s : options.default_feed_m_per_s;
-      if (!b.moveTo(p_WC, R_WC, feed, info)) return b.out;
+      // A path's first point: solved nearest the arm's last pose (or the seed), reached by a
+      // joint-space move timed by the joints' speed limits, held still at the very start.
+      const bool start = b.out.knots.empty();
+      const Eigen::VectorXd& from = start ? seed : b.out.knots.back().q;
+      const IkResult r = b.ik.solve(b.flangeInBase(p_WC, R_WC), from, options.ik);
+      if (!r.ok) {
+        b.fail(info, r);
+        ok = false;
+        continue;
+      }
+      info.q = r.q;
+      info.X_WC.linear() = R_WC;
+      info.X_WC.translation() = p_WC;
+      b.have_before = false;
+      if (start) {
+        b.out.knots.push_back(info);
+        info.t_s = options.dwell_s;
+      } else {
+        // Eased, so its peak speed (1.5 x the mean) stays at the joints' speed fraction.
+        double dt = 1e-3;
+        for (int k = 0; k < robot.chain.dof(); ++k) {
+          const double v = robot.chain.joints[k].limits.velocity * options.joint_speed_fraction;
+          if (v > 0.0) dt = std::max(dt, 1.5 * std::abs(r.q[k] - from[k]) / v);
+        }
+        info.t_s = b.out.knots.back().t_s + dt;
+        info.eased = true;
+        b.out.knots.push_back(info);
+        info.eased = false;
+        info.t_s += options.settle_s;
+      }
+      b.out.knots.push_back(info);
     }
+    if (!ok) {
+      b.out.knots.resize(knots_before);
+      R_WC = R_before;
+      b.have_before = false;
+      b.out.skipped.push_back(
+          {static_cast<int>(pi), b.failure_point, b.failure_pass, b.out.failure});
+      b.out.failure.clear();
+    }
+    global += static_cast<int>(points.size());
   }
   if (b.out.knots.empty()) {
-    b.out.failure = "no tool path points";
+    b.out.failure = paths_W.empty()
+                        ? "no tool path points"
+                        : "the robot can follow none of the " + std::to_string(paths_W.size()) +
+                              " tool paths" +
+                              (b.out.skipped.empty() ? std::string()
+                                                     : " (first: " + b.out.skipped[0].reason + ")");
     return b.out;
   }
   TrajectoryKnot end = b.out.knots.back();
@@ -167,6 +207,11 @@ std::size_t sampleTrajectory(const Trajectory& trajectory, double t, std::size_t
   }
   const double span = k[i].t_s - k[i - 1].t_s;
   const double s = (t - k[i - 1].t_s) / span;
+  if (k[i].eased) {
+    q = k[i - 1].q + (s * s * (3.0 - 2.0 * s)) * (k[i].q - k[i - 1].q);
+    qd = (6.0 * s * (1.0 - s) / span) * (k[i].q - k[i - 1].q);
+    return i;
+  }
   q = k[i - 1].q + s * (k[i].q - k[i - 1].q);
   qd = (k[i].q - k[i - 1].q) / span;
   return i;

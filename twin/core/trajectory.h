@@ -25,6 +25,7 @@ struct TrajectoryOptions {
   double max_step_rad = 0.01;          // and largest tool-axis turn
   double joint_speed_fraction = 0.5;   // of each joint's velocity limit
   double dwell_s = 0.05;               // held still at the start and the end
+  double settle_s = 0.2;               // held still after each joint-space move between paths
   // Where a path point sits: true, the tip sphere's (or disc's) centre; false, the tool's
   // front point on the axis (the contact point on a face normal to the axis).
   bool points_at_tip_centre = false;
@@ -41,12 +42,25 @@ struct TrajectoryKnot {
   int global_point = -1;  // the point's index counted over every path
   int pass = 0;
   MoveKind kind = MoveKind::kLink;  // of the move ending here (see segmentKind)
+  // The move ending here eases in and out (3u^2 - 2u^3 of its time): the joint-space moves
+  // between paths, which start and end at rest.
+  bool eased = false;
+};
+
+// A tool path the arm cannot follow (IK fails or would change branch): left out of the
+// trajectory, with the point where it failed.
+struct SkippedPath {
+  int path = -1;
+  int global_point = -1;
+  int pass = 0;
+  std::string reason;  // the path, point and IK status
 };
 
 struct Trajectory {
-  bool ok = false;
-  std::string failure;  // why not: the path, point and IK status
+  bool ok = false;      // at least one path can be followed
+  std::string failure;  // why not
   std::vector<TrajectoryKnot> knots;
+  std::vector<SkippedPath> skipped;
   double duration_s() const { return knots.empty() ? 0.0 : knots.back().t_s; }
 };
 
@@ -58,8 +72,10 @@ MoveKind segmentKind(MoveKind from, MoveKind to);
 // along axis_W, turned from R_WC_ref by the smallest rotation.
 Mat3 alignAxis(const Mat3& R_WC_ref, const Vec3& axis_C, const Vec3& axis_W);
 
-// Builds the trajectory for paths given in the world frame. The first point is solved from
-// `seed` (IkSolver::solve), every later one along the path.
+// Builds the trajectory for paths given in the world frame. Each path's first point is solved
+// nearest the arm's pose before it (the first from `seed`) and reached by a joint-space move;
+// every later point is followed along the path (IkSolver::solveStep). Paths the arm cannot
+// follow are left out (Trajectory::skipped).
 Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
                            const std::vector<ToolPath>& paths_W, const Eigen::VectorXd& seed,
                            const TrajectoryOptions& options);

@@ -229,7 +229,7 @@ CREATE TABLE run_failed_segment (
   last_point INTEGER NOT NULL,
   t_begin_s REAL NOT NULL,
   t_end_s REAL NOT NULL,
-  samples INTEGER NOT NULL CHECK (samples > 0),
+  samples INTEGER NOT NULL CHECK (samples >= 0),
   reason TEXT NOT NULL,
   worst_force_n REAL NOT NULL,
   PRIMARY KEY (run_id, seq)

@@ -31,6 +31,7 @@ RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const Trian
   rec.substep_s = dt;
   world.reset(traj.knots.front().q);
   const Iso3 X_FC = cell.tool.X_FT * cell.tool.X_TC;
+  const Iso3& X_WB = cell.robot.X_WB;
   const std::size_t steps = static_cast<std::size_t>(std::ceil(traj.duration_s() / dt));
   rec.samples.reserve(steps);
 
@@ -48,7 +49,6 @@ RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const Trian
 
     const std::size_t k = std::min(hint, traj.knots.size() - 1);
     const TrajectoryKnot& to = traj.knots[k];
-    const TrajectoryKnot& from = traj.knots[k - 1];
     RunSample x;
     x.t_s = t;
     x.path = to.path;
@@ -56,9 +56,7 @@ RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const Trian
     x.global_point = to.global_point;
     x.pass = to.pass;
     x.kind = to.kind;
-    const double span = to.t_s - from.t_s;
-    const double u = span > 0.0 ? std::clamp((t - from.t_s) / span, 0.0, 1.0) : 1.0;
-    x.p_WC_cmd = from.X_WC.translation() + u * (to.X_WC.translation() - from.X_WC.translation());
+    x.p_WC_cmd = (X_WB * forwardKinematics(robot.chain, q) * X_FC).translation();
     x.p_WC = (state.X_WF * X_FC).translation();
     x.joint_error_rad = (state.q - q).cwiseAbs().maxCoeff();
     x.compression_m = state.compression_m;
@@ -71,6 +69,19 @@ RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const Trian
   }
   rec.sim_time_s = static_cast<double>(steps) * dt;
   rec.validation = validateRun(rec.samples, options.band, c.stroke_m);
+  // A path the arm cannot follow is not validated either: the gate holds it back.
+  for (const SkippedPath& skip : traj.skipped) {
+    FailedSegment f;
+    f.path = skip.path;
+    f.pass = skip.pass;
+    f.first_point = f.last_point = skip.global_point;
+    f.samples = 0;
+    f.reason = "unreachable";
+    f.detail = skip.reason;
+    rec.validation.failed.push_back(f);
+    rec.validation.validated = false;
+  }
+  rec.skipped_paths = static_cast<int>(traj.skipped.size());
   rec.ok = true;
   rec.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

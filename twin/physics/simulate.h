@@ -25,7 +25,7 @@ struct SimulationOptions {
 };
 
 struct RunRecord {
-  bool ok = false;      // the trajectory was built and run (IK reached every point)
+  bool ok = false;      // the trajectory was built and run (the arm follows at least one path)
   std::string failure;  // why not
   double substep_s = 0.0;
   double press_depth_m = 0.0;
@@ -33,6 +33,7 @@ struct RunRecord {
   double wall_time_s = 0.0;  // trajectory, world and substeps, this process's wall clock
   double real_time_factor = 0.0;
   int knots = 0;
+  int skipped_paths = 0;  // paths the arm cannot follow (failed segments "unreachable")
   std::vector<RunSample> samples;
   RunValidation validation;
 };
