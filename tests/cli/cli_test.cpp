@@ -428,3 +428,18 @@ TEST(Cli, SimulateTheDefaultScenario) {
   EXPECT_TRUE(fs::exists(dir / "run" / "run.csv"));
   EXPECT_TRUE(fs::exists(dir / "run" / "run.json"));
 }
+
+TEST(Cli, RunHasThePhysicsStage) {
+  // props run simulates the planned paths: the stage in the summary, run.csv and run.json.
+  const fs::path dir = scratch("run_physics");
+  const Result r = props("run scenarios/default.yaml --out " + (dir / "run").string() + " --db " +
+                         (dir / "props.db").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream in(dir / "run" / "summary.json");
+  std::stringstream summary;
+  summary << in.rdbuf();
+  EXPECT_TRUE(has(summary.str(), "\"name\": \"physics\"")) << summary.str();
+  EXPECT_TRUE(has(summary.str(), "\"spring_model_rms_err_n\"")) << summary.str();
+  EXPECT_TRUE(fs::exists(dir / "run" / "run.csv"));
+  EXPECT_TRUE(fs::exists(dir / "run" / "run.json"));
+}

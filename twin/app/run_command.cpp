@@ -13,6 +13,7 @@
 #include "twin/app/csv.h"
 #include "twin/app/report.h"
 #include "twin/app/robot_options.h"
+#include "twin/app/simulate_stage.h"
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
 #include "twin/db/database.h"
@@ -137,6 +138,19 @@ void runRun(const RunArgs& args) {
       t.commit();
       stages.push_back({{"name", "toolpaths"}, {"status", "ok"}});
     }
+    // The physics stage (twin/physics): the paths in Bullet at 1 kHz, the contact force
+    // validated pass by pass; a run that fails validation is stored and marked not exportable.
+    const RunRecord physics = simulateScenario(s, robot, die.mesh, paths, 1000.0);
+    nlohmann::json physics_metrics = runMetricsJson(physics);
+    {
+      Database::Transaction t(db);
+      physics_metrics["run_id"] =
+          db.storeRun(task, physics.substep_s, physics.sim_time_s, physics.wall_time_s,
+                      physics.samples, physics.validation, physics_metrics.dump());
+      t.commit();
+      stages.push_back(
+          {{"name", "physics"}, {"status", physics.validation.validated ? "ok" : "not validated"}});
+    }
 
     nlohmann::json summary;
     summary["props_version"] = PROPS_VERSION;
@@ -163,6 +177,9 @@ void runRun(const RunArgs& args) {
                             {"path_length_m", path_stats.length_m},
                             {"air_move_length_m", path_stats.air_length_m},
                             {"coverage_min_face", min_cov}};
+    physics_metrics.erase("passes");  // in run.json
+    summary["physics"] = physics_metrics;
+    summary["physics"]["files"] = {"run.csv", "run.json"};
     summary["utc"] = utcStamp();
     summary["elapsed_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -177,6 +194,7 @@ void runRun(const RunArgs& args) {
     if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
     try {
       writeFileAtomically((staging / "toolpath.csv").string(), toolPathCsv(paths));
+      writeRunFiles(staging.string(), physics, runMetricsJson(physics));
       writeFileAtomically((staging / "summary.json").string(), summary.dump(2) + "\n");
     } catch (...) {
       fs::remove_all(staging, ec);

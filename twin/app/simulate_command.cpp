@@ -29,16 +29,8 @@ void runSimulate(const SimulateArgs& args) {
   const Scenario s = loadScenario(args.scenario);
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s));
   if (s.cell.die.cad_file.empty()) throw InputError(args.scenario + ": the scenario has no die");
-  CadImportOptions cad;
-  cad.unit_if_unstated = s.cell.die.unit;
-  const DieModel die = importDie(s.cell.die.cad_file, cad);
-  ToolPathOptions tp;
-  tp.pattern = s.process.pattern;
-  tp.step_over_m = s.process.step_over_m;
-  tp.approach_height_m = s.process.approach_height_m;
-  tp.feed_m_per_s = s.process.feed_rate_m_per_s;
-  tp.tip_radius_m = s.cell.tool.tip_radius_m;
-  const std::vector<ToolPath> paths_D = planToolPaths(die, tp);
+  const DieModel die = importScenarioDie(s);
+  const std::vector<ToolPath> paths_D = planToolPaths(die, toolPathOptions(s));
 
   SimulateStageOptions o;
   o.substep_hz = args.substep_hz;

@@ -110,33 +110,39 @@ nlohmann::json runMetricsJson(const RunRecord& rec) {
           {"passes", passes}};
 }
 
+RunRecord simulateScenario(const Scenario& s, const RobotModel& robot,
+                           const TriangleMesh& die_mesh_D, const std::vector<ToolPath>& paths_W,
+                           double substep_hz) {
+  TriangleMesh die_W = die_mesh_D;
+  for (Vec3& v : die_W.vertices) v = s.cell.die.X_WD * v;
+  SimulationOptions sim;
+  sim.physics.substep_hz = substep_hz;
+  sim.band = {s.process.force_target_n, s.process.force_tolerance_n};
+  sim.trajectory.default_feed_m_per_s = s.process.feed_rate_m_per_s;
+  RunRecord rec = simulateRun(robot, s.cell, die_W, paths_W, sim);
+  if (!rec.ok) throw InputError(s.file + ": " + rec.failure);
+  return rec;
+}
+
+void writeRunFiles(const std::string& folder, const RunRecord& record,
+                   const nlohmann::json& metrics) {
+  writeFileAtomically((fs::path(folder) / "run.csv").string(), samplesCsv(record.samples));
+  writeFileAtomically((fs::path(folder) / "run.json").string(), metrics.dump(2) + "\n");
+}
+
 SimulateStageResult runSimulateStage(const Scenario& s, const RobotModel& robot,
                                      const TriangleMesh& die_mesh_D,
                                      const std::vector<ToolPath>& paths_D,
                                      const SimulateStageOptions& options) {
-  // The die and its paths in the world.
-  const Iso3& X_WD = s.cell.die.X_WD;
-  TriangleMesh die_W = die_mesh_D;
-  for (Vec3& v : die_W.vertices) v = X_WD * v;
   std::vector<ToolPath> paths_W = paths_D;
-  for (ToolPath& path : paths_W) {
-    for (ToolPathPoint& p : path.points) {
-      p.p_W = X_WD * p.p_W;
-      p.axis_W = X_WD.linear() * p.axis_W;
-    }
-  }
+  transformToolPaths(paths_W, s.cell.die.X_WD);
   const fs::path dir = runFolder(s, options.out);
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_empty(dir, ec))
     throw InputError(dir.string() + ": the run folder exists and is not empty");
 
-  SimulationOptions sim;
-  sim.physics.substep_hz = options.substep_hz;
-  sim.band = {s.process.force_target_n, s.process.force_tolerance_n};
-  sim.trajectory.default_feed_m_per_s = s.process.feed_rate_m_per_s;
   SimulateStageResult r;
-  r.record = simulateRun(robot, s.cell, die_W, paths_W, sim);
-  if (!r.record.ok) throw InputError(s.file + ": " + r.record.failure);
+  r.record = simulateScenario(s, robot, die_mesh_D, paths_W, options.substep_hz);
   r.metrics = runMetricsJson(r.record);
   r.validated = r.record.validation.validated;
 
@@ -149,8 +155,7 @@ SimulateStageResult runSimulateStage(const Scenario& s, const RobotModel& robot,
   fs::create_directories(staging, ec);
   if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
   try {
-    writeFileAtomically((staging / "run.csv").string(), samplesCsv(r.record.samples));
-    writeFileAtomically((staging / "run.json").string(), r.metrics.dump(2) + "\n");
+    writeRunFiles(staging.string(), r.record, r.metrics);
   } catch (...) {
     fs::remove_all(staging, ec);
     throw;

@@ -38,6 +38,16 @@ SimulateStageResult runSimulateStage(const Scenario& s, const RobotModel& robot,
                                      const std::vector<ToolPath>& paths_D,
                                      const SimulateStageOptions& options);
 
+// The run alone: the die mesh (die frame) placed by the scenario's die pose, the paths already in
+// the world frame, at `substep_hz`. Throws InputError when the arm can follow none of the paths.
+RunRecord simulateScenario(const Scenario& s, const RobotModel& robot,
+                           const TriangleMesh& die_mesh_D, const std::vector<ToolPath>& paths_W,
+                           double substep_hz);
+
+// run.csv (every sample) and run.json (the metrics) into `folder`.
+void writeRunFiles(const std::string& folder, const RunRecord& record,
+                   const nlohmann::json& metrics);
+
 // The run's metrics as one JSON object (the keys of `props simulate --json`).
 nlohmann::json runMetricsJson(const RunRecord& record);
 
