@@ -10,6 +10,8 @@ add_library(props_core
   workcell.cpp
   virtual_robot.cpp
   ik.cpp
+  trajectory.cpp
+  force_run.cpp
   tool_path.cpp
   point_grid.cpp
   die.cpp
