@@ -1,5 +1,7 @@
 #include "twin/png/chart.h"
 
+#include "twin/png/bitmap_font.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -9,88 +11,7 @@
 namespace props {
 namespace {
 
-// A classic 5x7 font: seven rows of five bits, most significant bit on the left.
-const std::map<char, std::array<std::uint8_t, 7>>& font() {
-  static const std::map<char, std::array<std::uint8_t, 7>> f = {
-      {'0', {0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E}},
-      {'1', {0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E}},
-      {'2', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F}},
-      {'3', {0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E}},
-      {'4', {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}},
-      {'5', {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E}},
-      {'6', {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}},
-      {'7', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08}},
-      {'8', {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}},
-      {'9', {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C}},
-      {'.', {0, 0, 0, 0, 0, 0x0C, 0x0C}},
-      {'-', {0, 0, 0, 0x1F, 0, 0, 0}},
-      {'+', {0, 0x04, 0x04, 0x1F, 0x04, 0x04, 0}},
-      {'(', {0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02}},
-      {')', {0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08}},
-      {'/', {0, 0x01, 0x02, 0x04, 0x08, 0x10, 0}},
-      {':', {0, 0x0C, 0x0C, 0, 0x0C, 0x0C, 0}},
-      {'=', {0, 0, 0x1F, 0, 0x1F, 0, 0}},
-      {'%', {0x18, 0x19, 0x02, 0x04, 0x08, 0x13, 0x03}},
-      {',', {0, 0, 0, 0, 0x0C, 0x04, 0x08}},
-      {'A', {0x0E, 0x11, 0x11, 0x11, 0x1F, 0x11, 0x11}},
-      {'B', {0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E}},
-      {'C', {0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E}},
-      {'D', {0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C}},
-      {'E', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F}},
-      {'F', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10}},
-      {'G', {0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F}},
-      {'H', {0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}},
-      {'I', {0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E}},
-      {'J', {0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C}},
-      {'K', {0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11}},
-      {'L', {0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F}},
-      {'M', {0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11}},
-      {'N', {0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11}},
-      {'O', {0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}},
-      {'P', {0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10}},
-      {'Q', {0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D}},
-      {'R', {0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11}},
-      {'S', {0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E}},
-      {'T', {0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}},
-      {'U', {0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}},
-      {'V', {0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04}},
-      {'W', {0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A}},
-      {'X', {0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11}},
-      {'Y', {0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04}},
-      {'Z', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F}},
-  };
-  return f;
-}
-
-using Color = std::array<std::uint8_t, 3>;
-
-void text(RgbImage& img, int x, int y, const std::string& s, int scale, Color c,
-          bool vertical = false) {
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char ch = static_cast<char>(std::toupper(static_cast<unsigned char>(s[i])));
-    const auto it = font().find(ch);
-    if (it == font().end()) continue;  // space and unknown characters leave a gap
-    for (int row = 0; row < 7; ++row) {
-      for (int col = 0; col < 5; ++col) {
-        if (!(it->second[row] & (0x10 >> col))) continue;
-        for (int dy = 0; dy < scale; ++dy) {
-          for (int dx = 0; dx < scale; ++dx) {
-            const int u = static_cast<int>(i) * 6 * scale + col * scale + dx, v = row * scale + dy;
-            if (vertical) {
-              img.set(x + v, y - u, c[0], c[1], c[2]);
-            } else {
-              img.set(x + u, y + v, c[0], c[1], c[2]);
-            }
-          }
-        }
-      }
-    }
-  }
-}
-
-int textWidth(const std::string& s, int scale) {
-  return static_cast<int>(s.size()) * 6 * scale;
-}
+using Color = Rgb8;
 
 void line(RgbImage& img, double x0, double y0, double x1, double y1, Color c, int thick) {
   const int n = static_cast<int>(std::max(std::abs(x1 - x0), std::abs(y1 - y0))) + 1;
@@ -154,7 +75,7 @@ RgbImage lineChart(const ChartSpec& spec, const std::vector<ChartSeries>& series
     const double X = left + static_cast<double>(pw) * i / x_steps;
     line(img, X, top, X, top + ph, grid, 1);
     const std::string label = tickLabel(v, spec.log_x);
-    text(img, static_cast<int>(X) - textWidth(label, 2) / 2, top + ph + 10, label, 2, black);
+    drawText(img, static_cast<int>(X) - textWidth(label, 2) / 2, top + ph + 10, label, 2, black);
   }
   const int y_steps = spec.log_y ? static_cast<int>(std::lround(y_hi - y_lo)) : 10;
   for (int i = 0; i <= y_steps; ++i) {
@@ -162,7 +83,7 @@ RgbImage lineChart(const ChartSpec& spec, const std::vector<ChartSeries>& series
     const double Y = top + ph - static_cast<double>(ph) * i / y_steps;
     line(img, left, Y, left + pw, Y, grid, 1);
     const std::string label = tickLabel(v, spec.log_y);
-    text(img, left - 10 - textWidth(label, 2), static_cast<int>(Y) - 7, label, 2, black);
+    drawText(img, left - 10 - textWidth(label, 2), static_cast<int>(Y) - 7, label, 2, black);
   }
   line(img, left, top, left, top + ph, black, 2);
   line(img, left, top + ph, left + pw, top + ph, black, 2);
@@ -188,15 +109,16 @@ RgbImage lineChart(const ChartSpec& spec, const std::vector<ChartSeries>& series
     }
   }
 
-  text(img, (spec.width - textWidth(spec.title, 3)) / 2, 15, spec.title, 3, black);
-  text(img, left + (pw - textWidth(spec.x_label, 2)) / 2, spec.height - 35, spec.x_label, 2, black);
-  text(img, 15, top + (ph + textWidth(spec.y_label, 2)) / 2, spec.y_label, 2, black, true);
+  drawText(img, (spec.width - textWidth(spec.title, 3)) / 2, 15, spec.title, 3, black);
+  drawText(img, left + (pw - textWidth(spec.x_label, 2)) / 2, spec.height - 35, spec.x_label, 2,
+           black);
+  drawText(img, 15, top + (ph + textWidth(spec.y_label, 2)) / 2, spec.y_label, 2, black, true);
   // Legend, top right inside the plot.
   int ly = top + 12;
   for (const auto& s : series) {
     const int lx = left + pw - 20 - textWidth(s.name, 2) - 40;
     line(img, lx, ly + 7, lx + 30, ly + 7, s.color, 3);
-    text(img, lx + 40, ly, s.name, 2, black);
+    drawText(img, lx + 40, ly, s.name, 2, black);
     ly += 24;
   }
   return img;
