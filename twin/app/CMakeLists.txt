@@ -13,9 +13,18 @@ add_library(props_app STATIC
   ik_bench_command.cpp
   ik_convergence_command.cpp
   db_command.cpp
+  render_support.cpp
+  render_command.cpp
+  video_command.cpp
 )
-target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png CLI11::CLI11
+target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png props::render CLI11::CLI11
                                        nlohmann_json::nlohmann_json PRIVATE props_warnings)
+
+# The die's CAD import, when the twin/cad adapter is built: images then show the die and its paths.
+if(TARGET props::cad)
+  target_link_libraries(props_app PUBLIC props::cad)
+  target_compile_definitions(props_app PRIVATE PROPS_HAVE_CAD)
+endif()
 
 if(PROPS_HAVE_KDL)
   target_link_libraries(props_app PUBLIC props::kdl_reference)

@@ -18,6 +18,8 @@ void buildApp(CLI::App& app) {
   addIkBenchCommand(app);
   addIkConvergenceCommand(app);
   addDbCommand(app);
+  addRenderCommand(app);
+  addVideoCommand(app);
 }
 
 int runMain(int argc, char** argv) {

@@ -13,6 +13,8 @@ void addIkCommand(CLI::App& app);
 void addIkBenchCommand(CLI::App& app);
 void addIkConvergenceCommand(CLI::App& app);
 void addDbCommand(CLI::App& app);
+void addRenderCommand(CLI::App& app);
+void addVideoCommand(CLI::App& app);
 
 // Builds the whole `props` program: its flags and every subcommand.
 void buildApp(CLI::App& app);

@@ -7,6 +7,9 @@ add_library(props_render
   camera.cpp
   path_colors.cpp
   cell_scene.cpp
+  path_motion.cpp
+  caption.cpp
+  video_writer.cpp
   egl_context.cpp
   gl_renderer.cpp
 )

@@ -1,0 +1,250 @@
+#include "twin/app/render_support.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "twin/app/robot_options.h"
+#include "twin/core/error.h"
+#include "twin/render/caption.h"
+#include "twin/render/video_writer.h"
+#include "twin/scenario/scenario_loader.h"
+#ifdef PROPS_HAVE_CAD
+#include "twin/cad/die_model.h"
+#endif
+
+namespace props {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// The view's label in a corner of a grid tile.
+void label(RgbImage& img, int x, int y, int w, const std::string& text) {
+  const int scale = std::max(1, img.height / 480);
+  drawText(img, x + w - textWidth(text, scale) - 6 * scale, y + 6 * scale, text, scale,
+           Rgb8{60, 60, 60});
+}
+
+// Draws one view (or the 2x2 grid) into the renderer's frame.
+void drawView(GlRenderer& r, CellScene& cell, const std::string& view,
+              const Eigen::AlignedBox3d& box) {
+  const Scene& scene = cell.scene();
+  r.clear(scene.background);
+  if (view != "grid") {
+    r.draw(scene, presetCamera(view, box, static_cast<double>(r.width()) / r.height()));
+    return;
+  }
+  const int w = r.width() / 2, h = r.height() / 2;
+  const auto& views = presetViews();
+  for (int i = 0; i < 4; ++i) {
+    const int x = (i % 2) * w, y = (i / 2) * h;
+    r.draw(scene, presetCamera(views[i], box, static_cast<double>(w) / h), x, y, w, h);
+  }
+}
+
+void annotate(RgbImage& img, const std::string& view, const PathColoring& coloring, bool has_path) {
+  if (view == "grid") {
+    const int w = img.width / 2, h = img.height / 2;
+    for (int i = 0; i < 4; ++i) label(img, (i % 2) * w, (i / 2) * h, w, presetViews()[i]);
+    for (int x = 0; x < img.width; ++x) img.set(x, h, 120, 120, 120);
+    for (int y = 0; y < img.height; ++y) img.set(w, y, 120, 120, 120);
+  } else {
+    label(img, 0, 0, img.width, view);
+  }
+  if (has_path) drawPathLegend(img, coloring);
+}
+
+bool hasPath(const CellScene& cell) {
+  for (const ScenePolyline& l : cell.scene().lines) {
+    if (l.name == "path" && l.points_W.size() >= 2) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+CellForRender loadCellForRender(const std::string& scenario_file) {
+  CellForRender c;
+  c.scenario = loadScenario(scenario_file);
+  c.robot = loadUrdfRobot(c.scenario.cell.robot.urdf_file, scenarioRobotOptions(c.scenario));
+  const DieEntry& die = c.scenario.cell.die;
+  if (die.cad_file.empty()) {
+    c.die_note = "the scenario has no die";
+    return c;
+  }
+#ifdef PROPS_HAVE_CAD
+  CadImportOptions import;
+  import.unit_if_unstated = die.unit;
+  const DieModel model = importDie(die.cad_file, import);
+  c.die_mesh_D = model.mesh;
+  ToolPathOptions t;
+  t.pattern = c.scenario.process.pattern;
+  t.step_over_m = c.scenario.process.step_over_m;
+  t.approach_height_m = c.scenario.process.approach_height_m;
+  t.feed_m_per_s = c.scenario.process.feed_rate_m_per_s;
+  t.tip_radius_m = c.scenario.cell.tool.tip_radius_m;
+  c.paths_D = planToolPaths(model, t);
+#else
+  std::string ext = fs::path(die.cad_file).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  if (ext == ".stl") {
+    TriangleMesh mesh = readStl(die.cad_file);
+    for (Vec3& v : mesh.vertices) v *= metresPer(die.unit);
+    c.die_mesh_D = std::move(mesh);
+    c.die_note = "the die's tool paths need the CAD adapter (twin/cad), not in this build";
+  } else {
+    c.die_note = "the die (" + die.cad_file +
+                 ") is not drawn: its CAD import (twin/cad) is not in this build";
+  }
+#endif
+  return c;
+}
+
+void parseSize(const std::string& text, const std::string& flag, bool even, int& width,
+               int& height) {
+  std::istringstream in(text);
+  char x = 0;
+  int w = 0, h = 0;
+  if (!(in >> w >> x >> h) || x != 'x' || !in.eof() || w < 16 || h < 16 || w > 8192 || h > 8192) {
+    throw InputError(flag + " '" + text + "': expected WIDTHxHEIGHT, 16 to 8192 pixels each");
+  }
+  if (even && (w % 2 || h % 2)) {
+    throw InputError(flag + " '" + text + "': expected even sizes (H.264 video)");
+  }
+  width = w;
+  height = h;
+}
+
+std::vector<std::string> parseList(const std::string& text, const std::string& flag,
+                                   const std::vector<std::string>& allowed) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (std::find(allowed.begin(), allowed.end(), item) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(flag + ": unknown item '" + item + "' (expected " + list + ")");
+    }
+    if (std::find(items.begin(), items.end(), item) == items.end()) items.push_back(item);
+  }
+  if (items.empty()) throw InputError(flag + ": expected at least one item");
+  return items;
+}
+
+PathColoring pathColoring(const Scenario& s, ColorBy by) {
+  PathColoring c;
+  c.by = by;
+  const double band = std::max(s.process.force_tolerance_n, 1e-3);
+  c.force_min_n = std::max(0.0, s.process.force_target_n - 2.0 * band);
+  c.force_max_n = s.process.force_target_n + 2.0 * band;
+  return c;
+}
+
+std::unique_ptr<GlRenderer> makeRenderer(int width, int height) {
+  RendererOptions o;
+  o.width = width;
+  o.height = height;
+  try {
+    return std::make_unique<GlRenderer>(o);
+  } catch (const RenderError& e) {
+    throw InputError(std::string("this machine cannot render: ") + e.what());
+  }
+}
+
+RenderedViews renderViews(GlRenderer& renderer, CellScene& cell,
+                          const std::vector<std::string>& views, const PathColoring& coloring) {
+  RenderedViews out;
+  const Eigen::AlignedBox3d box = cell.bounds();
+  const bool path = hasPath(cell);
+  // A warm-up frame: the driver compiles its shaders on the first draw.
+  RgbImage image;
+  drawView(renderer, cell, views.front(), box);
+  renderer.read(image);
+  double total_ms = 0.0;
+  for (const std::string& view : views) {
+    const auto t0 = Clock::now();
+    drawView(renderer, cell, view, box);
+    renderer.read(image);
+    total_ms += msSince(t0);
+    annotate(image, view, coloring, path);
+    out.views.push_back(view);
+    out.images.push_back(image);
+  }
+  out.ms_per_frame = total_ms / static_cast<double>(views.size());
+  return out;
+}
+
+std::vector<std::string> writeViews(const RenderedViews& rendered, const fs::path& dir) {
+  std::vector<std::string> files;
+  for (std::size_t i = 0; i < rendered.views.size(); ++i) {
+    const fs::path file = dir / (rendered.views[i] + ".png");
+    writePng(file.string(), rendered.images[i]);
+    files.push_back(file.string());
+  }
+  return files;
+}
+
+Motion scenarioMotion(const CellForRender& c, double fps) {
+  if (c.paths_D.empty()) {
+    throw InputError(c.scenario.file + ": no tool path to follow (" +
+                     (c.die_note.empty() ? std::string("the die has none") : c.die_note) + ")");
+  }
+  IkSolver ik(c.robot.chain);
+  MotionOptions o;
+  o.fps = fps;
+  o.default_feed_m_per_s = c.scenario.process.feed_rate_m_per_s;
+  return followToolPaths(ik, c.scenario.cell, c.paths_D, c.scenario.cell.die.X_WD,
+                         midRange(c.robot.chain), {}, o);
+}
+
+VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motion,
+                      const std::string& view, const PathColoring& coloring, double fps,
+                      const std::string& path) {
+  const auto started = Clock::now();
+  VideoStats stats;
+  if (motion.frames.empty()) throw InputError(path + ": no frames to write");
+  // One framing for the whole video: the cell over every frame of the motion.
+  Eigen::AlignedBox3d box;
+  for (std::size_t f = 0; f < motion.frames.size();
+       f += std::max<std::size_t>(1, motion.frames.size() / 200)) {
+    cell.setJoints(motion.frames[f].q);
+    box.extend(cell.bounds());
+  }
+  const bool has_path = hasPath(cell);
+  VideoWriter video(path, renderer.width(), renderer.height(), fps);
+  RgbImage image;
+  double render_ms = 0.0;
+  for (const MotionFrame& f : motion.frames) {
+    cell.setJoints(f.q);
+    const auto t0 = Clock::now();
+    drawView(renderer, cell, view, box);
+    renderer.read(image);
+    render_ms += msSince(t0);
+    annotate(image, view, coloring, has_path);
+    Caption caption;
+    caption.t_s = f.t_s;
+    caption.point_index = motion.point_count > 0 ? f.point_index : -1;
+    caption.point_count = motion.point_count;
+    caption.force_n = f.force_n;
+    if (!f.ik_ok) caption.note = "IK failed: joints held";
+    drawCaption(image, caption);
+    video.write(image);
+  }
+  video.finish();
+  stats.frames = static_cast<int>(motion.frames.size());
+  stats.ik_failures = motion.ik_failures;
+  stats.duration_s = stats.frames / fps;
+  stats.ms_per_frame = render_ms / stats.frames;
+  stats.wall_s = msSince(started) / 1000.0;
+  return stats;
+}
+
+}  // namespace props

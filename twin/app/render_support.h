@@ -1,0 +1,77 @@
+#pragma once
+// What `props render`, `props video` and `props run` share: the cell of a scenario made ready to
+// draw (the robot, the die mesh and its tool paths when the die can be imported), the views
+// rendered and timed, and the robot's motion along the path made into a video.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "twin/core/robot.h"
+#include "twin/core/scenario.h"
+#include "twin/render/cell_scene.h"
+#include "twin/render/gl_renderer.h"
+#include "twin/render/path_motion.h"
+
+namespace props {
+
+// A scenario's cell for drawing. The die and its paths are there when the die's file can be
+// imported in this build (CAD formats through twin/cad; STL meshes always); `die_note` says why
+// not otherwise.
+struct CellForRender {
+  Scenario scenario;
+  RobotModel robot;
+  std::optional<TriangleMesh> die_mesh_D;
+  std::vector<ToolPath> paths_D;  // in the die frame, placed by scenario.cell.die.X_WD
+  std::string die_note;
+};
+CellForRender loadCellForRender(const std::string& scenario_file);
+
+// "1280x720" into width and height; throws InputError naming the flag for anything else or for
+// odd sizes when `even` (video).
+void parseSize(const std::string& text, const std::string& flag, bool even, int& width,
+               int& height);
+
+// A comma-separated list; each item must be one of `allowed` (InputError naming the flag).
+std::vector<std::string> parseList(const std::string& text, const std::string& flag,
+                                   const std::vector<std::string>& allowed);
+
+// The colouring of the cell's paths: the colour bar spans the scenario's force band, with room.
+PathColoring pathColoring(const Scenario& s, ColorBy by);
+
+// A renderer, or InputError with the reason when this machine cannot render.
+std::unique_ptr<GlRenderer> makeRenderer(int width, int height);
+
+struct RenderedViews {
+  std::vector<std::string> views;
+  std::vector<RgbImage> images;
+  double ms_per_frame = 0.0;  // mean render + read-back time of one frame (after a warm-up)
+};
+
+// Renders each view (iso, top, front, side, or grid: the four in a 2x2 composite), framed on
+// the cell, with the path legend.
+RenderedViews renderViews(GlRenderer& renderer, CellScene& cell,
+                          const std::vector<std::string>& views, const PathColoring& coloring);
+
+// Writes DIR/<view>.png for each image, after every image is made. Returns the paths.
+std::vector<std::string> writeViews(const RenderedViews& rendered,
+                                    const std::filesystem::path& dir);
+
+struct VideoStats {
+  int frames = 0;
+  int ik_failures = 0;
+  double duration_s = 0.0;    // of the video
+  double wall_s = 0.0;        // to make it
+  double ms_per_frame = 0.0;  // render + read-back
+};
+
+// Renders the frames (joint vectors, times and caption data) into an MP4 seen from `view`.
+VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motion,
+                      const std::string& view, const PathColoring& coloring, double fps,
+                      const std::string& path);
+
+// The motion of the scenario's robot along its paths (IK at each frame).
+Motion scenarioMotion(const CellForRender& cell, double fps);
+
+}  // namespace props
