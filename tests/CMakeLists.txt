@@ -47,3 +47,15 @@ gtest_discover_tests(props_cli_tests DISCOVERY_TIMEOUT 60)
 add_executable(props_db_bench bench/db_bench.cpp)
 target_link_libraries(props_db_bench PRIVATE props::db props_warnings)
 set_target_properties(props_db_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(props_render_bench bench/render_bench.cpp)
+target_link_libraries(props_render_bench PRIVATE props::render props::scenario props::urdf props_warnings)
+target_compile_definitions(props_render_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
+set_target_properties(props_render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Rendering tests need an EGL display (surfaceless Mesa works without a GPU or a window).
+add_executable(props_render_tests unit/render_test.cpp)
+target_link_libraries(props_render_tests PRIVATE props::render props::scenario props::urdf
+                                                 GTest::gtest_main props_warnings)
+target_compile_definitions(props_render_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+gtest_discover_tests(props_render_tests DISCOVERY_TIMEOUT 60)

@@ -10,6 +10,7 @@ add_library(props_render
   path_motion.cpp
   caption.cpp
   video_writer.cpp
+  image_check.cpp
   egl_context.cpp
   gl_renderer.cpp
 )

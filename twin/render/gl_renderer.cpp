@@ -356,6 +356,10 @@ void GlRenderer::draw(const Scene& scene, const Camera& camera, int x, int y, in
   glEnable(GL_DEPTH_TEST);
 }
 
+void GlRenderer::finish() {
+  glFinish();
+}
+
 void GlRenderer::read(RgbImage& image) {
   Impl& m = *impl_;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
@@ -363,17 +367,24 @@ void GlRenderer::read(RgbImage& image) {
   glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT,
                     GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolve_fbo);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  const std::size_t row = 3u * static_cast<std::size_t>(m.width);
-  m.rows.resize(row * m.height);
-  glReadPixels(0, 0, m.width, m.height, GL_RGB, GL_UNSIGNED_BYTE, m.rows.data());
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  // RGBA is the framebuffer's own layout: the driver copies it without converting.
+  const std::size_t w = static_cast<std::size_t>(m.width);
+  m.rows.resize(4 * w * m.height);
+  glReadPixels(0, 0, m.width, m.height, GL_RGBA, GL_UNSIGNED_BYTE, m.rows.data());
   if (glGetError() != GL_NO_ERROR) throw RenderError("OpenGL: reading the frame back failed");
   image.width = m.width;
   image.height = m.height;
-  image.rgb.resize(row * m.height);
+  image.rgb.resize(3 * w * m.height);
   // OpenGL's first row is the bottom one.
   for (int yy = 0; yy < m.height; ++yy) {
-    std::memcpy(&image.rgb[row * yy], &m.rows[row * (m.height - 1 - yy)], row);
+    const std::uint8_t* src = &m.rows[4 * w * (m.height - 1 - yy)];
+    std::uint8_t* dst = &image.rgb[3 * w * yy];
+    for (std::size_t x = 0; x < w; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
   }
 }
 

@@ -52,6 +52,8 @@ class GlRenderer {
   // Draws the scene into the viewport (x, y from the top-left corner, w by h pixels); w <= 0 is
   // the whole frame. The camera's aspect is the viewport's.
   void draw(const Scene& scene, const Camera& camera, int x = 0, int y = 0, int w = 0, int h = 0);
+  // Waits until the drawing is done (for timing the parts of a frame).
+  void finish();
   // Resolves the multisampled frame and reads it back, top row first. Waits for the GPU.
   void read(RgbImage& image);
 

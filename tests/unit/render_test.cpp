@@ -1,0 +1,234 @@
+// Rendering (twin/render): triangulated parts, camera framing, path colours, the motion along a
+// path, and offscreen images through EGL: a known box scene matches its stored image, a blank or
+// black image fails that check, and the same scene renders bit-identically.
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "twin/core/primitives.h"
+#include "twin/png/png_reader.h"
+#include "twin/render/caption.h"
+#include "twin/render/cell_scene.h"
+#include "twin/render/gl_renderer.h"
+#include "twin/render/image_check.h"
+#include "twin/render/path_motion.h"
+#include "twin/scenario/scenario_loader.h"
+#include "twin/urdf/urdf_loader.h"
+
+namespace props {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = PROPS_SOURCE_DIR;
+const std::string kReference = std::string(PROPS_TEST_DATA) + "/render/box_scene.png";
+
+double area(const MeshData& m) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < m.positions_M.size(); i += 3) {
+    const Eigen::Vector3f e1 = m.positions_M[i + 1] - m.positions_M[i];
+    const Eigen::Vector3f e2 = m.positions_M[i + 2] - m.positions_M[i];
+    a += 0.5 * e1.cross(e2).norm();
+  }
+  return a;
+}
+
+TEST(Triangulate, BoxHasTwelveOutwardTrianglesAndItsArea) {
+  const MeshData m = triangulate(makeBox(Vec3(1.0, 2.0, 3.0)));
+  ASSERT_EQ(m.triangleCount(), 12u);
+  EXPECT_NEAR(area(m), 2.0 * (1 * 2 + 2 * 3 + 1 * 3), 1e-5);
+  for (std::size_t i = 0; i < m.positions_M.size(); i += 3) {
+    const Eigen::Vector3f c = (m.positions_M[i] + m.positions_M[i + 1] + m.positions_M[i + 2]) / 3;
+    const Eigen::Vector3f n =
+        (m.positions_M[i + 1] - m.positions_M[i]).cross(m.positions_M[i + 2] - m.positions_M[i]);
+    EXPECT_GT(n.dot(c), 0.0f) << "triangle " << i / 3 << " winds inward";
+    EXPECT_GT(n.normalized().dot(m.normals_M[i]), 0.999f);
+  }
+}
+
+TEST(Triangulate, PyramidAndCylinderKeepTheirSurfaceArea) {
+  // A frustum 2 x 2 below, 1 x 1 on top, 1 high: slant height sqrt(1 + 0.25).
+  const MeshData f = triangulate(makePyramid(2.0, 2.0, 1.0, 1.0, 1.0));
+  EXPECT_NEAR(area(f), 4.0 + 1.0 + 4.0 * 1.5 * std::sqrt(1.25), 1e-5);
+  const ConvexPolyhedron c = makeCylinder(0.5, 1.0, 1e-3);
+  EXPECT_GT(triangulate(c).triangleCount(), 30u);
+}
+
+TEST(Camera, PresetsFitTheBoxInsideTheImage) {
+  const Eigen::AlignedBox3d box(Vec3(-1.0, -0.5, 0.0), Vec3(2.0, 1.5, 1.2));
+  for (const std::string& view : presetViews()) {
+    const Camera cam = presetCamera(view, box, 16.0 / 9.0);
+    const Eigen::Matrix4f vp = cam.projection(16.0 / 9.0) * cam.view();
+    double reach = 0.0;
+    for (int i = 0; i < 8; ++i) {
+      const Vec3 c = box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
+      const Eigen::Vector4f p = vp * c.homogeneous().cast<float>();
+      const Eigen::Vector3f ndc = p.head<3>() / p.w();
+      EXPECT_LE(std::abs(ndc.x()), 1.0f) << view;
+      EXPECT_LE(std::abs(ndc.y()), 1.0f) << view;
+      EXPECT_LE(std::abs(ndc.z()), 1.0f) << view << ": corner clipped in depth";
+      reach = std::max({reach, std::abs(double(ndc.x())), std::abs(double(ndc.y()))});
+    }
+    EXPECT_GT(reach, 0.85) << view << ": the box should fill the image";
+  }
+  EXPECT_THROW(presetCamera("below", box, 1.0), std::invalid_argument);
+}
+
+TEST(PathColors, KindForceAndCollisionColours) {
+  ToolPath path;
+  for (MoveKind k : {MoveKind::kApproach, MoveKind::kPolish, MoveKind::kLink, MoveKind::kRetract}) {
+    ToolPathPoint p;
+    p.kind = k;
+    path.points.push_back(p);
+  }
+  PathColoring c;
+  const std::vector<Rgb8> kinds = pathPointColors({path}, c);
+  ASSERT_EQ(kinds.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    for (int j = i + 1; j < 4; ++j) EXPECT_NE(kinds[i], kinds[j]);
+  }
+  c.by = ColorBy::kForce;
+  c.force_n = {0.0, 20.0, 40.0, std::nan("")};
+  const std::vector<Rgb8> force = pathPointColors({path}, c);
+  EXPECT_GT(force[0][2], force[0][0]);  // low force: blue
+  EXPECT_GT(force[2][0], force[2][2]);  // high force: red
+  EXPECT_EQ(force[3], (Rgb8{150, 150, 150}));
+  c.by = ColorBy::kCollision;
+  c.collision = {0, 1};
+  try {
+    pathPointColors({path}, c);
+    FAIL() << "two marks for four points were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "expected 4 collision marks, got 2");
+  }
+  EXPECT_EQ(colorByFromString("force"), ColorBy::kForce);
+  EXPECT_THROW(colorByFromString("speed"), std::invalid_argument);
+}
+
+TEST(Caption, SaysTimePointAndForce) {
+  Caption c;
+  c.t_s = 12.345;
+  c.point_index = 122;
+  c.point_count = 4567;
+  c.force_n = 19.84;
+  EXPECT_EQ(captionText(c), "t 12.35 s   point 123/4567   force 19.8 N");
+  c.force_n = std::nan("");
+  c.note = "IK failed";
+  EXPECT_EQ(captionText(c), "t 12.35 s   point 123/4567   force -   IK failed");
+}
+
+// The default cell's robot follows a straight 10 cm polish line in front of it: every frame's
+// tool centre lies on the line, at the place its feed rate says.
+TEST(PathMotion, FollowsAStraightLineAtItsFeed) {
+  const Scenario s = loadScenario(kSource + "/scenarios/default.yaml");
+  const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file);
+  Eigen::VectorXd q0 = midRange(robot.chain);
+  q0[1] += 0.3;
+  q0[2] -= 0.2;
+  q0[4] += 0.6;
+  const Iso3 X_WC0 =
+      s.cell.robot.X_WB * forwardKinematics(robot.chain, q0) * s.cell.tool.X_FT * s.cell.tool.X_TC;
+  ToolPath path;
+  const Vec3 step(0.0, 0.01, 0.0);
+  for (int i = 0; i <= 10; ++i) {
+    ToolPathPoint p;
+    p.p_W = X_WC0.translation() + i * step;
+    p.axis_W = X_WC0.linear().col(2);
+    p.feed_m_per_s = 0.05;
+    path.points.push_back(p);
+  }
+  IkSolver ik(robot.chain);
+  MotionOptions o;
+  o.fps = 30.0;
+  const Motion m = followToolPaths(ik, s.cell, {path}, Iso3::Identity(), q0, {}, o);
+  EXPECT_NEAR(m.duration_s, 2.0, 1e-12);
+  ASSERT_EQ(m.frames.size(), 61u);
+  EXPECT_EQ(m.ik_failures, 0);
+  for (const MotionFrame& f : m.frames) {
+    const Iso3 X_WC = s.cell.robot.X_WB * forwardKinematics(robot.chain, f.q) * s.cell.tool.X_FT *
+                      s.cell.tool.X_TC;
+    const Vec3 expected = X_WC0.translation() + Vec3(0.0, 0.05 * f.t_s, 0.0);
+    EXPECT_LT((X_WC.translation() - expected).norm(), 1e-4) << "t " << f.t_s;
+    EXPECT_GT(X_WC.linear().col(2).dot(X_WC0.linear().col(2)), 1.0 - 1e-8);
+  }
+  EXPECT_EQ(m.frames.back().point_index, 10);
+}
+
+// A known scene: a box, a frustum beside it and a line over them, seen from the iso preset.
+Scene boxScene() {
+  Scene s;
+  s.meshes.push_back({"box",
+                      triangulate(makeBox(Vec3(0.6, 0.4, 0.3))),
+                      {200, 90, 40},
+                      Iso3(Eigen::Translation3d(0.0, 0.0, 0.15))});
+  s.meshes.push_back({"frustum",
+                      triangulate(makePyramid(0.4, 0.4, 0.5, 0.15, 0.15)),
+                      {70, 110, 160},
+                      Iso3(Eigen::Translation3d(0.7, 0.3, 0.0))});
+  ScenePolyline line;
+  line.points_W = {{-0.3f, -0.2f, 0.35f}, {0.3f, 0.2f, 0.35f}, {0.7f, 0.3f, 0.6f}};
+  line.colors = {{20, 170, 60}, {20, 170, 60}, {240, 160, 20}};
+  line.width_px = 3.0f;
+  s.lines.push_back(line);
+  s.geometryChanged();
+  return s;
+}
+
+RgbImage renderBoxScene() {
+  RendererOptions o;
+  o.width = 320;
+  o.height = 240;
+  GlRenderer r(o);
+  const Scene s = boxScene();
+  return r.render(s, presetCamera("iso", s.bounds(), 320.0 / 240.0));
+}
+
+TEST(GlRenderer, BoxSceneMatchesItsStoredImage) {
+  const RgbImage image = renderBoxScene();
+  if (std::getenv("PROPS_UPDATE_REFERENCE_IMAGES")) writePng(kReference, image);
+  const RgbImage reference = readPng(kReference);
+  const std::string why = checkAgainstReference(image, reference);
+  if (!why.empty())
+    writePng((fs::temp_directory_path() / "props_box_scene_actual.png").string(), image);
+  EXPECT_EQ(why, "") << "see " << (fs::temp_directory_path() / "props_box_scene_actual.png");
+}
+
+TEST(GlRenderer, BlankBlackOrWrongImagesFailTheCheck) {
+  const RgbImage reference = readPng(kReference);
+  ASSERT_EQ(blankness(reference), "");
+  const RgbImage black(reference.width, reference.height, 0);
+  EXPECT_EQ(checkAgainstReference(black, reference), "the image is black");
+  RgbImage blank(reference.width, reference.height, 0);
+  for (std::size_t i = 0; i < blank.rgb.size(); i += 3) {
+    blank.rgb[i] = 236;
+    blank.rgb[i + 1] = 239;
+    blank.rgb[i + 2] = 243;
+  }
+  EXPECT_EQ(checkAgainstReference(blank, reference), "the image is blank");
+  // The scene drawn from another side has content but is not the reference.
+  RendererOptions o;
+  o.width = reference.width;
+  o.height = reference.height;
+  GlRenderer r(o);
+  const Scene s = boxScene();
+  const RgbImage top = r.render(s, presetCamera("top", s.bounds(), 320.0 / 240.0));
+  EXPECT_EQ(blankness(top), "");
+  EXPECT_NE(checkAgainstReference(top, reference), "");
+}
+
+TEST(GlRenderer, SameSceneRendersBitIdentically) {
+  const RgbImage a = renderBoxScene();
+  const RgbImage b = renderBoxScene();
+  EXPECT_TRUE(a.rgb == b.rgb);
+}
+
+TEST(GlRenderer, RejectsSizesOutOfRange) {
+  RendererOptions o;
+  o.width = 8;
+  EXPECT_THROW(GlRenderer{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace props
