@@ -70,11 +70,8 @@ void runRender(const RenderArgs& args) {
                                                 : parseJoints(args.joints, c.robot.chain.dof());
   if (!c.die_note.empty()) std::cerr << "props render: " << c.die_note << "\n";
 
-  CellScene cell(c.scenario.cell, c.robot);
-  if (c.die_mesh_D) cell.setDie(*c.die_mesh_D);
+  CellScene cell = makeCellScene(c, by, q);
   const PathColoring coloring = pathColoring(c.scenario, by);
-  if (!c.paths_D.empty()) cell.setToolPaths(c.paths_D, c.scenario.cell.die.X_WD, coloring);
-  cell.setJoints(q);
 
   auto renderer = makeRenderer(width, height);
   const RenderedViews rendered = renderViews(*renderer, cell, views, coloring);

@@ -70,9 +70,25 @@ bool hasPath(const CellScene& cell) {
 }  // namespace
 
 CellForRender loadCellForRender(const std::string& scenario_file) {
+  Scenario s = loadScenario(scenario_file);
+  RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s));
+  return prepareCellForRender(std::move(s), std::move(robot));
+}
+
+CellScene makeCellScene(const CellForRender& c, ColorBy by, const Eigen::VectorXd& q) {
+  CellScene cell(c.scenario.cell, c.robot);
+  if (c.die_mesh_D) cell.setDie(*c.die_mesh_D);
+  if (!c.paths_D.empty()) {
+    cell.setToolPaths(c.paths_D, c.scenario.cell.die.X_WD, pathColoring(c.scenario, by));
+  }
+  if (q.size() > 0) cell.setJoints(q);
+  return cell;
+}
+
+CellForRender prepareCellForRender(Scenario scenario, RobotModel robot) {
   CellForRender c;
-  c.scenario = loadScenario(scenario_file);
-  c.robot = loadUrdfRobot(c.scenario.cell.robot.urdf_file, scenarioRobotOptions(c.scenario));
+  c.scenario = std::move(scenario);
+  c.robot = std::move(robot);
   const DieEntry& die = c.scenario.cell.die;
   if (die.cad_file.empty()) {
     c.die_note = "the scenario has no die";
@@ -231,7 +247,7 @@ VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motio
     annotate(image, view, coloring, has_path);
     Caption caption;
     caption.t_s = f.t_s;
-    caption.point_index = motion.point_count > 0 ? f.point_index : -1;
+    caption.point_index = f.point_index;
     caption.point_count = motion.point_count;
     caption.force_n = f.force_n;
     if (!f.ik_ok) caption.note = "IK failed: joints held";

@@ -27,6 +27,11 @@ struct CellForRender {
   std::string die_note;
 };
 CellForRender loadCellForRender(const std::string& scenario_file);
+// The same from a scenario and robot already loaded.
+CellForRender prepareCellForRender(Scenario scenario, RobotModel robot);
+
+// The cell as a scene at the robot's joints q (empty: home, q = 0), paths coloured by `by`.
+CellScene makeCellScene(const CellForRender& cell, ColorBy by, const Eigen::VectorXd& q = {});
 
 // "1280x720" into width and height; throws InputError naming the flag for anything else or for
 // odd sizes when `even` (video).

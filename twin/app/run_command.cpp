@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "twin/app/commands.h"
+#include "twin/app/render_support.h"
 #include "twin/app/report.h"
 #include "twin/app/robot_options.h"
 #include "twin/core/error.h"
@@ -119,6 +120,33 @@ void runRun(const RunArgs& args) {
       stages.push_back({{"name", "cell"}, {"status", "ok"}});
     }
 
+    // What the run shows: the four views and, when the scenario asks, the video, rendered
+    // before anything is written.
+    const CellForRender drawn = prepareCellForRender(s, robot);
+    RenderedViews views;
+    std::unique_ptr<GlRenderer> renderer;
+    Motion motion;
+    std::string video_note;
+    if (s.outputs.images || s.outputs.video) renderer = makeRenderer(1280, 720);
+    if (s.outputs.images) {
+      CellScene cell = makeCellScene(drawn, ColorBy::kKind);
+      views = renderViews(*renderer, cell, presetViews(), pathColoring(s, ColorBy::kKind));
+      stages.push_back({{"name", "images"},
+                        {"status", "ok"},
+                        {"views", views.views},
+                        {"ms_per_frame", views.ms_per_frame},
+                        {"note", drawn.die_note}});
+    }
+    if (s.outputs.video) {
+      if (drawn.paths_D.empty()) {
+        video_note = "no tool path to follow: " + drawn.die_note;
+        stages.push_back({{"name", "video"}, {"status", "skipped"}, {"note", video_note}});
+        std::cerr << "props run: video skipped: " << video_note << "\n";
+      } else {
+        motion = scenarioMotion(drawn, 30.0);
+      }
+    }
+
     nlohmann::json summary;
     summary["props_version"] = PROPS_VERSION;
     summary["task_id"] = task;
@@ -139,6 +167,19 @@ void runRun(const RunArgs& args) {
     fs::create_directories(staging, ec);
     if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
     try {
+      if (s.outputs.images) writeViews(views, staging);
+      if (!motion.frames.empty()) {
+        CellScene cell = makeCellScene(drawn, ColorBy::kKind);
+        const VideoStats v =
+            writeVideo(*renderer, cell, motion, "iso", pathColoring(s, ColorBy::kKind), 30.0,
+                       (staging / "video.mp4").string());
+        summary["stages"].push_back({{"name", "video"},
+                                     {"status", "ok"},
+                                     {"frames", v.frames},
+                                     {"duration_s", v.duration_s},
+                                     {"wall_s", v.wall_s},
+                                     {"ik_failures", v.ik_failures}});
+      }
       writeFileAtomically((staging / "summary.json").string(), summary.dump(2) + "\n");
     } catch (...) {
       fs::remove_all(staging, ec);

@@ -92,10 +92,8 @@ void runVideo(const VideoArgs& args) {
 
   const bool is_run = fs::is_directory(args.input);
   const CellForRender c = loadCellForRender(is_run ? runScenario(args.input) : args.input);
-  CellScene cell(c.scenario.cell, c.robot);
-  if (c.die_mesh_D) cell.setDie(*c.die_mesh_D);
+  CellScene cell = makeCellScene(c, ColorBy::kKind);
   const PathColoring coloring = pathColoring(c.scenario, ColorBy::kKind);
-  if (!c.paths_D.empty()) cell.setToolPaths(c.paths_D, c.scenario.cell.die.X_WD, coloring);
   int points = 0;
   for (const ToolPath& p : c.paths_D) points += static_cast<int>(p.points.size());
 

@@ -13,8 +13,11 @@ std::string captionText(const Caption& c) {
   std::string s;
   std::snprintf(buf, sizeof buf, "t %.2f s", c.t_s);
   s += buf;
-  if (c.point_index >= 0) {
+  if (c.point_index >= 0 && c.point_count > 0) {
     std::snprintf(buf, sizeof buf, "   point %d/%d", c.point_index + 1, c.point_count);
+    s += buf;
+  } else if (c.point_index >= 0) {
+    std::snprintf(buf, sizeof buf, "   point %d", c.point_index + 1);
     s += buf;
   }
   if (std::isfinite(c.force_n)) {

@@ -1,0 +1,168 @@
+// `props render`, `props video` and the images of `props run`, as a user runs them: the files
+// they write, their JSON, determinism, and bad input that fails with exit 1 and writes nothing.
+// They need an EGL display (surfaceless Mesa renders without a GPU) and ffmpeg for the video.
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = PROPS_SOURCE_DIR;
+const std::string kExe = PROPS_EXE;
+const std::string kDefault = "scenarios/default.yaml";
+
+struct Result {
+  int status = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result props(const std::string& args) {
+  const std::string cmd = "cd '" + kSource + "' && '" + kExe + "' " + args + " 2>&1";
+  Result r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("props_render_cli_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(RenderCli, WritesEachViewAndPrintsJson) {
+  const fs::path dir = scratch("views");
+  const Result r = props("render " + kDefault + " --views iso,top,grid --size 320x180 --out " +
+                         dir.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "\"files\"")) << r.out;
+  EXPECT_TRUE(has(r.out, "\"ms_per_frame\"")) << r.out;
+  for (const char* view : {"iso", "top", "grid"}) {
+    const fs::path png = dir / (std::string(view) + ".png");
+    EXPECT_TRUE(has(r.out, png.string())) << r.out;
+    ASSERT_TRUE(fs::exists(png)) << png;
+    EXPECT_EQ(bytes(png).substr(1, 3), "PNG");
+  }
+  EXPECT_FALSE(fs::exists(dir / "front.png"));
+}
+
+TEST(RenderCli, SameScenarioRendersBitIdenticalPngs) {
+  const fs::path a = scratch("same_a"), b = scratch("same_b"), moved = scratch("moved");
+  ASSERT_EQ(props("render " + kDefault + " --size 320x180 --out " + a.string()).status, 0);
+  ASSERT_EQ(props("render " + kDefault + " --size 320x180 --out " + b.string()).status, 0);
+  for (const char* view : {"iso", "top", "front", "side"}) {
+    const std::string name = std::string(view) + ".png";
+    EXPECT_EQ(bytes(a / name), bytes(b / name)) << name;
+  }
+  // Other joints move the robot: the image changes.
+  const Result r = props("render " + kDefault + " --views iso --size 320x180 --joints " +
+                         "0.8,0.3,-0.2,0,0.5,0 --out " + moved.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(bytes(a / "iso.png"), bytes(moved / "iso.png"));
+}
+
+TEST(RenderCli, BadFlagsFailAndWriteNothing) {
+  const fs::path dir = scratch("bad");
+  const std::string base = "render " + kDefault + " --out " + dir.string();
+  const std::pair<std::string, std::string> cases[] = {
+      {" --size 12x7", "--size '12x7': expected WIDTHxHEIGHT, 16 to 8192 pixels each"},
+      {" --size wide", "--size 'wide': expected WIDTHxHEIGHT"},
+      {" --views iso,below",
+       "--views: unknown item 'below' (expected iso, top, front, side, grid)"},
+      {" --color-by speed", "--color-by: unknown colouring 'speed'"},
+      {" --joints 1,2", "--joints: expected 6 joint values, got 2"},
+      {" --joints 1,2,x,4,5,6", "--joints: 'x' is not a number"},
+  };
+  for (const auto& [flags, message] : cases) {
+    const Result r = props(base + flags);
+    EXPECT_EQ(r.status, 1) << flags << ": " << r.out;
+    EXPECT_TRUE(has(r.out, message)) << flags << ": " << r.out;
+  }
+  EXPECT_EQ(props("render scenarios/none.yaml --out " + dir.string()).status, 1);
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(props("render " + kDefault).status, 2);  // --out is required
+}
+
+// A recorded run: summary.json names the scenario, trajectory.csv holds the joints.
+fs::path recordedRun(const std::string& name, double seconds) {
+  const fs::path dir = scratch(name);
+  fs::create_directories(dir);
+  std::ofstream(dir / "summary.json")
+      << "{\"scenario\": {\"file\": \"" << kSource << "/" << kDefault << "\"}}\n";
+  std::ofstream csv(dir / "trajectory.csv");
+  csv << "t_s,point,force_n,q1,q2,q3,q4,q5,q6\n";
+  for (int i = 0; i <= static_cast<int>(seconds * 10); ++i) {
+    const double t = 0.1 * i;
+    csv << t << "," << i << "," << 20.0 + t << "," << 0.5 * t << ",0.2,-0.1,0," << t << ",0\n";
+  }
+  return dir;
+}
+
+TEST(VideoCli, RecordedRunBecomesAnMp4) {
+  const fs::path run = recordedRun("video_run", 1.0);
+  const fs::path mp4 = run / "run.mp4";
+  const Result r =
+      props("video " + run.string() + " --out " + mp4.string() + " --fps 10 --size 320x180");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "11 frames")) << r.out;
+  const std::string data = bytes(mp4);
+  ASSERT_GT(data.size(), 100u);
+  EXPECT_EQ(data.substr(4, 4), "ftyp");  // an MP4 file
+  for (const auto& entry : fs::directory_iterator(run)) {
+    EXPECT_FALSE(has(entry.path().filename().string(), "partial")) << entry.path();
+  }
+}
+
+TEST(VideoCli, BadInputFailsAndWritesNothing) {
+  const fs::path run = recordedRun("video_bad", 0.5);
+  const std::pair<std::string, std::string> cases[] = {
+      {" --out " + (run / "v.avi").string(), "expected a .mp4 file"},
+      {" --out " + (run / "v.mp4").string() + " --size 321x180", "expected even sizes"},
+      {" --out " + (run / "v.mp4").string() + " --fps 0", "--fps: expected a rate in (0, 240]"},
+      {" --out " + (run / "v.mp4").string() + " --view below", "--view: unknown item 'below'"},
+  };
+  for (const auto& [flags, message] : cases) {
+    const Result r = props("video " + run.string() + flags);
+    EXPECT_EQ(r.status, 1) << flags << ": " << r.out;
+    EXPECT_TRUE(has(r.out, message)) << flags << ": " << r.out;
+  }
+  std::ofstream(run / "trajectory.csv") << "t_s,point,force_n,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0\n";
+  const Result short_row = props("video " + run.string() + " --out " + (run / "v.mp4").string());
+  EXPECT_EQ(short_row.status, 1) << short_row.out;
+  EXPECT_FALSE(fs::exists(run / "v.mp4"));
+  EXPECT_FALSE(fs::exists(run / "v.avi"));
+}
+
+TEST(RunCli, WritesTheFourViews) {
+  const fs::path dir = scratch("run");
+  const Result r = props("run " + kDefault + " --out " + dir.string() + " --db " +
+                         (scratch("run_db") / "props.db").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* view : {"iso", "top", "front", "side"}) {
+    EXPECT_TRUE(fs::exists(dir / (std::string(view) + ".png"))) << view;
+  }
+  EXPECT_TRUE(has(bytes(dir / "summary.json"), "\"images\""));
+}
+
+}  // namespace
