@@ -13,18 +13,23 @@ add_library(props_app STATIC
   ik_bench_command.cpp
   ik_convergence_command.cpp
   db_command.cpp
+  import_command.cpp
   render_support.cpp
   render_command.cpp
   video_command.cpp
 )
-target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png props::render CLI11::CLI11
+target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png props::cad props::render CLI11::CLI11
                                        nlohmann_json::nlohmann_json PRIVATE props_warnings)
 
-# The die's CAD import, when the twin/cad adapter is built: images then show the die and its paths.
-if(TARGET props::cad)
-  target_link_libraries(props_app PUBLIC props::cad)
-  target_compile_definitions(props_app PRIVATE PROPS_HAVE_CAD)
-endif()
+# Tool paths on the die (planToolPaths) land in twin/cad after the import: images and videos
+# draw and follow them once it is defined there.
+file(GLOB PROPS_CAD_SOURCES ${PROJECT_SOURCE_DIR}/twin/cad/*.cpp)
+foreach(source ${PROPS_CAD_SOURCES})
+  file(STRINGS ${source} PROPS_PLAN_DEFINITION REGEX "^std::vector<ToolPath> planToolPaths\\(")
+  if(PROPS_PLAN_DEFINITION)
+    target_compile_definitions(props_app PRIVATE PROPS_HAVE_TOOL_PATHS)
+  endif()
+endforeach()
 
 if(PROPS_HAVE_KDL)
   target_link_libraries(props_app PUBLIC props::kdl_reference)

@@ -18,6 +18,7 @@ void buildApp(CLI::App& app) {
   addIkBenchCommand(app);
   addIkConvergenceCommand(app);
   addDbCommand(app);
+  addImportCommand(app);
   addRenderCommand(app);
   addVideoCommand(app);
 }

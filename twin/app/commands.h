@@ -13,6 +13,8 @@ void addIkCommand(CLI::App& app);
 void addIkBenchCommand(CLI::App& app);
 void addIkConvergenceCommand(CLI::App& app);
 void addDbCommand(CLI::App& app);
+void addImportCommand(CLI::App& app);
+void addToolpathCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addVideoCommand(CLI::App& app);
 

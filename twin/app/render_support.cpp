@@ -10,9 +10,7 @@
 #include "twin/render/caption.h"
 #include "twin/render/video_writer.h"
 #include "twin/scenario/scenario_loader.h"
-#ifdef PROPS_HAVE_CAD
 #include "twin/cad/die_model.h"
-#endif
 
 namespace props {
 namespace fs = std::filesystem;
@@ -94,11 +92,11 @@ CellForRender prepareCellForRender(Scenario scenario, RobotModel robot) {
     c.die_note = "the scenario has no die";
     return c;
   }
-#ifdef PROPS_HAVE_CAD
   CadImportOptions import;
   import.unit_if_unstated = die.unit;
   const DieModel model = importDie(die.cad_file, import);
   c.die_mesh_D = model.mesh;
+#ifdef PROPS_HAVE_TOOL_PATHS
   ToolPathOptions t;
   t.pattern = c.scenario.process.pattern;
   t.step_over_m = c.scenario.process.step_over_m;
@@ -107,18 +105,7 @@ CellForRender prepareCellForRender(Scenario scenario, RobotModel robot) {
   t.tip_radius_m = c.scenario.cell.tool.tip_radius_m;
   c.paths_D = planToolPaths(model, t);
 #else
-  std::string ext = fs::path(die.cad_file).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-  if (ext == ".stl") {
-    TriangleMesh mesh = readStl(die.cad_file);
-    for (Vec3& v : mesh.vertices) v *= metresPer(die.unit);
-    c.die_mesh_D = std::move(mesh);
-    c.die_note = "the die's tool paths need the CAD adapter (twin/cad), not in this build";
-  } else {
-    c.die_note = "the die (" + die.cad_file +
-                 ") is not drawn: its CAD import (twin/cad) is not in this build";
-  }
+  c.die_note = "the die's tool paths (planToolPaths in twin/cad) are not in this build yet";
 #endif
   return c;
 }
