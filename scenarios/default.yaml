@@ -58,3 +58,6 @@ process:
 outputs:
   images: true
   video: false
+  # Cameras of this job besides the presets (iso, top, front, side, grid): a close look at the die.
+  cameras:
+    - {name: die_closeup, eye_m: [0.95, -0.42, 1.12], target_m: [1.25, 0.0, 0.78], fov_deg: 35}

@@ -89,7 +89,7 @@ TEST(RenderCli, BadFlagsFailAndWriteNothing) {
       {" --size 12x7", "--size '12x7': expected WIDTHxHEIGHT, 16 to 8192 pixels each"},
       {" --size wide", "--size 'wide': expected WIDTHxHEIGHT"},
       {" --views iso,below",
-       "--views: unknown item 'below' (expected iso, top, front, side, grid)"},
+       "--views: unknown item 'below' (expected iso, top, front, side, grid, die_closeup)"},
       {" --color-by speed", "--color-by: unknown colouring 'speed'"},
       {" --joints 1,2", "--joints: expected 6 joint values, got 2"},
       {" --joints 1,2,x,4,5,6", "--joints: 'x' is not a number"},

@@ -56,9 +56,6 @@ void runRender(const RenderArgs& args) {
   // Every flag is checked before anything is loaded or written.
   int width = 0, height = 0;
   parseSize(args.size, "--size", false, width, height);
-  std::vector<std::string> allowed = presetViews();
-  allowed.push_back("grid");
-  const std::vector<std::string> views = parseList(args.views, "--views", allowed);
   ColorBy by = ColorBy::kKind;
   try {
     by = colorByFromString(args.color_by);
@@ -66,6 +63,7 @@ void runRender(const RenderArgs& args) {
     throw InputError(std::string("--color-by: ") + e.what());
   }
   const CellForRender c = loadCellForRender(args.scenario);
+  const std::vector<std::string> views = parseList(args.views, "--views", viewNames(c.scenario));
   const Eigen::VectorXd q = args.joints.empty() ? Eigen::VectorXd::Zero(c.robot.chain.dof())
                                                 : parseJoints(args.joints, c.robot.chain.dof());
   if (!c.die_note.empty()) std::cerr << "props render: " << c.die_note << "\n";
@@ -74,7 +72,8 @@ void runRender(const RenderArgs& args) {
   const PathColoring coloring = pathColoring(c.scenario, by);
 
   auto renderer = makeRenderer(width, height);
-  const RenderedViews rendered = renderViews(*renderer, cell, views, coloring);
+  const RenderedViews rendered =
+      renderViews(*renderer, cell, views, coloring, c.scenario.outputs.cameras);
   std::error_code ec;
   fs::create_directories(args.out, ec);
   if (ec || !fs::is_directory(args.out)) {
@@ -98,7 +97,8 @@ void addRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "Images of the cell (offscreen, EGL)");
   cmd->add_option("SCENARIO", args->scenario, "The scenario file (.yaml)")->required();
   cmd->add_option("--joints", args->joints, "The robot's joints q1,...,qN (radians, metres)");
-  cmd->add_option("--views", args->views, "Views: iso, top, front, side, grid (2x2)")
+  cmd->add_option("--views", args->views,
+                  "Views: iso, top, front, side, grid (2x2) or the scenario's cameras")
       ->capture_default_str();
   cmd->add_option("--size", args->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--color-by", args->color_by, "Tool path colour: kind, collision or force")

@@ -6,11 +6,11 @@
 #include <sstream>
 
 #include "twin/app/robot_options.h"
+#include "twin/cad/die_model.h"
 #include "twin/core/error.h"
 #include "twin/render/caption.h"
 #include "twin/render/video_writer.h"
 #include "twin/scenario/scenario_loader.h"
-#include "twin/cad/die_model.h"
 
 namespace props {
 namespace fs = std::filesystem;
@@ -29,13 +29,22 @@ void label(RgbImage& img, int x, int y, int w, const std::string& text) {
            Rgb8{60, 60, 60});
 }
 
+// A preset framed on the box, or one of the scenario's cameras.
+Camera viewCamera(const std::string& view, const Eigen::AlignedBox3d& box, double aspect,
+                  const std::vector<CameraEntry>& cameras) {
+  for (const CameraEntry& c : cameras) {
+    if (c.name == view) return lookAtCamera(c.eye_W, c.target_W, c.up_W, c.fov_y_rad, box);
+  }
+  return presetCamera(view, box, aspect);
+}
+
 // Draws one view (or the 2x2 grid) into the renderer's frame.
 void drawView(GlRenderer& r, CellScene& cell, const std::string& view,
-              const Eigen::AlignedBox3d& box) {
+              const Eigen::AlignedBox3d& box, const std::vector<CameraEntry>& cameras) {
   const Scene& scene = cell.scene();
   r.clear(scene.background);
   if (view != "grid") {
-    r.draw(scene, presetCamera(view, box, static_cast<double>(r.width()) / r.height()));
+    r.draw(scene, viewCamera(view, box, static_cast<double>(r.width()) / r.height(), cameras));
     return;
   }
   const int w = r.width() / 2, h = r.height() / 2;
@@ -162,19 +171,27 @@ std::unique_ptr<GlRenderer> makeRenderer(int width, int height) {
   }
 }
 
+std::vector<std::string> viewNames(const Scenario& s) {
+  std::vector<std::string> names = presetViews();
+  names.push_back("grid");
+  for (const CameraEntry& c : s.outputs.cameras) names.push_back(c.name);
+  return names;
+}
+
 RenderedViews renderViews(GlRenderer& renderer, CellScene& cell,
-                          const std::vector<std::string>& views, const PathColoring& coloring) {
+                          const std::vector<std::string>& views, const PathColoring& coloring,
+                          const std::vector<CameraEntry>& cameras) {
   RenderedViews out;
   const Eigen::AlignedBox3d box = cell.bounds();
   const bool path = hasPath(cell);
   // A warm-up frame: the driver compiles its shaders on the first draw.
   RgbImage image;
-  drawView(renderer, cell, views.front(), box);
+  drawView(renderer, cell, views.front(), box, cameras);
   renderer.read(image);
   double total_ms = 0.0;
   for (const std::string& view : views) {
     const auto t0 = Clock::now();
-    drawView(renderer, cell, view, box);
+    drawView(renderer, cell, view, box, cameras);
     renderer.read(image);
     total_ms += msSince(t0);
     annotate(image, view, coloring, path);
@@ -210,7 +227,7 @@ Motion scenarioMotion(const CellForRender& c, double fps) {
 
 VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motion,
                       const std::string& view, const PathColoring& coloring, double fps,
-                      const std::string& path) {
+                      const std::string& path, const std::vector<CameraEntry>& cameras) {
   const auto started = Clock::now();
   VideoStats stats;
   if (motion.frames.empty()) throw InputError(path + ": no frames to write");
@@ -228,7 +245,7 @@ VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motio
   for (const MotionFrame& f : motion.frames) {
     cell.setJoints(f.q);
     const auto t0 = Clock::now();
-    drawView(renderer, cell, view, box);
+    drawView(renderer, cell, view, box, cameras);
     renderer.read(image);
     render_ms += msSince(t0);
     annotate(image, view, coloring, has_path);

@@ -54,10 +54,14 @@ struct RenderedViews {
   double ms_per_frame = 0.0;  // mean render + read-back time of one frame (after a warm-up)
 };
 
-// Renders each view (iso, top, front, side, or grid: the four in a 2x2 composite), framed on
-// the cell, with the path legend.
+// Renders each view (iso, top, front, side, or grid: the four in a 2x2 composite, framed on the
+// cell; or one of the scenario's cameras), with the path legend.
 RenderedViews renderViews(GlRenderer& renderer, CellScene& cell,
-                          const std::vector<std::string>& views, const PathColoring& coloring);
+                          const std::vector<std::string>& views, const PathColoring& coloring,
+                          const std::vector<CameraEntry>& cameras = {});
+
+// The views a scenario can be seen from: the presets, grid and its own cameras.
+std::vector<std::string> viewNames(const Scenario& s);
 
 // Writes DIR/<view>.png for each image, after every image is made. Returns the paths.
 std::vector<std::string> writeViews(const RenderedViews& rendered,
@@ -74,7 +78,7 @@ struct VideoStats {
 // Renders the frames (joint vectors, times and caption data) into an MP4 seen from `view`.
 VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motion,
                       const std::string& view, const PathColoring& coloring, double fps,
-                      const std::string& path);
+                      const std::string& path, const std::vector<CameraEntry>& cameras = {});
 
 // The motion of the scenario's robot along its paths (IK at each frame).
 Motion scenarioMotion(const CellForRender& cell, double fps);

@@ -130,7 +130,10 @@ void runRun(const RunArgs& args) {
     if (s.outputs.images || s.outputs.video) renderer = makeRenderer(1280, 720);
     if (s.outputs.images) {
       CellScene cell = makeCellScene(drawn, ColorBy::kKind);
-      views = renderViews(*renderer, cell, presetViews(), pathColoring(s, ColorBy::kKind));
+      std::vector<std::string> names = presetViews();
+      for (const CameraEntry& c : s.outputs.cameras) names.push_back(c.name);
+      views =
+          renderViews(*renderer, cell, names, pathColoring(s, ColorBy::kKind), s.outputs.cameras);
       stages.push_back({{"name", "images"},
                         {"status", "ok"},
                         {"views", views.views},

@@ -83,15 +83,13 @@ void runVideo(const VideoArgs& args) {
   if (!(args.fps > 0.0 && args.fps <= 240.0)) {
     throw InputError("--fps: expected a rate in (0, 240], got " + std::to_string(args.fps));
   }
-  std::vector<std::string> allowed = presetViews();
-  allowed.push_back("grid");
-  const std::string view = parseList(args.view, "--view", allowed).front();
   if (fs::path(args.out).extension() != ".mp4") {
     throw InputError("--out " + args.out + ": expected a .mp4 file");
   }
 
   const bool is_run = fs::is_directory(args.input);
   const CellForRender c = loadCellForRender(is_run ? runScenario(args.input) : args.input);
+  const std::string view = parseList(args.view, "--view", viewNames(c.scenario)).front();
   CellScene cell = makeCellScene(c, ColorBy::kKind);
   const PathColoring coloring = pathColoring(c.scenario, ColorBy::kKind);
   int points = 0;
@@ -102,7 +100,8 @@ void runVideo(const VideoArgs& args) {
                             ? recordedMotion(recorded, c.robot.chain.dof(), points, args.fps)
                             : scenarioMotion(c, args.fps);
   auto renderer = makeRenderer(width, height);
-  const VideoStats stats = writeVideo(*renderer, cell, motion, view, coloring, args.fps, args.out);
+  const VideoStats stats = writeVideo(*renderer, cell, motion, view, coloring, args.fps, args.out,
+                                      c.scenario.outputs.cameras);
   std::cout << "wrote " << args.out << ": " << stats.frames << " frames, " << stats.duration_s
             << " s of video in " << stats.wall_s << " s (render " << stats.ms_per_frame
             << " ms a frame, " << renderer->platform() << ": " << renderer->glRenderer() << ")";
@@ -120,7 +119,8 @@ void addVideoCommand(CLI::App& app) {
   cmd->add_option("--out", args->out, "The video file (.mp4, H.264)")->required();
   cmd->add_option("--fps", args->fps, "Frames a second")->capture_default_str();
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT (even)")->capture_default_str();
-  cmd->add_option("--view", args->view, "iso, top, front, side or grid")->capture_default_str();
+  cmd->add_option("--view", args->view, "iso, top, front, side, grid or a scenario camera")
+      ->capture_default_str();
   cmd->callback([args] { runVideo(*args); });
 }
 

@@ -2,6 +2,7 @@
 // A scenario: one whole job, as a scenario file describes it.
 
 #include <string>
+#include <vector>
 
 #include "twin/core/workcell.h"
 
@@ -19,10 +20,20 @@ struct ProcessParams {
   double force_tolerance_n = 5.0;  // the band is target +- tolerance
 };
 
+// A camera of the scenario's own, by name: `props render --views NAME` and the run's images.
+struct CameraEntry {
+  std::string name;
+  Vec3 eye_W = Vec3(3, -3, 3);
+  Vec3 target_W = Vec3::Zero();
+  Vec3 up_W = Vec3::UnitZ();
+  double fov_y_rad = 0.7;
+};
+
 struct OutputOptions {
   std::string dir;     // empty: results/runs/<scenario>-<UTC time>/
   bool images = true;  // the four views (once rendering lands)
   bool video = false;
+  std::vector<CameraEntry> cameras;  // besides the presets iso, top, front, side and grid
 };
 
 struct Scenario {

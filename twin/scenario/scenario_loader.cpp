@@ -380,6 +380,46 @@ ProcessParams readProcess(const MapReader& m) {
   return p;
 }
 
+// cameras: [{name, eye_m|eye_mm, target_m|target_mm, up: [x, y, z], fov_deg|fov_rad}]
+std::vector<CameraEntry> readCameras(const std::string& path, const YAML::Node& list) {
+  const std::set<std::string> reserved = {"iso", "top", "front", "side", "grid"};
+  std::vector<CameraEntry> cameras;
+  std::set<std::string> names;
+  if (!list.IsSequence()) {
+    throw InputError(placeIn(path, list.Mark().line + 1, list.Mark().column + 1) +
+                     ": key 'outputs.cameras': expected a list");
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const MapReader c(path, list[i], "outputs.cameras[" + std::to_string(i) + "]");
+    c.allow({"name", "eye_m", "eye_mm", "target_m", "target_mm", "up", "fov_deg", "fov_rad"});
+    CameraEntry cam;
+    cam.name = c.string("name");
+    if (reserved.count(cam.name) || !names.insert(cam.name).second) {
+      c.fail(c.get("name"), "camera name '" + cam.name +
+                                "' is taken (iso, top, front, side, grid or another camera)");
+    }
+    if (!c.unitKey("eye", kLength))
+      c.fail(list[i], "missing required key " + c.unitNames("eye", kLength));
+    if (!c.unitKey("target", kLength)) {
+      c.fail(list[i], "missing required key " + c.unitNames("target", kLength));
+    }
+    cam.eye_W = c.vectorQuantity("eye", kLength, cam.eye_W);
+    cam.target_W = c.vectorQuantity("target", kLength, cam.target_W);
+    if (c.has("up")) cam.up_W = c.vec3("up");
+    cam.fov_y_rad = c.quantity("fov", kAngle, cam.fov_y_rad);
+    if ((cam.eye_W - cam.target_W).norm() < 1e-6) c.fail(list[i], "the eye is on the target");
+    if (cam.up_W.norm() < 1e-9 || cam.up_W.cross(cam.target_W - cam.eye_W).norm() < 1e-9) {
+      c.fail(list[i], "key 'up' must not be zero or along the line of sight");
+    }
+    if (!(cam.fov_y_rad > 0.0 && cam.fov_y_rad < 3.1)) {
+      c.fail(list[i], "the field of view must lie between 0 and 180 degrees");
+    }
+    cam.up_W.normalize();
+    cameras.push_back(cam);
+  }
+  return cameras;
+}
+
 }  // namespace
 
 Scenario loadScenario(const std::string& path) {
@@ -426,7 +466,7 @@ Scenario loadScenario(const std::string& path) {
   if (m.has("process")) s.process = readProcess(m.map("process"));
   if (m.has("outputs")) {
     const MapReader o = m.map("outputs");
-    o.allow({"dir", "images", "video"});
+    o.allow({"dir", "images", "video", "cameras"});
     if (o.has("dir")) {
       fs::path dir(o.string("dir"));
       if (dir.is_relative()) dir = fs::path(path).parent_path() / dir;
@@ -434,6 +474,7 @@ Scenario loadScenario(const std::string& path) {
     }
     s.outputs.images = o.boolean("images", s.outputs.images);
     s.outputs.video = o.boolean("video", s.outputs.video);
+    if (o.has("cameras")) s.outputs.cameras = readCameras(path, o.get("cameras"));
   }
   return s;
 }
