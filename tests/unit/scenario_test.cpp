@@ -119,3 +119,39 @@ TEST(Scenario, MoreBadInput) {
 
 }  // namespace
 }  // namespace props
+
+namespace props {
+namespace {
+
+// Cameras of the scenario's own: SI after their unit suffixes, and names that cannot shadow the
+// presets or each other.
+TEST(Scenario, CamerasInOutputs) {
+  const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf}\n";
+  const Scenario s = loadScenario(scenarioFile(
+      "cameras", robot + "outputs: {cameras: [{name: close, eye_mm: [1000, -500, 1200], "
+                         "target_m: [1.25, 0, 0.8], up: [0, 0, 2], fov_deg: 30}]}\n"));
+  ASSERT_EQ(s.outputs.cameras.size(), 1u);
+  const CameraEntry& c = s.outputs.cameras[0];
+  EXPECT_EQ(c.name, "close");
+  EXPECT_TRUE(c.eye_W.isApprox(Vec3(1.0, -0.5, 1.2)));
+  EXPECT_TRUE(c.target_W.isApprox(Vec3(1.25, 0.0, 0.8)));
+  EXPECT_TRUE(c.up_W.isApprox(Vec3::UnitZ()));
+  EXPECT_NEAR(c.fov_y_rad, 30.0 * M_PI / 180.0, 1e-12);
+  EXPECT_NE(errorOf(scenarioFile("camera_iso",
+                                 robot + "outputs: {cameras: [{name: iso, eye_m: [1, 0, 1], "
+                                         "target_m: [0, 0, 0]}]}\n"))
+                .find("camera name 'iso' is taken"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("camera_eye", robot + "outputs: {cameras: [{name: a, "
+                                                       "target_m: [0, 0, 0]}]}\n"))
+                .find("missing required key 'outputs.cameras[0].eye_m' or "
+                      "'outputs.cameras[0].eye_mm'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("camera_up", robot + "outputs: {cameras: [{name: a, eye_m: [0, "
+                                                      "0, 2], target_m: [0, 0, 0]}]}\n"))
+                .find("key 'up' must not be zero or along the line of sight"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace props
