@@ -49,7 +49,8 @@ target_link_libraries(props_db_bench PRIVATE props::db props_warnings)
 set_target_properties(props_db_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_executable(props_render_bench bench/render_bench.cpp)
-target_link_libraries(props_render_bench PRIVATE props::render props::scenario props::urdf props_warnings)
+target_link_libraries(props_render_bench PRIVATE props::render props::cad props::scenario props::urdf
+                                                 props_warnings)
 target_compile_definitions(props_render_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
 set_target_properties(props_render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

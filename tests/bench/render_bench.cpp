@@ -1,4 +1,5 @@
-// Render benchmark: the default cell (or a scenario given as the first argument) at 1280x720,
+// Render benchmark: the default cell (or a scenario given as the first argument) with its die
+// at 1280x720,
 // the robot moving joint by joint, timed per frame: render and read back (ms_per_frame), and
 // the parts (draw with glFinish, read back). Prints numbers; asserts nothing.
 //   props_render_bench [SCENARIO] [--frames N] [--size WxH] [--samples S] [--view iso]
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "twin/cad/die_model.h"
 #include "twin/render/cell_scene.h"
 #include "twin/render/gl_renderer.h"
 #include "twin/scenario/scenario_loader.h"
@@ -44,6 +46,11 @@ int main(int argc, char** argv) {
   uo.tip_link = s.cell.robot.tip_link;
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, uo);
   CellScene cell(s.cell, robot);
+  if (!s.cell.die.cad_file.empty()) {
+    CadImportOptions import;
+    import.unit_if_unstated = s.cell.die.unit;
+    cell.setDie(importDie(s.cell.die.cad_file, import).mesh);
+  }
   RendererOptions o;
   o.width = width;
   o.height = height;

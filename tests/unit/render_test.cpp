@@ -56,6 +56,29 @@ TEST(Triangulate, PyramidAndCylinderKeepTheirSurfaceArea) {
   EXPECT_GT(triangulate(c).triangleCount(), 30u);
 }
 
+// Two triangles sharing the edge x = 0, folded by `fold` about it.
+TriangleMesh foldedPair(double fold) {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {std::cos(fold), 0, std::sin(fold)}};
+  m.triangles = {{0, 1, 2}, {0, 3, 1}};
+  return m;
+}
+
+TEST(Triangulate, MeshNormalsAreSmoothWithinTheCreaseAngleOnly) {
+  const double crease = 30.0 * M_PI / 180.0;
+  const MeshData gentle = triangulate(foldedPair(0.2), crease);
+  ASSERT_EQ(gentle.triangleCount(), 2u);
+  // The shared corners get the mean normal; the lone corner keeps its face's.
+  EXPECT_TRUE(gentle.normals_M[0].isApprox(gentle.normals_M[3], 1e-5f));
+  EXPECT_NEAR(gentle.normals_M[0].z(), std::cos(0.1), 1e-5);
+  EXPECT_NEAR(gentle.normals_M[2].z(), 1.0, 1e-6);
+  const MeshData sharp = triangulate(foldedPair(1.0), crease);
+  EXPECT_NEAR(sharp.normals_M[0].z(), 1.0, 1e-6);
+  EXPECT_NEAR(sharp.normals_M[3].z(), std::cos(1.0), 1e-5);
+  const MeshData flat = triangulate(foldedPair(0.2));
+  EXPECT_NEAR(flat.normals_M[0].z(), 1.0, 1e-6);
+}
+
 TEST(Camera, PresetsFitTheBoxInsideTheImage) {
   const Eigen::AlignedBox3d box(Vec3(-1.0, -0.5, 0.0), Vec3(2.0, 1.5, 1.2));
   for (const std::string& view : presetViews()) {

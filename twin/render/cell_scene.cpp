@@ -15,6 +15,8 @@ const Rgb8 kStandColor = {96, 122, 150};
 const Rgb8 kFixtureColor = {120, 140, 120};
 const Rgb8 kDieColor = {176, 192, 214};
 const Rgb8 kFloorColor = {200, 204, 210};
+// Faces of the die meeting at less than this are shaded smooth (a B-spline patch's triangles).
+const double kDieCrease = 30.0 * M_PI / 180.0;
 
 Rgb8 partColor(PartKind kind) {
   switch (kind) {
@@ -55,14 +57,14 @@ CellScene::CellScene(const Workcell& cell, const RobotModel& robot)
 void CellScene::setDie(const TriangleMesh& mesh_D) {
   for (SceneMesh& m : scene_.meshes) {
     if (m.name == "die:" + cell_.die.name) {
-      m.mesh = triangulate(mesh_D);
+      m.mesh = triangulate(mesh_D, kDieCrease);
       scene_.geometryChanged();
       rebuildFloor();
       return;
     }
   }
   scene_.meshes.push_back(
-      {"die:" + cell_.die.name, triangulate(mesh_D), kDieColor, cell_.die.X_WD});
+      {"die:" + cell_.die.name, triangulate(mesh_D, kDieCrease), kDieColor, cell_.die.X_WD});
   rebuildFloor();
 }
 

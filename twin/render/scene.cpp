@@ -84,18 +84,40 @@ MeshData triangulate(const ConvexUnion& part) {
   return out;
 }
 
-MeshData triangulate(const TriangleMesh& mesh) {
-  MeshData out;
-  out.positions_M.reserve(3 * mesh.triangles.size());
-  out.normals_M.reserve(3 * mesh.triangles.size());
-  for (const Eigen::Vector3i& t : mesh.triangles) {
+MeshData triangulate(const TriangleMesh& mesh, double crease_rad) {
+  // Area-weighted face normals (the cross product's length is twice the area).
+  const std::size_t n = mesh.triangles.size();
+  std::vector<Vec3> area_n(n);
+  std::vector<std::vector<int>> around(mesh.vertices.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3i& t = mesh.triangles[i];
     const Vec3& a = mesh.vertices[t[0]];
-    const Vec3& b = mesh.vertices[t[1]];
-    const Vec3& c = mesh.vertices[t[2]];
-    const Vec3 n = (b - a).cross(c - a);
-    const double len = n.norm();
+    area_n[i] = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
+    if (crease_rad > 0.0 && area_n[i].norm() > 0.0) {
+      for (int k = 0; k < 3; ++k) around[t[k]].push_back(static_cast<int>(i));
+    }
+  }
+  const double cos_crease = std::cos(crease_rad);
+  MeshData out;
+  out.positions_M.reserve(3 * n);
+  out.normals_M.reserve(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double len = area_n[i].norm();
     if (!(len > 0.0)) continue;
-    addTriangle(out, a, b, c, n / len);
+    const Vec3 face = area_n[i] / len;
+    const Eigen::Vector3i& t = mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) {
+      Vec3 corner = face;
+      if (crease_rad > 0.0) {
+        corner = Vec3::Zero();
+        for (int j : around[t[k]]) {
+          if (area_n[j].normalized().dot(face) >= cos_crease) corner += area_n[j];
+        }
+        corner.normalize();
+      }
+      out.positions_M.push_back(mesh.vertices[t[k]].cast<float>());
+      out.normals_M.push_back(corner.cast<float>());
+    }
   }
   return out;
 }

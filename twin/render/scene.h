@@ -27,9 +27,10 @@ struct MeshData {
 // are the faces (eq. 1), the vertices on a plane its corners.
 MeshData triangulate(const ConvexPolyhedron& piece);
 MeshData triangulate(const ConvexUnion& part);
-// An indexed mesh as flat triangles (a corner's normal is its triangle's). Degenerate triangles
-// are dropped.
-MeshData triangulate(const TriangleMesh& mesh);
+// An indexed mesh as triangles shaded smooth across edges whose faces meet at less than
+// `crease_rad` (a corner's normal averages its neighbours' within the crease, area weighted) and
+// sharp across the others. 0: flat. Degenerate triangles are dropped.
+MeshData triangulate(const TriangleMesh& mesh, double crease_rad = 0.0);
 
 struct SceneMesh {
   std::string name;
