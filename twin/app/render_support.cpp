@@ -184,21 +184,26 @@ RenderedViews renderViews(GlRenderer& renderer, CellScene& cell,
   RenderedViews out;
   const Eigen::AlignedBox3d box = cell.bounds();
   const bool path = hasPath(cell);
-  // A warm-up frame: the driver compiles its shaders on the first draw.
+  // A warm-up frame: the driver compiles its shaders on the first draw. Then each view is drawn
+  // kRepeats times, so that one frame's time is a mean over several (a single frame on a shared
+  // CPU is mostly noise).
+  constexpr int kRepeats = 5;
   RgbImage image;
   drawView(renderer, cell, views.front(), box, cameras);
   renderer.read(image);
   double total_ms = 0.0;
   for (const std::string& view : views) {
-    const auto t0 = Clock::now();
-    drawView(renderer, cell, view, box, cameras);
-    renderer.read(image);
-    total_ms += msSince(t0);
+    for (int k = 0; k < kRepeats; ++k) {
+      const auto t0 = Clock::now();
+      drawView(renderer, cell, view, box, cameras);
+      renderer.read(image);
+      total_ms += msSince(t0);
+    }
     annotate(image, view, coloring, path);
     out.views.push_back(view);
     out.images.push_back(image);
   }
-  out.ms_per_frame = total_ms / static_cast<double>(views.size());
+  out.ms_per_frame = total_ms / static_cast<double>(kRepeats * views.size());
   return out;
 }
 

@@ -51,7 +51,8 @@ std::unique_ptr<GlRenderer> makeRenderer(int width, int height);
 struct RenderedViews {
   std::vector<std::string> views;
   std::vector<RgbImage> images;
-  double ms_per_frame = 0.0;  // mean render + read-back time of one frame (after a warm-up)
+  double ms_per_frame = 0.0;  // mean render + read-back time of one frame (5 of each view, after
+                              // a warm-up frame)
 };
 
 // Renders each view (iso, top, front, side, or grid: the four in a 2x2 composite, framed on the
