@@ -247,6 +247,79 @@ TEST(GlRenderer, SameSceneRendersBitIdentically) {
   EXPECT_TRUE(a.rgb == b.rgb);
 }
 
+// A closed box as an indexed mesh (a stand-in for an imported die), centred on x-y, base at z = 0.
+TriangleMesh boxMesh(const Vec3& size) {
+  const MeshData soup = triangulate(makeBox(size, Iso3(Eigen::Translation3d(0, 0, size.z() / 2))));
+  TriangleMesh m;
+  for (std::size_t i = 0; i < soup.positions_M.size(); i += 3) {
+    const int k = static_cast<int>(m.vertices.size());
+    for (int j = 0; j < 3; ++j) m.vertices.push_back(soup.positions_M[i + j].cast<double>());
+    m.triangles.emplace_back(k, k + 1, k + 2);
+  }
+  return m;
+}
+
+// The default cell with a synthetic die and a polish zigzag on its top: seen from above, the
+// path's green lies on the die, and the die lies where its pose puts it.
+TEST(CellScene, PathIsDrawnOnTheDieWhereThePosesPutThem) {
+  Scenario s = loadScenario(kSource + "/scenarios/default.yaml");
+  const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file);
+  const Vec3 die_size(0.30, 0.20, 0.06);
+  CellScene cell(s.cell, robot);
+  cell.setDie(boxMesh(die_size));
+  ToolPath path;
+  for (int row = 0; row < 5; ++row) {
+    for (int end = 0; end < 2; ++end) {
+      ToolPathPoint p;
+      const double x = ((row % 2) ^ end ? 1.0 : -1.0) * 0.12;
+      p.p_W = Vec3(x, -0.08 + 0.04 * row, die_size.z() + 0.01);  // tip centre above the top
+      p.kind = MoveKind::kPolish;
+      path.points.push_back(p);
+    }
+  }
+  PathColoring coloring;
+  cell.setToolPaths({path}, s.cell.die.X_WD, coloring);
+  const int w = 640, h = 360;
+  RendererOptions o;
+  o.width = w;
+  o.height = h;
+  GlRenderer r(o);
+  const Camera cam = presetCamera("top", cell.bounds(), static_cast<double>(w) / h);
+  const RgbImage img = r.render(cell.scene(), cam);
+  ASSERT_EQ(blankness(img), "");
+  // Pixel bounds of the die's top, from its pose.
+  const Eigen::Matrix4f vp = cam.projection(static_cast<double>(w) / h) * cam.view();
+  double u0 = w, u1 = 0, v0 = h, v1 = 0;
+  for (double sx : {-0.5, 0.5}) {
+    for (double sy : {-0.5, 0.5}) {
+      const Vec3 p_W = s.cell.die.X_WD * Vec3(sx * die_size.x(), sy * die_size.y(), die_size.z());
+      const Eigen::Vector4f c = vp * p_W.homogeneous().cast<float>();
+      const double u = (c.x() / c.w() + 1) / 2 * w, v = (1 - c.y() / c.w()) / 2 * h;
+      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+  }
+  const Rgb8 green = kindColor(MoveKind::kPolish);
+  int inside = 0, outside = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t* p = &img.rgb[3u * (static_cast<std::size_t>(y) * w + x)];
+      if (std::abs(p[0] - green[0]) > 12 || std::abs(p[1] - green[1]) > 12 ||
+          std::abs(p[2] - green[2]) > 12) {
+        continue;
+      }
+      (x >= u0 && x <= u1 && y >= v0 && y <= v1 ? inside : outside)++;
+    }
+  }
+  EXPECT_GT(inside, 200) << "the path should be drawn on the die";
+  EXPECT_EQ(outside, 0) << "no path pixel off the die";
+  // The die's centre pixel is the die's colour family (blue-grey), not the table's brown.
+  const std::uint8_t* c =
+      &img.rgb[3u * (static_cast<std::size_t>((v0 + v1) / 2 + 0.02 * (v1 - v0)) * w +
+                     static_cast<std::size_t>((u0 + u1) / 2))];
+  EXPECT_GT(int(c[2]), int(c[0])) << "die centre " << int(c[0]) << "," << int(c[1]) << ","
+                                  << int(c[2]);
+}
+
 TEST(GlRenderer, RejectsSizesOutOfRange) {
   RendererOptions o;
   o.width = 8;

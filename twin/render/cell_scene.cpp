@@ -119,7 +119,9 @@ Eigen::AlignedBox3d CellScene::bounds() const {
 
 // Floor lines every 0.5 m under the cell, a little wider than it.
 void CellScene::rebuildFloor() {
-  if (floor_line_first_ >= 0) scene_.lines.resize(floor_line_first_);
+  scene_.lines.erase(std::remove_if(scene_.lines.begin(), scene_.lines.end(),
+                                    [](const ScenePolyline& l) { return l.name == "floor"; }),
+                     scene_.lines.end());
   floor_line_first_ = static_cast<int>(scene_.lines.size());
   const Eigen::AlignedBox3d box = bounds();
   const double step = 0.5;
