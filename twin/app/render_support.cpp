@@ -105,7 +105,6 @@ CellForRender prepareCellForRender(Scenario scenario, RobotModel robot) {
   import.unit_if_unstated = die.unit;
   const DieModel model = importDie(die.cad_file, import);
   c.die_mesh_D = model.mesh;
-#ifdef PROPS_HAVE_TOOL_PATHS
   ToolPathOptions t;
   t.pattern = c.scenario.process.pattern;
   t.step_over_m = c.scenario.process.step_over_m;
@@ -113,9 +112,6 @@ CellForRender prepareCellForRender(Scenario scenario, RobotModel robot) {
   t.feed_m_per_s = c.scenario.process.feed_rate_m_per_s;
   t.tip_radius_m = c.scenario.cell.tool.tip_radius_m;
   c.paths_D = planToolPaths(model, t);
-#else
-  c.die_note = "the die's tool paths (planToolPaths in twin/cad) are not in this build yet";
-#endif
   return c;
 }
 
