@@ -1,5 +1,5 @@
 // Render benchmark: the default cell (or a scenario given as the first argument) with its die
-// at 1280x720,
+// and tool paths at 1280x720,
 // the robot moving joint by joint, timed per frame: render and read back (ms_per_frame), and
 // the parts (draw with glFinish, read back). Prints numbers; asserts nothing.
 //   props_render_bench [SCENARIO] [--frames N] [--size WxH] [--samples S] [--view iso]
@@ -46,10 +46,21 @@ int main(int argc, char** argv) {
   uo.tip_link = s.cell.robot.tip_link;
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, uo);
   CellScene cell(s.cell, robot);
+  std::size_t path_points = 0;
   if (!s.cell.die.cad_file.empty()) {
     CadImportOptions import;
     import.unit_if_unstated = s.cell.die.unit;
-    cell.setDie(importDie(s.cell.die.cad_file, import).mesh);
+    const DieModel die = importDie(s.cell.die.cad_file, import);
+    cell.setDie(die.mesh);
+    ToolPathOptions t;
+    t.pattern = s.process.pattern;
+    t.step_over_m = s.process.step_over_m;
+    t.approach_height_m = s.process.approach_height_m;
+    t.feed_m_per_s = s.process.feed_rate_m_per_s;
+    t.tip_radius_m = s.cell.tool.tip_radius_m;
+    const std::vector<ToolPath> paths = planToolPaths(die, t);
+    cell.setToolPaths(paths, s.cell.die.X_WD, PathColoring{});
+    for (const ToolPath& p : paths) path_points += p.points.size();
   }
   RendererOptions o;
   o.width = width;
@@ -88,10 +99,13 @@ int main(int argc, char** argv) {
   for (const SceneMesh& m : cell.scene().meshes) triangles += m.mesh.triangleCount();
   const char* threads = std::getenv("LP_NUM_THREADS");
   std::printf(
-      "render_bench: %s, %dx%d, %d samples, %zu triangles, view %s, %d frames, "
+      "render_bench: %s, %dx%d, %d samples, %zu triangles, %zu path points (%zu drawn), view %s, "
+      "%d frames, "
       "LP_NUM_THREADS=%s\n%s: %s\n",
-      s.name.c_str(), width, height, r.samples(), triangles, view.c_str(), frames,
-      threads ? threads : "(default)", r.platform().c_str(), r.glRenderer().c_str());
+      s.name.c_str(), width, height, r.samples(), triangles, path_points,
+      cell.scene().lines.empty() ? std::size_t{0} : cell.scene().lines[0].points_W.size(),
+      view.c_str(), frames, threads ? threads : "(default)", r.platform().c_str(),
+      r.glRenderer().c_str());
   const double ms = stats(total, "ms_per_frame");
   stats(draw, "draw+finish");
   stats(read, "read back");

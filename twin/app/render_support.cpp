@@ -256,12 +256,14 @@ VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motio
     caption.point_count = motion.point_count;
     caption.force_n = f.force_n;
     if (!f.ik_ok) caption.note = "IK failed: joints held";
+    if (f.branch_change) caption.note = "IK: branch change";
     drawCaption(image, caption);
     video.write(image);
   }
   video.finish();
   stats.frames = static_cast<int>(motion.frames.size());
   stats.ik_failures = motion.ik_failures;
+  stats.branch_changes = motion.branch_changes;
   stats.duration_s = stats.frames / fps;
   stats.ms_per_frame = render_ms / stats.frames;
   stats.wall_s = msSince(started) / 1000.0;

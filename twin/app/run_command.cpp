@@ -181,7 +181,8 @@ void runRun(const RunArgs& args) {
                                      {"frames", v.frames},
                                      {"duration_s", v.duration_s},
                                      {"wall_s", v.wall_s},
-                                     {"ik_failures", v.ik_failures}});
+                                     {"ik_failures", v.ik_failures},
+                                     {"branch_changes", v.branch_changes}});
       }
       writeFileAtomically((staging / "summary.json").string(), summary.dump(2) + "\n");
     } catch (...) {

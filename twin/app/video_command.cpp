@@ -99,6 +99,12 @@ void runVideo(const VideoArgs& args) {
   const Motion motion = is_run && fs::exists(recorded)
                             ? recordedMotion(recorded, c.robot.chain.dof(), points, args.fps)
                             : scenarioMotion(c, args.fps);
+  std::cerr << "props video: " << motion.frames.size() << " frames (" << motion.duration_s << " s)";
+  if (motion.ik_failures > 0) std::cerr << ", IK failed at " << motion.ik_failures << " frames";
+  if (motion.branch_changes > 0) {
+    std::cerr << ", " << motion.branch_changes << " branch changes";
+  }
+  std::cerr << "\n";
   auto renderer = makeRenderer(width, height);
   const VideoStats stats = writeVideo(*renderer, cell, motion, view, coloring, args.fps, args.out,
                                       c.scenario.outputs.cameras);

@@ -17,6 +17,8 @@ const Rgb8 kDieColor = {176, 192, 214};
 const Rgb8 kFloorColor = {200, 204, 210};
 // Faces of the die meeting at less than this are shaded smooth (a B-spline patch's triangles).
 const double kDieCrease = 30.0 * M_PI / 180.0;
+// How far the drawn path may stray from its points (well under a pixel in the close views).
+const double kPathDrawTol_m = 1e-4;
 
 Rgb8 partColor(PartKind kind) {
   switch (kind) {
@@ -28,6 +30,36 @@ Rgb8 partColor(PartKind kind) {
       return kFixtureColor;
   }
   return kTableColor;
+}
+
+// Ramer-Douglas-Peucker on points [first, last] of one colour: marks the points that keep the
+// line within `tol` of the original.
+void simplify(const std::vector<Vec3>& p, std::size_t first, std::size_t last, double tol,
+              std::vector<char>& keep) {
+  std::vector<std::pair<std::size_t, std::size_t>> stack = {{first, last}};
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    if (b <= a + 1) continue;
+    const Vec3 d = p[b] - p[a];
+    const double len2 = d.squaredNorm();
+    double worst = -1.0;
+    std::size_t at = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const Vec3 r = p[i] - p[a];
+      const double t = len2 > 0.0 ? std::clamp(r.dot(d) / len2, 0.0, 1.0) : 0.0;
+      const double dist = (r - t * d).norm();
+      if (dist > worst) {
+        worst = dist;
+        at = i;
+      }
+    }
+    if (worst > tol) {
+      keep[at] = 1;
+      stack.push_back({a, at});
+      stack.push_back({at, b});
+    }
+  }
 }
 
 }  // namespace
@@ -76,15 +108,28 @@ void CellScene::setToolPaths(const std::vector<ToolPath>& paths_P, const Iso3& X
                                     [](const ScenePolyline& l) { return l.name == "path"; }),
                      scene_.lines.end());
   // One strip over all paths: consecutive paths are joined by the air move between them.
+  std::vector<Vec3> p_W;
+  for (const ToolPath& path : paths_P) {
+    for (const ToolPathPoint& pt : path.points) p_W.push_back(X_WP * pt.p_W);
+  }
+  // Drawn simplified: within kPathDrawTol_m of every point, and every change of colour kept
+  // (a raster pass on a flat face is two points, not hundreds).
+  std::vector<char> keep(p_W.size(), 0);
+  for (std::size_t a = 0; a < p_W.size();) {
+    std::size_t b = a;
+    while (b + 1 < p_W.size() && colors[b + 1] == colors[a]) ++b;
+    keep[a] = keep[b] = 1;
+    if (b + 1 < p_W.size()) keep[b + 1] = 1;
+    simplify(p_W, a, b, kPathDrawTol_m, keep);
+    a = b + 1;
+  }
   ScenePolyline strip;
   strip.name = "path";
-  strip.width_px = 3.0f;
-  std::size_t k = 0;
-  for (const ToolPath& path : paths_P) {
-    for (const ToolPathPoint& pt : path.points) {
-      strip.points_W.push_back((X_WP * pt.p_W).cast<float>());
-      strip.colors.push_back(colors[k++]);
-    }
+  strip.width_px = 2.0f;
+  for (std::size_t k = 0; k < p_W.size(); ++k) {
+    if (!keep[k]) continue;
+    strip.points_W.push_back(p_W[k].cast<float>());
+    strip.colors.push_back(colors[k]);
   }
   scene_.lines.insert(scene_.lines.begin(), std::move(strip));
   rebuildFloor();

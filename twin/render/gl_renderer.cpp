@@ -51,39 +51,28 @@ void main() {
 }
 )";
 
-// Polylines: each segment becomes a quad `width` pixels wide in screen space.
+// Polylines: each segment is a quad `width` pixels wide in screen space, two triangles whose
+// corners the vertex shader pushes sideways from the segment (no geometry shader: on llvmpipe
+// that stage runs on one thread and costs more than the rest of the frame).
 const char* kLineVertex = R"(#version 330 core
-layout(location = 0) in vec3 position_W;
-layout(location = 1) in vec3 color_in;
+layout(location = 0) in vec3 this_W;
+layout(location = 1) in vec3 other_W;
+layout(location = 2) in vec3 color_in;
+layout(location = 3) in float side;
 uniform mat4 view_projection;
-out vec3 color_v;
-void main() {
-  color_v = color_in;
-  gl_Position = view_projection * vec4(position_W, 1.0);
-}
-)";
-
-const char* kLineGeometry = R"(#version 330 core
-layout(lines) in;
-layout(triangle_strip, max_vertices = 4) out;
-in vec3 color_v[];
-out vec3 color_g;
 uniform vec2 viewport_px;
 uniform float width_px;
+out vec3 color_g;
 void main() {
-  vec4 a = gl_in[0].gl_Position, b = gl_in[1].gl_Position;
-  if (a.w <= 0.0 || b.w <= 0.0) return;  // behind the eye
-  vec2 sa = a.xy / a.w * viewport_px, sb = b.xy / b.w * viewport_px;
-  vec2 d = sb - sa;
+  color_g = color_in;
+  vec4 a = view_projection * vec4(this_W, 1.0);
+  vec4 b = view_projection * vec4(other_W, 1.0);
+  if (a.w <= 0.0 || b.w <= 0.0) { gl_Position = vec4(0.0, 0.0, 2.0, 1.0); return; }  // clipped
+  vec2 d = (b.xy / b.w - a.xy / a.w) * viewport_px;
   if (dot(d, d) < 1e-12) d = vec2(1.0, 0.0);
-  vec2 offset = normalize(vec2(-d.y, d.x)) * width_px / viewport_px;
+  vec2 offset = side * normalize(vec2(-d.y, d.x)) * width_px / viewport_px;
   // A small pull towards the eye keeps a path on a surface in front of it.
-  const float bias = 2e-4;
-  gl_Position = vec4(a.xy + offset * a.w, a.z - bias * a.w, a.w); color_g = color_v[0]; EmitVertex();
-  gl_Position = vec4(a.xy - offset * a.w, a.z - bias * a.w, a.w); color_g = color_v[0]; EmitVertex();
-  gl_Position = vec4(b.xy + offset * b.w, b.z - bias * b.w, b.w); color_g = color_v[1]; EmitVertex();
-  gl_Position = vec4(b.xy - offset * b.w, b.z - bias * b.w, b.w); color_g = color_v[1]; EmitVertex();
-  EndPrimitive();
+  gl_Position = vec4(a.xy + offset * a.w, a.z - 2e-4 * a.w, a.w);
 }
 )";
 
@@ -161,6 +150,47 @@ Buffer upload(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Ve
   return buf;
 }
 
+// A polyline as two triangles a segment: each corner holds its end, the other end, its colour
+// and its side (+1 or -1, flipped at the far end, whose direction to the other end is reversed).
+Buffer uploadRibbon(const ScenePolyline& l) {
+  const std::size_t n = l.points_W.size();
+  std::vector<float> data;
+  data.reserve(n > 1 ? 60 * (n - 1) : 0);
+  auto corner = [&](std::size_t here, std::size_t there, float side) {
+    const Eigen::Vector3f c = toFloat(here < l.colors.size() ? l.colors[here] : Rgb8{0, 0, 0});
+    const Eigen::Vector3f& p = l.points_W[here];
+    const Eigen::Vector3f& q = l.points_W[there];
+    data.insert(data.end(), {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), c.x(), c.y(), c.z(), side});
+  };
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    corner(i, i + 1, 1.0f);
+    corner(i, i + 1, -1.0f);
+    corner(i + 1, i, -1.0f);
+    corner(i, i + 1, -1.0f);
+    corner(i + 1, i, 1.0f);
+    corner(i + 1, i, -1.0f);
+  }
+  Buffer buf;
+  buf.count = static_cast<GLsizei>(data.size() / 10);
+  glGenVertexArrays(1, &buf.vao);
+  glGenBuffers(1, &buf.vbo);
+  glBindVertexArray(buf.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, buf.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
+               GL_STATIC_DRAW);
+  const GLsizei stride = 10 * sizeof(float);
+  const int sizes[4] = {3, 3, 3, 1};
+  std::size_t offset = 0;
+  for (GLuint a = 0; a < 4; ++a) {
+    glEnableVertexAttribArray(a);
+    glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(offset * sizeof(float)));
+    offset += static_cast<std::size_t>(sizes[a]);
+  }
+  glBindVertexArray(0);
+  return buf;
+}
+
 void release(Buffer& b) {
   glDeleteBuffers(1, &b.vbo);
   glDeleteVertexArrays(1, &b.vao);
@@ -192,14 +222,7 @@ struct GlRenderer::Impl {
     for (const SceneMesh& m : scene.meshes) {
       mesh_buffers.push_back(upload(m.mesh.positions_M, m.mesh.normals_M));
     }
-    std::vector<Eigen::Vector3f> colors;
-    for (const ScenePolyline& l : scene.lines) {
-      colors.resize(l.points_W.size());
-      for (std::size_t i = 0; i < colors.size(); ++i) {
-        colors[i] = toFloat(i < l.colors.size() ? l.colors[i] : Rgb8{0, 0, 0});
-      }
-      line_buffers.push_back(upload(l.points_W, colors));
-    }
+    for (const ScenePolyline& l : scene.lines) line_buffers.push_back(uploadRibbon(l));
     uploaded_version = scene.geometry_version;
   }
 };
@@ -248,9 +271,7 @@ GlRenderer::GlRenderer(const RendererOptions& options) : impl_(std::make_unique<
     throw RenderError("OpenGL: the resolve framebuffer is incomplete");
   }
   m.mesh_program = link({{GL_VERTEX_SHADER, kMeshVertex}, {GL_FRAGMENT_SHADER, kMeshFragment}});
-  m.line_program = link({{GL_VERTEX_SHADER, kLineVertex},
-                         {GL_GEOMETRY_SHADER, kLineGeometry},
-                         {GL_FRAGMENT_SHADER, kLineFragment}});
+  m.line_program = link({{GL_VERTEX_SHADER, kLineVertex}, {GL_FRAGMENT_SHADER, kLineFragment}});
   if (glGetError() != GL_NO_ERROR) throw RenderError("OpenGL: setting up the renderer failed");
 }
 
@@ -346,10 +367,10 @@ void GlRenderer::draw(const Scene& scene, const Camera& camera, int x, int y, in
     if (pass == 1) glDisable(GL_DEPTH_TEST);
     for (std::size_t i = 0; i < scene.lines.size(); ++i) {
       const ScenePolyline& l = scene.lines[i];
-      if (l.on_top != (pass == 1) || m.line_buffers[i].count < 2) continue;
+      if (l.on_top != (pass == 1) || m.line_buffers[i].count < 6) continue;
       glUniform1f(u_width, 0.5f * l.width_px);
       glBindVertexArray(m.line_buffers[i].vao);
-      glDrawArrays(GL_LINE_STRIP, 0, m.line_buffers[i].count);
+      glDrawArrays(GL_TRIANGLES, 0, m.line_buffers[i].count);
     }
   }
   glBindVertexArray(0);

@@ -84,9 +84,16 @@ Motion followToolPaths(IkSolver& ik, const Workcell& cell, const std::vector<Too
     x_W = X_WC.linear().col(0);
     const Iso3 X_BF = X_BW * X_WC * X_CF;
 
-    const IkResult r = f == 0 ? ik.solve(X_BF, q, options.ik)
-                              : ik.solveStep(X_BF, q, options.ik, f >= 2 ? &q_before : nullptr);
+    IkResult r = f == 0 ? ik.solve(X_BF, q, options.ik)
+                        : ik.solveStep(X_BF, q, options.ik, f >= 2 ? &q_before : nullptr);
     MotionFrame frame;
+    if (!r.ok && f > 0) {
+      // Off the branch the path was on (or lost by the continuation): any branch, nearest the
+      // joints before. The robot jumps there; the frame says so.
+      r = ik.solve(X_BF, q, options.ik);
+      frame.branch_change = r.ok;
+      if (r.ok) ++motion.branch_changes;
+    }
     frame.t_s = time;
     frame.point_index = static_cast<int>(k);
     frame.ik_ok = r.ok;

@@ -1,8 +1,9 @@
 #pragma once
 // The robot along the tool paths, frame by frame: the paths are timed by their feed rates,
 // sampled at the video's frame rate, and each sample is solved by the project's IK in path mode
-// (IkSolver::solveStep, seeded by the frame before). A sample the IK cannot reach keeps the
-// previous joints and is counted: an unreachable pose is a result, not an error.
+// (IkSolver::solveStep, seeded by the frame before). A sample reachable only on another branch
+// is solved there (the robot jumps; counted); one the IK cannot reach at all keeps the previous
+// joints and is counted: an unreachable pose is a result, not an error.
 
 #include <limits>
 #include <vector>
@@ -19,6 +20,7 @@ struct MotionFrame {
   int point_index = 0;  // the path point the tool is at or has last passed, over all paths
   double force_n = std::numeric_limits<double>::quiet_NaN();  // NaN: not known
   bool ik_ok = true;
+  bool branch_change = false;  // solved only on another branch than the frame before
 };
 
 struct MotionOptions {
@@ -31,6 +33,7 @@ struct Motion {
   std::vector<MotionFrame> frames;
   int point_count = 0;
   int ik_failures = 0;
+  int branch_changes = 0;
   double duration_s = 0.0;
 };
 
