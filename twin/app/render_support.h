@@ -71,6 +71,7 @@ std::vector<std::string> writeViews(const RenderedViews& rendered,
 struct VideoStats {
   int frames = 0;
   int ik_failures = 0;
+  int branch_changes = 0;     // frames solved only on another branch than the one before
   double duration_s = 0.0;    // of the video
   double wall_s = 0.0;        // to make it
   double ms_per_frame = 0.0;  // render + read-back
