@@ -122,12 +122,15 @@ void runRun(const RunArgs& args) {
 
     // What the run shows: the four views and, when the scenario asks, the video, rendered
     // before anything is written.
-    const CellForRender drawn = prepareCellForRender(s, robot);
+    CellForRender drawn;
     RenderedViews views;
     std::unique_ptr<GlRenderer> renderer;
     Motion motion;
     std::string video_note;
-    if (s.outputs.images || s.outputs.video) renderer = makeRenderer(1280, 720);
+    if (s.outputs.images || s.outputs.video) {
+      drawn = prepareCellForRender(s, robot);
+      renderer = makeRenderer(1280, 720);
+    }
     if (s.outputs.images) {
       CellScene cell = makeCellScene(drawn, ColorBy::kKind);
       std::vector<std::string> names = presetViews();
