@@ -134,6 +134,18 @@ TEST(VideoCli, RecordedRunBecomesAnMp4) {
   }
 }
 
+// From a scenario: the robot along the die's planned paths, solved by the IK at every frame.
+TEST(VideoCli, ScenarioPathBecomesAnMp4) {
+  const fs::path dir = scratch("video_scenario");
+  fs::create_directories(dir);
+  const fs::path mp4 = dir / "path.mp4";
+  const Result r =
+      props("video " + kDefault + " --out " + mp4.string() + " --fps 0.2 --size 160x90");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "wrote " + mp4.string())) << r.out;
+  EXPECT_EQ(bytes(mp4).substr(4, 4), "ftyp");
+}
+
 TEST(VideoCli, BadInputFailsAndWritesNothing) {
   const fs::path run = recordedRun("video_bad", 0.5);
   const std::pair<std::string, std::string> cases[] = {
