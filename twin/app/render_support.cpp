@@ -79,40 +79,37 @@ bool hasPath(const CellScene& cell) {
 CellForRender loadCellForRender(const std::string& scenario_file) {
   Scenario s = loadScenario(scenario_file);
   RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s));
-  return prepareCellForRender(std::move(s), std::move(robot));
+  if (s.cell.die.cad_file.empty()) {
+    CellForRender c;
+    c.scenario = std::move(s);
+    c.robot = std::move(robot);
+    c.die_note = "the scenario has no die";
+    return c;
+  }
+  const DieModel die = importScenarioDie(s);
+  std::vector<ToolPath> paths_W = planScenarioToolPaths(s, die);
+  return prepareCellForRender(std::move(s), std::move(robot), die.mesh, std::move(paths_W));
+}
+
+CellForRender prepareCellForRender(Scenario scenario, RobotModel robot, TriangleMesh die_mesh_D,
+                                   std::vector<ToolPath> paths_W) {
+  CellForRender c;
+  c.scenario = std::move(scenario);
+  c.robot = std::move(robot);
+  c.die_mesh_D = std::move(die_mesh_D);
+  c.paths_W = std::move(paths_W);
+  if (c.paths_W.empty()) c.die_note = "the die has no tool path";
+  return c;
 }
 
 CellScene makeCellScene(const CellForRender& c, ColorBy by, const Eigen::VectorXd& q) {
   CellScene cell(c.scenario.cell, c.robot);
   if (c.die_mesh_D) cell.setDie(*c.die_mesh_D);
-  if (!c.paths_D.empty()) {
-    cell.setToolPaths(c.paths_D, c.scenario.cell.die.X_WD, pathColoring(c.scenario, by));
+  if (!c.paths_W.empty()) {
+    cell.setToolPaths(c.paths_W, Iso3::Identity(), pathColoring(c.scenario, by));
   }
   if (q.size() > 0) cell.setJoints(q);
   return cell;
-}
-
-CellForRender prepareCellForRender(Scenario scenario, RobotModel robot) {
-  CellForRender c;
-  c.scenario = std::move(scenario);
-  c.robot = std::move(robot);
-  const DieEntry& die = c.scenario.cell.die;
-  if (die.cad_file.empty()) {
-    c.die_note = "the scenario has no die";
-    return c;
-  }
-  CadImportOptions import;
-  import.unit_if_unstated = die.unit;
-  const DieModel model = importDie(die.cad_file, import);
-  c.die_mesh_D = model.mesh;
-  ToolPathOptions t;
-  t.pattern = c.scenario.process.pattern;
-  t.step_over_m = c.scenario.process.step_over_m;
-  t.approach_height_m = c.scenario.process.approach_height_m;
-  t.feed_m_per_s = c.scenario.process.feed_rate_m_per_s;
-  t.tip_radius_m = c.scenario.cell.tool.tip_radius_m;
-  c.paths_D = planToolPaths(model, t);
-  return c;
 }
 
 void parseSize(const std::string& text, const std::string& flag, bool even, int& width,
@@ -214,7 +211,7 @@ std::vector<std::string> writeViews(const RenderedViews& rendered, const fs::pat
 }
 
 Motion scenarioMotion(const CellForRender& c, double fps) {
-  if (c.paths_D.empty()) {
+  if (c.paths_W.empty()) {
     throw InputError(c.scenario.file + ": no tool path to follow (" +
                      (c.die_note.empty() ? std::string("the die has none") : c.die_note) + ")");
   }
@@ -222,8 +219,8 @@ Motion scenarioMotion(const CellForRender& c, double fps) {
   MotionOptions o;
   o.fps = fps;
   o.default_feed_m_per_s = c.scenario.process.feed_rate_m_per_s;
-  return followToolPaths(ik, c.scenario.cell, c.paths_D, c.scenario.cell.die.X_WD,
-                         midRange(c.robot.chain), {}, o);
+  return followToolPaths(ik, c.scenario.cell, c.paths_W, Iso3::Identity(), midRange(c.robot.chain),
+                         {}, o);
 }
 
 VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motion,

@@ -16,19 +16,20 @@
 
 namespace props {
 
-// A scenario's cell for drawing. The die and its paths are there when the die's file can be
-// imported in this build (CAD formats through twin/cad; STL meshes always); `die_note` says why
-// not otherwise.
+// A scenario's cell for drawing: the die's mesh and its tool paths when the scenario has a die
+// (`die_note` says why not otherwise).
 struct CellForRender {
   Scenario scenario;
   RobotModel robot;
-  std::optional<TriangleMesh> die_mesh_D;
-  std::vector<ToolPath> paths_D;  // in the die frame, placed by scenario.cell.die.X_WD
+  std::optional<TriangleMesh> die_mesh_D;  // placed by scenario.cell.die.X_WD
+  std::vector<ToolPath> paths_W;           // world frame
   std::string die_note;
 };
+// The scenario, its robot, its die (twin/cad) and the tool paths it asks for.
 CellForRender loadCellForRender(const std::string& scenario_file);
-// The same from a scenario and robot already loaded.
-CellForRender prepareCellForRender(Scenario scenario, RobotModel robot);
+// The same from what is already loaded and planned (props run).
+CellForRender prepareCellForRender(Scenario scenario, RobotModel robot, TriangleMesh die_mesh_D,
+                                   std::vector<ToolPath> paths_W);
 
 // The cell as a scene at the robot's joints q (empty: home, q = 0), paths coloured by `by`.
 CellScene makeCellScene(const CellForRender& cell, ColorBy by, const Eigen::VectorXd& q = {});

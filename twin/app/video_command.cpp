@@ -93,7 +93,7 @@ void runVideo(const VideoArgs& args) {
   CellScene cell = makeCellScene(c, ColorBy::kKind);
   const PathColoring coloring = pathColoring(c.scenario, ColorBy::kKind);
   int points = 0;
-  for (const ToolPath& p : c.paths_D) points += static_cast<int>(p.points.size());
+  for (const ToolPath& p : c.paths_W) points += static_cast<int>(p.points.size());
 
   const fs::path recorded = fs::path(args.input) / "trajectory.csv";
   const Motion motion = is_run && fs::exists(recorded)
