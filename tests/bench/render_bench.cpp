@@ -48,18 +48,10 @@ int main(int argc, char** argv) {
   CellScene cell(s.cell, robot);
   std::size_t path_points = 0;
   if (!s.cell.die.cad_file.empty()) {
-    CadImportOptions import;
-    import.unit_if_unstated = s.cell.die.unit;
-    const DieModel die = importDie(s.cell.die.cad_file, import);
+    const DieModel die = importScenarioDie(s);
     cell.setDie(die.mesh);
-    ToolPathOptions t;
-    t.pattern = s.process.pattern;
-    t.step_over_m = s.process.step_over_m;
-    t.approach_height_m = s.process.approach_height_m;
-    t.feed_m_per_s = s.process.feed_rate_m_per_s;
-    t.tip_radius_m = s.cell.tool.tip_radius_m;
-    const std::vector<ToolPath> paths = planToolPaths(die, t);
-    cell.setToolPaths(paths, s.cell.die.X_WD, PathColoring{});
+    const std::vector<ToolPath> paths = planScenarioToolPaths(s, die);  // world frame
+    cell.setToolPaths(paths, Iso3::Identity(), PathColoring{});
     for (const ToolPath& p : paths) path_points += p.points.size();
   }
   RendererOptions o;
