@@ -320,6 +320,22 @@ TEST(CellScene, PathIsDrawnOnTheDieWhereThePosesPutThem) {
                                   << int(c[2]);
 }
 
+TEST(GlRenderer, TwoRenderersAtOnceEachDrawTheirOwnFrame) {
+  RendererOptions o;
+  o.width = 320;
+  o.height = 240;
+  GlRenderer a(o);
+  o.width = 160;
+  o.height = 120;
+  GlRenderer b(o);
+  const Scene s = boxScene();
+  const RgbImage from_b = b.render(s, presetCamera("top", s.bounds(), 160.0 / 120.0));
+  const RgbImage from_a = a.render(s, presetCamera("iso", s.bounds(), 320.0 / 240.0));
+  EXPECT_EQ(from_b.width, 160);
+  EXPECT_EQ(blankness(from_b), "");
+  EXPECT_EQ(checkAgainstReference(from_a, readPng(kReference)), "");
+}
+
 TEST(GlRenderer, RejectsSizesOutOfRange) {
   RendererOptions o;
   o.width = 8;

@@ -78,7 +78,6 @@ EglContext::EglContext(const std::string& platform) {
   }
   display_ = d;
   if (!eglBindAPI(EGL_OPENGL_API)) {
-    eglTerminate(d);
     throw RenderError("EGL: the OpenGL API is not available");
   }
   const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
@@ -96,21 +95,27 @@ EglContext::EglContext(const std::string& platform) {
                                     EGL_NONE};
   EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, context_attribs);
   if (c == EGL_NO_CONTEXT) {
-    eglTerminate(d);
     throw RenderError("EGL: no OpenGL 3.3 core context on the " + platform_ + " platform");
   }
   if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c)) {
     eglDestroyContext(d, c);
-    eglTerminate(d);
     throw RenderError("EGL: the context cannot be made current without a surface");
   }
   context_ = c;
 }
 
+void EglContext::makeCurrent() {
+  if (eglGetCurrentContext() == context_) return;
+  if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
+    throw RenderError("EGL: the context cannot be made current");
+  }
+}
+
+// The display stays initialized: EGL hands every caller the same display, and terminating it
+// would pull it from under another renderer of this process.
 EglContext::~EglContext() {
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display_, context_);
-  eglTerminate(display_);
 }
 
 }  // namespace props

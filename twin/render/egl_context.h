@@ -1,6 +1,6 @@
 #pragma once
-// An EGL display and an OpenGL 3.3 core context with no surface, current on this thread. Internal
-// to twin/render (the renderer's only contact with EGL).
+// An EGL display and an OpenGL 3.3 core context with no surface, made current on this thread.
+// Internal to twin/render (the renderer's only contact with EGL).
 
 #include <string>
 
@@ -16,6 +16,8 @@ class EglContext {
   EglContext& operator=(const EglContext&) = delete;
 
   const std::string& platform() const { return platform_; }
+  // Makes this context current on the calling thread (another renderer's may be).
+  void makeCurrent();
 
  private:
   void* display_ = nullptr;

@@ -277,6 +277,7 @@ GlRenderer::GlRenderer(const RendererOptions& options) : impl_(std::make_unique<
 
 GlRenderer::~GlRenderer() {
   Impl& m = *impl_;
+  m.egl->makeCurrent();
   for (Buffer& b : m.mesh_buffers) release(b);
   for (Buffer& b : m.line_buffers) release(b);
   glDeleteProgram(m.mesh_program);
@@ -304,6 +305,7 @@ const std::string& GlRenderer::glRenderer() const {
 }
 
 void GlRenderer::clear(const Rgb8& color) {
+  impl_->egl->makeCurrent();
   const Eigen::Vector3f c = toFloat(color);
   glBindFramebuffer(GL_FRAMEBUFFER, impl_->msaa_fbo);
   glViewport(0, 0, impl_->width, impl_->height);
@@ -315,6 +317,7 @@ void GlRenderer::clear(const Rgb8& color) {
 
 void GlRenderer::draw(const Scene& scene, const Camera& camera, int x, int y, int w, int h) {
   Impl& m = *impl_;
+  m.egl->makeCurrent();
   if (w <= 0 || h <= 0) {
     x = 0;
     y = 0;
@@ -378,11 +381,13 @@ void GlRenderer::draw(const Scene& scene, const Camera& camera, int x, int y, in
 }
 
 void GlRenderer::finish() {
+  impl_->egl->makeCurrent();
   glFinish();
 }
 
 void GlRenderer::read(RgbImage& image) {
   Impl& m = *impl_;
+  m.egl->makeCurrent();
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
   glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT,

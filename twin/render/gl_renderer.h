@@ -4,7 +4,7 @@
 // multisampled framebuffer resolved and read back into an RgbImage. Shaded meshes with two
 // lights, and polylines drawn as screen-space ribbons of a set width.
 //
-// One renderer owns one context, current on the thread that made it; use it from that thread.
+// One renderer owns one context and makes it current for each call; use it from one thread.
 
 #include <memory>
 #include <stdexcept>
