@@ -20,6 +20,8 @@ void buildApp(CLI::App& app) {
   addDbCommand(app);
   addImportCommand(app);
   addToolpathCommand(app);
+  addCollideCommand(app);
+  addCollideBenchCommand(app);
   addRenderCommand(app);
   addVideoCommand(app);
 }

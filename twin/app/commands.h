@@ -15,6 +15,8 @@ void addIkConvergenceCommand(CLI::App& app);
 void addDbCommand(CLI::App& app);
 void addImportCommand(CLI::App& app);
 void addToolpathCommand(CLI::App& app);
+void addCollideCommand(CLI::App& app);
+void addCollideBenchCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addVideoCommand(CLI::App& app);
 

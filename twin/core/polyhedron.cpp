@@ -136,6 +136,102 @@ ConvexPolyhedron ConvexPolyhedron::fromPlanesAndVertices(std::vector<Plane> plan
   return out;
 }
 
+ConvexPolyhedron ConvexPolyhedron::fromPlanes(std::vector<Plane> planes) {
+  if (planes.size() < 4) {
+    throw std::invalid_argument("a bounded convex polyhedron needs at least 4 planes, got " +
+                                std::to_string(planes.size()));
+  }
+  double scale = 0.0;
+  for (std::size_t j = 0; j < planes.size(); ++j) {
+    Plane& p = planes[j];
+    const double norm = p.n.norm();
+    if (!std::isfinite(norm) || !std::isfinite(p.d)) {
+      throw std::invalid_argument("plane " + std::to_string(j) + " is not finite");
+    }
+    if (norm < 1e-12) {
+      throw std::invalid_argument("plane " + std::to_string(j) + " has a zero normal");
+    }
+    p.n /= norm;
+    p.d /= norm;
+    scale = std::max(scale, std::abs(p.d));
+  }
+  const double tol = 1e-9 * std::max(scale, 1e-3);
+  // Each plane's face: a square far larger than any sensible part, lying in the plane, clipped
+  // by every other half-space (Sutherland-Hodgman on a convex polygon: O(planes x face size)).
+  // A face corner left on the square proves the set unbounded; no face at all, empty.
+  const double far = 1e3 * std::max(scale, 1.0);
+  std::vector<Plane> faces;
+  std::vector<Vec3> vertices;
+  std::vector<Vec3> poly, next;
+  Vec3 open_sum = Vec3::Zero();
+  int open = 0;
+  for (std::size_t i = 0; i < planes.size(); ++i) {
+    const Plane& pi = planes[i];
+    const bool duplicate = std::any_of(faces.begin(), faces.end(), [&](const Plane& f) {
+      return (f.n - pi.n).norm() < 1e-12 && std::abs(f.d - pi.d) <= tol;
+    });
+    if (duplicate) continue;
+    const Vec3 e1 = pi.n.unitOrthogonal(), e2 = pi.n.cross(e1), o = pi.d * pi.n;
+    poly = {o + far * (e1 + e2), o + far * (-e1 + e2), o + far * (-e1 - e2), o + far * (e1 - e2)};
+    for (std::size_t j = 0; j < planes.size() && poly.size() >= 3; ++j) {
+      if (j == i) continue;
+      const Plane& pj = planes[j];
+      next.clear();
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        const Vec3& a = poly[k];
+        const Vec3& b = poly[(k + 1) % poly.size()];
+        const double sa = pj.n.dot(a) - pj.d, sb = pj.n.dot(b) - pj.d;
+        if (sa <= tol) next.push_back(a);
+        if ((sa < -tol && sb > tol) || (sa > tol && sb < -tol)) {
+          next.push_back(a + (sa / (sa - sb)) * (b - a));
+        }
+      }
+      poly.swap(next);
+    }
+    if (poly.size() < 3) continue;
+    // A face of positive area (twice the area of the fan).
+    Vec3 area = Vec3::Zero();
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+      area += (poly[k] - poly[0]).cross(poly[k + 1] - poly[0]);
+    }
+    if (area.norm() <= tol * tol) continue;
+    faces.push_back(pi);
+    for (const Vec3& x : poly) {
+      if (x.cwiseAbs().maxCoeff() > 0.5 * far) {
+        ++open;
+        open_sum += x;
+        continue;
+      }
+      const bool known = std::any_of(vertices.begin(), vertices.end(),
+                                     [&](const Vec3& v) { return (v - x).norm() <= 10 * tol; });
+      if (!known) vertices.push_back(x);
+    }
+  }
+  if (open > 0) {
+    // The direction the set runs off in, seen from its bounded corners.
+    Vec3 inner = Vec3::Zero();
+    for (const Vec3& v : vertices) inner += v;
+    if (!vertices.empty()) inner /= static_cast<double>(vertices.size());
+    Vec3 u = (open_sum / open - inner).normalized();
+    for (int k = 0; k < 3; ++k) u[k] = std::round(u[k] * 1e6) / 1e6 + 0.0;
+    throw std::invalid_argument("the half-spaces are unbounded (open towards (" +
+                                std::to_string(u.x()) + ", " + std::to_string(u.y()) + ", " +
+                                std::to_string(u.z()) + "))");
+  }
+  if (faces.empty()) {
+    throw std::invalid_argument("the half-spaces are empty (no point satisfies all of them)");
+  }
+  if (vertices.size() < 4 || faces.size() < 4) {
+    throw std::invalid_argument("the half-spaces bound no volume (their intersection is flat, " +
+                                std::to_string(vertices.size()) + " vertices)");
+  }
+  try {
+    return fromPlanesAndVertices(std::move(faces), std::move(vertices));
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("the half-spaces bound no volume (their intersection is flat)");
+  }
+}
+
 bool ConvexPolyhedron::contains(const Vec3& p, double margin) const {
   for (const Plane& plane : planes_) {
     if (plane.n.dot(p) > plane.d + margin) return false;
