@@ -47,7 +47,7 @@ target_link_libraries(props_kdl_tests PRIVATE props::core props::urdf -lkdl_pars
 target_compile_definitions(props_kdl_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_kdl_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(props_cli_tests cli/cli_test.cpp cli/collide_cli_test.cpp)
+add_executable(props_cli_tests cli/cli_test.cpp cli/collide_cli_test.cpp cli/render_cli_test.cpp)
 target_link_libraries(props_cli_tests PRIVATE GTest::gtest_main props_warnings)
 target_compile_definitions(props_cli_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 add_dependencies(props_cli_tests props)
@@ -76,3 +76,16 @@ target_link_libraries(props_cad_tests PRIVATE props::cad props_occt GTest::gtest
                                               props_warnings)
 target_compile_definitions(props_cad_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_cad_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(props_render_bench bench/render_bench.cpp)
+target_link_libraries(props_render_bench PRIVATE props::render props::cad props::scenario props::urdf
+                                                 props_warnings)
+target_compile_definitions(props_render_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
+set_target_properties(props_render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Rendering tests need an EGL display (surfaceless Mesa works without a GPU or a window).
+add_executable(props_render_tests unit/render_test.cpp)
+target_link_libraries(props_render_tests PRIVATE props::render props::scenario props::urdf
+                                                 GTest::gtest_main props_warnings)
+target_compile_definitions(props_render_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+gtest_discover_tests(props_render_tests DISCOVERY_TIMEOUT 60)

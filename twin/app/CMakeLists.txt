@@ -19,9 +19,12 @@ add_library(props_app STATIC
   toolpath_command.cpp
   collide_command.cpp
   collide_bench_command.cpp
+  render_support.cpp
+  render_command.cpp
+  video_command.cpp
 )
 target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png props::cad
-                                       props::collision props::physics CLI11::CLI11
+                                       props::collision props::physics props::render CLI11::CLI11
                                        nlohmann_json::nlohmann_json PRIVATE props_warnings)
 
 if(PROPS_HAVE_KDL)

@@ -23,6 +23,8 @@ void buildApp(CLI::App& app) {
   addToolpathCommand(app);
   addCollideCommand(app);
   addCollideBenchCommand(app);
+  addRenderCommand(app);
+  addVideoCommand(app);
 }
 
 int runMain(int argc, char** argv) {

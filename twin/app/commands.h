@@ -24,6 +24,8 @@ void addImportCommand(CLI::App& app);
 void addToolpathCommand(CLI::App& app);
 void addCollideCommand(CLI::App& app);
 void addCollideBenchCommand(CLI::App& app);
+void addRenderCommand(CLI::App& app);
+void addVideoCommand(CLI::App& app);
 
 // Builds the whole `props` program: its flags and every subcommand.
 void buildApp(CLI::App& app);

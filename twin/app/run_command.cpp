@@ -11,6 +11,7 @@
 
 #include "twin/app/commands.h"
 #include "twin/app/csv.h"
+#include "twin/app/render_support.h"
 #include "twin/app/report.h"
 #include "twin/app/robot_options.h"
 #include "twin/app/simulate_stage.h"
@@ -152,6 +153,39 @@ void runRun(const RunArgs& args) {
           {{"name", "physics"}, {"status", physics.validation.validated ? "ok" : "not validated"}});
     }
 
+    // What the run shows: the four views and, when the scenario asks, the video, rendered
+    // before anything is written.
+    CellForRender drawn;
+    RenderedViews views;
+    std::unique_ptr<GlRenderer> renderer;
+    Motion motion;
+    std::string video_note;
+    if (s.outputs.images || s.outputs.video) {
+      drawn = prepareCellForRender(s, robot, die.mesh, paths);
+      renderer = makeRenderer(1280, 720);
+    }
+    if (s.outputs.images) {
+      CellScene cell = makeCellScene(drawn, ColorBy::kKind);
+      std::vector<std::string> names = presetViews();
+      for (const CameraEntry& c : s.outputs.cameras) names.push_back(c.name);
+      views =
+          renderViews(*renderer, cell, names, pathColoring(s, ColorBy::kKind), s.outputs.cameras);
+      stages.push_back({{"name", "images"},
+                        {"status", "ok"},
+                        {"views", views.views},
+                        {"ms_per_frame", views.ms_per_frame},
+                        {"note", drawn.die_note}});
+    }
+    if (s.outputs.video) {
+      if (drawn.paths_W.empty()) {
+        video_note = "no tool path to follow: " + drawn.die_note;
+        stages.push_back({{"name", "video"}, {"status", "skipped"}, {"note", video_note}});
+        std::cerr << "props run: video skipped: " << video_note << "\n";
+      } else {
+        motion = scenarioMotion(drawn, 30.0);
+      }
+    }
+
     nlohmann::json summary;
     summary["props_version"] = PROPS_VERSION;
     summary["task_id"] = task;
@@ -195,6 +229,20 @@ void runRun(const RunArgs& args) {
     try {
       writeFileAtomically((staging / "toolpath.csv").string(), toolPathCsv(paths));
       writeRunFiles(staging.string(), physics, runMetricsJson(physics));
+      if (s.outputs.images) writeViews(views, staging);
+      if (!motion.frames.empty()) {
+        CellScene cell = makeCellScene(drawn, ColorBy::kKind);
+        const VideoStats v =
+            writeVideo(*renderer, cell, motion, "iso", pathColoring(s, ColorBy::kKind), 30.0,
+                       (staging / "video.mp4").string());
+        summary["stages"].push_back({{"name", "video"},
+                                     {"status", "ok"},
+                                     {"frames", v.frames},
+                                     {"duration_s", v.duration_s},
+                                     {"wall_s", v.wall_s},
+                                     {"ik_failures", v.ik_failures},
+                                     {"branch_changes", v.branch_changes}});
+      }
       writeFileAtomically((staging / "summary.json").string(), summary.dump(2) + "\n");
     } catch (...) {
       fs::remove_all(staging, ec);
