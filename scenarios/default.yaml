@@ -37,7 +37,7 @@ tool:
   name: compliant_spindle
   mount: {xyz_mm: [0, 0, 0], rpy_deg: [0, 0, 0]}
   tcp: {xyz_mm: [0, 0, 180]}
-  tip: {shape: sphere, radius_mm: 10}
+  tip: {shape: sphere, radius_mm: 5}  # no larger than the die's 6 mm fillets
   compliance:
     axis: [0, 0, 1]
     stroke_mm: 12
@@ -52,7 +52,9 @@ process:
   feed_rate_mm_s: 30
   approach_height_mm: 20
   pattern: zigzag
-  faces: [6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22]  # the pocket
+  # The pocket's floor (22) and fillets (14-21). The drafted walls (6-13) need a tilted tool: a
+  # 180 mm tool cannot lie along their normals in an 86 mm pocket.
+  faces: [14, 15, 16, 17, 18, 19, 20, 21, 22]
   step_over_mm: 5
   spacing_mm: 2
   force_target_n: 20
