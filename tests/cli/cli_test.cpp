@@ -374,7 +374,7 @@ TEST(Cli, RunPlansAndStoresTheToolPaths) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "seq,face,pass,idx,kind,x,y,z,nx,ny,nz,feed");
   const Result show = props("db " + db.string() + " show 1 --json");
   EXPECT_TRUE(has(show.out, "\"die_face\": 23")) << show.out;
-  EXPECT_TRUE(has(show.out, "\"tool_path\": 17")) << show.out;
+  EXPECT_TRUE(has(show.out, "\"tool_path\": 9")) << show.out;  // the floor and the fillets
 }
 
 TEST(Cli, RunWithATruncatedDieWritesNothing) {

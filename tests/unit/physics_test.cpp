@@ -73,6 +73,9 @@ TEST(Physics, StaticPressOnAFlatPlateMatchesTheSpringModel) {
     PhysicsCell world(c.robot, c.s.cell, plate.mesh_W);
     const Eigen::VectorXd q = pressPose(c.robot, c.s.cell, plate.centre_W - depth * Vec3::UnitZ());
     world.reset(q);
+    // The slide starts at the press's compression: a triangle mesh has no inside, so a tip whose
+    // centre starts below the surface (depth > radius) would be pushed through it.
+    world.setCompression(depth);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
     PhysicsState state;
     for (int i = 0; i < 1500; ++i) world.step(q, zero);
