@@ -19,6 +19,7 @@
 #include <TopoDS.hxx>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -215,6 +216,10 @@ void expectOnTheExactFaces(const std::string& file, const DieModel& die,
     }
   }
   EXPECT_GT(points, 0);
+  std::printf(
+      "%s: %d polish points, largest distance from the surface %.3g m, largest normal "
+      "error %.3g deg, %d outside the trim\n",
+      fs::path(file).filename().c_str(), points, worst_d, worst_angle * 180.0 / M_PI, outside);
   EXPECT_LE(worst_d, 1e-6) << file << " face " << worst_face << " at " << worst_point.transpose();
   EXPECT_LE(worst_angle * 180.0 / M_PI, 0.01) << file;
   EXPECT_EQ(outside, 0) << file;
