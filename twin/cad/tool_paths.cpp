@@ -219,10 +219,10 @@ std::vector<Pass> clipLine(const RasterFrame& r, double t, double spacing, doubl
   return passes;
 }
 
-std::vector<Pass> rasterPasses(const FaceGeometry& f, const ToolPathOptions& o, bool zigzag) {
+std::vector<Pass> rasterPasses(const FaceGeometry& f, const GapMetric& mu, const GapMetric& mv,
+                               const ToolPathOptions& o, bool zigzag) {
   // Lines along the direction that needs fewer of them (the longer one).
   const RasterFrame ru = rasterFrame(f, true), rv = rasterFrame(f, false);
-  const GapMetric mu = gapMetric(ru), mv = gapMetric(rv);
   const int nu = std::max(1, static_cast<int>(std::ceil(mu.total() / o.step_over_m)));
   const int nv = std::max(1, static_cast<int>(std::ceil(mv.total() / o.step_over_m)));
   const bool along_u = nu <= nv;
@@ -394,7 +394,7 @@ DistanceField distanceField(const FaceGeometry& f, double resolution) {
   const RasterFrame ru = rasterFrame(f, true), rv = rasterFrame(f, false);
   df.nu = std::clamp(static_cast<int>(std::ceil(lineLength(ru) / resolution)), 8, 400);
   df.nv = std::clamp(static_cast<int>(std::ceil(lineLength(rv) / resolution)), 8, 400);
-  std::vector<Vec3> edge_points = f.boundaryPoints(0.5 * resolution);
+  std::vector<Vec3> edge_points = f.boundaryPoints(resolution);
   Eigen::AlignedBox3d box;
   for (const Vec3& p : edge_points) box.extend(p);
   const double reach = 2.0 * box.diagonal().norm() + 1.0;  // farther than any point of the face
@@ -595,6 +595,61 @@ void finishRasters(const DieModel& die, const FaceGeometry& f, int face, const T
   if (!(level > 0.0)) return;
   for (UvCurve& c : levelCurves(df.d, df.nu, df.nv, level, f)) {
     for (Pass& p : curvePasses(f, c, o.spacing_m, o.chord_tol_m)) passes.push_back(std::move(p));
+  }
+}
+
+// What no pass reaches: points of an even grid on the face (a quarter of the tip radius apart,
+// in the gap metric of both directions, inside the trim by the exact classifier) farther than
+// 0.9 tip radii from every polish point become polish points themselves, chained into passes
+// where they lie within the spacing of each other. Slivers and the corners of oblique trims
+// that no raster line or ring reaches are covered this way.
+void fillUncovered(const FaceGeometry& f, const GapMetric& across_v, const GapMetric& across_u,
+                   const ToolPathOptions& o, std::vector<Pass>& passes) {
+  std::vector<Vec3> polish;
+  for (const Pass& p : passes) {
+    for (const SurfacePoint& q : p) polish.push_back(q.p);
+  }
+  const double reach = 0.9 * o.tip_radius_m;
+  const PointGrid covered(std::move(polish), reach);
+  const double step = 0.25 * o.tip_radius_m;
+  const int nv = std::clamp(static_cast<int>(std::ceil(across_v.total() / step)), 1, 2000);
+  const int nu = std::clamp(static_cast<int>(std::ceil(across_u.total() / step)), 1, 2000);
+  std::vector<SurfacePoint> missing;
+  for (int j = 0; j < nv; ++j) {
+    const double v = across_v.tAt((j + 0.5) * across_v.total() / nv);
+    for (int i = 0; i < nu; ++i) {
+      const double u = across_u.tAt((i + 0.5) * across_u.total() / nu);
+      if (!f.insideFast(u, v)) continue;
+      const Vec3 p = f.point(u, v);
+      if (covered.anyWithin(p, reach)) continue;
+      if (!f.inside(u, v)) continue;
+      // Covered now by this one: skip its neighbours within the reach.
+      bool near = false;
+      for (const SurfacePoint& m : missing) near = near || (m.p - p).norm() < 0.5 * reach;
+      if (!near) missing.push_back(evaluate(f, u, v));
+    }
+  }
+  // Chains by nearest neighbour: a new pass where the next point is farther than the spacing.
+  std::vector<bool> used(missing.size(), false);
+  for (std::size_t start = 0; start < missing.size(); ++start) {
+    if (used[start]) continue;
+    Pass pass{missing[start]};
+    used[start] = true;
+    while (true) {
+      std::size_t best = missing.size();
+      double bd = o.spacing_m;
+      for (std::size_t k = 0; k < missing.size(); ++k) {
+        const double d = (missing[k].p - pass.back().p).norm();
+        if (!used[k] && d <= bd) {
+          bd = d;
+          best = k;
+        }
+      }
+      if (best == missing.size()) break;
+      used[best] = true;
+      pass.push_back(missing[best]);
+    }
+    passes.push_back(std::move(pass));
   }
 }
 
@@ -862,14 +917,17 @@ std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& 
     if (!g) g = std::make_unique<FaceGeometry>(die.shape->faces[static_cast<std::size_t>(f)]);
     FacePlan plan;
     plan.face = f;
+    // The gap metrics across v (lines along u) and across u, shared by the rasters and the fill.
+    const GapMetric metric_v = gapMetric(rasterFrame(*g, true));
+    const GapMetric metric_u = gapMetric(rasterFrame(*g, false));
     try {
       switch (o.pattern) {
         case PathPattern::kZigzag:
-          plan.passes = rasterPasses(*g, o, true);
+          plan.passes = rasterPasses(*g, metric_v, metric_u, o, true);
           finishRasters(die, *g, f, o, plan.passes);
           break;
         case PathPattern::kOneway:
-          plan.passes = rasterPasses(*g, o, false);
+          plan.passes = rasterPasses(*g, metric_v, metric_u, o, false);
           finishRasters(die, *g, f, o, plan.passes);
           break;
         case PathPattern::kContour:
@@ -879,6 +937,12 @@ std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& 
           plan.passes = spiralPasses(*g, o);
           break;
       }
+    } catch (const Standard_Failure& e) {
+      throw InputError(die.file + ": face " + std::to_string(f) +
+                       ": surface evaluation failed: " + e.GetMessageString());
+    }
+    try {
+      fillUncovered(*g, metric_v, metric_u, o, plan.passes);
     } catch (const Standard_Failure& e) {
       throw InputError(die.file + ": face " + std::to_string(f) +
                        ": surface evaluation failed: " + e.GetMessageString());
