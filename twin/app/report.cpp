@@ -1,8 +1,10 @@
 #include "twin/app/report.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -196,6 +198,39 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
   if (ec) {
     fs::remove(tmp, ec);
     throw InputError(path + ": cannot write: " + ec.message());
+  }
+}
+
+std::string utcStamp() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+std::filesystem::path makeStagingFolder(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  if (ec) throw InputError(parent.string() + ": cannot create the folder: " + ec.message());
+  const fs::path staging =
+      parent / ("." + dir.filename().string() + ".partial" + std::to_string(::getpid()));
+  fs::create_directories(staging, ec);
+  if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
+  return staging;
+}
+
+void publishFolder(const std::filesystem::path& staging, const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::remove(dir, ec);  // an empty folder given with --out
+  fs::rename(staging, dir, ec);
+  if (ec) {
+    fs::remove_all(staging, ec);
+    throw InputError(dir.string() + ": cannot create the run folder");
   }
 }
 

@@ -30,15 +30,6 @@ struct RunArgs {
   std::string db = "results/props.db";
 };
 
-std::string utcStamp() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
-  return buf;
-}
-
 // The cell in the world frame at the robot's home (q = 0): where everything stands.
 nlohmann::json cellJson(const Scenario& s, const RobotModel& robot) {
   Eigen::AlignedBox3d all;
@@ -219,13 +210,7 @@ void runRun(const RunArgs& args) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
     // The folder is filled beside its final name and renamed in whole.
-    const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-    fs::create_directories(parent, ec);
-    if (ec) throw InputError(parent.string() + ": cannot create the folder: " + ec.message());
-    const fs::path staging =
-        parent / ("." + dir.filename().string() + ".partial" + std::to_string(::getpid()));
-    fs::create_directories(staging, ec);
-    if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
+    const fs::path staging = makeStagingFolder(dir);
     try {
       writeFileAtomically((staging / "toolpath.csv").string(), toolPathCsv(paths));
       writeRunFiles(staging.string(), physics, runMetricsJson(physics));
@@ -248,12 +233,7 @@ void runRun(const RunArgs& args) {
       fs::remove_all(staging, ec);
       throw;
     }
-    fs::remove(dir, ec);  // an empty folder given with --out
-    fs::rename(staging, dir, ec);
-    if (ec) {
-      fs::remove_all(staging, ec);
-      throw InputError(dir.string() + ": cannot create the run folder");
-    }
+    publishFolder(staging, dir);
     Database::Transaction t(db);
     db.finishTask(task, "complete", utcStamp(), dir.string());
     t.commit();

@@ -16,15 +16,6 @@ namespace props {
 namespace fs = std::filesystem;
 namespace {
 
-std::string utcStamp() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
-  return buf;
-}
-
 fs::path runFolder(const Scenario& s, const std::string& out) {
   if (!out.empty()) return fs::path(out);
   const fs::path base = fs::path("results") / "runs" / (s.name + "-sim-" + utcStamp());
@@ -147,13 +138,7 @@ SimulateStageResult runSimulateStage(const Scenario& s, const RobotModel& robot,
   r.validated = r.record.validation.validated;
 
   // The run folder, filled beside its final name and renamed whole.
-  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-  fs::create_directories(parent, ec);
-  if (ec) throw InputError(parent.string() + ": cannot create the folder: " + ec.message());
-  const fs::path staging =
-      parent / ("." + dir.filename().string() + ".partial" + std::to_string(::getpid()));
-  fs::create_directories(staging, ec);
-  if (ec) throw InputError(staging.string() + ": cannot create the folder: " + ec.message());
+  const fs::path staging = makeStagingFolder(dir);
   try {
     writeRunFiles(staging.string(), r.record, r.metrics);
   } catch (...) {
@@ -180,12 +165,7 @@ SimulateStageResult runSimulateStage(const Scenario& s, const RobotModel& robot,
     fs::remove_all(staging, ec);
     throw;
   }
-  fs::remove(dir, ec);  // an empty folder given with --out
-  fs::rename(staging, dir, ec);
-  if (ec) {
-    fs::remove_all(staging, ec);
-    throw InputError(dir.string() + ": cannot create the run folder");
-  }
+  publishFolder(staging, dir);
   r.run_dir = dir.string();
   r.metrics["task_id"] = r.task;
   r.metrics["run_id"] = r.run;
