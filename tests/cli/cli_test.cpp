@@ -9,40 +9,18 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "cli_harness.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-const std::string kSource = PROPS_SOURCE_DIR;
+using namespace props_cli;
 const std::string kData = PROPS_TEST_DATA;
-const std::string kExe = PROPS_EXE;
 const std::string kNachi = kSource + "/models/robots/nachi7601/urdf/nachi7601.urdf";
 
-struct Result {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Result props(const std::string& args) {
-  const std::string cmd = "cd '" + kSource + "' && '" + kExe + "' " + args + " 2>&1";
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
-
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("props_cli_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
+  return scratchPath("props_cli_", name);
 }
 
 TEST(Cli, HelpAndVersion) {
@@ -300,13 +278,6 @@ TEST(Cli, IkConvergenceWritesCsvAndPng) {
 // --- The die and its tool paths ---
 
 const std::string kPhone = kSource + "/models/dies/phone_cover/phone_cover.step";
-
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST(Cli, ImportPrintsTheIssuesFields) {
   const Result r = props("import " + kPhone + " --json");

@@ -8,35 +8,16 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "cli_harness.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-const std::string kSource = PROPS_SOURCE_DIR;
-const std::string kExe = PROPS_EXE;
-
-struct Result {
-  int status = -1;
-  std::string out;
-};
-
-Result props(const std::string& args) {
-  const std::string cmd = "cd '" + kSource + "' && '" + kExe + "' " + args + " 2>&1";
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+using namespace props_cli;
 
 std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return readAll(p);
 }
 
 // An axis-aligned box [lo, hi] as six planes [nx, ny, nz, d].

@@ -9,46 +9,21 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "cli_harness.h"
 
 namespace {
 
-namespace fs = std::filesystem;
-const std::string kSource = PROPS_SOURCE_DIR;
-const std::string kExe = PROPS_EXE;
+using namespace props_cli;
 const std::string kDefault = "scenarios/default.yaml";
 
-struct Result {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Result props(const std::string& args) {
-  const std::string cmd = "cd '" + kSource + "' && '" + kExe + "' " + args + " 2>&1";
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
-
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("props_render_cli_" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
+  return scratchPath("props_render_cli_", name);
 }
 
 std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return readAll(p);
 }
 
 TEST(RenderCli, WritesEachViewAndPrintsJson) {
