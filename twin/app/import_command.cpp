@@ -23,11 +23,12 @@ struct ImportArgs {
   bool faces = false;
 };
 
-LengthUnit parseUnit(const std::string& unit) {
-  if (unit == "m") return LengthUnit::kMetre;
-  if (unit == "mm") return LengthUnit::kMillimetre;
-  if (unit == "in") return LengthUnit::kInch;
-  throw InputError("--unit: expected m, mm or in, got '" + unit + "'");
+LengthUnit parseUnit(const std::string& name) {
+  LengthUnit unit;
+  if (!lengthUnitFrom(name, unit)) {
+    throw InputError("--unit: expected m, mm or in, got '" + name + "'");
+  }
+  return unit;
 }
 
 void runImport(const ImportArgs& args) {

@@ -27,6 +27,16 @@ double metresPer(LengthUnit unit) {
   return 1.0;
 }
 
+bool lengthUnitFrom(const std::string& name, LengthUnit& unit) {
+  for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kMillimetre, LengthUnit::kInch}) {
+    if (name == toString(u)) {
+      unit = u;
+      return true;
+    }
+  }
+  return false;
+}
+
 const char* toString(PartKind kind) {
   switch (kind) {
     case PartKind::kTable:

@@ -22,6 +22,8 @@ struct RobotPlacement {
 enum class LengthUnit { kMetre, kMillimetre, kInch };
 const char* toString(LengthUnit unit);
 double metresPer(LengthUnit unit);
+// The unit toString names ("m", "mm", "in"); false for any other name.
+bool lengthUnitFrom(const std::string& name, LengthUnit& unit);
 
 // The die: its CAD file, the unit its coordinates are in, and where it sits. Importing the CAD
 // is the CAD adapter's job; the cell keeps the entry.

@@ -570,10 +570,10 @@ DieEntry Database::loadDie(std::int64_t die_id) {
   DieEntry d;
   d.name = s.text(0);
   d.cad_file = s.text(1);
-  const std::string unit = s.text(2);
-  d.unit = unit == "m"    ? LengthUnit::kMetre
-           : unit == "in" ? LengthUnit::kInch
-                          : LengthUnit::kMillimetre;
+  if (!lengthUnitFrom(s.text(2), d.unit)) {
+    throw InputError(path_ + ": die " + std::to_string(die_id) + ": unknown unit '" + s.text(2) +
+                     "'");
+  }
   Statement pose(*this,
                  "SELECT l.x_m, l.y_m, l.z_m, l.qw, l.qx, l.qy, l.qz FROM layout l JOIN task t ON "
                  "t.id = l.task_id WHERE t.die_id = ?1 AND l.object = 'die' LIMIT 1");
