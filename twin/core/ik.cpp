@@ -11,6 +11,8 @@ constexpr double kTwoPi = 6.28318530717958647692;
 // In path mode a step this small is continuous even where the branch label flips (crossing a
 // singular wrist); larger steps must stay on the previous branch.
 constexpr double kContinuousStep = 0.1;
+// Largest joint change of one Newton step of solveAxisStep: far steps overshoot near singularities.
+constexpr double kMaxAxisStepRad = 0.1;
 // Newton from a good start converges in a handful of steps; the first pass over the branches
 // gives up on one after this many, before trying the slower full method.
 constexpr int kQuickNewtonIterations = 12;
@@ -469,6 +471,104 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
   }
   best.iterations = iterations;
   return best;
+}
+
+IkResult IkSolver::solveAxisStep(const Vec3& p_B, const Vec3& axis_B, const Iso3& X_TC,
+                                 const Vec3& axis_C, const Eigen::VectorXd& previous,
+                                 const IkOptions& options) {
+  const int n = chain_.dof();
+  if (previous.size() != n) {
+    throw std::invalid_argument("expected " + std::to_string(n) + " joint values, got " +
+                                std::to_string(previous.size()));
+  }
+  const Vec3 axis_T = X_TC.linear() * axis_C.normalized();
+  const Vec3 target = axis_B.normalized();
+  Iso3 X_BT;
+  Eigen::Matrix<double, 6, 1> e;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> A(6, n);
+  Eigen::VectorXd trial(n);
+  // The task error at q: the point's offset and the axis' turn (a rotation vector across it),
+  // returns the squared error.
+  auto error = [&](const Eigen::VectorXd& q, bool with_jacobian, double& position, double& angle) {
+    if (with_jacobian) {
+      forwardKinematicsAndJacobian(chain_, q, X_BT, J_);
+    } else {
+      X_BT = forwardKinematics(chain_, q);
+    }
+    const Vec3 p = X_BT * X_TC.translation();
+    const Vec3 a = X_BT.linear() * axis_T;
+    const Vec3 turn = a.cross(target);
+    angle = std::atan2(turn.norm(), a.dot(target));
+    e.head<3>() = p_B - p;
+    e.tail<3>() = turn.norm() > 0.0 ? Vec3(angle * turn.normalized()) : Vec3::Zero();
+    position = e.head<3>().norm();
+    return e.squaredNorm();
+  };
+  // Levenberg-Marquardt from `previous` until both errors are within tolerance; the damping
+  // grows where a step fails to reduce the error.
+  auto run = [&](IkResult& r) {
+    r.q = previous;
+    double lambda = 1e-9;
+    double cost = error(r.q, true, r.position_error_m, r.rotation_error_rad);
+    for (int it = 0; it < 4 * options.max_newton_iterations; ++it) {
+      if (r.position_error_m <= options.tolerance && r.rotation_error_rad <= options.tolerance) {
+        return true;
+      }
+      ++r.iterations;
+      // The point's velocity is v + w x arm; of w only the part across the axis turns it.
+      const Vec3 arm = X_BT * X_TC.translation() - X_BT.translation();
+      const Vec3 a = X_BT.linear() * axis_T;
+      Mat3 arm_cross;  // arm_cross * w = arm x w
+      arm_cross << 0.0, -arm.z(), arm.y(), arm.z(), 0.0, -arm.x(), -arm.y(), arm.x(), 0.0;
+      A.topRows<3>() = J_.topRows<3>() - arm_cross * J_.bottomRows<3>();
+      A.bottomRows<3>() = (Mat3::Identity() - a * a.transpose()) * J_.bottomRows<3>();
+      const Eigen::Matrix<double, 6, 1> e_now = e;
+      Mat6 AAt = A * A.transpose();
+      AAt.diagonal().array() += lambda;
+      const auto solver = AAt.ldlt();
+      Eigen::VectorXd dq = A.transpose() * solver.solve(e_now);
+      if (it == 0 && options.limit_margin_step_rad > 0.0) {
+        // The task leaves the roll free: move along it, by at most limit_margin_step_rad,
+        // towards the middle of the joint ranges, so that a long path does not carry a joint
+        // onto its limit.
+        Eigen::VectorXd z(n);
+        for (int i = 0; i < n; ++i) {
+          const JointLimits& l = chain_.joints[i].limits;
+          const double half = 0.5 * (l.upper - l.lower);
+          z[i] = l.bounded && std::isfinite(half) && half > 0.0
+                     ? -(r.q[i] - 0.5 * (l.upper + l.lower)) / (half * half)
+                     : 0.0;
+        }
+        const Eigen::VectorXd free = z - A.transpose() * solver.solve(A * z);
+        const double size = free.cwiseAbs().maxCoeff();
+        if (size > 0.0) dq += free * std::min(1.0, options.limit_margin_step_rad / size);
+      }
+      const double largest = dq.cwiseAbs().maxCoeff();
+      if (largest > kMaxAxisStepRad) dq *= kMaxAxisStepRad / largest;
+      trial = r.q + dq;
+      clampToLimits(trial);
+      double position = 0.0, angle = 0.0;
+      if (error(trial, false, position, angle) < cost) {
+        r.q = trial;
+        cost = error(r.q, true, r.position_error_m, r.rotation_error_rad);
+        lambda = std::max(1e-12, 0.1 * lambda);
+      } else {
+        e = e_now;
+        lambda *= 10.0;
+        if (lambda > 1.0) break;  // no step reduces the error: a limit or a singularity holds it
+      }
+    }
+    return false;
+  };
+  IkResult r;
+  r.status = IkStatus::kSolved;
+  if (run(r)) {
+    r.ok = true;
+    return r;
+  }
+  r.ok = false;
+  r.status = IkStatus::kNotConverged;
+  return r;
 }
 
 IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,

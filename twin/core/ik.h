@@ -23,6 +23,9 @@ struct IkOptions {
   int max_newton_iterations = 30;
   int max_sweeps = 400;   // deviation-function sweeps per attempt
   int max_restarts = 24;  // deterministic restarts after the branches fail
+  // solveAxisStep: the largest move per call along the free roll towards the middle of the
+  // joint ranges (0: the least joint motion only).
+  double limit_margin_step_rad = 0.005;
 };
 
 enum class IkStatus {
@@ -64,6 +67,16 @@ class IkSolver {
   // undetermined.
   IkResult solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous, const IkOptions& options,
                      const Eigen::VectorXd* before_previous = nullptr);
+
+  // Path mode for a tool that may turn freely about its axis (a spindle, a ball or disc tip):
+  // the point X_TC * origin at p_B with the unit axis X_TC.linear() * axis_C along axis_B, the
+  // roll about that axis left free. Damped least squares from `previous` on this five-dimensional
+  // task takes the least joint motion, so the wrist passes near its singularity (q5 = 0) without
+  // the half turn a fixed roll would force on joints 4 and 6 (where q5 passes 0 itself, this
+  // task is singular too: joint 4 must turn first). ok is false (kNotConverged) when no
+  // solution within the joint limits meets options.tolerance.
+  IkResult solveAxisStep(const Vec3& p_B, const Vec3& axis_B, const Iso3& X_TC, const Vec3& axis_C,
+                         const Eigen::VectorXd& previous, const IkOptions& options);
 
   // The branch of a configuration (front/back, up/down, noflip/flip); nullopt without a
   // virtual robot.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace props {
@@ -21,20 +22,28 @@ Mat3 alignAxis(const Mat3& R_WC_ref, const Vec3& axis_C, const Vec3& axis_W) {
 
 namespace {
 
+// A joint step larger than this for one short Cartesian step is not the path's continuation
+// (free roll: the least-motion step is small wherever the five-dimensional task is regular).
+constexpr double kLargeJointStep = 0.2;
+
 struct Builder {
   const RobotModel& robot;
   const TrajectoryOptions& options;
   IkSolver ik;
-  Iso3 X_BW;
-  Iso3 X_CF;  // flange in the TCP frame
+  Iso3 X_WB, X_BW;
+  Iso3 X_CF, X_FC;  // flange in the TCP frame, and the TCP in the flange frame
+  Vec3 axis_C;      // the tool's compliance axis in the TCP frame
   Trajectory out;
   Eigen::VectorXd q_before;  // the solution before the last, for the predictor
   bool have_before = false;
 
   Builder(const RobotModel& r, const Workcell& cell, const TrajectoryOptions& o)
       : robot(r), options(o), ik(r.chain) {
-    X_BW = cell.robot.X_WB.inverse();
-    X_CF = (cell.tool.X_FT * cell.tool.X_TC).inverse();
+    X_WB = cell.robot.X_WB;
+    X_BW = X_WB.inverse();
+    X_FC = cell.tool.X_FT * cell.tool.X_TC;
+    X_CF = X_FC.inverse();
+    axis_C = (cell.tool.X_TC.linear().transpose() * cell.tool.compliance.axis_T).normalized();
   }
 
   Iso3 flangeInBase(const Vec3& p_WC, const Mat3& R_WC) const {
@@ -66,35 +75,206 @@ struct Builder {
     const int n = std::max(1, static_cast<int>(std::ceil(std::max(distance / options.max_step_m,
                                                                   angle / options.max_step_rad))));
     for (int j = 1; j <= n; ++j) {
-      const double s = static_cast<double>(j) / n;
-      TrajectoryKnot k = info;
-      k.X_WC.linear() = r0.slerp(s, r1).toRotationMatrix();
-      k.X_WC.translation() = p0 + s * (p_WC - p0);
-      const Eigen::VectorXd& q_prev = out.knots.back().q;
-      const IkResult r = ik.solveStep(flangeInBase(k.X_WC.translation(), k.X_WC.linear()), q_prev,
-                                      options.ik, have_before ? &q_before : nullptr);
-      if (!r.ok) {
-        fail(info, r);
+      if (!step(p0, r0, p_WC, r1, static_cast<double>(j - 1) / n, static_cast<double>(j) / n,
+                distance, feed, info, 0)) {
         return false;
       }
-      // The step takes its feed time, or longer where a joint would pass its speed limit.
-      double dt = distance / n / feed;
-      for (int i = 0; i < robot.chain.dof(); ++i) {
-        const double v = robot.chain.joints[i].limits.velocity * options.joint_speed_fraction;
-        if (v > 0.0) dt = std::max(dt, std::abs(r.q[i] - q_prev[i]) / v);
-      }
-      dt = std::max(dt, 1e-6);
-      k.q = r.q;
-      k.t_s = out.knots.back().t_s + dt;
-      q_before = q_prev;
-      have_before = true;
-      out.knots.push_back(std::move(k));
     }
+    return true;
+  }
+
+  // The stretch [s0, s1] of the move from (p0, r0) to (p1, r1), the arm at s0 already. Near a
+  // wrist singularity the wrist turns fast for a short Cartesian step, more than one IK step may
+  // take as the path's continuation: the stretch is then halved (up to max_step_refinements
+  // times), so the arm passes the singularity continuously, slowed by its joint speed limits.
+  bool step(const Vec3& p0, const Quat& r0, const Vec3& p1, const Quat& r1, double s0, double s1,
+            double distance, double feed, const TrajectoryKnot& info, int depth) {
+    TrajectoryKnot k = info;
+    k.X_WC.linear() = r0.slerp(s1, r1).toRotationMatrix();
+    k.X_WC.translation() = p0 + s1 * (p1 - p0);
+    const Eigen::VectorXd q_prev = out.knots.back().q;
+    IkResult r;
+    bool refine = false;
+    if (options.free_roll) {
+      // The axis only: the arm settles the roll, and records it in the knot.
+      r = ik.solveAxisStep(X_BW * k.X_WC.translation(), X_BW.linear() * k.X_WC.linear() * axis_C,
+                           X_FC, axis_C, q_prev, options.ik);
+      refine = !r.ok || (r.q - q_prev).cwiseAbs().maxCoeff() > kLargeJointStep;
+      if (!refine) k.X_WC = X_WB * forwardKinematics(robot.chain, r.q) * X_FC;
+    } else {
+      r = ik.solveStep(flangeInBase(k.X_WC.translation(), k.X_WC.linear()), q_prev, options.ik,
+                       have_before ? &q_before : nullptr);
+      refine = r.status == IkStatus::kBranchChange;
+    }
+    if (!r.ok || refine) {
+      if (refine && depth < options.max_step_refinements) {
+        const double mid = 0.5 * (s0 + s1);
+        return step(p0, r0, p1, r1, s0, mid, distance, feed, info, depth + 1) &&
+               step(p0, r0, p1, r1, mid, s1, distance, feed, info, depth + 1);
+      }
+      fail(info, r);
+      return false;
+    }
+    // The step takes its feed time, or longer where a joint would pass its speed limit.
+    double dt = distance * (s1 - s0) / feed;
+    for (int i = 0; i < robot.chain.dof(); ++i) {
+      const double v = robot.chain.joints[i].limits.velocity * options.joint_speed_fraction;
+      if (v > 0.0) dt = std::max(dt, std::abs(r.q[i] - q_prev[i]) / v);
+    }
+    dt = std::max(dt, 1e-6);
+    k.q = r.q;
+    k.t_s = out.knots.back().t_s + dt;
+    q_before = q_prev;
+    have_before = true;
+    out.knots.push_back(std::move(k));
     return true;
   }
 };
 
 }  // namespace
+
+namespace {
+
+// Appends path `pi` to the trajectory, its roll about the tool axis starting from R_WC turned by
+// `roll` about the first point's axis and carried along by parallel transport. On failure the
+// trajectory is left as it was and false returned (the failure in b.out.failure).
+bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int pi, int global,
+                const Vec3& axis_C, double centre_offset, const Eigen::VectorXd& seed, double roll,
+                const std::optional<ArmConfig>& branch, Mat3& R_WC) {
+  const TrajectoryOptions& options = b.options;
+  const auto& points = path.points;
+  const std::size_t knots_before = b.out.knots.size();
+  const Mat3 R_before = R_WC;
+  MoveKind previous_kind = MoveKind::kLink;
+  bool ok = true;
+  for (std::size_t i = 0; i < points.size() && ok; ++i) {
+    const ToolPathPoint& pt = points[i];
+    const Vec3 axis_W = pt.axis_W.normalized();
+    const double depth = pt.kind == MoveKind::kPolish ? options.press_depth_m : 0.0;
+    const Vec3 p_WC = pt.p_W + (centre_offset + depth) * axis_W;
+    R_WC = alignAxis(R_WC, axis_C, axis_W);  // parallel transport of the roll
+    if (i == 0) R_WC = Eigen::AngleAxisd(roll, axis_W).toRotationMatrix() * R_WC;
+    TrajectoryKnot info;
+    info.path = pi;
+    info.point = static_cast<int>(i);
+    info.global_point = global + static_cast<int>(i);
+    info.pass = pt.pass;
+    info.kind = i == 0 ? MoveKind::kLink : segmentKind(previous_kind, pt.kind);
+    previous_kind = pt.kind;
+    if (i > 0) {
+      const double feed = pt.feed_m_per_s > 0.0 ? pt.feed_m_per_s : options.default_feed_m_per_s;
+      ok = b.moveTo(p_WC, R_WC, feed, info);
+      if (ok && options.free_roll) R_WC = b.out.knots.back().X_WC.linear();
+      continue;
+    }
+    // A path's first point: solved nearest the arm's last pose (or the seed), reached by a
+    // joint-space move timed by the joints' speed limits, held still at the very start. Between
+    // paths the tool first rises straight up by link_lift_m above the higher of the two points,
+    // moves there in joint space, and comes straight down: a joint-space move between two points
+    // on the die, with the wrist turned differently, may sweep the tool through it.
+    const bool start = b.out.knots.empty();
+    const bool lift = !start && options.link_lift_m > 0.0;
+    Vec3 p_join = p_WC;
+    if (lift) {
+      const Vec3 p_last = b.out.knots.back().X_WC.translation();
+      const double z = std::max(p_last.z(), p_WC.z()) + options.link_lift_m;
+      p_join.z() = z;
+      ok = b.moveTo(Vec3(p_last.x(), p_last.y(), z), b.out.knots.back().X_WC.linear(),
+                    options.link_feed_m_per_s, info);
+      if (!ok) continue;
+    }
+    const Eigen::VectorXd from = start ? seed : b.out.knots.back().q;
+    IkOptions start_ik = options.ik;
+    if (branch) start_ik.config = branch;
+    const IkResult r = b.ik.solve(b.flangeInBase(p_join, R_WC), from, start_ik);
+    if (!r.ok) {
+      b.fail(info, r);
+      ok = false;
+      continue;
+    }
+    info.q = r.q;
+    info.X_WC.linear() = R_WC;
+    info.X_WC.translation() = p_join;
+    b.have_before = false;
+    if (start) {
+      b.out.knots.push_back(info);
+      info.t_s = options.dwell_s;
+    } else {
+      // Eased, so its peak speed (1.5 x the mean) stays at the joints' speed fraction.
+      double dt = 1e-3;
+      for (int k = 0; k < robot.chain.dof(); ++k) {
+        const double v = robot.chain.joints[k].limits.velocity * options.joint_speed_fraction;
+        if (v > 0.0) dt = std::max(dt, 1.5 * std::abs(r.q[k] - from[k]) / v);
+      }
+      info.t_s = b.out.knots.back().t_s + dt;
+      info.eased = true;
+      b.out.knots.push_back(info);
+      info.eased = false;
+      info.t_s += options.settle_s;
+    }
+    b.out.knots.push_back(info);
+    if (lift) {
+      ok = b.moveTo(p_WC, R_WC, options.link_feed_m_per_s, info);
+      if (ok && options.free_roll) R_WC = b.out.knots.back().X_WC.linear();
+    }
+  }
+  if (!ok) {
+    b.out.knots.resize(knots_before);
+    R_WC = R_before;
+    b.have_before = false;
+  }
+  return ok;
+}
+
+}  // namespace
+
+// Stretches knot durations until no joint's speed changes between consecutive linear moves by
+// more than its acceleration limit allows over them (the joint's speed limit reached in
+// accel_time_s): a forward pass slows the moves that speed up, a backward pass those before a
+// slow-down. Eased moves and holds start and end at rest, so they count as speed 0.
+void limitAcceleration(const KinematicChain& chain, const TrajectoryOptions& options,
+                       std::vector<TrajectoryKnot>& knots) {
+  if (!(options.accel_time_s > 0.0) || knots.size() < 3) return;
+  const int n = chain.dof();
+  Eigen::VectorXd accel(n);
+  for (int j = 0; j < n; ++j) {
+    const double v = chain.joints[j].limits.velocity * options.joint_speed_fraction;
+    accel[j] = v > 0.0 ? v / options.accel_time_s : std::numeric_limits<double>::infinity();
+  }
+  const std::size_t m = knots.size();
+  std::vector<double> T(m, 0.0);  // T[i]: the move from knot i - 1 to knot i
+  for (std::size_t i = 1; i < m; ++i) T[i] = knots[i].t_s - knots[i - 1].t_s;
+  auto speed = [&](std::size_t i, int j) {
+    if (knots[i].eased || !(T[i] > 0.0)) return 0.0;
+    return (knots[i].q[j] - knots[i - 1].q[j]) / T[i];
+  };
+  // Stretches move i until its speed differs from move `other`'s by at most what accel allows.
+  auto fit = [&](std::size_t i, std::size_t other) {
+    if (knots[i].eased || knots[other].eased) return;
+    for (int guard = 0; guard < 200; ++guard) {
+      bool ok = true;
+      for (int j = 0; j < n && ok; ++j) {
+        ok = std::abs(speed(i, j) - speed(other, j)) <= accel[j] * 0.5 * (T[i] + T[other]);
+      }
+      if (ok) return;
+      T[i] *= 1.1;
+    }
+  };
+  for (std::size_t i = 2; i < m; ++i) {
+    // Forward: a move faster than the one before is slowed to what it can reach.
+    bool faster = false;
+    for (int j = 0; j < n; ++j)
+      faster = faster || std::abs(speed(i, j)) > std::abs(speed(i - 1, j));
+    if (faster) fit(i, i - 1);
+  }
+  for (std::size_t i = m - 2; i >= 1; --i) {
+    bool faster = false;
+    for (int j = 0; j < n; ++j)
+      faster = faster || std::abs(speed(i, j)) > std::abs(speed(i + 1, j));
+    if (faster) fit(i, i + 1);
+  }
+  for (std::size_t i = 1; i < m; ++i) knots[i].t_s = knots[i - 1].t_s + T[i];
+}
 
 Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
                            const std::vector<ToolPath>& paths_W, const Eigen::VectorXd& seed,
@@ -106,73 +286,45 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
       options.points_at_tip_centre && tool.tip_shape == TipShape::kSphere ? tool.tip_radius_m : 0;
   Mat3 R_WC =
       (cell.robot.X_WB * forwardKinematics(robot.chain, seed) * tool.X_FT * tool.X_TC).linear();
+  // The rolls a path may start with: the carried one first, then turns of growing size either
+  // way, so a path the arm follows as carried keeps its roll.
+  std::vector<double> rolls = {0.0};
+  const int turns = std::max(1, options.roll_candidates);
+  for (int k = 1; 2 * k <= turns; ++k) {
+    const double a = 2.0 * M_PI * k / turns;
+    rolls.push_back(a);
+    if (2 * k < turns) rolls.push_back(-a);
+  }
   int global = 0;
   for (std::size_t pi = 0; pi < paths_W.size(); ++pi) {
-    const auto& points = paths_W[pi].points;
-    // A path the arm cannot follow is left out whole; the arm goes on to the next one.
-    const std::size_t knots_before = b.out.knots.size();
-    const Mat3 R_before = R_WC;
-    MoveKind previous_kind = MoveKind::kLink;
-    bool ok = true;
-    for (std::size_t i = 0; i < points.size() && ok; ++i) {
-      const ToolPathPoint& pt = points[i];
-      const Vec3 axis_W = pt.axis_W.normalized();
-      const double depth = pt.kind == MoveKind::kPolish ? options.press_depth_m : 0.0;
-      const Vec3 p_WC = pt.p_W + (centre_offset + depth) * axis_W;
-      R_WC = alignAxis(R_WC, axis_C, axis_W);  // parallel transport of the roll
-      TrajectoryKnot info;
-      info.path = static_cast<int>(pi);
-      info.point = static_cast<int>(i);
-      info.global_point = global + static_cast<int>(i);
-      info.pass = pt.pass;
-      info.kind = i == 0 ? MoveKind::kLink : segmentKind(previous_kind, pt.kind);
-      previous_kind = pt.kind;
-      if (i > 0) {
-        const double feed = pt.feed_m_per_s > 0.0 ? pt.feed_m_per_s : options.default_feed_m_per_s;
-        ok = b.moveTo(p_WC, R_WC, feed, info);
-        continue;
-      }
-      // A path's first point: solved nearest the arm's last pose (or the seed), reached by a
-      // joint-space move timed by the joints' speed limits, held still at the very start.
-      const bool start = b.out.knots.empty();
-      const Eigen::VectorXd& from = start ? seed : b.out.knots.back().q;
-      const IkResult r = b.ik.solve(b.flangeInBase(p_WC, R_WC), from, options.ik);
-      if (!r.ok) {
-        b.fail(info, r);
-        ok = false;
-        continue;
-      }
-      info.q = r.q;
-      info.X_WC.linear() = R_WC;
-      info.X_WC.translation() = p_WC;
-      b.have_before = false;
-      if (start) {
-        b.out.knots.push_back(info);
-        info.t_s = options.dwell_s;
-      } else {
-        // Eased, so its peak speed (1.5 x the mean) stays at the joints' speed fraction.
-        double dt = 1e-3;
-        for (int k = 0; k < robot.chain.dof(); ++k) {
-          const double v = robot.chain.joints[k].limits.velocity * options.joint_speed_fraction;
-          if (v > 0.0) dt = std::max(dt, 1.5 * std::abs(r.q[k] - from[k]) / v);
-        }
-        info.t_s = b.out.knots.back().t_s + dt;
-        info.eased = true;
-        b.out.knots.push_back(info);
-        info.eased = false;
-        info.t_s += options.settle_s;
-      }
-      b.out.knots.push_back(info);
+    // A path the arm cannot follow from any start is left out whole; the arm goes on to the
+    // next. Starts: the branch nearest the arm's pose, then the others (a wrist nearer the middle
+    // of its joint ranges may follow what the nearest cannot), each at every roll.
+    std::vector<std::optional<ArmConfig>> branches = {std::nullopt};
+    if (options.try_branches) {
+      for (const std::string& name : allArmConfigNames()) branches.push_back(parseArmConfig(name));
     }
-    if (!ok) {
-      b.out.knots.resize(knots_before);
-      R_WC = R_before;
-      b.have_before = false;
-      b.out.skipped.push_back(
-          {static_cast<int>(pi), b.failure_point, b.failure_pass, b.out.failure});
+    std::string first_failure;
+    int first_point = -1, first_pass = 0;
+    bool ok = false;
+    for (std::size_t k = 0; k < branches.size() * rolls.size() && !ok; ++k) {
+      ok = followPath(b, robot, paths_W[pi], static_cast<int>(pi), global, axis_C, centre_offset,
+                      seed, rolls[k % rolls.size()], branches[k / rolls.size()], R_WC);
+      if (ok) break;
+      if (first_failure.empty()) {
+        first_failure = b.out.failure;
+        first_point = b.failure_point;
+        first_pass = b.failure_pass;
+      }
       b.out.failure.clear();
     }
-    global += static_cast<int>(points.size());
+    if (!ok) {
+      b.out.skipped.push_back({static_cast<int>(pi), first_point, first_pass,
+                               first_failure + " (from every one of " +
+                                   std::to_string(branches.size() * rolls.size()) +
+                                   " starts: branches and rolls about the tool axis)"});
+    }
+    global += static_cast<int>(paths_W[pi].points.size());
   }
   if (b.out.knots.empty()) {
     b.out.failure = paths_W.empty()
@@ -183,6 +335,7 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
                                                      : " (first: " + b.out.skipped[0].reason + ")");
     return b.out;
   }
+  limitAcceleration(robot.chain, options, b.out.knots);
   TrajectoryKnot end = b.out.knots.back();
   end.t_s += options.dwell_s;
   b.out.knots.push_back(end);

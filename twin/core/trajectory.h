@@ -1,9 +1,10 @@
 #pragma once
 // A time-parameterized joint trajectory from tool paths: each path point becomes a commanded
 // tool-centre-point pose (the tool axis along the path's axis, the roll carried along the path by
-// parallel transport), long moves are cut into short Cartesian steps, the project's IK follows
-// them point by point (IkSolver::solveStep), and each step takes the longer of its feed time and
-// the time the slowest joint needs at its velocity limit.
+// parallel transport from a start the arm can follow, see roll_candidates), long moves are cut into
+// short Cartesian steps, the project's IK follows them point by point (IkSolver::solveStep), and
+// each step takes the longer of its feed time and the time the slowest joint needs at its velocity
+// limit.
 //
 // Polish points are pressed into the surface by `press_depth_m` along the tool axis: that is the
 // compression the compliant tool needs for the target force. Unreachable points are results.
@@ -24,11 +25,35 @@ struct TrajectoryOptions {
   double max_step_m = 0.001;           // longest Cartesian step between knots
   double max_step_rad = 0.01;          // and largest tool-axis turn
   double joint_speed_fraction = 0.5;   // of each joint's velocity limit
-  double dwell_s = 0.05;               // held still at the start and the end
-  double settle_s = 0.2;               // held still after each joint-space move between paths
+  // Joint accelerations are limited to what reaches joint_speed_fraction of the speed limit in
+  // this time (0: no limit), by stretching moves (see limitAcceleration in trajectory.cpp).
+  double accel_time_s = 0.25;
+  // Between paths: straight up by this much above the higher end, the joint-space move up
+  // there, straight down (0: the joint-space move from path to path directly), at this feed.
+  double link_lift_m = 0.25;
+  double link_feed_m_per_s = 0.15;
+  double dwell_s = 0.05;  // held still at the start and the end
+  double settle_s = 0.2;  // held still after each joint-space move between paths
   // Where a path point sits: true, the tip sphere's (or disc's) centre; false, the tool's
   // front point on the axis (the contact point on a face normal to the axis).
   bool points_at_tip_centre = false;
+  // The tool turns about its own axis freely (a spindle, a ball or disc tip), so the roll a path
+  // starts with is ours to choose: when the arm cannot follow a path with the roll carried from
+  // the path before (IK fails, or would change branch at a wrist singularity), the path is tried
+  // again starting with the roll turned by multiples of 360 / roll_candidates degrees, smallest
+  // turns first. 1: the carried roll only.
+  int roll_candidates = 4;
+  // And the branch a path starts on: nearest the arm's pose first, then (true) each of the
+  // eight, so that a path which drives a wrist joint onto its limit from the nearest branch may
+  // be followed from another.
+  bool try_branches = true;
+  // Halvings of a step whose IK would change branch (see Builder::step): 6 lets a 1 mm step
+  // shrink to 16 µm, so the wrist may pass within a fraction of a degree of its singularity.
+  int max_step_refinements = 6;
+  // Along a path, the arm follows the point and the tool axis only, the roll left to it
+  // (IkSolver::solveAxisStep): true for an axisymmetric tool, which all polishing tools here are
+  // (sphere or disc tip on a spindle). false: the full pose, the roll carried along the path.
+  bool free_roll = true;
   IkOptions ik;
 };
 
