@@ -4,6 +4,7 @@
 
 #include "twin/core/ik.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -156,6 +157,44 @@ TEST(Ik, SingularWristAxesFourAndSixAligned) {
     expectSolves(robot.chain, X, solver.solve(X, midRange(robot.chain), IkOptions{}), 1e-5);
     // And from a seed right at the singular configuration.
     expectSolves(robot.chain, X, solver.solve(X, q, IkOptions{}), 1e-5);
+  }
+}
+
+TEST(Ik, AxisStepHoldsThePointAndTheAxisWithTheLeastMotion) {
+  // A short step of a tool 180 mm out along the flange's z: the point and the axis are reached
+  // within tolerance, the roll is left free (so the step is no longer than the joint change
+  // that made the target, plus the capped move towards the middle of the ranges), and a
+  // configuration whose wrist is nearly singular (q5 = 0.02) is passed without a half turn.
+  const RobotModel robot = loadUrdfRobot(kNachi);
+  IkSolver solver(robot.chain);
+  Iso3 X_TC = Iso3::Identity();
+  X_TC.translation() = Vec3(0, 0, 0.18);
+  const Vec3 axis_C = Vec3::UnitZ();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> small(0.0, 0.01);
+  const IkOptions options;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::VectorXd q = randomConfig(robot.chain, rng);
+    if (trial % 4 == 0) q[4] = 0.02;
+    Eigen::VectorXd q_target = q;
+    for (int k = 0; k < 6; ++k) {
+      const JointLimits& l = robot.chain.joints[k].limits;
+      q_target[k] = std::clamp(q_target[k] + small(rng), l.lower, l.upper);
+    }
+    const Iso3 X = forwardKinematics(robot.chain, q_target) * X_TC;
+    const IkResult r =
+        solver.solveAxisStep(X.translation(), X.linear() * axis_C, X_TC, axis_C, q, options);
+    ASSERT_TRUE(r.ok) << "trial " << trial << ": " << q.transpose() << " -> "
+                      << q_target.transpose() << ", errors " << r.position_error_m << " m, "
+                      << r.rotation_error_rad << " rad";
+    const Iso3 got = forwardKinematics(robot.chain, r.q) * X_TC;
+    EXPECT_LE((got.translation() - X.translation()).norm(), options.tolerance);
+    EXPECT_LE(std::acos(std::min(1.0, (got.linear() * axis_C).dot(X.linear() * axis_C))),
+              2 * options.tolerance);
+    EXPECT_LE((r.q - q).norm(),
+              (q_target - q).norm() + std::sqrt(6.0) * options.limit_margin_step_rad + 1e-9)
+        << "trial " << trial;
+    EXPECT_LT((r.q - q).cwiseAbs().maxCoeff(), 0.5) << "trial " << trial;
   }
 }
 

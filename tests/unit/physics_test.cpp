@@ -162,6 +162,45 @@ TEST(Physics, APathOutOfReachIsLeftOutAndFailsTheGate) {
   EXPECT_EQ(v.failed[0].first_point, static_cast<int>(far.points.size()));
 }
 
+TEST(Trajectory, BetweenPathsTheToolRisesAndJointAccelerationsStayLimited) {
+  // Two raster paths on the plate: between them the TCP rises link_lift_m above the higher end
+  // before the joint-space move, and from knot to knot no joint's speed changes by more than its
+  // acceleration limit allows (speed limit x fraction reached in accel_time_s).
+  const Cell& c = cell();
+  const Plate plate = flatPlate();
+  ToolPath second = raster(plate, 1, {0});
+  for (ToolPathPoint& p : second.points) p.p_W += Vec3(0, 0.08, 0);
+  TrajectoryOptions o;
+  o.press_depth_m = 0.005;
+  const Trajectory t = buildTrajectory(c.robot, c.s.cell, {raster(plate, 1, {0}), second},
+                                       midRange(c.robot.chain), o);
+  ASSERT_TRUE(t.ok) << t.failure;
+  ASSERT_TRUE(t.skipped.empty());
+  double top = -1.0, ends = -1.0;
+  for (std::size_t i = 1; i < t.knots.size(); ++i) {
+    const TrajectoryKnot& k = t.knots[i];
+    if (k.path == 1 && k.point == 0) top = std::max(top, k.X_WC.translation().z());
+    if (k.path == 0) ends = std::max(ends, k.X_WC.translation().z());
+  }
+  EXPECT_GE(top, ends + o.link_lift_m - 1e-9);
+  const int n = c.robot.chain.dof();
+  auto speed = [&](std::size_t i, int j) {
+    const double T = t.knots[i].t_s - t.knots[i - 1].t_s;
+    return t.knots[i].eased || T <= 0 ? 0.0 : (t.knots[i].q[j] - t.knots[i - 1].q[j]) / T;
+  };
+  double worst = 0.0;
+  for (std::size_t i = 2; i < t.knots.size(); ++i) {
+    if (t.knots[i].eased || t.knots[i - 1].eased) continue;
+    const double span = 0.5 * (t.knots[i].t_s - t.knots[i - 2].t_s);
+    for (int j = 0; j < n; ++j) {
+      const double a =
+          c.robot.chain.joints[j].limits.velocity * o.joint_speed_fraction / o.accel_time_s;
+      worst = std::max(worst, std::abs(speed(i, j) - speed(i - 1, j)) / (a * span));
+    }
+  }
+  EXPECT_LE(worst, 1.0 + 1e-9);
+}
+
 TEST(Physics, TwoRunsRecordBitIdenticalSamples) {
   const Cell& c = cell();
   const Plate plate = flatPlate();
