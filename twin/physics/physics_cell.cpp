@@ -94,6 +94,25 @@ void principalFrame(BodyFrame& b) {
 
 }  // namespace
 
+// Bullet's dispatcher with one contact breaking threshold for every manifold: how far apart two
+// shapes may be for a contact point to be made (speculatively) or kept. Bullet's own is a
+// fraction of the smaller shape's size.
+class FixedThresholdDispatcher : public btCollisionDispatcher {
+ public:
+  explicit FixedThresholdDispatcher(btCollisionConfiguration* config)
+      : btCollisionDispatcher(config) {}
+  void setThreshold(double threshold_m) { threshold_ = btScalar(threshold_m); }
+  btPersistentManifold* getNewManifold(const btCollisionObject* b0,
+                                       const btCollisionObject* b1) override {
+    btPersistentManifold* m = btCollisionDispatcher::getNewManifold(b0, b1);
+    if (threshold_ > 0) m->setContactBreakingThreshold(threshold_);
+    return m;
+  }
+
+ private:
+  btScalar threshold_ = 0;
+};
+
 struct PhysicsCell::Impl {
   PhysicsOptions options;
   Compliance compliance;
@@ -108,7 +127,7 @@ struct PhysicsCell::Impl {
 
   // Bullet, in the order it is torn down (reverse).
   btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
+  FixedThresholdDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
@@ -384,6 +403,7 @@ PhysicsCell::PhysicsCell(const RobotModel& robot, const Workcell& cell, const Tr
   impl_->options = options;
   impl_->compliance = cell.tool.compliance;
   impl_->dt = 1.0 / options.substep_hz;
+  impl_->dispatcher.setThreshold(options.contact_distance_m);
   impl_->build(robot, cell, die_W);
   reset(Eigen::VectorXd::Zero(robot.chain.dof()));
 }

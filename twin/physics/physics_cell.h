@@ -34,6 +34,13 @@ struct PhysicsOptions {
   // triangles of one smooth surface sees the surface's normal, not the edge's.
   bool smooth_internal_edges = true;
   double default_link_mass_kg = 1.0;  // for links without an <inertial>
+  // How far apart the tip and the die may be for Bullet to make (speculatively) or keep a
+  // contact point: the manifolds' contact breaking threshold (0: Bullet's own, 0.2 mm for a 5 mm
+  // ball). Wider, and neighbouring facets of the die mesh crowd the tip's four-point manifold:
+  // points are replaced every substep and the force spikes (default scenario, spring-model RMS
+  // error 0.25 N at 0.2 mm, 0.19 N at 0.1 mm). It must exceed the tip's travel per substep
+  // (0.03 mm at 30 mm/s and 1 kHz).
+  double contact_distance_m = 1e-4;
 };
 
 // The tool and contact state after a substep. Forces are the contact impulses of the substep
