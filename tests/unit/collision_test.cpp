@@ -1,7 +1,8 @@
 // Collision checking (twin/core/pierce_point, twin/collision): polyhedra from planes alone and
 // their rejections, the pierce-point test (eq. 1-5) and where it fails, the exact check, the
 // hybrid's agreement with the exact check and with an independent vertex-enumeration reference,
-// the cell query (tool tip excluded from the die, holder not) and the motion check.
+// the cell query (tool tip excluded from the die, holder not), the die as a solid (a shell of
+// prisms, ray parity inside) and the motion check.
 
 #include <cmath>
 #include <random>
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "twin/collision/cell_collision.h"
+#include "twin/collision/die_solid.h"
 #include "twin/collision/pair_check.h"
 #include "twin/core/pierce_point.h"
 #include "twin/core/primitives.h"
@@ -328,6 +330,79 @@ TEST(Collision, CellHybridAgreesWithExactOverRandomConfigurations) {
   }
   EXPECT_GT(colliding, 10);
   EXPECT_LT(colliding, 390);
+}
+
+TEST(Collision, AClosedDieMeshIsASolidOfPrismsCutShortWhereItIsThin) {
+  // A 100 x 100 x 10 mm slab: closed, so a solid; its prisms (20 mm asked) stop inside it.
+  const TriangleMesh slab = boxMesh(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.01));
+  const DieSolid die(slab, DieSolidOptions{0.02, 0.02});
+  ASSERT_TRUE(die.solid());
+  std::vector<const btDbvtNode*> stack;
+  for (int i = 0; i < die.memberCount(); ++i) {
+    EXPECT_GT(die.depth(i), 0.0) << i;
+    EXPECT_LE(die.depth(i), 0.02) << i;
+    for (int k = 0; k < die.view(i).vertex_count; ++k) {
+      const Vec3& v = die.view(i).vertices[k];
+      EXPECT_TRUE(v.z() > -1e-9 && v.z() < 0.01 + 1e-9) << i << ": " << v.transpose();
+    }
+  }
+  EXPECT_TRUE(die.contains(Vec3(0.05, 0.05, 0.005), stack));
+  EXPECT_TRUE(die.contains(Vec3(0.001, 0.099, 0.009), stack));
+  EXPECT_FALSE(die.contains(Vec3(0.05, 0.05, 0.011), stack));
+  EXPECT_FALSE(die.contains(Vec3(0.5, 0.05, 0.005), stack));
+  // Wound inward, the same solid: the volume's sign orients it.
+  TriangleMesh inward = slab;
+  for (Eigen::Vector3i& t : inward.triangles) std::swap(t[1], t[2]);
+  const DieSolid flipped(inward, DieSolidOptions{0.02, 0.02});
+  ASSERT_TRUE(flipped.solid());
+  EXPECT_TRUE(flipped.contains(Vec3(0.05, 0.05, 0.005), stack));
+  EXPECT_GT(flipped.view(0).centroid.z(), 0.0);  // the bottom face's prism, above it
+  // Open (its top face left out): a surface of flat triangles with no inside.
+  TriangleMesh open = slab;
+  open.triangles.erase(open.triangles.begin() + 2, open.triangles.begin() + 4);
+  const DieSolid surface(open, DieSolidOptions{0.02, 0.02});
+  EXPECT_FALSE(surface.solid());
+  EXPECT_EQ(surface.view(0).vertex_count, 3);
+  EXPECT_FALSE(surface.contains(Vec3(0.05, 0.05, 0.005), stack));
+}
+
+TEST(Collision, APieceWhollyInsideTheDieIsReportedByEveryMethod) {
+  const DefaultCell c;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[1] = 0.5;
+  q[2] = -0.3;
+  q[4] = -1.2;
+  // A die block around the whole tool, its faces more than the prisms' depth from the tool.
+  const Tool& tool = c.scenario.cell.tool;
+  const Iso3 X_WT = c.scenario.cell.robot.X_WB * forwardKinematics(c.robot.chain, q) * tool.X_FT;
+  TriangleMesh block = boxMesh(Vec3(-0.2, -0.2, -0.1), Vec3(0.2, 0.2, 0.4));
+  for (Vec3& v : block.vertices) v = X_WT * v;
+  for (double depth : {0.02, 0.0}) {
+    CellCollisionOptions options;
+    options.die_shell_depth_m = depth;
+    CellCollision cell(c.robot, c.scenario.cell, block, options);
+    ASSERT_TRUE(cell.dieIsSolid());
+    auto data = cell.makeData();
+    for (CollisionMethod m :
+         {CollisionMethod::kExact, CollisionMethod::kHybrid, CollisionMethod::kPierce}) {
+      cell.setMethod(m);
+      std::vector<CellContact> contacts;
+      EXPECT_TRUE(cell.collides(q, *data, contacts)) << toString(m);
+      bool tool_inside = false;
+      for (const CellContact& k : contacts) {
+        const RobotPiece& p = cell.robotPieces()[k.robot_piece];
+        EXPECT_FALSE(p.tool_tip) << cell.describe(k);  // the tip's contact stays excluded
+        tool_inside |= k.other == kInsideDie && p.body.rfind("tool:", 0) == 0;
+      }
+      EXPECT_TRUE(tool_inside) << toString(m) << " depth " << depth;
+      EXPECT_TRUE(cell.inCollision(q, *data)) << toString(m);
+    }
+  }
+  // The same block moved 3 m up: the tool is not inside it.
+  for (Vec3& v : block.vertices) v += Vec3(0.0, 0.0, 3.0);
+  const CellCollision away(c.robot, c.scenario.cell, block);
+  auto data = away.makeData();
+  EXPECT_FALSE(away.insideDie(X_WT * Vec3(0, 0, 0.1), *data));
 }
 
 TEST(Collision, MotionCheckDoesNotStepOverAThinPlate) {

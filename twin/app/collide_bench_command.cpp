@@ -1,11 +1,13 @@
-// props collide-bench [--scenario FILE] [--json]: the pierce-point method (at its calibrated
-// eps_d), the hybrid and the exact check in one run, on two workloads:
+// props collide-bench [--scenario FILE] [--json] [--cell-only] [--split-aspect A] [--die-max-edge
+// L] [--die-depth H]: the pierce-point method (at its calibrated eps_d), the hybrid and the exact
+// check in one run, on two workloads:
 //  - random convex polytope pairs (tangent planes of ellipsoids of aspect 1 to 5, 0.05-0.5 m),
 //    most placed near contact (touching distance found along a random direction, then moved by
 //    up to 2 % of the smaller part's radius either way), the rest anywhere from deep overlap to
 //    half a radius apart;
 //  - the scenario's robot links and tool against its die and cell parts and each other, at random
-//    configurations within the joint limits (the broad phase's candidate pairs).
+//    configurations within the joint limits (the broad phase's candidate pairs), the cell's
+//    geometry (pieces split to an aspect, the die's shell of prisms) the same for every method.
 // Each workload is split: the first part calibrates eps_d (the largest margin a colliding pair
 // needed, eq. 3-5), the rest is scored. Confusion matrices are against the exact check.
 
@@ -44,6 +46,9 @@ constexpr double kSafety = 1.5;  // eps_d = 1.5 x the largest margin a calibrati
 struct BenchArgs {
   std::string scenario = "scenarios/default.yaml";
   bool json = false;
+  bool cell_only = false;
+  std::string eps_per = "part";  // eps_d per pair of parts (bodies) or of their members
+  CellCollisionOptions cell;     // the cell's geometry, the same for every method
 };
 
 // A posed copy of a polytope, so that timing loops read prepared data only.
@@ -259,7 +264,29 @@ json randomWorkload() {
   return j;
 }
 
-json cellWorkload(const std::string& scenario_file) {
+// The pair's class for reports: the robot body against the part, the die or the other body.
+std::string pairClass(const CellCollision& cell, const CellContact& c) {
+  const std::vector<RobotPiece>& pieces = cell.robotPieces();
+  std::string other;
+  switch (c.other_kind) {
+    case CellBody::kPart: {
+      const std::string name = cell.describe(c);
+      other = name.substr(name.find(" vs ") + 4);
+      other = other.substr(0, other.find('#'));
+      break;
+    }
+    case CellBody::kDie:
+      other = "die";
+      break;
+    case CellBody::kRobot:
+      other = pieces[c.other].body;
+      break;
+  }
+  return pieces[c.robot_piece].body + " vs " + other;
+}
+
+json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& options,
+                  bool eps_per_part) {
   const Scenario scenario = loadScenario(scenario_file);
   const RobotModel robot =
       loadUrdfRobot(scenario.cell.robot.urdf_file, scenarioRobotOptions(scenario));
@@ -269,7 +296,7 @@ json cellWorkload(const std::string& scenario_file) {
   const DieModel die = importDie(scenario.cell.die.cad_file, import);
   TriangleMesh die_W = die.mesh;
   for (Vec3& v : die_W.vertices) v = scenario.cell.die.X_WD * v;
-  CellCollision cell(robot, scenario.cell, die_W);
+  CellCollision cell(robot, scenario.cell, die_W, options);
   auto data = cell.makeData();
   std::mt19937_64 rng(1213);
   const KinematicChain& chain = robot.chain;
@@ -282,8 +309,14 @@ json cellWorkload(const std::string& scenario_file) {
     }
     return q;
   };
-  // Calibration of eps_d per pair of parts (robot piece x part piece, x die, x robot piece).
-  std::map<std::tuple<int, int, int>, double> needed;
+  // Calibration of eps_d per pair of parts (robot body x part, x die, x robot body), or per pair
+  // of their members (robot piece x part piece, x die, x robot piece).
+  auto epsKey = [&](const CellContact& c) {
+    if (eps_per_part) return pairClass(cell, c);
+    return cell.describe(
+        {c.robot_piece, c.other_kind, c.other_kind == CellBody::kDie ? 0 : c.other});
+  };
+  std::map<std::string, double> needed;
   double needed_max = 0.0;
   std::vector<CellCollision::Candidate> cands;
   for (int i = 0; i < kCalibrationConfigs; ++i) {
@@ -291,26 +324,25 @@ json cellWorkload(const std::string& scenario_file) {
     for (const auto& c : cands) {
       if (!exactWithin(*c.shape_a, c.X_WA, *c.shape_b, c.X_WB)) continue;
       const double m = neededMargin(c.view_a, c.view_b);
-      const auto key = std::make_tuple(c.pair.robot_piece, static_cast<int>(c.pair.other_kind),
-                                       c.pair.other_kind == CellBody::kDie ? 0 : c.pair.other);
-      needed[key] = std::max(needed[key], m);
+      double& k = needed[epsKey(c.pair)];
+      k = std::max(k, m);
       needed_max = std::max(needed_max, m);
     }
   }
   const int pieces = static_cast<int>(cell.robotPieces().size());
-  json eps_table = json::array();
   for (int r = 0; r < pieces; ++r) {
     auto set = [&](CellBody kind, int other) {
-      const auto it = needed.find({r, static_cast<int>(kind), kind == CellBody::kDie ? 0 : other});
-      const double eps = kSafety * (it != needed.end() ? it->second : needed_max);
-      cell.setPierceMargin(r, kind, other, eps);
-      if (it != needed.end()) {
-        eps_table.push_back({{"pair", cell.describe({r, kind, other})}, {"eps_d_m", eps}});
-      }
+      const auto it = needed.find(epsKey({r, kind, other}));
+      cell.setPierceMargin(r, kind, other,
+                           kSafety * (it != needed.end() ? it->second : needed_max));
     };
     for (int s = 0; s < cell.staticPieceCount(); ++s) set(CellBody::kPart, s);
     set(CellBody::kDie, 0);
     for (int o = r + 1; o < pieces; ++o) set(CellBody::kRobot, o);
+  }
+  json eps_table = json::array();
+  for (const auto& [key, m] : needed) {
+    eps_table.push_back({{"pair", key}, {"eps_d_m", kSafety * m}});
   }
   // Scoring: pairs (posed copies, a chunk of configurations at a time) and whole queries.
   std::vector<Eigen::VectorXd> configs;
@@ -318,11 +350,15 @@ json cellWorkload(const std::string& scenario_file) {
   MethodScore pierce, hybrid, exact;
   std::vector<double> error_m;
   Confusion pierce_by_kind[3];
+  std::map<std::string, Confusion> pierce_by_class;
+  long free_within_eps = 0;
+  std::vector<double> free_dist, needed_scored;  // free pairs' distances; colliding pairs' margins
   for (int done = 0; done < kScoredConfigs; done += kChunk / 5) {
     std::vector<Posed> posed;
     std::vector<BenchPair> pairs;
     std::vector<char> truth, verdicts;
     std::vector<int> kinds;
+    std::vector<std::string> classes;
     posed.reserve(2 * 64 * (kChunk / 5));
     for (int i = done; i < std::min(kScoredConfigs, done + kChunk / 5); ++i) {
       cell.candidates(configs[i], *data, cands);
@@ -343,15 +379,25 @@ json cellWorkload(const std::string& scenario_file) {
         p.eps = cell.pierceMargin(c.pair.robot_piece, c.pair.other_kind, c.pair.other);
         pairs.push_back(p);
         kinds.push_back(static_cast<int>(c.pair.other_kind));
+        classes.push_back(pairClass(cell, c.pair));
         truth.push_back(exactWithin(*p.sa, p.X_WA, *p.sb, p.X_WB));
         const double dist = std::max(0.0, bulletDistance(*p.sa, p.X_WA, *p.sb, p.X_WB));
+        // A free pair closer than its eps_d: any test with that margin may call it colliding.
+        free_within_eps += !truth.back() && dist <= p.eps;
+        if (truth.back()) {
+          needed_scored.push_back(neededMargin(p.a, p.b));
+        } else {
+          free_dist.push_back(dist);
+        }
         if (dist <= 0.01)
           error_m.push_back(piercePoints(p.a, p.b).gap() - (truth.back() ? 0.0 : dist));
       }
     }
     score(pairs, CollisionMethod::kPierce, truth, pierce, &verdicts);
-    for (std::size_t i = 0; i < pairs.size(); ++i)
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
       pierce_by_kind[kinds[i]].add(verdicts[i], truth[i]);
+      pierce_by_class[classes[i]].add(verdicts[i], truth[i]);
+    }
     score(pairs, CollisionMethod::kHybrid, truth, hybrid);
     score(pairs, CollisionMethod::kExact, truth, exact);
   }
@@ -359,7 +405,10 @@ json cellWorkload(const std::string& scenario_file) {
   json queries;
   std::vector<CellContact> contacts;
   std::vector<char> in_collision(configs.size());
-  long colliding = 0;
+  long colliding = 0, inside_configs = 0, inside_only_configs = 0, inside_contacts = 0;
+  data->inside_tests = 0;
+  // Per method, the pair classes reported in the configurations it wrongly calls colliding.
+  std::map<std::string, std::map<std::string, long>> false_config_classes;
   for (CollisionMethod m :
        {CollisionMethod::kExact, CollisionMethod::kHybrid, CollisionMethod::kPierce}) {
     cell.setMethod(m);
@@ -369,20 +418,52 @@ json cellWorkload(const std::string& scenario_file) {
       const auto t0 = Clock::now();
       for (std::size_t i = 0; i < configs.size(); ++i) {
         const bool hit = cell.collides(configs[i], *data, contacts);
-        if (rep == 0 && m == CollisionMethod::kExact) in_collision[i] = hit;
+        if (rep == 0 && m == CollisionMethod::kExact) {
+          in_collision[i] = hit;
+          // Pieces found wholly inside the die's solid (by the point-in-solid test).
+          const long inside = std::count_if(contacts.begin(), contacts.end(), [](const auto& k) {
+            return k.other_kind == CellBody::kDie && k.other == kInsideDie;
+          });
+          inside_contacts += inside;
+          inside_configs += inside > 0;
+          inside_only_configs += inside > 0 && inside == static_cast<long>(contacts.size());
+        }
         if (rep == 0) conf.add(hit, in_collision[i]);
+        if (rep == 0 && hit && !in_collision[i]) {
+          for (const CellContact& k : contacts)
+            ++false_config_classes[toString(m)][pairClass(cell, k)];
+        }
       }
       best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
     }
-    if (m == CollisionMethod::kExact)
+    if (m == CollisionMethod::kExact) {
       colliding = std::count(in_collision.begin(), in_collision.end(), 1);
-    queries[toString(m)] = {{"configs_per_s", double(configs.size()) / best},
+      // Counted over the three timed repetitions.
+      queries["inside_die"] = {{"point_in_solid_tests", data->inside_tests / 3},
+                               {"contacts", inside_contacts},
+                               {"configurations", inside_configs},
+                               {"configurations_with_no_other_contact", inside_only_configs}};
+    }
+    std::vector<std::pair<std::string, long>> worst(false_config_classes[toString(m)].begin(),
+                                                    false_config_classes[toString(m)].end());
+    std::sort(worst.begin(), worst.end(),
+              [](const auto& a, const auto& b) { return a.second > b.second; });
+    json false_classes = json::array();
+    for (const auto& [name, count] : worst) {
+      false_classes.push_back({{"pair_class", name}, {"false_contacts", count}});
+    }
+    queries[toString(m)] = {{"false_configurations_by_pair_class", false_classes},
+                            {"configs_per_s", double(configs.size()) / best},
                             {"us_per_config", 1e6 * best / double(configs.size())},
                             {"configurations", conf.toJson()}};
   }
   json j;
   j["scenario"] = scenario_file;
   j["die"] = scenario.cell.die.cad_file;
+  j["geometry"] = {{"split_aspect", options.split_aspect},
+                   {"die_max_edge_m", options.die_max_edge_m},
+                   {"die_shell_depth_m", options.die_shell_depth_m},
+                   {"die_solid", cell.dieIsSolid()}};
   j["robot_pieces"] = pieces;
   j["static_pieces"] = cell.staticPieceCount();
   j["die_triangles"] = cell.dieTriangleCount();
@@ -391,9 +472,11 @@ json cellWorkload(const std::string& scenario_file) {
   j["configurations_scored"] = kScoredConfigs;
   j["configurations_colliding"] = colliding;
   j["pairs_scored"] = pierce.pairs;
-  j["eps_d"] = {{"rule",
-                 "per pair of parts: 1.5 x the largest margin a colliding calibration "
-                 "pair needed (the largest of all where a pair never collided)"},
+  j["eps_d"] = {{"rule", std::string("per pair of ") +
+                             (eps_per_part ? "parts (robot body x part, die or robot body)"
+                                           : "members (robot piece x part piece, die or piece)") +
+                             ": 1.5 x the largest margin a colliding calibration pair needed "
+                             "(the largest of all where a pair never collided)"},
                 {"largest_needed_m", needed_max},
                 {"pairs", eps_table}};
   j["near_miss_error_m"] = quantiles(error_m);
@@ -404,6 +487,34 @@ json cellWorkload(const std::string& scenario_file) {
   j["pierce"]["by_other_body"] = {{"robot", pierce_by_kind[0].toJson()},
                                   {"part", pierce_by_kind[1].toJson()},
                                   {"die", pierce_by_kind[2].toJson()}};
+  // The pair classes where pierce errs, worst first.
+  std::vector<std::pair<std::string, Confusion>> classes(pierce_by_class.begin(),
+                                                         pierce_by_class.end());
+  std::sort(classes.begin(), classes.end(), [](const auto& a, const auto& b) {
+    return a.second.fn + a.second.fp > b.second.fn + b.second.fp;
+  });
+  json by_class = json::array();
+  for (const auto& [name, conf] : classes) {
+    if (conf.fn + conf.fp == 0) continue;
+    json k = conf.toJson();
+    k["pair_class"] = name;
+    by_class.push_back(k);
+  }
+  j["pierce"]["by_pair_class"] = by_class;
+  const long free_pairs = pierce.confusion.fp + pierce.confusion.tn;
+  // What a margin costs and what it must cover, on the scored pairs: the distance below which
+  // 1, 2, 5 ... % of the free pairs lie, and the margins the colliding pairs need (eq. 4-5).
+  std::sort(free_dist.begin(), free_dist.end());
+  auto below = [&](double p) {
+    if (free_dist.empty()) return 0.0;
+    return free_dist[static_cast<std::size_t>(p * static_cast<double>(free_dist.size() - 1))];
+  };
+  j["free_pair_distance_m"] = {{"p01", below(0.01)}, {"p02", below(0.02)}, {"p05", below(0.05)},
+                               {"p10", below(0.10)}, {"p35", below(0.35)}, {"p50", below(0.50)}};
+  j["needed_margin_of_colliding_m"] = quantiles(needed_scored);
+  j["pierce"]["free_pairs_within_eps_d"] = {
+      {"count", free_within_eps},
+      {"rate_of_free", free_pairs ? double(free_within_eps) / double(free_pairs) : 0.0}};
   j["hybrid"] = method(hybrid);
   j["exact"] = method(exact);
   j["collides_q"] = queries;
@@ -424,13 +535,17 @@ void printMethod(const char* name, const json& m, double exact_ns) {
 
 void runBench(const BenchArgs& args) {
   json out;
-  out["random_pairs"] = randomWorkload();
-  out["cell"] = cellWorkload(args.scenario);
+  if (!args.cell_only) out["random_pairs"] = randomWorkload();
+  if (args.eps_per != "part" && args.eps_per != "member") {
+    throw InputError("--eps-per: expected part or member, got '" + args.eps_per + "'");
+  }
+  out["cell"] = cellWorkload(args.scenario, args.cell, args.eps_per == "part");
   if (args.json) {
     std::cout << out.dump(2) << "\n";
     return;
   }
   for (const char* w : {"random_pairs", "cell"}) {
+    if (!out.contains(w)) continue;
     const json& j = out[w];
     std::printf("%s: %ld pairs scored\n", w, j["pairs_scored"].get<long>());
     const double exact_ns = j["exact"]["ns_per_pair"].get<double>();
@@ -443,9 +558,16 @@ void runBench(const BenchArgs& args) {
           e["max"].get<double>(), e["count"].get<long>());
     }
   }
-  std::printf("random eps_d = %.3f x smaller radius\n",
-              out["random_pairs"]["eps_d"]["kappa"].get<double>());
+  if (!args.cell_only) {
+    std::printf("random eps_d = %.3f x smaller radius\n",
+                out["random_pairs"]["eps_d"]["kappa"].get<double>());
+  }
   const json& c = out["cell"];
+  const json& g = c["geometry"];
+  std::printf("cell geometry: split aspect %g, die edges <= %g m, die %s, shell depth %g m\n",
+              g["split_aspect"].get<double>(), g["die_max_edge_m"].get<double>(),
+              g["die_solid"].get<bool>() ? "solid" : "open (flat triangles)",
+              g["die_shell_depth_m"].get<double>());
   std::printf("cell: %d robot pieces, %d static pieces, %d die triangles (%s), %d self pairs\n",
               c["robot_pieces"].get<int>(), c["static_pieces"].get<int>(),
               c["die_triangles"].get<int>(), c["die"].get<std::string>().c_str(),
@@ -455,10 +577,52 @@ void runBench(const BenchArgs& args) {
               c["eps_d"]["largest_needed_m"].get<double>());
   for (const char* m : {"exact", "hybrid", "pierce"}) {
     const json& q = c["collides_q"][m];
-    std::printf("  collides(q) %-7s %10.0f configurations/s (%.2f us), missed %ld, false %ld\n", m,
-                q["configs_per_s"].get<double>(), q["us_per_config"].get<double>(),
-                q["configurations"]["missed"].get<long>(),
-                q["configurations"]["false_alarms"].get<long>());
+    std::printf(
+        "  collides(q) %-7s %10.0f configurations/s (%.2f us), missed %ld, false %ld (%.2f %% of "
+        "free configurations)\n",
+        m, q["configs_per_s"].get<double>(), q["us_per_config"].get<double>(),
+        q["configurations"]["missed"].get<long>(), q["configurations"]["false_alarms"].get<long>(),
+        100.0 * q["configurations"]["false_alarm_rate_of_free"].get<double>());
+  }
+  const json& in = c["collides_q"]["inside_die"];
+  std::printf(
+      "  inside the die's solid (exact): %ld pieces in %ld configurations (%ld with no other "
+      "contact); %ld point-in-solid tests\n",
+      in["contacts"].get<long>(), in["configurations"].get<long>(),
+      in["configurations_with_no_other_contact"].get<long>(),
+      in["point_in_solid_tests"].get<long>());
+  const json& floor = c["pierce"]["free_pairs_within_eps_d"];
+  std::printf("  eps_d %s; free pairs nearer than their eps_d: %ld (%.2f %% of free)\n",
+              c["eps_d"]["rule"].get<std::string>().substr(0, 60).c_str(),
+              floor["count"].get<long>(), 100.0 * floor["rate_of_free"].get<double>());
+  const json& fd = c["free_pair_distance_m"];
+  const json& nm = c["needed_margin_of_colliding_m"];
+  std::printf(
+      "  free pairs' distance, m: 1 %% below %.2e, 2 %% below %.2e, 5 %% below %.2e, 10 %% below "
+      "%.2e, 50 %% below %.2e\n",
+      fd["p01"].get<double>(), fd["p02"].get<double>(), fd["p05"].get<double>(),
+      fd["p10"].get<double>(), fd["p50"].get<double>());
+  std::printf(
+      "  margin colliding pairs need (eq. 4-5), m: p50 %.2e  p90 %.2e  p99 %.2e  p99.9 %.2e  max "
+      "%.2e\n",
+      nm["p50"].get<double>(), nm["p90"].get<double>(), nm["p99"].get<double>(),
+      nm["p999"].get<double>(), nm["max"].get<double>());
+  std::printf("  pierce's false configurations: the pair classes it reports there (contacts):\n");
+  int listed = 0;
+  for (const json& k : c["collides_q"]["pierce"]["false_configurations_by_pair_class"]) {
+    if (++listed > 8) break;
+    std::printf("    %-40s %6ld\n", k["pair_class"].get<std::string>().c_str(),
+                k["false_contacts"].get<long>());
+  }
+  std::printf("  pierce errs on these pair classes (missed / false of free):\n");
+  int shown = 0;
+  for (const json& k : c["pierce"]["by_pair_class"]) {
+    if (++shown > 12) break;
+    std::printf("    %-40s missed %5ld  false %6ld of %7ld free (%.1f %%)\n",
+                k["pair_class"].get<std::string>().c_str(), k["missed"].get<long>(),
+                k["false_alarms"].get<long>(),
+                k["false_alarms"].get<long>() + k["free_and_clear"].get<long>(),
+                100.0 * k["false_alarm_rate_of_free"].get<double>());
   }
 }
 
@@ -472,6 +636,19 @@ void addCollideBenchCommand(CLI::App& app) {
   cmd->add_option("--scenario", args->scenario, "Scenario whose cell is checked")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
+  cmd->add_flag("--cell-only", args->cell_only, "Leave out the random pairs");
+  cmd->add_option("--eps-per", args->eps_per,
+                  "Calibrate eps_d per pair of parts (bodies) or of members: part|member")
+      ->capture_default_str();
+  cmd->add_option("--split-aspect", args->cell.split_aspect,
+                  "Robot and part pieces split to this aspect (0: as given)")
+      ->capture_default_str();
+  cmd->add_option("--die-max-edge", args->cell.die_max_edge_m,
+                  "Die triangles halved until no edge is longer (m)")
+      ->capture_default_str();
+  cmd->add_option("--die-depth", args->cell.die_shell_depth_m,
+                  "Depth of the die's prisms into its solid (m; 0: flat triangles)")
+      ->capture_default_str();
   cmd->callback([args] { runBench(*args); });
 }
 

@@ -1,11 +1,13 @@
 # Collision checking: the exact check (Bullet's GJK/EPA), the hybrid with the core's pierce-point
-# test, the cell's broad phase (btDbvt) and the motion check. Bullet's collision library and
+# test, the die as a solid (a shell of prisms, ray parity), the cell's broad
+# phase (btDbvt) and the motion check. Bullet's collision library and
 # LinearMath only.
 pkg_check_modules(PROPS_COLLISION_BULLET REQUIRED bullet)
 
 add_library(props_collision
   exact_check.cpp
   pair_check.cpp
+  die_solid.cpp
   cell_collision.cpp
 )
 add_library(props::collision ALIAS props_collision)

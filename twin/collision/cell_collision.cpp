@@ -1,13 +1,13 @@
 #include "twin/collision/cell_collision.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <map>
 #include <stdexcept>
 
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
 
+#include "twin/collision/die_solid.h"
 #include "twin/core/pierce_point.h"
 #include "twin/core/primitives.h"
 
@@ -15,6 +15,10 @@ namespace props {
 namespace {
 
 enum class VisitNext { kNext, kStop, kSkip };
+
+// A piece is split into at most this many members: enough for a table board 18 times longer
+// than thick at aspect 1.5 (12 x 11 = 132), and a bound on what a stray thin shape costs.
+constexpr int kSplitMaxPieces = 256;
 
 // Float boxes are padded by this much so that rounding never drops a candidate.
 constexpr double kBoxPadM = 1e-5;
@@ -38,19 +42,6 @@ void posedBox(const Iso3& X, const Vec3& c, const Vec3& h, Vec3& low, Vec3& high
   high = centre + half;
 }
 
-// A triangle as a flat polytope: its two faces and three edge planes (half-space form).
-void trianglePlanes(const Vec3& a, const Vec3& b, const Vec3& c, Plane* out) {
-  const Vec3 n = (b - a).cross(c - a).normalized();
-  out[0] = {n, n.dot(a)};
-  out[1] = {-n, -n.dot(a)};
-  const Vec3 v[3] = {a, b, c};
-  for (int i = 0; i < 3; ++i) {
-    const Vec3 e = v[(i + 1) % 3] - v[i];
-    const Vec3 m = e.cross(n).normalized();  // outward for a counter-clockwise triangle about n
-    out[2 + i] = {m, m.dot(v[i])};
-  }
-}
-
 }  // namespace
 
 struct CellCollision::Impl {
@@ -69,19 +60,12 @@ struct CellCollision::Impl {
   };
   std::vector<Piece> pieces;
   std::vector<Static> statics;
-  std::vector<Plane> tri_planes;   // 5 per triangle
-  std::vector<Vec3> tri_vertices;  // 3 per triangle
-  std::vector<ConvexView> tri_views;
-  std::vector<ExactShape> tri_exact;
+  std::unique_ptr<DieSolid> die;
   btDbvt parts_tree;  // the static pieces
-  btDbvt die_tree;    // the die's triangles
   std::vector<double> eps_static, eps_die, eps_self;
   int plane_total = 0, vertex_total = 0;
 
-  ~Impl() {
-    parts_tree.clear();
-    die_tree.clear();
-  }
+  ~Impl() { parts_tree.clear(); }
 };
 
 CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
@@ -92,7 +76,8 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
   std::vector<ConvexPolyhedron> shapes;
   std::map<std::string, int> counts;
   auto split = [&](const ConvexPolyhedron& O) {
-    return options_.split_aspect > 0.0 ? splitToAspect(O, options_.split_aspect) : ConvexUnion{{O}};
+    return options_.split_aspect > 0.0 ? splitToAspect(O, options_.split_aspect, kSplitMaxPieces)
+                                       : ConvexUnion{{O}};
   };
   auto addPiece = [&](const std::string& body, int /*index*/, int link, ConvexPolyhedron O_L,
                       bool tip) {
@@ -162,7 +147,7 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
     }
     impl_->pieces.push_back(std::move(piece));
   }
-  // Static pieces and die triangles, each in a tree.
+  // Static pieces in a tree (the die holds its own).
   for (const CellPart& part : cell.parts) {
     int k = 0;
     for (const ConvexPolyhedron& piece : part.shape_P.pieces) {
@@ -175,65 +160,15 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
     }
   }
   for (Impl::Static& s : impl_->statics) s.view = viewOf(s.shape_W);
-  // Die triangles, long ones halved across their longest edge until no edge exceeds
-  // die_max_edge_m: the same surface, in members that suit the pierce points and the broad phase.
-  std::vector<std::array<Vec3, 3>> todo;
-  for (const Eigen::Vector3i& t : die_W.triangles) {
-    todo.push_back({die_W.vertices[t[0]], die_W.vertices[t[1]], die_W.vertices[t[2]]});
-    while (!todo.empty()) {
-      const std::array<Vec3, 3> tri = todo.back();
-      todo.pop_back();
-      const Vec3 &a = tri[0], &b2 = tri[1], &c = tri[2];
-      if ((b2 - a).cross(c - a).norm() < 1e-14) continue;  // no area: nothing to hit
-      int longest = 0;
-      double edge = 0.0;
-      for (int k = 0; k < 3; ++k) {
-        const double e = (tri[(k + 1) % 3] - tri[k]).norm();
-        if (e > edge) {
-          edge = e;
-          longest = k;
-        }
-      }
-      if (options_.die_max_edge_m > 0.0 && edge > options_.die_max_edge_m) {
-        const Vec3& p = tri[longest];
-        const Vec3& q = tri[(longest + 1) % 3];
-        const Vec3& o = tri[(longest + 2) % 3];
-        const Vec3 m = 0.5 * (p + q);
-        todo.push_back({p, m, o});
-        todo.push_back({m, q, o});
-        continue;
-      }
-      impl_->tri_vertices.insert(impl_->tri_vertices.end(), {a, b2, c});
-      impl_->tri_planes.resize(impl_->tri_planes.size() + 5);
-      trianglePlanes(a, b2, c, &impl_->tri_planes[impl_->tri_planes.size() - 5]);
-      impl_->tri_exact.emplace_back(a, b2, c);
-    }
-  }
-  const int triangles = static_cast<int>(impl_->tri_exact.size());
-  for (int i = 0; i < triangles; ++i) {
-    ConvexView v;
-    v.planes = &impl_->tri_planes[5 * i];
-    v.plane_count = 5;
-    v.vertices = &impl_->tri_vertices[3 * i];
-    v.vertex_count = 3;
-    v.centroid = (v.vertices[0] + v.vertices[1] + v.vertices[2]) / 3.0;
-    for (int k = 0; k < 3; ++k) v.radius = std::max(v.radius, (v.vertices[k] - v.centroid).norm());
-    impl_->tri_views.push_back(v);
-  }
+  impl_->die = std::make_unique<DieSolid>(
+      die_W, DieSolidOptions{options_.die_max_edge_m, options_.die_shell_depth_m});
   const int statics = static_cast<int>(impl_->statics.size());
   for (int s = 0; s < statics; ++s) {
     const Eigen::AlignedBox3d box = impl_->statics[s].shape_W.bounds();
     impl_->parts_tree.insert(boxVolume(box.min(), box.max(), 0.0),
                              reinterpret_cast<void*>(static_cast<std::intptr_t>(s)));
   }
-  for (int i = 0; i < triangles; ++i) {
-    Eigen::AlignedBox3d box;
-    for (int k = 0; k < 3; ++k) box.extend(impl_->tri_vertices[3 * i + k]);
-    impl_->die_tree.insert(boxVolume(box.min(), box.max(), 0.0),
-                           reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
-  }
   impl_->parts_tree.optimizeTopDown();
-  impl_->die_tree.optimizeTopDown();
   // Self pairs: pieces on links far enough apart in the chain.
   const int n = static_cast<int>(robot_pieces_.size());
   if (options_.self) {
@@ -269,7 +204,15 @@ std::unique_ptr<CellCollisionData> CellCollision::makeData() const {
 }
 
 int CellCollision::dieTriangleCount() const {
-  return static_cast<int>(impl_->tri_exact.size());
+  return impl_->die->memberCount();
+}
+
+bool CellCollision::dieIsSolid() const {
+  return impl_->die->solid();
+}
+
+bool CellCollision::insideDie(const Vec3& p_W, CellCollisionData& data) const {
+  return impl_->die->contains(p_W, data.stack);
 }
 
 std::string CellCollision::describe(const CellContact& c) const {
@@ -279,7 +222,8 @@ std::string CellCollision::describe(const CellContact& c) const {
     case CellBody::kPart:
       return s + static_names_[c.other];
     case CellBody::kDie:
-      return s + "die triangle " + std::to_string(c.other);
+      return s + (c.other == kInsideDie ? std::string("die (inside its solid)")
+                                        : "die member " + std::to_string(c.other));
     case CellBody::kRobot: {
       const RobotPiece& b = robot_pieces_[c.other];
       return s + b.body + "#" + std::to_string(b.index);
@@ -329,7 +273,8 @@ void CellCollision::visitCandidates(const Eigen::VectorXd& q, double clearance,
   }
   // Robot pieces against the trees: a stack walk of Bullet's btDbvt that may stop early. The
   // visitor answers kNext to go on, kStop to end the query, kSkip to leave this tree for this
-  // piece (once a piece is known to hit the die, its other triangles change nothing).
+  // piece (once a piece is known to hit the die, its other members change nothing).
+  std::size_t skipped = 0;
   auto walk = [&](const btDbvt& tree, const btDbvtVolume& box, int r, CellBody kind) {
     data.stack.clear();
     if (tree.m_root) data.stack.push_back(tree.m_root);
@@ -345,7 +290,10 @@ void CellCollision::visitCandidates(const Eigen::VectorXd& q, double clearance,
       const int id = static_cast<int>(reinterpret_cast<std::intptr_t>(node->data));
       const VisitNext next = visit(CellContact{r, kind, id});
       if (next == VisitNext::kStop) return false;
-      if (next == VisitNext::kSkip) return true;
+      if (next == VisitNext::kSkip) {
+        ++skipped;
+        return true;
+      }
     }
     return true;
   };
@@ -353,7 +301,16 @@ void CellCollision::visitCandidates(const Eigen::VectorXd& q, double clearance,
     const btDbvtVolume box = boxVolume(data.low[r], data.high[r], clearance);
     if (!walk(impl_->parts_tree, box, r, CellBody::kPart)) return;
     // The tip's intended contact with the die is no collision.
-    if (!robot_pieces_[r].tool_tip && !walk(impl_->die_tree, box, r, CellBody::kDie)) return;
+    if (robot_pieces_[r].tool_tip) continue;
+    const std::size_t before = skipped;
+    if (!walk(impl_->die->members(), box, r, CellBody::kDie)) return;
+    // A piece that crossed no member may still lie wholly inside a solid die: only one within
+    // the die's box can.
+    if (skipped == before && impl_->die->solid() &&
+        impl_->die->bounds().contains(Eigen::AlignedBox3d(data.low[r], data.high[r])) &&
+        visit(CellContact{r, CellBody::kDie, kInsideDie}) == VisitNext::kStop) {
+      return;
+    }
   }
   // Non-adjacent robot pieces against each other: both move, so twice the clearance.
   for (const auto& [i, j] : self_pairs_) {
@@ -399,6 +356,8 @@ void CellCollision::candidates(const Eigen::VectorXd& q, CellCollisionData& data
                                std::vector<Candidate>& out) const {
   out.clear();
   visitCandidates(q, 0.0, data, [&](const CellContact& c) {
+    if (c.other == kInsideDie && c.other_kind == CellBody::kDie)
+      return VisitNext::kNext;  // no pair
     const Impl::Piece& pa = impl_->pieces[c.robot_piece];
     Candidate k;
     k.pair = c;
@@ -412,8 +371,8 @@ void CellCollision::candidates(const Eigen::VectorXd& q, CellCollisionData& data
         k.shape_b = &impl_->statics[c.other].exact;
         break;
       case CellBody::kDie:
-        k.view_b = impl_->tri_views[c.other];
-        k.shape_b = &impl_->tri_exact[c.other];
+        k.view_b = impl_->die->view(c.other);
+        k.shape_b = &impl_->die->shape(c.other);
         break;
       case CellBody::kRobot: {
         const Impl::Piece& pb = impl_->pieces[c.other];
@@ -435,8 +394,24 @@ bool CellCollision::query(const Eigen::VectorXd& q, double clearance, CellCollis
   const Iso3 I = Iso3::Identity();
   const CollisionMethod method = clearance > 0.0 ? CollisionMethod::kHybrid : options_.method;
   const double tol = std::max(clearance, kContactTolM);
+  // A contact found: report it, or stop at the first when no list is asked for. One contact per
+  // robot piece and die: the die is one part, its members only its shell.
+  auto found = [&](const CellContact& c) {
+    any = true;
+    if (!contacts) return VisitNext::kStop;
+    contacts->push_back(c);
+    return c.other_kind == CellBody::kDie ? VisitNext::kSkip : VisitNext::kNext;
+  };
   visitCandidates(q, clearance, data, [&](const CellContact& c) {
     const Impl::Piece& pa = impl_->pieces[c.robot_piece];
+    if (c.other_kind == CellBody::kDie && c.other == kInsideDie) {
+      // Every method alike: the piece crossed no member, so it is inside the solid when its
+      // centroid is.
+      ++data.inside_tests;
+      return impl_->die->contains(data.X_W[c.robot_piece] * pa.shape_L.centroid(), data.stack)
+                 ? found(c)
+                 : VisitNext::kNext;
+    }
     const ConvexView& va =
         posedView(pa.shape_L, pa.plane_offset, pa.vertex_offset, pa.radius, c.robot_piece, data);
     const ConvexView* vb = nullptr;
@@ -449,8 +424,8 @@ bool CellCollision::query(const Eigen::VectorXd& q, double clearance, CellCollis
         sb = &impl_->statics[c.other].exact;
         break;
       case CellBody::kDie:
-        vb = &impl_->tri_views[c.other];
-        sb = &impl_->tri_exact[c.other];
+        vb = &impl_->die->view(c.other);
+        sb = &impl_->die->shape(c.other);
         break;
       case CellBody::kRobot: {
         const Impl::Piece& pb = impl_->pieces[c.other];
@@ -472,12 +447,7 @@ bool CellCollision::query(const Eigen::VectorXd& q, double clearance, CellCollis
             (v == PierceVerdict::kUnsure &&
              exactWithin(pa.exact, data.X_W[c.robot_piece], *sb, *X_WB, self_tol));
     }
-    if (!hit) return VisitNext::kNext;
-    any = true;
-    if (!contacts) return VisitNext::kStop;  // the first is enough
-    contacts->push_back(c);
-    // One contact per robot piece and die: the die is one part, its triangles only its surface.
-    return c.other_kind == CellBody::kDie ? VisitNext::kSkip : VisitNext::kNext;
+    return hit ? found(c) : VisitNext::kNext;
   });
   return any;
 }

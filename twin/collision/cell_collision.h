@@ -1,8 +1,13 @@
 #pragma once
 // The whole cell's collision query: the robot's links (posed by FK) and its tool against the
-// cell's parts, against the die's triangle mesh, and against each other (non-adjacent links).
-// A broad phase (Bullet's btDbvt, one over the static pieces, one over the die's triangles) finds
-// the candidate pairs; each is then decided by the pierce points, the exact check or the hybrid.
+// cell's parts, against the die, and against each other (non-adjacent links). A broad phase
+// (Bullet's btDbvt, one over the static pieces, one over the die's members) finds the candidate
+// pairs; each is then decided by the pierce points, the exact check or the hybrid.
+//
+// The die is a solid: when its mesh is closed, each triangle becomes a convex prism extruded into
+// the solid (a shell that the pierce points can handle, unlike flat triangles), and a robot piece
+// that crosses no prism but lies in the die's box is tested for lying wholly inside the solid
+// (ray parity over the triangles). An open mesh stays a surface of flat triangles.
 //
 // The model (CellCollision) is constant once built and may serve many threads; each thread
 // queries with its own CellCollisionData (Pinocchio's Model/Data split). Queries allocate
@@ -33,12 +38,16 @@ struct CellCollisionOptions {
   double tip_sphere_tolerance_m = 0.001;  // the tool tip's circumscribed polyhedron
   // Pieces are split into members no longer than this times their thickness (splitToAspect),
   // which keeps the pierce points honest (the paper's method wants near-spherical objects) and
-  // the broad phase tight. 0: pieces as given.
-  double split_aspect = 0.0;
+  // the broad phase tight. 0: pieces as given. 3 measured best on the default cell (see README:
+  // 1.5 and 2 make many more pairs for little gain).
+  double split_aspect = 3.0;
   // Die triangles are halved across their longest edge until no edge is longer than this (CAD
   // meshes of flat faces are long slivers, useless to the pierce points and loose in the broad
   // phase). 0: triangles as given.
   double die_max_edge_m = 0.02;
+  // A closed die mesh: each triangle is extruded along its inward normal into a prism this deep
+  // (less where the solid is thinner than that). 0: flat triangles.
+  double die_shell_depth_m = 0.02;
 };
 
 // A robot piece: one convex polyhedron of a link or of the tool, fixed in a link frame.
@@ -50,13 +59,16 @@ struct RobotPiece {
   bool tool_tip = false;
 };
 
-// One colliding pair: a robot piece against a part piece, the die (other: the first triangle
-// found; one contact per piece and die) or another robot piece.
+// One colliding pair: a robot piece against a part piece, the die (other: the first die member
+// found, or kInsideDie; one contact per piece and die) or another robot piece.
 struct CellContact {
   int robot_piece = 0;
   CellBody other_kind = CellBody::kPart;
-  int other = 0;  // static piece, die triangle or robot piece index
+  int other = 0;  // static piece, die member or robot piece index
 };
+
+// The die contact of a robot piece that lies wholly inside the die's solid (crossing no member).
+constexpr int kInsideDie = -1;
 
 // A query's workspace: poses, posed pieces and the broad phase's stack. One per thread.
 class CellCollisionData {
@@ -70,6 +82,7 @@ class CellCollisionData {
   std::vector<Vec3> vertices;
   std::vector<const btDbvtNode*> stack;
   Eigen::VectorXd q;
+  long inside_tests = 0;  // point-in-solid tests run (pieces in the die's box crossing no member)
 };
 
 struct MotionOptions {
@@ -87,8 +100,9 @@ struct MotionResult {
 class CellCollision {
  public:
   // The die mesh is given in the world frame (DieModel::mesh moved by the cell's X_WD); it may be
-  // empty. The robot must outlive this model (it is referred to, not copied). Cell parts are posed
-  // by their X_WP, the robot by the cell's X_WB, the tool by X_FT.
+  // empty. A closed mesh is a solid (wound either way: its volume's sign orients it). The robot
+  // must outlive this model (it is referred to, not copied). Cell parts are posed by their X_WP,
+  // the robot by the cell's X_WB, the tool by X_FT.
   CellCollision(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
                 CellCollisionOptions options = {});
   ~CellCollision();
@@ -132,7 +146,11 @@ class CellCollision {
   void setMethod(CollisionMethod method) { options_.method = method; }
   const std::vector<RobotPiece>& robotPieces() const { return robot_pieces_; }
   int staticPieceCount() const { return static_cast<int>(static_names_.size()); }
-  int dieTriangleCount() const;
+  int dieTriangleCount() const;  // die members: prisms (a solid die) or triangles
+  bool dieIsSolid() const;
+  // True when p lies inside the die's solid (ray parity over its triangles; false for an open
+  // die). Uses data's stack only.
+  bool insideDie(const Vec3& p_W, CellCollisionData& data) const;
   int selfPairCount() const { return static_cast<int>(self_pairs_.size()); }
   std::string describe(const CellContact& c) const;  // "link_2#0 vs working_table#1"
 

@@ -1,7 +1,9 @@
 #include "twin/core/pierce_point.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace props {
 namespace {
@@ -92,17 +94,29 @@ ConvexUnion splitToAspect(const ConvexPolyhedron& O, double max_aspect, int max_
     Eigen::Index axis;
     const double longest = box.sizes().maxCoeff(&axis);
     const double shortest = box.sizes().minCoeff();
-    const int pending = static_cast<int>(out.pieces.size() + todo.size()) + 1;
-    if (longest <= max_aspect * shortest || pending >= max_pieces) {
+    // Equal slices across the longest extent, as few as reach the aspect: halving would
+    // overshoot (a 0.9 m board 0.05 m thick at aspect 2 becomes 16 slices, not 9).
+    const int slices = static_cast<int>(std::ceil(longest / (max_aspect * shortest) - 1e-9));
+    const int pending = static_cast<int>(out.pieces.size() + todo.size()) + slices;
+    if (slices <= 1 || pending > max_pieces) {
       out.pieces.push_back(std::move(piece));
       continue;
     }
-    const double cut = box.center()[axis];
-    for (double sign : {1.0, -1.0}) {
-      std::vector<Plane> planes = piece.planes();
-      planes.push_back({sign * Vec3::Unit(axis), sign * cut});
-      todo.push_back(ConvexPolyhedron::fromPlanes(std::move(planes)));
+    const double low = box.min()[axis], width = longest / slices;
+    std::vector<ConvexPolyhedron> cut;
+    try {
+      for (int k = 0; k < slices; ++k) {
+        std::vector<Plane> planes = piece.planes();
+        if (k > 0) planes.push_back({-Vec3::Unit(axis), -(low + k * width)});
+        if (k + 1 < slices) planes.push_back({Vec3::Unit(axis), low + (k + 1) * width});
+        cut.push_back(ConvexPolyhedron::fromPlanes(std::move(planes)));
+      }
+    } catch (const std::invalid_argument&) {
+      // A slice too thin to bound a volume in double precision: the piece stays whole.
+      out.pieces.push_back(std::move(piece));
+      continue;
     }
+    for (ConvexPolyhedron& c : cut) todo.push_back(std::move(c));
   }
   return out;
 }

@@ -52,9 +52,10 @@ enum class PierceVerdict { kSeparate, kCollide, kUnsure };
 PierceVerdict pierceScreen(const ConvexView& O1, const ConvexView& O2, double contact_tol);
 
 // The paper's method holds for near-spherical objects, so a part is offered to it as a union of
-// chunky members: O cut through its middle across its longest bounding-box extent (in its own
-// frame), again and again until no member's longest extent exceeds max_aspect times its
-// shortest, or max_pieces is reached. The union is exactly O.
+// chunky members: O cut into equal slices across its longest bounding-box extent (in its own
+// frame), as few as bring that extent within max_aspect times the shortest, again and again
+// until no member's longest extent exceeds max_aspect times its shortest, or more slices would
+// pass max_pieces. The union is exactly O.
 ConvexUnion splitToAspect(const ConvexPolyhedron& O, double max_aspect, int max_pieces = 64);
 
 // Separation of the two vertex sets along the unit axis u (positive: a gap), O1 below O2.
