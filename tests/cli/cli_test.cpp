@@ -140,6 +140,11 @@ TEST(Cli, RunWritesItsSummaryIntoTheRunFolder) {
     EXPECT_TRUE(has(ss.str(), key)) << key;
   }
   EXPECT_TRUE(has(ss.str(), "\"task_id\": 1")) << ss.str();
+  // The collision stage checked the program and wrote what it found.
+  EXPECT_TRUE(has(ss.str(), "\"name\": \"collision\"")) << ss.str();
+  const std::string collisions = readAll(dir / "collisions.json");
+  EXPECT_TRUE(has(collisions, "\"configurations_checked\"")) << collisions;
+  EXPECT_TRUE(has(collisions, "\"moves_checked\"")) << collisions;
   // A second run into the same, now full, folder is refused and leaves it as it was.
   const Result again =
       props("run scenarios/default.yaml --db " + db.string() + " --out " + dir.string());
@@ -172,6 +177,23 @@ TEST(Cli, RunWritesItsSummaryIntoTheRunFolder) {
   const Result not_db = props("db " + text.string() + " tasks");
   EXPECT_EQ(not_db.status, 1);
   EXPECT_TRUE(has(not_db.out, "not an SQLite database")) << not_db.out;
+}
+
+TEST(Cli, RunReportsAProgramThatCollides) {
+  // A post stands in the robot's base: every configuration collides; the run completes, the
+  // collision stage fails and names the pair, and the terminal says so.
+  const fs::path dir = scratch("run_colliding_post");
+  const fs::path db = scratch("run_colliding_post.db");
+  const Result r =
+      props("run " + kData + "/colliding_post.yaml --db " + db.string() + " --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "props run: collision: ")) << r.out;
+  const std::string summary = readAll(dir / "summary.json");
+  EXPECT_TRUE(has(summary, "\"name\": \"collision\"")) << summary;
+  EXPECT_TRUE(has(summary, "\"status\": \"failed\"")) << summary;
+  const std::string collisions = readAll(dir / "collisions.json");
+  EXPECT_TRUE(has(collisions, " vs post#")) << collisions.substr(0, 2000);
+  EXPECT_FALSE(has(collisions, "\"configurations_colliding\": 0,")) << collisions.substr(0, 2000);
 }
 
 TEST(Cli, BadScenariosFailAndWriteNothing) {

@@ -7,6 +7,7 @@ add_library(props_app STATIC
   info_command.cpp
   fk_command.cpp
   run_command.cpp
+  collision_stage.cpp
   report.cpp
   csv.cpp
   ik_command.cpp

@@ -1,5 +1,6 @@
-// props run SCENARIO [--out DIR]: the main job. Today: load and validate the scenario, build the
-// cell and write its summary; each later stage adds itself here.
+// props run SCENARIO [--out DIR]: the main job. Load and validate the scenario, plan the tool
+// paths, check the program for collisions, simulate it, render it and write the run folder; each
+// later stage adds itself here.
 
 #include <chrono>
 #include <ctime>
@@ -9,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "twin/app/collision_stage.h"
 #include "twin/app/commands.h"
 #include "twin/app/csv.h"
 #include "twin/app/render_support.h"
@@ -130,6 +132,23 @@ void runRun(const RunArgs& args) {
       t.commit();
       stages.push_back({{"name", "toolpaths"}, {"status", "ok"}});
     }
+    // The collision stage: the physics stage's trajectory, configuration by configuration and
+    // move by move, against the cell. A colliding program fails the stage and says so; the run
+    // goes on, as it does for a run that fails validation.
+    const CollisionStageResult collisions = checkRunCollisions(s, robot, die.mesh, paths);
+    stages.push_back({{"name", "collision"},
+                      {"status", collisions.status},
+                      {"file", "collisions.json"},
+                      {"configurations", collisions.configurations},
+                      {"colliding_configurations", collisions.colliding_configurations},
+                      {"moves", collisions.moves},
+                      {"colliding_moves", collisions.colliding_moves}});
+    if (collisions.status == "failed") {
+      std::cerr << "props run: collision: " << collisions.colliding_configurations << " of "
+                << collisions.configurations << " configurations and " << collisions.colliding_moves
+                << " of " << collisions.moves
+                << " moves between paths collide (see collisions.json)\n";
+    }
     // The physics stage (twin/physics): the paths in Bullet at 1 kHz, the contact force
     // validated pass by pass; a run that fails validation is stored and marked not exportable.
     const RunRecord physics = simulateScenario(s, robot, die.mesh, paths, 1000.0);
@@ -213,6 +232,7 @@ void runRun(const RunArgs& args) {
     const fs::path staging = makeStagingFolder(dir);
     try {
       writeFileAtomically((staging / "toolpath.csv").string(), toolPathCsv(paths));
+      writeFileAtomically((staging / "collisions.json").string(), collisions.report.dump(2) + "\n");
       writeRunFiles(staging.string(), physics, runMetricsJson(physics));
       if (s.outputs.images) writeViews(views, staging);
       if (!motion.frames.empty()) {
