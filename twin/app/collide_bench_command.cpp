@@ -318,6 +318,7 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   };
   std::map<std::string, double> needed;
   double needed_max = 0.0;
+  double needed_of_kind[3] = {0.0, 0.0, 0.0};  // the largest against robot pieces, parts, the die
   std::vector<CellCollision::Candidate> cands;
   for (int i = 0; i < kCalibrationConfigs; ++i) {
     cell.candidates(randomQ(), *data, cands);
@@ -327,14 +328,22 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
       double& k = needed[epsKey(c.pair)];
       k = std::max(k, m);
       needed_max = std::max(needed_max, m);
+      double& of_kind = needed_of_kind[static_cast<int>(c.pair.other_kind)];
+      of_kind = std::max(of_kind, m);
     }
   }
+  // A pair never seen colliding in calibration: the largest margin needed against that kind of
+  // body (the die's prisms, the parts' boxes, the links' pieces differ in shape and size).
+  auto unseen = [&](CellBody kind) {
+    const double m = needed_of_kind[static_cast<int>(kind)];
+    return m > 0.0 ? m : needed_max;
+  };
   const int pieces = static_cast<int>(cell.robotPieces().size());
   for (int r = 0; r < pieces; ++r) {
     auto set = [&](CellBody kind, int other) {
       const auto it = needed.find(epsKey({r, kind, other}));
       cell.setPierceMargin(r, kind, other,
-                           kSafety * (it != needed.end() ? it->second : needed_max));
+                           kSafety * (it != needed.end() ? it->second : unseen(kind)));
     };
     for (int s = 0; s < cell.staticPieceCount(); ++s) set(CellBody::kPart, s);
     set(CellBody::kDie, 0);
@@ -472,11 +481,13 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   j["configurations_scored"] = kScoredConfigs;
   j["configurations_colliding"] = colliding;
   j["pairs_scored"] = pierce.pairs;
-  j["eps_d"] = {{"rule", std::string("per pair of ") +
+  j["eps_d"] = {{"per", eps_per_part ? "pair of parts" : "pair of members"},
+                {"rule", std::string("per pair of ") +
                              (eps_per_part ? "parts (robot body x part, die or robot body)"
                                            : "members (robot piece x part piece, die or piece)") +
                              ": 1.5 x the largest margin a colliding calibration pair needed "
-                             "(the largest of all where a pair never collided)"},
+                             "(where a pair never collided, the largest against the same kind of "
+                             "body: robot, part or die)"},
                 {"largest_needed_m", needed_max},
                 {"pairs", eps_table}};
   j["near_miss_error_m"] = quantiles(error_m);
@@ -512,6 +523,9 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   j["free_pair_distance_m"] = {{"p01", below(0.01)}, {"p02", below(0.02)}, {"p05", below(0.05)},
                                {"p10", below(0.10)}, {"p35", below(0.35)}, {"p50", below(0.50)}};
   j["needed_margin_of_colliding_m"] = quantiles(needed_scored);
+  // A margin no larger than the distance of the nearest 2 % of free pairs would miss these.
+  j["colliding_needing_more_than_p02_distance"] = std::count_if(
+      needed_scored.begin(), needed_scored.end(), [&](double m) { return m > below(0.02); });
   j["pierce"]["free_pairs_within_eps_d"] = {
       {"count", free_within_eps},
       {"rate_of_free", free_pairs ? double(free_within_eps) / double(free_pairs) : 0.0}};
@@ -592,9 +606,9 @@ void runBench(const BenchArgs& args) {
       in["configurations_with_no_other_contact"].get<long>(),
       in["point_in_solid_tests"].get<long>());
   const json& floor = c["pierce"]["free_pairs_within_eps_d"];
-  std::printf("  eps_d %s; free pairs nearer than their eps_d: %ld (%.2f %% of free)\n",
-              c["eps_d"]["rule"].get<std::string>().substr(0, 60).c_str(),
-              floor["count"].get<long>(), 100.0 * floor["rate_of_free"].get<double>());
+  std::printf("  eps_d per %s; free pairs nearer than their eps_d: %ld (%.2f %% of free)\n",
+              c["eps_d"]["per"].get<std::string>().c_str(), floor["count"].get<long>(),
+              100.0 * floor["rate_of_free"].get<double>());
   const json& fd = c["free_pair_distance_m"];
   const json& nm = c["needed_margin_of_colliding_m"];
   std::printf(
@@ -607,6 +621,8 @@ void runBench(const BenchArgs& args) {
       "%.2e\n",
       nm["p50"].get<double>(), nm["p90"].get<double>(), nm["p99"].get<double>(),
       nm["p999"].get<double>(), nm["max"].get<double>());
+  std::printf("  colliding pairs that need more margin than the 2 %% distance: %ld of %ld\n",
+              c["colliding_needing_more_than_p02_distance"].get<long>(), nm["count"].get<long>());
   std::printf("  pierce's false configurations: the pair classes it reports there (contacts):\n");
   int listed = 0;
   for (const json& k : c["collides_q"]["pierce"]["false_configurations_by_pair_class"]) {
