@@ -332,6 +332,26 @@ TEST(Collision, CellHybridAgreesWithExactOverRandomConfigurations) {
   EXPECT_LT(colliding, 390);
 }
 
+TEST(Collision, SplitToAspectCutsEqualSlicesThatFillThePiece) {
+  // A table board 0.9 x 0.8 x 0.05 m at aspect 2: 9 x 8 members 0.1 x 0.1 x 0.05 m.
+  const ConvexPolyhedron board = makeBox(Vec3(0.9, 0.8, 0.05));
+  const ConvexUnion members = splitToAspect(board, 2.0, 256);
+  ASSERT_EQ(members.pieces.size(), 72u);
+  double volume = 0.0;
+  for (const ConvexPolyhedron& m : members.pieces) {
+    volume += m.volume();
+    const Vec3 size = m.bounds().sizes();
+    EXPECT_LE(size.maxCoeff(), 2.0 * size.minCoeff() + 1e-12) << size.transpose();
+  }
+  EXPECT_NEAR(volume, board.volume(), 1e-12);
+  // Under a cap on the members: fewer of them, some longer, the same solid.
+  const ConvexUnion capped = splitToAspect(board, 2.0, 64);
+  EXPECT_LE(capped.pieces.size(), 64u);
+  double capped_volume = 0.0;
+  for (const ConvexPolyhedron& m : capped.pieces) capped_volume += m.volume();
+  EXPECT_NEAR(capped_volume, board.volume(), 1e-12);
+}
+
 TEST(Collision, AClosedDieMeshIsASolidOfPrismsCutShortWhereItIsThin) {
   // A 100 x 100 x 10 mm slab: closed, so a solid; its prisms (20 mm asked) stop inside it.
   const TriangleMesh slab = boxMesh(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.01));

@@ -14,6 +14,54 @@ namespace {
 // (by pair in `pairs`).
 constexpr int kListed = 200;
 
+// Every knot's configuration; the colliding ones (up to kListed) with their pairs.
+nlohmann::json checkKnots(const CellCollision& cell, const Trajectory& traj,
+                          CellCollisionData& data, CollisionStageResult& r,
+                          std::map<std::string, long>& by_pair) {
+  std::vector<CellContact> contacts;
+  nlohmann::json listed = nlohmann::json::array();
+  for (std::size_t k = 0; k < traj.knots.size(); ++k) {
+    const TrajectoryKnot& knot = traj.knots[k];
+    ++r.configurations;
+    if (!cell.collides(knot.q, data, contacts)) continue;
+    ++r.colliding_configurations;
+    nlohmann::json pairs = nlohmann::json::array();
+    for (const CellContact& contact : contacts) {
+      const std::string name = cell.describe(contact);
+      ++by_pair[name];
+      pairs.push_back(name);
+    }
+    if (static_cast<int>(listed.size()) < kListed) {
+      listed.push_back({{"knot", k},
+                        {"t_s", knot.t_s},
+                        {"path", knot.path},
+                        {"point", knot.global_point},
+                        {"kind", toString(knot.kind)},
+                        {"q", std::vector<double>(knot.q.data(), knot.q.data() + knot.q.size())},
+                        {"pairs", pairs}});
+    }
+  }
+  return listed;
+}
+
+// The joint-space moves between paths (the eased knots): the straight segment in joint space.
+nlohmann::json checkMoves(const CellCollision& cell, const Trajectory& traj,
+                          CellCollisionData& data, CollisionStageResult& r) {
+  nlohmann::json moves = nlohmann::json::array();
+  for (std::size_t k = 1; k < traj.knots.size(); ++k) {
+    if (!traj.knots[k].eased) continue;
+    ++r.moves;
+    const MotionResult m = cell.checkMotion(traj.knots[k - 1].q, traj.knots[k].q, data);
+    if (!m.collides) continue;
+    ++r.colliding_moves;
+    moves.push_back({{"from_knot", k - 1},
+                     {"to_knot", k},
+                     {"to_path", traj.knots[k].path},
+                     {"first_colliding_fraction", m.s}});
+  }
+  return moves;
+}
+
 }  // namespace
 
 CollisionStageResult checkRunCollisions(const Scenario& s, const RobotModel& robot,
@@ -37,43 +85,9 @@ CollisionStageResult checkRunCollisions(const Scenario& s, const RobotModel& rob
   for (Vec3& v : die_W.vertices) v = s.cell.die.X_WD * v;
   const CellCollision cell(robot, s.cell, die_W);
   auto data = cell.makeData();
-  std::vector<CellContact> contacts;
   std::map<std::string, long> by_pair;
-  nlohmann::json listed = nlohmann::json::array();
-  for (std::size_t k = 0; k < traj.knots.size(); ++k) {
-    const TrajectoryKnot& knot = traj.knots[k];
-    ++r.configurations;
-    if (!cell.collides(knot.q, *data, contacts)) continue;
-    ++r.colliding_configurations;
-    nlohmann::json pairs = nlohmann::json::array();
-    for (const CellContact& contact : contacts) {
-      const std::string name = cell.describe(contact);
-      ++by_pair[name];
-      pairs.push_back(name);
-    }
-    if (static_cast<int>(listed.size()) < kListed) {
-      listed.push_back({{"knot", k},
-                        {"t_s", knot.t_s},
-                        {"path", knot.path},
-                        {"point", knot.global_point},
-                        {"kind", toString(knot.kind)},
-                        {"q", std::vector<double>(knot.q.data(), knot.q.data() + knot.q.size())},
-                        {"pairs", pairs}});
-    }
-  }
-  // The joint-space moves between paths (eased knots): the straight segment in joint space.
-  nlohmann::json moves = nlohmann::json::array();
-  for (std::size_t k = 1; k < traj.knots.size(); ++k) {
-    if (!traj.knots[k].eased) continue;
-    ++r.moves;
-    const MotionResult m = cell.checkMotion(traj.knots[k - 1].q, traj.knots[k].q, *data);
-    if (!m.collides) continue;
-    ++r.colliding_moves;
-    moves.push_back({{"from_knot", k - 1},
-                     {"to_knot", k},
-                     {"to_path", traj.knots[k].path},
-                     {"first_colliding_fraction", m.s}});
-  }
+  const nlohmann::json listed = checkKnots(cell, traj, *data, r, by_pair);
+  const nlohmann::json moves = checkMoves(cell, traj, *data, r);
   r.status = r.colliding_configurations + r.colliding_moves > 0 ? "failed" : "ok";
   nlohmann::json pair_counts = nlohmann::json::object();
   for (const auto& [name, count] : by_pair) pair_counts[name] = count;
