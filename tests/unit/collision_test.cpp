@@ -370,6 +370,18 @@ TEST(Collision, AClosedDieMeshIsASolidOfPrismsCutShortWhereItIsThin) {
   EXPECT_TRUE(die.contains(Vec3(0.001, 0.099, 0.009), stack));
   EXPECT_FALSE(die.contains(Vec3(0.05, 0.05, 0.011), stack));
   EXPECT_FALSE(die.contains(Vec3(0.5, 0.05, 0.005), stack));
+  // A 2 mm cube sunk 3 mm under the top face touches no triangle, but lies in the shell.
+  const ConvexPolyhedron sunk =
+      makeBox(Vec3::Constant(0.002), poseFromXyzRpy(Vec3(0.05, 0.05, 0.006), Vec3::Zero()));
+  const ExactShape sunk_shape(sunk);
+  auto hitsMember = [&](const DieSolid& d) {
+    for (int i = 0; i < d.memberCount(); ++i) {
+      if (exactWithin(sunk_shape, Iso3::Identity(), d.shape(i), Iso3::Identity())) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(hitsMember(die));
+  EXPECT_FALSE(hitsMember(DieSolid(slab, DieSolidOptions{0.02, 0.0})));  // flat: the old gap
   // Wound inward, the same solid: the volume's sign orients it.
   TriangleMesh inward = slab;
   for (Eigen::Vector3i& t : inward.triangles) std::swap(t[1], t[2]);
