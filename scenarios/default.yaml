@@ -44,9 +44,13 @@ tool:
     stiffness_n_per_m: 2000
     preload_n: 10
     damping_n_s_per_m: 40
+  # Holder, spindle and a stem towards the ball, the parts that do not slide: the stem ends 15 mm
+  # behind the ball's centre (more than the press, 5 mm), the spindle stays above the 32 mm deep
+  # pocket while the ball works the fillets beside the walls.
   shapes:
-    - cylinder: {radius_mm: 45, length_mm: 100, pose: {xyz_mm: [0, 0, 50]}}
-    - cylinder: {radius_mm: 20, length_mm: 60, pose: {xyz_mm: [0, 0, 130]}}
+    - cylinder: {radius_mm: 45, length_mm: 80, pose: {xyz_mm: [0, 0, 40]}}
+    - cylinder: {radius_mm: 20, length_mm: 40, pose: {xyz_mm: [0, 0, 100]}}
+    - cylinder: {radius_mm: 3, length_mm: 40, pose: {xyz_mm: [0, 0, 140]}}
 
 process:
   feed_rate_mm_s: 30
@@ -57,6 +61,11 @@ process:
   faces: [14, 15, 16, 17, 18, 19, 20, 21, 22]
   step_over_mm: 5
   spacing_mm: 2
+  # The ball works the fillets with its side: the tool leans at most 30 degrees from an axis that
+  # is itself 15 degrees off plumb towards the robot, which keeps the spindle out of the pocket and
+  # the tool off the line of the forearm (the wrist singularity).
+  max_tool_tilt_deg: 30
+  tool_lean_deg: 15
   force_target_n: 20
   force_tolerance_n: 5
 

@@ -145,6 +145,10 @@ TEST(Cli, RunWritesItsSummaryIntoTheRunFolder) {
   const std::string collisions = readAll(dir / "collisions.json");
   EXPECT_TRUE(has(collisions, "\"configurations_checked\"")) << collisions;
   EXPECT_TRUE(has(collisions, "\"moves_checked\"")) << collisions;
+  // The default program clears the cell: the leaning ball works the fillets with the spindle
+  // out of the pocket.
+  EXPECT_TRUE(has(collisions, "\"configurations_colliding\": 0,")) << collisions.substr(0, 2000);
+  EXPECT_TRUE(has(collisions, "\"moves_colliding\": 0,")) << collisions.substr(0, 2000);
   // A second run into the same, now full, folder is refused and leaves it as it was.
   const Result again =
       props("run scenarios/default.yaml --db " + db.string() + " --out " + dir.string());

@@ -307,6 +307,36 @@ TEST(CadToolPaths, LeadAndTiltTurnTheAxis) {
   EXPECT_GT(n, 100);
 }
 
+TEST(CadToolPaths, TheAxisLeansNoFartherThanTheTiltLimit) {
+  // The fillets' normals lean up to 84 degrees; with a 30 degree limit about an axis 15 degrees
+  // off plumb, every axis lies within 30 degrees of it (to rounding), the axes already inside
+  // are left along -n, and the clamped ones turn in the plane of -n and the cone's axis.
+  const DieModel die = importDie(kPhoneStep);
+  ToolPathOptions o;
+  o.faces = {14, 15, 16, 17, 18, 19, 20, 21};
+  o.tip_radius_m = 0.005;
+  o.max_tilt_rad = 30.0 * M_PI / 180.0;
+  const double lean = 15.0 * M_PI / 180.0;
+  o.tilt_axis = Vec3(-std::sin(lean), 0.0, -std::cos(lean));
+  int clamped = 0, kept = 0;
+  for (const ToolPath& path : planToolPaths(die, o)) {
+    for (const ToolPathPoint& p : path.points) {
+      const double tilt = std::acos(std::clamp(p.axis_W.dot(o.tilt_axis), -1.0, 1.0));
+      EXPECT_LE(tilt, o.max_tilt_rad + 1e-9);
+      if (p.kind != MoveKind::kPolish) continue;
+      if ((p.axis_W + p.n_W).norm() < 1e-12) {
+        ++kept;
+      } else {
+        ++clamped;
+        EXPECT_NEAR(tilt, o.max_tilt_rad, 1e-9);
+        EXPECT_NEAR(p.axis_W.dot((-p.n_W).cross(o.tilt_axis).normalized()), 0.0, 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(clamped, 100);
+  EXPECT_GT(kept, 10);
+}
+
 TEST(CadToolPaths, Deterministic) {
   const DieModel die = importDie(kPhoneStep);
   ToolPathOptions o;

@@ -201,6 +201,38 @@ TEST(Trajectory, BetweenPathsTheToolRisesAndJointAccelerationsStayLimited) {
   EXPECT_LE(worst, 1.0 + 1e-9);
 }
 
+TEST(Trajectory, ALeaningBallTouchesWhereItsCentreStandsAlongTheNormal) {
+  // A raster on the plate with the axis leaning 20 degrees: each polish knot's TCP is the ball's
+  // front point on the axis, r from a centre r above the contact point, pressed press_depth_m
+  // along the axis, so the ball touches the plate at the path point whichever way it leans.
+  const Cell& c = cell();
+  const Plate plate = flatPlate();
+  ToolPath path = raster(plate, 1, {0});
+  const double lean = 20.0 * M_PI / 180.0;
+  const Vec3 axis(std::sin(lean), 0.0, -std::cos(lean));
+  for (ToolPathPoint& p : path.points) p.axis_W = axis;
+  TrajectoryOptions o;
+  o.press_depth_m = 0.005;
+  const Trajectory t = buildTrajectory(c.robot, c.s.cell, {path}, midRange(c.robot.chain), o);
+  ASSERT_TRUE(t.ok) << t.failure;
+  const double r = c.s.cell.tool.tip_radius_m;
+  int checked = 0;
+  for (const TrajectoryKnot& k : t.knots) {
+    if (k.kind != MoveKind::kPolish || k.point < 2) continue;
+    const ToolPathPoint& p = path.points[k.point];
+    if (p.kind != MoveKind::kPolish) continue;
+    const Vec3 ahead = path.points[k.point].p_W - path.points[k.point - 1].p_W;
+    // Knots between two points lie on the straight line between their TCPs (to the IK's
+    // tolerance: with the roll free the knot records the pose the arm reached).
+    const Vec3 expect = p.p_W + r * p.n_W + (r + o.press_depth_m) * axis;
+    const Vec3 off = k.X_WC.translation() - expect;
+    EXPECT_LT((off - off.dot(ahead.normalized()) * ahead.normalized()).norm(), o.ik.tolerance);
+    EXPECT_LT(std::acos(std::min(1.0, (k.X_WC.linear() * Vec3::UnitZ()).dot(axis))), 1e-4);
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+}
+
 TEST(Physics, TwoRunsRecordBitIdenticalSamples) {
   const Cell& c = cell();
   const Plate plate = flatPlate();

@@ -54,7 +54,9 @@ TEST(Scenario, DefaultLoadsInSiUnits) {
   ASSERT_EQ(s.cell.parts.size(), 2u);
   EXPECT_EQ(s.cell.parts[0].shape_P.pieces.size(), 5u);
   EXPECT_EQ(s.cell.parts[1].kind, PartKind::kToolStand);
-  EXPECT_EQ(s.cell.tool.body_T.pieces.size(), 2u);
+  EXPECT_EQ(s.cell.tool.body_T.pieces.size(), 3u);
+  EXPECT_NEAR(s.process.max_tool_tilt_rad, 30 * M_PI / 180, 1e-15);
+  EXPECT_NEAR(s.process.tool_lean_rad, 15 * M_PI / 180, 1e-15);
 }
 
 TEST(Scenario, RotationsInDegreesAndRadiansAgree) {
@@ -70,8 +72,8 @@ TEST(Scenario, UnknownKeyIsAnErrorWithFileLineAndKey) {
             kData +
                 "/unknown_key.yaml:5:3: unknown key 'process.spindle_speed_rpm' (expected one of: "
                 "approach_height_m, approach_height_mm, faces, feed_rate_m_s, feed_rate_mm_s, "
-                "force_target_n, force_tolerance_n, pattern, spacing_m, spacing_mm, step_over_m, "
-                "step_over_mm)");
+                "force_target_n, force_tolerance_n, max_tool_tilt_deg, max_tool_tilt_rad, pattern, "
+                "spacing_m, spacing_mm, step_over_m, step_over_mm, tool_lean_deg, tool_lean_rad)");
 }
 
 TEST(Scenario, WrongTypeSaysWhatWasExpected) {
@@ -117,6 +119,9 @@ TEST(Scenario, MoreBadInput) {
       std::string::npos);
   EXPECT_NE(errorOf(scenarioFile("die", robot + "die: {file: ROOT/README.md}\n"))
                 .find("expected a CAD file"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("tilt", robot + "process: {max_tool_tilt_deg: 95}\n"))
+                .find("expected angles under 90 degrees"),
             std::string::npos);
 }
 

@@ -35,6 +35,11 @@ struct ToolPathOptions {
   double feed_m_per_s = 0.03;
   double tip_radius_m = 0.01;
   double lead_rad = 0.0, tilt_rad = 0.0;
+  // The axis leans at most this far from tilt_axis (0: no limit): turned towards it where the
+  // normal (with lead and tilt) leans farther. For a ball tip, which touches wherever its
+  // centre stands r along the normal (ToolPathPoint::n_W); see buildTrajectory.
+  double max_tilt_rad = 0.0;
+  Vec3 tilt_axis = -Vec3::UnitZ();  // the axis of that cone, in the die frame (unit)
   bool order_faces = true;  // false: the faces in the order given, each as planned (for comparison)
 };
 

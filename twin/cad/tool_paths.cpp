@@ -685,6 +685,15 @@ Vec3 toolAxis(const Vec3& n, const Vec3& travel, double lead, double tilt) {
   return axis.normalized();
 }
 
+// The axis turned towards `down` (in the plane of the two) where it leans farther than max_tilt.
+Vec3 limitTilt(const Vec3& axis, const Vec3& down, double max_tilt) {
+  const double tilt = std::acos(std::clamp(axis.dot(down), -1.0, 1.0));
+  if (tilt <= max_tilt) return axis;
+  Vec3 side = axis - axis.dot(down) * down;
+  if (side.norm() < 1e-12) side = down.unitOrthogonal();  // opposite: any plane
+  return (std::cos(max_tilt) * down + std::sin(max_tilt) * side.normalized()).normalized();
+}
+
 ToolPathPoint pathPoint(const Vec3& p, const SurfacePoint& at, const Vec3& axis, MoveKind kind,
                         int pass, double feed) {
   ToolPathPoint q;
@@ -785,6 +794,10 @@ ToolPath assemble(const FaceGeometry& f, const FacePlan& plan, const ToolPathOpt
     for (std::size_t i = 0; i < pts.size(); ++i) {
       if (polish(i)) pts[i].axis_W = axes[i];
     }
+  }
+  if (o.max_tilt_rad > 0.0) {
+    const Vec3 down = o.tilt_axis.normalized();
+    for (ToolPathPoint& p : pts) p.axis_W = limitTilt(p.axis_W, down, o.max_tilt_rad);
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (pts[i].kind == MoveKind::kApproach && i + 1 < pts.size()) pts[i].axis_W = pts[i + 1].axis_W;
@@ -984,6 +997,20 @@ ToolPathOptions toolPathOptions(const Scenario& scenario) {
   o.approach_height_m = p.approach_height_m;
   o.feed_m_per_s = p.feed_rate_m_per_s;
   o.tip_radius_m = scenario.cell.tool.tip_radius_m;
+  o.max_tilt_rad = p.max_tool_tilt_rad;
+  // The lean towards the robot: the base's horizontal direction from the die, in the die frame.
+  const Iso3 X_DB = scenario.cell.die.X_WD.inverse() * scenario.cell.robot.X_WB;
+  Vec3 toward = X_DB.translation();
+  toward.z() = 0.0;
+  if (toward.norm() > 1e-9 && p.tool_lean_rad != 0.0) {
+    o.tilt_axis = (std::cos(p.tool_lean_rad) * -Vec3::UnitZ() +
+                   std::sin(p.tool_lean_rad) * toward.normalized())
+                      .normalized();
+  }
+  if (o.max_tilt_rad > 0.0 && scenario.cell.tool.tip_shape != TipShape::kSphere) {
+    throw InputError(scenario.file + ": process.max_tool_tilt: a disc tip must stand on the " +
+                     "surface normal; only a ball tip may lean");
+  }
   return o;
 }
 

@@ -20,6 +20,13 @@ struct ProcessParams {
   std::vector<int> faces;    // the die faces to polish (empty: every face)
   double force_target_n = 20.0;
   double force_tolerance_n = 5.0;  // the band is target +- tolerance
+  // The tool axis leans at most this far from the die's -z (0: no limit; ball tips only), so
+  // that a tool polishing a fillet or a steep wall with the side of its ball stays clear of the
+  // pocket and the wrist of its singularity.
+  double max_tool_tilt_rad = 0.0;
+  // The cone's axis leans this far from plumb towards the robot's base: a tool that leans back
+  // at the arm stays farther from its forearm's line (the wrist singularity).
+  double tool_lean_rad = 0.0;
 };
 
 // A camera of the scenario's own, by name: `props render --views NAME` and the run's images.

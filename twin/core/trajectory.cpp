@@ -139,8 +139,9 @@ namespace {
 // `roll` about the first point's axis and carried along by parallel transport. On failure the
 // trajectory is left as it was and false returned (the failure in b.out.failure).
 bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int pi, int global,
-                const Vec3& axis_C, double centre_offset, const Eigen::VectorXd& seed, double roll,
-                const std::optional<ArmConfig>& branch, Mat3& R_WC) {
+                const Vec3& axis_C, double centre_offset, double ball_radius,
+                const Eigen::VectorXd& seed, double roll, const std::optional<ArmConfig>& branch,
+                Mat3& R_WC) {
   const TrajectoryOptions& options = b.options;
   const auto& points = path.points;
   const std::size_t knots_before = b.out.knots.size();
@@ -151,7 +152,10 @@ bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int p
     const ToolPathPoint& pt = points[i];
     const Vec3 axis_W = pt.axis_W.normalized();
     const double depth = pt.kind == MoveKind::kPolish ? options.press_depth_m : 0.0;
-    const Vec3 p_WC = pt.p_W + (centre_offset + depth) * axis_W;
+    // A ball touches where its centre stands r along the normal, whichever way its axis leans:
+    // the TCP (its front point on the axis) is r from that centre along the axis.
+    const Vec3 p_WC =
+        pt.p_W + ball_radius * pt.n_W.normalized() + (ball_radius + centre_offset + depth) * axis_W;
     R_WC = alignAxis(R_WC, axis_C, axis_W);  // parallel transport of the roll
     if (i == 0) R_WC = Eigen::AngleAxisd(roll, axis_W).toRotationMatrix() * R_WC;
     TrajectoryKnot info;
@@ -282,8 +286,9 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
   Builder b(robot, cell, options);
   const Tool& tool = cell.tool;
   const Vec3 axis_C = (tool.X_TC.linear().transpose() * tool.compliance.axis_T).normalized();
-  const double centre_offset =
-      options.points_at_tip_centre && tool.tip_shape == TipShape::kSphere ? tool.tip_radius_m : 0;
+  const bool ball = tool.tip_shape == TipShape::kSphere;
+  const double centre_offset = options.points_at_tip_centre && ball ? tool.tip_radius_m : 0;
+  const double ball_radius = !options.points_at_tip_centre && ball ? tool.tip_radius_m : 0;
   Mat3 R_WC =
       (cell.robot.X_WB * forwardKinematics(robot.chain, seed) * tool.X_FT * tool.X_TC).linear();
   // The rolls a path may start with: the carried one first, then turns of growing size either
@@ -309,7 +314,7 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
     bool ok = false;
     for (std::size_t k = 0; k < branches.size() * rolls.size() && !ok; ++k) {
       ok = followPath(b, robot, paths_W[pi], static_cast<int>(pi), global, axis_C, centre_offset,
-                      seed, rolls[k % rolls.size()], branches[k / rolls.size()], R_WC);
+                      ball_radius, seed, rolls[k % rolls.size()], branches[k / rolls.size()], R_WC);
       if (ok) break;
       if (first_failure.empty()) {
         first_failure = b.out.failure;

@@ -34,8 +34,9 @@ struct TrajectoryOptions {
   double link_feed_m_per_s = 0.15;
   double dwell_s = 0.05;  // held still at the start and the end
   double settle_s = 0.2;  // held still after each joint-space move between paths
-  // Where a path point sits: true, the tip sphere's (or disc's) centre; false, the tool's
-  // front point on the axis (the contact point on a face normal to the axis).
+  // Where a path point sits: true, the tip sphere's (or disc's) centre; false, the contact point
+  // on the surface (ToolPathPoint::n_W its normal): a ball's centre is then r along the normal,
+  // the TCP r from it along the axis, however the axis leans; a disc's TCP is the point itself.
   bool points_at_tip_centre = false;
   // The tool turns about its own axis freely (a spindle, a ball or disc tip), so the roll a path
   // starts with is ours to choose: when the arm cannot follow a path with the roll carried from

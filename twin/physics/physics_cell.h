@@ -40,7 +40,7 @@ struct PhysicsOptions {
   // points are replaced every substep and the force spikes (default scenario, spring-model RMS
   // error 0.25 N at 0.2 mm, 0.19 N at 0.1 mm). It must exceed the tip's travel per substep
   // (0.03 mm at 30 mm/s and 1 kHz).
-  double contact_distance_m = 1e-4;
+  double contact_distance_m = 1.5e-4;
 };
 
 // The tool and contact state after a substep. Forces are the contact impulses of the substep

@@ -358,12 +358,21 @@ ProcessParams readProcess(const MapReader& m) {
   MapReader::addUnitKeys(keys, "feed_rate", kSpeed);
   MapReader::addUnitKeys(keys, "approach_height", kLength);
   MapReader::addUnitKeys(keys, "step_over", kLength);
+  MapReader::addUnitKeys(keys, "max_tool_tilt", kAngle);
+  MapReader::addUnitKeys(keys, "tool_lean", kAngle);
   m.allow(keys);
   ProcessParams p;
   p.feed_rate_m_per_s = m.quantity("feed_rate", kSpeed, p.feed_rate_m_per_s);
   p.approach_height_m = m.quantity("approach_height", kLength, p.approach_height_m);
   p.step_over_m = m.quantity("step_over", kLength, p.step_over_m);
   p.spacing_m = m.quantity("spacing", kLength, p.spacing_m);
+  p.max_tool_tilt_rad = m.quantity("max_tool_tilt", kAngle, p.max_tool_tilt_rad);
+  p.tool_lean_rad = m.quantity("tool_lean", kAngle, p.tool_lean_rad);
+  if (!(p.max_tool_tilt_rad >= 0.0) || p.max_tool_tilt_rad >= 0.5 * M_PI ||
+      !(std::abs(p.tool_lean_rad) < 0.5 * M_PI)) {
+    m.fail(m.node(), "keys '" + m.join("max_tool_tilt") + "_deg' and '" + m.join("tool_lean") +
+                         "_deg': expected angles under 90 degrees (the tilt not negative)");
+  }
   if (m.has("faces")) {
     for (double f : m.numbers("faces", 0)) {
       if (f < 0 || f != std::floor(f)) {
