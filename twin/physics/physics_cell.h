@@ -36,10 +36,13 @@ struct PhysicsOptions {
   double default_link_mass_kg = 1.0;  // for links without an <inertial>
   // How far apart the tip and the die may be for Bullet to make (speculatively) or keep a
   // contact point: the manifolds' contact breaking threshold (0: Bullet's own, 0.2 mm for a 5 mm
-  // ball). Wider, and neighbouring facets of the die mesh crowd the tip's four-point manifold:
-  // points are replaced every substep and the force spikes (default scenario, spring-model RMS
-  // error 0.25 N at 0.2 mm, 0.19 N at 0.1 mm). It must exceed the tip's travel per substep
-  // (0.03 mm at 30 mm/s and 1 kHz).
+  // ball). Wider, and neighbouring facets of the die mesh crowd the tip's four-point manifold,
+  // its points are replaced substep after substep and the force spikes; narrower, and a sliding
+  // contact's point is dropped so soon that a ball crossing the edge between two coplanar
+  // triangles loses contact for a substep. Measured (default scenario, spring-model RMS error;
+  // flat-plate test): 0.2 mm 0.276 N, passes; 0.15 mm 0.194 N, passes; 0.12 mm 0.183 N and
+  // 0.1 mm 0.155 N, but the plate test loses contact on an edge.
+  double contact_distance_m = 1.5e-4;
   double contact_distance_m = 1.5e-4;
 };
 
