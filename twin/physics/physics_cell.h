@@ -43,7 +43,6 @@ struct PhysicsOptions {
   // flat-plate test): 0.2 mm 0.276 N, passes; 0.15 mm 0.194 N, passes; 0.12 mm 0.183 N and
   // 0.1 mm 0.155 N, but the plate test loses contact on an edge.
   double contact_distance_m = 1.5e-4;
-  double contact_distance_m = 1.5e-4;
 };
 
 // The tool and contact state after a substep. Forces are the contact impulses of the substep
