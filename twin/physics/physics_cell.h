@@ -41,7 +41,8 @@ struct PhysicsOptions {
   // contact's point is dropped so soon that a ball crossing the edge between two coplanar
   // triangles loses contact for a substep. Measured (default scenario, spring-model RMS error;
   // flat-plate test): 0.2 mm 0.276 N, passes; 0.15 mm 0.194 N, passes; 0.12 mm 0.183 N and
-  // 0.1 mm 0.155 N, but the plate test loses contact on an edge.
+  // 0.1 mm 0.155 N, but the plate test loses contact on an edge. simulateRun raises it with the
+  // feed (SimulationOptions::contact_travel_substeps).
   double contact_distance_m = 1.5e-4;
 };
 

@@ -1,5 +1,6 @@
 #include "twin/physics/simulate.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -26,7 +27,16 @@ RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const Trian
     return rec;
   }
 
-  PhysicsCell world(robot, cell, die_W, options.physics);
+  PhysicsOptions physics = options.physics;
+  double fastest = topt.default_feed_m_per_s;
+  for (const ToolPath& path : paths_W) {
+    for (const ToolPathPoint& p : path.points) fastest = std::max(fastest, p.feed_m_per_s);
+  }
+  if (physics.substep_hz > 0.0) {
+    physics.contact_distance_m = std::max(
+        physics.contact_distance_m, options.contact_travel_substeps * fastest / physics.substep_hz);
+  }
+  PhysicsCell world(robot, cell, die_W, physics);
   const double dt = world.substep_s();
   rec.substep_s = dt;
   world.reset(traj.knots.front().q);

@@ -20,6 +20,11 @@ struct SimulationOptions {
   // The press depth of polish points; negative: the compression that gives the target force,
   // (target - preload) / stiffness.
   double press_depth_m = -1.0;
+  // The contact breaking threshold (PhysicsOptions::contact_distance_m) is raised to this many
+  // substeps of the tip's travel at the paths' fastest feed: a sliding contact's point must not
+  // be dropped every substep or two (flat plate at 1 kHz: contact lost at 50 and 100 mm/s with
+  // 0.15 mm).
+  double contact_travel_substeps = 4.0;
   ForceBand band;
   Eigen::VectorXd seed;  // the IK seed of the first point; empty: the middle of each range
 };
