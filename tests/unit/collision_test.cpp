@@ -472,5 +472,46 @@ TEST(Collision, MotionCheckDoesNotStepOverAThinPlate) {
   EXPECT_FALSE(clear.checkMotion(q_a, q_b, *data2).collides);
 }
 
+TEST(Collision, SelfPairsThatAlwaysCollideAreLeftOutAndNamed) {
+  // The IRB 2400's wrist links (link_4 and link_6 in its unmodified URDF) have collision meshes
+  // that overlap at every configuration: the cell leaves the pair out, names it, and no longer
+  // reports it; with sampling off the pair is checked and reported at a random configuration.
+  // The Nachi arm has no such pair.
+  const Scenario s = loadScenario(kSource + "/scenarios/irb2400.yaml");
+  UrdfOptions o;
+  o.base_link = s.cell.robot.base_link;
+  o.tip_link = s.cell.robot.tip_link;
+  const RobotModel irb = loadUrdfRobot(s.cell.robot.urdf_file, o);
+  const CellCollision cell(irb, s.cell, TriangleMesh{});
+  ASSERT_EQ(cell.ignoredSelfPairs().size(), 1u);
+  const CellCollision::IgnoredPair& p = cell.ignoredSelfPairs()[0];
+  EXPECT_GE(p.share, 0.95);
+  const std::string name = cell.describe({p.a, CellBody::kRobot, p.b});
+  EXPECT_NE(name.find("link_4"), std::string::npos) << name;
+  EXPECT_NE(name.find("link_6"), std::string::npos) << name;
+  CellCollisionOptions all;
+  all.self_samples = 0;
+  const CellCollision every(irb, s.cell, TriangleMesh{}, all);
+  EXPECT_TRUE(every.ignoredSelfPairs().empty());
+  EXPECT_EQ(every.selfPairCount(), cell.selfPairCount() + 1);
+  Eigen::VectorXd q(6);
+  q << 0.3, 0.2, -0.1, 0.5, 0.6, -0.2;
+  auto d1 = cell.makeData(), d2 = every.makeData();
+  std::vector<CellContact> got, got_all;
+  cell.collides(q, *d1, got);
+  every.collides(q, *d2, got_all);
+  auto hasPair = [&](const CellCollision& cc, const std::vector<CellContact>& cs) {
+    for (const CellContact& c : cs) {
+      if (c.other_kind == CellBody::kRobot && cc.describe(c) == name) return true;
+    }
+    return false;
+  };
+  EXPECT_FALSE(hasPair(cell, got));
+  EXPECT_TRUE(hasPair(every, got_all));
+  const DefaultCell nachi;
+  EXPECT_TRUE(
+      CellCollision(nachi.robot, nachi.scenario.cell, TriangleMesh{}).ignoredSelfPairs().empty());
+}
+
 }  // namespace
 }  // namespace props

@@ -477,6 +477,7 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   j["static_pieces"] = cell.staticPieceCount();
   j["die_triangles"] = cell.dieTriangleCount();
   j["self_pairs"] = cell.selfPairCount();
+  j["self_pairs_always_colliding"] = static_cast<int>(cell.ignoredSelfPairs().size());
   j["configurations_calibration"] = kCalibrationConfigs;
   j["configurations_scored"] = kScoredConfigs;
   j["configurations_colliding"] = colliding;
@@ -582,10 +583,12 @@ void runBench(const BenchArgs& args) {
               g["split_aspect"].get<double>(), g["die_max_edge_m"].get<double>(),
               g["die_solid"].get<bool>() ? "solid" : "open (flat triangles)",
               g["die_shell_depth_m"].get<double>());
-  std::printf("cell: %d robot pieces, %d static pieces, %d die triangles (%s), %d self pairs\n",
-              c["robot_pieces"].get<int>(), c["static_pieces"].get<int>(),
-              c["die_triangles"].get<int>(), c["die"].get<std::string>().c_str(),
-              c["self_pairs"].get<int>());
+  std::printf(
+      "cell: %d robot pieces, %d static pieces, %d die triangles (%s), %d self pairs (%d more "
+      "left out as always colliding)\n",
+      c["robot_pieces"].get<int>(), c["static_pieces"].get<int>(), c["die_triangles"].get<int>(),
+      c["die"].get<std::string>().c_str(), c["self_pairs"].get<int>(),
+      c["self_pairs_always_colliding"].get<int>());
   std::printf("  %ld of %d configurations collide; largest eps_d needed %.4f m\n",
               c["configurations_colliding"].get<long>(), c["configurations_scored"].get<int>(),
               c["eps_d"]["largest_needed_m"].get<double>());

@@ -91,6 +91,10 @@ CollisionStageResult checkRunCollisions(const Scenario& s, const RobotModel& rob
   r.status = r.colliding_configurations + r.colliding_moves > 0 ? "failed" : "ok";
   nlohmann::json pair_counts = nlohmann::json::object();
   for (const auto& [name, count] : by_pair) pair_counts[name] = count;
+  nlohmann::json ignored = nlohmann::json::array();
+  for (const CellCollision::IgnoredPair& p : cell.ignoredSelfPairs()) {
+    ignored.push_back({{"pair", cell.describe({p.a, CellBody::kRobot, p.b})}, {"share", p.share}});
+  }
   r.report = {{"status", r.status},
               {"method", toString(cell.options().method)},
               {"configurations_checked", r.configurations},
@@ -103,6 +107,7 @@ CollisionStageResult checkRunCollisions(const Scenario& s, const RobotModel& rob
               {"colliding_moves", moves},
               {"skipped_paths", traj.skipped.size()},
               {"die_solid", cell.dieIsSolid()},
+              {"self_pairs_always_colliding", ignored},
               {"wall_s",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
   return r;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 #include <stdexcept>
 
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
@@ -183,6 +184,46 @@ CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
   impl_->eps_static.assign(static_cast<std::size_t>(n) * statics, 0.0);
   impl_->eps_die.assign(n, 0.0);
   impl_->eps_self.assign(static_cast<std::size_t>(n) * n, 0.0);
+  ignoreAlwaysColliding();
+}
+
+void CellCollision::ignoreAlwaysColliding() {
+  if (self_pairs_.empty() || options_.self_samples <= 0) return;
+  const int n = static_cast<int>(robot_pieces_.size());
+  std::vector<int> hits(static_cast<std::size_t>(n) * n, 0);
+  auto data = makeData();
+  std::vector<CellContact> contacts;
+  const CollisionMethod method = options_.method;
+  options_.method = CollisionMethod::kExact;  // the model's own geometry, exactly
+  std::mt19937_64 rng(20261213);
+  const KinematicChain& chain = robot_.chain;
+  Eigen::VectorXd q(chain.dof());
+  for (int s = 0; s < options_.self_samples; ++s) {
+    for (int k = 0; k < chain.dof(); ++k) {
+      const JointLimits& l = chain.joints[k].limits;
+      const bool bounded = l.bounded && std::isfinite(l.lower) && std::isfinite(l.upper);
+      q[k] = std::uniform_real_distribution<double>(bounded ? l.lower : -M_PI,
+                                                    bounded ? l.upper : M_PI)(rng);
+    }
+    collides(q, *data, contacts);
+    for (const CellContact& c : contacts) {
+      if (c.other_kind == CellBody::kRobot)
+        ++hits[static_cast<std::size_t>(c.robot_piece) * n + c.other];
+    }
+  }
+  options_.method = method;
+  std::vector<std::pair<int, int>> kept;
+  for (const auto& [i, j] : self_pairs_) {
+    const double share = static_cast<double>(hits[static_cast<std::size_t>(i) * n + j] +
+                                             hits[static_cast<std::size_t>(j) * n + i]) /
+                         options_.self_samples;
+    if (share >= options_.always_colliding_share) {
+      ignored_self_.push_back({i, j, share});
+    } else {
+      kept.emplace_back(i, j);
+    }
+  }
+  self_pairs_ = std::move(kept);
 }
 
 CellCollision::~CellCollision() = default;

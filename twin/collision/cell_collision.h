@@ -36,6 +36,12 @@ struct CellCollisionOptions {
   // Links moved by joints this close in the chain (|i - j| <= gap) are adjacent: not checked.
   int adjacent_gap = 1;
   double tip_sphere_tolerance_m = 0.001;  // the tool tip's circumscribed polyhedron
+  // Self pairs that collide at this share or more of `self_samples` random configurations
+  // within the joint limits (a fixed seed) are left out: their collision geometry overlaps
+  // wherever the arm is (as the IRB 2400's wrist links do), which is the model, not the program
+  // (MoveIt's setup assistant calls them "always in collision"). 0 samples: every pair checked.
+  int self_samples = 1000;
+  double always_colliding_share = 0.95;
   // Pieces are split into members no longer than this times their thickness (splitToAspect),
   // which keeps the pierce points honest (the paper's method wants near-spherical objects) and
   // the broad phase tight. 0: pieces as given. 3 measured best on the default cell (see README:
@@ -152,6 +158,12 @@ class CellCollision {
   // die). Uses data's stack only.
   bool insideDie(const Vec3& p_W, CellCollisionData& data) const;
   int selfPairCount() const { return static_cast<int>(self_pairs_.size()); }
+  // The self pairs left out as always colliding, with the share of samples they collided in.
+  struct IgnoredPair {
+    int a = 0, b = 0;  // robot pieces
+    double share = 0.0;
+  };
+  const std::vector<IgnoredPair>& ignoredSelfPairs() const { return ignored_self_; }
   std::string describe(const CellContact& c) const;  // "link_2#0 vs working_table#1"
 
   struct Impl;
@@ -162,6 +174,7 @@ class CellCollision {
                        Visit&& visit) const;
   bool query(const Eigen::VectorXd& q, double clearance, CellCollisionData& data,
              std::vector<CellContact>* contacts) const;
+  void ignoreAlwaysColliding();
 
   const RobotModel& robot_;
   CellCollisionOptions options_;
@@ -169,6 +182,7 @@ class CellCollision {
   std::vector<RobotPiece> robot_pieces_;
   std::vector<std::string> static_names_;  // "part#piece"
   std::vector<std::pair<int, int>> self_pairs_;
+  std::vector<IgnoredPair> ignored_self_;
   std::unique_ptr<Impl> impl_;
 };
 
