@@ -306,7 +306,8 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
     // next. Starts: the branch nearest the arm's pose, then the others (a wrist nearer the middle
     // of its joint ranges may follow what the nearest cannot), each at every roll.
     std::vector<std::optional<ArmConfig>> branches = {std::nullopt};
-    if (options.try_branches) {
+    // An arm without named branches (no virtual robot) has one start per roll.
+    if (options.try_branches && b.ik.configOf(seed)) {
       for (const std::string& name : allArmConfigNames()) branches.push_back(parseArmConfig(name));
     }
     std::string first_failure;
