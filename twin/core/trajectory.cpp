@@ -84,9 +84,9 @@ struct Builder {
   }
 
   // The stretch [s0, s1] of the move from (p0, r0) to (p1, r1), the arm at s0 already. Near a
-  // wrist singularity the wrist turns fast for a short Cartesian step, more than one IK step may
-  // take as the path's continuation: the stretch is then halved (up to max_step_refinements
-  // times), so the arm passes the singularity continuously, slowed by its joint speed limits.
+  // wrist singularity a short Cartesian step can ask the wrist for a larger turn than one IK
+  // step accepts as the path's continuation: the stretch is then halved (up to
+  // max_step_refinements times), so the arm passes continuously, slowed by its speed limits.
   bool step(const Vec3& p0, const Quat& r0, const Vec3& p1, const Quat& r1, double s0, double s1,
             double distance, double feed, const TrajectoryKnot& info, int depth) {
     TrajectoryKnot k = info;
@@ -112,6 +112,10 @@ struct Builder {
         return step(p0, r0, p1, r1, s0, mid, distance, feed, info, depth + 1) &&
                step(p0, r0, p1, r1, mid, s1, distance, feed, info, depth + 1);
       }
+      if (r.ok) {  // still a jump after every halving: not the path's continuation
+        r.ok = false;
+        r.status = IkStatus::kBranchChange;
+      }
       fail(info, r);
       return false;
     }
@@ -131,13 +135,10 @@ struct Builder {
   }
 };
 
-}  // namespace
-
-namespace {
-
 // Appends path `pi` to the trajectory, its roll about the tool axis starting from R_WC turned by
-// `roll` about the first point's axis and carried along by parallel transport. On failure the
-// trajectory is left as it was and false returned (the failure in b.out.failure).
+// `roll` about the first point's axis (then carried by parallel transport, or with free_roll left
+// to the arm), its first point solved on `branch` when one is given. On failure the trajectory
+// is left as it was and false returned (the failure in b.out.failure).
 bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int pi, int global,
                 const Vec3& axis_C, double centre_offset, double ball_radius,
                 const Eigen::VectorXd& seed, double roll, const std::optional<ArmConfig>& branch,
