@@ -523,6 +523,7 @@ IkResult IkSolver::solveAxisStep(const Vec3& p_B, const Vec3& axis_B, const Iso3
       A.topRows<3>() = J_.topRows<3>() - arm_cross * J_.bottomRows<3>();
       A.bottomRows<3>() = (Mat3::Identity() - a * a.transpose()) * J_.bottomRows<3>();
       const Eigen::Matrix<double, 6, 1> e_now = e;
+      const Iso3 X_now = X_BT;
       Mat6 AAt = A * A.transpose();
       AAt.diagonal().array() += lambda;
       const auto solver = AAt.ldlt();
@@ -552,8 +553,9 @@ IkResult IkSolver::solveAxisStep(const Vec3& p_B, const Vec3& axis_B, const Iso3
         r.q = trial;
         cost = error(r.q, true, r.position_error_m, r.rotation_error_rad);
         lambda = std::max(1e-12, 0.1 * lambda);
-      } else {
+      } else {  // back to q's pose and error (J_ is still q's)
         e = e_now;
+        X_BT = X_now;
         lambda *= 10.0;
         if (lambda > 1.0) break;  // no step reduces the error: a limit or a singularity holds it
       }
