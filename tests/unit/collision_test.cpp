@@ -262,6 +262,21 @@ Vec3 tipAt(const DefaultCell& c, const Eigen::VectorXd& q) {
          c.scenario.cell.tool.X_FT * c.scenario.cell.tool.X_TC.translation();
 }
 
+// A pose of the default arm with its tool pointing down and forward, clear of the cell.
+Eigen::VectorXd toolDownPose() {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[1] = 0.5;
+  q[2] = -0.3;
+  q[4] = -1.2;
+  return q;
+}
+
+// The tool frame T in the world at q.
+Iso3 toolFrame(const DefaultCell& c, const Eigen::VectorXd& q) {
+  return c.scenario.cell.robot.X_WB * forwardKinematics(c.robot.chain, q) *
+         c.scenario.cell.tool.X_FT;
+}
+
 bool anyWithBody(const CellCollision& cc, const std::vector<CellContact>& contacts, CellBody kind,
                  const std::string& body) {
   for (const CellContact& c : contacts) {
@@ -274,13 +289,10 @@ bool anyWithBody(const CellCollision& cc, const std::vector<CellContact>& contac
 
 TEST(Collision, CellExcludesTheTipsContactWithTheDieButNotTheHolders) {
   const DefaultCell c;
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
-  q[1] = 0.5;
-  q[2] = -0.3;
-  q[4] = -1.2;
+  const Eigen::VectorXd q = toolDownPose();
   // Dies built in the tool frame T: boxes across the tool axis beyond the tip.
   const Tool& tool = c.scenario.cell.tool;
-  const Iso3 X_WT = c.scenario.cell.robot.X_WB * forwardKinematics(c.robot.chain, q) * tool.X_FT;
+  const Iso3 X_WT = toolFrame(c, q);
   const double tip_z = tool.X_TC.translation().z(), r = tool.tip_radius_m;
   auto dieFrom = [&](double z_low) {
     TriangleMesh m = boxMesh(Vec3(-0.05, -0.05, z_low), Vec3(0.05, 0.05, tip_z + 0.2));
@@ -400,13 +412,9 @@ TEST(Collision, AClosedDieMeshIsASolidOfPrismsCutShortWhereItIsThin) {
 
 TEST(Collision, APieceWhollyInsideTheDieIsReportedByEveryMethod) {
   const DefaultCell c;
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
-  q[1] = 0.5;
-  q[2] = -0.3;
-  q[4] = -1.2;
+  const Eigen::VectorXd q = toolDownPose();
   // A die block around the whole tool, its faces more than the prisms' depth from the tool.
-  const Tool& tool = c.scenario.cell.tool;
-  const Iso3 X_WT = c.scenario.cell.robot.X_WB * forwardKinematics(c.robot.chain, q) * tool.X_FT;
+  const Iso3 X_WT = toolFrame(c, q);
   TriangleMesh block = boxMesh(Vec3(-0.2, -0.2, -0.1), Vec3(0.2, 0.2, 0.4));
   for (Vec3& v : block.vertices) v = X_WT * v;
   for (double depth : {0.02, 0.0}) {
