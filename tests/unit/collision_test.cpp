@@ -5,13 +5,16 @@
 // prisms, ray parity inside) and the motion check.
 
 #include <cmath>
+#include <map>
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 
 #include "twin/collision/cell_collision.h"
 #include "twin/collision/die_solid.h"
 #include "twin/collision/pair_check.h"
+#include "twin/collision/pierce_calibration.h"
 #include "twin/core/pierce_point.h"
 #include "twin/core/primitives.h"
 #include "twin/scenario/scenario_loader.h"
@@ -342,6 +345,78 @@ TEST(Collision, CellHybridAgreesWithExactOverRandomConfigurations) {
   }
   EXPECT_GT(colliding, 10);
   EXPECT_LT(colliding, 390);
+}
+
+// Random configurations within the joint limits of the default arm.
+std::vector<Eigen::VectorXd> randomConfigurations(const RobotModel& robot, int count,
+                                                  unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Eigen::VectorXd> out;
+  for (int i = 0; i < count; ++i) {
+    Eigen::VectorXd q(robot.chain.dof());
+    for (int k = 0; k < q.size(); ++k) {
+      const JointLimits& lim = robot.chain.joints[k].limits;
+      q[k] = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
+    }
+    out.push_back(q);
+  }
+  return out;
+}
+
+// The pairs of parts among a query's contacts.
+std::set<std::string> partPairs(const CellCollision& cell, const std::vector<CellContact>& cs) {
+  std::set<std::string> out;
+  for (const CellContact& c : cs) out.insert(cell.partPair(c));
+  return out;
+}
+
+TEST(Collision, PierceCalibratedPerPairOfPartsMissesNoneOfItsCollidingPairsOfParts) {
+  const DefaultCell c;
+  const Vec3 die = c.scenario.cell.die.X_WD.translation();
+  const TriangleMesh die_W = boxMesh(die - Vec3(0.2, 0.2, 0.0), die + Vec3(0.2, 0.2, 0.15));
+  CellCollision parts(c.robot, c.scenario.cell, die_W);
+  const std::vector<Eigen::VectorXd> configs = randomConfigurations(c.robot, 300, 11);
+  const PierceCalibration cal = calibratePierce(parts, configs);
+  ASSERT_FALSE(cal.entries.empty());
+  EXPECT_EQ(cal.configurations, 300);
+  for (const auto& e : cal.entries) {
+    EXPECT_NEAR(e.eps_d_m, 1.5 * e.needed_m, 1e-15) << e.pair;
+    EXPECT_EQ(e.pair.find('#'), std::string::npos) << e.pair;  // pairs of parts, not members
+  }
+  // On the configurations it was calibrated on, pierce reports every pair of parts that the
+  // exact check finds colliding (and so every colliding configuration).
+  auto data = parts.makeData();
+  std::vector<CellContact> exact, pierce;
+  int colliding = 0;
+  for (const Eigen::VectorXd& q : configs) {
+    parts.setMethod(CollisionMethod::kExact);
+    const bool e = parts.collides(q, *data, exact);
+    parts.setMethod(CollisionMethod::kPierce);
+    const bool p = parts.collides(q, *data, pierce);
+    colliding += e;
+    EXPECT_TRUE(p || !e);
+    const std::set<std::string> reported = partPairs(parts, pierce);
+    for (const std::string& pair : partPairs(parts, exact))
+      EXPECT_EQ(reported.count(pair), 1u) << pair;
+  }
+  EXPECT_GT(colliding, 10);
+  // Counting misses per pair of members needs at least the margin each pair of parts needs: a
+  // pair of parts takes the least margin over its members, colliding or not.
+  CellCollision members(c.robot, c.scenario.cell, die_W);
+  PierceCalibrationOptions per_member;
+  per_member.miss_parts = false;
+  const PierceCalibration wide = calibratePierce(members, configs, per_member);
+  std::map<std::string, double> eps_of;
+  for (const auto& e : wide.entries) eps_of[e.pair] = e.eps_d_m;
+  for (const auto& e : cal.entries) {
+    ASSERT_EQ(eps_of.count(e.pair), 1u) << e.pair;
+    EXPECT_LE(e.eps_d_m, eps_of[e.pair]) << e.pair;
+  }
+  EXPECT_GT(wide.largest_needed_m, cal.largest_needed_m);
+  // Misses per pair of parts with eps_d per pair of members is refused.
+  PierceCalibrationOptions bad;
+  bad.per_part_pair = false;
+  EXPECT_THROW(calibratePierce(members, configs, bad), std::invalid_argument);
 }
 
 TEST(Collision, SplitToAspectCutsEqualSlicesThatFillThePiece) {

@@ -19,6 +19,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,7 @@
 #include "twin/app/robot_options.h"
 #include "twin/cad/die_model.h"
 #include "twin/collision/cell_collision.h"
+#include "twin/collision/pierce_calibration.h"
 #include "twin/core/error.h"
 #include "twin/scenario/scenario_loader.h"
 
@@ -48,7 +50,10 @@ struct BenchArgs {
   bool json = false;
   bool cell_only = false;
   std::string eps_per = "part";  // eps_d per pair of parts (bodies) or of their members
-  CellCollisionOptions cell;     // the cell's geometry, the same for every method
+  // What eps_d must not miss: a colliding pair of parts (reported when any of its member pairs
+  // is, eq. 2) or every colliding pair of members.
+  std::string miss = "parts";
+  CellCollisionOptions cell;  // the cell's geometry, the same for every method
 };
 
 // A posed copy of a polytope, so that timing loops read prepared data only.
@@ -79,19 +84,6 @@ struct BenchPair {
   Iso3 X_WA = Iso3::Identity(), X_WB = Iso3::Identity();
   double eps = 0.0;
 };
-
-// The margin eps_d that eq. 4-5 needs to report this pair as colliding (0 when the pierce
-// points already overlap): X1 must enter O2 grown by it, or X2 enter O1.
-double neededMargin(const ConvexView& a, const ConvexView& b) {
-  const PiercePoints p = piercePoints(a, b);
-  if (p.t1 + p.t2 >= 1.0) return 0.0;
-  double m1 = -1e300, m2 = -1e300;
-  for (int j = 0; j < b.plane_count; ++j)
-    m1 = std::max(m1, b.planes[j].n.dot(p.X1) - b.planes[j].d);
-  for (int j = 0; j < a.plane_count; ++j)
-    m2 = std::max(m2, a.planes[j].n.dot(p.X2) - a.planes[j].d);
-  return std::max(0.0, std::min(m1, m2));
-}
 
 struct Confusion {
   long tp = 0, fn = 0, fp = 0, tn = 0;
@@ -139,7 +131,8 @@ json quantiles(std::vector<double> v) {
   auto q = [&](double p) {
     return v[std::min(v.size() - 1, static_cast<std::size_t>(p * double(v.size() - 1) + 0.5))];
   };
-  return {{"count", v.size()}, {"p50", q(0.5)},    {"p90", q(0.9)},
+  return {{"count", v.size()}, {"min", v.front()}, {"p02", q(0.02)},
+          {"p10", q(0.1)},     {"p50", q(0.5)},    {"p90", q(0.9)},
           {"p99", q(0.99)},    {"p999", q(0.999)}, {"max", v.back()}};
 }
 
@@ -208,7 +201,7 @@ json randomWorkload() {
     makePair(ia, ib, X_B);
     if (!exactWithin(pool[ia].exact, I, pool[ib].exact, X_B)) continue;
     const Posed b = pose(pool[ib].view, X_B);
-    needed.push_back(neededMargin(pool[ia].view, b.view) /
+    needed.push_back(pierceNeededMargin(pool[ia].view, b.view) /
                      std::min(pool[ia].view.radius, pool[ib].view.radius));
   }
   const double kappa = kSafety * *std::max_element(needed.begin(), needed.end());
@@ -264,29 +257,8 @@ json randomWorkload() {
   return j;
 }
 
-// The pair's class for reports: the robot body against the part, the die or the other body.
-std::string pairClass(const CellCollision& cell, const CellContact& c) {
-  const std::vector<RobotPiece>& pieces = cell.robotPieces();
-  std::string other;
-  switch (c.other_kind) {
-    case CellBody::kPart: {
-      const std::string name = cell.describe(c);
-      other = name.substr(name.find(" vs ") + 4);
-      other = other.substr(0, other.find('#'));
-      break;
-    }
-    case CellBody::kDie:
-      other = "die";
-      break;
-    case CellBody::kRobot:
-      other = pieces[c.other].body;
-      break;
-  }
-  return pieces[c.robot_piece].body + " vs " + other;
-}
-
 json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& options,
-                  bool eps_per_part) {
+                  bool eps_per_part, bool miss_parts) {
   const Scenario scenario = loadScenario(scenario_file);
   const RobotModel robot =
       loadUrdfRobot(scenario.cell.robot.urdf_file, scenarioRobotOptions(scenario));
@@ -297,7 +269,6 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   TriangleMesh die_W = die.mesh;
   for (Vec3& v : die_W.vertices) v = scenario.cell.die.X_WD * v;
   CellCollision cell(robot, scenario.cell, die_W, options);
-  auto data = cell.makeData();
   std::mt19937_64 rng(1213);
   const KinematicChain& chain = robot.chain;
   auto randomQ = [&] {
@@ -311,48 +282,25 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   };
   // Calibration of eps_d per pair of parts (robot body x part, x die, x robot body), or per pair
   // of their members (robot piece x part piece, x die, x robot piece).
-  auto epsKey = [&](const CellContact& c) {
-    if (eps_per_part) return pairClass(cell, c);
-    return cell.describe(
-        {c.robot_piece, c.other_kind, c.other_kind == CellBody::kDie ? 0 : c.other});
-  };
-  std::map<std::string, double> needed;
-  double needed_max = 0.0;
-  double needed_of_kind[3] = {0.0, 0.0, 0.0};  // the largest against robot pieces, parts, the die
-  std::vector<CellCollision::Candidate> cands;
-  for (int i = 0; i < kCalibrationConfigs; ++i) {
-    cell.candidates(randomQ(), *data, cands);
-    for (const auto& c : cands) {
-      if (!exactWithin(*c.shape_a, c.X_WA, *c.shape_b, c.X_WB)) continue;
-      const double m = neededMargin(c.view_a, c.view_b);
-      double& k = needed[epsKey(c.pair)];
-      k = std::max(k, m);
-      needed_max = std::max(needed_max, m);
-      double& of_kind = needed_of_kind[static_cast<int>(c.pair.other_kind)];
-      of_kind = std::max(of_kind, m);
-    }
-  }
-  // A pair never seen colliding in calibration: the largest margin needed against that kind of
-  // body (the die's prisms, the parts' boxes, the links' pieces differ in shape and size).
-  auto unseen = [&](CellBody kind) {
-    const double m = needed_of_kind[static_cast<int>(kind)];
-    return m > 0.0 ? m : needed_max;
-  };
-  const int pieces = static_cast<int>(cell.robotPieces().size());
-  for (int r = 0; r < pieces; ++r) {
-    auto set = [&](CellBody kind, int other) {
-      const auto it = needed.find(epsKey({r, kind, other}));
-      cell.setPierceMargin(r, kind, other,
-                           kSafety * (it != needed.end() ? it->second : unseen(kind)));
-    };
-    for (int s = 0; s < cell.staticPieceCount(); ++s) set(CellBody::kPart, s);
-    set(CellBody::kDie, 0);
-    for (int o = r + 1; o < pieces; ++o) set(CellBody::kRobot, o);
-  }
+  std::vector<Eigen::VectorXd> calibration;
+  for (int i = 0; i < kCalibrationConfigs; ++i) calibration.push_back(randomQ());
+  PierceCalibrationOptions calibrate;
+  calibrate.miss_parts = miss_parts;
+  calibrate.per_part_pair = eps_per_part;
+  calibrate.safety = kSafety;
+  const PierceCalibration calibrated = calibratePierce(cell, calibration, calibrate);
+  std::map<std::string, double> eps_of;
   json eps_table = json::array();
-  for (const auto& [key, m] : needed) {
-    eps_table.push_back({{"pair", key}, {"eps_d_m", kSafety * m}});
+  for (const PierceCalibration::Entry& e : calibrated.entries) {
+    eps_of[e.pair] = e.eps_d_m;
+    eps_table.push_back({{"pair", e.pair},
+                         {"eps_d_m", e.eps_d_m},
+                         {"needed_m", e.needed_m},
+                         {"colliding_in_calibration", e.colliding}});
   }
+  std::vector<CellCollision::Candidate> cands;
+  auto data = cell.makeData();
+  const int pieces = static_cast<int>(cell.robotPieces().size());
   // Scoring: pairs (posed copies, a chunk of configurations at a time) and whole queries.
   std::vector<Eigen::VectorXd> configs;
   for (int i = 0; i < kScoredConfigs; ++i) configs.push_back(randomQ());
@@ -360,18 +308,23 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   std::vector<double> error_m;
   Confusion pierce_by_kind[3];
   std::map<std::string, Confusion> pierce_by_class;
+  Confusion pierce_parts;  // pairs of parts per configuration
+  std::map<std::string, std::vector<double>> part_needed, part_free_dist;
+  std::map<std::string, Confusion> pierce_parts_by_class;
   long free_within_eps = 0;
   std::vector<double> free_dist, needed_scored;  // free pairs' distances; colliding pairs' margins
   for (int done = 0; done < kScoredConfigs; done += kChunk / 5) {
     std::vector<Posed> posed;
     std::vector<BenchPair> pairs;
     std::vector<char> truth, verdicts;
-    std::vector<int> kinds;
+    std::vector<int> kinds, config_of;
+    std::vector<double> dist_of, needed_of;
     std::vector<std::string> classes;
     posed.reserve(2 * 64 * (kChunk / 5));
     for (int i = done; i < std::min(kScoredConfigs, done + kChunk / 5); ++i) {
       cell.candidates(configs[i], *data, cands);
       for (const auto& c : cands) {
+        config_of.push_back(i);
         BenchPair p;
         posed.push_back(pose(c.view_a, Iso3::Identity()));
         p.a = posed.back().view;
@@ -388,13 +341,15 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
         p.eps = cell.pierceMargin(c.pair.robot_piece, c.pair.other_kind, c.pair.other);
         pairs.push_back(p);
         kinds.push_back(static_cast<int>(c.pair.other_kind));
-        classes.push_back(pairClass(cell, c.pair));
+        classes.push_back(cell.partPair(c.pair));
         truth.push_back(exactWithin(*p.sa, p.X_WA, *p.sb, p.X_WB));
         const double dist = std::max(0.0, bulletDistance(*p.sa, p.X_WA, *p.sb, p.X_WB));
         // A free pair closer than its eps_d: any test with that margin may call it colliding.
         free_within_eps += !truth.back() && dist <= p.eps;
+        dist_of.push_back(dist);
+        needed_of.push_back(pierceNeededMargin(p.a, p.b));
         if (truth.back()) {
-          needed_scored.push_back(neededMargin(p.a, p.b));
+          needed_scored.push_back(pierceNeededMargin(p.a, p.b));
         } else {
           free_dist.push_back(dist);
         }
@@ -406,6 +361,30 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       pierce_by_kind[kinds[i]].add(verdicts[i], truth[i]);
       pierce_by_class[classes[i]].add(verdicts[i], truth[i]);
+    }
+    // Pairs of parts (eq. 2): a robot body and a part, the die or another body collide when any
+    // of their candidate member pairs does; pierce reports them when it reports any.
+    for (std::size_t i = 0; i < pairs.size();) {
+      struct PartPair {
+        bool truth = false, pierce = false;
+        double dist = 1e300, needed = 1e300;
+      };
+      std::map<std::string, PartPair> parts;
+      std::size_t k = i;
+      for (; k < pairs.size() && config_of[k] == config_of[i]; ++k) {
+        PartPair& pp = parts[classes[k]];
+        pp.truth = pp.truth || truth[k];
+        pp.pierce = pp.pierce || verdicts[k];
+        pp.dist = std::min(pp.dist, dist_of[k]);
+        pp.needed = std::min(pp.needed, needed_of[k]);
+      }
+      for (const auto& [name, pp] : parts) {
+        pierce_parts.add(pp.pierce, pp.truth);
+        pierce_parts_by_class[name].add(pp.pierce, pp.truth);
+        (pp.truth ? part_needed[name] : part_free_dist[name])
+            .push_back(pp.truth ? pp.needed : pp.dist);
+      }
+      i = k;
     }
     score(pairs, CollisionMethod::kHybrid, truth, hybrid);
     score(pairs, CollisionMethod::kExact, truth, exact);
@@ -440,7 +419,7 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
         if (rep == 0) conf.add(hit, in_collision[i]);
         if (rep == 0 && hit && !in_collision[i]) {
           for (const CellContact& k : contacts)
-            ++false_config_classes[toString(m)][pairClass(cell, k)];
+            ++false_config_classes[toString(m)][cell.partPair(k)];
         }
       }
       best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
@@ -483,13 +462,14 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   j["configurations_colliding"] = colliding;
   j["pairs_scored"] = pierce.pairs;
   j["eps_d"] = {{"per", eps_per_part ? "pair of parts" : "pair of members"},
+                {"misses_none_of", miss_parts ? "pairs of parts" : "pairs of members"},
                 {"rule", std::string("per pair of ") +
                              (eps_per_part ? "parts (robot body x part, die or robot body)"
                                            : "members (robot piece x part piece, die or piece)") +
                              ": 1.5 x the largest margin a colliding calibration pair needed "
                              "(where a pair never collided, the largest against the same kind of "
                              "body: robot, part or die)"},
-                {"largest_needed_m", needed_max},
+                {"largest_needed_m", calibrated.largest_needed_m},
                 {"pairs", eps_table}};
   j["near_miss_error_m"] = quantiles(error_m);
   auto method = [&](const MethodScore& s) {
@@ -513,6 +493,40 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
     by_class.push_back(k);
   }
   j["pierce"]["by_pair_class"] = by_class;
+  // The same per pair of parts, first of those with broad-phase candidates, then of every pair
+  // the query checks (each robot body against each cell part, the die unless the body is the
+  // tool tip, and each other body with a checked pair of pieces): a pair with no candidate is
+  // apart by its boxes, free and so reported by every method.
+  std::set<std::string> checked;
+  for (int r = 0; r < pieces; ++r) {
+    for (int s = 0; s < cell.staticPieceCount(); ++s)
+      checked.insert(cell.partPair({r, CellBody::kPart, s}));
+    if (cell.dieTriangleCount() > 0 && !cell.robotPieces()[r].tool_tip)
+      checked.insert(cell.partPair({r, CellBody::kDie, 0}));
+  }
+  for (const auto& [a, b] : cell.selfPairs())
+    checked.insert(cell.partPair({a, CellBody::kRobot, b}));
+  Confusion all_parts = pierce_parts;
+  all_parts.tn += static_cast<long>(checked.size()) * kScoredConfigs -
+                  (pierce_parts.tp + pierce_parts.fn + pierce_parts.fp + pierce_parts.tn);
+  j["pair_of_parts_checked_per_configuration"] = checked.size();
+  j["pierce"]["parts"] = pierce_parts.toJson();
+  j["pierce"]["parts_all_checked"] = all_parts.toJson();
+  std::vector<std::pair<std::string, Confusion>> part_classes(pierce_parts_by_class.begin(),
+                                                              pierce_parts_by_class.end());
+  std::sort(part_classes.begin(), part_classes.end(), [](const auto& a, const auto& b) {
+    return a.second.fn + a.second.fp > b.second.fn + b.second.fp;
+  });
+  json parts_by_class = json::array();
+  for (const auto& [name, conf] : part_classes) {
+    json k = conf.toJson();
+    k["pair_class"] = name;
+    k["eps_d_m"] = eps_of.count(name) ? eps_of.at(name) : -1.0;
+    k["needed_margin_m"] = quantiles(part_needed[name]);
+    k["free_distance_m"] = quantiles(part_free_dist[name]);
+    parts_by_class.push_back(k);
+  }
+  j["pierce"]["parts_by_pair_class"] = parts_by_class;
   const long free_pairs = pierce.confusion.fp + pierce.confusion.tn;
   // What a margin costs and what it must cover, on the scored pairs: the distance below which
   // 1, 2, 5 ... % of the free pairs lie, and the margins the colliding pairs need (eq. 4-5).
@@ -554,7 +568,14 @@ void runBench(const BenchArgs& args) {
   if (args.eps_per != "part" && args.eps_per != "member") {
     throw InputError("--eps-per: expected part or member, got '" + args.eps_per + "'");
   }
-  out["cell"] = cellWorkload(args.scenario, args.cell, args.eps_per == "part");
+  if (args.miss != "parts" && args.miss != "members") {
+    throw InputError("--miss: expected parts or members, got '" + args.miss + "'");
+  }
+  if (args.miss == "parts" && args.eps_per != "part") {
+    throw InputError("--miss parts: eps_d must be per pair of parts (--eps-per part)");
+  }
+  out["cell"] =
+      cellWorkload(args.scenario, args.cell, args.eps_per == "part", args.miss == "parts");
   if (args.json) {
     std::cout << out.dump(2) << "\n";
     return;
@@ -633,6 +654,30 @@ void runBench(const BenchArgs& args) {
     std::printf("    %-40s %6ld\n", k["pair_class"].get<std::string>().c_str(),
                 k["false_contacts"].get<long>());
   }
+  const json& pp = c["pierce"]["parts"];
+  std::printf(
+      "  pierce per pair of parts (eq. 2): missed %ld, false %ld (%.2f %% of %ld free), of %ld "
+      "colliding\n",
+      pp["missed"].get<long>(), pp["false_alarms"].get<long>(),
+      100.0 * pp["false_alarm_rate_of_free"].get<double>(),
+      pp["false_alarms"].get<long>() + pp["free_and_clear"].get<long>(),
+      pp["missed"].get<long>() + pp["collide_and_reported"].get<long>());
+  const json& pa = c["pierce"]["parts_all_checked"];
+  std::printf(
+      "  pierce per pair of parts, of all %d pairs checked per configuration: missed %ld, false "
+      "%ld (%.2f %% of %ld free)\n",
+      c["pair_of_parts_checked_per_configuration"].get<int>(), pa["missed"].get<long>(),
+      pa["false_alarms"].get<long>(), 100.0 * pa["false_alarm_rate_of_free"].get<double>(),
+      pa["false_alarms"].get<long>() + pa["free_and_clear"].get<long>());
+  int part_rows = 0;
+  for (const json& k : c["pierce"]["parts_by_pair_class"]) {
+    if (++part_rows > 12) break;
+    std::printf("    %-40s eps_d %.4f m  missed %5ld  false %6ld of %7ld free (%.1f %%)\n",
+                k["pair_class"].get<std::string>().c_str(), k["eps_d_m"].get<double>(),
+                k["missed"].get<long>(), k["false_alarms"].get<long>(),
+                k["false_alarms"].get<long>() + k["free_and_clear"].get<long>(),
+                100.0 * k["false_alarm_rate_of_free"].get<double>());
+  }
   std::printf("  pierce errs on these pair classes (missed / false of free):\n");
   int shown = 0;
   for (const json& k : c["pierce"]["by_pair_class"]) {
@@ -658,6 +703,10 @@ void addCollideBenchCommand(CLI::App& app) {
   cmd->add_flag("--cell-only", args->cell_only, "Leave out the random pairs");
   cmd->add_option("--eps-per", args->eps_per,
                   "Calibrate eps_d per pair of parts (bodies) or of members: part|member")
+      ->capture_default_str();
+  cmd->add_option("--miss", args->miss,
+                  "eps_d misses no colliding pair of parts (any member pair reported, eq. 2) or "
+                  "no colliding pair of members: parts|members")
       ->capture_default_str();
   cmd->add_option("--split-aspect", args->cell.split_aspect,
                   "Robot and part pieces split to this aspect (0: as given)")

@@ -1,6 +1,6 @@
 # Collision checking: the exact check (Bullet's GJK/EPA), the hybrid with the core's pierce-point
-# test, the die as a solid (a shell of prisms, ray parity), the cell's broad
-# phase (btDbvt) and the motion check. Bullet's collision library and
+# test, the die as a solid (a shell of prisms, ray parity), the cell's broad phase (btDbvt), the
+# motion check and the pierce points' eps_d calibrated on a cell. Bullet's collision library and
 # LinearMath only.
 pkg_check_modules(PROPS_COLLISION_BULLET REQUIRED bullet)
 
@@ -9,6 +9,7 @@ add_library(props_collision
   pair_check.cpp
   die_solid.cpp
   cell_collision.cpp
+  pierce_calibration.cpp
 )
 add_library(props::collision ALIAS props_collision)
 target_include_directories(props_collision SYSTEM PRIVATE ${PROPS_COLLISION_BULLET_INCLUDE_DIRS})

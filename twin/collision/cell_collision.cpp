@@ -273,6 +273,22 @@ std::string CellCollision::describe(const CellContact& c) const {
   return s;
 }
 
+std::string CellCollision::partPair(const CellContact& c) const {
+  std::string other;
+  switch (c.other_kind) {
+    case CellBody::kPart:
+      other = static_names_[c.other].substr(0, static_names_[c.other].rfind('#'));
+      break;
+    case CellBody::kDie:
+      other = "die";
+      break;
+    case CellBody::kRobot:
+      other = robot_pieces_[c.other].body;
+      break;
+  }
+  return robot_pieces_[c.robot_piece].body + " vs " + other;
+}
+
 void CellCollision::setPierceMargin(int robot_piece, CellBody other_kind, int other, double eps_d) {
   const std::size_t n = robot_pieces_.size();
   switch (other_kind) {

@@ -158,6 +158,8 @@ class CellCollision {
   // die). Uses data's stack only.
   bool insideDie(const Vec3& p_W, CellCollisionData& data) const;
   int selfPairCount() const { return static_cast<int>(self_pairs_.size()); }
+  // The robot piece pairs checked against each other (i < j).
+  const std::vector<std::pair<int, int>>& selfPairs() const { return self_pairs_; }
   // The self pairs left out as always colliding, with the share of samples they collided in.
   struct IgnoredPair {
     int a = 0, b = 0;  // robot pieces
@@ -165,6 +167,9 @@ class CellCollision {
   };
   const std::vector<IgnoredPair>& ignoredSelfPairs() const { return ignored_self_; }
   std::string describe(const CellContact& c) const;  // "link_2#0 vs working_table#1"
+  // The pair of parts a contact belongs to: "link_2 vs working_table", "tool:holder vs die",
+  // "link_1 vs link_4".
+  std::string partPair(const CellContact& c) const;
 
   struct Impl;
 

@@ -74,6 +74,17 @@ bool pierceCollide(const ConvexView& O1, const ConvexView& O2, double eps_d) {
   return containsGrown(O2, p.X1, eps_d) || containsGrown(O1, p.X2, eps_d);
 }
 
+double pierceNeededMargin(const ConvexView& O1, const ConvexView& O2) {
+  const PiercePoints p = piercePoints(O1, O2);
+  if (p.t1 + p.t2 >= 1.0) return 0.0;
+  double m1 = -std::numeric_limits<double>::infinity(), m2 = m1;
+  for (int j = 0; j < O2.plane_count; ++j)
+    m1 = std::max(m1, O2.planes[j].n.dot(p.X1) - O2.planes[j].d);
+  for (int j = 0; j < O1.plane_count; ++j)
+    m2 = std::max(m2, O1.planes[j].n.dot(p.X2) - O1.planes[j].d);
+  return std::max(0.0, std::min(m1, m2));
+}
+
 bool pierceCollide(const ConvexUnion& K1, const ConvexUnion& K2, double eps_d) {
   for (const ConvexPolyhedron& a : K1.pieces) {
     const ConvexView va = viewOf(a);

@@ -41,6 +41,10 @@ PiercePoints piercePoints(const ConvexView& O1, const ConvexView& O2);
 // object may be the grown one), or a centroid lies in the other object.
 bool pierceCollide(const ConvexView& O1, const ConvexView& O2, double eps_d);
 
+// The least eps_d at which eq. 4-5 reports the pair (0 when the pierce points already overlap or
+// a centroid lies in the other object): X1 must enter O2 grown by it, or X2 enter O1.
+double pierceNeededMargin(const ConvexView& O1, const ConvexView& O2);
+
 // Unions (eq. 2): a collision when any pair of members collides.
 bool pierceCollide(const ConvexUnion& K1, const ConvexUnion& K2, double eps_d);
 
