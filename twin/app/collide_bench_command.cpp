@@ -1,6 +1,6 @@
 // props collide-bench [--scenario FILE] [--json] [--cell-only] [--split-aspect A] [--die-max-edge
-// L] [--die-depth H]: the pierce-point method (at its calibrated eps_d), the hybrid and the exact
-// check in one run, on two workloads:
+// L] [--die-depth H] [--eps-per part|member] [--miss parts|members]: the pierce-point method (at
+// its calibrated eps_d), the hybrid and the exact check in one run, on two workloads:
 //  - random convex polytope pairs (tangent planes of ellipsoids of aspect 1 to 5, 0.05-0.5 m),
 //    most placed near contact (touching distance found along a random direction, then moved by
 //    up to 2 % of the smaller part's radius either way), the rest anywhere from deep overlap to
@@ -9,7 +9,8 @@
 //    configurations within the joint limits (the broad phase's candidate pairs), the cell's
 //    geometry (pieces split to an aspect, the die's shell of prisms) the same for every method.
 // Each workload is split: the first part calibrates eps_d (the largest margin a colliding pair
-// needed, eq. 3-5), the rest is scored. Confusion matrices are against the exact check.
+// needed, eq. 3-5; on the cell, calibratePierce), the rest is scored. Confusion matrices are
+// against the exact check; on the cell, per member pair, per pair of parts and per configuration.
 
 #include <algorithm>
 #include <chrono>
