@@ -485,6 +485,48 @@ TEST(Collision, AClosedDieMeshIsASolidOfPrismsCutShortWhereItIsThin) {
   EXPECT_FALSE(surface.contains(Vec3(0.05, 0.05, 0.005), stack));
 }
 
+TEST(Collision, ASliversPrismGrownByEpsDStaysNearItsSharpCorners) {
+  // A closed tetrahedron whose faces have corners of 6 to 90 degrees, its triangles as given.
+  TriangleMesh tetra;
+  tetra.vertices = {Vec3(0, 0, 0), Vec3(0.1, 0, 0), Vec3(0.1, 0.01, 0), Vec3(0.09, 0.005, 0.03)};
+  tetra.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  const DieSolid die(tetra, DieSolidOptions{0.0, 0.002});
+  ASSERT_TRUE(die.solid());
+  const double eps = 0.001;
+  for (int i = 0; i < die.memberCount(); ++i) {
+    const ConvexView& v = die.view(i);
+    ASSERT_GT(die.depth(i), 0.0) << i;
+    // Every plane holds every vertex: the corner bevels change the prism nowhere.
+    EXPECT_EQ(v.plane_count, 5);
+    EXPECT_EQ(v.bevel_count, 3);
+    const int planes = v.plane_count + v.bevel_count;
+    for (int k = 0; k < v.vertex_count; ++k) {
+      for (int j = 0; j < planes; ++j) {
+        EXPECT_LE(v.planes[j].n.dot(v.vertices[k]), v.planes[j].d + 1e-12) << i << " " << j;
+      }
+    }
+    // A point 2 eps_d beyond a top corner, along its bisector, lies outside the prism grown by
+    // eps_d (eq. 4), however sharp the corner: without bevels a 6 degree corner grows by 19
+    // eps_d.
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& c = v.vertices[k];
+      const Vec3 u =
+          ((c - v.vertices[(k + 1) % 3]).normalized() + (c - v.vertices[(k + 2) % 3]).normalized())
+              .normalized();
+      const Vec3 p = c + 2.0 * eps * u;
+      double margin = -1e300;
+      for (int j = 0; j < planes; ++j) {
+        margin = std::max(margin, v.planes[j].n.dot(p) - v.planes[j].d);
+      }
+      EXPECT_GT(margin, 1.9 * eps) << "member " << i << " corner " << k;
+      // And so the pierce points' test (eq. 4-5) at eps_d leaves a speck there alone.
+      const ConvexPolyhedron speck = makeBox(Vec3::Constant(1e-5), poseFromXyzRpy(p, Vec3::Zero()));
+      EXPECT_FALSE(pierceCollide(viewOf(speck), v, eps)) << "member " << i << " corner " << k;
+      EXPECT_TRUE(pierceCollide(viewOf(speck), v, 2.1 * eps)) << "member " << i << " corner " << k;
+    }
+  }
+}
+
 TEST(Collision, APieceWhollyInsideTheDieIsReportedByEveryMethod) {
   const DefaultCell c;
   const Eigen::VectorXd q = toolDownPose();

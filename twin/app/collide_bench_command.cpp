@@ -66,7 +66,7 @@ struct Posed {
 
 Posed pose(const ConvexView& v_L, const Iso3& X) {
   Posed p;
-  for (int j = 0; j < v_L.plane_count; ++j) {
+  for (int j = 0; j < v_L.plane_count + v_L.bevel_count; ++j) {
     const Vec3 n = X.linear() * v_L.planes[j].n;
     p.planes.push_back({n, v_L.planes[j].d + n.dot(X.translation())});
   }

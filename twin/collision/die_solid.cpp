@@ -11,6 +11,9 @@
 namespace props {
 namespace {
 
+constexpr int kPrismFaces = 5;   // top, bottom, three edges
+constexpr int kPrismPlanes = 8;  // and a bevel at each corner
+
 // Float boxes are padded by this much so that rounding never drops a candidate (as the cell's).
 constexpr double kBoxPadM = 1e-5;
 
@@ -90,7 +93,11 @@ void subdivide(const Vec3& a, const Vec3& b, const Vec3& c, double max_edge,
 }
 
 // The prism over the outward-wound triangle abc, `depth` along its inward normal (0: the flat
-// triangle): its top and bottom planes, then the three edge planes.
+// triangle): its top and bottom planes, the three edge planes, then a bevel at each corner (the
+// plane through the corner's edge across the bisector of the two edge planes' normals). The
+// bevels are redundant: they touch the prism along its corner edges only. They keep the prism
+// grown by eps_d (eq. 4: every plane moved out by eps_d) within about 1.4 eps_d of the prism;
+// without them a sliver's sharp corner grows by eps_d / sin(angle / 2), 11 eps_d at 10 degrees.
 void prismPlanes(const Vec3* abc, double depth, Plane* out) {
   const Vec3 n = (abc[1] - abc[0]).cross(abc[2] - abc[0]).normalized();
   out[0] = {n, n.dot(abc[0])};
@@ -98,6 +105,11 @@ void prismPlanes(const Vec3* abc, double depth, Plane* out) {
   for (int i = 0; i < 3; ++i) {
     const Vec3 m = (abc[(i + 1) % 3] - abc[i]).cross(n).normalized();  // outward: wound about n
     out[2 + i] = {m, m.dot(abc[i])};
+  }
+  for (int k = 0; k < 3; ++k) {
+    // Corner k lies on the edge planes of edges k-1 -> k and k -> k+1.
+    const Vec3 b = (out[2 + k].n + out[2 + (k + 2) % 3].n).normalized();
+    out[kPrismFaces + k] = {b, b.dot(abc[k])};
   }
 }
 
@@ -130,7 +142,7 @@ DieSolid::DieSolid(const TriangleMesh& mesh_W, const DieSolidOptions& options)
 
   // The members: each triangle's prism, as deep as asked where the solid is thicker than that.
   std::vector<const btDbvtNode*> stack;
-  planes_.resize(5 * static_cast<std::size_t>(n));
+  planes_.resize(kPrismPlanes * static_cast<std::size_t>(n));
   vertices_.resize(6 * static_cast<std::size_t>(n));
   depth_.assign(n, 0.0);
   exact_.reserve(n);
@@ -148,7 +160,7 @@ DieSolid::DieSolid(const TriangleMesh& mesh_W, const DieSolidOptions& options)
       }
       h = std::min(h, 0.9 * thickness);
     }
-    Plane* planes = &planes_[5 * i];
+    Plane* planes = &planes_[kPrismPlanes * i];
     Vec3* vertices = &vertices_[6 * i];
     prismPlanes(abc, h, planes);
     for (int k = 0; k < 3; ++k) {
@@ -158,7 +170,8 @@ DieSolid::DieSolid(const TriangleMesh& mesh_W, const DieSolidOptions& options)
     if (h > 0.0) {
       try {
         exact_.emplace_back(ConvexPolyhedron::fromPlanesAndVertices(
-            std::vector<Plane>(planes, planes + 5), std::vector<Vec3>(vertices, vertices + 6)));
+            std::vector<Plane>(planes, planes + kPrismFaces),
+            std::vector<Vec3>(vertices, vertices + 6)));
         depth_[i] = h;
       } catch (const std::invalid_argument&) {
         h = 0.0;  // a sliver too thin to bound a prism in double precision: a flat triangle
@@ -168,7 +181,8 @@ DieSolid::DieSolid(const TriangleMesh& mesh_W, const DieSolidOptions& options)
     if (h == 0.0) exact_.emplace_back(abc[0], abc[1], abc[2]);
     ConvexView v;
     v.planes = planes;
-    v.plane_count = 5;
+    v.plane_count = kPrismFaces;
+    v.bevel_count = kPrismPlanes - kPrismFaces;
     v.vertices = vertices;
     v.vertex_count = h > 0.0 ? 6 : 3;
     v.centroid = centre - 0.5 * h * normal;

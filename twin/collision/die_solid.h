@@ -1,7 +1,8 @@
 #pragma once
 // The die as the collision checks see it. A closed triangle mesh bounds a solid, and the solid is
 // offered as a shell of convex prisms: each triangle (halved until no edge exceeds a length)
-// extruded along its inward normal, a right prism of 5 planes and 6 vertices. A flat triangle is
+// extruded along its inward normal, a right prism of 5 faces and 6 vertices (its view adds 3
+// redundant corner bevels, so that eq. 4's growth stays near a sliver's corners). A flat triangle is
 // the worst case for the pierce points (its centroid lies on its face, so every pierce point is
 // on that face); a prism about as deep as it is wide is near-spherical enough for them, and it
 // also catches a piece that has sunk into the solid. A piece deeper inside than the shell is
@@ -67,7 +68,7 @@ class DieSolid {
   bool solid_ = false;
   Eigen::AlignedBox3d bounds_;
   std::vector<Vec3> triangles_;  // 3 per triangle, wound outward
-  std::vector<Plane> planes_;    // 5 per member
+  std::vector<Plane> planes_;    // 8 per member: 5 faces, 3 corner bevels
   std::vector<Vec3> vertices_;   // 6 per member (3 for a flat triangle)
   std::vector<ConvexView> views_;
   std::vector<ExactShape> exact_;

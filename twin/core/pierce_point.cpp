@@ -35,6 +35,23 @@ bool containsGrown(const ConvexView& O, const Vec3& p, double eps_d) {
   return true;
 }
 
+// Eq. 4-5's test: p in O grown by eps_d, the bevels grown with the faces.
+bool containsGrownBevelled(const ConvexView& O, const Vec3& p, double eps_d) {
+  const int planes = O.plane_count + O.bevel_count;
+  for (int j = 0; j < planes; ++j) {
+    if (O.planes[j].n.dot(p) > O.planes[j].d + eps_d) return false;
+  }
+  return true;
+}
+
+// How far p lies beyond O's planes, bevels included (eq. 4's margin that would take it in).
+double beyondBevelled(const ConvexView& O, const Vec3& p) {
+  double m = -std::numeric_limits<double>::infinity();
+  const int planes = O.plane_count + O.bevel_count;
+  for (int j = 0; j < planes; ++j) m = std::max(m, O.planes[j].n.dot(p) - O.planes[j].d);
+  return m;
+}
+
 // Separation of O2 from the half-space n.x <= d (positive: every vertex of O2 is beyond it).
 double beyondPlane(const Plane& p, const ConvexView& O2) {
   double low = std::numeric_limits<double>::infinity();
@@ -71,18 +88,13 @@ PiercePoints piercePoints(const ConvexView& O1, const ConvexView& O2) {
 bool pierceCollide(const ConvexView& O1, const ConvexView& O2, double eps_d) {
   const PiercePoints p = piercePoints(O1, O2);
   if (p.t1 + p.t2 >= 1.0) return true;  // the stretches overlap (or a centroid is inside)
-  return containsGrown(O2, p.X1, eps_d) || containsGrown(O1, p.X2, eps_d);
+  return containsGrownBevelled(O2, p.X1, eps_d) || containsGrownBevelled(O1, p.X2, eps_d);
 }
 
 double pierceNeededMargin(const ConvexView& O1, const ConvexView& O2) {
   const PiercePoints p = piercePoints(O1, O2);
   if (p.t1 + p.t2 >= 1.0) return 0.0;
-  double m1 = -std::numeric_limits<double>::infinity(), m2 = m1;
-  for (int j = 0; j < O2.plane_count; ++j)
-    m1 = std::max(m1, O2.planes[j].n.dot(p.X1) - O2.planes[j].d);
-  for (int j = 0; j < O1.plane_count; ++j)
-    m2 = std::max(m2, O1.planes[j].n.dot(p.X2) - O1.planes[j].d);
-  return std::max(0.0, std::min(m1, m2));
+  return std::max(0.0, std::min(beyondBevelled(O2, p.X1), beyondBevelled(O1, p.X2)));
 }
 
 bool pierceCollide(const ConvexUnion& K1, const ConvexUnion& K2, double eps_d) {

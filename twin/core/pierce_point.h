@@ -16,6 +16,9 @@ namespace props {
 struct ConvexView {
   const Plane* planes = nullptr;
   int plane_count = 0;
+  // Redundant planes after the faces (planes[plane_count + k]), which only eq. 4's growth uses:
+  // bevels that keep the grown object near its sharp corners. Every other test ignores them.
+  int bevel_count = 0;
   const Vec3* vertices = nullptr;
   int vertex_count = 0;
   Vec3 centroid = Vec3::Zero();
