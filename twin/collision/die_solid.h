@@ -2,8 +2,8 @@
 // The die as the collision checks see it. A closed triangle mesh bounds a solid, and the solid is
 // offered as a shell of convex prisms: each triangle (halved until no edge exceeds a length)
 // extruded along its inward normal, a right prism of 5 faces and 6 vertices (its view adds 3
-// redundant corner bevels, so that eq. 4's growth stays near a sliver's corners). A flat triangle is
-// the worst case for the pierce points (its centroid lies on its face, so every pierce point is
+// redundant corner bevels, so that eq. 4's growth stays near a sliver's corners). A flat triangle
+// is the worst case for the pierce points (its centroid lies on its face, so every pierce point is
 // on that face); a prism about as deep as it is wide is near-spherical enough for them, and it
 // also catches a piece that has sunk into the solid. A piece deeper inside than the shell is
 // found by ray parity over the triangles (contains). An open mesh has no inside: it stays a
