@@ -312,6 +312,7 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   Confusion pierce_parts;  // pairs of parts per configuration
   std::map<std::string, std::vector<double>> part_needed, part_free_dist;
   std::map<std::string, Confusion> pierce_parts_by_class;
+  std::map<std::string, int> part_kind;  // the other body's kind (CellBody)
   long free_within_eps = 0;
   std::vector<double> free_dist, needed_scored;  // free pairs' distances; colliding pairs' margins
   for (int done = 0; done < kScoredConfigs; done += kChunk / 5) {
@@ -369,6 +370,7 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
       struct PartPair {
         bool truth = false, pierce = false;
         double dist = 1e300, needed = 1e300;
+        int kind = 0;
       };
       std::map<std::string, PartPair> parts;
       std::size_t k = i;
@@ -378,10 +380,12 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
         pp.pierce = pp.pierce || verdicts[k];
         pp.dist = std::min(pp.dist, dist_of[k]);
         pp.needed = std::min(pp.needed, needed_of[k]);
+        pp.kind = kinds[k];
       }
       for (const auto& [name, pp] : parts) {
         pierce_parts.add(pp.pierce, pp.truth);
         pierce_parts_by_class[name].add(pp.pierce, pp.truth);
+        part_kind[name] = pp.kind;
         (pp.truth ? part_needed[name] : part_free_dist[name])
             .push_back(pp.truth ? pp.needed : pp.dist);
       }
@@ -522,7 +526,10 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   for (const auto& [name, conf] : part_classes) {
     json k = conf.toJson();
     k["pair_class"] = name;
-    k["eps_d_m"] = eps_of.count(name) ? eps_of.at(name) : -1.0;
+    // A pair never seen colliding in calibration: the largest against its kind of body.
+    k["eps_d_m"] =
+        eps_of.count(name) ? eps_of.at(name) : calibrated.unseen_eps_d_m[part_kind.at(name)];
+    k["seen_colliding_in_calibration"] = eps_of.count(name) > 0;
     k["needed_margin_m"] = quantiles(part_needed[name]);
     k["free_distance_m"] = quantiles(part_free_dist[name]);
     parts_by_class.push_back(k);
