@@ -316,37 +316,6 @@ TEST(Collision, CellExcludesTheTipsContactWithTheDieButNotTheHolders) {
   EXPECT_FALSE(anyWithBody(cell2, contacts, CellBody::kDie, "tool_tip"));
 }
 
-TEST(Collision, CellHybridAgreesWithExactOverRandomConfigurations) {
-  const DefaultCell c;
-  const Vec3 die = c.scenario.cell.die.X_WD.translation();
-  const TriangleMesh die_W = boxMesh(die - Vec3(0.2, 0.2, 0.0), die + Vec3(0.2, 0.2, 0.15));
-  CellCollision cell(c.robot, c.scenario.cell, die_W);
-  auto data = cell.makeData();
-  std::mt19937_64 rng(3);
-  std::vector<CellContact> hybrid, exact;
-  int colliding = 0;
-  for (int i = 0; i < 400; ++i) {
-    Eigen::VectorXd q(6);
-    for (int k = 0; k < 6; ++k) {
-      const JointLimits& lim = c.robot.chain.joints[k].limits;
-      q[k] = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
-    }
-    cell.setMethod(CollisionMethod::kHybrid);
-    const bool h = cell.collides(q, *data, hybrid);
-    cell.setMethod(CollisionMethod::kExact);
-    const bool e = cell.collides(q, *data, exact);
-    ASSERT_EQ(h, e) << i;
-    ASSERT_EQ(hybrid.size(), exact.size()) << i;
-    for (std::size_t k = 0; k < hybrid.size(); ++k) {
-      EXPECT_EQ(cell.describe(hybrid[k]), cell.describe(exact[k]));
-    }
-    EXPECT_EQ(cell.inCollision(q, *data), e);
-    colliding += e;
-  }
-  EXPECT_GT(colliding, 10);
-  EXPECT_LT(colliding, 390);
-}
-
 // Random configurations within the joint limits of the default arm.
 std::vector<Eigen::VectorXd> randomConfigurations(const RobotModel& robot, int count,
                                                   unsigned seed) {
@@ -361,6 +330,33 @@ std::vector<Eigen::VectorXd> randomConfigurations(const RobotModel& robot, int c
     out.push_back(q);
   }
   return out;
+}
+
+TEST(Collision, CellHybridAgreesWithExactOverRandomConfigurations) {
+  const DefaultCell c;
+  const Vec3 die = c.scenario.cell.die.X_WD.translation();
+  const TriangleMesh die_W = boxMesh(die - Vec3(0.2, 0.2, 0.0), die + Vec3(0.2, 0.2, 0.15));
+  CellCollision cell(c.robot, c.scenario.cell, die_W);
+  auto data = cell.makeData();
+  const std::vector<Eigen::VectorXd> configs = randomConfigurations(c.robot, 400, 3);
+  std::vector<CellContact> hybrid, exact;
+  int colliding = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::VectorXd& q = configs[i];
+    cell.setMethod(CollisionMethod::kHybrid);
+    const bool h = cell.collides(q, *data, hybrid);
+    cell.setMethod(CollisionMethod::kExact);
+    const bool e = cell.collides(q, *data, exact);
+    ASSERT_EQ(h, e) << i;
+    ASSERT_EQ(hybrid.size(), exact.size()) << i;
+    for (std::size_t k = 0; k < hybrid.size(); ++k) {
+      EXPECT_EQ(cell.describe(hybrid[k]), cell.describe(exact[k]));
+    }
+    EXPECT_EQ(cell.inCollision(q, *data), e);
+    colliding += e;
+  }
+  EXPECT_GT(colliding, 10);
+  EXPECT_LT(colliding, 390);
 }
 
 // The pairs of parts among a query's contacts.

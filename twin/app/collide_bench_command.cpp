@@ -100,6 +100,16 @@ struct Confusion {
   }
 };
 
+// Pair classes and their confusion, most errors (missed and false) first.
+std::vector<std::pair<std::string, Confusion>> worstFirst(
+    const std::map<std::string, Confusion>& by_class) {
+  std::vector<std::pair<std::string, Confusion>> out(by_class.begin(), by_class.end());
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a.second.fn + a.second.fp > b.second.fn + b.second.fp;
+  });
+  return out;
+}
+
 struct MethodScore {
   Confusion confusion;
   double ns = 0.0;
@@ -485,13 +495,8 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
                                   {"part", pierce_by_kind[1].toJson()},
                                   {"die", pierce_by_kind[2].toJson()}};
   // The pair classes where pierce errs, worst first.
-  std::vector<std::pair<std::string, Confusion>> classes(pierce_by_class.begin(),
-                                                         pierce_by_class.end());
-  std::sort(classes.begin(), classes.end(), [](const auto& a, const auto& b) {
-    return a.second.fn + a.second.fp > b.second.fn + b.second.fp;
-  });
   json by_class = json::array();
-  for (const auto& [name, conf] : classes) {
+  for (const auto& [name, conf] : worstFirst(pierce_by_class)) {
     if (conf.fn + conf.fp == 0) continue;
     json k = conf.toJson();
     k["pair_class"] = name;
@@ -517,13 +522,8 @@ json cellWorkload(const std::string& scenario_file, const CellCollisionOptions& 
   j["pair_of_parts_checked_per_configuration"] = checked.size();
   j["pierce"]["parts"] = pierce_parts.toJson();
   j["pierce"]["parts_all_checked"] = all_parts.toJson();
-  std::vector<std::pair<std::string, Confusion>> part_classes(pierce_parts_by_class.begin(),
-                                                              pierce_parts_by_class.end());
-  std::sort(part_classes.begin(), part_classes.end(), [](const auto& a, const auto& b) {
-    return a.second.fn + a.second.fp > b.second.fn + b.second.fp;
-  });
   json parts_by_class = json::array();
-  for (const auto& [name, conf] : part_classes) {
+  for (const auto& [name, conf] : worstFirst(pierce_parts_by_class)) {
     json k = conf.toJson();
     k["pair_class"] = name;
     // A pair never seen colliding in calibration: the largest against its kind of body.
