@@ -1,6 +1,7 @@
 # Tests: unit tests of each layer (tests/unit), the KDL reference test (tests/reference) and the
 # command-line tests (tests/cli), all through ctest.
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 set(PROPS_TEST_DEFINITIONS
@@ -29,9 +30,9 @@ gtest_discover_tests(props_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The physics twin: Bullet runs of synthetic dies (tests/unit/physics_fixtures.h).
 add_executable(props_physics_tests unit/physics_test.cpp unit/force_run_test.cpp
-                                   unit/simulate_stage_test.cpp)
+                                   unit/simulate_stage_test.cpp unit/pipeline_test.cpp)
 target_include_directories(props_physics_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(props_physics_tests PRIVATE props_app props::physics props::urdf
+target_link_libraries(props_physics_tests PRIVATE props::pipeline props::physics props::urdf
                                                   props::scenario GTest::gtest_main props_warnings)
 target_compile_definitions(props_physics_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_physics_tests DISCOVERY_TIMEOUT 60)
@@ -48,7 +49,8 @@ target_compile_definitions(props_kdl_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_kdl_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(props_cli_tests cli/cli_test.cpp cli/collide_cli_test.cpp cli/render_cli_test.cpp)
-target_link_libraries(props_cli_tests PRIVATE GTest::gtest_main props_warnings)
+target_link_libraries(props_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main
+                                              props_warnings)
 target_compile_definitions(props_cli_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 add_dependencies(props_cli_tests props)
 gtest_discover_tests(props_cli_tests DISCOVERY_TIMEOUT 60)

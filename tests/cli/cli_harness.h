@@ -45,6 +45,17 @@ inline std::string readAll(const fs::path& p) {
   return s.str();
 }
 
+// The file's SHA-256 as `sha256sum` prints it (64 hex digits).
+inline std::string sha256sum(const fs::path& p) {
+  const std::string cmd = "sha256sum '" + p.string() + "'";
+  std::string out;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  std::array<char, 256> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  ::pclose(pipe);
+  return out.substr(0, 64);
+}
+
 // A fresh path in the temporary folder: `prefix` + `name`, removed if it is there.
 inline fs::path scratchPath(const std::string& prefix, const std::string& name) {
   const fs::path p = fs::temp_directory_path() / (prefix + name);

@@ -6,9 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
 
 #include <sys/wait.h>
 #include "cli_harness.h"
@@ -422,21 +425,99 @@ TEST(Cli, SimulateTheDefaultScenario) {
     EXPECT_TRUE(has(json, key)) << key;
   }
   EXPECT_TRUE(has(json, r.status == 0 ? "\"validated\": true" : "\"validated\": false")) << json;
-  EXPECT_TRUE(fs::exists(dir / "run" / "run.csv"));
+  EXPECT_TRUE(fs::exists(dir / "run" / "run.samples"));
   EXPECT_TRUE(fs::exists(dir / "run" / "run.json"));
+  EXPECT_TRUE(fs::exists(dir / "run" / "trajectory.csv"));
 }
 
-TEST(Cli, RunHasThePhysicsStage) {
-  // props run simulates the planned paths: the stage in the summary, run.csv and run.json.
+// The metrics of a physics run that do not depend on the machine or the database.
+nlohmann::json machineFree(nlohmann::json m) {
+  for (const char* key : {"wall_time_s", "real_time_factor", "run_id", "task_id", "run_dir",
+                          "files", "passes", "trajectory_sha256"}) {
+    m.erase(key);
+  }
+  return m;
+}
+
+TEST(Cli, RunAndSimulateFollowOneTrajectory) {
+  // props run is the whole pipeline; props simulate the same with fewer stages. Every stage that
+  // follows the trajectory names the same trajectory.csv by its SHA-256, and the physics metrics
+  // of both commands are identical for the same scenario.
   const fs::path dir = scratch("run_physics");
   const Result r = props("run scenarios/default.yaml --out " + (dir / "run").string() + " --db " +
                          (dir / "props.db").string());
   ASSERT_EQ(r.status, 0) << r.out;
-  std::ifstream in(dir / "run" / "summary.json");
-  std::stringstream summary;
-  summary << in.rdbuf();
-  EXPECT_TRUE(has(summary.str(), "\"name\": \"physics\"")) << summary.str();
-  EXPECT_TRUE(has(summary.str(), "\"spring_model_rms_err_n\"")) << summary.str();
-  EXPECT_TRUE(fs::exists(dir / "run" / "run.csv"));
+  const nlohmann::json summary = nlohmann::json::parse(readAll(dir / "run" / "summary.json"));
+  const std::string sha = sha256sum(dir / "run" / "trajectory.csv");
+  EXPECT_EQ(summary["trajectory_sha256"], sha);
+  std::set<std::string> followed;
+  for (const auto& stage : summary["stages"]) {
+    const std::string status = stage["status"];
+    EXPECT_TRUE(status == "ok" || status == "failed" || status == "skipped" ||
+                status == "not_validated")
+        << stage.dump();
+    if (stage.contains("trajectory_sha256")) {
+      EXPECT_EQ(stage["trajectory_sha256"], sha) << stage.dump();
+      followed.insert(stage["name"].get<std::string>());
+    }
+  }
+  EXPECT_EQ(followed, (std::set<std::string>{"trajectory", "collision", "physics", "images"}));
+  EXPECT_TRUE(summary["physics"].contains("spring_model_rms_err_n")) << summary["physics"];
+  EXPECT_TRUE(fs::exists(dir / "run" / "run.samples"));
   EXPECT_TRUE(fs::exists(dir / "run" / "run.json"));
+  EXPECT_FALSE(fs::exists(dir / "run" / "run.csv"));  // on request (--csv) only
+
+  const Result sim = props("simulate scenarios/default.yaml --json --out " +
+                           (dir / "sim").string() + " --db " + (dir / "props.db").string());
+  ASSERT_TRUE(sim.status == 0 || sim.status == 3) << sim.out;
+  const nlohmann::json metrics = nlohmann::json::parse(sim.out.substr(sim.out.find('{')));
+  EXPECT_EQ(metrics["trajectory_sha256"], sha);
+  EXPECT_EQ(machineFree(metrics), machineFree(summary["physics"]));
+  // The same folder layout, but for the stages simulate does not run.
+  const nlohmann::json sim_summary = nlohmann::json::parse(readAll(dir / "sim" / "summary.json"));
+  EXPECT_EQ(sim_summary["trajectory_sha256"], sha);
+  EXPECT_EQ(readAll(dir / "sim" / "trajectory.csv"), readAll(dir / "run" / "trajectory.csv"));
+  EXPECT_EQ(readAll(dir / "sim" / "toolpath.csv"), readAll(dir / "run" / "toolpath.csv"));
+  EXPECT_EQ(readAll(dir / "sim" / "run.samples"), readAll(dir / "run" / "run.samples"));
+}
+
+TEST(Cli, SampleCsvIsTheDatabasesAndTheFolders) {
+  // run.csv on request (--csv) and `props db export-csv TASK run_sample` give the same numbers
+  // as the compact storage they come from.
+  const fs::path dir = scratch("simulate_csv");
+  const Result r = props("simulate scenarios/default.yaml --substep-hz 100 --csv --out " +
+                         (dir / "run").string() + " --db " + (dir / "props.db").string());
+  ASSERT_TRUE(r.status == 0 || r.status == 3) << r.out;
+  const Result csv = props("db " + (dir / "props.db").string() + " export-csv 1 run_sample");
+  ASSERT_EQ(csv.status, 0) << csv.out.substr(0, 400);
+  std::istringstream db_rows(csv.out), file_rows(readAll(dir / "run" / "run.csv"));
+  std::string a, b;
+  std::getline(db_rows, a);
+  EXPECT_EQ(a,
+            "run_id,i,t_s,path_index,force_n,lateral_force_n,compression_m,contacts,pass,kind,"
+            "cmd_x_m,cmd_y_m,cmd_z_m,tcp_x_m,tcp_y_m,tcp_z_m,spring_force_n,contact_x_m,"
+            "contact_y_m,contact_z_m,joint_error_rad");
+  std::getline(file_rows, b);
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) c.push_back(cell);
+    return c;
+  };
+  std::size_t rows = 0;
+  while (std::getline(db_rows, a) && std::getline(file_rows, b)) {
+    const auto x = cells(a), y = cells(b);
+    ASSERT_GE(x.size(), 21u) << a;
+    ASSERT_GE(y.size(), 21u) << b;
+    EXPECT_EQ(x[1], std::to_string(rows));
+    EXPECT_EQ(std::stod(x[2]), std::stod(y[0]));    // t_s
+    EXPECT_EQ(x[3], y[3]);                          // path_index
+    EXPECT_EQ(std::stod(x[4]), std::stod(y[6]));    // force_n
+    EXPECT_EQ(std::stod(x[13]), std::stod(y[17]));  // tcp_x_m
+    ++rows;
+  }
+  EXPECT_GT(rows, 1000u);
+  EXPECT_FALSE(std::getline(db_rows, a)) << a;
+  EXPECT_FALSE(std::getline(file_rows, b)) << b;
 }

@@ -3,12 +3,16 @@
 // They need an EGL display (surfaceless Mesa renders without a GPU) and ffmpeg for the video.
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
 
 #include <sys/wait.h>
 #include "cli_harness.h"
@@ -79,34 +83,21 @@ TEST(RenderCli, BadFlagsFailAndWriteNothing) {
   EXPECT_EQ(props("render " + kDefault).status, 2);  // --out is required
 }
 
-// A recorded run: summary.json names the scenario, trajectory.csv holds the joints.
+// A run folder as the pipeline writes one, made by hand: summary.json names the scenario,
+// trajectory.csv (twin/pipeline/trajectory_file.h) holds a few knots.
 fs::path recordedRun(const std::string& name, double seconds) {
   const fs::path dir = scratch(name);
   fs::create_directories(dir);
   std::ofstream(dir / "summary.json")
       << "{\"scenario\": {\"file\": \"" << kSource << "/" << kDefault << "\"}}\n";
   std::ofstream csv(dir / "trajectory.csv");
-  csv << "t_s,point,force_n,q1,q2,q3,q4,q5,q6\n";
+  csv << "t_s,path,point,global_point,pass,kind,eased,q1,q2,q3,q4,q5,q6,x_m,y_m,z_m,qw,qx,qy,qz\n";
   for (int i = 0; i <= static_cast<int>(seconds * 10); ++i) {
     const double t = 0.1 * i;
-    csv << t << "," << i << "," << 20.0 + t << "," << 0.5 * t << ",0.2,-0.1,0," << t << ",0\n";
+    csv << t << ",0," << i << "," << i << ",1,1,0," << 0.5 * t << ",0.2,-0.1,0," << t
+        << ",0,1,0,1,1,0,0,0\n";
   }
   return dir;
-}
-
-TEST(VideoCli, RecordedRunBecomesAnMp4) {
-  const fs::path run = recordedRun("video_run", 1.0);
-  const fs::path mp4 = run / "run.mp4";
-  const Result r =
-      props("video " + run.string() + " --out " + mp4.string() + " --fps 10 --size 320x180");
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_TRUE(has(r.out, "11 frames")) << r.out;
-  const std::string data = bytes(mp4);
-  ASSERT_GT(data.size(), 100u);
-  EXPECT_EQ(data.substr(4, 4), "ftyp");  // an MP4 file
-  for (const auto& entry : fs::directory_iterator(run)) {
-    EXPECT_FALSE(has(entry.path().filename().string(), "partial")) << entry.path();
-  }
 }
 
 // From a scenario: the robot along the die's planned paths, solved by the IK at every frame.
@@ -134,14 +125,19 @@ TEST(VideoCli, BadInputFailsAndWritesNothing) {
     EXPECT_EQ(r.status, 1) << flags << ": " << r.out;
     EXPECT_TRUE(has(r.out, message)) << flags << ": " << r.out;
   }
-  std::ofstream(run / "trajectory.csv") << "t_s,point,force_n,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0\n";
+  std::ofstream(run / "trajectory.csv")
+      << "t_s,path,point,global_point,pass,kind,eased,q1,q2,q3,q4,q5,q6,x_m,y_m,z_m,qw,qx,qy,qz\n"
+         "0,0,0,0,1,1,0,0,0,0\n";
   const Result short_row = props("video " + run.string() + " --out " + (run / "v.mp4").string());
   EXPECT_EQ(short_row.status, 1) << short_row.out;
   EXPECT_FALSE(fs::exists(run / "v.mp4"));
   EXPECT_FALSE(fs::exists(run / "v.avi"));
 }
 
-TEST(RunCli, WritesTheFourViews) {
+TEST(RunCli, ImagesShowTheWorkAndTheVideoDrawsTheRunsTrajectory) {
+  // The run's images: the four views at home and the views at the start of each face's first
+  // pass, each listed with the time it shows. `props video RUN_DIR` draws the knots of the run's
+  // trajectory.csv and nothing else: cut the file short and the video follows it.
   const fs::path dir = scratch("run");
   const Result r = props("run " + kDefault + " --out " + dir.string() + " --db " +
                          (scratch("run_db") / "props.db").string());
@@ -149,7 +145,48 @@ TEST(RunCli, WritesTheFourViews) {
   for (const char* view : {"iso", "top", "front", "side"}) {
     EXPECT_TRUE(fs::exists(dir / (std::string(view) + ".png"))) << view;
   }
-  EXPECT_TRUE(has(bytes(dir / "summary.json"), "\"images\""));
+  const nlohmann::json summary = nlohmann::json::parse(bytes(dir / "summary.json"));
+  nlohmann::json images;
+  for (const auto& stage : summary["stages"]) {
+    if (stage["name"] == "images") images = stage;
+  }
+  ASSERT_EQ(images["status"], "ok") << images.dump();
+  std::set<int> paths_shown;
+  for (const auto& shot : images["images"]) {
+    EXPECT_TRUE(fs::exists(dir / shot["file"].get<std::string>())) << shot.dump();
+    if (shot["at"] == "t") {
+      EXPECT_GT(shot["t_s"].get<double>(), 0.0) << shot.dump();
+      paths_shown.insert(shot["path"].get<int>());
+    }
+  }
+  EXPECT_EQ(paths_shown.size(), summary["toolpaths"]["faces"].size());  // a path a face
+
+  const std::string csv = bytes(dir / "trajectory.csv");
+  const std::string sha = sha256sum(dir / "trajectory.csv");
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  const double duration = std::stod(last.substr(0, last.find(',')));
+  const fs::path mp4 = scratch("run_video.mp4");
+  const Result v =
+      props("video " + dir.string() + " --out " + mp4.string() + " --fps 0.5 --size 160x90");
+  ASSERT_EQ(v.status, 0) << v.out;
+  const int frames = static_cast<int>(std::floor(duration * 0.5)) + 1;
+  EXPECT_TRUE(has(v.out, std::to_string(frames) + " frames")) << v.out;
+  EXPECT_TRUE(has(v.out, "trajectory_sha256 " + sha)) << v.out;
+  EXPECT_EQ(bytes(mp4).substr(4, 4), "ftyp");
+  // The first 2,001 lines only (2,000 knots): the video is as long as they are.
+  std::size_t cut = 0;
+  for (int line = 0; line < 2001; ++line) cut = csv.find('\n', cut) + 1;
+  std::ofstream(dir / "trajectory.csv", std::ios::trunc) << csv.substr(0, cut);
+  const std::string kept = csv.substr(0, cut);
+  const std::string end = kept.substr(kept.rfind('\n', kept.size() - 2) + 1);
+  const double shorter = std::stod(end.substr(0, end.find(',')));
+  const Result cut_v =
+      props("video " + dir.string() + " --out " + mp4.string() + " --fps 0.5 --size 160x90");
+  ASSERT_EQ(cut_v.status, 0) << cut_v.out;
+  EXPECT_TRUE(
+      has(cut_v.out, std::to_string(static_cast<int>(std::floor(shorter * 0.5)) + 1) + " frames"))
+      << cut_v.out;
+  EXPECT_TRUE(has(cut_v.out, "2000 knots")) << cut_v.out;
 }
 
 }  // namespace

@@ -14,7 +14,6 @@
 #include "twin/render/cell_scene.h"
 #include "twin/render/gl_renderer.h"
 #include "twin/render/image_check.h"
-#include "twin/render/path_motion.h"
 #include "twin/scenario/scenario_loader.h"
 #include "twin/urdf/urdf_loader.h"
 
@@ -144,41 +143,6 @@ TEST(Caption, SaysTimePointAndForce) {
 
 // The default cell's robot follows a straight 10 cm polish line in front of it: every frame's
 // tool centre lies on the line, at the place its feed rate says.
-TEST(PathMotion, FollowsAStraightLineAtItsFeed) {
-  const Scenario s = loadScenario(kSource + "/scenarios/default.yaml");
-  const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file);
-  Eigen::VectorXd q0 = midRange(robot.chain);
-  q0[1] += 0.3;
-  q0[2] -= 0.2;
-  q0[4] += 0.6;
-  const Iso3 X_WC0 =
-      s.cell.robot.X_WB * forwardKinematics(robot.chain, q0) * s.cell.tool.X_FT * s.cell.tool.X_TC;
-  ToolPath path;
-  const Vec3 step(0.0, 0.01, 0.0);
-  for (int i = 0; i <= 10; ++i) {
-    ToolPathPoint p;
-    p.p_W = X_WC0.translation() + i * step;
-    p.axis_W = X_WC0.linear().col(2);
-    p.feed_m_per_s = 0.05;
-    path.points.push_back(p);
-  }
-  IkSolver ik(robot.chain);
-  MotionOptions o;
-  o.fps = 30.0;
-  const Motion m = followToolPaths(ik, s.cell, {path}, Iso3::Identity(), q0, {}, o);
-  EXPECT_NEAR(m.duration_s, 2.0, 1e-12);
-  ASSERT_EQ(m.frames.size(), 61u);
-  EXPECT_EQ(m.ik_failures, 0);
-  for (const MotionFrame& f : m.frames) {
-    const Iso3 X_WC = s.cell.robot.X_WB * forwardKinematics(robot.chain, f.q) * s.cell.tool.X_FT *
-                      s.cell.tool.X_TC;
-    const Vec3 expected = X_WC0.translation() + Vec3(0.0, 0.05 * f.t_s, 0.0);
-    EXPECT_LT((X_WC.translation() - expected).norm(), 1e-4) << "t " << f.t_s;
-    EXPECT_GT(X_WC.linear().col(2).dot(X_WC0.linear().col(2)), 1.0 - 1e-8);
-  }
-  EXPECT_EQ(m.frames.back().point_index, 10);
-}
-
 // A known scene: a box, a frustum beside it and a line over them, seen from the iso preset.
 Scene boxScene() {
   Scene s;

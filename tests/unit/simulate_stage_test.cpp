@@ -1,11 +1,13 @@
-// The physics stage of `props simulate` and `props run` (twin/app/simulate_stage.h): a die and
-// its paths in the die frame are placed by the scenario's die pose, the run folder gets run.csv
-// and run.json, the database the task and its run; a failing run names its passes.
+// The pipeline of `props simulate` (twin/pipeline/pipeline.h) on a synthetic die: a die and its
+// paths in the die frame are placed by the scenario's die pose, the run folder gets
+// trajectory.csv, run.samples and run.json, the database the task and its run; a failing run
+// names its passes.
 
-#include "twin/app/simulate_stage.h"
+#include "twin/pipeline/pipeline.h"
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -13,6 +15,8 @@
 #include "tests/unit/physics_fixtures.h"
 #include "twin/core/error.h"
 #include "twin/db/database.h"
+#include "twin/db/sample_codec.h"
+#include "twin/pipeline/summary.h"
 #include "twin/scenario/scenario_loader.h"
 #include "twin/urdf/urdf_loader.h"
 
@@ -35,13 +39,31 @@ struct Stage {
     return p;
   }();
 
-  SimulateStageOptions options(const std::string& name) const {
-    SimulateStageOptions o;
+  RunOptions options(const std::string& name) const {
+    RunOptions o;
     const fs::path dir = fs::temp_directory_path() / ("props_stage_" + name);
     fs::remove_all(dir);
     o.out = (dir / "run").string();
     o.db = (dir / "props.db").string();
+    o.progress = false;
     return o;
+  }
+
+  // The job on the plate: its mesh as the die, the paths given in the die frame.
+  RunJob job(const std::vector<ToolPath>& paths_D) const {
+    RunJob j;
+    j.scenario = s;
+    j.robot = robot;
+    j.die.mesh = plate_D.mesh_W;
+    j.paths_W = paths_D;
+    transformToolPaths(j.paths_W, s.cell.die.X_WD);
+    j.path_stats = toolPathStats(j.paths_W);
+    return j;
+  }
+
+  std::unique_ptr<RunContext> simulate(const std::vector<ToolPath>& paths_D,
+                                       const RunOptions& o) const {
+    return runPipeline(job(paths_D), o, simulateStages());
   }
 };
 
@@ -54,54 +76,66 @@ std::string text(const fs::path& p) {
 
 TEST(SimulateStage, WritesTheRunFolderAndTheDatabase) {
   const Stage st;
-  const SimulateStageOptions o = st.options("ok");
-  const SimulateStageResult r =
-      runSimulateStage(st.s, st.robot, st.plate_D.mesh_W, {raster(st.plate_D, 2, {0, 0})}, o);
-  EXPECT_TRUE(r.validated);
+  const RunOptions o = st.options("ok");
+  const auto ctx = st.simulate({raster(st.plate_D, 2, {0, 0})}, o);
+  ASSERT_TRUE(ctx->physics);
+  const RunRecord& record = ctx->physics->record;
+  const nlohmann::json metrics = runMetricsJson(record);
+  EXPECT_TRUE(record.validation.validated);
   for (const char* key :
        {"samples", "sim_time_s", "wall_time_s", "real_time_factor", "force_target_n",
         "force_band_n", "force_mean_n", "force_rms_err_n", "force_max_err_n", "in_band_fraction",
         "contact_loss_samples", "spring_model_rms_err_n", "validated", "failed_segments"}) {
-    EXPECT_TRUE(r.metrics.contains(key)) << key;
+    EXPECT_TRUE(metrics.contains(key)) << key;
   }
-  EXPECT_TRUE(r.metrics["validated"].is_boolean());
-  EXPECT_EQ(r.metrics["samples"].get<std::size_t>(), r.record.samples.size());
-  const std::string csv = text(fs::path(o.out) / "run.csv");
-  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
-            r.record.samples.size() + 1);
+  EXPECT_TRUE(metrics["validated"].is_boolean());
+  EXPECT_EQ(metrics["samples"].get<std::size_t>(), record.samples.size());
+  // run.samples holds every sample, bit for bit.
+  double substep = 0.0;
+  const std::vector<RunSample> back =
+      readSampleFile((fs::path(o.out) / "run.samples").string(), &substep);
+  EXPECT_EQ(substep, record.substep_s);
+  ASSERT_EQ(back.size(), record.samples.size());
+  for (std::size_t i = 0; i < back.size(); i += 97) {
+    EXPECT_EQ(back[i].t_s, record.samples[i].t_s);
+    EXPECT_EQ(back[i].force_n, record.samples[i].force_n);
+    EXPECT_EQ(back[i].p_WC, record.samples[i].p_WC);
+    EXPECT_EQ(back[i].global_point, record.samples[i].global_point);
+  }
+  EXPECT_FALSE(fs::exists(fs::path(o.out) / "run.csv"));  // on request only
   EXPECT_EQ(nlohmann::json::parse(text(fs::path(o.out) / "run.json"))["validated"], true);
   Database db(o.db, false);
-  const TaskDetail d = db.taskDetail(r.task);
+  const TaskDetail d = db.taskDetail(ctx->task);
   EXPECT_EQ(d.task.status, "complete");
-  for (const auto& [table, rows] : d.row_counts) {
-    if (table == "run") {
-      EXPECT_EQ(rows, 1);
-    } else if (table == "run_sample") {
-      EXPECT_EQ(rows, static_cast<std::int64_t>(r.record.samples.size()));
-    } else if (table == "run_failed_segment") {
-      EXPECT_EQ(rows, 0);
-    }
-  }
+  // Every table the run writes, by name: a table renamed or left out fails here.
+  std::map<std::string, std::int64_t> rows(d.row_counts.begin(), d.row_counts.end());
+  EXPECT_EQ(rows.at("run"), 1);
+  EXPECT_EQ(rows.at("run_sample"), static_cast<std::int64_t>(record.samples.size()));
+  EXPECT_EQ(rows.at("run_failed_segment"), 0);
+  EXPECT_EQ(rows.at("tool_path"), 1);
+  EXPECT_EQ(rows.at("robot_joint"), 6);
 }
 
 TEST(SimulateStage, ADigInFailsWithItsPassNamed) {
   const Stage st;
-  const SimulateStageOptions o = st.options("dig");
-  const SimulateStageResult r =
-      runSimulateStage(st.s, st.robot, st.plate_D.mesh_W, {raster(st.plate_D, 2, {0, -0.010})}, o);
-  EXPECT_FALSE(r.validated);
-  EXPECT_EQ(r.metrics["validated"], false);
-  ASSERT_FALSE(r.metrics["failed_segments"].empty());
-  for (const auto& f : r.metrics["failed_segments"]) EXPECT_EQ(f["pass"], 1);
+  const RunOptions o = st.options("dig");
+  const auto ctx = st.simulate({raster(st.plate_D, 2, {0, -0.010})}, o);
+  ASSERT_TRUE(ctx->physics);
+  const nlohmann::json metrics = runMetricsJson(ctx->physics->record);
+  EXPECT_EQ(metrics["validated"], false);
+  EXPECT_EQ(ctx->records.back().name, "physics");
+  EXPECT_EQ(ctx->records.back().outcome.status, StageStatus::kNotValidated);
+  ASSERT_FALSE(metrics["failed_segments"].empty());
+  for (const auto& f : metrics["failed_segments"]) EXPECT_EQ(f["pass"], 1);
 }
 
 TEST(SimulateStage, AFullRunFolderIsRefusedAndNothingIsWritten) {
   const Stage st;
-  const SimulateStageOptions o = st.options("full");
+  const RunOptions o = st.options("full");
   fs::create_directories(o.out);
   std::ofstream(fs::path(o.out) / "keep.txt") << "x";
   try {
-    runSimulateStage(st.s, st.robot, st.plate_D.mesh_W, {raster(st.plate_D, 1, {0})}, o);
+    st.simulate({raster(st.plate_D, 1, {0})}, o);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), o.out + ": the run folder exists and is not empty");

@@ -7,24 +7,19 @@ add_library(props_app STATIC
   info_command.cpp
   fk_command.cpp
   run_command.cpp
-  collision_stage.cpp
-  report.cpp
-  csv.cpp
   ik_command.cpp
   ik_bench_command.cpp
   ik_convergence_command.cpp
   db_command.cpp
   simulate_command.cpp
-  simulate_stage.cpp
   import_command.cpp
   toolpath_command.cpp
   collide_command.cpp
   collide_bench_command.cpp
-  render_support.cpp
   render_command.cpp
   video_command.cpp
 )
-target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png props::cad
+target_link_libraries(props_app PUBLIC props::pipeline props::core props::urdf props::scenario props::db props::png props::cad
                                        props::collision props::physics props::render CLI11::CLI11
                                        nlohmann_json::nlohmann_json PRIVATE props_warnings)
 

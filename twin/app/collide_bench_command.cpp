@@ -25,7 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/commands.h"
-#include "twin/app/robot_options.h"
+#include "twin/pipeline/robot_options.h"
 #include "twin/cad/die_model.h"
 #include "twin/collision/cell_collision.h"
 #include "twin/collision/pierce_calibration.h"

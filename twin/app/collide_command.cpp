@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/commands.h"
-#include "twin/app/report.h"
+#include "twin/pipeline/report.h"
 #include "twin/collision/pair_check.h"
 #include "twin/core/error.h"
 

@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "twin/app/commands.h"
-#include "twin/app/csv.h"
-#include "twin/app/report.h"
-#include "twin/app/robot_options.h"
+#include "twin/pipeline/csv.h"
+#include "twin/pipeline/report.h"
+#include "twin/pipeline/robot_options.h"
 #include "twin/core/error.h"
 
 namespace props {

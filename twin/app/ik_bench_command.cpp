@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/commands.h"
-#include "twin/app/robot_options.h"
+#include "twin/pipeline/robot_options.h"
 #include "twin/core/error.h"
 #include "twin/core/ik.h"
 #ifdef PROPS_HAVE_KDL

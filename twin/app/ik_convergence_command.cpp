@@ -13,9 +13,9 @@
 #include <random>
 
 #include "twin/app/commands.h"
-#include "twin/app/csv.h"
-#include "twin/app/report.h"
-#include "twin/app/robot_options.h"
+#include "twin/pipeline/csv.h"
+#include "twin/pipeline/report.h"
+#include "twin/pipeline/robot_options.h"
 #include "twin/core/error.h"
 #include "twin/core/ik.h"
 #include "twin/png/chart.h"

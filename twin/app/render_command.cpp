@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/commands.h"
-#include "twin/app/render_support.h"
+#include "twin/pipeline/render_support.h"
 #include "twin/core/error.h"
 
 namespace props {

@@ -11,8 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/commands.h"
-#include "twin/app/csv.h"
-#include "twin/app/report.h"
+#include "twin/pipeline/csv.h"
+#include "twin/pipeline/report.h"
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
 

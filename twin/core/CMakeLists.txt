@@ -15,6 +15,7 @@ add_library(props_core
   tool_path.cpp
   point_grid.cpp
   die.cpp
+  sha256.cpp
 )
 add_library(props::core ALIAS props_core)
 target_include_directories(props_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -159,3 +159,13 @@ double TriangleMesh::volume() const {
 }
 
 }  // namespace props
+
+namespace props {
+
+TriangleMesh transformedMesh(const TriangleMesh& mesh, const Iso3& X) {
+  TriangleMesh out = mesh;
+  for (Vec3& v : out.vertices) v = X * v;
+  return out;
+}
+
+}  // namespace props

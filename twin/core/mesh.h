@@ -24,6 +24,10 @@ struct TriangleMesh {
   double volume() const;
 };
 
+// The mesh with every vertex moved by X (e.g. a die's mesh from its frame into the world by the
+// scenario's die pose X_WD).
+TriangleMesh transformedMesh(const TriangleMesh& mesh, const Iso3& X);
+
 // Reads an STL file, binary or ASCII (detected from the content, not the name). Throws
 // InputError naming the file and, for ASCII, the line when the file is not valid STL.
 TriangleMesh readStl(const std::string& path);

@@ -55,6 +55,9 @@ struct Compliance {
   double stiffness_n_per_m = 2000.0;
   double preload_n = 5.0;
   double damping_n_s_per_m = 20.0;
+  // The compression that gives `force_n`: (force - preload) / stiffness. Polish points are
+  // commanded this far past the surface (TrajectoryOptions::press_depth_m).
+  double pressDepthFor(double force_n) const { return (force_n - preload_n) / stiffness_n_per_m; }
 };
 
 struct Tool {

@@ -1,6 +1,9 @@
 #include "twin/db/database.h"
 
+#include "twin/db/sample_codec.h"
+
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -425,27 +428,24 @@ std::int64_t Database::storeRun(std::int64_t task, double substep_s, double sim_
   run.bind(5, v.validated ? 1 : 0).bind(6, metrics_json).bind(7, sim_time_s).bind(8, wall_time_s);
   run.run();
   const std::int64_t id = sqlite3_last_insert_rowid(db_);
-  Statement sample(*this,
-                   "INSERT INTO run_sample (run_id, i, t_s, path_index, force_n, lateral_force_n, "
-                   "compression_m, contacts, pass, kind, cmd_x_m, cmd_y_m, cmd_z_m, tcp_x_m, "
-                   "tcp_y_m, tcp_z_m, spring_force_n, contact_x_m, contact_y_m, contact_z_m, "
-                   "joint_error_rad) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
-                   "?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)");
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const RunSample& x = samples[i];
-    sample.bind(1, id).bind(2, static_cast<std::int64_t>(i)).bind(3, x.t_s);
-    sample.bind(4, x.global_point).bind(5, x.force_n).bind(6, x.lateral_force_n);
-    sample.bind(7, x.compression_m).bind(8, x.contacts).bind(9, x.pass);
-    sample.bind(10, static_cast<int>(x.kind));
-    sample.bind(11, x.p_WC_cmd.x()).bind(12, x.p_WC_cmd.y()).bind(13, x.p_WC_cmd.z());
-    sample.bind(14, x.p_WC.x()).bind(15, x.p_WC.y()).bind(16, x.p_WC.z());
-    sample.bind(17, x.spring_force_n);
-    if (x.contacts > 0) {
-      sample.bind(18, x.p_W_contact.x()).bind(19, x.p_W_contact.y()).bind(20, x.p_W_contact.z());
-    } else {
-      sample.bindNull(18).bindNull(19).bindNull(20);
+  // The samples, a block a pass (consecutive samples of one path and pass), compact
+  // (sample_codec.h).
+  Statement block(*this,
+                  "INSERT INTO run_sample_block (run_id, seq, first_i, samples, path, pass, data) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+  std::int64_t seq = 0;
+  constexpr std::size_t kMaxBlock = 1 << 16;
+  for (std::size_t first = 0; first < samples.size();) {
+    std::size_t end = first + 1;
+    while (end < samples.size() && end - first < kMaxBlock &&
+           samples[end].path == samples[first].path && samples[end].pass == samples[first].pass) {
+      ++end;
     }
-    sample.bind(21, x.joint_error_rad).run();
+    const std::string data = encodeSamples(samples.data() + first, end - first, substep_s);
+    block.bind(1, id).bind(2, seq++).bind(3, static_cast<std::int64_t>(first));
+    block.bind(4, static_cast<std::int64_t>(end - first)).bind(5, samples[first].path);
+    block.bind(6, samples[first].pass).bindBlob(7, data.data(), data.size()).run();
+    first = end;
   }
   Statement seg(*this,
                 "INSERT INTO run_failed_segment (run_id, seq, path, pass, first_point, "
@@ -649,7 +649,17 @@ TaskDetail Database::taskDetail(std::int64_t task) {
                 std::string("SELECT COUNT(*) FROM ") + table.name + " WHERE " + table.task_filter);
     s.bind(1, task);
     s.step();
-    d.row_counts.emplace_back(table.name, s.integer(0));
+    std::int64_t rows = s.integer(0);
+    if (std::string(table.name) == "run_sample") {
+      // The samples stored in blocks count as rows of run_sample, as export-csv gives them.
+      Statement b(*this,
+                  "SELECT COALESCE(SUM(samples), 0) FROM run_sample_block WHERE run_id IN "
+                  "(SELECT id FROM run WHERE task_id = ?1)");
+      b.bind(1, task);
+      b.step();
+      rows += b.integer(0);
+    }
+    d.row_counts.emplace_back(table.name, rows);
   }
   return d;
 }
@@ -697,6 +707,57 @@ void Database::exportCsv(std::int64_t task, const std::string& table, std::ostre
       }
     }
     out << "\n";
+  }
+  if (table == "run_sample") exportSampleBlocks(task, out);
+}
+
+void Database::exportSampleBlocks(std::int64_t task, std::ostream& out) {
+  // The rows of run_sample, in its columns and formats, from the blocks of runs stored compactly.
+  Statement s(*this,
+              "SELECT b.run_id, b.seq, b.first_i, b.data FROM run_sample_block b JOIN run r ON "
+              "r.id = b.run_id WHERE r.task_id = ?1 ORDER BY b.run_id, b.seq");
+  s.bind(1, task);
+  std::vector<RunSample> samples;
+  char buf[40];
+  // As SQLite gives a REAL column back: NaN is stored as NULL, -0 as the integer 0.
+  auto real = [&](double v) {
+    if (std::isnan(v)) return;
+    std::snprintf(buf, sizeof buf, "%.17g", v == 0.0 ? 0.0 : v);
+    out << buf;
+  };
+  while (s.step()) {
+    const std::string where = path_ + ": run_sample_block (run " + std::to_string(s.integer(0)) +
+                              ", block " + std::to_string(s.integer(1)) + ")";
+    const auto* data = static_cast<const char*>(sqlite3_column_blob(s.stmt, 3));
+    samples.clear();
+    decodeSamples(std::string_view(data, sqlite3_column_bytes(s.stmt, 3)), where, samples);
+    std::int64_t i = s.integer(2);
+    for (const RunSample& x : samples) {
+      out << s.integer(0) << ',' << i++ << ',';
+      // run_id, i, t_s, path_index, force_n, lateral_force_n, compression_m, contacts, pass,
+      // kind, cmd_x_m, cmd_y_m, cmd_z_m, tcp_x_m, tcp_y_m, tcp_z_m, spring_force_n,
+      // contact_x_m, contact_y_m, contact_z_m, joint_error_rad
+      real(x.t_s);
+      out << ',' << x.global_point << ',';
+      real(x.force_n);
+      out << ',';
+      real(x.lateral_force_n);
+      out << ',';
+      real(x.compression_m);
+      out << ',' << x.contacts << ',' << x.pass << ',' << static_cast<int>(x.kind);
+      for (double v : {x.p_WC_cmd.x(), x.p_WC_cmd.y(), x.p_WC_cmd.z(), x.p_WC.x(), x.p_WC.y(),
+                       x.p_WC.z(), x.spring_force_n}) {
+        out << ',';
+        real(v);
+      }
+      for (int k = 0; k < 3; ++k) {
+        out << ',';
+        if (x.contacts > 0) real(x.p_W_contact[k]);
+      }
+      out << ',';
+      real(x.joint_error_rad);
+      out << '\n';
+    }
   }
 }
 

@@ -99,6 +99,7 @@ class Database {
  private:
   friend class Transaction;
   void exec(const std::string& sql);
+  void exportSampleBlocks(std::int64_t task, std::ostream& out);
   [[noreturn]] void fail(const std::string& what) const;
 
   sqlite3* db_ = nullptr;

@@ -235,6 +235,21 @@ CREATE TABLE run_failed_segment (
   PRIMARY KEY (run_id, seq)
 ) WITHOUT ROWID;
 )sql",
+      // Version 3: run samples stored compactly, one block a pass (twin/db/sample_codec.h has the
+      // blob's layout). run_sample keeps the rows of runs stored before; `export-csv run_sample`
+      // gives both in its columns.
+      R"sql(
+CREATE TABLE run_sample_block (
+  run_id INTEGER NOT NULL REFERENCES run(id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL CHECK (seq >= 0),
+  first_i INTEGER NOT NULL CHECK (first_i >= 0),
+  samples INTEGER NOT NULL CHECK (samples > 0),
+  path INTEGER NOT NULL,
+  pass INTEGER NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY (run_id, seq)
+) WITHOUT ROWID;
+)sql",
   };
   return m;
 }

@@ -6,21 +6,42 @@
 
 namespace props {
 
+double fastestFeed(const std::vector<ToolPath>& paths, double default_feed_m_per_s) {
+  double fastest = default_feed_m_per_s;
+  for (const ToolPath& path : paths) {
+    for (const ToolPathPoint& p : path.points) fastest = std::max(fastest, p.feed_m_per_s);
+  }
+  return fastest;
+}
+
 RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
                       const std::vector<ToolPath>& paths_W, const SimulationOptions& options) {
   const auto started = std::chrono::steady_clock::now();
-  RunRecord rec;
-  const Compliance& c = cell.tool.compliance;
-  rec.press_depth_m = options.press_depth_m >= 0.0
-                          ? options.press_depth_m
-                          : (options.band.target_n - c.preload_n) / c.stiffness_n_per_m;
-
-  // The trajectory first: a path the arm cannot follow is not simulated.
+  const double press = options.press_depth_m >= 0.0
+                           ? options.press_depth_m
+                           : cell.tool.compliance.pressDepthFor(options.band.target_n);
   TrajectoryOptions topt = options.trajectory;
-  topt.press_depth_m = rec.press_depth_m;
+  topt.press_depth_m = press;
   const Eigen::VectorXd seed =
       options.seed.size() == robot.chain.dof() ? options.seed : midRange(robot.chain);
   const Trajectory traj = buildTrajectory(robot, cell, paths_W, seed, topt);
+  RunRecord rec = simulateTrajectory(robot, cell, die_W, traj, press,
+                                     fastestFeed(paths_W, topt.default_feed_m_per_s), options);
+  // The trajectory's time counts here as it did when it was built inside the run.
+  rec.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  rec.real_time_factor = rec.wall_time_s > 0.0 ? rec.sim_time_s / rec.wall_time_s : 0.0;
+  return rec;
+}
+
+RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
+                             const TriangleMesh& die_W, const Trajectory& traj,
+                             double press_depth_m, double fastest,
+                             const SimulationOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  RunRecord rec;
+  const Compliance& c = cell.tool.compliance;
+  rec.press_depth_m = press_depth_m;
   rec.knots = static_cast<int>(traj.knots.size());
   if (!traj.ok) {
     rec.failure = traj.failure;
@@ -28,10 +49,6 @@ RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const Trian
   }
 
   PhysicsOptions physics = options.physics;
-  double fastest = topt.default_feed_m_per_s;
-  for (const ToolPath& path : paths_W) {
-    for (const ToolPathPoint& p : path.points) fastest = std::max(fastest, p.feed_m_per_s);
-  }
   if (physics.substep_hz > 0.0) {
     physics.contact_distance_m = std::max(
         physics.contact_distance_m, options.contact_travel_substeps * fastest / physics.substep_hz);
@@ -50,7 +67,9 @@ RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const Trian
   Eigen::VectorXd q(n), qd(n), q_target(n);
   PhysicsState state;
   std::size_t hint = 1;
+  const std::size_t report_every = std::max<std::size_t>(1, steps / 200);
   for (std::size_t s = 1; s <= steps; ++s) {
+    if (options.progress && s % report_every == 0) options.progress(double(s) / double(steps));
     const double t = static_cast<double>(s) * dt;
     hint = sampleTrajectory(traj, t, hint, q, qd);
     q_target = q - dt * qd;  // the motor reaches q_target + qd dt at the substep's end

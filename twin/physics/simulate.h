@@ -4,6 +4,7 @@
 // tool axis, lateral force, compression, commanded and actual TCP, contacts), and the recording
 // validated pass by pass against the force band (twin/core/force_run.h).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,8 @@ struct SimulationOptions {
   double contact_travel_substeps = 4.0;
   ForceBand band;
   Eigen::VectorXd seed;  // the IK seed of the first point; empty: the middle of each range
+  // Called now and then with the share of the substeps done (0 to 1); may be empty.
+  std::function<void(double)> progress;
 };
 
 struct RunRecord {
@@ -43,7 +46,21 @@ struct RunRecord {
   RunValidation validation;
 };
 
-// paths_W and die_W in the world frame. Throws InputError for an unusable tool (see PhysicsCell).
+// The trajectory (built once, by its own stage: see buildTrajectory) followed in the cell, die_W
+// in the world frame; options.trajectory.default_feed_m_per_s and the knots' feeds set the contact
+// breaking threshold (see contact_travel_substeps), options.press_depth_m is not used: the
+// trajectory has its press depth built in (`press_depth_m` is recorded). Throws InputError for an
+// unusable tool (see PhysicsCell).
+RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
+                             const TriangleMesh& die_W, const Trajectory& trajectory,
+                             double press_depth_m, double fastest_feed_m_per_s,
+                             const SimulationOptions& options);
+
+// The fastest feed of the paths (options' default for points whose feed is 0).
+double fastestFeed(const std::vector<ToolPath>& paths, double default_feed_m_per_s);
+
+// The trajectory built from paths_W and followed (simulateTrajectory): for tests and benchmarks
+// that start from tool paths. paths_W and die_W in the world frame.
 RunRecord simulateRun(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
                       const std::vector<ToolPath>& paths_W, const SimulationOptions& options);
 

@@ -7,7 +7,6 @@ add_library(props_render
   camera.cpp
   path_colors.cpp
   cell_scene.cpp
-  path_motion.cpp
   caption.cpp
   video_writer.cpp
   image_check.cpp

@@ -1,13 +1,14 @@
-#include "twin/app/render_support.h"
+#include "twin/pipeline/render_support.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
-#include "twin/app/robot_options.h"
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
+#include "twin/pipeline/robot_options.h"
 #include "twin/render/caption.h"
 #include "twin/render/video_writer.h"
 #include "twin/scenario/scenario_loader.h"
@@ -173,14 +174,14 @@ std::vector<std::string> viewNames(const Scenario& s) {
 
 RenderedViews renderViews(GlRenderer& renderer, CellScene& cell,
                           const std::vector<std::string>& views, const PathColoring& coloring,
-                          const std::vector<CameraEntry>& cameras) {
+                          const std::vector<CameraEntry>& cameras, int repeats) {
   RenderedViews out;
   const Eigen::AlignedBox3d box = cell.bounds();
   const bool path = hasPath(cell);
   // A warm-up frame: the driver compiles its shaders on the first draw. Then each view is drawn
-  // kRepeats times, so that one frame's time is a mean over several (a single frame on a shared
+  // `repeats` times, so that one frame's time is a mean over several (a single frame on a shared
   // CPU is mostly noise).
-  constexpr int kRepeats = 5;
+  const int kRepeats = std::max(1, repeats);
   RgbImage image;
   drawView(renderer, cell, views.front(), box, cameras);
   renderer.read(image);
@@ -210,17 +211,29 @@ std::vector<std::string> writeViews(const RenderedViews& rendered, const fs::pat
   return files;
 }
 
-Motion scenarioMotion(const CellForRender& c, double fps) {
-  if (c.paths_W.empty()) {
-    throw InputError(c.scenario.file + ": no tool path to follow (" +
-                     (c.die_note.empty() ? std::string("the die has none") : c.die_note) + ")");
+Motion trajectoryMotion(const Trajectory& trajectory, int point_count, double fps,
+                        const std::vector<RunSample>& samples) {
+  if (!(fps > 0.0)) throw std::invalid_argument("expected a positive frame rate");
+  Motion m;
+  m.point_count = point_count;
+  if (trajectory.knots.empty()) return m;
+  m.duration_s = trajectory.duration_s();
+  const int frames = static_cast<int>(std::floor(m.duration_s * fps)) + 1;
+  m.frames.reserve(frames);
+  Eigen::VectorXd q, qd;
+  std::size_t hint = 1, s = 0;
+  for (int f = 0; f < frames; ++f) {
+    MotionFrame frame;
+    frame.t_s = std::min(f / fps, m.duration_s);
+    hint = sampleTrajectory(trajectory, frame.t_s, hint, q, qd);
+    frame.q = q;
+    const std::size_t k = std::min(hint, trajectory.knots.size() - 1);
+    frame.point_index = std::max(0, trajectory.knots[k].global_point);
+    while (s + 1 < samples.size() && samples[s + 1].t_s <= frame.t_s) ++s;
+    if (!samples.empty() && samples[s].t_s <= frame.t_s) frame.force_n = samples[s].force_n;
+    m.frames.push_back(std::move(frame));
   }
-  IkSolver ik(c.robot.chain);
-  MotionOptions o;
-  o.fps = fps;
-  o.default_feed_m_per_s = c.scenario.process.feed_rate_m_per_s;
-  return followToolPaths(ik, c.scenario.cell, c.paths_W, Iso3::Identity(), midRange(c.robot.chain),
-                         {}, o);
+  return m;
 }
 
 VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motion,
@@ -252,15 +265,11 @@ VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motio
     caption.point_index = f.point_index;
     caption.point_count = motion.point_count;
     caption.force_n = f.force_n;
-    if (!f.ik_ok) caption.note = "IK failed: joints held";
-    if (f.branch_change) caption.note = "IK: branch change";
     drawCaption(image, caption);
     video.write(image);
   }
   video.finish();
   stats.frames = static_cast<int>(motion.frames.size());
-  stats.ik_failures = motion.ik_failures;
-  stats.branch_changes = motion.branch_changes;
   stats.duration_s = stats.frames / fps;
   stats.ms_per_frame = render_ms / stats.frames;
   stats.wall_s = msSince(started) / 1000.0;

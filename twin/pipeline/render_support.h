@@ -1,18 +1,21 @@
 #pragma once
 // What `props render`, `props video` and `props run` share: the cell of a scenario made ready to
 // draw (the robot, the die mesh and its tool paths when the die can be imported), the views
-// rendered and timed, and the robot's motion along the path made into a video.
+// rendered and timed, and the run's trajectory made into a video (no IK here: the frames are the
+// trajectory's knots, sampled as the physics stage commands them).
 
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "twin/core/force_run.h"
 #include "twin/core/robot.h"
 #include "twin/core/scenario.h"
+#include "twin/core/trajectory.h"
 #include "twin/render/cell_scene.h"
 #include "twin/render/gl_renderer.h"
-#include "twin/render/path_motion.h"
 
 namespace props {
 
@@ -57,10 +60,11 @@ struct RenderedViews {
 };
 
 // Renders each view (iso, top, front, side, or grid: the four in a 2x2 composite, framed on the
-// cell; or one of the scenario's cameras), with the path legend.
+// cell; or one of the scenario's cameras), with the path legend; each `repeats` times for its
+// time (ms_per_frame), after a warm-up frame.
 RenderedViews renderViews(GlRenderer& renderer, CellScene& cell,
                           const std::vector<std::string>& views, const PathColoring& coloring,
-                          const std::vector<CameraEntry>& cameras = {});
+                          const std::vector<CameraEntry>& cameras = {}, int repeats = 5);
 
 // The views a scenario can be seen from: the presets, grid and its own cameras.
 std::vector<std::string> viewNames(const Scenario& s);
@@ -69,10 +73,28 @@ std::vector<std::string> viewNames(const Scenario& s);
 std::vector<std::string> writeViews(const RenderedViews& rendered,
                                     const std::filesystem::path& dir);
 
+// One frame of a video: the arm's joints at a time of the trajectory.
+struct MotionFrame {
+  double t_s = 0.0;
+  Eigen::VectorXd q;
+  int point_index = 0;  // the path point the move heads for, over all paths
+  double force_n = std::numeric_limits<double>::quiet_NaN();  // NaN: not known
+};
+
+struct Motion {
+  std::vector<MotionFrame> frames;
+  int point_count = 0;
+  double duration_s = 0.0;
+};
+
+// Frames at 1 / fps over the trajectory, the joints as the physics stage commands them
+// (sampleTrajectory); with `samples` (the recorded run at its substep), the force of the last
+// sample at or before each frame.
+Motion trajectoryMotion(const Trajectory& trajectory, int point_count, double fps,
+                        const std::vector<RunSample>& samples = {});
+
 struct VideoStats {
   int frames = 0;
-  int ik_failures = 0;
-  int branch_changes = 0;     // frames solved only on another branch than the one before
   double duration_s = 0.0;    // of the video
   double wall_s = 0.0;        // to make it
   double ms_per_frame = 0.0;  // render + read-back
@@ -82,8 +104,5 @@ struct VideoStats {
 VideoStats writeVideo(GlRenderer& renderer, CellScene& cell, const Motion& motion,
                       const std::string& view, const PathColoring& coloring, double fps,
                       const std::string& path, const std::vector<CameraEntry>& cameras = {});
-
-// The motion of the scenario's robot along its paths (IK at each frame).
-Motion scenarioMotion(const CellForRender& cell, double fps);
 
 }  // namespace props

@@ -1,4 +1,4 @@
-#include "twin/app/report.h"
+#include "twin/pipeline/report.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-#include "twin/app/csv.h"
+#include "twin/pipeline/csv.h"
 
 #include <cmath>
 #include <cstdio>

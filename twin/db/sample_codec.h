@@ -1,0 +1,39 @@
+#pragma once
+// Recorded run samples, compact and lossless: the layout of the `run_sample_block.data` blobs in
+// the database and of `run.samples` in the run folder (one schema for both, and for their
+// readers).
+//
+// Layout (version 1, little-endian):
+//   "PRSM"  u32 version  u64 count  f64 substep_s
+//   the 6 integer channels (path, point, global_point, pass, kind, contacts), each
+//     u32 raw_bytes  u32 packed_bytes  packed_bytes of zlib (deflate) data
+//   of `count` int32 differences from the value before;
+//   the 15 double channels (t_s, force_n, lateral_force_n, compression_m, spring_force_n,
+//   contact xyz, commanded TCP xyz, actual TCP xyz, joint_error_rad), each
+//     u8 predictor  u32 raw_bytes  u32 packed_bytes  packed_bytes of zlib data
+//   of `count` residuals: the value's bits XOR the predicted value's bits (predictor 0: the value
+//   before; 1: 2 x[i-1] - x[i-2]), byte-transposed (every value's byte 0, then every byte 1, ...)
+//   so that the bits a good prediction gets right become long runs of zeros.
+// The samples read back are the samples written, bit for bit (NaN payloads and -0 included).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "twin/core/force_run.h"
+
+namespace props {
+
+// The encoded bytes of samples[first, first + count).
+std::string encodeSamples(const RunSample* samples, std::size_t count, double substep_s);
+
+// Decodes what encodeSamples wrote, appending to `out`; returns the substep. Throws InputError
+// naming `where` (a file or a database row) for a truncated, corrupt or unknown-version block.
+double decodeSamples(std::string_view bytes, const std::string& where, std::vector<RunSample>& out);
+
+// run.samples: the whole run in one block.
+std::string encodeSampleFile(const std::vector<RunSample>& samples, double substep_s);
+// Reads run.samples (InputError naming the file when it is missing or corrupt).
+std::vector<RunSample> readSampleFile(const std::string& path, double* substep_s = nullptr);
+
+}  // namespace props

@@ -1,0 +1,99 @@
+// The collision stage: the run's trajectory, configuration by configuration (the hybrid
+// collides(q), the tool tip's contact with the die excluded, its holder and spindle not) and
+// every joint-space move between paths with checkMotion. A collision is a result, marked in the
+// stage's status and written to collisions.json; it is never an exception.
+
+#include <chrono>
+#include <map>
+
+#include "twin/collision/cell_collision.h"
+#include "twin/core/kinematics.h"
+#include "twin/pipeline/run_context.h"
+#include "twin/pipeline/stages.h"
+
+namespace props {
+namespace {
+
+// Colliding configurations listed one by one in collisions.json; beyond them, only counted
+// (by pair in `pair_counts`).
+constexpr std::size_t kListed = 200;
+
+void checkKnots(const CellCollision& cell, const Trajectory& traj, CellCollisionData& data,
+                CollisionReport& r, std::map<std::string, long>& by_pair, Progress* progress) {
+  std::vector<CellContact> contacts;
+  for (std::size_t k = 0; k < traj.knots.size(); ++k) {
+    if (progress && k % 64 == 0)
+      progress->update("collision", double(k) / double(traj.knots.size()));
+    const TrajectoryKnot& knot = traj.knots[k];
+    ++r.configurations;
+    if (!cell.collides(knot.q, data, contacts)) continue;
+    ++r.colliding_configurations;
+    CollidingKnot c{k, knot.t_s, knot.path, knot.global_point, knot.kind, knot.q, {}};
+    for (const CellContact& contact : contacts) {
+      c.pairs.push_back(cell.describe(contact));
+      ++by_pair[c.pairs.back()];
+    }
+    if (r.listed.size() < kListed) r.listed.push_back(std::move(c));
+  }
+}
+
+// The joint-space moves between paths (the eased knots): the straight segment in joint space.
+void checkMoves(const CellCollision& cell, const Trajectory& traj, CellCollisionData& data,
+                CollisionReport& r) {
+  for (std::size_t k = 1; k < traj.knots.size(); ++k) {
+    if (!traj.knots[k].eased) continue;
+    ++r.moves;
+    const MotionResult m = cell.checkMotion(traj.knots[k - 1].q, traj.knots[k].q, data);
+    if (!m.collides) continue;
+    ++r.colliding_moves;
+    r.colliding_move_list.push_back({k - 1, k, traj.knots[k].path, m.s});
+  }
+}
+
+class CollisionStage final : public Stage {
+ public:
+  const char* name() const override { return "collision"; }
+  bool usesTrajectory() const override { return true; }
+
+  StageOutcome run(RunContext& ctx) override {
+    const Trajectory* traj = ctx.followable();
+    if (!traj) return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
+    const auto started = std::chrono::steady_clock::now();
+    const Scenario& s = ctx.job.scenario;
+    const CellCollision cell(ctx.job.robot, s.cell,
+                             transformedMesh(ctx.job.die.mesh, s.cell.die.X_WD));
+    auto data = cell.makeData();
+    CollisionReport r;
+    r.method = toString(cell.options().method);
+    std::map<std::string, long> by_pair;
+    checkKnots(cell, *traj, *data, r, by_pair, ctx.progress);
+    checkMoves(cell, *traj, *data, r);
+    r.pair_counts.assign(by_pair.begin(), by_pair.end());
+    for (const CellCollision::IgnoredPair& p : cell.ignoredSelfPairs()) {
+      r.self_pairs_always_colliding.emplace_back(cell.describe({p.a, CellBody::kRobot, p.b}),
+                                                 p.share);
+    }
+    r.skipped_paths = traj->skipped.size();
+    r.die_solid = cell.dieIsSolid();
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const bool collides = r.colliding_configurations + r.colliding_moves > 0;
+    StageOutcome out;
+    if (collides) {
+      out = {StageStatus::kFailed, std::to_string(r.colliding_configurations) + " of " +
+                                       std::to_string(r.configurations) + " configurations and " +
+                                       std::to_string(r.colliding_moves) + " of " +
+                                       std::to_string(r.moves) +
+                                       " moves between paths collide (see collisions.json)"};
+    }
+    ctx.collision = std::move(r);
+    return out;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> makeCollisionStage() {
+  return std::make_unique<CollisionStage>();
+}
+
+}  // namespace props

@@ -1,0 +1,65 @@
+// The physics stage: the run's trajectory followed in Bullet with the compliant tool at the run's
+// substep, every substep recorded and the contact force validated pass by pass. The run is stored
+// with the task; run.samples (and run.csv on request) and run.json go into the folder. A run that
+// fails validation is a result (not_validated: the export gate), not an error.
+
+#include "twin/db/database.h"
+#include "twin/db/sample_codec.h"
+#include "twin/pipeline/report.h"
+#include "twin/pipeline/run_context.h"
+#include "twin/pipeline/stages.h"
+#include "twin/pipeline/summary.h"
+
+namespace props {
+namespace {
+
+class PhysicsStage final : public Stage {
+ public:
+  const char* name() const override { return "physics"; }
+  bool usesTrajectory() const override { return true; }
+
+  StageOutcome run(RunContext& ctx) override {
+    const Trajectory* traj = ctx.followable();
+    if (!traj) return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
+    const Scenario& s = ctx.job.scenario;
+    SimulationOptions o;
+    o.physics.substep_hz = ctx.options.substep_hz;
+    o.band = {s.process.force_target_n, s.process.force_tolerance_n};
+    if (ctx.progress) o.progress = [&ctx](double f) { ctx.progress->update("physics", f); };
+    const TrajectoryOptions topt = trajectoryOptions(s);
+    PhysicsReport r;
+    r.record = simulateTrajectory(
+        ctx.job.robot, s.cell, transformedMesh(ctx.job.die.mesh, s.cell.die.X_WD), *traj,
+        topt.press_depth_m, fastestFeed(ctx.job.paths_W, topt.default_feed_m_per_s), o);
+    if (!r.record.ok) return {StageStatus::kFailed, r.record.failure};
+    const nlohmann::json metrics = runMetricsJson(r.record);
+    {
+      Database::Transaction t(*ctx.db);
+      const RunRecord& rec = r.record;
+      r.run_id = ctx.db->storeRun(ctx.task, rec.substep_s, rec.sim_time_s, rec.wall_time_s,
+                                  rec.samples, rec.validation, metrics.dump());
+      t.commit();
+    }
+    writeFileAtomically((ctx.staging / r.samples_file).string(),
+                        encodeSampleFile(r.record.samples, r.record.substep_s));
+    writeFileAtomically((ctx.staging / "run.json").string(), metrics.dump(2) + "\n");
+    if (ctx.options.write_csv) {
+      writeFileAtomically((ctx.staging / "run.csv").string(), samplesCsv(r.record.samples));
+      r.wrote_csv = true;
+    }
+    const bool validated = r.record.validation.validated;
+    const std::size_t failed = r.record.validation.failed.size();
+    ctx.physics = std::move(r);
+    if (validated) return {};
+    return {StageStatus::kNotValidated,
+            std::to_string(failed) + " failed segments: not exportable"};
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> makePhysicsStage() {
+  return std::make_unique<PhysicsStage>();
+}
+
+}  // namespace props

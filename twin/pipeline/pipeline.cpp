@@ -1,0 +1,160 @@
+#include "twin/pipeline/pipeline.h"
+
+#include <chrono>
+
+#include "twin/cad/die_model.h"
+#include "twin/core/error.h"
+#include "twin/db/database.h"
+#include "twin/pipeline/csv.h"
+#include "twin/pipeline/report.h"
+#include "twin/pipeline/robot_options.h"
+#include "twin/pipeline/stages.h"
+#include "twin/pipeline/summary.h"
+#include "twin/scenario/scenario_loader.h"
+
+namespace props {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Runs one stage and records it: its outcome, its time and the trajectory it followed.
+void runStage(Stage& stage, RunContext& ctx) {
+  const auto started = Clock::now();
+  if (ctx.progress) ctx.progress->update(stage.name(), 0.0);
+  StageRecord rec;
+  rec.name = stage.name();
+  rec.outcome = stage.run(ctx);
+  rec.wall_s = secondsSince(started);
+  const bool ran = rec.outcome.status != StageStatus::kSkipped;
+  if (stage.usesTrajectory() && ran && ctx.followable()) {
+    rec.trajectory_sha256 = ctx.trajectory_sha256;
+  }
+  ctx.records.push_back(rec);
+  if (rec.outcome.status == StageStatus::kFailed && ctx.progress) ctx.progress->clear();
+}
+
+// The files every run folder has, and the folder published.
+void finishFolder(RunContext& ctx, double elapsed_s) {
+  writeFileAtomically((ctx.staging / "toolpath.csv").string(), toolPathCsv(ctx.job.paths_W));
+  if (ctx.collision) {
+    writeFileAtomically((ctx.staging / ctx.collision->file).string(),
+                        collisionsJson(*ctx.collision).dump(2) + "\n");
+  }
+  writeFileAtomically((ctx.staging / "summary.json").string(),
+                      summaryJson(ctx, elapsed_s).dump(2) + "\n");
+  publishFolder(ctx.staging, ctx.dir);
+}
+
+void createTask(RunContext& ctx) {
+  Database::Transaction t(*ctx.db);
+  ctx.task = ctx.db->createTask(ctx.job.scenario, utcStamp());
+  t.commit();
+}
+
+void finishTask(RunContext& ctx, const char* status, const std::string& dir) {
+  Database::Transaction t(*ctx.db);
+  ctx.db->finishTask(ctx.task, status, utcStamp(), dir);
+  t.commit();
+}
+
+}  // namespace
+
+StageList runStages() {
+  StageList s;
+  s.push_back(makeDevicesStage());
+  s.push_back(makeCellStage());
+  s.push_back(makeToolPathsStage());
+  s.push_back(makeTrajectoryStage());
+  s.push_back(makeCollisionStage());
+  s.push_back(makePhysicsStage());
+  s.push_back(makeImagesStage());
+  s.push_back(makeVideoStage());
+  return s;
+}
+
+StageList simulateStages() {
+  StageList s;
+  s.push_back(makeDevicesStage());
+  s.push_back(makeCellStage());
+  s.push_back(makeToolPathsStage());
+  s.push_back(makeTrajectoryStage());
+  s.push_back(makePhysicsStage());
+  return s;
+}
+
+RunJob loadRunJob(const std::string& scenario_file) {
+  RunJob job;
+  job.scenario = loadScenario(scenario_file);
+  const Scenario& s = job.scenario;
+  job.robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s));
+  if (s.cell.die.cad_file.empty()) throw InputError(scenario_file + ": the scenario has no die");
+  job.die = importScenarioDie(s);
+  job.paths_W = planToolPaths(job.die, toolPathOptions(s));
+  job.polished = s.process.faces;
+  if (job.polished.empty()) {
+    for (const DieFace& f : job.die.faces) job.polished.push_back(f.index);
+  }
+  job.coverage = faceCoverage(job.die, job.paths_W, job.polished, s.cell.tool.tip_radius_m);
+  transformToolPaths(job.paths_W, s.cell.die.X_WD);
+  job.path_stats = toolPathStats(job.paths_W);
+  return job;
+}
+
+fs::path runFolder(const Scenario& s, const RunOptions& o) {
+  if (!o.out.empty()) return fs::path(o.out);
+  if (!s.outputs.dir.empty()) return fs::path(s.outputs.dir);
+  const std::string tag = o.folder_tag.empty() ? "" : "-" + o.folder_tag;
+  const fs::path base = fs::path("results") / "runs" / (s.name + tag + "-" + utcStamp());
+  fs::path dir = base;
+  for (int k = 2; fs::exists(dir); ++k) dir = base.string() + "-" + std::to_string(k);
+  return dir;
+}
+
+std::unique_ptr<RunContext> runPipeline(RunJob job, const RunOptions& options,
+                                        const StageList& stages) {
+  const auto started = Clock::now();
+  auto ctx = std::make_unique<RunContext>();
+  ctx->job = std::move(job);
+  ctx->options = options;
+  ctx->dir = runFolder(ctx->job.scenario, options);
+  std::error_code ec;
+  if (fs::exists(ctx->dir, ec) && !fs::is_empty(ctx->dir, ec)) {
+    throw InputError(ctx->dir.string() + ": the run folder exists and is not empty");
+  }
+  const fs::path db_path(options.db);
+  if (db_path.has_parent_path()) fs::create_directories(db_path.parent_path(), ec);
+  Database db(options.db);
+  ctx->db = &db;
+  Progress progress(options.progress);
+  ctx->progress = &progress;
+  createTask(*ctx);
+  try {
+    ctx->staging = makeStagingFolder(ctx->dir);
+    try {
+      for (const auto& stage : stages) runStage(*stage, *ctx);
+      finishFolder(*ctx, secondsSince(started));
+    } catch (...) {
+      fs::remove_all(ctx->staging, ec);
+      throw;
+    }
+    finishTask(*ctx, "complete", ctx->dir.string());
+  } catch (...) {
+    try {
+      finishTask(*ctx, "failed", "");
+    } catch (...) {
+      // The task stays 'running': not complete either way.
+    }
+    throw;
+  }
+  progress.clear();
+  ctx->db = nullptr;
+  ctx->progress = nullptr;
+  return ctx;
+}
+
+}  // namespace props

@@ -1,0 +1,79 @@
+#pragma once
+// The typed result of each stage, as the run context holds it. JSON is made from these in one
+// place (summary.h).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "twin/physics/simulate.h"
+
+namespace props {
+
+struct TrajectoryReport {
+  std::string file = "trajectory.csv";
+  std::size_t knots = 0;
+  double duration_s = 0.0;
+  double press_depth_m = 0.0;
+  std::vector<SkippedPath> skipped;  // paths the arm cannot follow
+  std::string failure;               // why no path can be followed (the stage failed)
+};
+
+struct CollidingKnot {
+  std::size_t knot = 0;
+  double t_s = 0.0;
+  int path = -1, point = -1;
+  MoveKind kind = MoveKind::kLink;
+  Eigen::VectorXd q;
+  std::vector<std::string> pairs;  // as CellCollision::describe names them
+};
+
+struct CollidingMove {
+  std::size_t from_knot = 0, to_knot = 0;
+  int to_path = -1;
+  double first_colliding_fraction = 0.0;
+};
+
+struct CollisionReport {
+  std::string file = "collisions.json";
+  std::string method;
+  long configurations = 0, colliding_configurations = 0;
+  long moves = 0, colliding_moves = 0;
+  std::vector<CollidingKnot> listed;  // the first kListed colliding configurations
+  std::vector<std::pair<std::string, long>> pair_counts;
+  std::vector<CollidingMove> colliding_move_list;
+  std::size_t skipped_paths = 0;
+  bool die_solid = false;
+  std::vector<std::pair<std::string, double>> self_pairs_always_colliding;  // pair, share
+  double wall_s = 0.0;
+};
+
+struct PhysicsReport {
+  RunRecord record;
+  std::int64_t run_id = 0;
+  std::string samples_file = "run.samples";
+  bool wrote_csv = false;  // run.csv too (--csv)
+};
+
+// One image of the run: a view at a moment of the trajectory (or at home).
+struct ImageShot {
+  std::string view, file;
+  bool home = true;  // at q = 0; else at t_s of the trajectory
+  double t_s = 0.0;
+  int path = -1, pass = 0;
+  std::string note;  // what the moment is ("start of face 22, pass 1")
+};
+
+struct ImagesReport {
+  std::vector<ImageShot> shots;
+  double ms_per_frame = 0.0;
+  std::string note;
+};
+
+struct VideoReport {
+  std::string file = "video.mp4";
+  int frames = 0;
+  double duration_s = 0.0, wall_s = 0.0;
+};
+
+}  // namespace props

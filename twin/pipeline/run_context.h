@@ -1,0 +1,72 @@
+#pragma once
+// What the stages of one run share: the job (scenario, robot, die, tool paths), where it is
+// written (the staging folder, the database and its task), the one trajectory every stage after
+// it follows, and each stage's typed result.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "twin/core/die.h"
+#include "twin/core/robot.h"
+#include "twin/core/scenario.h"
+#include "twin/core/tool_path.h"
+#include "twin/core/trajectory.h"
+#include "twin/pipeline/progress.h"
+#include "twin/pipeline/reports.h"
+#include "twin/pipeline/stage.h"
+
+namespace props {
+
+class Database;
+
+struct RunOptions {
+  std::string out;  // the run folder; empty: the scenario's outputs.dir, else results/runs/...
+  std::string db = "results/props.db";
+  std::string folder_tag;      // results/runs/<scenario>[-tag]-<UTC time>
+  double substep_hz = 1000.0;  // physics
+  bool write_csv = false;      // run.csv beside run.samples
+  bool progress = true;        // the progress line on a terminal (off: --json, --quiet)
+};
+
+// The job as loaded and planned, before anything is written.
+struct RunJob {
+  Scenario scenario;
+  RobotModel robot;
+  DieModel die;
+  std::vector<ToolPath> paths_W;  // world frame
+  std::vector<int> polished;      // the faces the paths are planned on
+  std::vector<double> coverage;   // per polished face
+  ToolPathStats path_stats;
+};
+
+struct RunContext {
+  RunJob job;
+  RunOptions options;
+  std::filesystem::path dir;      // the run folder it will be published as
+  std::filesystem::path staging;  // filled here, renamed to `dir` when the run is complete
+  Database* db = nullptr;
+  std::int64_t task = 0;
+  std::int64_t die_id = 0;
+  Progress* progress = nullptr;
+
+  // The one trajectory: built by the trajectory stage, followed by every stage after it.
+  std::optional<Trajectory> trajectory;
+  std::string trajectory_sha256;  // of trajectory.csv, byte for byte
+
+  std::optional<TrajectoryReport> trajectory_report;
+  std::optional<CollisionReport> collision;
+  std::optional<PhysicsReport> physics;
+  std::optional<ImagesReport> images;
+  std::optional<VideoReport> video;
+  std::vector<StageRecord> records;
+
+  // The trajectory when it was built and can be followed; null otherwise.
+  const Trajectory* followable() const {
+    return trajectory && trajectory->ok ? &*trajectory : nullptr;
+  }
+};
+
+}  // namespace props

@@ -1,0 +1,42 @@
+#pragma once
+// The stages of a run, in the order the pipeline (pipeline.h) runs them. Each reads the run
+// context and adds its typed result (reports.h).
+
+#include <memory>
+
+#include "twin/core/trajectory.h"
+#include "twin/pipeline/stage.h"
+
+namespace props {
+
+struct Scenario;
+
+// The database: the devices (robot, tool, die and its geometry), the cell (parts, layout), the
+// tool paths and their sequence; each in one transaction.
+std::unique_ptr<Stage> makeDevicesStage();
+std::unique_ptr<Stage> makeCellStage();
+std::unique_ptr<Stage> makeToolPathsStage();
+
+// The one trajectory (buildTrajectory) from the tool paths, written as trajectory.csv; failed
+// when the arm can follow none of the paths.
+std::unique_ptr<Stage> makeTrajectoryStage();
+// Its configurations with collides(q) and its moves between paths with checkMotion
+// (collisions.json); failed when any collides.
+std::unique_ptr<Stage> makeCollisionStage();
+// Followed in Bullet at the run's substep; the run stored with the task, run.samples and run.json
+// in the folder; not_validated when the force leaves its band (the export gate).
+std::unique_ptr<Stage> makePhysicsStage();
+// The scenario's views at home and at moments of the trajectory.
+std::unique_ptr<Stage> makeImagesStage();
+// The trajectory as a video (video.mp4).
+std::unique_ptr<Stage> makeVideoStage();
+
+// The trajectory options of a scenario: its feed, and the press depth that gives its target force
+// with its tool's compliance.
+TrajectoryOptions trajectoryOptions(const Scenario& scenario);
+
+struct RunJob;
+// The job's trajectory, as the trajectory stage builds it (the IK seeded at mid-range).
+Trajectory jobTrajectory(const RunJob& job);
+
+}  // namespace props

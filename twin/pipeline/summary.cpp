@@ -1,0 +1,298 @@
+#include "twin/pipeline/summary.h"
+
+#include <filesystem>
+#include <sstream>
+
+#include "twin/core/kinematics.h"
+#include "twin/pipeline/csv.h"
+#include "twin/pipeline/report.h"
+
+namespace props {
+namespace fs = std::filesystem;
+namespace {
+
+nlohmann::json segmentJson(const FailedSegment& f) {
+  return {{"path", f.path},
+          {"pass", f.pass},
+          {"first_point", f.first_point},
+          {"last_point", f.last_point},
+          {"t_begin_s", f.t_begin_s},
+          {"t_end_s", f.t_end_s},
+          {"samples", f.samples},
+          {"reason", f.reason},
+          {"worst_force_n", f.worst_force_n},
+          {"detail", f.detail}};
+}
+
+nlohmann::json passJson(const PassResult& p) {
+  return {{"path", p.path},
+          {"pass", p.pass},
+          {"ok", p.ok},
+          {"samples", p.stats.samples},
+          {"force_mean_n", p.stats.mean_n},
+          {"force_rms_err_n", p.stats.rms_err_n},
+          {"force_max_err_n", p.stats.max_err_n},
+          {"in_band_fraction", p.stats.in_band_fraction()},
+          {"contact_loss_samples", p.stats.contact_loss},
+          {"spring_model_rms_err_n", p.stats.spring_rms_err_n},
+          {"overshoot_n", p.overshoot_n},
+          {"settling_s", p.settling_s},
+          {"stroke_hit", p.stroke_hit}};
+}
+
+nlohmann::json bbox(const Eigen::AlignedBox3d& b) {
+  return {b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z()};
+}
+
+// The cell in the world frame at the robot's home (q = 0): where everything stands.
+nlohmann::json cellJson(const Scenario& s, const RobotModel& robot) {
+  Eigen::AlignedBox3d all;
+  std::vector<Iso3> X_BL;
+  const Eigen::VectorXd home = Eigen::VectorXd::Zero(robot.chain.dof());
+  robot.linkPoses(home, X_BL);
+  Eigen::AlignedBox3d robot_box;
+  for (std::size_t i = 0; i < robot.links.size(); ++i) {
+    for (const auto& piece : robot.links[i].collision_L.pieces) {
+      robot_box.extend(piece.transformed(s.cell.robot.X_WB * X_BL[i]).bounds());
+    }
+  }
+  all.extend(robot_box);
+  nlohmann::json parts = nlohmann::json::array();
+  for (const CellPart& p : s.cell.parts) {
+    Eigen::AlignedBox3d box;
+    for (const auto& piece : p.shape_P.pieces) box.extend(piece.transformed(p.X_WP).bounds());
+    all.extend(box);
+    parts.push_back({{"name", p.name}, {"bbox_m", bbox(box)}});
+  }
+  const Iso3 X_WF = s.cell.robot.X_WB * forwardKinematics(robot.chain, home);
+  return {{"robot_bbox_at_home_m", bbox(robot_box)},
+          {"parts", parts},
+          {"cell_bbox_m", bbox(all)},
+          {"tcp_at_home_in_world", poseJson(X_WF * s.cell.tool.X_FT * s.cell.tool.X_TC)}};
+}
+
+// The fields of each stage's typed report in its summary.json entry.
+void addReport(nlohmann::json& j, const std::string& name, const RunContext& ctx) {
+  if (name == "trajectory" && ctx.trajectory_report) {
+    const TrajectoryReport& r = *ctx.trajectory_report;
+    nlohmann::json skipped = nlohmann::json::array();
+    for (const SkippedPath& p : r.skipped) {
+      skipped.push_back({{"path", p.path}, {"point", p.global_point}, {"reason", p.reason}});
+    }
+    if (ctx.followable()) j["file"] = r.file;
+    j.update({{"knots", r.knots},
+              {"duration_s", r.duration_s},
+              {"press_depth_m", r.press_depth_m},
+              {"skipped_paths", skipped}});
+  } else if (name == "collision" && ctx.collision) {
+    const CollisionReport& r = *ctx.collision;
+    j.update({{"file", r.file},
+              {"configurations", r.configurations},
+              {"colliding_configurations", r.colliding_configurations},
+              {"moves", r.moves},
+              {"colliding_moves", r.colliding_moves}});
+  } else if (name == "physics" && ctx.physics) {
+    const PhysicsReport& r = *ctx.physics;
+    std::vector<std::string> files = {r.samples_file, "run.json"};
+    if (r.wrote_csv) files.push_back("run.csv");
+    j.update({{"run_id", r.run_id},
+              {"samples", r.record.samples.size()},
+              {"validated", r.record.validation.validated},
+              {"failed_segments", r.record.validation.failed.size()},
+              {"files", files}});
+  } else if (name == "images" && ctx.images) {
+    const ImagesReport& r = *ctx.images;
+    nlohmann::json views = nlohmann::json::array(), shots = nlohmann::json::array();
+    for (const ImageShot& s : r.shots) {
+      if (s.home) views.push_back(s.view);
+      nlohmann::json shot = {{"view", s.view}, {"file", s.file}, {"at", s.home ? "home" : "t"}};
+      if (!s.home) {
+        shot.update({{"t_s", s.t_s}, {"path", s.path}, {"pass", s.pass}, {"moment", s.note}});
+      }
+      shots.push_back(shot);
+    }
+    j.update({{"views", views}, {"images", shots}, {"ms_per_frame", r.ms_per_frame}});
+  } else if (name == "video" && ctx.video) {
+    const VideoReport& r = *ctx.video;
+    j.update({{"file", r.file},
+              {"frames", r.frames},
+              {"duration_s", r.duration_s},
+              {"wall_s", r.wall_s},
+              {"ik_failures", 0},
+              {"branch_changes", 0}});
+  }
+}
+
+}  // namespace
+
+nlohmann::json runMetricsJson(const RunRecord& rec) {
+  const RunValidation& v = rec.validation;
+  nlohmann::json failed = nlohmann::json::array();
+  for (const FailedSegment& f : v.failed) failed.push_back(segmentJson(f));
+  nlohmann::json passes = nlohmann::json::array();
+  for (const PassResult& p : v.passes) passes.push_back(passJson(p));
+  return {{"samples", rec.samples.size()},
+          {"substep_s", rec.substep_s},
+          {"sim_time_s", rec.sim_time_s},
+          {"wall_time_s", rec.wall_time_s},
+          {"real_time_factor", rec.real_time_factor},
+          {"press_depth_m", rec.press_depth_m},
+          {"force_target_n", v.band.target_n},
+          {"force_band_n", {v.band.low(), v.band.high()}},
+          {"polish_samples", v.stats.samples},
+          {"force_mean_n", v.stats.mean_n},
+          {"force_rms_err_n", v.stats.rms_err_n},
+          {"force_max_err_n", v.stats.max_err_n},
+          {"in_band_fraction", v.stats.in_band_fraction()},
+          {"contact_loss_samples", v.stats.contact_loss},
+          {"spring_model_rms_err_n", v.stats.spring_rms_err_n},
+          {"max_joint_tracking_err_rad", v.max_joint_error_rad},
+          {"max_tcp_tracking_err_m", v.max_tcp_error_m},
+          {"unreachable_paths", rec.skipped_paths},
+          {"validated", v.validated},
+          {"exportable", v.validated},
+          {"failed_segments", failed},
+          {"passes", passes}};
+}
+
+std::string samplesCsv(const std::vector<RunSample>& samples) {
+  std::ostringstream out;
+  out << "t_s,path,point,path_index,pass,kind,force_n,spring_force_n,lateral_force_n,"
+         "compression_m,contacts,contact_x_m,contact_y_m,contact_z_m,cmd_x_m,cmd_y_m,cmd_z_m,"
+         "tcp_x_m,tcp_y_m,tcp_z_m,joint_error_rad\n";
+  for (const RunSample& x : samples) {
+    const double head[] = {x.t_s};
+    out << csvRow(head, 1) << ',' << x.path << ',' << x.point << ',' << x.global_point << ','
+        << x.pass << ',' << toString(x.kind) << ',';
+    const double v[] = {x.force_n,          x.spring_force_n,  x.lateral_force_n, x.compression_m,
+                        double(x.contacts), x.p_W_contact.x(), x.p_W_contact.y(), x.p_W_contact.z(),
+                        x.p_WC_cmd.x(),     x.p_WC_cmd.y(),    x.p_WC_cmd.z(),    x.p_WC.x(),
+                        x.p_WC.y(),         x.p_WC.z(),        x.joint_error_rad};
+    out << csvRow(v, 15) << '\n';
+  }
+  return out.str();
+}
+
+nlohmann::json collisionsJson(const CollisionReport& r) {
+  nlohmann::json listed = nlohmann::json::array();
+  for (const CollidingKnot& c : r.listed) {
+    listed.push_back({{"knot", c.knot},
+                      {"t_s", c.t_s},
+                      {"path", c.path},
+                      {"point", c.point},
+                      {"kind", toString(c.kind)},
+                      {"q", std::vector<double>(c.q.data(), c.q.data() + c.q.size())},
+                      {"pairs", c.pairs}});
+  }
+  nlohmann::json pairs = nlohmann::json::object();
+  for (const auto& [name, count] : r.pair_counts) pairs[name] = count;
+  nlohmann::json moves = nlohmann::json::array();
+  for (const CollidingMove& m : r.colliding_move_list) {
+    moves.push_back({{"from_knot", m.from_knot},
+                     {"to_knot", m.to_knot},
+                     {"to_path", m.to_path},
+                     {"first_colliding_fraction", m.first_colliding_fraction}});
+  }
+  nlohmann::json ignored = nlohmann::json::array();
+  for (const auto& [pair, share] : r.self_pairs_always_colliding) {
+    ignored.push_back({{"pair", pair}, {"share", share}});
+  }
+  const bool collides = r.colliding_configurations + r.colliding_moves > 0;
+  return {{"status", collides ? "failed" : "ok"},
+          {"method", r.method},
+          {"configurations_checked", r.configurations},
+          {"configurations_colliding", r.colliding_configurations},
+          {"colliding_configurations", listed},
+          {"colliding_configurations_listed", listed.size()},
+          {"pairs", pairs},
+          {"moves_checked", r.moves},
+          {"moves_colliding", r.colliding_moves},
+          {"colliding_moves", moves},
+          {"skipped_paths", r.skipped_paths},
+          {"die_solid", r.die_solid},
+          {"self_pairs_always_colliding", ignored},
+          {"wall_s", r.wall_s}};
+}
+
+nlohmann::json stageJson(const StageRecord& rec, const RunContext& ctx) {
+  nlohmann::json j = {{"name", rec.name}, {"status", toString(rec.outcome.status)}};
+  if (!rec.trajectory_sha256.empty()) j["trajectory_sha256"] = rec.trajectory_sha256;
+  if (!rec.outcome.note.empty()) j["note"] = rec.outcome.note;
+  j["wall_s"] = rec.wall_s;
+  addReport(j, rec.name, ctx);
+  return j;
+}
+
+nlohmann::json summaryJson(const RunContext& ctx, double elapsed_s) {
+  const RunJob& job = ctx.job;
+  const Scenario& s = job.scenario;
+  nlohmann::json j;
+  j["props_version"] = PROPS_VERSION;
+  j["task_id"] = ctx.task;
+  j["database"] = fs::absolute(ctx.options.db).lexically_normal().string();
+  j["scenario"] = scenarioJson(s, job.robot);
+  j["cell"] = cellJson(s, job.robot);
+  nlohmann::json stages = nlohmann::json::array();
+  for (const StageRecord& r : ctx.records) stages.push_back(stageJson(r, ctx));
+  j["stages"] = stages;
+  j["trajectory_sha256"] = ctx.trajectory_sha256;
+  double min_cov = 1.0;
+  for (double c : job.coverage) min_cov = std::min(min_cov, c);
+  j["die"] = {{"file", job.die.file},
+              {"format", job.die.format},
+              {"file_unit", job.die.file_unit},
+              {"faces", job.die.faces.size()},
+              {"area_m2", job.die.area_m2},
+              {"triangles", job.die.mesh.triangles.size()},
+              {"mesh_max_dev_m", job.die.mesh_max_dev_m}};
+  const ToolPathStats& st = job.path_stats;
+  j["toolpaths"] = {{"file", "toolpath.csv"},
+                    {"pattern", toString(s.process.pattern)},
+                    {"faces", job.polished},
+                    {"points", st.points},
+                    {"polish_points", st.polish_points},
+                    {"passes", st.passes},
+                    {"path_length_m", st.length_m},
+                    {"air_move_length_m", st.air_length_m},
+                    {"coverage_min_face", min_cov}};
+  if (ctx.physics) {
+    nlohmann::json physics = runMetricsJson(ctx.physics->record);
+    physics.erase("passes");  // in run.json
+    physics["run_id"] = ctx.physics->run_id;
+    std::vector<std::string> files = {ctx.physics->samples_file, "run.json"};
+    if (ctx.physics->wrote_csv) files.push_back("run.csv");
+    physics["files"] = files;
+    j["physics"] = physics;
+  }
+  j["utc"] = utcStamp();
+  j["elapsed_s"] = elapsed_s;
+  return j;
+}
+
+std::string physicsText(const RunContext& ctx) {
+  std::ostringstream out;
+  if (!ctx.physics) return out.str();
+  const RunRecord& rec = ctx.physics->record;
+  const RunValidation& v = rec.validation;
+  out << "props simulate: " << rec.samples.size() << " samples at " << 1.0 / rec.substep_s
+      << " Hz, " << rec.sim_time_s << " s simulated in " << rec.wall_time_s << " s (x"
+      << rec.real_time_factor << ")\n"
+      << "force " << v.stats.mean_n << " N mean, " << v.stats.rms_err_n << " N RMS error, "
+      << v.stats.max_err_n << " N max error; " << 100.0 * v.stats.in_band_fraction()
+      << " % in band [" << v.band.low() << ", " << v.band.high() << "] N; " << v.stats.contact_loss
+      << " contact-loss samples; spring model " << v.stats.spring_rms_err_n << " N RMS\n";
+  for (const FailedSegment& f : v.failed) {
+    if (f.reason == "unreachable") {
+      out << "  path " << f.path << ": unreachable: " << f.detail << "\n";
+      continue;
+    }
+    out << "  pass " << f.pass << " of path " << f.path << ": " << f.reason << " at points "
+        << f.first_point << ".." << f.last_point << " (t " << f.t_begin_s << ".." << f.t_end_s
+        << " s, worst " << f.worst_force_n << " N)\n";
+  }
+  out << (v.validated ? "validated: exportable" : "NOT validated: not exportable") << "; task "
+      << ctx.task << ", run " << ctx.physics->run_id << "; wrote " << ctx.dir.string() << "\n";
+  return out.str();
+}
+
+}  // namespace props

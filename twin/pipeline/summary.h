@@ -1,0 +1,34 @@
+#pragma once
+// The run's JSON and CSV, made from the stages' typed results in one place: summary.json (the
+// stages, the job, the cell), collisions.json, run.json (the physics metrics, also what
+// `props simulate --json` prints) and run.csv.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "twin/pipeline/run_context.h"
+
+namespace props {
+
+// The run's metrics as one JSON object (the keys of `props simulate --json`, run.json).
+nlohmann::json runMetricsJson(const RunRecord& record);
+
+// Every sample as CSV (run.csv; the columns of `props db FILE export-csv TASK run_sample` but
+// t_s first and the point both per path and over all paths).
+std::string samplesCsv(const std::vector<RunSample>& samples);
+
+nlohmann::json collisionsJson(const CollisionReport& report);
+
+// A stage in summary.json: name, status, trajectory_sha256 where it used the trajectory, note,
+// wall_s and the fields of its typed report.
+nlohmann::json stageJson(const StageRecord& record, const RunContext& context);
+
+// summary.json.
+nlohmann::json summaryJson(const RunContext& context, double elapsed_s);
+
+// A few lines for the terminal about the physics stage.
+std::string physicsText(const RunContext& context);
+
+}  // namespace props
