@@ -67,7 +67,7 @@ Scenario defaultScenario() {
 TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
   const std::string path = freshPath("schema");
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 2);
+  EXPECT_EQ(db.schemaVersion(), 3);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   for (const char* table : {"die",
@@ -89,6 +89,7 @@ TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
                             "collision_mark",
                             "run",
                             "run_sample",
+                            "run_sample_block",
                             "run_failed_segment",
                             "export"}) {
     sqlite3_stmt* s = nullptr;
@@ -335,7 +336,7 @@ TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
     EXPECT_EQ(
         std::string(e.what()),
         path +
-            ": database schema version 7 is newer than this program's (2); it was left untouched");
+            ": database schema version 7 is newer than this program's (3); it was left untouched");
   }
   EXPECT_EQ(readBytes(path), before);
 }
@@ -353,7 +354,7 @@ TEST(Database, VersionOneFilesMigrateWithTheirData) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 2);
+  EXPECT_EQ(db.schemaVersion(), 3);
   ASSERT_EQ(db.tasks().size(), 1u);
   EXPECT_EQ(db.tasks()[0].scenario_name, "old");
   EXPECT_EQ(db.integrityCheck(), "ok");
@@ -383,6 +384,70 @@ TEST(Database, RunsStoreSamplesAndFailedSegments) {
   db.exportCsv(task, "run_failed_segment", seg);
   EXPECT_NE(seg.str().find("contact loss"), std::string::npos);
   EXPECT_EQ(db.foreignKeyViolations(), 0);
+}
+
+TEST(Database, SamplesOfVersionTwoFilesExportBesideCompactOnes) {
+  // A version-2 file keeps its run_sample rows; a run stored after the migration goes into
+  // compact blocks; export-csv gives both in run_sample's columns, -0 as 0 and no contact as
+  // empty cells, as SQLite gives its REAL columns back.
+  const std::string path = freshPath("v2");
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  for (int v = 0; v < 2; ++v) {
+    ASSERT_EQ(sqlite3_exec(raw, db::migrations()[v].c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  }
+  ASSERT_EQ(sqlite3_exec(raw,
+                         "INSERT INTO task (scenario_name, scenario_file, status, started_utc) "
+                         "VALUES ('old', 'old.yaml', 'complete', 'T');"
+                         "INSERT INTO run (task_id, substep_s, force_target_n, force_tolerance_n) "
+                         "VALUES (1, 0.001, 20, 5);"
+                         "INSERT INTO run_sample (run_id, i, t_s, path_index, force_n, "
+                         "lateral_force_n, compression_m, contacts, pass, kind, cmd_x_m, cmd_y_m, "
+                         "cmd_z_m, tcp_x_m, tcp_y_m, tcp_z_m, spring_force_n, contact_x_m, "
+                         "contact_y_m, contact_z_m, joint_error_rad) VALUES (1, 0, 0.001, 4, "
+                         "-0.0, 0.5, 0.005, 0, 1, 1, 1.25, 0, 0.75, 1.25, 0, 0.75, 20, NULL, NULL, "
+                         "NULL, 1e-07); PRAGMA user_version = 2;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  Database db(path);
+  EXPECT_EQ(db.schemaVersion(), 3);
+  std::vector<RunSample> samples(2);
+  samples[0].t_s = 0.001;
+  samples[0].global_point = 4;
+  samples[0].force_n = -0.0;
+  samples[0].lateral_force_n = 0.5;
+  samples[0].compression_m = 0.005;
+  samples[0].pass = 1;
+  samples[0].kind = MoveKind::kPolish;
+  samples[0].p_WC_cmd = samples[0].p_WC = Vec3(1.25, 0, 0.75);
+  samples[0].spring_force_n = 20;
+  samples[0].joint_error_rad = 1e-7;
+  samples[1] = samples[0];
+  samples[1].contacts = 2;
+  samples[1].p_W_contact = Vec3(1.0 / 3.0, 0.1, 0.2);
+  {
+    Database::Transaction t(db);
+    db.storeRun(1, 0.001, 0.002, 0.0, samples, RunValidation{}, "{}");
+    t.commit();
+  }
+  std::ostringstream csv;
+  db.exportCsv(1, "run_sample", csv);
+  const std::string old_row = "1,0,0.001,4,0,0.5,0.0050000000000000001,0,1,1,1.25,0,0.75,1.25,0,"
+                              "0.75,20,,,,9.9999999999999995e-08\n";
+  EXPECT_EQ(csv.str(),
+            "run_id,i,t_s,path_index,force_n,lateral_force_n,compression_m,contacts,pass,kind,"
+            "cmd_x_m,cmd_y_m,cmd_z_m,tcp_x_m,tcp_y_m,tcp_z_m,spring_force_n,contact_x_m,"
+            "contact_y_m,contact_z_m,joint_error_rad\n" +
+                old_row + "2" + old_row.substr(1) +
+                "2,1,0.001,4,0,0.5,0.0050000000000000001,2,1,1,1.25,0,0.75,1.25,0,0.75,20,"
+                "0.33333333333333331,0.10000000000000001,0.20000000000000001,"
+                "9.9999999999999995e-08\n");
+  const TaskDetail d = db.taskDetail(1);
+  const auto counted = std::find_if(d.row_counts.begin(), d.row_counts.end(),
+                                    [](const auto& c) { return c.first == "run_sample"; });
+  ASSERT_NE(counted, d.row_counts.end());
+  EXPECT_EQ(counted->second, 3);
 }
 
 TEST(Database, UnwritablePathsAreClearErrors) {
