@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/commands.h"
-#include "twin/pipeline/report.h"
 #include "twin/collision/pair_check.h"
 #include "twin/core/error.h"
+#include "twin/pipeline/report.h"
 
 namespace props {
 namespace {
@@ -79,10 +79,9 @@ ConvexUnion partFrom(const json& j, const std::string& where) {
 }
 
 CollisionMethod methodFrom(const std::string& name) {
-  if (name == "pierce") return CollisionMethod::kPierce;
-  if (name == "exact") return CollisionMethod::kExact;
-  if (name == "hybrid") return CollisionMethod::kHybrid;
-  throw InputError("--method '" + name + "': expected pierce, exact or hybrid");
+  CollisionMethod m = CollisionMethod::kHybrid;
+  if (enumFrom(name, m)) return m;
+  throw InputError("--method '" + name + "': expected " + enumNameList<CollisionMethod>(" or "));
 }
 
 double boundingRadius(const PreparedPart& p) {

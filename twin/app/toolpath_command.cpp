@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/commands.h"
-#include "twin/pipeline/csv.h"
-#include "twin/pipeline/report.h"
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
+#include "twin/pipeline/csv.h"
+#include "twin/pipeline/report.h"
 
 namespace props {
 namespace {
@@ -33,11 +33,10 @@ struct ToolpathArgs {
 };
 
 PathPattern parsePattern(const std::string& name) {
-  if (name == "zigzag") return PathPattern::kZigzag;
-  if (name == "oneway") return PathPattern::kOneway;
-  if (name == "contour") return PathPattern::kContour;
-  if (name == "spiral") return PathPattern::kSpiral;
-  throw InputError("--pattern: expected zigzag, oneway, contour or spiral, got '" + name + "'");
+  PathPattern p = PathPattern::kZigzag;
+  if (enumFrom(name, p)) return p;
+  throw InputError("--pattern: expected " + enumNameList<PathPattern>(" or ") + ", got '" + name +
+                   "'");
 }
 
 std::vector<int> parseFaces(const std::string& list) {

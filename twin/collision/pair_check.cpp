@@ -2,16 +2,17 @@
 
 namespace props {
 
+template <>
+const std::vector<std::pair<CollisionMethod, const char*>>& enumNames<CollisionMethod>() {
+  static const std::vector<std::pair<CollisionMethod, const char*>> t = {
+      {CollisionMethod::kPierce, "pierce"},
+      {CollisionMethod::kExact, "exact"},
+      {CollisionMethod::kHybrid, "hybrid"}};
+  return t;
+}
+
 const char* toString(CollisionMethod method) {
-  switch (method) {
-    case CollisionMethod::kPierce:
-      return "pierce";
-    case CollisionMethod::kExact:
-      return "exact";
-    case CollisionMethod::kHybrid:
-      return "hybrid";
-  }
-  return "?";
+  return enumName(method);
 }
 
 PreparedPart::PreparedPart(ConvexUnion K_W) : part_(std::move(K_W)) {

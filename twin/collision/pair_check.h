@@ -7,11 +7,14 @@
 #include <vector>
 
 #include "twin/collision/exact_check.h"
+#include "twin/core/enum_names.h"
 #include "twin/core/pierce_point.h"
 
 namespace props {
 
 enum class CollisionMethod { kPierce, kExact, kHybrid };
+template <>
+const std::vector<std::pair<CollisionMethod, const char*>>& enumNames<CollisionMethod>();
 const char* toString(CollisionMethod method);
 
 // A part in the world frame, ready for any method. Build once, check many times.

@@ -4,11 +4,14 @@
 #include <string>
 #include <vector>
 
+#include "twin/core/enum_names.h"
 #include "twin/core/workcell.h"
 
 namespace props {
 
 enum class PathPattern { kZigzag, kOneway, kContour, kSpiral };
+template <>
+const std::vector<std::pair<PathPattern, const char*>>& enumNames<PathPattern>();
 const char* toString(PathPattern pattern);
 
 struct ProcessParams {

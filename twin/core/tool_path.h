@@ -6,11 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "twin/core/enum_names.h"
 #include "twin/core/geometry.h"
 
 namespace props {
 
 enum class MoveKind : std::int8_t { kApproach = 0, kPolish = 1, kLink = 2, kRetract = 3 };
+template <>
+const std::vector<std::pair<MoveKind, const char*>>& enumNames<MoveKind>();
 const char* toString(MoveKind kind);
 
 struct ToolPathPoint {

@@ -3,16 +3,15 @@
 
 namespace props {
 
+template <>
+const std::vector<std::pair<LengthUnit, const char*>>& enumNames<LengthUnit>() {
+  static const std::vector<std::pair<LengthUnit, const char*>> t = {
+      {LengthUnit::kMetre, "m"}, {LengthUnit::kMillimetre, "mm"}, {LengthUnit::kInch, "in"}};
+  return t;
+}
+
 const char* toString(LengthUnit unit) {
-  switch (unit) {
-    case LengthUnit::kMetre:
-      return "m";
-    case LengthUnit::kMillimetre:
-      return "mm";
-    case LengthUnit::kInch:
-      return "in";
-  }
-  return "?";
+  return enumName(unit);
 }
 
 double metresPer(LengthUnit unit) {
@@ -28,57 +27,58 @@ double metresPer(LengthUnit unit) {
 }
 
 bool lengthUnitFrom(const std::string& name, LengthUnit& unit) {
-  for (LengthUnit u : {LengthUnit::kMetre, LengthUnit::kMillimetre, LengthUnit::kInch}) {
-    if (name == toString(u)) {
-      unit = u;
-      return true;
-    }
-  }
-  return false;
+  return enumFrom(name, unit);
+}
+
+template <>
+const std::vector<std::pair<PartKind, const char*>>& enumNames<PartKind>() {
+  static const std::vector<std::pair<PartKind, const char*>> t = {
+      {PartKind::kTable, "table"},
+      {PartKind::kToolStand, "tool_stand"},
+      {PartKind::kFixture, "fixture"}};
+  return t;
 }
 
 const char* toString(PartKind kind) {
-  switch (kind) {
-    case PartKind::kTable:
-      return "table";
-    case PartKind::kToolStand:
-      return "tool_stand";
-    case PartKind::kFixture:
-      return "fixture";
-  }
-  return "?";
+  return enumName(kind);
+}
+
+template <>
+const std::vector<std::pair<TipShape, const char*>>& enumNames<TipShape>() {
+  static const std::vector<std::pair<TipShape, const char*>> t = {{TipShape::kSphere, "sphere"},
+                                                                  {TipShape::kDisc, "disc"}};
+  return t;
 }
 
 const char* toString(TipShape shape) {
-  return shape == TipShape::kSphere ? "sphere" : "disc";
+  return enumName(shape);
+}
+
+template <>
+const std::vector<std::pair<PathPattern, const char*>>& enumNames<PathPattern>() {
+  static const std::vector<std::pair<PathPattern, const char*>> t = {
+      {PathPattern::kZigzag, "zigzag"},
+      {PathPattern::kOneway, "oneway"},
+      {PathPattern::kContour, "contour"},
+      {PathPattern::kSpiral, "spiral"}};
+  return t;
 }
 
 const char* toString(PathPattern pattern) {
-  switch (pattern) {
-    case PathPattern::kZigzag:
-      return "zigzag";
-    case PathPattern::kOneway:
-      return "oneway";
-    case PathPattern::kContour:
-      return "contour";
-    case PathPattern::kSpiral:
-      return "spiral";
-  }
-  return "?";
+  return enumName(pattern);
+}
+
+template <>
+const std::vector<std::pair<MoveKind, const char*>>& enumNames<MoveKind>() {
+  static const std::vector<std::pair<MoveKind, const char*>> t = {{MoveKind::kApproach, "approach"},
+                                                                  {MoveKind::kPolish, "polish"},
+                                                                  {MoveKind::kLink, "link"},
+                                                                  {MoveKind::kRetract, "retract"}};
+  return t;
 }
 
 const char* toString(MoveKind kind) {
-  switch (kind) {
-    case MoveKind::kApproach:
-      return "approach";
-    case MoveKind::kPolish:
-      return "polish";
-    case MoveKind::kLink:
-      return "link";
-    case MoveKind::kRetract:
-      return "retract";
-  }
-  return "?";
+  return enumName(kind);
 }
 
 }  // namespace props

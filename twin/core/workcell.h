@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "twin/core/enum_names.h"
 #include "twin/core/polyhedron.h"
 
 namespace props {
@@ -20,6 +21,8 @@ struct RobotPlacement {
 };
 
 enum class LengthUnit { kMetre, kMillimetre, kInch };
+template <>
+const std::vector<std::pair<LengthUnit, const char*>>& enumNames<LengthUnit>();
 const char* toString(LengthUnit unit);
 double metresPer(LengthUnit unit);
 // The unit toString names ("m", "mm", "in"); false for any other name.
@@ -35,6 +38,8 @@ struct DieEntry {
 };
 
 enum class PartKind { kTable, kToolStand, kFixture };
+template <>
+const std::vector<std::pair<PartKind, const char*>>& enumNames<PartKind>();
 const char* toString(PartKind kind);
 
 // A static part of the cell (working table, tool stand, fixture): a union of convex polyhedra.
@@ -46,6 +51,8 @@ struct CellPart {
 };
 
 enum class TipShape { kSphere, kDisc };
+template <>
+const std::vector<std::pair<TipShape, const char*>>& enumNames<TipShape>();
 const char* toString(TipShape shape);
 
 // The polishing tool's compliance: a spring-loaded prismatic joint along the approach direction.

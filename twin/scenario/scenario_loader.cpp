@@ -189,18 +189,15 @@ class MapReader {
   std::string path_;
 };
 
+// One of the enum's names (its one table, enum_names.h).
 template <typename Enum>
-Enum choice(const MapReader& m, const std::string& key,
-            const std::vector<std::pair<std::string, Enum>>& options, Enum fallback) {
+Enum choice(const MapReader& m, const std::string& key, Enum fallback) {
   if (!m.has(key)) return fallback;
   const std::string value = m.string(key);
-  std::string list;
-  for (const auto& [name, e] : options) {
-    if (name == value) return e;
-    list += (list.empty() ? "" : ", ") + name;
-  }
-  m.fail(m.get(key),
-         "key '" + m.join(key) + "': expected one of " + list + ", got '" + value + "'");
+  Enum e = fallback;
+  if (enumFrom(value, e)) return e;
+  m.fail(m.get(key), "key '" + m.join(key) + "': expected one of " + enumNameList<Enum>() +
+                         ", got '" + value + "'");
 }
 
 // pose: {xyz_m|xyz_mm: [x, y, z], rpy_deg|rpy_rad: [r, p, y]}; absent keys are zero.
@@ -299,10 +296,7 @@ DieEntry readDie(const MapReader& m) {
                               "': expected a CAD file (.igs, .iges, .stp, .step, .stl), got '" +
                               ext + "'");
   }
-  d.unit = choice<LengthUnit>(
-      m, "unit",
-      {{"m", LengthUnit::kMetre}, {"mm", LengthUnit::kMillimetre}, {"in", LengthUnit::kInch}},
-      LengthUnit::kMillimetre);
+  d.unit = choice(m, "unit", LengthUnit::kMillimetre);
   d.X_WD = readPose(m, "pose");
   return d;
 }
@@ -318,9 +312,7 @@ Tool readTool(const MapReader& m) {
     std::set<std::string> keys = {"shape"};
     MapReader::addUnitKeys(keys, "radius", kLength);
     tip.allow(keys);
-    t.tip_shape =
-        choice<TipShape>(tip, "shape", {{"sphere", TipShape::kSphere}, {"disc", TipShape::kDisc}},
-                         TipShape::kSphere);
+    t.tip_shape = choice(tip, "shape", TipShape::kSphere);
     t.tip_radius_m = tip.quantity("radius", kLength);
     if (!(t.tip_radius_m > 0.0))
       tip.fail(tip.node(), "key '" + tip.join("radius") + "': expected a positive length");
@@ -381,12 +373,7 @@ ProcessParams readProcess(const MapReader& m) {
       p.faces.push_back(static_cast<int>(f));
     }
   }
-  p.pattern = choice<PathPattern>(m, "pattern",
-                                  {{"zigzag", PathPattern::kZigzag},
-                                   {"oneway", PathPattern::kOneway},
-                                   {"contour", PathPattern::kContour},
-                                   {"spiral", PathPattern::kSpiral}},
-                                  p.pattern);
+  p.pattern = choice(m, "pattern", p.pattern);
   p.force_target_n = m.number("force_target_n", p.force_target_n);
   p.force_tolerance_n = m.number("force_tolerance_n", p.force_tolerance_n);
   if (!(p.feed_rate_m_per_s > 0.0) || !(p.step_over_m > 0.0) || !(p.spacing_m > 0.0) ||
@@ -471,11 +458,7 @@ Scenario loadScenario(const std::string& path) {
       part.name = p.string("name");
       if (!names.insert(part.name).second)
         p.fail(p.get("name"), "duplicate part name '" + part.name + "'");
-      part.kind = choice<PartKind>(p, "kind",
-                                   {{"table", PartKind::kTable},
-                                    {"tool_stand", PartKind::kToolStand},
-                                    {"fixture", PartKind::kFixture}},
-                                   PartKind::kTable);
+      part.kind = choice(p, "kind", PartKind::kTable);
       part.X_WP = readPose(p, "pose");
       part.shape_P = readShapes(p, "shapes");
       if (part.shape_P.empty())
