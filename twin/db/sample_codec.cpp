@@ -1,5 +1,6 @@
 #include "twin/db/sample_codec.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -59,10 +60,12 @@ void put(std::string& out, T v) {
   out.append(b, sizeof(T));
 }
 
-// How a double channel's value is predicted from the values before; the residual stored is the
-// value's bits XOR the prediction's. kLinear extrapolates (2 x1 - x2: 2 x1 is exact, so the
-// prediction rounds once, the same on every machine).
-enum Predictor : std::uint8_t { kPrevious = 0, kLinear = 1 };
+// How a double channel's value is predicted from the values before, and what is stored: kXor,
+// the value's bits XOR the bits of the value before; kDelta1..3, the zigzag-coded difference of
+// the bits (as int64) from their extrapolation of order 1 to 3 (b1, 2 b1 - b2, 3 b1 - 3 b2 + b3),
+// in wrapping integer arithmetic: exact, the same on every machine. For doubles of one sign and
+// exponent the bits are linear in the value, so a smooth signal leaves small residuals.
+enum Predictor : std::uint8_t { kXor = 0, kDelta1 = 1, kDelta2 = 2, kDelta3 = 3 };
 
 std::uint64_t toBits(double v) {
   std::uint64_t b;
@@ -76,20 +79,40 @@ double fromBits(std::uint64_t b) {
   return v;
 }
 
-double predict(Predictor p, std::size_t i, double x1, double x2) {
-  if (i == 0) return 0.0;
-  if (p == kPrevious || i == 1) return x1;
-  return 2.0 * x1 - x2;
+// The prediction of value i from the bits of the three before it (b1 the last).
+std::uint64_t predict(Predictor p, std::size_t i, std::uint64_t b1, std::uint64_t b2,
+                      std::uint64_t b3) {
+  const int order = static_cast<int>(std::min<std::size_t>(p, i));
+  if (order == 1) return b1;
+  if (order == 2) return 2 * b1 - b2;
+  if (order == 3) return 3 * b1 - 3 * b2 + b3;
+  return 0;
 }
 
-// The residuals of a channel, byte-transposed: every value's byte 0, then every byte 1, ...
-std::string residuals(const std::vector<double>& v, Predictor p) {
-  const std::size_t n = v.size();
-  std::string raw(8 * n, '\0');
+std::uint64_t residual(Predictor p, std::uint64_t b, std::uint64_t prediction) {
+  if (p == kXor) return b ^ prediction;
+  const std::uint64_t d = b - prediction;  // zigzag: small of either sign -> small
+  return (d << 1) ^ (0 - (d >> 63));
+}
+
+std::uint64_t unresidual(Predictor p, std::uint64_t r, std::uint64_t prediction) {
+  if (p == kXor) return r ^ prediction;
+  return prediction + ((r >> 1) ^ (0 - (r & 1)));
+}
+
+// The residuals of a channel, byte-transposed (every value's byte 0, then every byte 1, ...);
+// `cost` adds up their significant bits, an estimate of what deflate will make of them.
+std::string residuals(const std::vector<std::uint64_t>& b, Predictor p, std::uint64_t* cost) {
+  const std::size_t n = b.size();
+  std::string raw(cost ? 0 : 8 * n, '\0');
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint64_t d =
-        toBits(v[i]) ^ toBits(predict(p, i, i ? v[i - 1] : 0.0, i > 1 ? v[i - 2] : 0.0));
-    for (int b = 0; b < 8; ++b) raw[b * n + i] = static_cast<char>((d >> (8 * b)) & 0xff);
+    const std::uint64_t r = residual(
+        p, b[i], predict(p, i, i ? b[i - 1] : 0, i > 1 ? b[i - 2] : 0, i > 2 ? b[i - 3] : 0));
+    if (cost) {
+      *cost += r ? 64 - static_cast<std::uint64_t>(__builtin_clzll(r)) : 0;
+      continue;
+    }
+    for (int k = 0; k < 8; ++k) raw[k * n + i] = static_cast<char>((r >> (8 * k)) & 0xff);
   }
   return raw;
 }
@@ -157,17 +180,22 @@ std::string encodeSamples(const RunSample* samples, std::size_t count, double su
     }
     putPacked(out, raw);
   }
-  std::vector<double> v(count);
+  std::vector<std::uint64_t> b(count);
   for (int c = 0; c < kRealChannels; ++c) {
-    for (std::size_t i = 0; i < count; ++i) v[i] = *reals(samples[i])[c];
-    // Each predictor in turn; the channel keeps the one that packs smaller.
-    std::string best;
-    for (std::uint8_t p : {kPrevious, kLinear}) {
-      std::string packed(1, static_cast<char>(p));
-      putPacked(packed, residuals(v, static_cast<Predictor>(p)));
-      if (best.empty() || packed.size() < best.size()) best = std::move(packed);
+    for (std::size_t i = 0; i < count; ++i) b[i] = toBits(*reals(samples[i])[c]);
+    // The predictor whose residuals have the fewest significant bits.
+    Predictor best = kXor;
+    std::uint64_t best_cost = ~std::uint64_t(0);
+    for (Predictor p : {kXor, kDelta1, kDelta2, kDelta3}) {
+      std::uint64_t cost = 0;
+      residuals(b, p, &cost);
+      if (cost < best_cost) {
+        best = p;
+        best_cost = cost;
+      }
     }
-    out += best;
+    put<std::uint8_t>(out, best);
+    putPacked(out, residuals(b, best, nullptr));
   }
   return out;
 }
@@ -197,19 +225,20 @@ double decodeSamples(std::string_view bytes, const std::string& where,
     }
   }
   for (int c = 0; c < kRealChannels; ++c) {
-    const auto p = r.get<std::uint8_t>();
-    if (p != kPrevious && p != kLinear) r.fail("an unknown predictor");
+    const auto p = static_cast<Predictor>(r.get<std::uint8_t>());
+    if (p > kDelta3) r.fail("an unknown predictor");
     const std::string raw = r.unpacked(8 * n);
-    double x1 = 0.0, x2 = 0.0;  // the values one and two before
+    std::uint64_t b1 = 0, b2 = 0, b3 = 0;  // the bits of the values one, two, three before
     for (std::size_t i = 0; i < n; ++i) {
-      std::uint64_t d = 0;
-      for (int b = 0; b < 8; ++b) {
-        d |= std::uint64_t(static_cast<unsigned char>(raw[b * n + i])) << (8 * b);
+      std::uint64_t res = 0;
+      for (int k = 0; k < 8; ++k) {
+        res |= std::uint64_t(static_cast<unsigned char>(raw[k * n + i])) << (8 * k);
       }
-      const double x = fromBits(d ^ toBits(predict(static_cast<Predictor>(p), i, x1, x2)));
-      *reals(out[first + i])[c] = x;
-      x2 = x1;
-      x1 = x;
+      const std::uint64_t b = unresidual(p, res, predict(p, i, b1, b2, b3));
+      *reals(out[first + i])[c] = fromBits(b);
+      b3 = b2;
+      b2 = b1;
+      b1 = b;
     }
   }
   if (r.at != bytes.size()) r.fail("trailing bytes");

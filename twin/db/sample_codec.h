@@ -11,9 +11,12 @@
 //   the 15 double channels (t_s, force_n, lateral_force_n, compression_m, spring_force_n,
 //   contact xyz, commanded TCP xyz, actual TCP xyz, joint_error_rad), each
 //     u8 predictor  u32 raw_bytes  u32 packed_bytes  packed_bytes of zlib data
-//   of `count` residuals: the value's bits XOR the predicted value's bits (predictor 0: the value
-//   before; 1: 2 x[i-1] - x[i-2]), byte-transposed (every value's byte 0, then every byte 1, ...)
-//   so that the bits a good prediction gets right become long runs of zeros.
+//   of `count` residuals of the value's bits b[i] (as uint64) against a prediction from the bits
+//   before, the predictor chosen per channel: 0, b[i] XOR b[i-1]; 1 to 3, the zigzag-coded
+//   difference (wrapping int64) of b[i] from b[i-1], 2 b[i-1] - b[i-2] or
+//   3 b[i-1] - 3 b[i-2] + b[i-3] (lower orders for the first values); byte-transposed (every
+//   residual's byte 0, then every byte 1, ...) so that the high bytes of small residuals become
+//   long runs of zeros.
 // The samples read back are the samples written, bit for bit (NaN payloads and -0 included).
 
 #include <string>
