@@ -29,6 +29,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 
 add_subdirectory(twin)
+add_subdirectory(bench)
 add_subdirectory(planners)
 
 if(PROPS_BUILD_TESTS)

@@ -25,12 +25,8 @@ add_library(props_app STATIC
   video_command.cpp
 )
 target_link_libraries(props_app PUBLIC props::core props::urdf props::scenario props::db props::png props::cad
-                                       props::collision props::physics props::render CLI11::CLI11
-                                       nlohmann_json::nlohmann_json PRIVATE props_warnings)
-
-if(PROPS_HAVE_KDL)
-  target_link_libraries(props_app PUBLIC props::kdl_reference)
-endif()
+                                       props::collision props::physics props::render props::bench
+                                       CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE props_warnings)
 
 add_executable(props main.cpp)
 target_link_libraries(props PRIVATE props_app props_warnings)
