@@ -1,5 +1,6 @@
-# The die from CAD: IGES, STEP and STL through OpenCASCADE, meshing, and tool paths on the exact
-# surfaces. OpenCASCADE's CMake config needs libtbb-dev to be installed to link.
+# The die from CAD: IGES, STEP and STL through OpenCASCADE, meshing, and its exact faces as
+# surface patches for the tool-path planner (twin/toolpath). OpenCASCADE's CMake config needs
+# libtbb-dev to be installed to link.
 find_package(OpenCASCADE REQUIRED)
 
 set(PROPS_OCCT_LIBRARIES TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKPrim
@@ -12,9 +13,9 @@ add_library(props_occt INTERFACE)
 target_include_directories(props_occt SYSTEM INTERFACE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(props_occt INTERFACE ${PROPS_OCCT_LIBRARIES})
 
-add_library(props_cad die_import.cpp face_geometry.cpp tool_paths.cpp)
+add_library(props_cad die_import.cpp face_geometry.cpp face_patch.cpp tool_paths.cpp)
 add_library(props::cad ALIAS props_cad)
-target_link_libraries(props_cad PUBLIC props::core PRIVATE props_occt props_warnings)
+target_link_libraries(props_cad PUBLIC props::core props::toolpath PRIVATE props_occt props_warnings)
 
 # The phone-cover die of models/dies/phone_cover, modelled with OpenCASCADE.
 

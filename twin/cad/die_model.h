@@ -10,7 +10,9 @@
 
 #include "twin/core/die.h"
 #include "twin/core/scenario.h"
+#include "twin/core/surface_patch.h"
 #include "twin/core/tool_path.h"
+#include "twin/toolpath/tool_path_options.h"
 
 namespace props {
 
@@ -25,32 +27,16 @@ struct CadImportOptions {
 // truncated or unit-less files and for files without faces.
 DieModel importDie(const std::string& path, const CadImportOptions& options = {});
 
-struct ToolPathOptions {
-  PathPattern pattern = PathPattern::kZigzag;
-  std::vector<int> faces;  // empty: every face
-  double step_over_m = 0.005;
-  double spacing_m = 0.002;   // largest distance between consecutive polish points
-  double chord_tol_m = 1e-5;  // largest distance of the path between points from the surface
-  double approach_height_m = 0.02;
-  double feed_m_per_s = 0.03;
-  double tip_radius_m = 0.01;
-  double lead_rad = 0.0, tilt_rad = 0.0;
-  // The axis leans at most this far from tilt_axis (0: no limit): turned towards it where the
-  // normal (with lead and tilt) leans farther. For a ball tip, which touches wherever its
-  // centre stands r along the normal (ToolPathPoint::n_W); see buildTrajectory.
-  double max_tilt_rad = 0.0;
-  Vec3 tilt_axis = -Vec3::UnitZ();  // the axis of that cone, in the die frame (unit)
-  bool order_faces = true;  // false: the faces in the order given, each as planned (for comparison)
-};
+// The die's exact faces as surface patches, for planning code: one entry per face of the die,
+// built for the listed faces only (null for the others). Throws InputError for a die without
+// exact surfaces (STL) and for a face out of range.
+std::vector<std::unique_ptr<SurfacePatch>> dieFacePatches(const DieModel& die,
+                                                          const std::vector<int>& faces);
 
 // Tool paths on the die's exact faces, ordered to shorten air moves, in the die frame: ToolPath
 // points carry the tip position p and the tool axis (along -n, n the face's outward normal).
+// The planning itself is twin/toolpath's (plan.h), on the faces as surface patches.
 std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& options);
-
-// The step-over that gives `overlap` (0 to 1) between neighbouring passes of a tip of `radius`.
-inline double stepOverFor(double radius, double overlap) {
-  return 2.0 * radius * (1.0 - overlap);
-}
 
 // Grid points on each listed face at most `spacing` apart (evenly in both directions), inside
 // the trim, with the outward normals; die frame.
@@ -59,9 +45,6 @@ std::vector<SurfaceGridPoint> surfaceGrid(const DieModel& die, double spacing,
 
 // The scenario's die, imported with the scenario's unit for files that state none.
 DieModel importScenarioDie(const Scenario& scenario, const CadImportOptions& options = {});
-
-// The tool-path options a scenario asks for: its process and its tool's tip radius.
-ToolPathOptions toolPathOptions(const Scenario& scenario);
 
 // The scenario's tool paths on its die, in the world (cell) frame.
 std::vector<ToolPath> planScenarioToolPaths(const Scenario& scenario, const DieModel& die);

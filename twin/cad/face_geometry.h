@@ -9,12 +9,9 @@
 #include <vector>
 
 #include "twin/core/geometry.h"
+#include "twin/core/surface_patch.h"  // UvPoint
 
 namespace props {
-
-struct UvPoint {
-  double u = 0.0, v = 0.0;
-};
 
 // The trim of a face in its parameter plane: its wires as closed polylines through points of
 // their edges' p-curves, with the edges binned by v for fast even-odd classification. Faster

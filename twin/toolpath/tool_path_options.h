@@ -1,0 +1,38 @@
+#pragma once
+// What the tool-path planner is asked for: the pattern, the faces, the spacings and the tool's
+// axis rules. Values in metres and radians, die frame.
+
+#include <vector>
+
+#include "twin/core/geometry.h"
+#include "twin/core/scenario.h"
+
+namespace props {
+
+struct ToolPathOptions {
+  PathPattern pattern = PathPattern::kZigzag;
+  std::vector<int> faces;  // empty: every face
+  double step_over_m = 0.005;
+  double spacing_m = 0.002;   // largest distance between consecutive polish points
+  double chord_tol_m = 1e-5;  // largest distance of the path between points from the surface
+  double approach_height_m = 0.02;
+  double feed_m_per_s = 0.03;
+  double tip_radius_m = 0.01;
+  double lead_rad = 0.0, tilt_rad = 0.0;
+  // The axis leans at most this far from tilt_axis (0: no limit): turned towards it where the
+  // normal (with lead and tilt) leans farther. For a ball tip, which touches wherever its
+  // centre stands r along the normal (ToolPathPoint::n_W); see buildTrajectory.
+  double max_tilt_rad = 0.0;
+  Vec3 tilt_axis = -Vec3::UnitZ();  // the axis of that cone, in the die frame (unit)
+  bool order_faces = true;  // false: the faces in the order given, each as planned (for comparison)
+};
+
+// The step-over that gives `overlap` (0 to 1) between neighbouring passes of a tip of `radius`.
+inline double stepOverFor(double radius, double overlap) {
+  return 2.0 * radius * (1.0 - overlap);
+}
+
+// The tool-path options a scenario asks for: its process and its tool's tip radius.
+ToolPathOptions toolPathOptions(const Scenario& scenario);
+
+}  // namespace props
