@@ -321,14 +321,7 @@ std::vector<Eigen::VectorXd> randomConfigurations(const RobotModel& robot, int c
                                                   unsigned seed) {
   std::mt19937_64 rng(seed);
   std::vector<Eigen::VectorXd> out;
-  for (int i = 0; i < count; ++i) {
-    Eigen::VectorXd q(robot.chain.dof());
-    for (int k = 0; k < q.size(); ++k) {
-      const JointLimits& lim = robot.chain.joints[k].limits;
-      q[k] = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
-    }
-    out.push_back(q);
-  }
+  for (int i = 0; i < count; ++i) out.push_back(randomConfiguration(robot.chain, rng));
   return out;
 }
 

@@ -197,15 +197,8 @@ void CellCollision::ignoreAlwaysColliding() {
   options_.method = CollisionMethod::kExact;  // the model's own geometry, exactly
   std::mt19937_64 rng(20261213);
   const KinematicChain& chain = robot_.chain;
-  Eigen::VectorXd q(chain.dof());
   for (int s = 0; s < options_.self_samples; ++s) {
-    for (int k = 0; k < chain.dof(); ++k) {
-      const JointLimits& l = chain.joints[k].limits;
-      const bool bounded = l.bounded && std::isfinite(l.lower) && std::isfinite(l.upper);
-      q[k] = std::uniform_real_distribution<double>(bounded ? l.lower : -M_PI,
-                                                    bounded ? l.upper : M_PI)(rng);
-    }
-    collides(q, *data, contacts);
+    collides(randomConfiguration(chain, rng), *data, contacts);
     for (const CellContact& c : contacts) {
       if (c.other_kind == CellBody::kRobot)
         ++hits[static_cast<std::size_t>(c.robot_piece) * n + c.other];

@@ -1,5 +1,8 @@
 #include "twin/core/kinematics.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <stdexcept>
 
 namespace props {
@@ -90,6 +93,19 @@ bool withinLimits(const KinematicChain& chain, const Eigen::VectorXd& q) {
     if (lim.bounded && (q[k] < lim.lower || q[k] > lim.upper)) return false;
   }
   return true;
+}
+
+Eigen::VectorXd randomConfiguration(const KinematicChain& chain, std::mt19937_64& rng,
+                                    double margin) {
+  Eigen::VectorXd q(chain.dof());
+  for (int k = 0; k < chain.dof(); ++k) {
+    const JointLimits& l = chain.joints[k].limits;
+    const bool bounded = l.bounded && std::isfinite(l.lower) && std::isfinite(l.upper);
+    const double lo = (bounded ? l.lower : -M_PI) + margin;
+    const double hi = (bounded ? l.upper : M_PI) - margin;
+    q[k] = std::uniform_real_distribution<double>(lo, std::max(lo, hi))(rng);
+  }
+  return q;
 }
 
 }  // namespace props

@@ -5,6 +5,7 @@
 // joints' screw motions about those home axes (product of exponentials).
 
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,12 @@ void forwardKinematicsAndJacobian(const KinematicChain& chain, const Eigen::Vect
 
 // The middle of each joint's range (0 for an unbounded joint): the neutral seed.
 Eigen::VectorXd midRange(const KinematicChain& chain);
+
+// A configuration drawn uniformly within the joint limits, each narrowed by `margin` at both ends
+// ([-pi, pi] for an unbounded joint): the one sampler of tests, benchmarks and calibration. One
+// draw of `rng` a joint, in joint order.
+Eigen::VectorXd randomConfiguration(const KinematicChain& chain, std::mt19937_64& rng,
+                                    double margin = 0.0);
 
 // True when every q_k lies within its limits (unbounded joints always do).
 bool withinLimits(const KinematicChain& chain, const Eigen::VectorXd& q);

@@ -34,11 +34,12 @@ struct RobotFlags {
 
 // A scenario's robot: the scenario's choices, unless the command line names others.
 inline UrdfOptions scenarioRobotOptions(const Scenario& s, const RobotFlags& flags = {}) {
+  const UrdfOptions scenario = scenarioUrdfOptions(s);
   UrdfOptions o = flags.options();
-  o.package_paths.insert(o.package_paths.end(), s.cell.robot.package_paths.begin(),
-                         s.cell.robot.package_paths.end());
-  if (o.base_link.empty()) o.base_link = s.cell.robot.base_link;
-  if (o.tip_link.empty()) o.tip_link = s.cell.robot.tip_link;
+  o.package_paths.insert(o.package_paths.end(), scenario.package_paths.begin(),
+                         scenario.package_paths.end());
+  if (o.base_link.empty()) o.base_link = scenario.base_link;
+  if (o.tip_link.empty()) o.tip_link = scenario.tip_link;
   return o;
 }
 

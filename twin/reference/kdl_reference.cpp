@@ -72,12 +72,8 @@ bool KdlLmaReference::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, doubl
     const double elapsed =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     if (elapsed >= budget_us) return false;
-    for (int k = 0; k < n; ++k) {
-      const JointLimits& lim = chain.joints[k].limits;
-      std::uniform_real_distribution<double> u(lim.bounded ? lim.lower : -3.14159,
-                                               lim.bounded ? lim.upper : 3.14159);
-      q_init(k) = u(rng);
-    }
+    const Eigen::VectorXd restart = randomConfiguration(chain, rng);
+    for (int k = 0; k < n; ++k) q_init(k) = restart[k];
   }
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "twin/core/robot.h"
+#include "twin/core/scenario.h"
 #include "twin/hull/convex_hull.h"
 
 namespace props {
@@ -23,5 +24,14 @@ struct UrdfOptions {
 // cannot be read, malformed XML, an invalid URDF, a missing or unsupported collision mesh, an
 // unknown or ambiguous base or tip link, no chain between them, or an unsupported joint type.
 RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options = {});
+
+// A scenario's robot options: its package paths, base and tip links.
+inline UrdfOptions scenarioUrdfOptions(const Scenario& s) {
+  UrdfOptions o;
+  o.package_paths = s.cell.robot.package_paths;
+  o.base_link = s.cell.robot.base_link;
+  o.tip_link = s.cell.robot.tip_link;
+  return o;
+}
 
 }  // namespace props
