@@ -23,8 +23,8 @@ int main(int argc, char** argv) {
     paths[k].pattern = "zigzag";
     paths[k].points.resize(kPoints);
     for (auto& p : paths[k].points) {
-      p.p_W = Vec3(u(rng), u(rng), u(rng));
-      p.axis_W = Vec3(u(rng), u(rng), u(rng)).normalized();
+      p.p_P = Vec3(u(rng), u(rng), u(rng));
+      p.axis_P = Vec3(u(rng), u(rng), u(rng)).normalized();
       p.feed_m_per_s = 0.03;
     }
   }

@@ -68,17 +68,17 @@ props::ToolPath dieRaster(const props::TriangleMesh& m, const props::Vec3& centr
       Vec3 p, n;
       if (!castDown(m, vn, x, y, p, n) || n.z() < 0.97) continue;
       ToolPathPoint pt;
-      pt.p_W = p;
-      pt.axis_W = -n;
+      pt.p_P = p;
+      pt.axis_P = -n;
       pt.kind = MoveKind::kPolish;
       pt.pass = k;
       pass.push_back(pt);
     }
     if (pass.empty()) continue;
     ToolPathPoint in = pass.front(), out = pass.back();
-    in.p_W -= 0.02 * in.axis_W;
+    in.p_P -= 0.02 * in.axis_P;
     in.kind = MoveKind::kApproach;
-    out.p_W -= 0.02 * out.axis_W;
+    out.p_P -= 0.02 * out.axis_P;
     out.kind = MoveKind::kRetract;
     path.points.push_back(in);
     path.points.insert(path.points.end(), pass.begin(), pass.end());
@@ -203,10 +203,10 @@ int main(int argc, char** argv) {
         // Onto the crown: each point's height and normal from the cylinder's surface.
         const double h = 0.15, b = 0.02;
         for (ToolPathPoint& p : path.points) {
-          const double y = p.p_W.y() - plate.centre_W.y();
+          const double y = p.p_P.y() - plate.centre_W.y();
           const double up = p.kind == MoveKind::kPolish ? 0.0 : 0.02;
-          p.p_W.z() = plate.centre_W.z() - b + b * (1 - (y / h) * (y / h)) + up;
-          p.axis_W = -Vec3(0, -2 * b * y / (h * h), 1).normalized();
+          p.p_P.z() = plate.centre_W.z() - b + b * (1 - (y / h) * (y / h)) + up;
+          p.axis_P = -Vec3(0, -2 * b * y / (h * h), 1).normalized();
         }
       }
       last = simulateRun(robot, s.cell, plate.mesh_W, {path}, o);

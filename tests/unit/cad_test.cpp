@@ -192,7 +192,7 @@ void expectOnTheExactFaces(const std::string& file, const DieModel& die,
     for (const ToolPathPoint& p : path.points) {
       if (p.kind != MoveKind::kPolish) continue;
       ++points;
-      const gp_Pnt P(p.p_W.x(), p.p_W.y(), p.p_W.z());
+      const gp_Pnt P(p.p_P.x(), p.p_P.y(), p.p_P.z());
       // ShapeAnalysis_Surface projects onto the bounded surface, its borders included (where
       // GeomAPI_ProjectPointOnSurf only finds interior extrema).
       const gp_Pnt2d uv = analysis.ValueOfUV(P, 1e-9);
@@ -200,7 +200,7 @@ void expectOnTheExactFaces(const std::string& file, const DieModel& die,
       if (gap > worst_d) {
         worst_d = gap;
         worst_face = path.face_index;
-        worst_point = p.p_W;
+        worst_point = p.p_P;
       }
       const double u = uv.X(), v = uv.Y();
       GeomLProp_SLProps props(surface, u, v, 1, 1e-9);
@@ -208,8 +208,8 @@ void expectOnTheExactFaces(const std::string& file, const DieModel& die,
         gp_Dir n = props.Normal();
         if (reversed) n.Reverse();
         const Vec3 nr(n.X(), n.Y(), n.Z());
-        worst_angle = std::max(worst_angle, std::acos(std::clamp(nr.dot(p.n_W), -1.0, 1.0)));
-        EXPECT_NEAR((p.axis_W + p.n_W).norm(), 0.0, 1e-12);  // no lead or tilt: along -n
+        worst_angle = std::max(worst_angle, std::acos(std::clamp(nr.dot(p.n_P), -1.0, 1.0)));
+        EXPECT_NEAR((p.axis_P + p.n_P).norm(), 0.0, 1e-12);  // no lead or tilt: along -n
       }
       BRepClass_FaceClassifier classify(face, P, 1e-7);
       if (classify.State() == TopAbs_OUT) ++outside;
@@ -250,7 +250,7 @@ TEST(CadToolPaths, EveryPatternOnThePhoneCoverPocket) {
       EXPECT_NE(p.points.front().kind, MoveKind::kPolish);
       for (std::size_t i = 1; i < p.points.size(); ++i) {
         if (p.points[i].kind == MoveKind::kPolish && p.points[i - 1].kind == MoveKind::kPolish) {
-          EXPECT_LE((p.points[i].p_W - p.points[i - 1].p_W).norm(), o.spacing_m + 1e-9);
+          EXPECT_LE((p.points[i].p_P - p.points[i - 1].p_P).norm(), o.spacing_m + 1e-9);
         }
       }
     }
@@ -301,7 +301,7 @@ TEST(CadToolPaths, LeadAndTiltTurnTheAxis) {
   int n = 0;
   for (const ToolPathPoint& p : paths[0].points) {
     if (p.kind != MoveKind::kPolish) continue;
-    EXPECT_NEAR(std::acos(std::clamp(-p.axis_W.dot(p.n_W), -1.0, 1.0)), o.lead_rad, 1e-6);
+    EXPECT_NEAR(std::acos(std::clamp(-p.axis_P.dot(p.n_P), -1.0, 1.0)), o.lead_rad, 1e-6);
     ++n;
   }
   EXPECT_GT(n, 100);
@@ -321,15 +321,15 @@ TEST(CadToolPaths, TheAxisLeansNoFartherThanTheTiltLimit) {
   int clamped = 0, kept = 0;
   for (const ToolPath& path : planToolPaths(die, o)) {
     for (const ToolPathPoint& p : path.points) {
-      const double tilt = std::acos(std::clamp(p.axis_W.dot(o.tilt_axis), -1.0, 1.0));
+      const double tilt = std::acos(std::clamp(p.axis_P.dot(o.tilt_axis), -1.0, 1.0));
       EXPECT_LE(tilt, o.max_tilt_rad + 1e-9);
       if (p.kind != MoveKind::kPolish) continue;
-      if ((p.axis_W + p.n_W).norm() < 1e-12) {
+      if ((p.axis_P + p.n_P).norm() < 1e-12) {
         ++kept;
       } else {
         ++clamped;
         EXPECT_NEAR(tilt, o.max_tilt_rad, 1e-9);
-        EXPECT_NEAR(p.axis_W.dot((-p.n_W).cross(o.tilt_axis).normalized()), 0.0, 1e-9);
+        EXPECT_NEAR(p.axis_P.dot((-p.n_P).cross(o.tilt_axis).normalized()), 0.0, 1e-9);
       }
     }
   }
@@ -347,7 +347,7 @@ TEST(CadToolPaths, Deterministic) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].points.size(), b[i].points.size());
     for (std::size_t k = 0; k < a[i].points.size(); ++k) {
-      EXPECT_EQ(a[i].points[k].p_W, b[i].points[k].p_W);
+      EXPECT_EQ(a[i].points[k].p_P, b[i].points[k].p_P);
     }
   }
 }

@@ -49,8 +49,8 @@ std::vector<ToolPath> randomPaths(int paths, int points, unsigned seed) {
     out[k].pattern = k % 2 ? "zigzag" : "contour";
     for (int i = 0; i < points; ++i) {
       ToolPathPoint p;
-      p.p_W = Vec3(u(rng), u(rng), u(rng));
-      p.axis_W = Vec3(u(rng), u(rng), u(rng)).normalized();
+      p.p_P = Vec3(u(rng), u(rng), u(rng));
+      p.axis_P = Vec3(u(rng), u(rng), u(rng)).normalized();
       p.feed_m_per_s = std::abs(u(rng)) * 0.05;
       p.kind = static_cast<MoveKind>(i % 4);
       p.pass = i / 50;
@@ -107,7 +107,8 @@ TEST(Database, TaskRoundTripIsBitIdentical) {
   const std::string path = freshPath("roundtrip");
   const Scenario s = defaultScenario();
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file);
-  const auto paths = randomPaths(5, 1000, 3);
+  auto paths = randomPaths(5, 1000, 3);
+  paths[1].frame = PathFrame::kWorld;  // the frame of each path is stored with it
   std::int64_t task = 0, robot_id = 0;
   {
     Database db(path);
@@ -125,13 +126,14 @@ TEST(Database, TaskRoundTripIsBitIdentical) {
   for (std::size_t k = 0; k < paths.size(); ++k) {
     EXPECT_EQ(loaded[k].face_index, paths[k].face_index);
     EXPECT_EQ(loaded[k].pattern, paths[k].pattern);
+    EXPECT_EQ(loaded[k].frame, paths[k].frame);
     ASSERT_EQ(loaded[k].points.size(), paths[k].points.size());
     for (std::size_t i = 0; i < paths[k].points.size(); ++i) {
       const ToolPathPoint& a = paths[k].points[i];
       const ToolPathPoint& b = loaded[k].points[i];
       // Bit for bit: a REAL column is an IEEE double.
-      EXPECT_EQ(std::memcmp(a.p_W.data(), b.p_W.data(), sizeof(double) * 3), 0);
-      EXPECT_EQ(std::memcmp(a.axis_W.data(), b.axis_W.data(), sizeof(double) * 3), 0);
+      EXPECT_EQ(std::memcmp(a.p_P.data(), b.p_P.data(), sizeof(double) * 3), 0);
+      EXPECT_EQ(std::memcmp(a.axis_P.data(), b.axis_P.data(), sizeof(double) * 3), 0);
       EXPECT_EQ(a.feed_m_per_s, b.feed_m_per_s);
       EXPECT_EQ(a.kind, b.kind);
       EXPECT_EQ(a.pass, b.pass);
@@ -173,7 +175,7 @@ TEST(Database, TaskRoundTripIsBitIdentical) {
   EXPECT_EQ(d.task.status, "running");
   std::ostringstream csv;
   db.exportCsv(task, "tool_path", csv);
-  EXPECT_EQ(csv.str().substr(0, csv.str().find('\n')), "id,task_id,seq,face_index,pattern");
+  EXPECT_EQ(csv.str().substr(0, csv.str().find('\n')), "id,task_id,seq,face_index,pattern,frame");
   EXPECT_THROW(db.exportCsv(task, "sqlite_master", csv), InputError);
 }
 
@@ -433,8 +435,9 @@ TEST(Database, SamplesOfVersionTwoFilesExportBesideCompactOnes) {
   }
   std::ostringstream csv;
   db.exportCsv(1, "run_sample", csv);
-  const std::string old_row = "1,0,0.001,4,0,0.5,0.0050000000000000001,0,1,1,1.25,0,0.75,1.25,0,"
-                              "0.75,20,,,,9.9999999999999995e-08\n";
+  const std::string old_row =
+      "1,0,0.001,4,0,0.5,0.0050000000000000001,0,1,1,1.25,0,0.75,1.25,0,"
+      "0.75,20,,,,9.9999999999999995e-08\n";
   EXPECT_EQ(csv.str(),
             "run_id,i,t_s,path_index,force_n,lateral_force_n,compression_m,contacts,pass,kind,"
             "cmd_x_m,cmd_y_m,cmd_z_m,tcp_x_m,tcp_y_m,tcp_z_m,spring_force_n,contact_x_m,"

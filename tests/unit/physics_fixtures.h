@@ -56,8 +56,8 @@ inline ToolPath raster(const Plate& plate, int passes, const std::vector<double>
     const double y = (k - 0.5 * (passes - 1)) * 0.005;
     auto at = [&](int i, double up, MoveKind kind) {
       ToolPathPoint pt;
-      pt.p_W = plate.centre_W + Vec3(-0.5 * length_m + length_m * i / n, y, dz + up);
-      pt.axis_W = -Vec3::UnitZ();
+      pt.p_P = plate.centre_W + Vec3(-0.5 * length_m + length_m * i / n, y, dz + up);
+      pt.axis_P = -Vec3::UnitZ();
       pt.feed_m_per_s = feed_m_per_s;
       pt.kind = kind;
       pt.pass = k;

@@ -145,7 +145,7 @@ TEST(Physics, APathOutOfReachIsLeftOutAndFailsTheGate) {
   const Cell& c = cell();
   const Plate plate = flatPlate();
   ToolPath far = raster(plate, 1, {0});
-  for (ToolPathPoint& p : far.points) p.p_W += Vec3(3.0, 0, 0);
+  for (ToolPathPoint& p : far.points) p.p_P += Vec3(3.0, 0, 0);
   SimulationOptions o;
   const RunRecord rec = simulateRun(c.robot, c.s.cell, plate.mesh_W,
                                     {raster(plate, 1, {0}), far, raster(plate, 1, {0})}, o);
@@ -169,7 +169,7 @@ TEST(Trajectory, BetweenPathsTheToolRisesAndJointAccelerationsStayLimited) {
   const Cell& c = cell();
   const Plate plate = flatPlate();
   ToolPath second = raster(plate, 1, {0});
-  for (ToolPathPoint& p : second.points) p.p_W += Vec3(0, 0.08, 0);
+  for (ToolPathPoint& p : second.points) p.p_P += Vec3(0, 0.08, 0);
   TrajectoryOptions o;
   o.press_depth_m = 0.005;
   const Trajectory t = buildTrajectory(c.robot, c.s.cell, {raster(plate, 1, {0}), second},
@@ -210,7 +210,7 @@ TEST(Trajectory, ALeaningBallTouchesWhereItsCentreStandsAlongTheNormal) {
   ToolPath path = raster(plate, 1, {0});
   const double lean = 20.0 * M_PI / 180.0;
   const Vec3 axis(std::sin(lean), 0.0, -std::cos(lean));
-  for (ToolPathPoint& p : path.points) p.axis_W = axis;
+  for (ToolPathPoint& p : path.points) p.axis_P = axis;
   TrajectoryOptions o;
   o.press_depth_m = 0.005;
   const Trajectory t = buildTrajectory(c.robot, c.s.cell, {path}, midRange(c.robot.chain), o);
@@ -221,10 +221,10 @@ TEST(Trajectory, ALeaningBallTouchesWhereItsCentreStandsAlongTheNormal) {
     if (k.kind != MoveKind::kPolish || k.point < 2) continue;
     const ToolPathPoint& p = path.points[k.point];
     if (p.kind != MoveKind::kPolish) continue;
-    const Vec3 ahead = path.points[k.point].p_W - path.points[k.point - 1].p_W;
+    const Vec3 ahead = path.points[k.point].p_P - path.points[k.point - 1].p_P;
     // Knots between two points lie on the straight line between their TCPs (to the IK's
     // tolerance: with the roll free the knot records the pose the arm reached).
-    const Vec3 expect = p.p_W + r * p.n_W + (r + o.press_depth_m) * axis;
+    const Vec3 expect = p.p_P + r * p.n_P + (r + o.press_depth_m) * axis;
     const Vec3 off = k.X_WC.translation() - expect;
     EXPECT_LT((off - off.dot(ahead.normalized()) * ahead.normalized()).norm(), o.ik.tolerance);
     EXPECT_LT(std::acos(std::min(1.0, (k.X_WC.linear() * Vec3::UnitZ()).dot(axis))), 1e-4);

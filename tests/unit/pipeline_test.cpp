@@ -48,9 +48,9 @@ Trajectory lineTrajectory(const Scenario& s, const RobotModel& robot) {
   ToolPath path;
   for (int i = 0; i <= 10; ++i) {
     ToolPathPoint p;
-    p.p_W = X_WC0.translation() + i * Vec3(0.0, 0.01, 0.0);
-    p.axis_W = X_WC0.linear().col(2);
-    p.n_W = -p.axis_W;
+    p.p_P = X_WC0.translation() + i * Vec3(0.0, 0.01, 0.0);
+    p.axis_P = X_WC0.linear().col(2);
+    p.n_P = -p.axis_P;
     p.feed_m_per_s = 0.05;
     p.kind = i == 0 ? MoveKind::kApproach : MoveKind::kPolish;
     path.points.push_back(p);

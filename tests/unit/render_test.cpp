@@ -236,7 +236,7 @@ TEST(CellScene, PathIsDrawnOnTheDieWhereThePosesPutThem) {
     for (int end = 0; end < 2; ++end) {
       ToolPathPoint p;
       const double x = ((row % 2) ^ end ? 1.0 : -1.0) * 0.12;
-      p.p_W = Vec3(x, -0.08 + 0.04 * row, die_size.z() + 0.01);  // tip centre above the top
+      p.p_P = Vec3(x, -0.08 + 0.04 * row, die_size.z() + 0.01);  // tip centre above the top
       p.kind = MoveKind::kPolish;
       path.points.push_back(p);
     }

@@ -55,8 +55,7 @@ struct Stage {
     j.scenario = s;
     j.robot = robot;
     j.die.mesh = plate_D.mesh_W;
-    j.paths_W = paths_D;
-    transformToolPaths(j.paths_W, s.cell.die.X_WD);
+    j.paths_W = toolPathsInWorld(paths_D, s.cell.die.X_WD);
     j.path_stats = toolPathStats(j.paths_W);
     return j;
   }

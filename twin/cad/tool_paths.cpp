@@ -49,9 +49,7 @@ DieModel importScenarioDie(const Scenario& scenario, const CadImportOptions& opt
 }
 
 std::vector<ToolPath> planScenarioToolPaths(const Scenario& scenario, const DieModel& die) {
-  std::vector<ToolPath> paths = planToolPaths(die, toolPathOptions(scenario));
-  transformToolPaths(paths, scenario.cell.die.X_WD);
-  return paths;
+  return toolPathsInWorld(planToolPaths(die, toolPathOptions(scenario)), scenario.cell.die.X_WD);
 }
 
 }  // namespace props

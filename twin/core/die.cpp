@@ -19,7 +19,7 @@ std::vector<double> faceCoverage(const DieModel& die, const std::vector<ToolPath
     for (const ToolPath& path : paths) {
       if (path.face_index != face) continue;
       for (const ToolPathPoint& p : path.points) {
-        if (p.kind == MoveKind::kPolish) polish.push_back(p.p_W);
+        if (p.kind == MoveKind::kPolish) polish.push_back(p.p_P);
       }
     }
     const PointGrid grid(std::move(polish), radius);

@@ -1,5 +1,7 @@
 #include "twin/core/tool_path.h"
 
+#include <stdexcept>
+
 #include <set>
 #include <utility>
 
@@ -17,7 +19,7 @@ ToolPathStats toolPathStats(const std::vector<ToolPath>& paths) {
         passes.insert({i, p.pass});
       }
       if (previous) {
-        const double d = (p.p_W - previous->p_W).norm();
+        const double d = (p.p_P - previous->p_P).norm();
         s.length_m += d;
         if (p.kind == MoveKind::kPolish && previous->kind == MoveKind::kPolish) {
           s.polish_length_m += d;
@@ -32,14 +34,35 @@ ToolPathStats toolPathStats(const std::vector<ToolPath>& paths) {
   return s;
 }
 
-void transformToolPaths(std::vector<ToolPath>& paths, const Iso3& X) {
+template <>
+const std::vector<std::pair<PathFrame, const char*>>& enumNames<PathFrame>() {
+  static const std::vector<std::pair<PathFrame, const char*>> t = {{PathFrame::kDie, "die"},
+                                                                   {PathFrame::kWorld, "world"}};
+  return t;
+}
+
+const char* toString(PathFrame frame) {
+  return enumName(frame);
+}
+
+void transformToolPaths(std::vector<ToolPath>& paths, const Iso3& X, PathFrame to) {
   for (ToolPath& path : paths) {
+    if (path.frame == to) {
+      throw std::invalid_argument(std::string("tool path already in the ") + toString(to) +
+                                  " frame");
+    }
+    path.frame = to;
     for (ToolPathPoint& p : path.points) {
-      p.p_W = X * p.p_W;
-      p.axis_W = X.linear() * p.axis_W;
-      p.n_W = X.linear() * p.n_W;
+      p.p_P = X * p.p_P;
+      p.axis_P = X.linear() * p.axis_P;
+      p.n_P = X.linear() * p.n_P;
     }
   }
+}
+
+std::vector<ToolPath> toolPathsInWorld(std::vector<ToolPath> paths_D, const Iso3& X_WD) {
+  transformToolPaths(paths_D, X_WD, PathFrame::kWorld);
+  return paths_D;
 }
 
 }  // namespace props

@@ -16,18 +16,27 @@ template <>
 const std::vector<std::pair<MoveKind, const char*>>& enumNames<MoveKind>();
 const char* toString(MoveKind kind);
 
+// The frame a tool path's points are given in: the die's (as planned on its faces) or the
+// world's (placed in the cell by the die pose X_WD).
+enum class PathFrame { kDie, kWorld };
+template <>
+const std::vector<std::pair<PathFrame, const char*>>& enumNames<PathFrame>();
+const char* toString(PathFrame frame);
+
+// A point of a tool path, in the path's frame P (ToolPath::frame).
 struct ToolPathPoint {
-  Vec3 p_W = Vec3::Zero();       // tool tip, world frame, metres
-  Vec3 axis_W = -Vec3::UnitZ();  // tool axis (from flange to tip: along -n of the surface)
-  Vec3 n_W = Vec3::UnitZ();      // the face's unit outward normal at the contact point
+  Vec3 p_P = Vec3::Zero();       // tool tip, metres
+  Vec3 axis_P = -Vec3::UnitZ();  // tool axis (from flange to tip: along -n of the surface)
+  Vec3 n_P = Vec3::UnitZ();      // the face's unit outward normal at the contact point
   double feed_m_per_s = 0.0;
   MoveKind kind = MoveKind::kPolish;
   int pass = 0;  // raster pass or contour ring
 };
 
 struct ToolPath {
-  int face_index = -1;  // the die face (OpenCASCADE explorer order)
-  std::string pattern;  // zigzag, oneway, contour, spiral
+  int face_index = -1;                // the die face (OpenCASCADE explorer order)
+  std::string pattern;                // zigzag, oneway, contour, spiral
+  PathFrame frame = PathFrame::kDie;  // the frame P of the points
   std::vector<ToolPathPoint> points;
 };
 
@@ -44,7 +53,11 @@ struct ToolPathStats {
 };
 ToolPathStats toolPathStats(const std::vector<ToolPath>& paths);
 
-// Moves every point into another frame: X maps the paths' frame into the new one.
-void transformToolPaths(std::vector<ToolPath>& paths, const Iso3& X);
+// Moves every point into another frame: X maps the paths' frame into `to` (e.g. X_WD, from the
+// die's frame into the world's). Throws std::invalid_argument for a path already in `to`.
+void transformToolPaths(std::vector<ToolPath>& paths, const Iso3& X, PathFrame to);
+
+// Die-frame paths placed in the world by the die pose X_WD (a copy).
+std::vector<ToolPath> toolPathsInWorld(std::vector<ToolPath> paths_D, const Iso3& X_WD);
 
 }  // namespace props

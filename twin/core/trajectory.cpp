@@ -151,12 +151,12 @@ bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int p
   bool ok = true;
   for (std::size_t i = 0; i < points.size() && ok; ++i) {
     const ToolPathPoint& pt = points[i];
-    const Vec3 axis_W = pt.axis_W.normalized();
+    const Vec3 axis_W = pt.axis_P.normalized();
     const double depth = pt.kind == MoveKind::kPolish ? options.press_depth_m : 0.0;
     // A ball touches where its centre stands r along the normal, whichever way its axis leans:
     // the TCP (its front point on the axis) is r from that centre along the axis.
     const Vec3 p_WC =
-        pt.p_W + ball_radius * pt.n_W.normalized() + (ball_radius + centre_offset + depth) * axis_W;
+        pt.p_P + ball_radius * pt.n_P.normalized() + (ball_radius + centre_offset + depth) * axis_W;
     R_WC = alignAxis(R_WC, axis_C, axis_W);  // parallel transport of the roll
     if (i == 0) R_WC = Eigen::AngleAxisd(roll, axis_W).toRotationMatrix() * R_WC;
     TrajectoryKnot info;

@@ -381,7 +381,9 @@ void Database::storeCell(std::int64_t task, const Scenario& scenario) {
 std::vector<std::int64_t> Database::storeToolPaths(std::int64_t task,
                                                    const std::vector<ToolPath>& paths) {
   Statement head(
-      *this, "INSERT INTO tool_path (task_id, seq, face_index, pattern) VALUES (?1, ?2, ?3, ?4)");
+      *this,
+      "INSERT INTO tool_path (task_id, seq, face_index, pattern, frame) VALUES (?1, ?2, ?3, ?4, "
+      "?5)");
   Statement point(*this,
                   "INSERT INTO tool_path_point (tool_path_id, i, x_m, y_m, z_m, axis_x, axis_y, "
                   "axis_z, feed_m_per_s, kind, pass) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
@@ -403,14 +405,14 @@ std::vector<std::int64_t> Database::storeToolPaths(std::int64_t task,
     } else {
       head.bindNull(3);
     }
-    head.bind(4, path.pattern).run();
+    head.bind(4, path.pattern).bind(5, std::string(toString(path.frame))).run();
     const std::int64_t id = sqlite3_last_insert_rowid(db_);
     ids.push_back(id);
     for (std::size_t i = 0; i < path.points.size(); ++i) {
       const ToolPathPoint& p = path.points[i];
       point.bind(1, id).bind(2, static_cast<std::int64_t>(i));
-      point.bind(3, p.p_W.x()).bind(4, p.p_W.y()).bind(5, p.p_W.z());
-      point.bind(6, p.axis_W.x()).bind(7, p.axis_W.y()).bind(8, p.axis_W.z());
+      point.bind(3, p.p_P.x()).bind(4, p.p_P.y()).bind(5, p.p_P.z());
+      point.bind(6, p.axis_P.x()).bind(7, p.axis_P.y()).bind(8, p.axis_P.z());
       point.bind(9, p.feed_m_per_s).bind(10, static_cast<int>(p.kind)).bind(11, p.pass).run();
     }
     order.bind(1, task).bind(2, seq).bind(3, id).run();
@@ -462,8 +464,9 @@ std::int64_t Database::storeRun(std::int64_t task, double substep_s, double sim_
 
 std::vector<ToolPath> Database::loadToolPaths(std::int64_t task) {
   Statement head(*this,
-                 "SELECT tp.id, tp.face_index, tp.pattern FROM tooling_sequence ts JOIN tool_path "
-                 "tp ON tp.id = ts.tool_path_id WHERE ts.task_id = ?1 ORDER BY ts.position");
+                 "SELECT tp.id, tp.face_index, tp.pattern, tp.frame FROM tooling_sequence ts JOIN "
+                 "tool_path tp ON tp.id = ts.tool_path_id WHERE ts.task_id = ?1 ORDER BY "
+                 "ts.position");
   Statement point(*this,
                   "SELECT x_m, y_m, z_m, axis_x, axis_y, axis_z, feed_m_per_s, kind, pass FROM "
                   "tool_path_point WHERE tool_path_id = ?1 ORDER BY i");
@@ -474,11 +477,15 @@ std::vector<ToolPath> Database::loadToolPaths(std::int64_t task) {
     path.face_index =
         sqlite3_column_type(head.stmt, 1) == SQLITE_NULL ? -1 : static_cast<int>(head.integer(1));
     path.pattern = head.text(2);
+    if (!enumFrom(head.text(3), path.frame)) {
+      throw InputError(path_ + ": tool_path " + std::to_string(head.integer(0)) + ": frame '" +
+                       head.text(3) + "': expected die or world");
+    }
     point.bind(1, head.integer(0));
     while (point.step()) {
       ToolPathPoint p;
-      p.p_W = Vec3(point.real(0), point.real(1), point.real(2));
-      p.axis_W = Vec3(point.real(3), point.real(4), point.real(5));
+      p.p_P = Vec3(point.real(0), point.real(1), point.real(2));
+      p.axis_P = Vec3(point.real(3), point.real(4), point.real(5));
       p.feed_m_per_s = point.real(6);
       p.kind = static_cast<MoveKind>(point.integer(7));
       p.pass = static_cast<int>(point.integer(8));

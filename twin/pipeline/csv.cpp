@@ -104,8 +104,8 @@ std::string toolPathCsv(const std::vector<ToolPath>& paths) {
       idx = p.pass == pass ? idx + 1 : 0;
       pass = p.pass;
       std::snprintf(line, sizeof line, "%zu,%d,%d,%d,%s,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.9g\n",
-                    seq++, path.face_index, p.pass, idx, toString(p.kind), p.p_W.x(), p.p_W.y(),
-                    p.p_W.z(), p.n_W.x(), p.n_W.y(), p.n_W.z(), p.feed_m_per_s);
+                    seq++, path.face_index, p.pass, idx, toString(p.kind), p.p_P.x(), p.p_P.y(),
+                    p.p_P.z(), p.n_P.x(), p.n_P.y(), p.n_P.z(), p.feed_m_per_s);
       out += line;
     }
   }

@@ -94,13 +94,13 @@ RunJob loadRunJob(const std::string& scenario_file) {
   job.robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s));
   if (s.cell.die.cad_file.empty()) throw InputError(scenario_file + ": the scenario has no die");
   job.die = importScenarioDie(s);
-  job.paths_W = planToolPaths(job.die, toolPathOptions(s));
+  const std::vector<ToolPath> paths_D = planToolPaths(job.die, toolPathOptions(s));
   job.polished = s.process.faces;
   if (job.polished.empty()) {
     for (const DieFace& f : job.die.faces) job.polished.push_back(f.index);
   }
-  job.coverage = faceCoverage(job.die, job.paths_W, job.polished, s.cell.tool.tip_radius_m);
-  transformToolPaths(job.paths_W, s.cell.die.X_WD);
+  job.coverage = faceCoverage(job.die, paths_D, job.polished, s.cell.tool.tip_radius_m);
+  job.paths_W = toolPathsInWorld(paths_D, s.cell.die.X_WD);
   job.path_stats = toolPathStats(job.paths_W);
   return job;
 }

@@ -110,7 +110,7 @@ void CellScene::setToolPaths(const std::vector<ToolPath>& paths_P, const Iso3& X
   // One strip over all paths: consecutive paths are joined by the air move between them.
   std::vector<Vec3> p_W;
   for (const ToolPath& path : paths_P) {
-    for (const ToolPathPoint& pt : path.points) p_W.push_back(X_WP * pt.p_W);
+    for (const ToolPathPoint& pt : path.points) p_W.push_back(X_WP * pt.p_P);
   }
   // Drawn simplified: within kPathDrawTol_m of every point, and every change of colour kept
   // (a raster pass on a flat face is two points, not hundreds).

@@ -17,9 +17,9 @@ namespace {
 ToolPathPoint pathPoint(const Vec3& p, const SurfacePoint& at, const Vec3& axis, MoveKind kind,
                         int pass, double feed) {
   ToolPathPoint q;
-  q.p_W = p;
-  q.n_W = at.n;
-  q.axis_W = axis;
+  q.p_P = p;
+  q.n_P = at.n;
+  q.axis_P = axis;
   q.kind = kind;
   q.pass = pass;
   q.feed_m_per_s = feed;
@@ -67,10 +67,10 @@ ToolPath assemble(const SurfacePatch& f, const FacePlan& plan, const ToolPathOpt
   const SurfacePoint& first = plan.passes.front().front();
   if (previous) {
     // From the previous face: over the die at the safe height.
-    const Vec3 up = Vec3(previous->p_W.x(), previous->p_W.y(), std::max(safe_z, previous->p_W.z()));
+    const Vec3 up = Vec3(previous->p_P.x(), previous->p_P.y(), std::max(safe_z, previous->p_P.z()));
     const Vec3 above = first.p + h * first.n;
     const Vec3 down = Vec3(above.x(), above.y(), std::max(safe_z, above.z()));
-    path.points.push_back(pathPoint(up, first, previous->axis_W, MoveKind::kLink, 0, feed));
+    path.points.push_back(pathPoint(up, first, previous->axis_P, MoveKind::kLink, 0, feed));
     path.points.push_back(pathPoint(down, first, -first.n, MoveKind::kLink, 0, feed));
   }
   const bool lift_always = pattern == PathPattern::kOneway;
@@ -111,19 +111,19 @@ ToolPath assemble(const SurfacePatch& f, const FacePlan& plan, const ToolPathOpt
       if (!polish(i)) continue;
       const std::size_t a = i > 0 && polish(i - 1) ? i - 1 : i;
       const std::size_t b = i + 1 < pts.size() && polish(i + 1) ? i + 1 : i;
-      axes[i] = toolAxis(pts[i].n_W, pts[b].p_W - pts[a].p_W, o.lead_rad, o.tilt_rad);
+      axes[i] = toolAxis(pts[i].n_P, pts[b].p_P - pts[a].p_P, o.lead_rad, o.tilt_rad);
     }
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      if (polish(i)) pts[i].axis_W = axes[i];
+      if (polish(i)) pts[i].axis_P = axes[i];
     }
   }
   if (o.max_tilt_rad > 0.0) {
     const Vec3 down = o.tilt_axis.normalized();
-    for (ToolPathPoint& p : pts) p.axis_W = limitTilt(p.axis_W, down, o.max_tilt_rad);
+    for (ToolPathPoint& p : pts) p.axis_P = limitTilt(p.axis_P, down, o.max_tilt_rad);
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (pts[i].kind == MoveKind::kApproach && i + 1 < pts.size()) pts[i].axis_W = pts[i + 1].axis_W;
-    if (pts[i].kind == MoveKind::kRetract && i > 0) pts[i].axis_W = pts[i - 1].axis_W;
+    if (pts[i].kind == MoveKind::kApproach && i + 1 < pts.size()) pts[i].axis_P = pts[i + 1].axis_P;
+    if (pts[i].kind == MoveKind::kRetract && i > 0) pts[i].axis_P = pts[i - 1].axis_P;
   }
   return path;
 }

@@ -22,7 +22,7 @@ void finishRasters(const DieModel& die, const SurfacePatch& f, int face, const T
     for (const Pass& p : passes) {
       for (const SurfacePoint& s : p) {
         ToolPathPoint q;
-        q.p_W = s.p;
+        q.p_P = s.p;
         probe.points.push_back(q);
       }
     }
