@@ -22,8 +22,9 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-inline Result props(const std::string& args) {
-  const std::string cmd = "cd '" + kSource + "' && '" + kExe + "' " + args + " 2>&1";
+// A shell command line from the repository root, stdout and stderr together.
+inline Result shell(const std::string& line) {
+  const std::string cmd = "cd '" + kSource + "' && " + line + " 2>&1";
   Result r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -31,6 +32,10 @@ inline Result props(const std::string& args) {
   const int raw = ::pclose(pipe);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
+}
+
+inline Result props(const std::string& args) {
+  return shell("'" + kExe + "' " + args);
 }
 
 inline bool has(const std::string& text, const std::string& part) {

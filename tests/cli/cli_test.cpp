@@ -12,7 +12,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-
 #include <sys/wait.h>
 #include "cli_harness.h"
 
@@ -479,6 +478,25 @@ TEST(Cli, RunAndSimulateFollowOneTrajectory) {
   EXPECT_EQ(readAll(dir / "sim" / "trajectory.csv"), readAll(dir / "run" / "trajectory.csv"));
   EXPECT_EQ(readAll(dir / "sim" / "toolpath.csv"), readAll(dir / "run" / "toolpath.csv"));
   EXPECT_EQ(readAll(dir / "sim" / "run.samples"), readAll(dir / "run" / "run.samples"));
+}
+
+TEST(Cli, ProgressIsDrawnOnATerminalOnly) {
+  // On a terminal (script(1) gives the command one) a progress line names the stage; --quiet
+  // and a pipe get none.
+  const fs::path dir = scratch("progress");
+  const std::string run = kExe + " simulate scenarios/default.yaml --substep-hz 100 --db " +
+                          (dir / "props.db").string() + " --out ";
+  const Result tty =
+      props_cli::shell("script -qec \"" + run + (dir / "a").string() + "\" /dev/null");
+  EXPECT_TRUE(has(tty.out, "\r\033[Kprops: physics ")) << tty.out.substr(0, 300);
+  const Result quiet =
+      props_cli::shell("script -qec \"" + run + (dir / "b").string() + " --quiet\" /dev/null");
+  EXPECT_TRUE(has(quiet.out, "props simulate: ")) << quiet.out.substr(0, 300);
+  EXPECT_FALSE(has(quiet.out, "props: physics")) << quiet.out.substr(0, 300);
+  const Result piped = props("simulate scenarios/default.yaml --substep-hz 100 --db " +
+                             (dir / "props.db").string() + " --out " + (dir / "c").string());
+  EXPECT_TRUE(has(piped.out, "props simulate: ")) << piped.out.substr(0, 300);
+  EXPECT_FALSE(has(piped.out, "\r")) << piped.out.substr(0, 300);
 }
 
 TEST(Cli, SampleCsvIsTheDatabasesAndTheFolders) {

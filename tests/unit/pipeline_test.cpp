@@ -161,6 +161,24 @@ TEST(SampleCodec, SamplesComeBackBitForBit) {
       EXPECT_TRUE(same(x, y)) << i;
     }
   }
+  // run.samples: the run in blocks, a block a pass; read back whole, or refused naming the file.
+  const fs::path file = fs::temp_directory_path() / "props_pipeline_test.samples";
+  const std::string whole = sampleFile(encodeSampleBlocks(in, 0.001));
+  std::ofstream(file, std::ios::binary) << whole;
+  double substep = 0.0;
+  const std::vector<RunSample> back = readSampleFile(file.string(), &substep);
+  EXPECT_EQ(substep, 0.001);
+  ASSERT_EQ(back.size(), in.size());
+  EXPECT_TRUE(same(back.back().force_n, in.back().force_n));
+  EXPECT_EQ(back[4321].pass, in[4321].pass);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << whole.substr(0, whole.size() - 100);
+  try {
+    readSampleFile(file.string());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(file.string() + ": corrupt run samples", 0), 0u)
+        << e.what();
+  }
   // Cut short or with a byte changed inside a channel: refused, naming the block.
   for (const std::string& broken :
        {bytes.substr(0, bytes.size() - 9), bytes.substr(0, 20),

@@ -17,12 +17,14 @@ struct RunArgs {
   bool quiet = false;
 };
 
-// What the terminal is told of a stage that did not end ok.
+// What the terminal is told of the stages: every note (paths left out, collisions, a run that
+// fails validation), but not the stages the scenario leaves out (images, video).
 void reportStages(const RunContext& ctx) {
   for (const StageRecord& r : ctx.records) {
-    const StageStatus s = r.outcome.status;
-    if (s == StageStatus::kOk || r.outcome.note.empty()) continue;
-    if (s == StageStatus::kSkipped && r.name != "collision" && r.name != "physics") continue;
+    if (r.outcome.note.empty()) continue;
+    if (r.outcome.status == StageStatus::kSkipped && r.name != "collision" && r.name != "physics") {
+      continue;
+    }
     std::cerr << "props run: " << r.name << ": " << r.outcome.note << "\n";
   }
 }

@@ -423,6 +423,13 @@ std::vector<std::int64_t> Database::storeToolPaths(std::int64_t task,
 std::int64_t Database::storeRun(std::int64_t task, double substep_s, double sim_time_s,
                                 double wall_time_s, const std::vector<RunSample>& samples,
                                 const RunValidation& v, const std::string& metrics_json) {
+  return storeRun(task, substep_s, sim_time_s, wall_time_s, encodeSampleBlocks(samples, substep_s),
+                  v, metrics_json);
+}
+
+std::int64_t Database::storeRun(std::int64_t task, double substep_s, double sim_time_s,
+                                double wall_time_s, const std::vector<SampleBlock>& blocks,
+                                const RunValidation& v, const std::string& metrics_json) {
   Statement run(*this,
                 "INSERT INTO run (task_id, substep_s, force_target_n, force_tolerance_n, passed, "
                 "metrics_json, sim_time_s, wall_time_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
@@ -430,24 +437,15 @@ std::int64_t Database::storeRun(std::int64_t task, double substep_s, double sim_
   run.bind(5, v.validated ? 1 : 0).bind(6, metrics_json).bind(7, sim_time_s).bind(8, wall_time_s);
   run.run();
   const std::int64_t id = sqlite3_last_insert_rowid(db_);
-  // The samples, a block a pass (consecutive samples of one path and pass), compact
-  // (sample_codec.h).
+  // The samples, a block a pass, compact (sample_codec.h).
   Statement block(*this,
                   "INSERT INTO run_sample_block (run_id, seq, first_i, samples, path, pass, data) "
                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
-  std::int64_t seq = 0;
-  constexpr std::size_t kMaxBlock = 1 << 16;
-  for (std::size_t first = 0; first < samples.size();) {
-    std::size_t end = first + 1;
-    while (end < samples.size() && end - first < kMaxBlock &&
-           samples[end].path == samples[first].path && samples[end].pass == samples[first].pass) {
-      ++end;
-    }
-    const std::string data = encodeSamples(samples.data() + first, end - first, substep_s);
-    block.bind(1, id).bind(2, seq++).bind(3, static_cast<std::int64_t>(first));
-    block.bind(4, static_cast<std::int64_t>(end - first)).bind(5, samples[first].path);
-    block.bind(6, samples[first].pass).bindBlob(7, data.data(), data.size()).run();
-    first = end;
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    const SampleBlock& b = blocks[k];
+    block.bind(1, id).bind(2, static_cast<std::int64_t>(k));
+    block.bind(3, static_cast<std::int64_t>(b.first)).bind(4, static_cast<std::int64_t>(b.count));
+    block.bind(5, b.path).bind(6, b.pass).bindBlob(7, b.data.data(), b.data.size()).run();
   }
   Statement seg(*this,
                 "INSERT INTO run_failed_segment (run_id, seq, path, pass, first_point, "

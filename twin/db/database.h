@@ -14,6 +14,7 @@
 #include "twin/core/robot.h"
 #include "twin/core/scenario.h"
 #include "twin/core/tool_path.h"
+#include "twin/db/sample_codec.h"
 
 struct sqlite3;
 
@@ -76,6 +77,10 @@ class Database {
   // A physics run: its samples, validation (passed, the failed segments) and metrics (JSON).
   std::int64_t storeRun(std::int64_t task, double substep_s, double sim_time_s, double wall_time_s,
                         const std::vector<RunSample>& samples, const RunValidation& validation,
+                        const std::string& metrics_json);
+  // The same with the samples already encoded (encodeSampleBlocks), as run.samples has them.
+  std::int64_t storeRun(std::int64_t task, double substep_s, double sim_time_s, double wall_time_s,
+                        const std::vector<SampleBlock>& blocks, const RunValidation& validation,
                         const std::string& metrics_json);
 
   // --- Loads ---

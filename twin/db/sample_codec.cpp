@@ -14,7 +14,8 @@
 namespace props {
 namespace {
 
-constexpr char kMagic[4] = {'P', 'R', 'S', 'M'};
+constexpr char kMagic[4] = {'P', 'R', 'S', 'M'};      // a block
+constexpr char kFileMagic[4] = {'P', 'R', 'S', 'F'};  // run.samples
 constexpr std::uint32_t kVersion = 1;
 constexpr int kIntChannels = 6;
 constexpr int kRealChannels = 15;
@@ -245,8 +246,37 @@ double decodeSamples(std::string_view bytes, const std::string& where,
   return substep;
 }
 
-std::string encodeSampleFile(const std::vector<RunSample>& samples, double substep_s) {
-  return encodeSamples(samples.data(), samples.size(), substep_s);
+std::vector<SampleBlock> encodeSampleBlocks(const std::vector<RunSample>& samples,
+                                            double substep_s) {
+  constexpr std::size_t kMaxBlock = 1 << 16;
+  std::vector<SampleBlock> blocks;
+  for (std::size_t first = 0; first < samples.size();) {
+    std::size_t end = first + 1;
+    while (end < samples.size() && end - first < kMaxBlock &&
+           samples[end].path == samples[first].path && samples[end].pass == samples[first].pass) {
+      ++end;
+    }
+    SampleBlock b;
+    b.first = first;
+    b.count = end - first;
+    b.path = samples[first].path;
+    b.pass = samples[first].pass;
+    b.data = encodeSamples(samples.data() + first, b.count, substep_s);
+    blocks.push_back(std::move(b));
+    first = end;
+  }
+  return blocks;
+}
+
+std::string sampleFile(const std::vector<SampleBlock>& blocks) {
+  std::string out(kFileMagic, 4);
+  put<std::uint32_t>(out, kVersion);
+  put<std::uint64_t>(out, blocks.size());
+  for (const SampleBlock& b : blocks) {
+    put<std::uint64_t>(out, b.data.size());
+    out += b.data;
+  }
+  return out;
 }
 
 std::vector<RunSample> readSampleFile(const std::string& path, double* substep_s) {
@@ -254,8 +284,22 @@ std::vector<RunSample> readSampleFile(const std::string& path, double* substep_s
   if (!in) throw InputError(path + ": no such file");
   std::stringstream ss;
   ss << in.rdbuf();
+  const std::string bytes = ss.str();
+  Reader r{bytes, path};
+  if (bytes.size() < 4 || std::memcmp(bytes.data(), kFileMagic, 4) != 0) r.fail("no PRSF header");
+  r.at = 4;
+  if (r.get<std::uint32_t>() != kVersion) r.fail("an unknown version");
+  const auto blocks = r.get<std::uint64_t>();
   std::vector<RunSample> out;
-  const double dt = decodeSamples(ss.str(), path, out);
+  double dt = 0.0;
+  for (std::uint64_t k = 0; k < blocks; ++k) {
+    const auto n = r.get<std::uint64_t>();
+    if (bytes.size() - r.at < n) r.fail("a truncated block");
+    dt = decodeSamples(std::string_view(bytes).substr(r.at, n),
+                       path + " (block " + std::to_string(k) + ")", out);
+    r.at += n;
+  }
+  if (r.at != bytes.size()) r.fail("trailing bytes");
   if (substep_s) *substep_s = dt;
   return out;
 }

@@ -34,8 +34,21 @@ std::string encodeSamples(const RunSample* samples, std::size_t count, double su
 // naming `where` (a file or a database row) for a truncated, corrupt or unknown-version block.
 double decodeSamples(std::string_view bytes, const std::string& where, std::vector<RunSample>& out);
 
-// run.samples: the whole run in one block.
-std::string encodeSampleFile(const std::vector<RunSample>& samples, double substep_s);
+// A block: consecutive samples of one path and pass, encoded (encodeSamples).
+struct SampleBlock {
+  std::size_t first = 0, count = 0;  // the samples [first, first + count) of the run
+  int path = -1, pass = 0;
+  std::string data;
+};
+
+// The run cut into blocks, a block a pass (consecutive samples of one path and pass, at most
+// 65,536), each encoded: the rows of run_sample_block and the body of run.samples.
+std::vector<SampleBlock> encodeSampleBlocks(const std::vector<RunSample>& samples,
+                                            double substep_s);
+
+// run.samples: "PRSF" u32 version (1) u64 block count, then for each block u64 bytes and the
+// block as encodeSamples wrote it.
+std::string sampleFile(const std::vector<SampleBlock>& blocks);
 // Reads run.samples (InputError naming the file when it is missing or corrupt).
 std::vector<RunSample> readSampleFile(const std::string& path, double* substep_s = nullptr);
 

@@ -33,15 +33,17 @@ class PhysicsStage final : public Stage {
         topt.press_depth_m, fastestFeed(ctx.job.paths_W, topt.default_feed_m_per_s), o);
     if (!r.record.ok) return {StageStatus::kFailed, r.record.failure};
     const nlohmann::json metrics = runMetricsJson(r.record);
+    // Encoded once: the database's blocks are run.samples' blocks.
+    const std::vector<SampleBlock> blocks =
+        encodeSampleBlocks(r.record.samples, r.record.substep_s);
     {
       Database::Transaction t(*ctx.db);
       const RunRecord& rec = r.record;
-      r.run_id = ctx.db->storeRun(ctx.task, rec.substep_s, rec.sim_time_s, rec.wall_time_s,
-                                  rec.samples, rec.validation, metrics.dump());
+      r.run_id = ctx.db->storeRun(ctx.task, rec.substep_s, rec.sim_time_s, rec.wall_time_s, blocks,
+                                  rec.validation, metrics.dump());
       t.commit();
     }
-    writeFileAtomically((ctx.staging / r.samples_file).string(),
-                        encodeSampleFile(r.record.samples, r.record.substep_s));
+    writeFileAtomically((ctx.staging / r.samples_file).string(), sampleFile(blocks));
     writeFileAtomically((ctx.staging / "run.json").string(), metrics.dump(2) + "\n");
     if (ctx.options.write_csv) {
       writeFileAtomically((ctx.staging / "run.csv").string(), samplesCsv(r.record.samples));

@@ -2,18 +2,16 @@
 
 namespace props {
 
-const char* toString(StageStatus status) {
-  switch (status) {
-    case StageStatus::kOk:
-      return "ok";
-    case StageStatus::kFailed:
-      return "failed";
-    case StageStatus::kSkipped:
-      return "skipped";
-    case StageStatus::kNotValidated:
-      return "not_validated";
-  }
-  return "?";
+template <>
+const std::vector<std::pair<StageStatus, const char*>>& enumNames<StageStatus>() {
+  static const std::vector<std::pair<StageStatus, const char*>> t = {
+      {StageStatus::kOk, "ok"},
+      {StageStatus::kFailed, "failed"},
+      {StageStatus::kSkipped, "skipped"},
+      {StageStatus::kNotValidated, "not_validated"}};
+  return t;
 }
+
+const char* toString(StageStatus status) { return enumName(status); }
 
 }  // namespace props

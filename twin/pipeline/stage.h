@@ -7,11 +7,15 @@
 
 #include <string>
 
+#include "twin/core/enum_names.h"
+
 namespace props {
 
 struct RunContext;
 
 enum class StageStatus { kOk, kFailed, kSkipped, kNotValidated };
+template <>
+const std::vector<std::pair<StageStatus, const char*>>& enumNames<StageStatus>();
 // "ok", "failed", "skipped", "not_validated".
 const char* toString(StageStatus status);
 
