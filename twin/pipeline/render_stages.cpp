@@ -2,12 +2,14 @@
 // (images), and the trajectory as a video. Both draw the run's one trajectory, never a motion of
 // their own.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
 #include "twin/pipeline/render_support.h"
 #include "twin/pipeline/run_context.h"
 #include "twin/pipeline/stages.h"
+#include "twin/png/bitmap_font.h"
 
 namespace props {
 namespace fs = std::filesystem;
@@ -40,6 +42,14 @@ Eigen::VectorXd jointsAt(const Trajectory& t, double t_s) {
   Eigen::VectorXd q, qd;
   sampleTrajectory(t, t_s, 1, q, qd);
   return q;
+}
+
+// The moment written on its image, bottom left: "t 56.918 s: start of face 18, pass 1".
+void labelMoment(RgbImage& img, const ImageShot& s) {
+  char text[128];
+  std::snprintf(text, sizeof(text), "t %.3f s: %s", s.t_s, s.note.c_str());
+  const int scale = std::max(1, img.height / 480);
+  drawText(img, 6 * scale, img.height - 14 * scale, text, scale, Rgb8{60, 60, 60});
 }
 
 std::string momentFile(const ImageShot& s, const std::string& view) {
@@ -87,7 +97,9 @@ class ImagesStage final : public Stage {
           ImageShot shot = moments[m];
           shot.view = at.views[i];
           shot.file = momentFile(shot, shot.view);
-          writePng((ctx.staging / shot.file).string(), at.images[i]);
+          RgbImage image = at.images[i];
+          labelMoment(image, shot);
+          writePng((ctx.staging / shot.file).string(), image);
           r.shots.push_back(shot);
         }
       }
