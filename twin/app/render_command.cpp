@@ -11,8 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/commands.h"
-#include "twin/pipeline/render_support.h"
 #include "twin/core/error.h"
+#include "twin/pipeline/render_support.h"
 
 namespace props {
 namespace fs = std::filesystem;

@@ -12,6 +12,8 @@ const std::vector<std::pair<StageStatus, const char*>>& enumNames<StageStatus>()
   return t;
 }
 
-const char* toString(StageStatus status) { return enumName(status); }
+const char* toString(StageStatus status) {
+  return enumName(status);
+}
 
 }  // namespace props
