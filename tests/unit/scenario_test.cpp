@@ -161,5 +161,37 @@ TEST(Scenario, CamerasInOutputs) {
             std::string::npos);
 }
 
+TEST(Scenario, NamesThatBecomePathsStayOneSafeComponent) {
+  // The scenario's name goes into the run folder's name, a camera's into its image's: absolute
+  // names, "..", separators, newlines, NUL, hidden names and 10,000 characters are refused with
+  // the file, the line and the key; a name taken from the file's own name is made safe.
+  const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf}\n";
+  const std::string hostile[] = {"/tmp/evil", "../../etc", "a/b",    "\"a\\nb\"",
+                                 "\"a\\0b\"", ".hidden",   "\"..\"", std::string(10000, 'x'),
+                                 "\"a b\""};
+  int k = 0;
+  for (const std::string& name : hostile) {
+    const std::string file =
+        scenarioFile("hostile_name" + std::to_string(k), robot + "name: " + name + "\n");
+    const std::string e = errorOf(file);
+    EXPECT_EQ(e.rfind(file + ":2:", 0), 0u) << e;
+    EXPECT_NE(e.find("key 'name': expected a name of 1 to 100 letters, digits"), std::string::npos)
+        << e;
+    const std::string cam = scenarioFile("hostile_camera" + std::to_string(k++),
+                                         robot + "outputs: {cameras: [{name: " + name +
+                                             ", eye_m: [1, 0, 1], target_m: [0, 0, 0]}]}\n");
+    const std::string ec = errorOf(cam);
+    EXPECT_NE(ec.find("key 'outputs.cameras[0].name': expected a name of 1 to 100"),
+              std::string::npos)
+        << ec;
+  }
+  // Control characters are shown escaped, long names cut.
+  EXPECT_NE(errorOf(scenarioFile("hostile_nl", robot + "name: \"a\\nb\"\n")).find("got 'a\\x0ab'"),
+            std::string::npos);
+  // No name: the file's own name, made safe.
+  const Scenario s = loadScenario(scenarioFile("my job (v2)", robot));
+  EXPECT_EQ(s.name, "props_scenario_my_job__v2_");
+}
+
 }  // namespace
 }  // namespace props

@@ -16,6 +16,7 @@ add_library(props_core
   point_grid.cpp
   die.cpp
   sha256.cpp
+  file_name.cpp
 )
 add_library(props::core ALIAS props_core)
 target_include_directories(props_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
+#include "twin/core/file_name.h"
 #include "twin/db/database.h"
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/report.h"
@@ -108,6 +109,11 @@ RunJob loadRunJob(const std::string& scenario_file) {
 fs::path runFolder(const Scenario& s, const RunOptions& o) {
   if (!o.out.empty()) return fs::path(o.out);
   if (!s.outputs.dir.empty()) return fs::path(s.outputs.dir);
+  // The scenario loader allows only such names; a job made in code is held to the same.
+  if (!isSafeFileName(s.name)) {
+    throw InputError(s.file + ": scenario name '" + safeFileNameFrom(s.name) +
+                     "...': " + safeFileNameRule());
+  }
   const std::string tag = o.folder_tag.empty() ? "" : "-" + o.folder_tag;
   const fs::path base = fs::path("results") / "runs" / (s.name + tag + "-" + utcStamp());
   fs::path dir = base;

@@ -1,12 +1,14 @@
 #include "twin/scenario/scenario_loader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
 #include <yaml-cpp/yaml.h>
 
 #include "twin/core/error.h"
+#include "twin/core/file_name.h"
 #include "twin/core/primitives.h"
 
 namespace props {
@@ -190,6 +192,23 @@ class MapReader {
 };
 
 // One of the enum's names (its one table, enum_names.h).
+// A name for a message: control characters as \\xNN, cut after 60 characters.
+std::string printable(const std::string& name) {
+  std::string out;
+  for (std::size_t i = 0; i < name.size() && i < 60; ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += name[i];
+    }
+  }
+  if (name.size() > 60) out += "... (" + std::to_string(name.size()) + " characters)";
+  return out;
+}
+
 template <typename Enum>
 Enum choice(const MapReader& m, const std::string& key, Enum fallback) {
   if (!m.has(key)) return fallback;
@@ -402,6 +421,11 @@ std::vector<CameraEntry> readCameras(const std::string& path, const YAML::Node& 
     c.allow({"name", "eye_m", "eye_mm", "target_m", "target_mm", "up", "fov_deg", "fov_rad"});
     CameraEntry cam;
     cam.name = c.string("name");
+    // The name goes into its image's file name (<name>.png).
+    if (!isSafeFileName(cam.name)) {
+      c.fail(c.get("name"), "key '" + c.join("name") + "': " + safeFileNameRule() + ", got '" +
+                                printable(cam.name) + "'");
+    }
     if (reserved.count(cam.name) || !names.insert(cam.name).second) {
       c.fail(c.get("name"), "camera name '" + cam.name +
                                 "' is taken (iso, top, front, side, grid or another camera)");
@@ -444,7 +468,16 @@ Scenario loadScenario(const std::string& path) {
   m.allow({"name", "robot", "die", "parts", "tool", "process", "outputs"});
   Scenario s;
   s.file = path;
-  s.name = m.string("name", fs::path(path).stem().string());
+  // The name goes into the run folder's name: one safe file-name component. Given, it must be
+  // one; taken from the file's name, it is made one.
+  s.name = safeFileNameFrom(fs::path(path).stem().string());
+  if (m.has("name")) {
+    s.name = m.string("name");
+    if (!isSafeFileName(s.name)) {
+      m.fail(m.get("name"), std::string("key 'name': ") + safeFileNameRule() + ", got '" +
+                                printable(s.name) + "'");
+    }
+  }
   s.cell.robot = readRobot(m.map("robot"));
   if (m.has("die")) s.cell.die = readDie(m.map("die"));
   if (m.has("parts")) {
