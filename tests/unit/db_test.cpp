@@ -453,6 +453,50 @@ TEST(Database, SamplesOfVersionTwoFilesExportBesideCompactOnes) {
   EXPECT_EQ(counted->second, 3);
 }
 
+TEST(Database, FourProcessesOpenANewFileAtOnce) {
+  // Schema creation and migration are serialised across processes: four processes released
+  // together on a file that does not exist yet all open it and store a task, twenty times over.
+  for (int round = 0; round < 20; ++round) {
+    const std::string path = freshPath("concurrent" + std::to_string(round));
+    int go[2];
+    ASSERT_EQ(pipe(go), 0);
+    std::vector<pid_t> children;
+    for (int c = 0; c < 4; ++c) {
+      const pid_t pid = fork();
+      ASSERT_GE(pid, 0);
+      if (pid == 0) {
+        close(go[1]);
+        char x;
+        if (read(go[0], &x, 1) != 1) _exit(2);  // released when the parent closes the pipe
+        try {
+          Database db(path);
+          Database::Transaction t(db);
+          db.createTask(defaultScenario(), "T");
+          t.commit();
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "child: %s\n", e.what());
+          _exit(1);
+        }
+        _exit(0);
+      }
+      children.push_back(pid);
+    }
+    close(go[0]);
+    const char release[4] = {1, 1, 1, 1};
+    ASSERT_EQ(write(go[1], release, 4), 4);
+    close(go[1]);
+    for (pid_t pid : children) {
+      int status = 0;
+      ASSERT_EQ(waitpid(pid, &status, 0), pid);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "round " << round;
+    }
+    Database db(path, false);
+    EXPECT_EQ(db.schemaVersion(), db::schemaVersion());
+    EXPECT_EQ(db.tasks().size(), 4u) << "round " << round;
+    EXPECT_EQ(db.integrityCheck(), "ok");
+  }
+}
+
 TEST(Database, UnwritablePathsAreClearErrors) {
   EXPECT_THROW(Database("/no/such/folder/props.db"), InputError);
   EXPECT_THROW(Database("/proc/props.db"), InputError);  // a folder nobody may create files in

@@ -3,6 +3,7 @@
 #include "twin/db/sample_codec.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <ostream>
+#include <thread>
 
 #include <sqlite3.h>
 
@@ -97,10 +99,36 @@ void Database::fail(const std::string& what) const {
 
 void Database::exec(const std::string& sql) {
   char* message = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+  const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &message);
+  if (rc != SQLITE_OK) {
     const std::string m = message ? message : "unknown error";
     sqlite3_free(message);
+    last_busy_ = (rc & 0xff) == SQLITE_BUSY || (rc & 0xff) == SQLITE_LOCKED;
     throw InputError(path_ + ": database error: " + m);
+  }
+}
+
+void Database::setUp() {
+  const int version = schemaVersion();
+  if (version > db::schemaVersion()) {
+    throw InputError(path_ + ": database schema version " + std::to_string(version) +
+                     " is newer than this program's (" + std::to_string(db::schemaVersion()) +
+                     "); it was left untouched");
+  }
+  exec("PRAGMA foreign_keys = ON");
+  if (version == 0) exec("PRAGMA page_size = 16384");  // a new file: larger pages, fewer splits
+  exec("PRAGMA journal_mode = WAL");
+  exec("PRAGMA synchronous = NORMAL");
+  exec("PRAGMA cache_size = -65536");  // 64 MiB: a million tool-path points stay in memory
+  // Each step under the write lock, the version read again inside it: another process that
+  // opened the same new file at the same time may have migrated it meanwhile.
+  for (;;) {
+    Transaction t(*this);
+    const int v = schemaVersion();
+    if (v >= db::schemaVersion()) break;
+    exec(db::migrations()[v]);
+    exec("PRAGMA user_version = " + std::to_string(v + 1));
+    t.commit();
   }
 }
 
@@ -132,29 +160,24 @@ Database::Database(const std::string& path, bool create) : path_(path) {
     db_ = nullptr;
     throw InputError(path + ": cannot open the database: " + m);
   }
-  sqlite3_busy_timeout(db_, 5000);
+  sqlite3_busy_timeout(db_, 30000);  // other processes' stages: wait, do not fail
   if (sqlite3_db_readonly(db_, "main") == 1) {
     sqlite3_close(db_);
     db_ = nullptr;
     throw InputError(path + ": the database is read-only (no permission to write it)");
   }
   try {
-    const int version = schemaVersion();
-    if (version > db::schemaVersion()) {
-      throw InputError(path + ": database schema version " + std::to_string(version) +
-                       " is newer than this program's (" + std::to_string(db::schemaVersion()) +
-                       "); it was left untouched");
-    }
-    exec("PRAGMA foreign_keys = ON");
-    if (version == 0) exec("PRAGMA page_size = 16384");  // a new file: larger pages, fewer splits
-    exec("PRAGMA journal_mode = WAL");
-    exec("PRAGMA synchronous = NORMAL");
-    exec("PRAGMA cache_size = -65536");  // 64 MiB: a million tool-path points stay in memory
-    for (int v = version; v < db::schemaVersion(); ++v) {
-      Transaction t(*this);
-      exec(db::migrations()[v]);
-      exec("PRAGMA user_version = " + std::to_string(v + 1));
-      t.commit();
+    // Several processes opening one new file at once: while one switches it to WAL, SQLite
+    // answers the others "locked" at once, without waiting; they try again.
+    for (int attempt = 0;; ++attempt) {
+      try {
+        last_busy_ = false;
+        setUp();
+        break;
+      } catch (const InputError&) {
+        if (!last_busy_ || attempt >= 500) throw;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
     }
   } catch (...) {
     sqlite3_close(db_);

@@ -104,11 +104,13 @@ class Database {
  private:
   friend class Transaction;
   void exec(const std::string& sql);
+  void setUp();  // the newer-schema check, the pragmas and the migrations
   void exportSampleBlocks(std::int64_t task, std::ostream& out);
   [[noreturn]] void fail(const std::string& what) const;
 
   sqlite3* db_ = nullptr;
   std::string path_;
+  bool last_busy_ = false;  // the last exec failed because another process held the lock
 };
 
 }  // namespace props

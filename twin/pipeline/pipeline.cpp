@@ -48,7 +48,18 @@ void finishFolder(RunContext& ctx, double elapsed_s) {
   }
   writeFileAtomically((ctx.staging / "summary.json").string(),
                       summaryJson(ctx, elapsed_s).dump(2) + "\n");
-  publishFolder(ctx.staging, ctx.dir);
+  // A folder named by the program (no --out, no outputs.dir) that another run took meanwhile:
+  // the next free name, -2, -3, ...
+  const bool named_here = ctx.options.out.empty() && ctx.job.scenario.outputs.dir.empty();
+  if (!named_here) {
+    publishFolder(ctx.staging, ctx.dir);
+    return;
+  }
+  const fs::path base = ctx.dir;
+  for (int k = 2; !tryPublishFolder(ctx.staging, ctx.dir); ++k) {
+    if (k > 1000) publishFolder(ctx.staging, ctx.dir);  // gives up: removes staging, throws
+    ctx.dir = base.string() + "-" + std::to_string(k);
+  }
 }
 
 void createTask(RunContext& ctx) {

@@ -223,15 +223,19 @@ std::filesystem::path makeStagingFolder(const std::filesystem::path& dir) {
   return staging;
 }
 
-void publishFolder(const std::filesystem::path& staging, const std::filesystem::path& dir) {
+bool tryPublishFolder(const std::filesystem::path& staging, const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  fs::remove(dir, ec);  // an empty folder given with --out
+  fs::remove(dir, ec);  // an empty folder given with --out (a full one is not removed)
   fs::rename(staging, dir, ec);
-  if (ec) {
-    fs::remove_all(staging, ec);
-    throw InputError(dir.string() + ": cannot create the run folder");
-  }
+  return !ec;
+}
+
+void publishFolder(const std::filesystem::path& staging, const std::filesystem::path& dir) {
+  if (tryPublishFolder(staging, dir)) return;
+  std::error_code ec;
+  std::filesystem::remove_all(staging, ec);
+  throw InputError(dir.string() + ": cannot create the run folder");
 }
 
 }  // namespace props

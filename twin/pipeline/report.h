@@ -31,5 +31,8 @@ std::string utcStamp();
 // InputError. Both throw InputError when the folders cannot be made.
 std::filesystem::path makeStagingFolder(const std::filesystem::path& dir);
 void publishFolder(const std::filesystem::path& staging, const std::filesystem::path& dir);
+// The same without removing `staging` or throwing when `dir` exists and is not empty (another
+// process took the name first): false then.
+bool tryPublishFolder(const std::filesystem::path& staging, const std::filesystem::path& dir);
 
 }  // namespace props
