@@ -304,7 +304,7 @@ TEST(Database, KilledInTheMiddleOfAStage) {
   ASSERT_EQ(tasks.size(), 2u);
   EXPECT_EQ(tasks[0].status, "complete");
   EXPECT_EQ(db.loadToolPaths(tasks[0].id).size(), 2u);
-  EXPECT_EQ(tasks[1].status, "running");  // never marked complete
+  EXPECT_EQ(tasks[1].status, "interrupted");  // never marked complete, and its process is gone
   EXPECT_TRUE(db.loadToolPaths(tasks[1].id).empty());
 }
 

@@ -5,6 +5,7 @@
 
 #include "twin/pipeline/pipeline.h"
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -140,6 +141,22 @@ TEST(SimulateStage, AFullRunFolderIsRefusedAndNothingIsWritten) {
     EXPECT_EQ(std::string(e.what()), o.out + ": the run folder exists and is not empty");
   }
   EXPECT_FALSE(fs::exists(o.db));
+}
+
+TEST(SimulateStage, KilledRunsStagingFoldersAreRemovedAfterADay) {
+  // A run killed before it published leaves ".<name>.partial<pid>" beside the run folders; the
+  // next run there removes those older than a day and leaves younger ones (a run in progress).
+  const Stage st;
+  const RunOptions o = st.options("stale");
+  const fs::path parent = fs::path(o.out).parent_path();
+  fs::create_directories(parent / ".old.partial12345");
+  fs::create_directories(parent / ".young.partial12346");
+  fs::last_write_time(parent / ".old.partial12345",
+                      fs::file_time_type::clock::now() - std::chrono::hours(25));
+  st.simulate({raster(st.plate_D, 1, {0})}, o);
+  EXPECT_FALSE(fs::exists(parent / ".old.partial12345"));
+  EXPECT_TRUE(fs::exists(parent / ".young.partial12346"));
+  EXPECT_TRUE(fs::exists(fs::path(o.out) / "summary.json"));
 }
 
 }  // namespace

@@ -41,8 +41,9 @@ int runMain(int argc, char** argv) {
     std::cerr << "props: error: " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {
+    // Not the input's fault: a bug or a broken machine (5; 3 is "not validated").
     std::cerr << "props: internal error: " << e.what() << "\n";
-    return 3;
+    return 5;
   }
   return 0;
 }

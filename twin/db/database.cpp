@@ -14,6 +14,10 @@
 #include <thread>
 
 #include <sqlite3.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
 
 #include "twin/core/error.h"
 #include "twin/db/schema.h"
@@ -208,9 +212,10 @@ int Database::schemaVersion() const {
 
 std::int64_t Database::createTask(const Scenario& scenario, const std::string& started_utc) {
   Statement s(*this,
-              "INSERT INTO task (scenario_name, scenario_file, status, started_utc) "
-              "VALUES (?1, ?2, 'running', ?3)");
-  s.bind(1, scenario.name).bind(2, scenario.file).bind(3, started_utc).run();
+              "INSERT INTO task (scenario_name, scenario_file, status, started_utc, pid) "
+              "VALUES (?1, ?2, 'running', ?3, ?4)");
+  s.bind(1, scenario.name).bind(2, scenario.file).bind(3, started_utc);
+  s.bind(4, static_cast<std::int64_t>(::getpid())).run();
   return sqlite3_last_insert_rowid(db_);
 }
 
@@ -653,11 +658,16 @@ std::vector<TaskRow> Database::tasks() {
   Statement s(*this,
               "SELECT id, scenario_name, scenario_file, status, started_utc, "
               "COALESCE(finished_utc, ''), COALESCE(run_dir, ''), COALESCE(robot_id, 0), "
-              "COALESCE(die_id, 0), COALESCE(tool_id, 0) FROM task ORDER BY id");
+              "COALESCE(die_id, 0), COALESCE(tool_id, 0), COALESCE(pid, 0) FROM task ORDER BY id");
   std::vector<TaskRow> out;
   while (s.step()) {
     out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6),
                    s.integer(7), s.integer(8), s.integer(9)});
+    // Running, but its process (on this machine) is gone: killed before it could say so.
+    const auto pid = static_cast<pid_t>(s.integer(10));
+    if (out.back().status == "running" && pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {
+      out.back().status = "interrupted";
+    }
   }
   return out;
 }

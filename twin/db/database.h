@@ -22,6 +22,8 @@ namespace props {
 
 struct TaskRow {
   std::int64_t id = 0;
+  // status: running, complete or failed; `interrupted` when it is running but the process that
+  // ran it is gone (killed).
   std::string scenario_name, scenario_file, status, started_utc, finished_utc, run_dir;
   std::int64_t robot_id = 0, die_id = 0, tool_id = 0;  // 0: none
 };

@@ -1,6 +1,7 @@
 #include "twin/pipeline/pipeline.h"
 
 #include <chrono>
+#include <stdexcept>
 
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
@@ -29,7 +30,15 @@ void runStage(Stage& stage, RunContext& ctx) {
   if (ctx.progress) ctx.progress->update(stage.name(), 0.0);
   StageRecord rec;
   rec.name = stage.name();
-  rec.outcome = stage.run(ctx);
+  try {
+    rec.outcome = stage.run(ctx);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // An internal error names the stage and the input it ran on.
+    throw std::runtime_error(std::string("stage ") + stage.name() + " of " + ctx.job.scenario.file +
+                             ": " + e.what());
+  }
   rec.wall_s = secondsSince(started);
   const bool ran = rec.outcome.status != StageStatus::kSkipped;
   if (stage.usesTrajectory() && ran && ctx.followable()) {
@@ -59,6 +68,19 @@ void finishFolder(RunContext& ctx, double elapsed_s) {
   for (int k = 2; !tryPublishFolder(ctx.staging, ctx.dir); ++k) {
     if (k > 1000) publishFolder(ctx.staging, ctx.dir);  // gives up: removes staging, throws
     ctx.dir = base.string() + "-" + std::to_string(k);
+  }
+}
+
+// Staging folders of runs killed before they published (".<name>.partial<pid>" beside the run
+// folders) older than a day: removed, so that killed runs leave nothing for long.
+void removeStaleStaging(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  const auto day_ago = fs::file_time_type::clock::now() - std::chrono::hours(24);
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() < 2 || name[0] != '.' || name.find(".partial") == std::string::npos) continue;
+    if (it->is_directory(ec) && it->last_write_time(ec) < day_ago) fs::remove_all(it->path(), ec);
   }
 }
 
@@ -152,6 +174,7 @@ std::unique_ptr<RunContext> runPipeline(RunJob job, const RunOptions& options,
   createTask(*ctx);
   try {
     ctx->staging = makeStagingFolder(ctx->dir);
+    removeStaleStaging(ctx->dir);
     try {
       for (const auto& stage : stages) runStage(*stage, *ctx);
       finishFolder(*ctx, secondsSince(started));
