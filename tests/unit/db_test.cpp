@@ -279,9 +279,12 @@ TEST(Database, KilledInTheMiddleOfAStage) {
         t.commit();
       }
       Database::Transaction t(db);
-      const char byte = 1;
-      if (write(ready[1], &byte, 1) != 1) _exit(2);
-      for (int i = 0; i < 1000; ++i) db.storeToolPaths(task, randomPaths(1, 20000, i));
+      for (int i = 0; i < 1000; ++i) {
+        db.storeToolPaths(task, randomPaths(1, 20000, i));
+        // Rows of the stage are written and not committed: the parent may kill now.
+        const char byte = 1;
+        if (i == 0 && write(ready[1], &byte, 1) != 1) _exit(2);
+      }
     } catch (const std::exception& e) {
       std::fprintf(stderr, "child: %s\n", e.what());
       _exit(4);
@@ -289,8 +292,7 @@ TEST(Database, KilledInTheMiddleOfAStage) {
     _exit(3);  // not reached: the parent kills first
   }
   char byte = 0;
-  ASSERT_EQ(read(ready[0], &byte, 1), 1);
-  usleep(300000);  // well inside the stage
+  ASSERT_EQ(read(ready[0], &byte, 1), 1);  // inside the stage, its first rows written
   kill(child, SIGKILL);
   int status = 0;
   waitpid(child, &status, 0);

@@ -85,6 +85,12 @@ TEST(Ik, SphericalWristNeedsNoIteration) {
     const Iso3 X = forwardKinematics(robot.chain, randomConfig(robot.chain, rng));
     const IkResult r = solver.solve(X, midRange(robot.chain), IkOptions{});
     expectSolves(robot.chain, X, r, 1e-9);
+    // The closed form is the answer: not one Newton step or deviation sweep after it.
+    EXPECT_EQ(r.iterations, 0) << "pose " << i;
+    // Without it, the same pose takes iterations (so the check above can tell).
+    IkOptions no_closed_form;
+    no_closed_form.near_position = false;
+    EXPECT_GT(solver.solve(X, midRange(robot.chain), no_closed_form).iterations, 0) << "pose " << i;
   }
 }
 
