@@ -8,6 +8,7 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
 endif()
 option(PROPS_BUILD_TESTS "Build the tests" ${PROPS_TOP_LEVEL})
 option(PROPS_WERROR "Treat compiler warnings as errors" OFF)
+option(PROPS_COVERAGE "Instrument our targets for line and branch coverage (gcov; scripts/coverage.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -23,6 +24,11 @@ target_compile_options(props_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
                                                 -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
 if(PROPS_WERROR)
   target_compile_options(props_warnings INTERFACE -Werror)
+endif()
+# Coverage rides on the same interface target: every target of ours links it.
+if(PROPS_COVERAGE)
+  target_compile_options(props_warnings INTERFACE --coverage -O0 -g)
+  target_link_options(props_warnings INTERFACE --coverage)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -129,6 +129,15 @@ TEST(VideoCli, BadInputFailsAndWritesNothing) {
          "0,0,0,0,1,1,0,0,0,0\n";
   const Result short_row = props("video " + run.string() + " --out " + (run / "v.mp4").string());
   EXPECT_EQ(short_row.status, 1) << short_row.out;
+  // A trajectory that would make terabytes of frames is refused before a frame is made.
+  std::ofstream(run / "trajectory.csv", std::ios::trunc)
+      << "t_s,path,point,global_point,pass,kind,eased,q1,q2,q3,q4,q5,q6,x_m,y_m,z_m,qw,qx,qy,qz\n"
+         "0,0,0,0,1,1,0,0,0,0,0,0,0,1,0,1,1,0,0,0\n"
+         "1e12,0,1,1,1,1,0,0,0,0,0,0,0,1,0,1,1,0,0,0\n";
+  const Result huge = props("video " + run.string() + " --out " + (run / "v.mp4").string());
+  EXPECT_EQ(huge.status, 1) << huge.out;
+  EXPECT_TRUE(has(huge.out, (run / "trajectory.csv").string() + ": the trajectory lasts"))
+      << huge.out;
   EXPECT_FALSE(fs::exists(run / "v.mp4"));
   EXPECT_FALSE(fs::exists(run / "v.avi"));
 }

@@ -59,11 +59,13 @@ struct Source {
   Trajectory trajectory;
   std::string sha256;  // of trajectory.csv (a run folder) or of what it would be (a scenario)
   std::vector<RunSample> samples;
+  std::string where;  // trajectory.csv or the scenario file, for messages
 };
 
 Source runSource(const fs::path& dir) {
-  Source s{loadCellForRender(runScenario(dir)), {}, {}, {}};
+  Source s{loadCellForRender(runScenario(dir)), {}, {}, {}, {}};
   const fs::path csv = dir / "trajectory.csv";
+  s.where = csv.string();
   if (!fs::exists(csv))
     throw InputError(csv.string() + ": no such file (the run has no trajectory)");
   s.trajectory = readTrajectoryCsv(csv.string(), s.cell.robot.chain.dof());
@@ -75,6 +77,7 @@ Source runSource(const fs::path& dir) {
 Source scenarioSource(const std::string& file) {
   RunJob job = loadRunJob(file);
   Source s;
+  s.where = file;
   s.trajectory = jobTrajectory(job);
   if (!s.trajectory.ok) throw InputError(file + ": no trajectory: " + s.trajectory.failure);
   s.sha256 = sha256Hex(trajectoryCsv(s.trajectory, job.robot.chain.dof()));
@@ -99,7 +102,12 @@ void runVideo(const VideoArgs& args) {
   const PathColoring coloring = pathColoring(c.scenario, ColorBy::kKind);
   int points = 0;
   for (const ToolPath& p : c.paths_W) points += static_cast<int>(p.points.size());
-  const Motion motion = trajectoryMotion(src.trajectory, points, args.fps, src.samples);
+  Motion motion;
+  try {
+    motion = trajectoryMotion(src.trajectory, points, args.fps, src.samples);
+  } catch (const InputError& e) {
+    throw InputError(src.where + ": " + e.what());
+  }
   std::cerr << "props video: " << motion.frames.size() << " frames (" << motion.duration_s
             << " s) of trajectory " << src.sha256 << " (" << src.trajectory.knots.size()
             << " knots)\n";

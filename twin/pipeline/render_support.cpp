@@ -218,6 +218,13 @@ Motion trajectoryMotion(const Trajectory& trajectory, int point_count, double fp
   m.point_count = point_count;
   if (trajectory.knots.empty()) return m;
   m.duration_s = trajectory.duration_s();
+  // A size from a file (a trajectory.csv made by hand) checked before it becomes a loop.
+  constexpr double kMaxFrames = 1e6;
+  if (!(m.duration_s * fps < kMaxFrames)) {
+    throw InputError("the trajectory lasts " + std::to_string(m.duration_s) + " s: at " +
+                     std::to_string(fps) + " frames a second that is more than the limit of " +
+                     "1,000,000 frames");
+  }
   const int frames = static_cast<int>(std::floor(m.duration_s * fps)) + 1;
   m.frames.reserve(frames);
   Eigen::VectorXd q, qd;
