@@ -71,5 +71,32 @@ TEST(ForceRun, NoPolishSamplesDoNotValidate) {
   EXPECT_FALSE(v.validated);
 }
 
+TEST(ForceRun, AStrokeHitFailsAPassWhoseForcesAreInBand) {
+  // The spring on its stroke limit fails the pass even when the force reads in band.
+  std::vector<RunSample> s = {sample(0.0, 0, MoveKind::kPolish, 20, 1),
+                              sample(0.1, 0, MoveKind::kPolish, 21, 2, 1, 0.01195),
+                              sample(0.2, 0, MoveKind::kPolish, 20, 3)};
+  const RunValidation v = validateRun(s, {20, 5}, 0.012);
+  ASSERT_EQ(v.passes.size(), 1u);
+  EXPECT_TRUE(v.passes[0].stroke_hit);
+  EXPECT_FALSE(v.passes[0].ok);
+  EXPECT_FALSE(v.validated);
+  ASSERT_EQ(v.failed.size(), 1u);
+  EXPECT_EQ(v.failed[0].reason, "stroke limit");
+  EXPECT_EQ(v.passes[0].stats.in_band, 3);
+}
+
+TEST(ForceRun, AnInBandForceWithoutContactIsNotInBand) {
+  // A force reading in band while no contact is reported counts as contact loss, not in band.
+  std::vector<RunSample> s = {sample(0.0, 0, MoveKind::kPolish, 20, 1),
+                              sample(0.1, 0, MoveKind::kPolish, 20, 2, 0)};
+  const RunValidation v = validateRun(s, {20, 5}, 0.012);
+  ASSERT_EQ(v.passes.size(), 1u);
+  EXPECT_EQ(v.passes[0].stats.in_band, 1);
+  EXPECT_EQ(v.stats.contact_loss, 1);
+  EXPECT_FALSE(v.passes[0].ok);
+  EXPECT_FALSE(v.validated);
+}
+
 }  // namespace
 }  // namespace props

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -336,6 +337,58 @@ TEST(Ik, RandomArmsNeverSeenBefore) {
       expectSolves(c, X, solver.solve(X, Eigen::VectorXd::Zero(6), IkOptions{}), 1e-5);
     }
   }
+}
+
+TEST(Ik, AClosedFormAngleOutsideTheLimitsIsWrappedIntoThem) {
+  // Joint 6 limited to [0, 6] rad: the closed form's -0.5 rad is outside, 2 pi - 0.5 inside,
+  // though farther from the seed's 0.5. The start is wrapped into the limits, so the closed
+  // form still solves the pose without an iteration.
+  RobotModel robot = loadUrdfRobot(kIrb);
+  robot.chain.joints[5].limits.bounded = true;
+  robot.chain.joints[5].limits.lower = 0.0;
+  robot.chain.joints[5].limits.upper = 6.0;
+  IkSolver solver(robot.chain);
+  Eigen::VectorXd q(6);
+  q << 0.2, 0.3, -0.2, 0.7, 0.6, 2.0 * M_PI - 0.5;
+  const Iso3 X = forwardKinematics(robot.chain, q);
+  Eigen::VectorXd seed = midRange(robot.chain);
+  seed[5] = 0.5;
+  IkOptions options;
+  options.config = solver.configOf(q);
+  const IkResult r = solver.solve(X, seed, options);
+  expectSolves(robot.chain, X, r, 1e-9);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_NEAR(r.q[5], 2.0 * M_PI - 0.5, 1e-9);
+}
+
+TEST(VirtualRobot, ASingularWristIsSolvedInClosedForm) {
+  // With q5 = 0 (axes 4 and 6 in line) the wrist's two solutions meet; the closed form still
+  // gives a configuration that reaches the pose.
+  const RobotModel robot = loadUrdfRobot(kIrb);
+  const VirtualRobot v(robot.chain);
+  Eigen::VectorXd q(6);
+  q << 0.2, 0.3, -0.2, 0.7, 0.0, -0.4;
+  const Iso3 X = forwardKinematics(v.virtualChain(), q);
+  std::vector<VirtualSolution> sols;
+  v.solve(X, Vec3::Zero(), sols);
+  double best = std::numeric_limits<double>::infinity();
+  for (const VirtualSolution& s : sols) {
+    const Iso3 Y = forwardKinematics(v.virtualChain(), s.q);
+    best = std::min(best, (Y.translation() - X.translation()).norm() +
+                              rotationDistance(Y.linear(), X.linear()));
+  }
+  EXPECT_LT(best, 1e-6);
+}
+
+TEST(VirtualRobot, BranchNamesOfKnownPoses) {
+  // The names are pinned: the sign of q5 decides the wrist's flip on the IRB 2400.
+  const RobotModel robot = loadUrdfRobot(kIrb);
+  const VirtualRobot v(robot.chain);
+  Eigen::VectorXd q(6);
+  q << 0.0, 0.3, 0.2, 0.0, 0.5, 0.0;
+  EXPECT_EQ(v.configOf(q).name(), "front-up-noflip");
+  q[4] = -0.5;
+  EXPECT_EQ(v.configOf(q).name(), "front-up-flip");
 }
 
 }  // namespace

@@ -137,5 +137,19 @@ TEST(Kinematics, WristDistancesOfSphericalAndOffsetWrists) {
   EXPECT_FALSE(w.spherical());
 }
 
+TEST(Kinematics, WithinLimitsRejectsValuesBelowTheLowerBound) {
+  // Each bound is checked on its own: a value just below the lower one is outside, the bounds
+  // themselves inside.
+  const KinematicChain c = planarArm();
+  Eigen::VectorXd q(3);
+  q << -3.0, -2.0, 0.0;
+  EXPECT_TRUE(withinLimits(c, q));
+  q[2] = -0.01;
+  EXPECT_FALSE(withinLimits(c, q));
+  q[2] = 0.0;
+  q[0] = -3.01;
+  EXPECT_FALSE(withinLimits(c, q));
+}
+
 }  // namespace
 }  // namespace props
