@@ -17,8 +17,10 @@ ctest --test-dir "$build" -j2 "$@" > "$build/ctest.log" 2>&1 || {
 printf '%-22s %8s %14s %9s %14s\n' folder lines "(of)" branches "(of)"
 folders=$(ls -d twin/*/ planners/ bench/ 2> /dev/null)
 for dir in $folders; do
+  # The summary lines follow the per-file table on stdout. (Never `-o /dev/null`: gcovr replaces
+  # its output file, and /dev/null with it.)
   summary=$(gcovr -r . --object-directory "$build" --filter "$dir" --exclude-unreachable-branches \
-    --exclude-throw-branches --print-summary -o /dev/null 2> /dev/null || true)
+    --exclude-throw-branches --print-summary 2> "$build/gcovr.log" || true)
   lines=$(echo "$summary" | sed -n 's/^lines: \([0-9.]*%\) (\([0-9]*\) out of \([0-9]*\)).*/\1 \2\/\3/p')
   branches=$(echo "$summary" | sed -n 's/^branches: \([0-9.]*%\) (\([0-9]*\) out of \([0-9]*\)).*/\1 \2\/\3/p')
   printf '%-22s %8s %14s %9s %14s\n' "$dir" ${lines:-"-" "-"} ${branches:-"-" "-"}

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -291,6 +292,7 @@ TEST(Database, KilledInTheMiddleOfAStage) {
     }
     _exit(3);  // not reached: the parent kills first
   }
+  close(ready[1]);  // a child that dies early closes the pipe: the read fails, it never hangs
   char byte = 0;
   ASSERT_EQ(read(ready[0], &byte, 1), 1);  // inside the stage, its first rows written
   kill(child, SIGKILL);
@@ -497,6 +499,55 @@ TEST(Database, FourProcessesOpenANewFileAtOnce) {
     EXPECT_EQ(db.tasks().size(), 4u) << "round " << round;
     EXPECT_EQ(db.integrityCheck(), "ok");
   }
+}
+
+TEST(Database, AStageHoldsTheWriteLockFromItsStart) {
+  // A stage's transaction takes the write lock when it begins (BEGIN IMMEDIATE): another process
+  // cannot commit inside it and waits, so the stage never finds its reads stale when it writes.
+  const std::string path = freshPath("immediate");
+  Database(path).tasks();  // the file, created and migrated
+  int go[2], done[2];
+  ASSERT_EQ(pipe(go), 0);
+  ASSERT_EQ(pipe(done), 0);
+  // The other process is forked before this one opens the database (a connection must not be
+  // carried across fork).
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    close(go[1]);
+    close(done[0]);
+    char x;
+    if (read(go[0], &x, 1) != 1) _exit(3);
+    try {
+      Database other(path);
+      Database::Transaction u(other);
+      other.createTask(defaultScenario(), "other");
+      u.commit();
+    } catch (...) {
+      _exit(1);
+    }
+    const char byte = 1;
+    _exit(write(done[1], &byte, 1) == 1 ? 0 : 2);
+  }
+  close(go[0]);
+  close(done[1]);
+  {
+    Database db(path);
+    Database::Transaction t(db);
+    const std::size_t before = db.tasks().size();  // a read inside the stage
+    const char byte = 1;
+    ASSERT_EQ(write(go[1], &byte, 1), 1);
+    // For a second the other process must not get through (it waits on the lock).
+    pollfd p{done[0], POLLIN, 0};
+    EXPECT_EQ(poll(&p, 1, 1000), 0) << "another process committed inside the stage";
+    db.createTask(defaultScenario(), "stage");
+    t.commit();
+    EXPECT_EQ(before, 0u);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_EQ(Database(path).tasks().size(), 2u);
 }
 
 TEST(Database, UnwritablePathsAreClearErrors) {
