@@ -237,9 +237,9 @@ CREATE TABLE run_failed_segment (
 )sql",
       // Version 3: the frame of each tool path's points (the runs stored them in the world
       // frame); the process that runs a task (a task `running` whose process is gone is shown
-      // `interrupted`); run samples stored compactly, one block a pass (twin/db/sample_codec.h has the
-      // blob's layout). run_sample keeps the rows of runs stored before; `export-csv run_sample`
-      // gives both in its columns.
+      // `interrupted`); run samples stored compactly, one block a pass (twin/db/sample_codec.h
+      // has the blob's layout). run_sample keeps the rows of runs stored before; `export-csv
+      // run_sample` gives both in its columns.
       R"sql(
 ALTER TABLE tool_path ADD COLUMN frame TEXT NOT NULL DEFAULT 'world'
   CHECK (frame IN ('die', 'world'));
