@@ -193,5 +193,26 @@ TEST(Scenario, NamesThatBecomePathsStayOneSafeComponent) {
   EXPECT_EQ(s.name, "props_scenario_my_job__v2_");
 }
 
+TEST(Scenario, DuplicateKeysHugeFaceIndicesAndAbsurdFeedsAreErrors) {
+  // YAML keeps one of two equal keys without a word; a face index of 1e20 wraps when made an int;
+  // a feed of 1e9 mm/s is a unit slip: each is refused, naming the file, line and key.
+  const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf}\n";
+  const std::string dup = scenarioFile("dup_key", robot + "name: a\nname: b\n");
+  EXPECT_EQ(errorOf(dup), dup + ":3:1: duplicate key 'name' (first at line 2)");
+  const std::string nested =
+      scenarioFile("dup_nested", robot + "process: {pattern: zigzag, pattern: spiral}\n");
+  EXPECT_NE(errorOf(nested).find("duplicate key 'process.pattern' (first at line 2)"),
+            std::string::npos)
+      << errorOf(nested);
+  const std::string faces = scenarioFile("huge_face", robot + "process: {faces: [1e20]}\n");
+  EXPECT_NE(errorOf(faces).find("key 'process.faces': expected face indices (0, 1, ...) below "
+                                "1,000,000"),
+            std::string::npos)
+      << errorOf(faces);
+  const std::string feed = scenarioFile("huge_feed", robot + "process: {feed_rate_mm_s: 1e9}\n");
+  EXPECT_NE(errorOf(feed).find("expected a feed rate up to 10 m/s"), std::string::npos)
+      << errorOf(feed);
+}
+
 }  // namespace
 }  // namespace props

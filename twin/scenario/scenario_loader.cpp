@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include <yaml-cpp/yaml.h>
@@ -36,8 +37,15 @@ class MapReader {
 
   // Rejects every key not in `allowed`.
   void allow(const std::set<std::string>& allowed) const {
+    std::map<std::string, int> seen;  // key -> its line
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
+      // YAML would keep one of the two values without a word: a repeated key is an error.
+      const auto [first, fresh] = seen.emplace(key, kv.first.Mark().line + 1);
+      if (!fresh) {
+        throw InputError(where(kv.first) + ": duplicate key '" + join(key) + "' (first at line " +
+                         std::to_string(first->second) + ")");
+      }
       if (allowed.count(key)) continue;
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -386,8 +394,10 @@ ProcessParams readProcess(const MapReader& m) {
   }
   if (m.has("faces")) {
     for (double f : m.numbers("faces", 0)) {
-      if (f < 0 || f != std::floor(f)) {
-        m.fail(m.get("faces"), "key '" + m.join("faces") + "': expected face indices (0, 1, ...)");
+      // Bounded before it becomes an int: 1e20 would wrap.
+      if (f < 0 || f != std::floor(f) || f >= 1e6) {
+        m.fail(m.get("faces"),
+               "key '" + m.join("faces") + "': expected face indices (0, 1, ...) below 1,000,000");
       }
       p.faces.push_back(static_cast<int>(f));
     }
@@ -399,6 +409,11 @@ ProcessParams readProcess(const MapReader& m) {
       p.approach_height_m < 0.0) {
     m.fail(m.node(),
            "feed rate, step-over and spacing must be positive, the approach height not negative");
+  }
+  // No robot's tool centre moves 10 m/s: a feed beyond is a unit slip, not a job.
+  if (!(p.feed_rate_m_per_s <= 10.0)) {
+    m.fail(m.node(), "key '" + m.join("feed_rate") + "_...': expected a feed rate up to 10 m/s (" +
+                         "10,000 mm/s), got " + std::to_string(p.feed_rate_m_per_s) + " m/s");
   }
   if (!(p.force_target_n > 0.0) || !(p.force_tolerance_n > 0.0)) {
     m.fail(m.node(), "keys '" + m.join("force_target_n") + "' and '" + m.join("force_tolerance_n") +
