@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "twin/app/commands.h"
+#include "twin/app/robot_options.h"
 #include "twin/core/error.h"
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/report.h"
-#include "twin/pipeline/robot_options.h"
 
 namespace props {
 namespace {

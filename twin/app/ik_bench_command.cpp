@@ -10,7 +10,7 @@
 
 #include "bench/ik_bench.h"
 #include "twin/app/commands.h"
-#include "twin/pipeline/robot_options.h"
+#include "twin/app/robot_options.h"
 
 namespace props {
 namespace {

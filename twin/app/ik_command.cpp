@@ -6,11 +6,11 @@
 #include <memory>
 
 #include "twin/app/commands.h"
+#include "twin/app/robot_options.h"
 #include "twin/core/error.h"
 #include "twin/core/ik.h"
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/report.h"
-#include "twin/pipeline/robot_options.h"
 
 namespace props {
 namespace {

@@ -12,10 +12,10 @@
 
 #include "bench/ik_convergence.h"
 #include "twin/app/commands.h"
+#include "twin/app/robot_options.h"
 #include "twin/core/error.h"
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/report.h"
-#include "twin/pipeline/robot_options.h"
 #include "twin/png/chart.h"
 
 namespace props {

@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "twin/app/commands.h"
+#include "twin/app/robot_options.h"
 #include "twin/core/error.h"
 #include "twin/pipeline/report.h"
-#include "twin/pipeline/robot_options.h"
 #include "twin/scenario/scenario_loader.h"
 
 namespace props {

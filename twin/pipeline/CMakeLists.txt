@@ -1,7 +1,6 @@
 # The run as a pipeline of stages (twin/pipeline/pipeline.h): the only target that knows the
 # order of the stages, and what the stages and the commands share (reports, CSV, the render
 # support, the run folder's files).
-find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_library(props_pipeline STATIC
@@ -22,5 +21,5 @@ add_library(props_pipeline STATIC
 add_library(props::pipeline ALIAS props_pipeline)
 target_link_libraries(props_pipeline PUBLIC props::core props::urdf props::scenario props::db
                                             props::png props::cad props::collision props::physics
-                                            props::render CLI11::CLI11 nlohmann_json::nlohmann_json
+                                            props::render nlohmann_json::nlohmann_json
                                      PRIVATE props_warnings)

@@ -9,10 +9,10 @@
 #include "twin/db/database.h"
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/report.h"
-#include "twin/pipeline/robot_options.h"
 #include "twin/pipeline/stages.h"
 #include "twin/pipeline/summary.h"
 #include "twin/scenario/scenario_loader.h"
+#include "twin/urdf/urdf_loader.h"
 
 namespace props {
 namespace fs = std::filesystem;
@@ -125,7 +125,7 @@ RunJob loadRunJob(const std::string& scenario_file) {
   RunJob job;
   job.scenario = loadScenario(scenario_file);
   const Scenario& s = job.scenario;
-  job.robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s));
+  job.robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioUrdfOptions(s));
   if (s.cell.die.cad_file.empty()) throw InputError(scenario_file + ": the scenario has no die");
   job.die = importScenarioDie(s);
   const std::vector<ToolPath> paths_D = planToolPaths(job.die, toolPathOptions(s));

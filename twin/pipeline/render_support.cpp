@@ -8,10 +8,10 @@
 
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
-#include "twin/pipeline/robot_options.h"
 #include "twin/render/caption.h"
 #include "twin/render/video_writer.h"
 #include "twin/scenario/scenario_loader.h"
+#include "twin/urdf/urdf_loader.h"
 
 namespace props {
 namespace fs = std::filesystem;
@@ -79,7 +79,7 @@ bool hasPath(const CellScene& cell) {
 
 CellForRender loadCellForRender(const std::string& scenario_file) {
   Scenario s = loadScenario(scenario_file);
-  RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioRobotOptions(s));
+  RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioUrdfOptions(s));
   if (s.cell.die.cad_file.empty()) {
     CellForRender c;
     c.scenario = std::move(s);

@@ -71,6 +71,13 @@ nlohmann::json cellJson(const Scenario& s, const RobotModel& robot) {
           {"tcp_at_home_in_world", poseJson(X_WF * s.cell.tool.X_FT * s.cell.tool.X_TC)}};
 }
 
+// The files the physics stage wrote into the run folder.
+std::vector<std::string> physicsFiles(const PhysicsReport& r) {
+  std::vector<std::string> files = {r.samples_file, "run.json"};
+  if (r.wrote_csv) files.push_back("run.csv");
+  return files;
+}
+
 // The fields of each stage's typed report in its summary.json entry.
 void addReport(nlohmann::json& j, const std::string& name, const RunContext& ctx) {
   if (name == "trajectory" && ctx.trajectory_report) {
@@ -93,13 +100,11 @@ void addReport(nlohmann::json& j, const std::string& name, const RunContext& ctx
               {"colliding_moves", r.colliding_moves}});
   } else if (name == "physics" && ctx.physics) {
     const PhysicsReport& r = *ctx.physics;
-    std::vector<std::string> files = {r.samples_file, "run.json"};
-    if (r.wrote_csv) files.push_back("run.csv");
     j.update({{"run_id", r.run_id},
               {"samples", r.record.samples.size()},
               {"validated", r.record.validation.validated},
               {"failed_segments", r.record.validation.failed.size()},
-              {"files", files}});
+              {"files", physicsFiles(r)}});
   } else if (name == "images" && ctx.images) {
     const ImagesReport& r = *ctx.images;
     nlohmann::json views = nlohmann::json::array(), shots = nlohmann::json::array();
@@ -259,9 +264,7 @@ nlohmann::json summaryJson(const RunContext& ctx, double elapsed_s) {
     nlohmann::json physics = runMetricsJson(ctx.physics->record);
     physics.erase("passes");  // in run.json
     physics["run_id"] = ctx.physics->run_id;
-    std::vector<std::string> files = {ctx.physics->samples_file, "run.json"};
-    if (ctx.physics->wrote_csv) files.push_back("run.csv");
-    physics["files"] = files;
+    physics["files"] = physicsFiles(*ctx.physics);
     j["physics"] = physics;
   }
   j["utc"] = utcStamp();
