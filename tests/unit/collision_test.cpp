@@ -241,6 +241,28 @@ TEST(Collision, BulletDecidesOutsideItsBandAndTheAxesInside) {
   }
 }
 
+TEST(Collision, ATriangleJustAboveABoxIsClearAndJustInsideItIsNot) {
+  // A die facet a hair above or below a part's face: in Bullet's band, so decided by the witness
+  // points and the separating axes. A triangle contains only its own points.
+  const ExactShape box(makeBox(Vec3(1, 1, 1)));
+  for (double gap : {1e-5, 1e-6, 1e-7, 1e-8}) {
+    for (double tilt : {0.0, 0.3}) {
+      // A large facet, tilted about y and touching the box's top (z = 0.5) at its lowest corner.
+      const Vec3 a(-0.3, -0.4, 0.0), b(0.4, -0.2, 0.0), c(0.1, 0.45, 0.0);
+      Iso3 X = Iso3::Identity();
+      X.linear() = Eigen::AngleAxisd(tilt, Vec3::UnitY()).toRotationMatrix();
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const Vec3& v : {a, b, c}) lowest = std::min(lowest, (X.linear() * v).z());
+      for (double sign : {1.0, -1.0}) {
+        X.translation() = Vec3(0.0, 0.0, 0.5 + sign * gap - lowest);
+        const ExactShape tri(X * a, X * b, X * c);
+        EXPECT_EQ(exactWithin(box, Iso3::Identity(), tri, Iso3::Identity()), sign < 0.0)
+            << "gap " << sign * gap << " tilt " << tilt;
+      }
+    }
+  }
+}
+
 // The default cell with a synthetic die: a closed box mesh standing on the table.
 TriangleMesh boxMesh(const Vec3& low, const Vec3& high) {
   TriangleMesh m;

@@ -371,8 +371,11 @@ TEST(VirtualRobot, ASingularWristIsSolvedInClosedForm) {
   const Iso3 X = forwardKinematics(v.virtualChain(), q);
   std::vector<VirtualSolution> sols;
   v.solve(X, Vec3::Zero(), sols);
+  // The singular branch itself (the arm's q1..q3, q5 = 0) must be among the solutions: the other
+  // arm branches reach the pose too, so "some solution reaches it" alone would not notice.
   double best = std::numeric_limits<double>::infinity();
   for (const VirtualSolution& s : sols) {
+    if ((s.q.head<3>() - q.head<3>()).norm() > 1e-9 || std::abs(s.q[4]) > 1e-6) continue;
     const Iso3 Y = forwardKinematics(v.virtualChain(), s.q);
     best = std::min(best, (Y.translation() - X.translation()).norm() +
                               rotationDistance(Y.linear(), X.linear()));
