@@ -1,2 +1,14 @@
-# Path ordering, grid paths and the OMPL repair of colliding segments land here (see README.md).
-# Nothing is built yet: the foundation issue only lays out the folder.
+# The good path: the collision-marked polish points, the ladder over their orientations, the runs
+# of free points and the OMPL repair of every move that is not polishing (see README.md). One
+# target on the core, the collision library and OMPL.
+find_package(ompl REQUIRED)
+
+add_library(props_planners
+  joint_planner.cpp
+  good_path.cpp
+)
+add_library(props::planners ALIAS props_planners)
+target_include_directories(props_planners PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(props_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(props_planners PUBLIC props::core props::collision
+                                     PRIVATE ${OMPL_LIBRARIES} props_warnings)

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
-  libeigen3-dev
+  libeigen3-dev libompl-dev
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev libtinyxml2-dev
   libbullet-dev libbullet-extras-dev libpng-dev zlib1g-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsqlite3-dev

@@ -25,6 +25,7 @@ void buildApp(CLI::App& app) {
   addCollideBenchCommand(app);
   addRenderCommand(app);
   addVideoCommand(app);
+  addPlanCommand(app);
 }
 
 int runMain(int argc, char** argv) {

@@ -26,6 +26,7 @@ void addCollideCommand(CLI::App& app);
 void addCollideBenchCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addVideoCommand(CLI::App& app);
+void addPlanCommand(CLI::App& app);
 
 // Builds the whole `props` program: its flags and every subcommand.
 void buildApp(CLI::App& app);

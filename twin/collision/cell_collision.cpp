@@ -351,7 +351,7 @@ void CellCollision::visitCandidates(const Eigen::VectorXd& q, double clearance,
     const btDbvtVolume box = boxVolume(data.low[r], data.high[r], clearance);
     if (!walk(impl_->parts_tree, box, r, CellBody::kPart)) return;
     // The tip's intended contact with the die is no collision.
-    if (robot_pieces_[r].tool_tip) continue;
+    if (robot_pieces_[r].tool_tip && !options_.tip_against_die) continue;
     const std::size_t before = skipped;
     if (!walk(impl_->die->members(), box, r, CellBody::kDie)) return;
     // A piece that crossed no member may still lie wholly inside a solid die: only one within

@@ -54,6 +54,9 @@ struct CellCollisionOptions {
   // A closed die mesh: each triangle is extruded along its inward normal into a prism this deep
   // (less where the solid is thinner than that). 0: flat triangles.
   double die_shell_depth_m = 0.02;
+  // The tool tip against the die: false while polishing (its contact is intended, its press is
+  // the compliance); true for moves in the air, where the tip touching the die is a collision.
+  bool tip_against_die = false;
 };
 
 // A robot piece: one convex polyhedron of a link or of the tool, fixed in a link frame.

@@ -1,6 +1,7 @@
 #pragma once
 // A scenario: one whole job, as a scenario file describes it.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,23 @@ struct ProcessParams {
 };
 
 // A camera of the scenario's own, by name: `props render --views NAME` and the run's images.
+// The joint-space planner that repairs the moves a straight joint move cannot make (OMPL's).
+enum class PlannerKind { kRrtConnect, kBiTrrt, kLazyPrm, kPrm };
+template <>
+const std::vector<std::pair<PlannerKind, const char*>>& enumNames<PlannerKind>();
+const char* toString(PlannerKind kind);
+
+// How the run's one trajectory is made (planners/good_path.h).
+struct PlanningParams {
+  // true: the good path (points marked, orientations chosen, runs cut around what collides,
+  // every move that is not polishing planned); false: the tool paths as planned, joined by the
+  // fixed lift-and-move links.
+  bool good_path = true;
+  PlannerKind planner = PlannerKind::kRrtConnect;
+  double time_limit_s = 1.0;  // per repair query
+  std::uint32_t seed = 1;
+};
+
 struct CameraEntry {
   std::string name;
   Vec3 eye_W = Vec3(3, -3, 3);
@@ -53,6 +71,7 @@ struct Scenario {
   std::string file;  // where it was read from
   Workcell cell;
   ProcessParams process;
+  PlanningParams planning;
   OutputOptions outputs;
 };
 

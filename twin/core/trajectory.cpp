@@ -20,6 +20,28 @@ Mat3 alignAxis(const Mat3& R_WC_ref, const Vec3& axis_C, const Vec3& axis_W) {
   return turn.toRotationMatrix() * R_WC_ref;
 }
 
+Vec3 commandedTcp(const Tool& tool, const TrajectoryOptions& options, const ToolPathPoint& pt,
+                  const Vec3& axis_W) {
+  const bool ball = tool.tip_shape == TipShape::kSphere;
+  const double centre_offset = options.points_at_tip_centre && ball ? tool.tip_radius_m : 0;
+  const double ball_radius = !options.points_at_tip_centre && ball ? tool.tip_radius_m : 0;
+  const double depth = pt.kind == MoveKind::kPolish ? options.press_depth_m : 0.0;
+  return pt.p_P + ball_radius * pt.n_P.normalized() + (ball_radius + centre_offset + depth) * axis_W;
+}
+
+double easedMoveTime(const KinematicChain& chain, const TrajectoryOptions& options,
+                     const Eigen::VectorXd& delta) {
+  double dt = 1e-3;
+  for (int k = 0; k < chain.dof(); ++k) {
+    const double v = chain.joints[k].limits.velocity * options.joint_speed_fraction;
+    if (!(v > 0.0)) continue;
+    const double d = std::abs(delta[k]);
+    dt = std::max(dt, 1.5 * d / v);
+    if (options.accel_time_s > 0.0) dt = std::max(dt, std::sqrt(6.0 * d * options.accel_time_s / v));
+  }
+  return dt;
+}
+
 namespace {
 
 // A joint step larger than this for one short Cartesian step is not the path's continuation
@@ -135,12 +157,66 @@ struct Builder {
   }
 };
 
+// Appends the planned move from the arm's last knot to the configuration reaching
+// (p_WC, R_WC): each via configuration a knot eased from rest to rest, then held for settle_s.
+bool appendPlannedMove(Builder& b, const RobotModel& robot, const Eigen::VectorXd& to,
+                       const TrajectoryKnot& info, std::string& why) {
+  const Eigen::VectorXd from = b.out.knots.back().q;
+  std::vector<Eigen::VectorXd> via;
+  if (!b.options.link_planner(from, to, via, why)) return false;
+  const Iso3 X_WC_end = info.X_WC;
+  for (std::size_t v = 0; v < via.size(); ++v) {
+    TrajectoryKnot k = info;
+    k.q = via[v];
+    k.eased = true;
+    k.X_WC = v + 1 == via.size() ? X_WC_end : b.X_WB * forwardKinematics(robot.chain, k.q) * b.X_FC;
+    k.t_s = b.out.knots.back().t_s + easedMoveTime(robot.chain, b.options, k.q - b.out.knots.back().q);
+    b.out.knots.push_back(std::move(k));
+  }
+  TrajectoryKnot hold = b.out.knots.back();
+  hold.eased = false;
+  hold.t_s += b.options.settle_s;
+  b.out.knots.push_back(std::move(hold));
+  b.have_before = false;
+  return true;
+}
+
+// A path's first point with a link planner: solved nearest the arm's last pose (on `branch`
+// when given) and reached by the planned move.
+bool plannedLink(Builder& b, const RobotModel& robot, const Vec3& p_WC, Mat3& R_WC,
+                 const std::optional<ArmConfig>& branch, const Eigen::VectorXd* hint,
+                 TrajectoryKnot info) {
+  IkResult r;
+  if (hint) {
+    // Free roll from the hint: the roll is what the arm settles there.
+    r = b.ik.solveAxisStep(b.X_BW * p_WC, b.X_BW.linear() * R_WC * b.axis_C, b.X_FC, b.axis_C,
+                           *hint, b.options.ik);
+    if (r.ok) R_WC = (b.X_WB * forwardKinematics(robot.chain, r.q) * b.X_FC).linear();
+  } else {
+    IkOptions start_ik = b.options.ik;
+    if (branch) start_ik.config = branch;
+    r = b.ik.solve(b.flangeInBase(p_WC, R_WC), b.out.knots.back().q, start_ik);
+  }
+  if (!r.ok) {
+    b.fail(info, r);
+    return false;
+  }
+  info.X_WC.linear() = R_WC;
+  info.X_WC.translation() = p_WC;
+  std::string why;
+  if (appendPlannedMove(b, robot, r.q, info, why)) return true;
+  b.failure_point = info.global_point;
+  b.failure_pass = info.pass;
+  b.out.failure = "path " + std::to_string(info.path) + " point 0: no collision-free move to it: " + why;
+  return false;
+}
+
 // Appends path `pi` to the trajectory, its roll about the tool axis starting from R_WC turned by
 // `roll` about the first point's axis (then carried by parallel transport, or with free_roll left
 // to the arm), its first point solved on `branch` when one is given. On failure the trajectory
 // is left as it was and false returned (the failure in b.out.failure).
 bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int pi, int global,
-                const Vec3& axis_C, double centre_offset, double ball_radius,
+                const Vec3& axis_C, const Tool& tool,
                 const Eigen::VectorXd& seed, double roll, const std::optional<ArmConfig>& branch,
                 Mat3& R_WC) {
   const TrajectoryOptions& options = b.options;
@@ -152,11 +228,7 @@ bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int p
   for (std::size_t i = 0; i < points.size() && ok; ++i) {
     const ToolPathPoint& pt = points[i];
     const Vec3 axis_W = pt.axis_P.normalized();
-    const double depth = pt.kind == MoveKind::kPolish ? options.press_depth_m : 0.0;
-    // A ball touches where its centre stands r along the normal, whichever way its axis leans:
-    // the TCP (its front point on the axis) is r from that centre along the axis.
-    const Vec3 p_WC =
-        pt.p_P + ball_radius * pt.n_P.normalized() + (ball_radius + centre_offset + depth) * axis_W;
+    const Vec3 p_WC = commandedTcp(tool, options, pt, axis_W);
     R_WC = alignAxis(R_WC, axis_C, axis_W);  // parallel transport of the roll
     if (i == 0) R_WC = Eigen::AngleAxisd(roll, axis_W).toRotationMatrix() * R_WC;
     TrajectoryKnot info;
@@ -170,6 +242,13 @@ bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int p
       const double feed = pt.feed_m_per_s > 0.0 ? pt.feed_m_per_s : options.default_feed_m_per_s;
       ok = b.moveTo(p_WC, R_WC, feed, info);
       if (ok && options.free_roll) R_WC = b.out.knots.back().X_WC.linear();
+      continue;
+    }
+    if (options.link_planner) {
+      const bool hinted = std::size_t(pi) < options.start_hints.size() &&
+                          options.start_hints[pi].size() == robot.chain.dof();
+      ok = plannedLink(b, robot, p_WC, R_WC, branch, hinted ? &options.start_hints[pi] : nullptr,
+                       info);
       continue;
     }
     // A path's first point: solved nearest the arm's last pose (or the seed), reached by a
@@ -205,13 +284,7 @@ bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int p
       b.out.knots.push_back(info);
       info.t_s = options.dwell_s;
     } else {
-      // Eased, so its peak speed (1.5 x the mean) stays at the joints' speed fraction.
-      double dt = 1e-3;
-      for (int k = 0; k < robot.chain.dof(); ++k) {
-        const double v = robot.chain.joints[k].limits.velocity * options.joint_speed_fraction;
-        if (v > 0.0) dt = std::max(dt, 1.5 * std::abs(r.q[k] - from[k]) / v);
-      }
-      info.t_s = b.out.knots.back().t_s + dt;
+      info.t_s = b.out.knots.back().t_s + easedMoveTime(robot.chain, options, r.q - from);
       info.eased = true;
       b.out.knots.push_back(info);
       info.eased = false;
@@ -287,9 +360,6 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
   Builder b(robot, cell, options);
   const Tool& tool = cell.tool;
   const Vec3 axis_C = (tool.X_TC.linear().transpose() * tool.compliance.axis_T).normalized();
-  const bool ball = tool.tip_shape == TipShape::kSphere;
-  const double centre_offset = options.points_at_tip_centre && ball ? tool.tip_radius_m : 0;
-  const double ball_radius = !options.points_at_tip_centre && ball ? tool.tip_radius_m : 0;
   Mat3 R_WC =
       (cell.robot.X_WB * forwardKinematics(robot.chain, seed) * tool.X_FT * tool.X_TC).linear();
   // The rolls a path may start with: the carried one first, then turns of growing size either
@@ -300,6 +370,14 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
     const double a = 2.0 * M_PI * k / turns;
     rolls.push_back(a);
     if (2 * k < turns) rolls.push_back(-a);
+  }
+  if (options.link_planner) {  // start at home
+    TrajectoryKnot home;
+    home.q = seed;
+    home.X_WC = cell.robot.X_WB * forwardKinematics(robot.chain, seed) * b.X_FC;
+    b.out.knots.push_back(home);
+    home.t_s = options.dwell_s;
+    b.out.knots.push_back(home);
   }
   int global = 0;
   for (std::size_t pi = 0; pi < paths_W.size(); ++pi) {
@@ -314,9 +392,11 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
     std::string first_failure;
     int first_point = -1, first_pass = 0;
     bool ok = false;
-    for (std::size_t k = 0; k < branches.size() * rolls.size() && !ok; ++k) {
-      ok = followPath(b, robot, paths_W[pi], static_cast<int>(pi), global, axis_C, centre_offset,
-                      ball_radius, seed, rolls[k % rolls.size()], branches[k / rolls.size()], R_WC);
+    const bool hinted = pi < options.start_hints.size() && options.start_hints[pi].size() > 0;
+    const std::size_t starts = hinted ? 1 : branches.size() * rolls.size();
+    for (std::size_t k = 0; k < starts && !ok; ++k) {
+      ok = followPath(b, robot, paths_W[pi], static_cast<int>(pi), global, axis_C, tool, seed,
+                      rolls[k % rolls.size()], branches[k / rolls.size()], R_WC);
       if (ok) break;
       if (first_failure.empty()) {
         first_failure = b.out.failure;
@@ -328,12 +408,21 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
     if (!ok) {
       b.out.skipped.push_back({static_cast<int>(pi), first_point, first_pass,
                                first_failure + " (from every one of " +
-                                   std::to_string(branches.size() * rolls.size()) +
+                                   std::to_string(starts) +
                                    " starts: branches and rolls about the tool axis)"});
     }
     global += static_cast<int>(paths_W[pi].points.size());
   }
-  if (b.out.knots.empty()) {
+  const std::size_t home_knots = options.link_planner ? 2 : 0;
+  if (b.out.knots.size() > home_knots && options.link_planner) {  // and back home
+    TrajectoryKnot info = b.out.knots.back();
+    info.kind = MoveKind::kLink;
+    info.X_WC = cell.robot.X_WB * forwardKinematics(robot.chain, seed) * b.X_FC;
+    std::string why;
+    if (!appendPlannedMove(b, robot, seed, info, why)) b.out.end_note = why;
+  }
+  if (b.out.knots.size() <= home_knots) {
+    b.out.knots.clear();
     b.out.failure = paths_W.empty()
                         ? "no tool path points"
                         : "the robot can follow none of the " + std::to_string(paths_W.size()) +

@@ -9,6 +9,7 @@
 // Polish points are pressed into the surface by `press_depth_m` along the tool axis: that is the
 // compression the compliant tool needs for the target force. Unreachable points are results.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,18 @@ struct TrajectoryOptions {
   // (sphere or disc tip on a spindle). false: the full pose, the roll carried along the path.
   bool free_roll = true;
   IkOptions ik;
+  // The moves that are not polishing, planned by the caller (the good path, planners/): from
+  // the arm at `from` to `to`, the via configurations after `from` up to and including `to`,
+  // each straight joint-space segment between them collision-free; false (with `why`) when
+  // there is none. When set there is no lift between paths: the trajectory starts at `seed`
+  // (home), reaches each path's first point by a planned move, and ends back at home.
+  std::function<bool(const Eigen::VectorXd& from, const Eigen::VectorXd& to,
+                     std::vector<Eigen::VectorXd>& via, std::string& why)>
+      link_planner;
+  // Per path (empty, or shorter than the paths: none): a configuration near the one wanted at
+  // the path's first point (the good path's marked one). The first point is then reached from
+  // it by a free-roll step, in one attempt, instead of the starts over branches and rolls.
+  std::vector<Eigen::VectorXd> start_hints;
 };
 
 // One knot: the arm is at q at time t, after moving there from the knot before.
@@ -87,6 +100,7 @@ struct Trajectory {
   std::string failure;  // why not
   std::vector<TrajectoryKnot> knots;
   std::vector<SkippedPath> skipped;
+  std::string end_note;  // with a link planner: why the arm could not be brought back home
   double duration_s() const { return knots.empty() ? 0.0 : knots.back().t_s; }
 };
 
@@ -97,6 +111,19 @@ MoveKind segmentKind(MoveKind from, MoveKind to);
 // The TCP orientation whose compliance axis (Compliance::axis_T seen in the TCP frame) points
 // along axis_W, turned from R_WC_ref by the smallest rotation.
 Mat3 alignAxis(const Mat3& R_WC_ref, const Vec3& axis_C, const Vec3& axis_W);
+
+// Where the TCP is commanded for path point `pt` with the tool axis along axis_W (unit): a
+// ball touches where its centre stands r along the normal, whichever way its axis leans, and the
+// TCP (its front point on the axis) is r from that centre along the axis; polish points are
+// pressed press_depth_m further along it.
+Vec3 commandedTcp(const Tool& tool, const TrajectoryOptions& options, const ToolPathPoint& pt,
+                  const Vec3& axis_W);
+
+// The time a joint-space move of `delta` takes from rest to rest, eased (3u^2 - 2u^3): its peak
+// speed (1.5 x the mean) at joint_speed_fraction of each joint's limit and its peak acceleration
+// (6 delta / T^2) at what reaches that speed in accel_time_s.
+double easedMoveTime(const KinematicChain& chain, const TrajectoryOptions& options,
+                     const Eigen::VectorXd& delta);
 
 // Builds the trajectory for paths given in the world frame. Each path's first point is solved
 // nearest the arm's pose before it (the first from `seed`) and reached by a joint-space move;

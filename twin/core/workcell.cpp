@@ -69,6 +69,20 @@ const char* toString(PathPattern pattern) {
 }
 
 template <>
+const std::vector<std::pair<PlannerKind, const char*>>& enumNames<PlannerKind>() {
+  static const std::vector<std::pair<PlannerKind, const char*>> t = {
+      {PlannerKind::kRrtConnect, "rrtconnect"},
+      {PlannerKind::kBiTrrt, "bitrrt"},
+      {PlannerKind::kLazyPrm, "lazyprm"},
+      {PlannerKind::kPrm, "prm"}};
+  return t;
+}
+
+const char* toString(PlannerKind kind) {
+  return enumName(kind);
+}
+
+template <>
 const std::vector<std::pair<MoveKind, const char*>>& enumNames<MoveKind>() {
   static const std::vector<std::pair<MoveKind, const char*>> t = {{MoveKind::kApproach, "approach"},
                                                                   {MoveKind::kPolish, "polish"},

@@ -448,6 +448,53 @@ std::vector<std::int64_t> Database::storeToolPaths(std::int64_t task,
   return ids;
 }
 
+void Database::storeGoodPath(std::int64_t task, const std::vector<ToolPath>& runs,
+                             const std::vector<int>& source_path, const Trajectory& trajectory,
+                             const Vec3& axis_C) {
+  Statement head(*this,
+                 "INSERT INTO good_path (task_id, tool_path_id, exportable, seq, face_index) "
+                 "VALUES (?1, (SELECT tool_path_id FROM tooling_sequence WHERE task_id = ?1 AND "
+                 "position = ?2), 0, ?3, ?4)");
+  Statement point(*this,
+                  "INSERT INTO good_path_point (good_path_id, i, x_m, y_m, z_m, axis_x, axis_y, "
+                  "axis_z, feed_m_per_s, kind, joints_rad, t_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, "
+                  "?7, ?8, ?9, ?10, ?11, ?12)");
+  std::vector<std::int64_t> ids;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    head.bind(1, task).bind(2, static_cast<std::int64_t>(source_path.at(r)));
+    head.bind(3, static_cast<std::int64_t>(r)).bind(4, runs[r].face_index).run();
+    ids.push_back(sqlite3_last_insert_rowid(db_));
+  }
+  if (ids.empty()) return;
+  std::vector<std::int64_t> next(ids.size(), 0);
+  const auto& knots = trajectory.knots;
+  for (std::size_t k = 0; k < knots.size(); ++k) {
+    const TrajectoryKnot& kn = knots[k];
+    const std::size_t r = kn.path >= 0 && std::size_t(kn.path) < ids.size() ? kn.path : 0;
+    const Vec3 p = kn.X_WC.translation();
+    const Vec3 a = kn.X_WC.linear() * axis_C;
+    const double dt = k == 0 ? 0.0 : kn.t_s - knots[k - 1].t_s;
+    const double speed =
+        k == 0 || !(dt > 0.0) ? 0.0 : (p - knots[k - 1].X_WC.translation()).norm() / dt;
+    point.bind(1, ids[r]).bind(2, next[r]++);
+    point.bind(3, p.x()).bind(4, p.y()).bind(5, p.z());
+    point.bind(6, a.x()).bind(7, a.y()).bind(8, a.z());
+    point.bind(9, speed).bind(10, static_cast<int>(kn.kind));
+    point.bindBlob(11, kn.q.data(), kn.q.size() * sizeof(double)).bind(12, kn.t_s).run();
+  }
+}
+
+void Database::storeCollisionMarks(std::int64_t task, const std::vector<CollisionMarkRow>& marks) {
+  Statement row(*this,
+                "INSERT INTO collision_mark (task_id, face_index, pass, idx, x_m, y_m, z_m, mark, "
+                "reason, tilt_rad) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  for (const CollisionMarkRow& m : marks) {
+    row.bind(1, task).bind(2, m.face).bind(3, m.pass).bind(4, m.idx);
+    row.bind(5, m.p_W.x()).bind(6, m.p_W.y()).bind(7, m.p_W.z()).bind(8, m.mark);
+    row.bind(9, m.reason).bind(10, m.tilt_rad).run();
+  }
+}
+
 std::int64_t Database::storeRun(std::int64_t task, double substep_s, double sim_time_s,
                                 double wall_time_s, const std::vector<RunSample>& samples,
                                 const RunValidation& v, const std::string& metrics_json) {

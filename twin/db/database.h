@@ -14,11 +14,22 @@
 #include "twin/core/robot.h"
 #include "twin/core/scenario.h"
 #include "twin/core/tool_path.h"
+#include "twin/core/trajectory.h"
 #include "twin/db/sample_codec.h"
 
 struct sqlite3;
 
 namespace props {
+
+// One polish point's mark (planners/good_path.h): 0 free, 1 colliding at every orientation
+// tried, 2 unreachable.
+struct CollisionMarkRow {
+  int face = 0, pass = 0, idx = 0;  // idx: the point's index over every planned path
+  Vec3 p_W = Vec3::Zero();
+  int mark = 0;
+  std::string reason;
+  double tilt_rad = 0.0;  // free: how far the chosen axis leans from the planned one
+};
 
 struct TaskRow {
   std::int64_t id = 0;
@@ -76,6 +87,14 @@ class Database {
   // Tool paths in order, after those the task already has; their order is also stored as the
   // tooling sequence.
   std::vector<std::int64_t> storeToolPaths(std::int64_t task, const std::vector<ToolPath>& paths);
+  // The good path: a good_path row per run (source_path[r]: the index of the planned path, in
+  // the task's tooling sequence, that run r was cut from), and each knot of the trajectory as a
+  // good_path_point of the run it belongs to (knot.path; the moves from home with the first),
+  // with its joints, TCP, tool axis (axis_C in the TCP frame), kind and speed.
+  void storeGoodPath(std::int64_t task, const std::vector<ToolPath>& runs,
+                     const std::vector<int>& source_path, const Trajectory& trajectory,
+                     const Vec3& axis_C);
+  void storeCollisionMarks(std::int64_t task, const std::vector<CollisionMarkRow>& marks);
   // A physics run: its samples, validation (passed, the failed segments) and metrics (JSON).
   std::int64_t storeRun(std::int64_t task, double substep_s, double sim_time_s, double wall_time_s,
                         const std::vector<RunSample>& samples, const RunValidation& validation,

@@ -255,6 +255,30 @@ CREATE TABLE run_sample_block (
   PRIMARY KEY (run_id, seq)
 ) WITHOUT ROWID;
 )sql",
+      // Version 4: the good path (planners/good_path.h). A good path is one run of free polish
+      // points (seq: its place in the trajectory; tool_path_id: the planned path it was cut
+      // from); its points are the trajectory's knots, the moves to it included, with their time.
+      // collision_mark, never written before, is made again with the mark (0 free, 1 colliding
+      // at every orientation tried, 2 unreachable), the reason and the point's place.
+      R"sql(
+ALTER TABLE good_path ADD COLUMN seq INTEGER CHECK (seq >= 0);
+ALTER TABLE good_path ADD COLUMN face_index INTEGER;
+ALTER TABLE good_path_point ADD COLUMN t_s REAL;
+DROP TABLE collision_mark;
+CREATE TABLE collision_mark (
+  id INTEGER PRIMARY KEY,
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  face_index INTEGER NOT NULL CHECK (face_index >= 0),
+  pass INTEGER NOT NULL,
+  idx INTEGER NOT NULL CHECK (idx >= 0),
+  x_m REAL NOT NULL, y_m REAL NOT NULL, z_m REAL NOT NULL,
+  mark INTEGER NOT NULL CHECK (mark IN (0, 1, 2)),
+  reason TEXT NOT NULL DEFAULT '',
+  tilt_rad REAL,
+  UNIQUE (task_id, idx)
+);
+CREATE INDEX collision_mark_task ON collision_mark(task_id);
+)sql",
   };
   return m;
 }

@@ -21,5 +21,6 @@ add_library(props_pipeline STATIC
 add_library(props::pipeline ALIAS props_pipeline)
 target_link_libraries(props_pipeline PUBLIC props::core props::urdf props::scenario props::db
                                             props::png props::cad props::collision props::physics
-                                            props::render nlohmann_json::nlohmann_json
+                                            props::render props::planners
+                                            nlohmann_json::nlohmann_json
                                      PRIVATE props_warnings)

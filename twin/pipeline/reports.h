@@ -3,9 +3,11 @@
 // place (summary.h).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "planners/good_path.h"
 #include "twin/physics/simulate.h"
 
 namespace props {
@@ -17,6 +19,10 @@ struct TrajectoryReport {
   double press_depth_m = 0.0;
   std::vector<SkippedPath> skipped;  // paths the arm cannot follow
   std::string failure;               // why no path can be followed (the stage failed)
+  // The good path (planning.good_path): its figures, the moves no planner found, marks.csv.
+  std::optional<GoodPathStats> plan;
+  std::vector<std::string> failed_repairs;
+  std::string marks_file = "marks.csv";
 };
 
 struct CollidingKnot {

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "planners/good_path.h"
 #include "twin/core/trajectory.h"
 #include "twin/pipeline/stage.h"
 
@@ -35,8 +36,15 @@ std::unique_ptr<Stage> makeVideoStage();
 // with its tool's compliance.
 TrajectoryOptions trajectoryOptions(const Scenario& scenario);
 
+// The good path's options of a scenario: its trajectory options, its planning section, its
+// tool's tilt limit and approach height.
+GoodPathOptions goodPathOptions(const Scenario& scenario);
+
 struct RunJob;
-// The job's trajectory, as the trajectory stage builds it (the IK seeded at mid-range).
+// The job's good path (the arm's home at mid-range).
+GoodPath jobGoodPath(const RunJob& job);
+// The job's trajectory, as the trajectory stage builds it (the IK seeded at mid-range): the good
+// path's, or with planning.good_path false the tool paths joined by lift-and-move links.
 Trajectory jobTrajectory(const RunJob& job);
 
 }  // namespace props

@@ -78,6 +78,47 @@ std::vector<std::string> physicsFiles(const PhysicsReport& r) {
   return files;
 }
 
+}  // namespace
+
+nlohmann::json planJson(const GoodPathStats& st, const std::vector<std::string>& failed_repairs) {
+  const auto share = [](long part, long whole) {
+    return whole > 0 ? double(part) / double(whole) : 1.0;
+  };
+  return {{"points", st.points},
+          {"free", st.free},
+          {"colliding", st.colliding},
+          {"unreachable", st.unreachable},
+          {"tilted", st.tilted},
+          {"polished", st.polished},
+          // Of the points asked for, and of the free ones, the share the good path polishes.
+          {"coverage_requested", share(st.polished, st.points)},
+          {"coverage_free", share(st.polished, st.free)},
+          {"runs", st.runs},
+          {"cuts_joint_jump", st.cuts_jump},
+          {"cuts_colliding_step", st.cuts_motion},
+          {"links", st.links},
+          {"direct_links", st.direct_links},
+          {"links_to_colliding_goal", st.links_to_colliding_goal},
+          {"repairs", st.repairs},
+          {"repairs_solved", st.repairs_solved},
+          {"repair_ms_p50", percentile(st.repair_ms, 50)},
+          {"repair_ms_p95", percentile(st.repair_ms, 95)},
+          {"repair_ms_max", percentile(st.repair_ms, 100)},
+          {"repair_length_before_rad", st.length_before_rad},
+          {"repair_length_after_rad", st.length_after_rad},
+          {"failed_repairs", failed_repairs},
+          {"final_colliding_configurations", st.final_colliding_configurations},
+          {"final_checked_configurations", st.final_checked_configurations},
+          {"air_time_s", st.air_time_s},
+          {"cycle_time_s", st.cycle_time_s},
+          {"baseline_air_time_s", st.baseline_air_time_s},
+          {"baseline_cycle_time_s", st.baseline_cycle_time_s},
+          {"plan_time_s", st.plan_time_s},
+          {"rounds", st.rounds}};
+}
+
+namespace {
+
 // The fields of each stage's typed report in its summary.json entry.
 void addReport(nlohmann::json& j, const std::string& name, const RunContext& ctx) {
   if (name == "trajectory" && ctx.trajectory_report) {
@@ -91,6 +132,10 @@ void addReport(nlohmann::json& j, const std::string& name, const RunContext& ctx
               {"duration_s", r.duration_s},
               {"press_depth_m", r.press_depth_m},
               {"skipped_paths", skipped}});
+    if (r.plan) {
+      j["good_path"] = planJson(*r.plan, r.failed_repairs);
+      j["marks_file"] = r.marks_file;
+    }
   } else if (name == "collision" && ctx.collision) {
     const CollisionReport& r = *ctx.collision;
     j.update({{"file", r.file},

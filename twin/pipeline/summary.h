@@ -21,6 +21,11 @@ std::string samplesCsv(const std::vector<RunSample>& samples);
 
 nlohmann::json collisionsJson(const CollisionReport& report);
 
+// The good path's figures (props plan --json, and the trajectory stage's entry in
+// summary.json): points and their marks, coverage, runs, repairs and their times, the dense
+// re-check, cycle and air time beside the fixed lift-and-move links.
+nlohmann::json planJson(const GoodPathStats& stats, const std::vector<std::string>& failed_repairs);
+
 // A stage in summary.json: name, status, trajectory_sha256 where it used the trajectory, note,
 // wall_s and the fields of its typed report.
 nlohmann::json stageJson(const StageRecord& record, const RunContext& context);

@@ -1,7 +1,10 @@
 // The trajectory stage: the run's one trajectory, built once from the tool paths (world frame)
 // and written as trajectory.csv; every later stage follows it and names it by the file's SHA-256.
 
+#include "twin/collision/cell_collision.h"
 #include "twin/core/kinematics.h"
+#include "twin/core/mesh.h"
+#include "twin/db/database.h"
 #include "twin/core/sha256.h"
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/run_context.h"
@@ -17,10 +20,52 @@ TrajectoryOptions trajectoryOptions(const Scenario& s) {
   return o;
 }
 
+GoodPathOptions goodPathOptions(const Scenario& s) {
+  GoodPathOptions o;
+  o.trajectory = trajectoryOptions(s);
+  o.repair.planner = s.planning.planner;
+  o.repair.time_limit_s = s.planning.time_limit_s;
+  o.repair.seed = s.planning.seed;
+  if (s.process.max_tool_tilt_rad > 0.0) o.max_tilt_rad = s.process.max_tool_tilt_rad;
+  o.approach_height_m = s.process.approach_height_m;
+  return o;
+}
+
+GoodPath jobGoodPath(const RunJob& job) {
+  const Scenario& s = job.scenario;
+  const TriangleMesh die_W = transformedMesh(job.die.mesh, s.cell.die.X_WD);
+  const CellCollision polish(job.robot, s.cell, die_W);
+  CellCollisionOptions air_options;
+  air_options.tip_against_die = true;
+  const CellCollision air(job.robot, s.cell, die_W, air_options);
+  return planGoodPath(job.robot, s.cell, polish, air, job.paths_W, midRange(job.robot.chain),
+                      goodPathOptions(s));
+}
+
 Trajectory jobTrajectory(const RunJob& job) {
+  if (job.scenario.planning.good_path) return jobGoodPath(job).trajectory;
   return buildTrajectory(job.robot, job.scenario.cell, job.paths_W, midRange(job.robot.chain),
                          trajectoryOptions(job.scenario));
 }
+
+namespace {
+
+// The good path's marks and runs, in one transaction.
+void storeGoodPath(RunContext& ctx, const GoodPath& g) {
+  std::vector<CollisionMarkRow> marks;
+  for (const PointRecord& p : g.points) {
+    marks.push_back({p.face, p.pass, p.global_point, p.p_W, static_cast<int>(p.mark), p.reason,
+                     p.tilt_rad});
+  }
+  const Tool& tool = ctx.job.scenario.cell.tool;
+  const Vec3 axis_C = (tool.X_TC.linear().transpose() * tool.compliance.axis_T).normalized();
+  Database::Transaction t(*ctx.db);
+  ctx.db->storeCollisionMarks(ctx.task, marks);
+  ctx.db->storeGoodPath(ctx.task, g.runs_W, g.run_source, g.trajectory, axis_C);
+  t.commit();
+}
+
+}  // namespace
 
 namespace {
 
@@ -32,9 +77,18 @@ class TrajectoryStage final : public Stage {
   StageOutcome run(RunContext& ctx) override {
     const RunJob& job = ctx.job;
     if (ctx.progress) ctx.progress->update("trajectory", 0.0);
-    ctx.trajectory = jobTrajectory(job);
-    const Trajectory& t = *ctx.trajectory;
     TrajectoryReport r;
+    if (job.scenario.planning.good_path) {
+      GoodPath g = jobGoodPath(job);
+      writeFileAtomically((ctx.staging / r.marks_file).string(), marksCsv(g.points));
+      storeGoodPath(ctx, g);
+      r.plan = g.stats;
+      r.failed_repairs = g.failed_repairs;
+      ctx.trajectory = std::move(g.trajectory);
+    } else {
+      ctx.trajectory = jobTrajectory(job);
+    }
+    const Trajectory& t = *ctx.trajectory;
     r.knots = t.knots.size();
     r.duration_s = t.duration_s();
     r.press_depth_m = trajectoryOptions(job.scenario).press_depth_m;

@@ -422,6 +422,25 @@ ProcessParams readProcess(const MapReader& m) {
   return p;
 }
 
+// planning: {good_path: true, planner: rrtconnect, time_limit_s: 1, seed: 1}
+PlanningParams readPlanning(const MapReader& m) {
+  m.allow({"good_path", "planner", "time_limit_s", "seed"});
+  PlanningParams p;
+  p.good_path = m.boolean("good_path", p.good_path);
+  p.planner = choice(m, "planner", p.planner);
+  p.time_limit_s = m.positive("time_limit_s", p.time_limit_s);
+  if (p.time_limit_s > 600.0) {
+    m.fail(m.get("time_limit_s"), "key '" + m.join("time_limit_s") +
+                                      "': expected at most 600 s per repair query");
+  }
+  const double seed = m.number("seed", p.seed);
+  if (!(seed >= 0.0 && seed <= 4294967295.0 && seed == std::floor(seed))) {
+    m.fail(m.get("seed"), "key '" + m.join("seed") + "': expected a whole number 0 to 4294967295");
+  }
+  p.seed = static_cast<std::uint32_t>(seed);
+  return p;
+}
+
 // cameras: [{name, eye_m|eye_mm, target_m|target_mm, up: [x, y, z], fov_deg|fov_rad}]
 std::vector<CameraEntry> readCameras(const std::string& path, const YAML::Node& list) {
   const std::set<std::string> reserved = {"iso", "top", "front", "side", "grid"};
@@ -480,7 +499,7 @@ Scenario loadScenario(const std::string& path) {
                      ": malformed YAML: " + e.msg);
   }
   const MapReader m(path, root, "");
-  m.allow({"name", "robot", "die", "parts", "tool", "process", "outputs"});
+  m.allow({"name", "robot", "die", "parts", "tool", "process", "planning", "outputs"});
   Scenario s;
   s.file = path;
   // The name goes into the run folder's name: one safe file-name component. Given, it must be
@@ -516,6 +535,7 @@ Scenario loadScenario(const std::string& path) {
   }
   if (m.has("tool")) s.cell.tool = readTool(m.map("tool"));
   if (m.has("process")) s.process = readProcess(m.map("process"));
+  if (m.has("planning")) s.planning = readPlanning(m.map("planning"));
   if (m.has("outputs")) {
     const MapReader o = m.map("outputs");
     o.allow({"dir", "images", "video", "cameras"});

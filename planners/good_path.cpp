@@ -1,0 +1,587 @@
+#include "planners/good_path.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "twin/core/ik.h"
+#include "twin/core/kinematics.h"
+
+namespace props {
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double rank = std::ceil(p / 100.0 * double(values.size()));
+  const std::size_t i = std::min(values.size() - 1, std::size_t(std::max(1.0, rank)) - 1);
+  return values[i];
+}
+
+double airTime(const Trajectory& t) {
+  double air = 0.0;
+  for (std::size_t k = 1; k < t.knots.size(); ++k) {
+    if (t.knots[k].kind != MoveKind::kPolish) air += t.knots[k].t_s - t.knots[k - 1].t_s;
+  }
+  return air;
+}
+
+namespace {
+
+// A joint step larger than this between neighbouring polish points is not a continuation (the
+// trajectory builder's own bound).
+constexpr double kLargeJointStep = 0.2;
+
+// Why a run starts at a point: a stretch of free points begins there, no orientation of it
+// follows from one of the point before within kLargeJointStep, or the step to it collides.
+constexpr char kCutStretch = 1, kCutJump = 2, kCutMotion = 3;
+
+struct Node {
+  Eigen::VectorXd q;
+  Vec3 axis_W;
+  double tilt = 0.0;
+  bool continuous = false;  // reached by continuation from the point before's first node
+};
+
+// The point before, as marked: its first node's configuration and commanded TCP.
+struct Previous {
+  Eigen::VectorXd q;
+  Vec3 p_WC, axis;
+};
+
+struct Planner {
+  const RobotModel& robot;
+  const Workcell& cell;
+  const CellCollision& collision;
+  const GoodPathOptions& options;
+  IkSolver ik;
+  std::unique_ptr<CellCollisionData> data;
+  std::vector<CellContact> contacts;
+  Iso3 X_WB, X_BW, X_FC, X_CF;
+  Vec3 axis_C;
+
+  Planner(const RobotModel& r, const Workcell& c, const CellCollision& cc,
+          const GoodPathOptions& o)
+      : robot(r), cell(c), collision(cc), options(o), ik(r.chain), data(cc.makeData()) {
+    X_WB = c.robot.X_WB;
+    X_BW = X_WB.inverse();
+    X_FC = c.tool.X_FT * c.tool.X_TC;
+    X_CF = X_FC.inverse();
+    axis_C = (c.tool.X_TC.linear().transpose() * c.tool.compliance.axis_T).normalized();
+  }
+
+  std::string pairs(const Eigen::VectorXd& q) {
+    if (!collision.collides(q, *data, contacts)) return {};
+    std::vector<std::string> names;
+    for (const CellContact& c : contacts) {
+      std::string n = collision.partPair(c);
+      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    }
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : "; ") + n;
+    return out;
+  }
+
+  // The axes tried at a point: the planned one, then the normal's and the rings about it,
+  // nearest the planned axis first.
+  std::vector<Vec3> candidateAxes(const ToolPathPoint& pt) const {
+    const Vec3 planned = pt.axis_P.normalized();
+    const Vec3 n = pt.n_P.normalized();
+    std::vector<Vec3> ring = {-n};
+    const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+    for (int k = 1; k <= options.tilt_rings; ++k) {
+      const double t = options.max_tilt_rad * k / options.tilt_rings;
+      for (int a = 0; a < options.azimuths; ++a) {
+        const double phi = 2.0 * M_PI * a / options.azimuths;
+        ring.push_back(-(std::cos(t) * n + std::sin(t) * (std::cos(phi) * e1 + std::sin(phi) * e2)));
+      }
+    }
+    std::stable_sort(ring.begin(), ring.end(), [&](const Vec3& a, const Vec3& b) {
+      return a.dot(planned) > b.dot(planned);
+    });
+    std::vector<Vec3> out = {planned};
+    for (const Vec3& a : ring) {
+      if (a.dot(planned) < 1.0 - 1e-9) out.push_back(a);
+    }
+    return out;
+  }
+
+  // From q at the commanded (p0, a0) to (p1, a1) by free-roll continuation, each IK step within
+  // kLargeJointStep: the stretch halved up to `depth` times where one step would jump (near the
+  // wrist singularity), as the trajectory builder follows it.
+  bool follow(const Vec3& p0, const Vec3& a0, const Vec3& p1, const Vec3& a1,
+              const Eigen::VectorXd& q, int depth, Eigen::VectorXd& out) {
+    const IkResult r =
+        ik.solveAxisStep(X_BW * p1, X_BW.linear() * a1, X_FC, axis_C, q, options.trajectory.ik);
+    if (r.ok && (r.q - q).cwiseAbs().maxCoeff() <= kLargeJointStep) {
+      out = r.q;
+      return true;
+    }
+    if (depth == 0) return false;
+    const Vec3 pm = 0.5 * (p0 + p1), am = (a0 + a1).normalized();
+    Eigen::VectorXd qm;
+    return follow(p0, a0, pm, am, q, depth - 1, qm) && follow(pm, am, p1, a1, qm, depth - 1, out);
+  }
+
+  // The configuration reaching pt with the tool along axis: by continuation from the previous
+  // point (prev; `continuous` set), else by the full IK from its configuration or q_seed with
+  // the roll of R_ref.
+  IkResult solve(const ToolPathPoint& pt, const Vec3& axis, const Previous* prev,
+                 const Eigen::VectorXd& q_seed, const Mat3& R_ref, bool planned,
+                 bool& continuous) {
+    const Vec3 p_WC = commandedTcp(cell.tool, options.trajectory, pt, axis);
+    continuous = false;
+    IkResult r;
+    if (prev) {
+      // The planned axis is followed as the builder follows it; the others in one step.
+      const int depth = planned ? options.trajectory.max_step_refinements : 0;
+      Eigen::VectorXd q;
+      if (follow(prev->p_WC, prev->axis, p_WC, axis, prev->q, depth, q)) {
+        r.ok = true;
+        r.status = IkStatus::kSolved;
+        r.q = q;
+        continuous = true;
+        return r;
+      }
+    }
+    Iso3 X_WC = Iso3::Identity();
+    X_WC.linear() = alignAxis(R_ref, axis_C, axis);
+    X_WC.translation() = p_WC;
+    return ik.solve(X_BW * X_WC * X_CF, prev ? prev->q : q_seed, options.trajectory.ik);
+  }
+
+  // Marks one polish point: its free orientations (nodes), or why there are none.
+  std::vector<Node> mark(const ToolPathPoint& pt, const Previous* prev,
+                         const Eigen::VectorXd& q_seed, PointRecord& rec) {
+    std::vector<Node> nodes;
+    const Mat3 R_ref =
+        (X_WB * forwardKinematics(robot.chain, prev ? prev->q : q_seed) * X_FC).linear();
+    const Vec3 planned = pt.axis_P.normalized();
+    std::string collided, ik_status;
+    const std::vector<Vec3> axes = candidateAxes(pt);
+    for (std::size_t c = 0; c < axes.size(); ++c) {
+      const Vec3& axis = axes[c];
+      bool continuous = false;
+      const IkResult r = solve(pt, axis, prev, q_seed, R_ref, c == 0, continuous);
+      if (!r.ok) {
+        if (ik_status.empty()) ik_status = toString(r.status);
+        continue;
+      }
+      const std::string p = pairs(r.q);
+      if (!p.empty()) {
+        if (collided.empty()) collided = p;
+        continue;
+      }
+      nodes.push_back(
+          {r.q, axis, std::acos(std::clamp(axis.dot(planned), -1.0, 1.0)), continuous});
+      if (nodes.size() == 1 && nodes[0].tilt == 0.0) break;  // the planned axis is free
+    }
+    if (!nodes.empty()) {
+      rec.mark = PointMark::kFree;
+      rec.reason.clear();
+    } else if (!collided.empty()) {
+      rec.mark = PointMark::kColliding;
+      rec.reason = collided;
+    } else {
+      rec.mark = PointMark::kUnreachable;
+      rec.reason = "IK " + ik_status;
+    }
+    return nodes;
+  }
+};
+
+// The ladder over one stretch of free points [b, e): the nodes minimising joint motion plus the
+// price of tilting; cuts where no node of a point follows from any of the one before.
+void ladder(const std::vector<std::vector<Node>>& nodes, std::size_t b, std::size_t e,
+            double tilt_cost, std::vector<int>& choice, std::vector<char>& cut_before) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> cost(e - b);
+  std::vector<std::vector<int>> from(e - b);
+  for (std::size_t i = b; i < e; ++i) {
+    const std::size_t li = i - b;
+    cost[li].assign(nodes[i].size(), inf);
+    from[li].assign(nodes[i].size(), -1);
+    for (std::size_t a = 0; a < nodes[i].size(); ++a) {
+      const double own = tilt_cost * nodes[i][a].tilt;
+      if (li == 0 || cut_before[i]) {
+        cost[li][a] = own;
+        continue;
+      }
+      for (std::size_t p = 0; p < nodes[i - 1].size(); ++p) {
+        const double step = (nodes[i][a].q - nodes[i - 1][p].q).cwiseAbs().maxCoeff();
+        const bool follows = step <= kLargeJointStep || (p == 0 && nodes[i][a].continuous);
+        if (!follows || !(cost[li - 1][p] < inf)) continue;
+        const double c = cost[li - 1][p] + step + own;
+        if (c < cost[li][a]) {
+          cost[li][a] = c;
+          from[li][a] = int(p);
+        }
+      }
+    }
+    // No node reached from the point before: the stretch is cut here and starts again.
+    if (li > 0 && !cut_before[i] &&
+        std::none_of(cost[li].begin(), cost[li].end(), [&](double c) { return c < inf; })) {
+      cut_before[i] = kCutJump;
+      for (std::size_t a = 0; a < nodes[i].size(); ++a) {
+        cost[li][a] = tilt_cost * nodes[i][a].tilt;
+      }
+    }
+  }
+  // Back from the cheapest end of each cut piece.
+  std::size_t i = e;
+  while (i > b) {
+    --i;
+    const std::size_t li = i - b;
+    int best = int(std::min_element(cost[li].begin(), cost[li].end()) - cost[li].begin());
+    for (;;) {
+      choice[i] = best;
+      if (i == b || cut_before[i]) break;
+      best = from[i - b][best];
+      --i;
+    }
+  }
+}
+
+// One run: the path it came from and its points' records.
+struct Run {
+  ToolPath path;
+  int source = -1;  // the planned path
+  std::vector<int> record_of;  // per point of `path`: its PointRecord, or the nearest polish one's
+};
+
+}  // namespace
+
+std::string marksCsv(const std::vector<PointRecord>& points) {
+  std::ostringstream o;
+  o << std::setprecision(17) << "face,pass,idx,x,y,z,mark,reason\n";
+  for (const PointRecord& r : points) {
+    std::string reason = r.reason;
+    std::replace(reason.begin(), reason.end(), ',', ';');
+    std::replace(reason.begin(), reason.end(), '\n', ' ');
+    o << r.face << ',' << r.pass << ',' << r.global_point << ',' << r.p_W.x() << ',' << r.p_W.y()
+      << ',' << r.p_W.z() << ',' << int(r.mark) << ',' << reason << '\n';
+  }
+  return o.str();
+}
+
+std::string goodPathCsv(const Trajectory& t, int dof) {
+  std::ostringstream o;
+  o << std::setprecision(17) << "t_s,kind,path,point";
+  for (int j = 1; j <= dof; ++j) o << ",q" << j;
+  o << ",x,y,z,qw,qx,qy,qz\n";
+  for (const TrajectoryKnot& k : t.knots) {
+    o << k.t_s << ',' << toString(k.kind) << ',' << k.path << ',' << k.point;
+    for (int j = 0; j < dof; ++j) o << ',' << k.q[j];
+    const Vec3 p = k.X_WC.translation();
+    const Quat q(k.X_WC.linear());
+    o << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << q.w() << ',' << q.x() << ','
+      << q.y() << ',' << q.z() << '\n';
+  }
+  return o.str();
+}
+
+namespace {
+
+// Marks every polish point and chooses its orientation; fills `chosen` (per record: the node,
+// -1 when not free) and `cut_before` (per record: a run starts here).
+void markAll(Planner& pl, const std::vector<ToolPath>& paths_W, const Eigen::VectorXd& home,
+             std::vector<PointRecord>& recs, std::vector<std::vector<Node>>& nodes) {
+  nodes.assign(recs.size(), {});
+  Eigen::VectorXd q_last = home;
+  std::size_t r = 0;
+  for (const ToolPath& path : paths_W) {
+    bool have_prev = false;
+    Previous prev;
+    for (const ToolPathPoint& pt : path.points) {
+      if (pt.kind != MoveKind::kPolish) continue;
+      PointRecord& rec = recs[r];
+      nodes[r] = pl.mark(pt, have_prev ? &prev : nullptr, q_last, rec);
+      if (!nodes[r].empty()) {
+        const Node& first = nodes[r][0];
+        prev = {first.q, commandedTcp(pl.cell.tool, pl.options.trajectory, pt, first.axis_W),
+                first.axis_W};
+        q_last = first.q;
+        have_prev = true;
+      } else {
+        have_prev = false;
+      }
+      ++r;
+    }
+  }
+}
+
+// The point in the air approach_height_m back along p's axis, of kind `kind`.
+ToolPathPoint airPoint(ToolPathPoint p, MoveKind kind, const GoodPathOptions& options) {
+  p.kind = kind;
+  p.p_P -= options.approach_height_m * p.axis_P.normalized();
+  return p;
+}
+
+// True when the arm reaches the air point of rec (on node n's axis) from n by continuation and
+// is free there (the tip included); q: that configuration.
+bool airEnd(Planner& pl, const CellCollision& air, CellCollisionData& data,
+            const std::vector<ToolPath>& paths_W, const PointRecord& rec, const Node& n,
+            Eigen::VectorXd& q) {
+  ToolPathPoint p = paths_W[rec.path].points[rec.point];
+  p.axis_P = n.axis_W;
+  const ToolPathPoint a = airPoint(p, MoveKind::kApproach, pl.options);
+  const Vec3 from = commandedTcp(pl.cell.tool, pl.options.trajectory, p, n.axis_W);
+  const Vec3 to = commandedTcp(pl.cell.tool, pl.options.trajectory, a, n.axis_W);
+  if (!pl.follow(from, n.axis_W, to, n.axis_W, n.q, pl.options.trajectory.max_step_refinements, q)) {
+    return false;
+  }
+  return !air.inCollision(q, data);
+}
+
+}  // namespace
+
+GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellCollision& collision,
+                      const CellCollision& air, const std::vector<ToolPath>& paths_W,
+                      const Eigen::VectorXd& home, const GoodPathOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  GoodPath out;
+  Planner pl(robot, cell, collision, options);
+  auto air_data = air.makeData();
+  // The arm's home must be free: every move starts there.
+  {
+    std::vector<CellContact> contacts;
+    if (air.collides(home, *air_data, contacts)) {
+      std::string pairs;
+      for (std::size_t i = 0; i < contacts.size() && i < 3; ++i) {
+        pairs += (i ? ", " : "") + air.describe(contacts[i]);
+      }
+      out.trajectory.failure = "the arm's home configuration collides: " + pairs;
+      out.failed_repairs.push_back(out.trajectory.failure);
+    }
+  }
+  // The records, one per polish point, in the paths' order.
+  std::vector<PointRecord>& recs = out.points;
+  std::vector<std::pair<int, int>> where;  // per record: path, point
+  {
+    int global = 0;
+    for (std::size_t pi = 0; pi < paths_W.size(); ++pi) {
+      for (std::size_t i = 0; i < paths_W[pi].points.size(); ++i, ++global) {
+        const ToolPathPoint& pt = paths_W[pi].points[i];
+        if (pt.kind != MoveKind::kPolish) continue;
+        PointRecord rec;
+        rec.path = int(pi);
+        rec.point = int(i);
+        rec.global_point = global;
+        rec.face = paths_W[pi].face_index;
+        rec.pass = pt.pass;
+        rec.p_W = pt.p_P;
+        recs.push_back(rec);
+        where.emplace_back(int(pi), int(i));
+      }
+    }
+  }
+  std::vector<char> forced(recs.size(), 0);
+  JointPlanner joint_planner(robot, air, options.repair);
+  GoodPathStats& st = out.stats;
+  std::vector<std::vector<Node>> nodes;
+  markAll(pl, paths_W, home, recs, nodes);
+  const int rounds = out.trajectory.failure.empty() ? std::max(1, options.max_rounds) : 0;
+  for (int round = 1; round <= rounds; ++round) {
+    st = GoodPathStats{};
+    st.rounds = round;
+    out.failed_repairs.clear();
+    // Points the re-check of the round before found colliding: marked 1, left out.
+    for (std::size_t i = 0; i < recs.size(); ++i) {
+      if (forced[i] && !nodes[i].empty()) {
+        nodes[i].clear();
+        recs[i].mark = PointMark::kColliding;
+        recs[i].reason = "collides in the dense re-check of the path followed";
+      } else if (!nodes[i].empty()) {
+        recs[i].mark = PointMark::kFree;  // until this round's runs leave it out
+        recs[i].reason.clear();
+      }
+    }
+    // The ladder over each stretch of free points of a path.
+    std::vector<int> choice(recs.size(), -1);
+    std::vector<char> cut_before(recs.size(), 0);
+    for (std::size_t b = 0; b < recs.size();) {
+      std::size_t e = b;
+      while (e < recs.size() && recs[e].path == recs[b].path && !nodes[e].empty() &&
+             (e == b || recs[e].point > recs[e - 1].point)) {
+        ++e;
+      }
+      if (e == b) {
+        ++b;
+        continue;
+      }
+      cut_before[b] = kCutStretch;
+      ladder(nodes, b, e, options.tilt_cost_per_rad, choice, cut_before);
+      // The chosen steps, each checked as a joint-space motion.
+      for (std::size_t i = b + 1; i < e; ++i) {
+        if (cut_before[i]) continue;
+        if (collision.checkMotion(nodes[i - 1][choice[i - 1]].q, nodes[i][choice[i]].q, *pl.data)
+                .collides) {
+          cut_before[i] = kCutMotion;
+        }
+      }
+      b = e;
+    }
+    for (char c : cut_before) {
+      st.cuts_jump += c == kCutJump;
+      st.cuts_motion += c == kCutMotion;
+    }
+    // The runs: stretches of chosen points between cuts.
+    std::vector<std::pair<std::size_t, std::size_t>> spans;
+    for (std::size_t i = 0; i < recs.size(); ++i) {
+      if (choice[i] < 0) continue;
+      if (cut_before[i] || i == 0 || choice[i - 1] < 0 || recs[i - 1].path != recs[i].path) {
+        spans.emplace_back(i, i);
+      }
+      spans.back().second = i + 1;
+    }
+    // Each run's ends in the air: the approach to its first point and the retract from its last,
+    // approach_height_m back along the axis, must be free of everything (the tip included); a
+    // point whose approach or retract collides is left out and the run starts (ends) after it.
+    std::vector<Run> runs;
+    std::vector<Eigen::VectorXd> hints;
+    for (auto [b, e] : spans) {
+      Eigen::VectorXd q_in, q_out;
+      auto leaveOut = [&](std::size_t i, const char* what) {
+        recs[i].mark = PointMark::kColliding;
+        recs[i].reason = std::string("its ") + what + " in the air collides or cannot be reached";
+        choice[i] = -1;
+      };
+      while (b < e && !airEnd(pl, air, *air_data, paths_W, recs[b], nodes[b][choice[b]], q_in)) {
+        leaveOut(b++, "approach");
+      }
+      while (e > b && !airEnd(pl, air, *air_data, paths_W, recs[e - 1],
+                              nodes[e - 1][choice[e - 1]], q_out)) {
+        leaveOut(--e, "retract");
+      }
+      if (b == e) continue;
+      const ToolPath& src = paths_W[recs[b].path];
+      Run run;
+      run.path.face_index = src.face_index;
+      run.path.pattern = src.pattern;
+      run.path.frame = src.frame;
+      run.source = recs[b].path;
+      for (std::size_t i = b; i < e; ++i) {
+        const Node& n = nodes[i][choice[i]];
+        ToolPathPoint p = src.points[recs[i].point];
+        p.axis_P = n.axis_W;
+        if (i == b) run.path.points.push_back(airPoint(p, MoveKind::kApproach, options));
+        run.path.points.push_back(p);
+        if (i == b) run.record_of.push_back(int(i));
+        run.record_of.push_back(int(i));
+        if (i + 1 == e) {
+          run.path.points.push_back(airPoint(p, MoveKind::kRetract, options));
+          run.record_of.push_back(int(i));
+        }
+        recs[i].axis_W = n.axis_W;
+        recs[i].tilt_rad = n.tilt;
+        recs[i].q = n.q;
+      }
+      runs.push_back(std::move(run));
+      hints.push_back(q_in);
+    }
+    // The trajectory through the runs, every move between them planned.
+    TrajectoryOptions topt = options.trajectory;
+    topt.link_planner = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to,
+                            std::vector<Eigen::VectorXd>& via, std::string& why) {
+      ++st.links;
+      const RepairResult r = joint_planner.plan(from, to);
+      if (r.direct) ++st.direct_links;
+      if (!r.solved && !r.direct && r.failure.find("goal collides") != std::string::npos) {
+        ++st.links_to_colliding_goal;
+      }
+      if (!r.direct && r.failure.find("collides") == std::string::npos &&
+          r.failure.find("limits") == std::string::npos) {
+        ++st.repairs;
+        st.repair_ms.push_back(r.plan_ms);
+        if (r.solved) {
+          ++st.repairs_solved;
+          st.length_before_rad += r.length_before_rad;
+          st.length_after_rad += r.length_after_rad;
+        }
+      }
+      if (!r.solved) {
+        why = r.failure;
+        return false;
+      }
+      via.assign(r.path.begin() + 1, r.path.end());
+      return true;
+    };
+    out.runs_W.clear();
+    out.run_source.clear();
+    for (const Run& run : runs) {
+      out.runs_W.push_back(run.path);
+      out.run_source.push_back(run.source);
+    }
+    topt.start_hints = hints;
+    out.trajectory = buildTrajectory(robot, cell, out.runs_W, home, topt);
+    for (const SkippedPath& s : out.trajectory.skipped) {
+      out.failed_repairs.push_back("run " + std::to_string(s.path) + " (face " +
+                                   std::to_string(out.runs_W[s.path].face_index) + "): " +
+                                   s.reason);
+    }
+    if (!out.trajectory.end_note.empty()) {
+      out.failed_repairs.push_back("back home: " + out.trajectory.end_note);
+    }
+    // The dense re-check of what the arm will do.
+    std::vector<char> run_followed(runs.size(), 1);
+    for (const SkippedPath& s : out.trajectory.skipped) run_followed[s.path] = 0;
+    bool again = false;
+    const auto& knots = out.trajectory.knots;
+    for (std::size_t k = 0; k < knots.size(); ++k) {
+      const Eigen::VectorXd q0 = k == 0 ? knots[0].q : knots[k - 1].q;
+      const Eigen::VectorXd& q1 = knots[k].q;
+      const double tcp =
+          k == 0 ? 0.0 : (knots[k].X_WC.translation() - knots[k - 1].X_WC.translation()).norm();
+      const int steps = k == 0 ? 1
+                               : std::max(1, int(std::ceil(std::max(
+                                                 tcp / options.dense_step_m,
+                                                 (q1 - q0).cwiseAbs().maxCoeff() /
+                                                     options.dense_step_rad))));
+      for (int s = 1; s <= steps; ++s) {
+        const Eigen::VectorXd q = q0 + (double(s) / steps) * (q1 - q0);
+        ++st.final_checked_configurations;
+        if (!collision.inCollision(q, *pl.data)) continue;
+        ++st.final_colliding_configurations;
+        if (knots[k].path >= 0 && knots[k].point >= 0) {
+          const int rec = runs[knots[k].path].record_of[knots[k].point];
+          if (!forced[rec]) {
+            forced[rec] = 1;
+            again = true;
+          }
+        }
+      }
+    }
+    if (!again || round == rounds) {
+      for (std::size_t ri = 0; ri < runs.size(); ++ri) {
+        if (!run_followed[ri]) continue;
+        for (int rec : runs[ri].record_of) recs[rec].polished = true;
+      }
+      break;
+    }
+  }
+  for (const PointRecord& r : recs) {
+    ++st.points;
+    st.free += r.mark == PointMark::kFree;
+    st.colliding += r.mark == PointMark::kColliding;
+    st.unreachable += r.mark == PointMark::kUnreachable;
+    st.tilted += r.mark == PointMark::kFree && r.tilt_rad > 0.0;
+    st.polished += r.polished;
+  }
+  st.runs = int(out.runs_W.size());
+  st.cycle_time_s = out.trajectory.duration_s();
+  st.air_time_s = airTime(out.trajectory);
+  st.plan_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (options.baseline) {
+    const Trajectory base = buildTrajectory(robot, cell, paths_W, home, options.trajectory);
+    st.baseline_ok = base.ok;
+    st.baseline_cycle_time_s = base.duration_s();
+    st.baseline_air_time_s = airTime(base);
+  }
+  return out;
+}
+
+}  // namespace props
