@@ -6,7 +6,9 @@
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "twin/core/ik.h"
 #include "twin/core/kinematics.h"
@@ -38,6 +40,7 @@ constexpr double kLargeJointStep = 0.2;
 // Why a run starts at a point: a stretch of free points begins there, no orientation of it
 // follows from one of the point before within kLargeJointStep, or the step to it collides.
 constexpr char kCutStretch = 1, kCutJump = 2, kCutMotion = 3;
+constexpr int kLadderRounds = 20;
 
 struct Node {
   Eigen::VectorXd q;
@@ -195,8 +198,12 @@ struct Planner {
 
 // The ladder over one stretch of free points [b, e): the nodes minimising joint motion plus the
 // price of tilting; cuts where no node of a point follows from any of the one before.
+// An edge of the ladder, (point, node at the point before, node at the point).
+using Edge = std::tuple<std::size_t, int, int>;
+
 void ladder(const std::vector<std::vector<Node>>& nodes, std::size_t b, std::size_t e,
-            double tilt_cost, std::vector<int>& choice, std::vector<char>& cut_before) {
+            double tilt_cost, const std::set<Edge>& forbidden, std::vector<int>& choice,
+            std::vector<char>& cut_before) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<std::vector<double>> cost(e - b);
   std::vector<std::vector<int>> from(e - b);
@@ -213,7 +220,7 @@ void ladder(const std::vector<std::vector<Node>>& nodes, std::size_t b, std::siz
       for (std::size_t p = 0; p < nodes[i - 1].size(); ++p) {
         const double step = (nodes[i][a].q - nodes[i - 1][p].q).cwiseAbs().maxCoeff();
         const bool follows = step <= kLargeJointStep || (p == 0 && nodes[i][a].continuous);
-        if (!follows || !(cost[li - 1][p] < inf)) continue;
+        if (!follows || !(cost[li - 1][p] < inf) || forbidden.count({i, int(p), int(a)})) continue;
         const double c = cost[li - 1][p] + step + own;
         if (c < cost[li][a]) {
           cost[li][a] = c;
@@ -399,13 +406,14 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
         recs[i].reason.clear();
       }
     }
-    // The ladder over each stretch of free points of a path.
+    // The ladder over each stretch of free points that follow one another in a path (an air
+    // move of the planned path between two polish points ends a stretch).
     std::vector<int> choice(recs.size(), -1);
     std::vector<char> cut_before(recs.size(), 0);
     for (std::size_t b = 0; b < recs.size();) {
       std::size_t e = b;
       while (e < recs.size() && recs[e].path == recs[b].path && !nodes[e].empty() &&
-             (e == b || recs[e].point > recs[e - 1].point)) {
+             (e == b || recs[e].point == recs[e - 1].point + 1)) {
         ++e;
       }
       if (e == b) {
@@ -413,14 +421,27 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
         continue;
       }
       cut_before[b] = kCutStretch;
-      ladder(nodes, b, e, options.tilt_cost_per_rad, choice, cut_before);
-      // The chosen steps, each checked as a joint-space motion.
-      for (std::size_t i = b + 1; i < e; ++i) {
-        if (cut_before[i]) continue;
-        if (collision.checkMotion(nodes[i - 1][choice[i - 1]].q, nodes[i][choice[i]].q, *pl.data)
-                .collides) {
-          cut_before[i] = kCutMotion;
+      // The chosen steps, each checked as a joint-space motion: a colliding one is taken out of
+      // the ladder and the ladder solved again, until the chosen steps are free (or, after
+      // kLadderRounds, the stretch is cut where they are not).
+      std::set<Edge> forbidden;
+      for (int again = 0; again < kLadderRounds; ++again) {
+        ladder(nodes, b, e, options.tilt_cost_per_rad, forbidden, choice, cut_before);
+        bool changed = false;
+        for (std::size_t i = b + 1; i < e; ++i) {
+          if (cut_before[i]) continue;
+          const Edge edge{i, choice[i - 1], choice[i]};
+          if (forbidden.count(edge)) continue;
+          if (collision.checkMotion(nodes[i - 1][choice[i - 1]].q, nodes[i][choice[i]].q, *pl.data)
+                  .collides) {
+            forbidden.insert(edge);
+            changed = true;
+          }
         }
+        if (!changed) break;
+      }
+      for (std::size_t i = b + 1; i < e; ++i) {
+        if (!cut_before[i] && forbidden.count({i, choice[i - 1], choice[i]})) cut_before[i] = kCutMotion;
       }
       b = e;
     }
@@ -484,16 +505,17 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
     }
     // The trajectory through the runs, every move between them planned.
     TrajectoryOptions topt = options.trajectory;
+    using Attempt = TrajectoryOptions::LinkAttempt;
+    topt.link_lift_m = options.lift_m;
     topt.link_planner = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to,
-                            std::vector<Eigen::VectorXd>& via, std::string& why) {
-      ++st.links;
-      const RepairResult r = joint_planner.plan(from, to);
-      if (r.direct) ++st.direct_links;
-      if (!r.solved && !r.direct && r.failure.find("goal collides") != std::string::npos) {
-        ++st.links_to_colliding_goal;
-      }
-      if (!r.direct && r.failure.find("collides") == std::string::npos &&
-          r.failure.find("limits") == std::string::npos) {
+                            Attempt attempt, std::vector<Eigen::VectorXd>& via,
+                            std::string& why) {
+      const bool direct_only = attempt == Attempt::kStraight || attempt == Attempt::kLiftStraight;
+      if (attempt == Attempt::kStraight) ++st.links;
+      const RepairResult r = joint_planner.plan(from, to, direct_only);
+      if (r.solved && attempt == Attempt::kStraight) ++st.direct_links;
+      if (r.solved && attempt == Attempt::kLiftStraight) ++st.lift_links;
+      if (r.planned) {
         ++st.repairs;
         st.repair_ms.push_back(r.plan_ms);
         if (r.solved) {
@@ -509,6 +531,7 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
       via.assign(r.path.begin() + 1, r.path.end());
       return true;
     };
+    topt.air_free = [&](const Eigen::VectorXd& q) { return !air.inCollision(q, *air_data); };
     out.runs_W.clear();
     out.run_source.clear();
     for (const Run& run : runs) {

@@ -35,6 +35,7 @@ struct GoodPathOptions {
   double dense_step_rad = 0.01;     // and in joint motion
   int max_rounds = 3;
   double approach_height_m = 0.02;  // a run starts and ends this far back along its axis
+  double lift_m = 0.1;  // the short lift between runs, above the higher end
   bool baseline = true;  // also build the fixed lift-and-move trajectory, for comparison
 };
 
@@ -60,7 +61,7 @@ struct GoodPathStats {
   // step, or the joint-space step between the chosen ones collides.
   long cuts_jump = 0, cuts_motion = 0;
   long links = 0, direct_links = 0;  // moves that are not polishing, and those kept straight
-  long links_to_colliding_goal = 0;  // asked for a run's start whose configuration collides
+  long lift_links = 0;  // made as the short lift with a straight move above
   long repairs = 0, repairs_solved = 0;
   std::vector<double> repair_ms;  // each OMPL query (planning and simplification)
   double length_before_rad = 0.0, length_after_rad = 0.0;  // over the solved repairs

@@ -215,10 +215,10 @@ JointPlanner::JointPlanner(const RobotModel& robot, const CellCollision& collisi
 
 JointPlanner::~JointPlanner() = default;
 
-RepairResult JointPlanner::plan(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to) {
+RepairResult JointPlanner::plan(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to,
+                                bool direct_only) {
   Impl& m = *impl_;
   RepairResult r;
-  const std::uint32_t query = m.query++;
   // The straight joint move first: kept when it is free.
   for (const auto& [q, what] : {std::pair(&q_from, "start"), std::pair(&q_to, "goal")}) {
     if (!withinLimits(m.robot.chain, *q)) {
@@ -238,6 +238,13 @@ RepairResult JointPlanner::plan(const Eigen::VectorXd& q_from, const Eigen::Vect
     r.length_before_rad = r.length_after_rad = jointPathLength(r.path);
     return r;
   }
+  if (direct_only) {
+    r.failure = "the straight joint move collides";
+    return r;
+  }
+  // Counted only for the queries OMPL is asked: the straight moves do not shift the seeds.
+  const std::uint32_t query = m.query++;
+  r.planned = true;
   const auto started = std::chrono::steady_clock::now();
   m.draws = 0;
   ob::ScopedState<> start(m.space), goal(m.space);

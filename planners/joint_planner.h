@@ -36,6 +36,7 @@ struct RepairOptions {
 struct RepairResult {
   bool solved = false;
   bool direct = false;  // the straight joint move was free: OMPL not called
+  bool planned = false;  // OMPL was asked (start and goal free, the straight move not)
   std::vector<Eigen::VectorXd> path;  // from the start to the goal, both included
   double plan_ms = 0.0;               // OMPL's planning and the simplification
   double length_before_rad = 0.0;     // joint-space length as planned
@@ -53,7 +54,9 @@ class JointPlanner {
 
   // The move from q_from to q_to. Query k (counted from 0) seeds OMPL's samplers with
   // (seed, k), so a run of queries repeats exactly.
-  RepairResult plan(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to);
+  // direct_only: the straight move alone, OMPL not asked.
+  RepairResult plan(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to,
+                    bool direct_only = false);
 
   const RepairOptions& options() const { return options_; }
 

@@ -37,6 +37,13 @@ target_link_libraries(props_physics_tests PRIVATE props::pipeline props::physics
 target_compile_definitions(props_physics_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_physics_tests DISCOVERY_TIMEOUT 60)
 
+# The good path: OMPL repair, marking and runs (planners/).
+add_executable(props_planner_tests unit/planner_test.cpp)
+target_link_libraries(props_planner_tests PRIVATE props::planners props::urdf props::scenario
+                                                  GTest::gtest_main props_warnings)
+target_compile_definitions(props_planner_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+gtest_discover_tests(props_planner_tests DISCOVERY_TIMEOUT 60)
+
 # KDL is a reference for tests only (liborocos-kdl-dev, libkdl-parser-dev); its pkg-config file
 # is broken, so the libraries are named directly.
 find_path(PROPS_KDL_INCLUDE kdl/chain.hpp REQUIRED)

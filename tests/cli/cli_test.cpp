@@ -1,6 +1,7 @@
 // The `props` program as a user runs it: exit codes, what it prints, what it writes, and that bad
 // input writes nothing.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -200,6 +201,50 @@ TEST(Cli, RunReportsAProgramThatCollides) {
   const std::string collisions = readAll(dir / "collisions.json");
   EXPECT_TRUE(has(collisions, " vs post#")) << collisions.substr(0, 2000);
   EXPECT_FALSE(has(collisions, "\"configurations_colliding\": 0,")) << collisions.substr(0, 2000);
+}
+
+TEST(Cli, PlanWritesTheMarksAndTheGoodPath) {
+  const fs::path dir = scratch("plan_default");
+  const Result r = props("plan " + kSource + "/scenarios/default.yaml --out " + dir.string() +
+                         " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  for (const char* key :
+       {"points", "free", "colliding", "unreachable", "coverage_requested", "coverage_free", "runs",
+        "repairs", "repairs_solved", "repair_ms_p50", "repair_ms_p95", "repair_ms_max",
+        "final_colliding_configurations", "final_checked_configurations", "air_time_s",
+        "cycle_time_s", "plan_time_s"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["final_colliding_configurations"], 0);
+  EXPECT_EQ(j["free"].get<long>() + j["colliding"].get<long>() + j["unreachable"].get<long>(),
+            j["points"].get<long>());
+  const std::string marks = readAll(dir / "marks.csv");
+  EXPECT_EQ(marks.rfind("face,pass,idx,x,y,z,mark,reason\n", 0), 0u);
+  EXPECT_EQ(std::count(marks.begin(), marks.end(), '\n'), j["points"].get<long>() + 1);
+  const std::string good = readAll(dir / "good_path.csv");
+  EXPECT_EQ(good.rfind("t_s,kind,path,point,q1,q2,q3,q4,q5,q6,x,y,z,qw,qx,qy,qz\n", 0), 0u);
+  EXPECT_EQ(std::count(good.begin(), good.end(), '\n'), j["knots"].get<long>() + 1);
+  // The same seed: the same good path, byte for byte; a folder in use is refused.
+  const fs::path again = scratch("plan_default_again");
+  ASSERT_EQ(props("plan " + kSource + "/scenarios/default.yaml --out " + again.string()).status, 0);
+  EXPECT_EQ(readAll(again / "good_path.csv"), good);
+  const Result busy = props("plan " + kSource + "/scenarios/default.yaml --out " + dir.string());
+  EXPECT_EQ(busy.status, 1);
+  EXPECT_TRUE(has(busy.out, "exists and is not empty")) << busy.out;
+  const Result typo = props("plan " + kSource + "/scenarios/default.yaml --planner rrt --out " +
+                            scratch("plan_typo").string());
+  EXPECT_EQ(typo.status, 1);
+  EXPECT_TRUE(has(typo.out, "--planner: expected rrtconnect, bitrrt, lazyprm or prm, got 'rrt'"))
+      << typo.out;
+}
+
+TEST(Cli, PlanRefusesAHomeThatCollidesNamingThePair) {
+  const Result r = props("plan " + kData + "/colliding_post.yaml --out " +
+                         scratch("plan_colliding_post").string());
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_TRUE(has(r.out, "the arm's home configuration collides: ")) << r.out;
+  EXPECT_TRUE(has(r.out, " vs post#")) << r.out;
 }
 
 TEST(Cli, BadScenariosFailAndWriteNothing) {

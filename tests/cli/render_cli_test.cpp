@@ -167,7 +167,13 @@ TEST(RunCli, ImagesShowTheWorkAndTheVideoDrawsTheRunsTrajectory) {
       paths_shown.insert(shot["path"].get<int>());
     }
   }
-  EXPECT_EQ(paths_shown.size(), summary["toolpaths"]["faces"].size());  // a path a face
+  // A moment at the start of each run of the good path.
+  nlohmann::json trajectory;
+  for (const auto& stage : summary["stages"]) {
+    if (stage["name"] == "trajectory") trajectory = stage;
+  }
+  EXPECT_EQ(paths_shown.size(), trajectory["good_path"]["runs"].get<std::size_t>());
+  EXPECT_GE(paths_shown.size(), summary["toolpaths"]["faces"].size());  // a face, at least one
 
   const std::string csv = bytes(dir / "trajectory.csv");
   const std::string sha = sha256sum(dir / "trajectory.csv");

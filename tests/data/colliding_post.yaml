@@ -1,6 +1,11 @@
 # The default job with a post standing in the robot's base: every configuration of the program
 # collides (base_link against the post), which `props run` must report (tests/cli/cli_test.cpp).
+# The planned path as it is, joined by lift-and-move links (no good path, which would refuse to
+# start from a home that collides: `props plan` on this file checks that).
 name: colliding_post
+
+planning:
+  good_path: false
 
 robot:
   urdf: ../../models/robots/nachi7601/urdf/nachi7601.urdf

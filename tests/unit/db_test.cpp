@@ -342,7 +342,8 @@ TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
     EXPECT_EQ(
         std::string(e.what()),
         path +
-            ": database schema version 7 is newer than this program's (3); it was left untouched");
+            ": database schema version 7 is newer than this program's (" +
+            std::to_string(db::schemaVersion()) + "); it was left untouched");
   }
   EXPECT_EQ(readBytes(path), before);
 }

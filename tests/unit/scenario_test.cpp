@@ -125,6 +125,32 @@ TEST(Scenario, MoreBadInput) {
             std::string::npos);
 }
 
+TEST(Scenario, PlanningSection) {
+  const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf}\n";
+  const Scenario d = loadScenario(scenarioFile("plan_default", robot));
+  EXPECT_TRUE(d.planning.good_path);
+  EXPECT_EQ(d.planning.planner, PlannerKind::kRrtConnect);
+  const Scenario s = loadScenario(scenarioFile(
+      "plan", robot + "planning: {good_path: false, planner: bitrrt, time_limit_s: 2.5, seed: 7}\n"));
+  EXPECT_FALSE(s.planning.good_path);
+  EXPECT_EQ(s.planning.planner, PlannerKind::kBiTrrt);
+  EXPECT_DOUBLE_EQ(s.planning.time_limit_s, 2.5);
+  EXPECT_EQ(s.planning.seed, 7u);
+  EXPECT_NE(errorOf(scenarioFile("plan_typo", robot + "planning: {planer: rrtconnect}\n"))
+                .find("unknown key 'planning.planer'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("plan_kind", robot + "planning: {planner: rrt}\n"))
+                .find("key 'planning.planner': expected one of rrtconnect, bitrrt, lazyprm, prm, "
+                      "got 'rrt'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("plan_seed", robot + "planning: {seed: -1}\n"))
+                .find("key 'planning.seed': expected a whole number"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("plan_time", robot + "planning: {time_limit_s: 0}\n"))
+                .find("key 'planning.time_limit_s': expected a positive number"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace props
 

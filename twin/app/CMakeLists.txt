@@ -25,5 +25,12 @@ target_link_libraries(props_app PUBLIC props::pipeline props::core props::urdf p
                                        CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE props_warnings)
 
 add_executable(props main.cpp)
+# KDL (ik-bench's reference) and OMPL (the good path's planners) both export weak instances of
+# Eigen's JacobiSVD, built differently: whichever loads first serves both, and OMPL's breaks
+# KDL's solver (an Eigen assertion in `props ik-bench`). KDL is loaded first; OMPL's plans are
+# the same bit for bit either way (checked on scenarios/obstacle.yaml).
+if(PROPS_KDL_LIBRARY)
+  target_link_libraries(props PRIVATE -Wl,--no-as-needed ${PROPS_KDL_LIBRARY} -Wl,--as-needed)
+endif()
 target_link_libraries(props PRIVATE props_app props_warnings)
 set_target_properties(props PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -157,13 +157,15 @@ struct Builder {
   }
 };
 
-// Appends the planned move from the arm's last knot to the configuration reaching
-// (p_WC, R_WC): each via configuration a knot eased from rest to rest, then held for settle_s.
+using LinkAttempt = TrajectoryOptions::LinkAttempt;
+
+// Appends the planned move from the arm's last knot to `to` (the pose info.X_WC): each via
+// configuration a knot eased from rest to rest, then held for settle_s.
 bool appendPlannedMove(Builder& b, const RobotModel& robot, const Eigen::VectorXd& to,
-                       const TrajectoryKnot& info, std::string& why) {
+                       const TrajectoryKnot& info, LinkAttempt attempt, std::string& why) {
   const Eigen::VectorXd from = b.out.knots.back().q;
   std::vector<Eigen::VectorXd> via;
-  if (!b.options.link_planner(from, to, via, why)) return false;
+  if (!b.options.link_planner(from, to, attempt, via, why)) return false;
   const Iso3 X_WC_end = info.X_WC;
   for (std::size_t v = 0; v < via.size(); ++v) {
     TrajectoryKnot k = info;
@@ -181,8 +183,68 @@ bool appendPlannedMove(Builder& b, const RobotModel& robot, const Eigen::VectorX
   return true;
 }
 
-// A path's first point with a link planner: solved nearest the arm's last pose (on `branch`
-// when given) and reached by the planned move.
+// Every knot from `first` on is free in the air (no checker: all are).
+bool airFree(const Builder& b, std::size_t first) {
+  if (!b.options.air_free) return true;
+  for (std::size_t k = first; k < b.out.knots.size(); ++k) {
+    if (!b.options.air_free(b.out.knots[k].q)) return false;
+  }
+  return true;
+}
+
+// The short lift: straight up from the last knot by link_lift_m above the higher end, the move
+// (straight or planned) to the configuration above the goal, straight down onto the goal pose.
+// On failure the knots are left as they were.
+bool liftedMove(Builder& b, const RobotModel& robot, const Eigen::VectorXd& q_goal,
+                const TrajectoryKnot& info, LinkAttempt attempt, std::string& why) {
+  const std::size_t saved = b.out.knots.size();
+  auto undo = [&](const std::string& reason) {
+    b.out.knots.resize(saved);
+    b.have_before = false;
+    why = reason;
+    return false;
+  };
+  const TrajectoryKnot last = b.out.knots.back();
+  const Vec3 p_goal = info.X_WC.translation();
+  const Mat3 R_goal = info.X_WC.linear();
+  const double z = std::max(last.X_WC.translation().z(), p_goal.z()) + b.options.link_lift_m;
+  Vec3 p_up = last.X_WC.translation();
+  p_up.z() = z;
+  if (!b.moveTo(p_up, last.X_WC.linear(), b.options.link_feed_m_per_s, info) ||
+      !airFree(b, saved)) {
+    return undo("the lift from the last point is blocked");
+  }
+  // Above the goal, on the goal's branch.
+  Vec3 p_above = p_goal;
+  p_above.z() = z;
+  IkOptions above_ik = b.options.ik;
+  above_ik.config = b.ik.configOf(q_goal);
+  const IkResult r = b.ik.solve(b.flangeInBase(p_above, R_goal), q_goal, above_ik);
+  if (!r.ok) return undo("no configuration above the goal");
+  TrajectoryKnot above = info;
+  above.X_WC.translation() = p_above;
+  if (!appendPlannedMove(b, robot, r.q, above, attempt, why)) return undo(why);
+  const std::size_t down = b.out.knots.size();
+  if (!b.moveTo(p_goal, R_goal, b.options.link_feed_m_per_s, info) || !airFree(b, down)) {
+    return undo("the way down onto the goal is blocked");
+  }
+  b.have_before = false;
+  return true;
+}
+
+// The move from the arm's last knot to q_goal (the pose info.X_WC), tried as the straight joint
+// move, the short lift (straight, then planned) and the planned move, in that order.
+bool plannedMoveTo(Builder& b, const RobotModel& robot, const Eigen::VectorXd& q_goal,
+                   const TrajectoryKnot& info, std::string& why) {
+  const bool lift = b.options.link_lift_m > 0.0;
+  if (appendPlannedMove(b, robot, q_goal, info, LinkAttempt::kStraight, why)) return true;
+  if (lift && liftedMove(b, robot, q_goal, info, LinkAttempt::kLiftStraight, why)) return true;
+  if (lift && liftedMove(b, robot, q_goal, info, LinkAttempt::kLiftPlanned, why)) return true;
+  return appendPlannedMove(b, robot, q_goal, info, LinkAttempt::kPlanned, why);
+}
+
+// A path's first point with a link planner: solved from the hint (free roll) or nearest the
+// arm's last pose (on `branch` when given), and reached by a planned move.
 bool plannedLink(Builder& b, const RobotModel& robot, const Vec3& p_WC, Mat3& R_WC,
                  const std::optional<ArmConfig>& branch, const Eigen::VectorXd* hint,
                  TrajectoryKnot info) {
@@ -204,7 +266,7 @@ bool plannedLink(Builder& b, const RobotModel& robot, const Vec3& p_WC, Mat3& R_
   info.X_WC.linear() = R_WC;
   info.X_WC.translation() = p_WC;
   std::string why;
-  if (appendPlannedMove(b, robot, r.q, info, why)) return true;
+  if (plannedMoveTo(b, robot, r.q, info, why)) return true;
   b.failure_point = info.global_point;
   b.failure_pass = info.pass;
   b.out.failure = "path " + std::to_string(info.path) + " point 0: no collision-free move to it: " + why;
@@ -419,7 +481,7 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
     info.kind = MoveKind::kLink;
     info.X_WC = cell.robot.X_WB * forwardKinematics(robot.chain, seed) * b.X_FC;
     std::string why;
-    if (!appendPlannedMove(b, robot, seed, info, why)) b.out.end_note = why;
+    if (!plannedMoveTo(b, robot, seed, info, why)) b.out.end_note = why;
   }
   if (b.out.knots.size() <= home_knots) {
     b.out.knots.clear();

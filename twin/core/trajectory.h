@@ -60,11 +60,18 @@ struct TrajectoryOptions {
   // The moves that are not polishing, planned by the caller (the good path, planners/): from
   // the arm at `from` to `to`, the via configurations after `from` up to and including `to`,
   // each straight joint-space segment between them collision-free; false (with `why`) when
-  // there is none. When set there is no lift between paths: the trajectory starts at `seed`
-  // (home), reaches each path's first point by a planned move, and ends back at home.
-  std::function<bool(const Eigen::VectorXd& from, const Eigen::VectorXd& to,
+  // there is none. When set, the trajectory starts at `seed` (home), reaches each path's first
+  // point by a planned move and ends back at home; each move is tried as, in order, the
+  // straight joint move (kStraight), a short lift (straight up by link_lift_m above the higher
+  // end, the straight joint move there, straight down: kLiftStraight), the same lift with the
+  // move between planned (kLiftPlanned), and the move planned from end to end (kPlanned).
+  enum class LinkAttempt { kStraight, kLiftStraight, kLiftPlanned, kPlanned };
+  std::function<bool(const Eigen::VectorXd& from, const Eigen::VectorXd& to, LinkAttempt attempt,
                      std::vector<Eigen::VectorXd>& via, std::string& why)>
       link_planner;
+  // With a link planner: true when the arm is free at q in the air (the lifts' Cartesian moves
+  // are checked with it, configuration by configuration).
+  std::function<bool(const Eigen::VectorXd& q)> air_free;
   // Per path (empty, or shorter than the paths: none): a configuration near the one wanted at
   // the path's first point (the good path's marked one). The first point is then reached from
   // it by a free-roll step, in one attempt, instead of the starts over branches and rolls.

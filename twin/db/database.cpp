@@ -462,7 +462,13 @@ void Database::storeGoodPath(std::int64_t task, const std::vector<ToolPath>& run
   std::vector<std::int64_t> ids;
   for (std::size_t r = 0; r < runs.size(); ++r) {
     head.bind(1, task).bind(2, static_cast<std::int64_t>(source_path.at(r)));
-    head.bind(3, static_cast<std::int64_t>(r)).bind(4, runs[r].face_index).run();
+    head.bind(3, static_cast<std::int64_t>(r));
+    if (runs[r].face_index >= 0) {
+      head.bind(4, runs[r].face_index);
+    } else {
+      head.bindNull(4);
+    }
+    head.run();
     ids.push_back(sqlite3_last_insert_rowid(db_));
   }
   if (ids.empty()) return;
@@ -489,7 +495,13 @@ void Database::storeCollisionMarks(std::int64_t task, const std::vector<Collisio
                 "INSERT INTO collision_mark (task_id, face_index, pass, idx, x_m, y_m, z_m, mark, "
                 "reason, tilt_rad) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
   for (const CollisionMarkRow& m : marks) {
-    row.bind(1, task).bind(2, m.face).bind(3, m.pass).bind(4, m.idx);
+    row.bind(1, task);
+    if (m.face >= 0) {
+      row.bind(2, m.face);
+    } else {
+      row.bindNull(2);
+    }
+    row.bind(3, m.pass).bind(4, m.idx);
     row.bind(5, m.p_W.x()).bind(6, m.p_W.y()).bind(7, m.p_W.z()).bind(8, m.mark);
     row.bind(9, m.reason).bind(10, m.tilt_rad).run();
   }

@@ -268,7 +268,7 @@ DROP TABLE collision_mark;
 CREATE TABLE collision_mark (
   id INTEGER PRIMARY KEY,
   task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
-  face_index INTEGER NOT NULL CHECK (face_index >= 0),
+  face_index INTEGER CHECK (face_index >= 0),  -- NULL: a path on no face of the die
   pass INTEGER NOT NULL,
   idx INTEGER NOT NULL CHECK (idx >= 0),
   x_m REAL NOT NULL, y_m REAL NOT NULL, z_m REAL NOT NULL,

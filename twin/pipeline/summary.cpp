@@ -98,7 +98,7 @@ nlohmann::json planJson(const GoodPathStats& st, const std::vector<std::string>&
           {"cuts_colliding_step", st.cuts_motion},
           {"links", st.links},
           {"direct_links", st.direct_links},
-          {"links_to_colliding_goal", st.links_to_colliding_goal},
+          {"lift_links", st.lift_links},
           {"repairs", st.repairs},
           {"repairs_solved", st.repairs_solved},
           {"repair_ms_p50", percentile(st.repair_ms, 50)},
