@@ -328,19 +328,34 @@ ToolPathPoint airPoint(ToolPathPoint p, MoveKind kind, const GoodPathOptions& op
 }
 
 // True when the arm reaches the air point of rec (on node n's axis) from n by continuation and
-// is free there (the tip included); q: that configuration.
+// is free there with air_clearance_m to spare (the tip included); q: that configuration. Else
+// `why` says which.
 bool airEnd(Planner& pl, const CellCollision& air, CellCollisionData& data,
             const std::vector<ToolPath>& paths_W, const PointRecord& rec, const Node& n,
-            Eigen::VectorXd& q) {
+            Eigen::VectorXd& q, std::string& why) {
   ToolPathPoint p = paths_W[rec.path].points[rec.point];
   p.axis_P = n.axis_W;
   const ToolPathPoint a = airPoint(p, MoveKind::kApproach, pl.options);
   const Vec3 from = commandedTcp(pl.cell.tool, pl.options.trajectory, p, n.axis_W);
   const Vec3 to = commandedTcp(pl.cell.tool, pl.options.trajectory, a, n.axis_W);
   if (!pl.follow(from, n.axis_W, to, n.axis_W, n.q, pl.options.trajectory.max_step_refinements, q)) {
+    why = "cannot be reached along the axis";
     return false;
   }
-  return !air.inCollision(q, data);
+  // With room around it: a configuration that grazes something cannot be left by a checked
+  // motion (the motion check calls a stretch that close colliding), and the next move starts here.
+  std::vector<CellContact> contacts;
+  if (!air.withinClearance(q, pl.options.air_clearance_m, data, &contacts)) return true;
+  std::vector<std::string> pairs;
+  for (const CellContact& c : contacts) {
+    const std::string pair = air.partPair(c);
+    if (std::find(pairs.begin(), pairs.end(), pair) == pairs.end()) pairs.push_back(pair);
+  }
+  std::ostringstream m;
+  m << "comes within " << 1e3 * pl.options.air_clearance_m << " mm of: ";
+  for (std::size_t i = 0; i < pairs.size(); ++i) m << (i ? "; " : "") << pairs[i];
+  why = m.str();
+  return false;
 }
 
 }  // namespace
@@ -465,16 +480,18 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
     std::vector<Eigen::VectorXd> hints;
     for (auto [b, e] : spans) {
       Eigen::VectorXd q_in, q_out;
+      std::string why;
       auto leaveOut = [&](std::size_t i, const char* what) {
         recs[i].mark = PointMark::kColliding;
-        recs[i].reason = std::string("its ") + what + " in the air collides or cannot be reached";
+        recs[i].reason = std::string("its ") + what + " in the air " + why;
         choice[i] = -1;
       };
-      while (b < e && !airEnd(pl, air, *air_data, paths_W, recs[b], nodes[b][choice[b]], q_in)) {
+      while (b < e &&
+             !airEnd(pl, air, *air_data, paths_W, recs[b], nodes[b][choice[b]], q_in, why)) {
         leaveOut(b++, "approach");
       }
       while (e > b && !airEnd(pl, air, *air_data, paths_W, recs[e - 1],
-                              nodes[e - 1][choice[e - 1]], q_out)) {
+                              nodes[e - 1][choice[e - 1]], q_out, why)) {
         leaveOut(--e, "retract");
       }
       if (b == e) continue;
@@ -506,13 +523,22 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
     // The trajectory through the runs, every move between them planned.
     TrajectoryOptions topt = options.trajectory;
     using Attempt = TrajectoryOptions::LinkAttempt;
+    std::map<std::vector<double>, int> timeouts;
     topt.link_lift_m = options.lift_m;
     topt.link_planner = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to,
                             Attempt attempt, std::vector<Eigen::VectorXd>& via,
                             std::string& why) {
       const bool direct_only = attempt == Attempt::kStraight || attempt == Attempt::kLiftStraight;
       if (attempt == Attempt::kStraight) ++st.links;
+      // A start from which OMPL found nothing twice holds the arm in a pocket of free space that
+      // no checked motion leaves: later queries from it fail at once, not after their time limit.
+      const std::vector<double> key(from.data(), from.data() + from.size());
+      if (!direct_only && timeouts[key] >= 2) {
+        why = "the arm is trapped here (two repairs from this configuration found no path)";
+        return false;
+      }
       const RepairResult r = joint_planner.plan(from, to, direct_only);
+      if (r.planned && !r.solved) ++timeouts[key];
       if (r.solved && attempt == Attempt::kStraight) ++st.direct_links;
       if (r.solved && attempt == Attempt::kLiftStraight) ++st.lift_links;
       if (r.planned) {

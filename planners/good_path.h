@@ -36,6 +36,7 @@ struct GoodPathOptions {
   int max_rounds = 3;
   double approach_height_m = 0.02;  // a run starts and ends this far back along its axis
   double lift_m = 0.1;  // the short lift between runs, above the higher end
+  double air_clearance_m = 0.002;  // the least room around the arm at a run's approach and retract
   bool baseline = true;  // also build the fixed lift-and-move trajectory, for comparison
 };
 

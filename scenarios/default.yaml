@@ -56,9 +56,11 @@ process:
   feed_rate_mm_s: 30
   approach_height_mm: 20
   pattern: zigzag
-  # The pocket's floor (22) and fillets (14-21). The drafted walls (6-13) need a tilted tool: a
-  # 180 mm tool cannot lie along their normals in an 86 mm pocket.
-  faces: [14, 15, 16, 17, 18, 19, 20, 21, 22]
+  # The whole cavity: the drafted walls (6-13), the fillets (14-21) and the floor (22). A 180 mm
+  # tool cannot lie along the walls' normals in an 86 mm pocket: they are worked with a tilted
+  # tool (the tilt limits below), and the good path (`props plan`) tilts further, or cuts the
+  # pass, wherever the planned axis collides.
+  faces: [6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22]
   step_over_mm: 5
   spacing_mm: 2
   # The ball works the fillets with its side: the tool leans at most 30 degrees from an axis that

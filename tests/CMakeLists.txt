@@ -74,6 +74,11 @@ target_link_libraries(props_physics_bench PRIVATE props::physics props::cad prop
 target_compile_definitions(props_physics_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
 set_target_properties(props_physics_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+add_executable(props_plan_bench bench/plan_bench.cpp)
+target_link_libraries(props_plan_bench PRIVATE props::pipeline props::planners props_warnings)
+target_compile_definitions(props_plan_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
+set_target_properties(props_plan_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
 add_executable(props_toolpath_bench bench/toolpath_bench.cpp)
 target_link_libraries(props_toolpath_bench PRIVATE props::cad props_warnings)
 target_compile_definitions(props_toolpath_bench PRIVATE ${PROPS_TEST_DEFINITIONS})

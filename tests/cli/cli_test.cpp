@@ -418,7 +418,22 @@ TEST(Cli, RunPlansAndStoresTheToolPaths) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "seq,face,pass,idx,kind,x,y,z,nx,ny,nz,feed");
   const Result show = props("db " + db.string() + " show 1 --json");
   EXPECT_TRUE(has(show.out, "\"die_face\": 23")) << show.out;
-  EXPECT_TRUE(has(show.out, "\"tool_path\": 9")) << show.out;  // the floor and the fillets
+  EXPECT_TRUE(has(show.out, "\"tool_path\": 17")) << show.out;  // walls, fillets and floor
+  // The good path: a mark per polish point, a good_path per run, its knots as points.
+  const nlohmann::json j = nlohmann::json::parse(show.out.substr(show.out.find('{')));
+  const nlohmann::json s = nlohmann::json::parse(summary);
+  nlohmann::json plan;
+  for (const auto& stage : s["stages"]) {
+    if (stage["name"] == "trajectory") plan = stage["good_path"];
+  }
+  ASSERT_FALSE(plan.is_null()) << summary;
+  const std::string rows = j.dump();
+  EXPECT_TRUE(has(rows, "\"collision_mark\":" + std::to_string(plan["points"].get<long>())))
+      << rows;
+  EXPECT_TRUE(has(rows, "\"good_path\":" + std::to_string(plan["runs"].get<long>()))) << rows;
+  EXPECT_EQ(plan["final_colliding_configurations"], 0);
+  const std::string marks = readAll(dir / "marks.csv");
+  EXPECT_EQ(std::count(marks.begin(), marks.end(), '\n'), plan["points"].get<long>() + 1);
 }
 
 TEST(Cli, RunWithATruncatedDieWritesNothing) {

@@ -46,7 +46,7 @@ TEST(Scenario, DefaultLoadsInSiUnits) {
   EXPECT_DOUBLE_EQ(s.process.approach_height_m, 0.02);
   EXPECT_EQ(s.process.pattern, PathPattern::kZigzag);
   EXPECT_DOUBLE_EQ(s.cell.tool.tip_radius_m, 0.005);
-  EXPECT_EQ(s.process.faces.size(), 9u);
+  EXPECT_EQ(s.process.faces.size(), 17u);
   EXPECT_DOUBLE_EQ(s.process.spacing_m, 0.002);
   EXPECT_DOUBLE_EQ(s.cell.tool.compliance.stroke_m, 0.012);
   EXPECT_DOUBLE_EQ(s.cell.tool.X_TC.translation().z(), 0.18);

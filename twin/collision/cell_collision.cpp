@@ -512,6 +512,13 @@ bool CellCollision::inCollision(const Eigen::VectorXd& q, CellCollisionData& dat
   return query(q, 0.0, data, nullptr);
 }
 
+bool CellCollision::withinClearance(const Eigen::VectorXd& q, double clearance,
+                                    CellCollisionData& data,
+                                    std::vector<CellContact>* contacts) const {
+  if (contacts) contacts->clear();
+  return query(q, clearance, data, contacts);
+}
+
 double CellCollision::motionBound(const Eigen::VectorXd& q_a, const Eigen::VectorXd& q_b) const {
   const int dof = robot_.chain.dof();
   if (q_a.size() != dof || q_b.size() != dof) {

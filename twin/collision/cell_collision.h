@@ -125,6 +125,10 @@ class CellCollision {
                 std::vector<CellContact>& contacts) const;
   // Stops at the first colliding pair.
   bool inCollision(const Eigen::VectorXd& q, CellCollisionData& data) const;
+  // True when some pair is closer than `clearance` (m) at q: no piece may come nearer. With
+  // `contacts`, every such pair (cleared first).
+  bool withinClearance(const Eigen::VectorXd& q, double clearance, CellCollisionData& data,
+                       std::vector<CellContact>* contacts = nullptr) const;
 
   // The straight joint-space segment from q_a to q_b. Bisection with a bound on how far any
   // point of any piece moves (from the joint axes' distances): a stretch whose middle
