@@ -360,6 +360,39 @@ bool airEnd(Planner& pl, const CellCollision& air, CellCollisionData& data,
 
 }  // namespace
 
+DenseCheck denseCheck(const Trajectory& t, const CellCollision& polish, const CellCollision& air,
+                      const GoodPathOptions& options) {
+  DenseCheck out;
+  auto polish_data = polish.makeData();
+  auto air_data = air.makeData();
+  const auto& knots = t.knots;
+  for (std::size_t k = 0; k < knots.size(); ++k) {
+    const Eigen::VectorXd q0 = k == 0 ? knots[0].q : knots[k - 1].q;
+    const Eigen::VectorXd& q1 = knots[k].q;
+    const double tcp =
+        k == 0 ? 0.0 : (knots[k].X_WC.translation() - knots[k - 1].X_WC.translation()).norm();
+    const int steps =
+        k == 0 ? 1
+               : std::max(1, int(std::ceil(std::max(tcp / options.dense_step_m,
+                                                    (q1 - q0).cwiseAbs().maxCoeff() /
+                                                        options.dense_step_rad))));
+    // Moves in the air are checked with the tip against the die too.
+    const bool in_air = knots[k].kind == MoveKind::kLink;
+    const CellCollision& model = in_air ? air : polish;
+    CellCollisionData& data = in_air ? *air_data : *polish_data;
+    bool hit = false;
+    for (int s = 1; s <= steps; ++s) {
+      const Eigen::VectorXd q = q0 + (double(s) / steps) * (q1 - q0);
+      ++out.checked;
+      if (!model.inCollision(q, data)) continue;
+      ++out.colliding;
+      hit = true;
+    }
+    if (hit) out.knots.push_back(k);
+  }
+  return out;
+}
+
 GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellCollision& collision,
                       const CellCollision& air, const std::vector<ToolPath>& paths_W,
                       const Eigen::VectorXd& home, const GoodPathOptions& options) {
@@ -579,28 +612,15 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
     for (const SkippedPath& s : out.trajectory.skipped) run_followed[s.path] = 0;
     bool again = false;
     const auto& knots = out.trajectory.knots;
-    for (std::size_t k = 0; k < knots.size(); ++k) {
-      const Eigen::VectorXd q0 = k == 0 ? knots[0].q : knots[k - 1].q;
-      const Eigen::VectorXd& q1 = knots[k].q;
-      const double tcp =
-          k == 0 ? 0.0 : (knots[k].X_WC.translation() - knots[k - 1].X_WC.translation()).norm();
-      const int steps = k == 0 ? 1
-                               : std::max(1, int(std::ceil(std::max(
-                                                 tcp / options.dense_step_m,
-                                                 (q1 - q0).cwiseAbs().maxCoeff() /
-                                                     options.dense_step_rad))));
-      for (int s = 1; s <= steps; ++s) {
-        const Eigen::VectorXd q = q0 + (double(s) / steps) * (q1 - q0);
-        ++st.final_checked_configurations;
-        if (!collision.inCollision(q, *pl.data)) continue;
-        ++st.final_colliding_configurations;
-        if (knots[k].path >= 0 && knots[k].point >= 0) {
-          const int rec = runs[knots[k].path].record_of[knots[k].point];
-          if (!forced[rec]) {
-            forced[rec] = 1;
-            again = true;
-          }
-        }
+    const DenseCheck dc = denseCheck(out.trajectory, collision, air, options);
+    st.final_checked_configurations = dc.checked;
+    st.final_colliding_configurations = dc.colliding;
+    for (std::size_t k : dc.knots) {
+      if (knots[k].path < 0 || knots[k].point < 0) continue;
+      const int rec = runs[knots[k].path].record_of[knots[k].point];
+      if (!forced[rec]) {
+        forced[rec] = 1;
+        again = true;
       }
     }
     if (!again || round == rounds) {
@@ -629,6 +649,9 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
     st.baseline_ok = base.ok;
     st.baseline_cycle_time_s = base.duration_s();
     st.baseline_air_time_s = airTime(base);
+    const DenseCheck dc = denseCheck(base, collision, air, options);
+    st.baseline_checked_configurations = dc.checked;
+    st.baseline_colliding_configurations = dc.colliding;
   }
   return out;
 }

@@ -69,6 +69,7 @@ struct GoodPathStats {
   long final_checked_configurations = 0, final_colliding_configurations = 0;
   double cycle_time_s = 0.0, air_time_s = 0.0;
   double baseline_cycle_time_s = 0.0, baseline_air_time_s = 0.0;  // the fixed lift-and-move links
+  long baseline_checked_configurations = 0, baseline_colliding_configurations = 0;  // re-checked
   bool baseline_ok = false;
   double plan_time_s = 0.0;
   int rounds = 0;
@@ -90,6 +91,16 @@ struct GoodPath {
 GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellCollision& polish,
                       const CellCollision& air, const std::vector<ToolPath>& paths_W,
                       const Eigen::VectorXd& home, const GoodPathOptions& options);
+
+// The dense re-check of a trajectory: every 1 mm of TCP motion and every 0.01 rad of joint motion
+// (options.dense_step_*) along each move between knots, the moves in the air (MoveKind::kLink)
+// with `air`, the others with `polish`.
+struct DenseCheck {
+  long checked = 0, colliding = 0;
+  std::vector<std::size_t> knots;  // the knots whose move in has a colliding configuration
+};
+DenseCheck denseCheck(const Trajectory& t, const CellCollision& polish, const CellCollision& air,
+                      const GoodPathOptions& options);
 
 // The time spent in moves that are not polishing.
 double airTime(const Trajectory& t);

@@ -113,6 +113,8 @@ nlohmann::json planJson(const GoodPathStats& st, const std::vector<std::string>&
           {"cycle_time_s", st.cycle_time_s},
           {"baseline_air_time_s", st.baseline_air_time_s},
           {"baseline_cycle_time_s", st.baseline_cycle_time_s},
+          {"baseline_checked_configurations", st.baseline_checked_configurations},
+          {"baseline_colliding_configurations", st.baseline_colliding_configurations},
           {"plan_time_s", st.plan_time_s},
           {"rounds", st.rounds}};
 }
