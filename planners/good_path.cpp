@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -556,22 +557,43 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
     // The trajectory through the runs, every move between them planned.
     TrajectoryOptions topt = options.trajectory;
     using Attempt = TrajectoryOptions::LinkAttempt;
-    std::map<std::vector<double>, int> timeouts;
     topt.link_lift_m = options.lift_m;
+    // A query OMPL cannot solve: each end is asked whether it connects to home (once per
+    // configuration). Both do: the move goes by way of home. One does not: the arm is trapped at
+    // the start (later queries from it fail at once), or the goal is cut off (its run is left
+    // out); either is named.
+    std::map<std::vector<double>, std::optional<std::vector<Eigen::VectorXd>>> to_home;
+    auto key = [](const Eigen::VectorXd& q) {
+      return std::vector<double>(q.data(), q.data() + q.size());
+    };
+    auto pathHome = [&](const Eigen::VectorXd& q) -> const std::optional<std::vector<Eigen::VectorXd>>& {
+      auto found = to_home.find(key(q));
+      if (found != to_home.end()) return found->second;
+      std::optional<std::vector<Eigen::VectorXd>> p;
+      if (q == home) {
+        p = std::vector<Eigen::VectorXd>{home};
+      } else {
+        const RepairResult r = joint_planner.plan(q, home);
+        if (r.planned) {
+          ++st.repairs;
+          st.repair_ms.push_back(r.plan_ms);
+          st.repairs_solved += r.solved;
+        }
+        if (r.solved) p = r.path;
+      }
+      return to_home.emplace(key(q), std::move(p)).first->second;
+    };
     topt.link_planner = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to,
                             Attempt attempt, std::vector<Eigen::VectorXd>& via,
                             std::string& why) {
       const bool direct_only = attempt == Attempt::kStraight || attempt == Attempt::kLiftStraight;
       if (attempt == Attempt::kStraight) ++st.links;
-      // A start from which OMPL found nothing twice holds the arm in a pocket of free space that
-      // no checked motion leaves: later queries from it fail at once, not after their time limit.
-      const std::vector<double> key(from.data(), from.data() + from.size());
-      if (!direct_only && timeouts[key] >= 2) {
-        why = "the arm is trapped here (two repairs from this configuration found no path)";
+      const auto known = to_home.find(key(from));
+      if (!direct_only && known != to_home.end() && !known->second) {
+        why = "the arm is trapped where it is: no path from there to home either";
         return false;
       }
       const RepairResult r = joint_planner.plan(from, to, direct_only);
-      if (r.planned && !r.solved) ++timeouts[key];
       if (r.solved && attempt == Attempt::kStraight) ++st.direct_links;
       if (r.solved && attempt == Attempt::kLiftStraight) ++st.lift_links;
       if (r.planned) {
@@ -583,11 +605,25 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
           st.length_after_rad += r.length_after_rad;
         }
       }
-      if (!r.solved) {
-        why = r.failure;
+      if (r.solved) {
+        via.assign(r.path.begin() + 1, r.path.end());
+        return true;
+      }
+      why = r.failure;
+      if (attempt != Attempt::kPlanned || !r.planned) return false;
+      const auto& out_home = pathHome(from);
+      if (!out_home) {
+        why += "; the arm is trapped where it is: no path from there to home either";
         return false;
       }
-      via.assign(r.path.begin() + 1, r.path.end());
+      const auto& in_home = pathHome(to);
+      if (!in_home) {
+        why += "; the goal is cut off: no path from it to home either";
+        return false;
+      }
+      via.assign(out_home->begin() + 1, out_home->end());
+      via.insert(via.end(), in_home->rbegin() + 1, in_home->rend());
+      ++st.via_home_links;
       return true;
     };
     topt.air_free = [&](const Eigen::VectorXd& q) { return !air.inCollision(q, *air_data); };

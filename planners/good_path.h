@@ -62,7 +62,8 @@ struct GoodPathStats {
   // step, or the joint-space step between the chosen ones collides.
   long cuts_jump = 0, cuts_motion = 0;
   long links = 0, direct_links = 0;  // moves that are not polishing, and those kept straight
-  long lift_links = 0;  // made as the short lift with a straight move above
+  long lift_links = 0;      // made as the short lift with a straight move above
+  long via_home_links = 0;  // that OMPL found only by way of home
   long repairs = 0, repairs_solved = 0;
   std::vector<double> repair_ms;  // each OMPL query (planning and simplification)
   double length_before_rad = 0.0, length_after_rad = 0.0;  // over the solved repairs

@@ -196,7 +196,8 @@ bool airFree(const Builder& b, std::size_t first) {
 // (straight or planned) to the configuration above the goal, straight down onto the goal pose.
 // On failure the knots are left as they were.
 bool liftedMove(Builder& b, const RobotModel& robot, const Eigen::VectorXd& q_goal,
-                const TrajectoryKnot& info, LinkAttempt attempt, std::string& why) {
+                const TrajectoryKnot& info, LinkAttempt attempt, bool along_axis,
+                std::string& why) {
   const std::size_t saved = b.out.knots.size();
   auto undo = [&](const std::string& reason) {
     b.out.knots.resize(saved);
@@ -210,13 +211,17 @@ bool liftedMove(Builder& b, const RobotModel& robot, const Eigen::VectorXd& q_go
   const double z = std::max(last.X_WC.translation().z(), p_goal.z()) + b.options.link_lift_m;
   Vec3 p_up = last.X_WC.translation();
   p_up.z() = z;
+  Vec3 p_above = p_goal;
+  p_above.z() = z;
+  if (along_axis) {  // back along the tool axis, the way a tool in a slot came in
+    p_up = last.X_WC.translation() - b.options.link_lift_m * (last.X_WC.linear() * b.axis_C);
+    p_above = p_goal - b.options.link_lift_m * (R_goal * b.axis_C);
+  }
   if (!b.moveTo(p_up, last.X_WC.linear(), b.options.link_feed_m_per_s, info) ||
       !airFree(b, saved)) {
     return undo("the lift from the last point is blocked");
   }
   // Above the goal, on the goal's branch.
-  Vec3 p_above = p_goal;
-  p_above.z() = z;
   IkOptions above_ik = b.options.ik;
   above_ik.config = b.ik.configOf(q_goal);
   const IkResult r = b.ik.solve(b.flangeInBase(p_above, R_goal), q_goal, above_ik);
@@ -233,13 +238,17 @@ bool liftedMove(Builder& b, const RobotModel& robot, const Eigen::VectorXd& q_go
 }
 
 // The move from the arm's last knot to q_goal (the pose info.X_WC), tried as the straight joint
-// move, the short lift (straight, then planned) and the planned move, in that order.
+// move, the short lift straight up and then back along the tool axis (each with the straight
+// move between, then with it planned) and the planned move, in that order.
 bool plannedMoveTo(Builder& b, const RobotModel& robot, const Eigen::VectorXd& q_goal,
                    const TrajectoryKnot& info, std::string& why) {
   const bool lift = b.options.link_lift_m > 0.0;
   if (appendPlannedMove(b, robot, q_goal, info, LinkAttempt::kStraight, why)) return true;
-  if (lift && liftedMove(b, robot, q_goal, info, LinkAttempt::kLiftStraight, why)) return true;
-  if (lift && liftedMove(b, robot, q_goal, info, LinkAttempt::kLiftPlanned, why)) return true;
+  for (const LinkAttempt a : {LinkAttempt::kLiftStraight, LinkAttempt::kLiftPlanned}) {
+    for (const bool along_axis : {false, true}) {
+      if (lift && liftedMove(b, robot, q_goal, info, a, along_axis, why)) return true;
+    }
+  }
   return appendPlannedMove(b, robot, q_goal, info, LinkAttempt::kPlanned, why);
 }
 

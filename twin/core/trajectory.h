@@ -63,8 +63,9 @@ struct TrajectoryOptions {
   // there is none. When set, the trajectory starts at `seed` (home), reaches each path's first
   // point by a planned move and ends back at home; each move is tried as, in order, the
   // straight joint move (kStraight), a short lift (straight up by link_lift_m above the higher
-  // end, the straight joint move there, straight down: kLiftStraight), the same lift with the
-  // move between planned (kLiftPlanned), and the move planned from end to end (kPlanned).
+  // end, the straight joint move there, straight down; then the same backing link_lift_m out
+  // along the tool axis at both ends: kLiftStraight), the same lifts with the move between
+  // planned (kLiftPlanned), and the move planned from end to end (kPlanned).
   enum class LinkAttempt { kStraight, kLiftStraight, kLiftPlanned, kPlanned };
   std::function<bool(const Eigen::VectorXd& from, const Eigen::VectorXd& to, LinkAttempt attempt,
                      std::vector<Eigen::VectorXd>& via, std::string& why)>

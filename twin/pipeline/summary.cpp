@@ -99,6 +99,7 @@ nlohmann::json planJson(const GoodPathStats& st, const std::vector<std::string>&
           {"links", st.links},
           {"direct_links", st.direct_links},
           {"lift_links", st.lift_links},
+          {"via_home_links", st.via_home_links},
           {"repairs", st.repairs},
           {"repairs_solved", st.repairs_solved},
           {"repair_ms_p50", percentile(st.repair_ms, 50)},
