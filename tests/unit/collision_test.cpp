@@ -608,6 +608,37 @@ TEST(Collision, MotionCheckDoesNotStepOverAThinPlate) {
   EXPECT_FALSE(clear.checkMotion(q_a, q_b, *data2).collides);
 }
 
+TEST(Collision, MotionCheckRefinesWhereTheMiddleIsClearByLessThanHalfTheSweep) {
+  // The plate alone in the cell, a third of the way along: the middle configuration is clear of
+  // it by much less than the most any point moves in half the motion, so the check must bisect
+  // (a bound taken too small would call the whole motion free from its middle alone).
+  DefaultCell c;
+  c.scenario.cell.parts.clear();
+  Eigen::VectorXd q_a = Eigen::VectorXd::Zero(6), q_b = Eigen::VectorXd::Zero(6);
+  q_a[1] = q_b[1] = 0.3;
+  q_a[0] = -0.6;
+  q_b[0] = 0.6;
+  const Vec3 tip = tipAt(c, q_a + (1.0 / 3.0) * (q_b - q_a));
+  const Vec3 radial = Vec3(tip.x(), tip.y(), 0.0).normalized();
+  CellPart plate;
+  plate.name = "plate";
+  plate.kind = PartKind::kFixture;
+  plate.X_WP.linear().col(0) = radial;
+  plate.X_WP.linear().col(1) = Vec3::UnitZ().cross(radial);
+  plate.X_WP.linear().col(2) = Vec3::UnitZ();
+  plate.X_WP.translation() = tip;
+  plate.shape_P.pieces.push_back(makeBox(Vec3(0.1, 0.002, 0.1)));
+  c.scenario.cell.parts.push_back(plate);
+  const CellCollision cell(c.robot, c.scenario.cell, TriangleMesh{});
+  auto data = cell.makeData();
+  const Eigen::VectorXd mid = 0.5 * (q_a + q_b);
+  ASSERT_FALSE(cell.withinClearance(mid, 0.05, *data)) << "the middle must be clear by 5 cm";
+  ASSERT_TRUE(cell.withinClearance(mid, 0.5 * cell.motionBound(q_a, q_b), *data));
+  const MotionResult hit = cell.checkMotion(q_a, q_b, *data);
+  EXPECT_TRUE(hit.collides);
+  EXPECT_NEAR(hit.s, 1.0 / 3.0, 0.05);
+}
+
 TEST(Collision, SelfPairsThatAlwaysCollideAreLeftOutAndNamed) {
   // The IRB 2400's wrist links (link_4 and link_6 in its unmodified URDF) have collision meshes
   // that overlap at every configuration: the cell leaves the pair out, names it, and no longer

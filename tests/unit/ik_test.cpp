@@ -140,6 +140,22 @@ TEST(Ik, UnreachablePoseIsANotOkResult) {
   EXPECT_GT(r.position_error_m, 1.0);
 }
 
+TEST(Ik, ASweepWhoseOptimumLiesPastALimitStopsAtTheBetterLimit) {
+  // Joint 1 must turn to 0.5 rad for the pose, but may only reach [-0.2, 0.1]: on the sinusoid
+  // of its deviation the better reachable value is the nearer limit, 0.1, not -0.2.
+  RobotModel robot = loadUrdfRobot(kNachi);
+  Eigen::VectorXd q_target(6);
+  q_target << 0.5, 0.3, -0.2, 0.1, 0.6, 0.2;
+  const Iso3 X = forwardKinematics(robot.chain, q_target);
+  robot.chain.joints[0].limits.lower = -0.2;
+  robot.chain.joints[0].limits.upper = 0.1;
+  IkSolver ik(robot.chain);
+  Eigen::VectorXd q = q_target;
+  q[0] = 0.0;
+  ik.deviationSweeps(X, q, 1e-9, 3);
+  EXPECT_DOUBLE_EQ(q[0], 0.1);
+}
+
 TEST(Ik, PoseAtAJointLimit) {
   const RobotModel robot = loadUrdfRobot(kNachi);
   IkSolver solver(robot.chain);
