@@ -361,6 +361,37 @@ bool airEnd(Planner& pl, const CellCollision& air, CellCollisionData& data,
 
 }  // namespace
 
+std::vector<PointRecord> markGrid(const RobotModel& robot, const Workcell& cell,
+                                  const CellCollision& polish,
+                                  const std::vector<SurfaceGridPoint>& grid_W,
+                                  const Eigen::VectorXd& home, const GoodPathOptions& options) {
+  Planner pl(robot, cell, polish, options);
+  std::vector<PointRecord> out;
+  Eigen::VectorXd seed = home;
+  for (std::size_t i = 0; i < grid_W.size(); ++i) {
+    const SurfaceGridPoint& g = grid_W[i];
+    ToolPathPoint pt;
+    pt.p_P = g.p;
+    pt.n_P = g.n.normalized();
+    pt.axis_P = -pt.n_P;
+    pt.kind = MoveKind::kPolish;
+    PointRecord rec;
+    rec.face = g.face;
+    rec.pass = -1;
+    rec.point = rec.global_point = static_cast<int>(i);
+    rec.p_W = g.p;
+    const std::vector<Node> nodes = pl.mark(pt, nullptr, seed, rec);
+    if (!nodes.empty()) {
+      rec.axis_W = nodes[0].axis_W;
+      rec.tilt_rad = nodes[0].tilt;
+      rec.q = nodes[0].q;
+      seed = nodes[0].q;
+    }
+    out.push_back(std::move(rec));
+  }
+  return out;
+}
+
 DenseCheck denseCheck(const Trajectory& t, const CellCollision& polish, const CellCollision& air,
                       const GoodPathOptions& options) {
   DenseCheck out;

@@ -13,6 +13,7 @@
 
 #include "planners/joint_planner.h"
 #include "twin/collision/cell_collision.h"
+#include "twin/core/die.h"
 #include "twin/core/tool_path.h"
 #include "twin/core/trajectory.h"
 #include "twin/core/workcell.h"
@@ -102,6 +103,16 @@ struct DenseCheck {
 };
 DenseCheck denseCheck(const Trajectory& t, const CellCollision& polish, const CellCollision& air,
                       const GoodPathOptions& options);
+
+// The surface grid (the paper's Fig. 11): each grid point (world frame, outward normal n) marked
+// as a polish point would be, the tool along -n first, then tilted: free (with the orientation
+// found), colliding at every orientation tried, or unreachable. Each point is solved by the full
+// IK from the free configuration of the point before (the first from `home`). pass is -1, idx
+// the point's index in the grid.
+std::vector<PointRecord> markGrid(const RobotModel& robot, const Workcell& cell,
+                                  const CellCollision& polish,
+                                  const std::vector<SurfaceGridPoint>& grid_W,
+                                  const Eigen::VectorXd& home, const GoodPathOptions& options);
 
 // The time spent in moves that are not polishing.
 double airTime(const Trajectory& t);

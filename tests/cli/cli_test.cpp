@@ -239,6 +239,23 @@ TEST(Cli, PlanWritesTheMarksAndTheGoodPath) {
       << typo.out;
 }
 
+TEST(Cli, PlanMarksTheSurfaceGrid) {
+  const fs::path dir = scratch("plan_grid");
+  const Result r = props("plan " + kSource + "/scenarios/obstacle.yaml --grid --grid-spacing 0.01 " +
+                         "--out " + dir.string() + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  const nlohmann::json& g = j["grid"];
+  ASSERT_TRUE(g.is_object()) << r.out;
+  EXPECT_GT(g["points"].get<long>(), 100);
+  EXPECT_EQ(g["free"].get<long>() + g["colliding"].get<long>() + g["unreachable"].get<long>(),
+            g["points"].get<long>());
+  EXPECT_GT(g["colliding"].get<long>(), 0);  // the wall beside the post
+  const std::string marks = readAll(dir / "grid_marks.csv");
+  EXPECT_EQ(std::count(marks.begin(), marks.end(), '\n'), g["points"].get<long>() + 1);
+  EXPECT_TRUE(has(marks, "fixture_post")) << marks.substr(0, 2000);
+}
+
 TEST(Cli, PlanRefusesAHomeThatCollidesNamingThePair) {
   const Result r = props("plan " + kData + "/colliding_post.yaml --out " +
                          scratch("plan_colliding_post").string());

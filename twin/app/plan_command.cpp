@@ -1,9 +1,10 @@
 // props plan SCENARIO [--planner rrtconnect|bitrrt|lazyprm|prm] [--time-limit-s 1] [--seed N]
-// [--out DIR] [--json]: the good path alone (planners/good_path.h), as `props run` makes it:
-// every polish point marked (marks.csv), the trajectory through the runs of free points with
-// every move that is not polishing planned (good_path.csv), and its figures. Nothing is stored
-// in the database. Exit 0 when the final trajectory is free in the dense re-check and every
-// move was found, 3 when not.
+// [--grid [--grid-spacing M]] [--out DIR] [--json]: the good path alone (planners/good_path.h),
+// as `props run` makes it: every polish point marked (marks.csv), the trajectory through the runs
+// of free points with every move that is not polishing planned (good_path.csv), and its
+// figures; with --grid also every point of the die's surface grid on the planned faces marked
+// (grid_marks.csv). Nothing is stored in the database. Exit 0 when the final trajectory is free
+// in the dense re-check and every move was found, 3 when not.
 
 #include <chrono>
 #include <ctime>
@@ -14,6 +15,10 @@
 #include <sstream>
 
 #include "twin/app/commands.h"
+#include "twin/cad/die_model.h"
+#include "twin/collision/cell_collision.h"
+#include "twin/core/kinematics.h"
+#include "twin/core/mesh.h"
 #include "twin/core/error.h"
 #include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/report.h"
@@ -29,6 +34,8 @@ struct PlanArgs {
   std::string scenario, planner, out;
   double time_limit_s = 0.0;  // 0: the scenario's
   long seed = -1;             // -1: the scenario's
+  bool grid = false;
+  double grid_spacing_m = 0.005;
   bool json = false;
 };
 
@@ -55,6 +62,28 @@ void runPlan(const PlanArgs& args) {
   writeFileAtomically((dir / "good_path.csv").string(),
                       goodPathCsv(g.trajectory, job.robot.chain.dof()));
   nlohmann::json j = planJson(g.stats, g.failed_repairs);
+  if (args.grid) {
+    // The surface grid of the planned faces, in the world, marked point by point.
+    std::vector<SurfaceGridPoint> grid = surfaceGrid(job.die, args.grid_spacing_m, job.polished);
+    const Iso3& X_WD = job.scenario.cell.die.X_WD;
+    for (SurfaceGridPoint& q : grid) {
+      q.p = X_WD * q.p;
+      q.n = X_WD.linear() * q.n;
+    }
+    const Scenario& sc = job.scenario;
+    const CellCollision polish(job.robot, sc.cell, transformedMesh(job.die.mesh, X_WD));
+    const std::vector<PointRecord> marks =
+        markGrid(job.robot, sc.cell, polish, grid, midRange(job.robot.chain), goodPathOptions(sc));
+    writeFileAtomically((dir / "grid_marks.csv").string(), marksCsv(marks));
+    long counts[3] = {0, 0, 0};
+    for (const PointRecord& m : marks) ++counts[static_cast<int>(m.mark)];
+    j["grid"] = {{"spacing_m", args.grid_spacing_m},
+                 {"points", marks.size()},
+                 {"free", counts[0]},
+                 {"colliding", counts[1]},
+                 {"unreachable", counts[2]},
+                 {"file", (dir / "grid_marks.csv").string()}};
+  }
   j["planner"] = toString(p.planner);
   j["seed"] = p.seed;
   j["time_limit_s"] = p.time_limit_s;
@@ -76,6 +105,13 @@ void runPlan(const PlanArgs& args) {
               << s.baseline_cycle_time_s << " s (air " << s.baseline_air_time_s << " s)\n"
               << "wrote " << (dir / "marks.csv").string() << " and "
               << (dir / "good_path.csv").string() << "\n";
+    if (j.contains("grid")) {
+      const nlohmann::json& gr = j["grid"];
+      std::cout << "grid: " << gr["points"] << " points at " << args.grid_spacing_m << " m: "
+                << gr["free"] << " free, " << gr["colliding"] << " colliding, "
+                << gr["unreachable"] << " unreachable; wrote " << gr["file"].get<std::string>()
+                << "\n";
+    }
     for (const std::string& f : g.failed_repairs) std::cerr << "props plan: " << f << "\n";
   }
   if (!g.trajectory.ok || g.stats.final_colliding_configurations > 0 ||
@@ -99,6 +135,11 @@ void addPlanCommand(CLI::App& app) {
       ->check(CLI::Range(1e-3, 600.0));
   cmd->add_option("--seed", args->seed, "The planners' seed (default: the scenario's, 1)")
       ->check(CLI::Range(0L, 4294967295L));
+  cmd->add_flag("--grid", args->grid,
+                "Also mark every point of the planned faces' surface grid (grid_marks.csv)");
+  cmd->add_option("--grid-spacing", args->grid_spacing_m, "The grid's spacing, metres")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-4, 1.0));
   cmd->add_option("--out", args->out,
                   "Folder for marks.csv and good_path.csv (default: results/runs/<scenario>-plan-<UTC time>/)");
   cmd->add_flag("--json", args->json, "Print the figures as one JSON object");
