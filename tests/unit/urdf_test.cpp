@@ -134,6 +134,65 @@ TEST(Urdf, TipBaseChoiceAndPrismaticAxes) {
   EXPECT_EQ(right.collision_L.pieces.size(), 2u);
 }
 
+// A two-link URDF with `link_body` inside link "arm" and `limit` as the joint's <limit>.
+std::string urdfWith(const std::string& name, const std::string& link_body,
+                     const std::string& limit) {
+  const fs::path path = fs::temp_directory_path() / ("props_values_" + name + ".urdf");
+  std::ofstream(path) << "<robot name=\"r\">\n  <link name=\"base\"/>\n  <link name=\"arm\">\n"
+                      << link_body << "\n  </link>\n"
+                      << "  <joint name=\"j\" type=\"revolute\">\n"
+                      << "    <parent link=\"base\"/><child link=\"arm\"/><axis xyz=\"0 0 1\"/>\n"
+                      << "    " << limit << "\n  </joint>\n</robot>\n";
+  return path.string();
+}
+
+TEST(Urdf, NumbersThatAreNotPhysicalAreErrorsNamingTheLineAndAttribute) {
+  // urdfdom drops a geometry it cannot parse without a word (the link would have no collision
+  // geometry, never checked) and keeps a NaN mass or a zero speed limit: each is refused here.
+  const std::string limit = R"(<limit lower="-1" upper="1" effort="0" velocity="1"/>)";
+  const std::string box = R"(<collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>)";
+  const std::string ok = urdfWith("ok", box, limit);
+  EXPECT_EQ(loadUrdfRobot(ok).links.at(1).collision_L.pieces.size(), 1u);  // effort 0: unknown
+  struct Case {
+    const char* name;
+    std::string body, limit, expected;
+  };
+  const std::vector<Case> cases = {
+      {"nan_box", R"(<collision><geometry><box size="nan 0.1 0.1"/></geometry></collision>)", limit,
+       ":4: link 'arm' <box> attribute 'size': expected 3 positive finite numbers, got 'nan 0.1 "
+       "0.1'"},
+      {"two_box", R"(<collision><geometry><box size="0.1 0.1"/></geometry></collision>)", limit,
+       ":4: link 'arm' <box> attribute 'size': expected 3 numbers, got '0.1 0.1'"},
+      {"flat_cylinder",
+       R"(<collision><geometry><cylinder radius="0" length="0.2"/></geometry></collision>)", limit,
+       "<cylinder> attribute 'radius': expected 1 positive finite number, got '0'"},
+      {"sphere", R"(<collision><geometry><sphere radius="-0.1"/></geometry></collision>)", limit,
+       "<sphere> attribute 'radius'"},
+      {"mass", R"(<inertial><mass value="0"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)",
+       limit, ":4: link 'arm' <mass> attribute 'value': expected 1 positive finite number, got '0'"},
+      {"nan_inertia",
+       R"(<inertial><mass value="1"/><inertia ixx="nan" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)",
+       limit, "<inertia> attribute 'ixx': expected 1 finite number, got 'nan'"},
+      {"indefinite",
+       R"(<inertial><mass value="1"/><inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)",
+       limit, "<inertia>: expected a positive definite inertia"},
+      {"zero_speed", box, R"(<limit lower="-1" upper="1" effort="1" velocity="0"/>)",
+       ":8: joint 'j' <limit> attribute 'velocity': expected 1 positive finite number, got '0'"},
+      {"no_speed", box, R"(<limit lower="-1" upper="1" effort="1"/>)",
+       "joint 'j' <limit> attribute 'velocity' is missing"},
+      {"nan_lower", box, R"(<limit lower="nan" upper="1" effort="1" velocity="1"/>)",
+       "joint 'j' <limit> attribute 'lower': expected 1 finite number, got 'nan'"},
+      {"effort", box, R"(<limit lower="-1" upper="1" effort="-5" velocity="1"/>)",
+       "attribute 'effort': expected a finite number, 0 or more, got '-5'"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = urdfWith(c.name, c.body, c.limit);
+    const std::string e = errorOf(path);
+    EXPECT_TRUE(has(e, path)) << c.name << ": " << e;
+    EXPECT_TRUE(has(e, c.expected)) << c.name << ": " << e;
+  }
+}
+
 TEST(Urdf, MissingCollisionMeshNamesFileLineLinkAndUri) {
   const std::string e = errorOf(kData + "/missing_mesh.urdf");
   EXPECT_TRUE(has(

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -10,6 +12,8 @@
 #include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Eigenvalues>
 
 #include "twin/core/error.h"
 #include "twin/core/mesh.h"
@@ -26,6 +30,99 @@ struct XmlLines {
   std::map<std::string, std::vector<int>> collision_meshes;  // per link, in order
 };
 
+// The numbers of attribute `attr` of e (`count` of them, space separated), each finite and, with
+// `positive`, above 0: anything else is an InputError naming the file, line, element and
+// attribute. urdfdom drops a geometry it cannot parse without a word, which would leave a link
+// with no collision geometry, never checked; a NaN mass or a zero speed limit it keeps.
+std::vector<double> checkedNumbers(const std::string& path, const tinyxml2::XMLElement* e,
+                                   const char* attr, int count, bool positive,
+                                   const std::string& owner) {
+  const char* text = e->Attribute(attr);
+  const std::string where = placeIn(path, e->GetLineNum()) + ": " + owner + " <" + e->Name() +
+                            "> attribute '" + attr + "'";
+  if (!text) throw InputError(where + " is missing");
+  std::vector<double> out;
+  std::istringstream in(text);
+  std::string word;
+  while (in >> word) {
+    char* end = nullptr;
+    const double v = std::strtod(word.c_str(), &end);
+    if (end == word.c_str() || *end != '\0' || !std::isfinite(v) || (positive && !(v > 0.0))) {
+      throw InputError(where + ": expected " + std::to_string(count) +
+                       (positive ? " positive" : "") + " finite number" + (count > 1 ? "s" : "") +
+                       ", got '" + text + "'");
+    }
+    out.push_back(v);
+  }
+  if (static_cast<int>(out.size()) != count) {
+    throw InputError(where + ": expected " + std::to_string(count) + " number" +
+                     (count > 1 ? "s" : "") + ", got '" + text + "'");
+  }
+  return out;
+}
+
+// The physical numbers of a link: collision primitive sizes, mesh scales, mass and inertia.
+void checkLinkNumbers(const std::string& path, const tinyxml2::XMLElement* link,
+                      const std::string& name) {
+  const std::string owner = "link '" + name + "'";
+  for (auto* c = link->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
+    const auto* g = c->FirstChildElement("geometry");
+    if (!g) continue;
+    if (const auto* e = g->FirstChildElement("box")) checkedNumbers(path, e, "size", 3, true, owner);
+    if (const auto* e = g->FirstChildElement("cylinder")) {
+      checkedNumbers(path, e, "radius", 1, true, owner);
+      checkedNumbers(path, e, "length", 1, true, owner);
+    }
+    if (const auto* e = g->FirstChildElement("sphere")) {
+      checkedNumbers(path, e, "radius", 1, true, owner);
+    }
+    if (const auto* e = g->FirstChildElement("mesh"); e && e->Attribute("scale")) {
+      checkedNumbers(path, e, "scale", 3, true, owner);
+    }
+  }
+  const auto* inertial = link->FirstChildElement("inertial");
+  if (!inertial) return;
+  if (const auto* m = inertial->FirstChildElement("mass")) {
+    checkedNumbers(path, m, "value", 1, true, owner);
+  }
+  if (const auto* i = inertial->FirstChildElement("inertia")) {
+    double v[6];
+    const char* names[6] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
+    for (int k = 0; k < 6; ++k) v[k] = checkedNumbers(path, i, names[k], 1, false, owner)[0];
+    Mat3 I;
+    I << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
+    const Vec3 eig = Eigen::SelfAdjointEigenSolver<Mat3>(I).eigenvalues();
+    if (!(eig.minCoeff() > 0.0)) {
+      throw InputError(placeIn(path, i->GetLineNum()) + ": " + owner +
+                       " <inertia>: expected a positive definite inertia, its smallest principal "
+                       "moment is " + std::to_string(eig.minCoeff()));
+    }
+  }
+}
+
+// A joint's <limit>: finite bounds, a positive, finite speed, an effort of 0 or more.
+void checkJointNumbers(const std::string& path, const tinyxml2::XMLElement* joint,
+                       const std::string& name) {
+  const auto* limit = joint->FirstChildElement("limit");
+  if (!limit) return;
+  const std::string owner = "joint '" + name + "'";
+  for (const char* attr : {"lower", "upper"}) {
+    if (limit->Attribute(attr)) checkedNumbers(path, limit, attr, 1, false, owner);
+  }
+  const char* type = joint->Attribute("type");
+  if (type && std::string(type) != "fixed" && std::string(type) != "floating" &&
+      std::string(type) != "planar") {
+    checkedNumbers(path, limit, "velocity", 1, true, owner);
+    // ROS-Industrial's URDFs write effort="0" where the maker states none: 0 is "unknown".
+    if (limit->Attribute("effort") &&
+        checkedNumbers(path, limit, "effort", 1, false, owner)[0] < 0.0) {
+      throw InputError(placeIn(path, limit->GetLineNum()) + ": " + owner +
+                       " <limit> attribute 'effort': expected a finite number, 0 or more, got '" +
+                       limit->Attribute("effort") + "'");
+    }
+  }
+}
+
 XmlLines parseXml(const std::string& path, const std::string& text) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS) {
@@ -37,9 +134,13 @@ XmlLines parseXml(const std::string& path, const std::string& text) {
   for (auto* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (!name) continue;
-    if (std::string(e->Name()) == "joint") lines.joints[name] = e->GetLineNum();
+    if (std::string(e->Name()) == "joint") {
+      lines.joints[name] = e->GetLineNum();
+      checkJointNumbers(path, e, name);
+    }
     if (std::string(e->Name()) != "link") continue;
     lines.links[name] = e->GetLineNum();
+    checkLinkNumbers(path, e, name);
     for (auto* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
       const auto* geometry = c->FirstChildElement("geometry");
       const auto* mesh = geometry ? geometry->FirstChildElement("mesh") : nullptr;
