@@ -264,6 +264,36 @@ TEST(Cli, PlanRefusesAHomeThatCollidesNamingThePair) {
   EXPECT_TRUE(has(r.out, " vs post#")) << r.out;
 }
 
+TEST(Cli, WorkThatWouldNeedGigabytesIsRefusedBeforeItStarts) {
+  // A step-over of 1 nm: about 10^10 polish points. Refused with the parameters and the size,
+  // before anything is planned or written.
+  const fs::path work = scratch("huge_work");
+  fs::create_directories(work);
+  std::string text = readAll(fs::path(kSource) / "scenarios/default.yaml");
+  text.replace(text.find("step_over_mm: 5"), 15, "step_over_mm: 0.000001");
+  for (std::size_t at = text.find("../models"); at != std::string::npos;
+       at = text.find("../models")) {
+    text.replace(at, 9, kSource + "/models");
+  }
+  std::ofstream(work / "huge.yaml") << text;
+  const Result r = props("run " + (work / "huge.yaml").string() + " --out " +
+                         (work / "run").string() + " --db " + (work / "props.db").string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_TRUE(has(r.out, "step_over_m 1e-09 and spacing_m 0.002 would make about 1.3e+10 points"))
+      << r.out;
+  EXPECT_TRUE(has(r.out, "the limit is 10,000,000")) << r.out;
+  EXPECT_FALSE(fs::exists(work / "run"));
+  EXPECT_FALSE(fs::exists(work / "props.db"));
+  const Result grid =
+      props("toolpath " + kSource + "/models/dies/phone_cover/phone_cover.step --pattern zigzag " +
+            "--stepover 0.005 --spacing 0.002 --approach-height 0.02 --feed 0.03 --faces 22 " +
+            "--grid-spacing 1e-6 --grid-out " + (work / "grid.csv").string() + " --out " +
+            (work / "points.csv").string());
+  EXPECT_EQ(grid.status, 1) << grid.out;
+  EXPECT_TRUE(has(grid.out, "grid spacing 1e-06 m would make about")) << grid.out;
+  EXPECT_FALSE(fs::exists(work / "grid.csv"));
+}
+
 TEST(Cli, BadScenariosFailAndWriteNothing) {
   for (const char* file : {"unknown_key.yaml", "wrong_type.yaml", "missing_file.yaml"}) {
     const fs::path dir = scratch(std::string("run_") + file);

@@ -73,6 +73,22 @@ TEST(Polyhedron, CylinderIsCircumscribedWithinTolerance) {
   EXPECT_GT(c.volume(), kPi * r * r * 0.2);
 }
 
+TEST(Polyhedron, ACylinderToleranceTooFineIsRefusedNotMillionsOfSides) {
+  // 1e-15 m on a 5 cm radius would take 1.5e7 sides; 1e-17 m rounds r / (r + tol) to 1 (no
+  // angle at all). Both are refused with the finest tolerance allowed; that one still works.
+  for (double tol : {1e-15, 1e-17, 0.0 + 1e-300}) {
+    try {
+      makeCylinder(0.05, 0.1, tol);
+      ADD_FAILURE() << tol << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("is too fine for radius 0.05 m"), std::string::npos)
+          << e.what();
+    }
+  }
+  const double finest = 0.05 / std::cos(kPi / 1024) - 0.05;
+  EXPECT_LE(makeCylinder(0.05, 0.1, 1.01 * finest).planes().size(), 1024u + 2u);
+}
+
 TEST(Polyhedron, SphereIsCircumscribedWithinTolerance) {
   const double r = 0.04, tol = 5e-4;
   const ConvexPolyhedron s = makeSphere(r, tol);

@@ -139,7 +139,7 @@ void addPlanCommand(CLI::App& app) {
                 "Also mark every point of the planned faces' surface grid (grid_marks.csv)");
   cmd->add_option("--grid-spacing", args->grid_spacing_m, "The grid's spacing, metres")
       ->capture_default_str()
-      ->check(CLI::Range(1e-4, 1.0));
+      ->check(CLI::Range(1e-3, 1.0));
   cmd->add_option("--out", args->out,
                   "Folder for marks.csv and good_path.csv (default: results/runs/<scenario>-plan-<UTC time>/)");
   cmd->add_flag("--json", args->json, "Print the figures as one JSON object");

@@ -1,7 +1,9 @@
 // Tool paths and the surface grid on the die's exact faces: the faces as surface patches
 // (face_patch.h) handed to the planner in twin/toolpath, which knows no OpenCASCADE.
 
+#include <iomanip>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "twin/cad/cad_shape.h"
@@ -12,15 +14,45 @@
 
 namespace props {
 
+namespace {
+
+// Polish points and grid points in one job: beyond this the job is refused before anything is
+// allocated (10,000,000 points take gigabytes through the planner and the trajectory).
+constexpr double kMaxPoints = 1e7;
+
+// The planned faces' area over `area_per_point` (m^2 a point) must stay within kMaxPoints; else
+// an InputError naming the parameters and the size they would make.
+void checkWork(const DieModel& die, const std::vector<int>& faces, double area_per_point,
+               const std::string& parameters) {
+  double area = 0.0;
+  for (int f : faces) {
+    if (f >= 0 && f < static_cast<int>(die.faces.size())) area += die.faces[f].area_m2;
+  }
+  const double points = area / area_per_point;
+  if (points <= kMaxPoints) return;
+  std::ostringstream m;
+  m << die.file << ": " << parameters << " would make about " << std::setprecision(2) << points
+    << " points on the " << faces.size() << " planned faces (" << std::setprecision(4) << area
+    << " m^2); the limit is 10,000,000";
+  throw InputError(m.str());
+}
+
+}  // namespace
+
 std::vector<SurfaceGridPoint> surfaceGrid(const DieModel& die, double spacing,
                                           const std::vector<int>& faces) {
   if (!die.shape) throw InputError(die.file + ": a surface grid needs an IGES or STEP die");
   if (!(spacing > 0)) throw InputError("surface grid: the spacing must be positive");
-  std::vector<SurfaceGridPoint> grid;
   for (int f : faces) {
     if (f < 0 || f >= static_cast<int>(die.faces.size())) {
       throw InputError(die.file + ": face " + std::to_string(f) + " is out of range");
     }
+  }
+  std::ostringstream what;
+  what << "grid spacing " << spacing << " m";
+  checkWork(die, faces, spacing * spacing, what.str());
+  std::vector<SurfaceGridPoint> grid;
+  for (int f : faces) {
     const FacePatch g(die.shape->faces[static_cast<std::size_t>(f)]);
     appendSurfaceGrid(g, f, spacing, grid);
   }
@@ -31,6 +63,11 @@ std::vector<ToolPath> planToolPaths(const DieModel& die, const ToolPathOptions& 
   if (!die.shape) {
     throw InputError(die.file + ": " + die.format +
                      " has no exact surfaces; tool paths need an IGES or STEP die");
+  }
+  if (o.step_over_m > 0.0 && o.spacing_m > 0.0) {
+    std::ostringstream what;
+    what << "step_over_m " << o.step_over_m << " and spacing_m " << o.spacing_m;
+    checkWork(die, plannedFaces(die, o), o.step_over_m * o.spacing_m, what.str());
   }
   const std::vector<std::unique_ptr<SurfacePatch>> patches =
       dieFacePatches(die, plannedFaces(die, o));

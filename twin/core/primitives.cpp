@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace props {
@@ -80,6 +81,17 @@ int circumscribedSides(double radius, double tolerance) {
   requirePositive(tolerance, "tolerance");
   // Corners of a circumscribed n-gon stand at r / cos(pi / n).
   const double half_angle = std::acos(radius / (radius + tolerance));
+  // A tolerance far below the radius would need millions of sides (and at 1e-16 of it, infinitely
+  // many): refused, naming the finest tolerance allowed.
+  constexpr int kMaxSides = 1024;
+  if (!(half_angle >= kPi / kMaxSides)) {
+    const double finest = radius / std::cos(kPi / kMaxSides) - radius;
+    std::ostringstream m;
+    m << "tolerance " << tolerance << " m is too fine for radius " << radius
+      << " m: it would need more than " << kMaxSides << " sides (the finest is " << finest
+      << " m)";
+    throw std::invalid_argument(m.str());
+  }
   return std::max(8, static_cast<int>(std::ceil(kPi / half_angle)));
 }
 
