@@ -67,8 +67,7 @@ struct Planner {
   Iso3 X_WB, X_BW, X_FC, X_CF;
   Vec3 axis_C;
 
-  Planner(const RobotModel& r, const Workcell& c, const CellCollision& cc,
-          const GoodPathOptions& o)
+  Planner(const RobotModel& r, const Workcell& c, const CellCollision& cc, const GoodPathOptions& o)
       : robot(r), cell(c), collision(cc), options(o), ik(r.chain), data(cc.makeData()) {
     X_WB = c.robot.X_WB;
     X_BW = X_WB.inverse();
@@ -100,12 +99,12 @@ struct Planner {
       const double t = options.max_tilt_rad * k / options.tilt_rings;
       for (int a = 0; a < options.azimuths; ++a) {
         const double phi = 2.0 * M_PI * a / options.azimuths;
-        ring.push_back(-(std::cos(t) * n + std::sin(t) * (std::cos(phi) * e1 + std::sin(phi) * e2)));
+        ring.push_back(
+            -(std::cos(t) * n + std::sin(t) * (std::cos(phi) * e1 + std::sin(phi) * e2)));
       }
     }
-    std::stable_sort(ring.begin(), ring.end(), [&](const Vec3& a, const Vec3& b) {
-      return a.dot(planned) > b.dot(planned);
-    });
+    std::stable_sort(ring.begin(), ring.end(),
+                     [&](const Vec3& a, const Vec3& b) { return a.dot(planned) > b.dot(planned); });
     std::vector<Vec3> out = {planned};
     for (const Vec3& a : ring) {
       if (a.dot(planned) < 1.0 - 1e-9) out.push_back(a);
@@ -134,8 +133,7 @@ struct Planner {
   // point (prev; `continuous` set), else by the full IK from its configuration or q_seed with
   // the roll of R_ref.
   IkResult solve(const ToolPathPoint& pt, const Vec3& axis, const Previous* prev,
-                 const Eigen::VectorXd& q_seed, const Mat3& R_ref, bool planned,
-                 bool& continuous) {
+                 const Eigen::VectorXd& q_seed, const Mat3& R_ref, bool planned, bool& continuous) {
     const Vec3 p_WC = commandedTcp(cell.tool, options.trajectory, pt, axis);
     continuous = false;
     IkResult r;
@@ -179,8 +177,7 @@ struct Planner {
         if (collided.empty()) collided = p;
         continue;
       }
-      nodes.push_back(
-          {r.q, axis, std::acos(std::clamp(axis.dot(planned), -1.0, 1.0)), continuous});
+      nodes.push_back({r.q, axis, std::acos(std::clamp(axis.dot(planned), -1.0, 1.0)), continuous});
       if (nodes.size() == 1 && nodes[0].tilt == 0.0) break;  // the planned axis is free
     }
     if (!nodes.empty()) {
@@ -256,7 +253,7 @@ void ladder(const std::vector<std::vector<Node>>& nodes, std::size_t b, std::siz
 // One run: the path it came from and its points' records.
 struct Run {
   ToolPath path;
-  int source = -1;  // the planned path
+  int source = -1;             // the planned path
   std::vector<int> record_of;  // per point of `path`: its PointRecord, or the nearest polish one's
 };
 
@@ -339,7 +336,8 @@ bool airEnd(Planner& pl, const CellCollision& air, CellCollisionData& data,
   const ToolPathPoint a = airPoint(p, MoveKind::kApproach, pl.options);
   const Vec3 from = commandedTcp(pl.cell.tool, pl.options.trajectory, p, n.axis_W);
   const Vec3 to = commandedTcp(pl.cell.tool, pl.options.trajectory, a, n.axis_W);
-  if (!pl.follow(from, n.axis_W, to, n.axis_W, n.q, pl.options.trajectory.max_step_refinements, q)) {
+  if (!pl.follow(from, n.axis_W, to, n.axis_W, n.q, pl.options.trajectory.max_step_refinements,
+                 q)) {
     why = "cannot be reached along the axis";
     return false;
   }
@@ -403,11 +401,10 @@ DenseCheck denseCheck(const Trajectory& t, const CellCollision& polish, const Ce
     const Eigen::VectorXd& q1 = knots[k].q;
     const double tcp =
         k == 0 ? 0.0 : (knots[k].X_WC.translation() - knots[k - 1].X_WC.translation()).norm();
-    const int steps =
-        k == 0 ? 1
-               : std::max(1, int(std::ceil(std::max(tcp / options.dense_step_m,
-                                                    (q1 - q0).cwiseAbs().maxCoeff() /
-                                                        options.dense_step_rad))));
+    const int steps = k == 0 ? 1
+                             : std::max(1, int(std::ceil(std::max(tcp / options.dense_step_m,
+                                                                  (q1 - q0).cwiseAbs().maxCoeff() /
+                                                                      options.dense_step_rad))));
     // Moves in the air are checked with the tip against the die too.
     const bool in_air = knots[k].kind == MoveKind::kLink;
     const CellCollision& model = in_air ? air : polish;
@@ -521,7 +518,8 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
         if (!changed) break;
       }
       for (std::size_t i = b + 1; i < e; ++i) {
-        if (!cut_before[i] && forbidden.count({i, choice[i - 1], choice[i]})) cut_before[i] = kCutMotion;
+        if (!cut_before[i] && forbidden.count({i, choice[i - 1], choice[i]}))
+          cut_before[i] = kCutMotion;
       }
       b = e;
     }
@@ -555,8 +553,8 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
              !airEnd(pl, air, *air_data, paths_W, recs[b], nodes[b][choice[b]], q_in, why)) {
         leaveOut(b++, "approach");
       }
-      while (e > b && !airEnd(pl, air, *air_data, paths_W, recs[e - 1],
-                              nodes[e - 1][choice[e - 1]], q_out, why)) {
+      while (e > b && !airEnd(pl, air, *air_data, paths_W, recs[e - 1], nodes[e - 1][choice[e - 1]],
+                              q_out, why)) {
         leaveOut(--e, "retract");
       }
       if (b == e) continue;
@@ -597,7 +595,8 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
     auto key = [](const Eigen::VectorXd& q) {
       return std::vector<double>(q.data(), q.data() + q.size());
     };
-    auto pathHome = [&](const Eigen::VectorXd& q) -> const std::optional<std::vector<Eigen::VectorXd>>& {
+    auto pathHome =
+        [&](const Eigen::VectorXd& q) -> const std::optional<std::vector<Eigen::VectorXd>>& {
       auto found = to_home.find(key(q));
       if (found != to_home.end()) return found->second;
       std::optional<std::vector<Eigen::VectorXd>> p;
@@ -614,9 +613,8 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
       }
       return to_home.emplace(key(q), std::move(p)).first->second;
     };
-    topt.link_planner = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to,
-                            Attempt attempt, std::vector<Eigen::VectorXd>& via,
-                            std::string& why) {
+    topt.link_planner = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to, Attempt attempt,
+                            std::vector<Eigen::VectorXd>& via, std::string& why) {
       const bool direct_only = attempt == Attempt::kStraight || attempt == Attempt::kLiftStraight;
       if (attempt == Attempt::kStraight) ++st.links;
       const auto known = to_home.find(key(from));
@@ -668,8 +666,8 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
     out.trajectory = buildTrajectory(robot, cell, out.runs_W, home, topt);
     for (const SkippedPath& s : out.trajectory.skipped) {
       out.failed_repairs.push_back("run " + std::to_string(s.path) + " (face " +
-                                   std::to_string(out.runs_W[s.path].face_index) + "): " +
-                                   s.reason);
+                                   std::to_string(out.runs_W[s.path].face_index) +
+                                   "): " + s.reason);
     }
     if (!out.trajectory.end_note.empty()) {
       out.failed_repairs.push_back("back home: " + out.trajectory.end_note);

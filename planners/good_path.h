@@ -36,9 +36,9 @@ struct GoodPathOptions {
   double dense_step_rad = 0.01;     // and in joint motion
   int max_rounds = 3;
   double approach_height_m = 0.02;  // a run starts and ends this far back along its axis
-  double lift_m = 0.1;  // the short lift between runs, above the higher end
-  double air_clearance_m = 0.002;  // the least room around the arm at a run's approach and retract
-  bool baseline = true;  // also build the fixed lift-and-move trajectory, for comparison
+  double lift_m = 0.1;              // the short lift between runs, above the higher end
+  double air_clearance_m = 0.002;   // the least room around the arm at a run's approach and retract
+  bool baseline = true;             // also build the fixed lift-and-move trajectory, for comparison
 };
 
 // One polish point of the planned paths.
@@ -47,7 +47,7 @@ struct PointRecord {
   int face = -1, pass = 0;
   Vec3 p_W = Vec3::Zero();
   PointMark mark = PointMark::kFree;
-  std::string reason;  // colliding: the pairs; unreachable: the IK status
+  std::string reason;          // colliding: the pairs; unreachable: the IK status
   Vec3 axis_W = Vec3::Zero();  // free: the orientation chosen
   double tilt_rad = 0.0;       // free: how far it leans from the planned axis
   Eigen::VectorXd q;           // free: the configuration marked
@@ -63,8 +63,8 @@ struct GoodPathStats {
   // step, or the joint-space step between the chosen ones collides.
   long cuts_jump = 0, cuts_motion = 0;
   long links = 0, direct_links = 0;  // moves that are not polishing, and those kept straight
-  long lift_links = 0;      // made as the short lift with a straight move above
-  long via_home_links = 0;  // that OMPL found only by way of home
+  long lift_links = 0;               // made as the short lift with a straight move above
+  long via_home_links = 0;           // that OMPL found only by way of home
   long repairs = 0, repairs_solved = 0;
   std::vector<double> repair_ms;  // each OMPL query (planning and simplification)
   double length_before_rad = 0.0, length_after_rad = 0.0;  // over the solved repairs

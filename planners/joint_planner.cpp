@@ -89,8 +89,8 @@ class Motion final : public ob::MotionValidator {
          const MotionOptions& o)
       : ob::MotionValidator(si), collision_(c), pool_(pool), n_(n), options_(o) {}
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
-    const bool ok = !collision_.checkMotion(toVector(a, n_), toVector(b, n_), pool_.get(), options_)
-                         .collides;
+    const bool ok =
+        !collision_.checkMotion(toVector(a, n_), toVector(b, n_), pool_.get(), options_).collides;
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
@@ -104,7 +104,8 @@ class Motion final : public ob::MotionValidator {
     }
     // The colliding fraction found is an upper bound on the free stretch: step back from it.
     last_valid.second = std::max(0.0, m.s - 0.05);
-    if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
+    if (last_valid.first)
+      si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
     ++invalid_;
     return false;
   }
@@ -120,7 +121,8 @@ class Motion final : public ob::MotionValidator {
 // repeats exactly whatever ran before it in the process.
 class SeededSampler final : public ob::RealVectorStateSampler {
  public:
-  SeededSampler(const ob::StateSpace* space, std::uint32_t seed) : ob::RealVectorStateSampler(space) {
+  SeededSampler(const ob::StateSpace* space, std::uint32_t seed)
+      : ob::RealVectorStateSampler(space) {
     rng_.setLocalSeed(seed);
   }
 };
@@ -272,7 +274,8 @@ RepairResult JointPlanner::plan(const Eigen::VectorXd& q_from, const Eigen::Vect
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
   auto collect = [&](const og::PathGeometric& p) {
     std::vector<Eigen::VectorXd> out;
-    for (std::size_t i = 0; i < p.getStateCount(); ++i) out.push_back(toVector(p.getState(static_cast<unsigned>(i)), m.n));
+    for (std::size_t i = 0; i < p.getStateCount(); ++i)
+      out.push_back(toVector(p.getState(static_cast<unsigned>(i)), m.n));
     out.front() = q_from;  // exactly the ends asked for
     out.back() = q_to;
     return out;

@@ -35,8 +35,8 @@ struct RepairOptions {
 
 struct RepairResult {
   bool solved = false;
-  bool direct = false;  // the straight joint move was free: OMPL not called
-  bool planned = false;  // OMPL was asked (start and goal free, the straight move not)
+  bool direct = false;                // the straight joint move was free: OMPL not called
+  bool planned = false;               // OMPL was asked (start and goal free, the straight move not)
   std::vector<Eigen::VectorXd> path;  // from the start to the goal, both included
   double plan_ms = 0.0;               // OMPL's planning and the simplification
   double length_before_rad = 0.0;     // joint-space length as planned

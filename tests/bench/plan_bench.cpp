@@ -15,11 +15,11 @@
 #include <string>
 
 #include "planners/good_path.h"
+#include "twin/cad/die_model.h"
 #include "twin/core/kinematics.h"
 #include "twin/core/mesh.h"
 #include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/stages.h"
-#include "twin/cad/die_model.h"
 #include "twin/toolpath/tool_path_options.h"
 
 namespace props {
@@ -28,7 +28,8 @@ namespace {
 struct Models {
   CellCollision polish, air;
   Models(const RunJob& job, const TriangleMesh& die_W)
-      : polish(job.robot, job.scenario.cell, die_W), air(job.robot, job.scenario.cell, die_W, airOptions()) {}
+      : polish(job.robot, job.scenario.cell, die_W),
+        air(job.robot, job.scenario.cell, die_W, airOptions()) {}
   static CellCollisionOptions airOptions() {
     CellCollisionOptions o;
     o.tip_against_die = true;
@@ -37,8 +38,9 @@ struct Models {
 };
 
 void scales(RunJob& job, const Models& m) {
-  std::printf("spacing_mm step_over_mm points free colliding unreachable runs rounds repairs "
-              "repairs_solved repair_s plan_time_s final_colliding_configurations\n");
+  std::printf(
+      "spacing_mm step_over_mm points free colliding unreachable runs rounds repairs "
+      "repairs_solved repair_s plan_time_s final_colliding_configurations\n");
   const double settings[3][2] = {{4.0, 9.0}, {1.0, 3.0}, {0.35, 0.8}};
   for (const auto& st : settings) {
     Scenario s = job.scenario;
@@ -48,7 +50,8 @@ void scales(RunJob& job, const Models& m) {
         toolPathsInWorld(planToolPaths(job.die, toolPathOptions(s)), s.cell.die.X_WD);
     GoodPathOptions o = goodPathOptions(s);
     o.baseline = false;
-    if (const char* t = std::getenv("PLAN_BENCH_TIME_LIMIT_S")) o.repair.time_limit_s = std::atof(t);
+    if (const char* t = std::getenv("PLAN_BENCH_TIME_LIMIT_S"))
+      o.repair.time_limit_s = std::atof(t);
     const GoodPath g =
         planGoodPath(job.robot, s.cell, m.polish, m.air, paths_W, midRange(job.robot.chain), o);
     const GoodPathStats& r = g.stats;
@@ -102,13 +105,15 @@ void repairs(const RunJob& job, const Models& m, int n, const RepairOptions& ro)
       after += r.length_after_rad;
     }
   }
-  std::printf("planner %s, time limit %.3f s, %zu run starts, %d queries: %ld straight, %ld to "
-              "OMPL, %ld solved (%.1f %%)\n",
-              toString(ro.planner), ro.time_limit_s, starts.size(), n, straight, planned, solved,
-              planned ? 100.0 * double(solved) / double(planned) : 100.0);
-  std::printf("plan + simplify ms: p50 %.2f p95 %.2f max %.2f; joint-space length before %.2f "
-              "rad, after %.2f rad (solved queries)\n",
-              percentile(ms, 50), percentile(ms, 95), percentile(ms, 100), before, after);
+  std::printf(
+      "planner %s, time limit %.3f s, %zu run starts, %d queries: %ld straight, %ld to "
+      "OMPL, %ld solved (%.1f %%)\n",
+      toString(ro.planner), ro.time_limit_s, starts.size(), n, straight, planned, solved,
+      planned ? 100.0 * double(solved) / double(planned) : 100.0);
+  std::printf(
+      "plan + simplify ms: p50 %.2f p95 %.2f max %.2f; joint-space length before %.2f "
+      "rad, after %.2f rad (solved queries)\n",
+      percentile(ms, 50), percentile(ms, 95), percentile(ms, 100), before, after);
 }
 
 }  // namespace

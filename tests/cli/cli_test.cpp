@@ -205,8 +205,8 @@ TEST(Cli, RunReportsAProgramThatCollides) {
 
 TEST(Cli, PlanWritesTheMarksAndTheGoodPath) {
   const fs::path dir = scratch("plan_default");
-  const Result r = props("plan " + kSource + "/scenarios/default.yaml --out " + dir.string() +
-                         " --json");
+  const Result r =
+      props("plan " + kSource + "/scenarios/default.yaml --out " + dir.string() + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
   for (const char* key :
@@ -241,8 +241,9 @@ TEST(Cli, PlanWritesTheMarksAndTheGoodPath) {
 
 TEST(Cli, PlanMarksTheSurfaceGrid) {
   const fs::path dir = scratch("plan_grid");
-  const Result r = props("plan " + kSource + "/scenarios/obstacle.yaml --grid --grid-spacing 0.01 " +
-                         "--out " + dir.string() + " --json");
+  const Result r =
+      props("plan " + kSource + "/scenarios/obstacle.yaml --grid --grid-spacing 0.01 " + "--out " +
+            dir.string() + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
   const nlohmann::json& g = j["grid"];

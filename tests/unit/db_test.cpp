@@ -339,11 +339,9 @@ TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
     Database db(path);
     FAIL() << "opened";
   } catch (const InputError& e) {
-    EXPECT_EQ(
-        std::string(e.what()),
-        path +
-            ": database schema version 7 is newer than this program's (" +
-            std::to_string(db::schemaVersion()) + "); it was left untouched");
+    EXPECT_EQ(std::string(e.what()),
+              path + ": database schema version 7 is newer than this program's (" +
+                  std::to_string(db::schemaVersion()) + "); it was left untouched");
   }
   EXPECT_EQ(readBytes(path), before);
 }

@@ -50,6 +50,17 @@ void addWall(Cell& c, double x0, double x1, double top) {
   addBox(c, "wall", Vec3(x1 - x0, 0.02, top), Vec3(0.5 * (x0 + x1), 0.0, 0.5 * top));
 }
 
+// The good path of one tool path in the cell (no die), home at mid-range, no baseline.
+GoodPath plan(const Cell& c, const ToolPath& path) {
+  const CellCollision polish(c.robot, c.scenario.cell, TriangleMesh{});
+  CellCollisionOptions air_options;
+  air_options.tip_against_die = true;
+  const CellCollision air(c.robot, c.scenario.cell, TriangleMesh{}, air_options);
+  GoodPathOptions o;
+  o.baseline = false;
+  return planGoodPath(c.robot, c.scenario.cell, polish, air, {path}, midRange(c.robot.chain), o);
+}
+
 bool allSegmentsFree(const CellCollision& cc, const std::vector<Eigen::VectorXd>& path) {
   auto data = cc.makeData();
   for (std::size_t i = 1; i < path.size(); ++i) {
@@ -148,14 +159,7 @@ TEST(GoodPath, AStretchMarkedCollidingIsCutOutAndThePassResumesAfterIt) {
     p.feed_m_per_s = 0.03;
     path.points.push_back(p);
   }
-  const CellCollision polish(c.robot, c.scenario.cell, TriangleMesh{});
-  CellCollisionOptions air_options;
-  air_options.tip_against_die = true;
-  const CellCollision air(c.robot, c.scenario.cell, TriangleMesh{}, air_options);
-  GoodPathOptions o;
-  o.baseline = false;
-  const GoodPath g =
-      planGoodPath(c.robot, c.scenario.cell, polish, air, {path}, midRange(c.robot.chain), o);
+  const GoodPath g = plan(c, path);
   ASSERT_TRUE(g.trajectory.ok) << g.trajectory.failure;
   ASSERT_EQ(g.points.size(), path.points.size());
   // Free, then a stretch marked 1 that names the plate, then free again: all contiguous.
@@ -216,17 +220,9 @@ TEST(GoodPath, AHomeInCollisionIsAFailureNamingThePair) {
   p.p_P = Vec3(1.25, 0.0, 0.8);
   path.points = {p, p};
   path.points[1].p_P.y() += 0.004;
-  const CellCollision polish(c.robot, c.scenario.cell, TriangleMesh{});
-  CellCollisionOptions air_options;
-  air_options.tip_against_die = true;
-  const CellCollision air(c.robot, c.scenario.cell, TriangleMesh{}, air_options);
-  GoodPathOptions o;
-  o.baseline = false;
-  const GoodPath g =
-      planGoodPath(c.robot, c.scenario.cell, polish, air, {path}, midRange(c.robot.chain), o);
+  const GoodPath g = plan(c, path);
   EXPECT_FALSE(g.trajectory.ok);
-  EXPECT_NE(g.trajectory.failure.find("the arm's home configuration collides: "),
-            std::string::npos)
+  EXPECT_NE(g.trajectory.failure.find("the arm's home configuration collides: "), std::string::npos)
       << g.trajectory.failure;
   EXPECT_NE(g.trajectory.failure.find("block#"), std::string::npos) << g.trajectory.failure;
 }

@@ -131,7 +131,8 @@ TEST(Scenario, PlanningSection) {
   EXPECT_TRUE(d.planning.good_path);
   EXPECT_EQ(d.planning.planner, PlannerKind::kRrtConnect);
   const Scenario s = loadScenario(scenarioFile(
-      "plan", robot + "planning: {good_path: false, planner: bitrrt, time_limit_s: 2.5, seed: 7}\n"));
+      "plan",
+      robot + "planning: {good_path: false, planner: bitrrt, time_limit_s: 2.5, seed: 7}\n"));
   EXPECT_FALSE(s.planning.good_path);
   EXPECT_EQ(s.planning.planner, PlannerKind::kBiTrrt);
   EXPECT_DOUBLE_EQ(s.planning.time_limit_s, 2.5);

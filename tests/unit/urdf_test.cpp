@@ -150,7 +150,8 @@ TEST(Urdf, NumbersThatAreNotPhysicalAreErrorsNamingTheLineAndAttribute) {
   // urdfdom drops a geometry it cannot parse without a word (the link would have no collision
   // geometry, never checked) and keeps a NaN mass or a zero speed limit: each is refused here.
   const std::string limit = R"(<limit lower="-1" upper="1" effort="0" velocity="1"/>)";
-  const std::string box = R"(<collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>)";
+  const std::string box =
+      R"(<collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision>)";
   const std::string ok = urdfWith("ok", box, limit);
   EXPECT_EQ(loadUrdfRobot(ok).links.at(1).collision_L.pieces.size(), 1u);  // effort 0: unknown
   struct Case {
@@ -168,8 +169,10 @@ TEST(Urdf, NumbersThatAreNotPhysicalAreErrorsNamingTheLineAndAttribute) {
        "<cylinder> attribute 'radius': expected 1 positive finite number, got '0'"},
       {"sphere", R"(<collision><geometry><sphere radius="-0.1"/></geometry></collision>)", limit,
        "<sphere> attribute 'radius'"},
-      {"mass", R"(<inertial><mass value="0"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)",
-       limit, ":4: link 'arm' <mass> attribute 'value': expected 1 positive finite number, got '0'"},
+      {"mass",
+       R"(<inertial><mass value="0"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)",
+       limit,
+       ":4: link 'arm' <mass> attribute 'value': expected 1 positive finite number, got '0'"},
       {"nan_inertia",
        R"(<inertial><mass value="1"/><inertia ixx="nan" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)",
        limit, "<inertia> attribute 'ixx': expected 1 finite number, got 'nan'"},

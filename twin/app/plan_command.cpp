@@ -6,19 +6,11 @@
 // (grid_marks.csv). Nothing is stored in the database. Exit 0 when the final trajectory is free
 // in the dense re-check and every move was found, 3 when not.
 
-#include <chrono>
-#include <ctime>
 #include <filesystem>
-#include <iomanip>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "twin/app/commands.h"
-#include "twin/cad/die_model.h"
-#include "twin/collision/cell_collision.h"
-#include "twin/core/kinematics.h"
-#include "twin/core/mesh.h"
 #include "twin/core/error.h"
 #include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/report.h"
@@ -63,17 +55,7 @@ void runPlan(const PlanArgs& args) {
                       goodPathCsv(g.trajectory, job.robot.chain.dof()));
   nlohmann::json j = planJson(g.stats, g.failed_repairs);
   if (args.grid) {
-    // The surface grid of the planned faces, in the world, marked point by point.
-    std::vector<SurfaceGridPoint> grid = surfaceGrid(job.die, args.grid_spacing_m, job.polished);
-    const Iso3& X_WD = job.scenario.cell.die.X_WD;
-    for (SurfaceGridPoint& q : grid) {
-      q.p = X_WD * q.p;
-      q.n = X_WD.linear() * q.n;
-    }
-    const Scenario& sc = job.scenario;
-    const CellCollision polish(job.robot, sc.cell, transformedMesh(job.die.mesh, X_WD));
-    const std::vector<PointRecord> marks =
-        markGrid(job.robot, sc.cell, polish, grid, midRange(job.robot.chain), goodPathOptions(sc));
+    const std::vector<PointRecord> marks = jobGridMarks(job, args.grid_spacing_m);
     writeFileAtomically((dir / "grid_marks.csv").string(), marksCsv(marks));
     long counts[3] = {0, 0, 0};
     for (const PointRecord& m : marks) ++counts[static_cast<int>(m.mark)];
@@ -93,10 +75,10 @@ void runPlan(const PlanArgs& args) {
     std::cout << j.dump(2) << "\n";
   } else {
     const GoodPathStats& s = g.stats;
-    std::cout << "props plan: " << job.scenario.name << ": " << s.points << " polish points: "
-              << s.free << " free (" << s.tilted << " tilted), " << s.colliding << " colliding, "
-              << s.unreachable << " unreachable; " << s.polished << " polished in " << s.runs
-              << " runs\n"
+    std::cout << "props plan: " << job.scenario.name << ": " << s.points
+              << " polish points: " << s.free << " free (" << s.tilted << " tilted), "
+              << s.colliding << " colliding, " << s.unreachable << " unreachable; " << s.polished
+              << " polished in " << s.runs << " runs\n"
               << "moves: " << s.links << " (" << s.direct_links << " straight), " << s.repairs
               << " repaired by " << toString(p.planner) << ", " << s.repairs_solved << " solved\n"
               << "dense re-check: " << s.final_colliding_configurations << " of "
@@ -107,15 +89,14 @@ void runPlan(const PlanArgs& args) {
               << (dir / "good_path.csv").string() << "\n";
     if (j.contains("grid")) {
       const nlohmann::json& gr = j["grid"];
-      std::cout << "grid: " << gr["points"] << " points at " << args.grid_spacing_m << " m: "
-                << gr["free"] << " free, " << gr["colliding"] << " colliding, "
+      std::cout << "grid: " << gr["points"] << " points at " << args.grid_spacing_m
+                << " m: " << gr["free"] << " free, " << gr["colliding"] << " colliding, "
                 << gr["unreachable"] << " unreachable; wrote " << gr["file"].get<std::string>()
                 << "\n";
     }
     for (const std::string& f : g.failed_repairs) std::cerr << "props plan: " << f << "\n";
   }
-  if (!g.trajectory.ok || g.stats.final_colliding_configurations > 0 ||
-      !g.failed_repairs.empty()) {
+  if (!g.trajectory.ok || g.stats.final_colliding_configurations > 0 || !g.failed_repairs.empty()) {
     if (!g.trajectory.ok) std::cerr << "props plan: " << g.trajectory.failure << "\n";
     throw ExitStatus{3};
   }
@@ -126,7 +107,8 @@ void runPlan(const PlanArgs& args) {
 void addPlanCommand(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "plan", "The good path: polish points marked, runs cut around collisions, moves planned (OMPL)");
+      "plan",
+      "The good path: polish points marked, runs cut around collisions, moves planned (OMPL)");
   cmd->add_option("SCENARIO", args->scenario, "The scenario file (.yaml)")->required();
   cmd->add_option("--planner", args->planner,
                   "rrtconnect, bitrrt, lazyprm or prm (default: the scenario's, rrtconnect)");
@@ -140,8 +122,9 @@ void addPlanCommand(CLI::App& app) {
   cmd->add_option("--grid-spacing", args->grid_spacing_m, "The grid's spacing, metres")
       ->capture_default_str()
       ->check(CLI::Range(1e-3, 1.0));
-  cmd->add_option("--out", args->out,
-                  "Folder for marks.csv and good_path.csv (default: results/runs/<scenario>-plan-<UTC time>/)");
+  cmd->add_option(
+      "--out", args->out,
+      "Folder for marks.csv and good_path.csv (default: results/runs/<scenario>-plan-<UTC time>/)");
   cmd->add_flag("--json", args->json, "Print the figures as one JSON object");
   cmd->callback([args] { runPlan(*args); });
 }

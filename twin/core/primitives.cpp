@@ -88,8 +88,7 @@ int circumscribedSides(double radius, double tolerance) {
     const double finest = radius / std::cos(kPi / kMaxSides) - radius;
     std::ostringstream m;
     m << "tolerance " << tolerance << " m is too fine for radius " << radius
-      << " m: it would need more than " << kMaxSides << " sides (the finest is " << finest
-      << " m)";
+      << " m: it would need more than " << kMaxSides << " sides (the finest is " << finest << " m)";
     throw std::invalid_argument(m.str());
   }
   return std::max(8, static_cast<int>(std::ceil(kPi / half_angle)));

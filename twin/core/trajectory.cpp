@@ -26,7 +26,8 @@ Vec3 commandedTcp(const Tool& tool, const TrajectoryOptions& options, const Tool
   const double centre_offset = options.points_at_tip_centre && ball ? tool.tip_radius_m : 0;
   const double ball_radius = !options.points_at_tip_centre && ball ? tool.tip_radius_m : 0;
   const double depth = pt.kind == MoveKind::kPolish ? options.press_depth_m : 0.0;
-  return pt.p_P + ball_radius * pt.n_P.normalized() + (ball_radius + centre_offset + depth) * axis_W;
+  return pt.p_P + ball_radius * pt.n_P.normalized() +
+         (ball_radius + centre_offset + depth) * axis_W;
 }
 
 double easedMoveTime(const KinematicChain& chain, const TrajectoryOptions& options,
@@ -37,7 +38,8 @@ double easedMoveTime(const KinematicChain& chain, const TrajectoryOptions& optio
     if (!(v > 0.0)) continue;
     const double d = std::abs(delta[k]);
     dt = std::max(dt, 1.5 * d / v);
-    if (options.accel_time_s > 0.0) dt = std::max(dt, std::sqrt(6.0 * d * options.accel_time_s / v));
+    if (options.accel_time_s > 0.0)
+      dt = std::max(dt, std::sqrt(6.0 * d * options.accel_time_s / v));
   }
   return dt;
 }
@@ -172,7 +174,8 @@ bool appendPlannedMove(Builder& b, const RobotModel& robot, const Eigen::VectorX
     k.q = via[v];
     k.eased = true;
     k.X_WC = v + 1 == via.size() ? X_WC_end : b.X_WB * forwardKinematics(robot.chain, k.q) * b.X_FC;
-    k.t_s = b.out.knots.back().t_s + easedMoveTime(robot.chain, b.options, k.q - b.out.knots.back().q);
+    k.t_s =
+        b.out.knots.back().t_s + easedMoveTime(robot.chain, b.options, k.q - b.out.knots.back().q);
     b.out.knots.push_back(std::move(k));
   }
   TrajectoryKnot hold = b.out.knots.back();
@@ -278,7 +281,8 @@ bool plannedLink(Builder& b, const RobotModel& robot, const Vec3& p_WC, Mat3& R_
   if (plannedMoveTo(b, robot, r.q, info, why)) return true;
   b.failure_point = info.global_point;
   b.failure_pass = info.pass;
-  b.out.failure = "path " + std::to_string(info.path) + " point 0: no collision-free move to it: " + why;
+  b.out.failure =
+      "path " + std::to_string(info.path) + " point 0: no collision-free move to it: " + why;
   return false;
 }
 
@@ -287,9 +291,8 @@ bool plannedLink(Builder& b, const RobotModel& robot, const Vec3& p_WC, Mat3& R_
 // to the arm), its first point solved on `branch` when one is given. On failure the trajectory
 // is left as it was and false returned (the failure in b.out.failure).
 bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int pi, int global,
-                const Vec3& axis_C, const Tool& tool,
-                const Eigen::VectorXd& seed, double roll, const std::optional<ArmConfig>& branch,
-                Mat3& R_WC) {
+                const Vec3& axis_C, const Tool& tool, const Eigen::VectorXd& seed, double roll,
+                const std::optional<ArmConfig>& branch, Mat3& R_WC) {
   const TrajectoryOptions& options = b.options;
   const auto& points = path.points;
   const std::size_t knots_before = b.out.knots.size();
@@ -478,8 +481,7 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
     }
     if (!ok) {
       b.out.skipped.push_back({static_cast<int>(pi), first_point, first_pass,
-                               first_failure + " (from every one of " +
-                                   std::to_string(starts) +
+                               first_failure + " (from every one of " + std::to_string(starts) +
                                    " starts: branches and rolls about the tool axis)"});
     }
     global += static_cast<int>(paths_W[pi].points.size());

@@ -1,11 +1,12 @@
 // The trajectory stage: the run's one trajectory, built once from the tool paths (world frame)
 // and written as trajectory.csv; every later stage follows it and names it by the file's SHA-256.
 
+#include "twin/cad/die_model.h"
 #include "twin/collision/cell_collision.h"
 #include "twin/core/kinematics.h"
 #include "twin/core/mesh.h"
-#include "twin/db/database.h"
 #include "twin/core/sha256.h"
+#include "twin/db/database.h"
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/run_context.h"
 #include "twin/pipeline/stages.h"
@@ -42,6 +43,18 @@ GoodPath jobGoodPath(const RunJob& job) {
                       goodPathOptions(s));
 }
 
+std::vector<PointRecord> jobGridMarks(const RunJob& job, double spacing) {
+  std::vector<SurfaceGridPoint> grid = surfaceGrid(job.die, spacing, job.polished);
+  const Scenario& s = job.scenario;
+  const Iso3& X_WD = s.cell.die.X_WD;
+  for (SurfaceGridPoint& g : grid) {
+    g.p = X_WD * g.p;
+    g.n = X_WD.linear() * g.n;
+  }
+  const CellCollision polish(job.robot, s.cell, transformedMesh(job.die.mesh, X_WD));
+  return markGrid(job.robot, s.cell, polish, grid, midRange(job.robot.chain), goodPathOptions(s));
+}
+
 Trajectory jobTrajectory(const RunJob& job) {
   if (job.scenario.planning.good_path) return jobGoodPath(job).trajectory;
   return buildTrajectory(job.robot, job.scenario.cell, job.paths_W, midRange(job.robot.chain),
@@ -54,8 +67,8 @@ namespace {
 void storeGoodPath(RunContext& ctx, const GoodPath& g) {
   std::vector<CollisionMarkRow> marks;
   for (const PointRecord& p : g.points) {
-    marks.push_back({p.face, p.pass, p.global_point, p.p_W, static_cast<int>(p.mark), p.reason,
-                     p.tilt_rad});
+    marks.push_back(
+        {p.face, p.pass, p.global_point, p.p_W, static_cast<int>(p.mark), p.reason, p.tilt_rad});
   }
   const Tool& tool = ctx.job.scenario.cell.tool;
   const Vec3 axis_C = (tool.X_TC.linear().transpose() * tool.compliance.axis_T).normalized();

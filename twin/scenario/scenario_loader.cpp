@@ -430,8 +430,8 @@ PlanningParams readPlanning(const MapReader& m) {
   p.planner = choice(m, "planner", p.planner);
   p.time_limit_s = m.positive("time_limit_s", p.time_limit_s);
   if (p.time_limit_s > 600.0) {
-    m.fail(m.get("time_limit_s"), "key '" + m.join("time_limit_s") +
-                                      "': expected at most 600 s per repair query");
+    m.fail(m.get("time_limit_s"),
+           "key '" + m.join("time_limit_s") + "': expected at most 600 s per repair query");
   }
   const double seed = m.number("seed", p.seed);
   if (!(seed >= 0.0 && seed <= 4294967295.0 && seed == std::floor(seed))) {

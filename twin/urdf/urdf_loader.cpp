@@ -68,7 +68,8 @@ void checkLinkNumbers(const std::string& path, const tinyxml2::XMLElement* link,
   for (auto* c = link->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
     const auto* g = c->FirstChildElement("geometry");
     if (!g) continue;
-    if (const auto* e = g->FirstChildElement("box")) checkedNumbers(path, e, "size", 3, true, owner);
+    if (const auto* e = g->FirstChildElement("box"))
+      checkedNumbers(path, e, "size", 3, true, owner);
     if (const auto* e = g->FirstChildElement("cylinder")) {
       checkedNumbers(path, e, "radius", 1, true, owner);
       checkedNumbers(path, e, "length", 1, true, owner);
@@ -95,7 +96,8 @@ void checkLinkNumbers(const std::string& path, const tinyxml2::XMLElement* link,
     if (!(eig.minCoeff() > 0.0)) {
       throw InputError(placeIn(path, i->GetLineNum()) + ": " + owner +
                        " <inertia>: expected a positive definite inertia, its smallest principal "
-                       "moment is " + std::to_string(eig.minCoeff()));
+                       "moment is " +
+                       std::to_string(eig.minCoeff()));
     }
   }
 }
