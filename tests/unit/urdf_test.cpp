@@ -196,6 +196,38 @@ TEST(Urdf, NumbersThatAreNotPhysicalAreErrorsNamingTheLineAndAttribute) {
   }
 }
 
+TEST(Urdf, JointsThatDoNotMakeATreeAreRefusedBeforeTheChainIsSearched) {
+  // A link with two parents (urdfdom keeps one; the chain search then went round forever) and a
+  // cycle beside the tree (urdfdom finds its one root and says nothing).
+  const std::string limit =
+      R"(<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>)";
+  auto joint = [&](const char* name, const char* parent, const char* child) {
+    return std::string("  <joint name=\"") + name + "\" type=\"revolute\"><parent link=\"" +
+           parent + "\"/><child link=\"" + child + "\"/>" + limit + "</joint>\n";
+  };
+  const fs::path two = fs::temp_directory_path() / "props_two_parents.urdf";
+  std::ofstream(two)
+      << "<robot name=\"r\">\n  <link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n"
+      << joint("ab", "a", "b") << joint("bc", "b", "c") << joint("cb", "c", "b") << "</robot>\n";
+  UrdfOptions tip_c;
+  tip_c.tip_link = "c";
+  const std::string e2 = errorOf(two.string(), tip_c);
+  EXPECT_TRUE(has(e2,
+                  "props_two_parents.urdf:5: link 'b' has two parent joints, 'ab' (line 3) "
+                  "and 'cb': a URDF's joints must make a tree"))
+      << e2;
+  const fs::path cycle = fs::temp_directory_path() / "props_cycle.urdf";
+  std::ofstream(cycle)
+      << "<robot name=\"r\">\n  <link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>"
+      << "<link name=\"d\"/>\n"
+      << joint("ab", "a", "b") << joint("cd", "c", "d") << joint("dc", "d", "c") << "</robot>\n";
+  UrdfOptions tip_d;
+  tip_d.tip_link = "d";
+  const std::string ec = errorOf(cycle.string(), tip_d);
+  EXPECT_TRUE(has(ec, "the joints make a cycle, not a tree")) << ec;
+  EXPECT_TRUE(has(ec, "props_cycle.urdf:")) << ec;
+}
+
 TEST(Urdf, MissingCollisionMeshNamesFileLineLinkAndUri) {
   const std::string e = errorOf(kData + "/missing_mesh.urdf");
   EXPECT_TRUE(has(

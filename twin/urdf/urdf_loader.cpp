@@ -125,6 +125,44 @@ void checkJointNumbers(const std::string& path, const tinyxml2::XMLElement* join
   }
 }
 
+// The joints must make a tree: one parent joint per link and no cycle (urdfdom keeps the last
+// of two parents, and a cycle would send the chain search round it forever).
+void checkTree(const std::string& path, const tinyxml2::XMLElement* robot) {
+  struct Parent {
+    std::string link, joint;
+    int line = 0;
+  };
+  std::map<std::string, Parent> parent_of;
+  for (auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const auto* parent = e->FirstChildElement("parent");
+    const auto* child = e->FirstChildElement("child");
+    const char* name = e->Attribute("name");
+    if (!parent || !child || !name || !parent->Attribute("link") || !child->Attribute("link")) {
+      continue;  // urdfdom names what is missing
+    }
+    const std::string c = child->Attribute("link");
+    const auto [it, added] =
+        parent_of.emplace(c, Parent{parent->Attribute("link"), name, e->GetLineNum()});
+    if (!added) {
+      throw InputError(placeIn(path, e->GetLineNum()) + ": link '" + c +
+                       "' has two parent joints, '" + it->second.joint + "' (line " +
+                       std::to_string(it->second.line) + ") and '" + name +
+                       "': a URDF's joints must make a tree");
+    }
+  }
+  for (const auto& [start, first] : parent_of) {
+    std::string at = start;
+    for (std::size_t steps = 0; parent_of.count(at); ++steps) {
+      if (steps > parent_of.size()) {
+        const Parent& p = parent_of.at(start);
+        throw InputError(placeIn(path, p.line) + ": joint '" + p.joint + "': link '" + start +
+                         "' is its own ancestor: the joints make a cycle, not a tree");
+      }
+      at = parent_of.at(at).link;
+    }
+  }
+}
+
 XmlLines parseXml(const std::string& path, const std::string& text) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS) {
@@ -133,6 +171,7 @@ XmlLines parseXml(const std::string& path, const std::string& text) {
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) throw InputError(path + ": not a URDF: expected a <robot> root element");
   XmlLines lines;
+  checkTree(path, robot);
   for (auto* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (!name) continue;
