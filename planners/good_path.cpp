@@ -131,9 +131,11 @@ struct Planner {
 
   // The configuration reaching pt with the tool along axis: by continuation from the previous
   // point (prev; `continuous` set), else by the full IK from its configuration or q_seed with
-  // the roll of R_ref.
+  // the roll the arm has there (R_ref, worked out the first time it is needed: most points
+  // follow by continuation and never need it).
   IkResult solve(const ToolPathPoint& pt, const Vec3& axis, const Previous* prev,
-                 const Eigen::VectorXd& q_seed, const Mat3& R_ref, bool planned, bool& continuous) {
+                 const Eigen::VectorXd& q_seed, std::optional<Mat3>& R_ref, bool planned,
+                 bool& continuous) {
     const Vec3 p_WC = commandedTcp(cell.tool, options.trajectory, pt, axis);
     continuous = false;
     IkResult r;
@@ -149,18 +151,19 @@ struct Planner {
         return r;
       }
     }
+    const Eigen::VectorXd& q_from = prev ? prev->q : q_seed;
+    if (!R_ref) R_ref = (X_WB * forwardKinematics(robot.chain, q_from) * X_FC).linear();
     Iso3 X_WC = Iso3::Identity();
-    X_WC.linear() = alignAxis(R_ref, axis_C, axis);
+    X_WC.linear() = alignAxis(*R_ref, axis_C, axis);
     X_WC.translation() = p_WC;
-    return ik.solve(X_BW * X_WC * X_CF, prev ? prev->q : q_seed, options.trajectory.ik);
+    return ik.solve(X_BW * X_WC * X_CF, q_from, options.trajectory.ik);
   }
 
   // Marks one polish point: its free orientations (nodes), or why there are none.
   std::vector<Node> mark(const ToolPathPoint& pt, const Previous* prev,
                          const Eigen::VectorXd& q_seed, PointRecord& rec) {
     std::vector<Node> nodes;
-    const Mat3 R_ref =
-        (X_WB * forwardKinematics(robot.chain, prev ? prev->q : q_seed) * X_FC).linear();
+    std::optional<Mat3> R_ref;
     const Vec3 planned = pt.axis_P.normalized();
     std::string collided, ik_status;
     const std::vector<Vec3> axes = candidateAxes(pt);

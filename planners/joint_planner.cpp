@@ -4,7 +4,6 @@
 #include <cmath>
 #include <map>
 #include <mutex>
-#include <stdexcept>
 #include <thread>
 
 #include <ompl/base/MotionValidator.h>
@@ -20,22 +19,12 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
-#include "twin/core/enum_names.h"
 #include "twin/core/kinematics.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 namespace props {
-
-PlannerKind parsePlannerKind(const std::string& name) {
-  PlannerKind kind = PlannerKind::kRrtConnect;
-  if (!enumFrom(name, kind)) {
-    throw std::invalid_argument("unknown planner '" + name + "' (expected " +
-                                enumNameList<PlannerKind>(" or ") + ")");
-  }
-  return kind;
-}
 
 double jointPathLength(const std::vector<Eigen::VectorXd>& path) {
   double length = 0.0;

@@ -20,8 +20,6 @@
 
 namespace props {
 
-PlannerKind parsePlannerKind(const std::string& name);  // throws std::invalid_argument
-
 struct RepairOptions {
   PlannerKind planner = PlannerKind::kRrtConnect;
   double time_limit_s = 1.0;  // per query

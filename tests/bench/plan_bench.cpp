@@ -16,6 +16,7 @@
 
 #include "planners/good_path.h"
 #include "twin/cad/die_model.h"
+#include "twin/core/enum_names.h"
 #include "twin/core/kinematics.h"
 #include "twin/core/mesh.h"
 #include "twin/pipeline/pipeline.h"
@@ -131,7 +132,10 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--repairs") && i + 1 < argc) {
       n_repairs = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--planner") && i + 1 < argc) {
-      ro.planner = parsePlannerKind(argv[++i]);
+      if (!enumFrom(std::string(argv[++i]), ro.planner)) {
+        std::fprintf(stderr, "--planner: expected %s\n", enumNameList<PlannerKind>(" or ").c_str());
+        return 2;
+      }
     } else if (!std::strcmp(argv[i], "--time-limit-s") && i + 1 < argc) {
       ro.time_limit_s = std::atof(argv[++i]);
     } else {
