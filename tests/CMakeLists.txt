@@ -20,6 +20,7 @@ add_executable(props_unit_tests
   unit/ik_test.cpp
   unit/db_test.cpp
   unit/collision_test.cpp
+  unit/isolated_call_test.cpp
 )
 pkg_check_modules(PROPS_TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 target_link_libraries(props_unit_tests PRIVATE props::core props::hull props::urdf props::scenario props::db props::collision

@@ -167,6 +167,79 @@ TEST(CadImport, BadFilesAreClearErrors) {
             std::string::npos);
 }
 
+// A STEP file whose shell names a face that is not in the file: OpenCASCADE drops the face and
+// goes on; the import refuses it, naming the entity, unless it is lenient.
+TEST(CadImport, LostEntitiesAreReportedNotDropped) {
+  std::string step = slurp(kPhoneStep);
+  const std::size_t at = step.find("#16 = CLOSED_SHELL('',(#17,#137,");
+  ASSERT_NE(at, std::string::npos);
+  step.replace(at, 32, "#16 = CLOSED_SHELL('',(#17,#99137,");
+  const std::string dangling = tempFile("dangling.step", step);
+  const std::string e = errorOf([&] { importDie(dangling); });
+  EXPECT_NE(e.find("dangling.step: the file is damaged"), std::string::npos) << e;
+  EXPECT_NE(e.find("#16"), std::string::npos) << e;
+  EXPECT_NE(e.find("the file holds 23 faces, 22 came through"), std::string::npos) << e;
+  CadImportOptions lenient;
+  lenient.lenient = true;
+  const DieModel die = importDie(dangling, lenient);
+  EXPECT_EQ(die.faces.size(), 22u);
+  ASSERT_FALSE(die.import_warnings.empty());
+  EXPECT_NE(die.import_warnings.back().find("22 came through"), std::string::npos);
+  // The undamaged files carry no warning.
+  EXPECT_TRUE(importDie(kPhoneStep).import_warnings.empty());
+  EXPECT_TRUE(importDie(kPhoneIges).import_warnings.empty());
+  EXPECT_TRUE(importDie(kCube).import_warnings.empty());
+}
+
+// What the child process hands back is the die the reader built: the same faces, areas, mesh and
+// exact surfaces as OpenCASCADE's own reading of the file here.
+TEST(CadImport, ChildProcessHandsBackTheWholeDie) {
+  const DieModel die = importDie(kPhoneStep);
+  const std::vector<TopoDS_Face> ref = referenceFaces(kPhoneStep);
+  ASSERT_EQ(die.faces.size(), ref.size());
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    GProp_GProps g;
+    BRepGProp::SurfaceProperties(ref[i], g);
+    EXPECT_NEAR(die.faces[i].area_m2, g.Mass(), 1e-12 * std::max(1.0, g.Mass()));
+  }
+  int triangles = 0;
+  for (const DieFace& f : die.faces) triangles += f.triangle_count;
+  EXPECT_EQ(static_cast<std::size_t>(triangles), die.mesh.triangles.size());
+  const auto patches = dieFacePatches(die, {6});
+  ASSERT_TRUE(patches[6]);
+}
+
+TEST(CadImport, OnlyRegularFilesOfSaneSizeAreRead) {
+  const std::string e = errorOf([&] { importDie("/dev/zero"); });
+  EXPECT_NE(e.find("/dev/zero: cannot read the CAD file: it is a character device"),
+            std::string::npos)
+      << e;
+  const fs::path link = fs::path(::testing::TempDir()) / "zero.stl";
+  fs::remove(link);
+  fs::create_symlink("/dev/zero", link);
+  const std::string l = errorOf([&] { importDie(link.string()); });
+  EXPECT_NE(l.find("it is a character device"), std::string::npos) << l;
+  const std::string d = errorOf([&] { importDie(::testing::TempDir()); });
+  EXPECT_NE(d.find("it is a folder"), std::string::npos) << d;
+}
+
+// A reader that runs past its limits ends in an error naming the file: here the limits are set
+// so low that the phone cover's reading cannot finish within them.
+TEST(CadImport, LimitsEndTheReaderNotTheProgram) {
+  CadImportOptions quick;
+  quick.time_limit_s = 1e-3;
+  const std::string t = errorOf([&] { importDie(kPhoneStep, quick); });
+  EXPECT_NE(t.find("phone_cover.step: reading, healing and meshing the file took longer"),
+            std::string::npos)
+      << t;
+  CadImportOptions small;
+  small.memory_limit_mib = 1.0;
+  // OpenCASCADE's mesher swallows some allocation failures, so the message may be the memory
+  // limit or what failed for want of memory; either way an error naming the file.
+  const std::string m = errorOf([&] { importDie(kPhoneStep, small); });
+  EXPECT_EQ(m.find(kPhoneStep + ": "), 0u) << m;
+}
+
 TEST(CadToolPaths, FaceOutOfRangeIsAnError) {
   const DieModel die = importDie(kCube);
   ToolPathOptions o;

@@ -17,6 +17,7 @@
 #include "twin/app/commands.h"
 #include "twin/collision/pair_check.h"
 #include "twin/core/error.h"
+#include "twin/core/input_file.h"
 #include "twin/pipeline/report.h"
 
 namespace props {
@@ -33,6 +34,8 @@ struct CollideArgs {
 // README). So large a margin makes pierce alone report nearly every near pair: it is the price
 // of never missing a collision with elongated parts.
 constexpr double kPierceEpsFraction = 1.25;
+
+constexpr std::uintmax_t kMaxPairFileBytes = std::uintmax_t{256} << 20;
 
 using nlohmann::json;
 
@@ -65,6 +68,10 @@ ConvexUnion partFrom(const json& j, const std::string& where) {
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string at = where + "[" + std::to_string(i) + "]";
     if (!j[i].is_array()) throw InputError(at + ": expected a list of planes");
+    if (j[i].size() > kMaxPolyhedronPlanes) {
+      throw InputError(at + ": " + std::to_string(j[i].size()) + " planes; the limit is " +
+                       std::to_string(kMaxPolyhedronPlanes) + " planes per polyhedron");
+    }
     std::vector<Plane> planes;
     for (std::size_t k = 0; k < j[i].size(); ++k) {
       planes.push_back(planeFrom(j[i][k], at + "[" + std::to_string(k) + "]"));
@@ -94,11 +101,10 @@ void runCollide(const CollideArgs& args) {
   const CollisionMethod method = methodFrom(args.method);
   if (args.eps_d >= 0.0 && !std::isfinite(args.eps_d))
     throw InputError("--eps-d: expected a finite length");
-  std::ifstream in(args.pairs);
-  if (!in) throw InputError(args.pairs + ": cannot read");
+  const std::string text = readInputFile(args.pairs, "pair file", kMaxPairFileBytes);
   json doc;
   try {
-    doc = json::parse(in);
+    doc = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(args.pairs + ": not valid JSON: " + e.what());
   }

@@ -21,6 +21,9 @@ struct ImportArgs {
   std::string unit;
   bool json = false;
   bool faces = false;
+  bool lenient = false;
+  double time_limit_s = CadImportOptions{}.time_limit_s;
+  double memory_limit_mib = CadImportOptions{}.memory_limit_mib;
 };
 
 LengthUnit parseUnit(const std::string& name) {
@@ -36,7 +39,13 @@ void runImport(const ImportArgs& args) {
   options.chordal_tol_m = args.mesh_tol_m;
   options.angular_tol_rad = args.angle_tol_deg * M_PI / 180.0;
   if (!args.unit.empty()) options.unit_if_unstated = parseUnit(args.unit);
+  options.lenient = args.lenient;
+  options.time_limit_s = args.time_limit_s;
+  options.memory_limit_mib = args.memory_limit_mib;
   const DieModel die = importDie(args.file, options);
+  for (const std::string& w : die.import_warnings) {
+    std::cerr << "props: warning: " << die.file << ": " << w << "\n";
+  }
 
   int bspline = 0, trimmed = 0;
   for (const DieFace& f : die.faces) {
@@ -58,6 +67,7 @@ void runImport(const ImportArgs& args) {
     j["mesh_max_dev_m"] = die.mesh_max_dev_m;
     j["mesh_chordal_tol_m"] = die.chordal_tol_m;
     j["mesh_angular_tol_rad"] = die.angular_tol_rad;
+    j["warnings"] = die.import_warnings;
     if (args.faces) {
       nlohmann::json faces = nlohmann::json::array();
       for (const DieFace& f : die.faces) {
@@ -106,6 +116,17 @@ void addImportCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--unit", args->unit, "Unit of an STL file (m, mm, in; default mm)");
   cmd->add_flag("--faces", args->faces, "List every face");
+  cmd->add_flag("--lenient", args->lenient,
+                "Accept a STEP/IGES file whose entities do not all come through, listing what "
+                "was lost");
+  cmd->add_option("--time-limit-s", args->time_limit_s,
+                  "Time limit of reading, healing and meshing (a child process), seconds")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--memory-limit-mib", args->memory_limit_mib,
+                  "Memory limit of reading, healing and meshing, MiB")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", args->json, "Print JSON");
   cmd->callback([args] { runImport(*args); });
 }

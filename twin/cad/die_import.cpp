@@ -1,9 +1,11 @@
 #include <BRepAdaptor_Surface.hxx>
+#include <BRepCheck_Analyzer.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
+#include <BinTools.hxx>
 #include <Bnd_Box.hxx>
 #include <Extrema_GenLocateExtPS.hxx>
 #include <GProp_GProps.hxx>
@@ -11,19 +13,30 @@
 #include <Geom_Surface.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESControl_Reader.hxx>
+#include <IGESData_IGESEntity.hxx>
+#include <IGESData_IGESModel.hxx>
+#include <Interface_Check.hxx>
+#include <Interface_CheckIterator.hxx>
+#include <Interface_InterfaceModel.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_Printer.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Reader.hxx>
+#include <StepShape_FaceSurface.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
 #include <TCollection_HAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <Transfer_TransientProcess.hxx>
+#include <XSControl_TransferReader.hxx>
+#include <XSControl_WorkSession.hxx>
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -33,6 +46,8 @@
 #include "twin/cad/cad_shape.h"
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
+#include "twin/core/input_file.h"
+#include "twin/core/isolated_call.h"
 
 namespace props {
 namespace {
@@ -216,7 +231,73 @@ std::string igesUnit(const std::string& path) {
   return kFlagNames[flag];
 }
 
-TopoDS_Shape readIges(const std::string& path, std::string& unit) {
+// What a file read holds that did not come through to the shape: one line a problem.
+struct ReadReport {
+  std::vector<std::string> lost;   // refused, unless the import is lenient
+  std::vector<std::string> notes;  // accepted, with a warning
+  int faces_in_file = 0;  // the face entities the file holds, to compare with the shape's
+};
+
+// The failures (not the warnings) of a load or transfer check, each naming its entity.
+void addFailures(const Interface_CheckIterator& checks, const Handle(Interface_InterfaceModel)& model,
+                 const char* stage, ReadReport& report) {
+  for (Interface_CheckIterator it = checks; it.More(); it.Next()) {
+    const Handle(Interface_Check)& check = it.Value();
+    if (check.IsNull() || !check->HasFailed()) continue;
+    std::string entity = "the file";
+    const int n = it.Number();
+    if (n > 0 && n <= model->NbEntities()) {
+      const Handle(Standard_Transient) e = model->Value(n);
+      entity = "entity " + std::string(model->StringLabel(e)->ToCString()) + " (" +
+               e->DynamicType()->Name() + ")";
+    }
+    std::string text;
+    for (int i = 1; i <= check->NbFails(); ++i) {
+      if (i > 1) text += "; ";
+      text += check->CFail(i);
+    }
+    report.lost.push_back(std::string(stage) + ": " + entity + ": " + text);
+  }
+}
+
+// After the transfer: roots that gave no shape.
+void addUntransferredRoots(const XSControl_Reader& reader, int transferred, ReadReport& report) {
+  const int roots = const_cast<XSControl_Reader&>(reader).NbRootsForTransfer();
+  if (transferred < roots) {
+    report.lost.push_back("transfer: " + std::to_string(roots - transferred) + " of " +
+                          std::to_string(roots) + " root entities gave no shape");
+  }
+}
+
+// IGES entity types that are a face of the part when they stand alone (visible and not
+// subordinate to another entity): the surfaces of IGES 5.3 section 4.
+bool isIgesSurfaceType(int type) {
+  switch (type) {
+    case 108: case 114: case 118: case 120: case 122: case 128: case 140:
+    case 190: case 192: case 194: case 196: case 198:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// The faces an IGES file holds: its Face (510) entities, its visible trimmed (144) and bounded
+// (143) surfaces, and its visible surfaces that stand alone.
+int igesFacesInFile(const Handle(IGESData_IGESModel)& model) {
+  int faces = 0;
+  for (int i = 1; i <= model->NbEntities(); ++i) {
+    const Handle(IGESData_IGESEntity) e = model->Entity(i);
+    const int type = e->TypeNumber();
+    const bool visible = e->BlankStatus() == 0;
+    if (type == 510 || ((type == 144 || type == 143) && visible) ||
+        (isIgesSurfaceType(type) && visible && e->SubordinateStatus() == 0)) {
+      ++faces;
+    }
+  }
+  return faces;
+}
+
+TopoDS_Shape readIges(const std::string& path, std::string& unit, ReadReport& report) {
   checkIgesStructure(path);
   unit = igesUnit(path);
   IGESControl_Reader reader;
@@ -224,13 +305,19 @@ TopoDS_Shape readIges(const std::string& path, std::string& unit) {
   if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) {
     throw InputError(path + ": OpenCASCADE could not read the IGES file");
   }
+  const Handle(IGESData_IGESModel) model = reader.IGESModel();
+  addFailures(reader.WS()->ModelCheckList(), model, "load", report);
+  report.faces_in_file = igesFacesInFile(model);
   reader.SetReadVisible(Standard_True);  // the entities the file shows, not construction ones
-  reader.TransferRoots();
+  const int transferred = reader.TransferRoots();
+  addFailures(reader.WS()->TransferReader()->TransientProcess()->CheckList(Standard_False), model,
+              "transfer", report);
+  addUntransferredRoots(reader, transferred, report);
   if (reader.NbShapes() == 0) throw InputError(path + ": no IGES entity gave a shape");
   return reader.OneShape();
 }
 
-TopoDS_Shape readStep(const std::string& path, std::string& unit) {
+TopoDS_Shape readStep(const std::string& path, std::string& unit, ReadReport& report) {
   {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open the file");
@@ -250,6 +337,11 @@ TopoDS_Shape readStep(const std::string& path, std::string& unit) {
   if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) {
     throw InputError(path + ": OpenCASCADE could not read the STEP file");
   }
+  const Handle(Interface_InterfaceModel) model = reader.Model();
+  addFailures(reader.WS()->ModelCheckList(), model, "load", report);
+  for (int i = 1; i <= model->NbEntities(); ++i) {
+    if (model->Value(i)->IsKind(STANDARD_TYPE(StepShape_FaceSurface))) ++report.faces_in_file;
+  }
   TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
   reader.FileUnits(lengths, angles, solid_angles);
   if (lengths.IsEmpty()) {
@@ -266,7 +358,10 @@ TopoDS_Shape readStep(const std::string& path, std::string& unit) {
     throw InputError(path + ": unknown STEP length unit '" + name + "'");
   }
   unit = it->second;
-  reader.TransferRoots();
+  const int transferred = reader.TransferRoots();
+  addFailures(reader.WS()->TransferReader()->TransientProcess()->CheckList(Standard_False), model,
+              "transfer", report);
+  addUntransferredRoots(reader, transferred, report);
   if (reader.NbShapes() == 0) throw InputError(path + ": no STEP entity gave a shape");
   return reader.OneShape();
 }
@@ -423,33 +518,71 @@ DieModel importStl(const std::string& path, const CadImportOptions& options) {
   return die;
 }
 
-}  // namespace
+// A shape's faces meet within their vertex and edge tolerances. Wider than this, healing bridged
+// a gap, and the faces are not quite where the file's surfaces put them: a warning, since real
+// files do it (OpenCASCADE's hammer.iges reaches 1.005 mm, its healing's cap of 1 file unit).
+constexpr double kNoteShapeToleranceM = 1e-4;
 
-DieModel importDie(const std::string& path, const CadImportOptions& options) {
-  if (!(options.chordal_tol_m > 0) || !(options.angular_tol_rad > 0)) {
-    throw InputError("the mesh tolerances must be positive");
+// The shape against the file: as many faces as the file holds, a valid B-rep, faces that meet.
+void checkShape(const TopoDS_Shape& shape, const std::vector<TopoDS_Face>& faces,
+                ReadReport& report) {
+  if (static_cast<int>(faces.size()) < report.faces_in_file) {
+    report.lost.push_back("shape: the file holds " + std::to_string(report.faces_in_file) +
+                          " faces, " + std::to_string(faces.size()) + " came through");
   }
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw InputError(path + ": cannot open the file");
+  BRepCheck_Analyzer analyzer(shape, Standard_True);
+  bool named = false;
+  int wide = 0, widest_face = -1;
+  double widest = 0.0;
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const TopoDS_Face& face = faces[i];
+    if (!analyzer.IsValid(face)) {
+      report.lost.push_back("shape: face " + std::to_string(i) + " is not a valid B-rep face");
+      named = true;
+    }
+    double tol = BRep_Tool::Tolerance(face);
+    for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+      tol = std::max(tol, BRep_Tool::Tolerance(TopoDS::Edge(e.Current())));
+    }
+    for (TopExp_Explorer v(face, TopAbs_VERTEX); v.More(); v.Next()) {
+      tol = std::max(tol, BRep_Tool::Tolerance(TopoDS::Vertex(v.Current())));
+    }
+    if (!(tol <= kNoteShapeToleranceM)) {
+      ++wide;
+      if (!(tol <= widest)) {
+        widest = tol;
+        widest_face = static_cast<int>(i);
+      }
+    }
   }
-  const std::string ext = extensionOf(path);
-  if (ext == "stl") return importStl(path, options);
+  if (wide > 0) {
+    std::ostringstream line;
+    line << wide << " of " << faces.size() << " faces meet their neighbours only within more than "
+         << kNoteShapeToleranceM * 1e3 << " mm (face " << widest_face << ": " << widest * 1e3
+         << " mm): healing bridged gaps between them";
+    report.notes.push_back(line.str());
+  }
+  if (!named && !analyzer.IsValid()) {
+    report.lost.push_back("shape: not a valid B-rep (an edge, wire or shell fails the check)");
+  }
+}
+
+// Everything OpenCASCADE does with the file: read, transfer, heal, check, mesh, measure. Run in
+// a child process by importDie.
+DieModel importOcct(const std::string& path, const std::string& ext,
+                    const CadImportOptions& options) {
   silenceOcct();
-
   DieModel die;
   die.file = path;
   TopoDS_Shape shape;
+  ReadReport report;
   try {
     if (ext == "igs" || ext == "iges") {
       die.format = "iges";
-      shape = readIges(path, die.file_unit);
-    } else if (ext == "stp" || ext == "step") {
-      die.format = "step";
-      shape = readStep(path, die.file_unit);
+      shape = readIges(path, die.file_unit, report);
     } else {
-      throw InputError(path + ": unknown CAD format '." + ext +
-                       "' (expected .iges/.igs, .step/.stp or .stl)");
+      die.format = "step";
+      shape = readStep(path, die.file_unit, report);
     }
   } catch (const Standard_Failure& e) {
     throw InputError(path +
@@ -463,6 +596,24 @@ DieModel importDie(const std::string& path, const CadImportOptions& options) {
     cad->faces.push_back(TopoDS::Face(ex.Current()));
   }
   if (cad->faces.empty()) throw InputError(path + ": the file has no faces (surfaces) to polish");
+  try {
+    checkShape(shape, cad->faces, report);
+  } catch (const Standard_Failure& e) {
+    report.lost.push_back("shape: the B-rep check failed: " +
+                          std::string(e.GetMessageString()));
+  }
+  if (!report.lost.empty() && !options.lenient) {
+    std::string text = path + ": the file is damaged: " + std::to_string(report.lost.size()) +
+                       (report.lost.size() == 1 ? " problem" : " problems");
+    const std::size_t shown = std::min<std::size_t>(report.lost.size(), 5);
+    text += shown < report.lost.size() ? " (the first " + std::to_string(shown) + "): " : ": ";
+    for (std::size_t i = 0; i < shown; ++i) text += (i ? " | " : "") + report.lost[i];
+    throw InputError(text +
+                     ". A lenient import (props import --lenient, the scenario's die.lenient: "
+                     "true) accepts it and lists what was lost");
+  }
+  die.import_warnings = report.lost;
+  die.import_warnings.insert(die.import_warnings.end(), report.notes.begin(), report.notes.end());
 
   die.chordal_tol_m = options.chordal_tol_m;
   die.angular_tol_rad = options.angular_tol_rad;
@@ -494,9 +645,16 @@ DieModel importDie(const std::string& path, const CadImportOptions& options) {
       throw InputError(path + ": face " + std::to_string(i) + " (" + f.surface_type +
                        ") could not be meshed");
     }
+    if (!std::isfinite(f.area_m2)) {
+      throw InputError(path + ": face " + std::to_string(i) + " (" + f.surface_type +
+                       ") has no finite area");
+    }
     die.area_m2 += f.area_m2;
     die.mesh_max_dev_m = std::max(die.mesh_max_dev_m, f.mesh_max_dev_m);
     die.faces.push_back(f);
+  }
+  for (const Vec3& v : die.mesh.vertices) {
+    if (!v.allFinite()) throw InputError(path + ": the mesh of its faces has a non-finite vertex");
   }
   Bnd_Box box;
   BRepBndLib::AddOptimal(shape, box, Standard_False, Standard_False);
@@ -505,6 +663,176 @@ DieModel importDie(const std::string& path, const CadImportOptions& options) {
   die.bounds = Eigen::AlignedBox3d(Vec3(x1, y1, z1), Vec3(x2, y2, z2));
   die.shape = cad;
   return die;
+}
+
+// The DieModel as bytes, from the child process to this one: its numbers verbatim, then the
+// shape in OpenCASCADE's binary B-rep format with the triangulation.
+class Bytes {
+ public:
+  void put(const void* p, std::size_t n) { s_.append(static_cast<const char*>(p), n); }
+  template <class T>  // numbers and fixed-size Eigen vectors
+  void put(const T& v) {
+    put(&v, sizeof v);
+  }
+  void putString(const std::string& t) {
+    put(static_cast<std::uint64_t>(t.size()));
+    put(t.data(), t.size());
+  }
+  std::string& str() { return s_; }
+
+ private:
+  std::string s_;
+};
+
+class ByteReader {
+ public:
+  explicit ByteReader(const std::string& s) : s_(s) {}
+  void get(void* p, std::size_t n) {
+    PROPS_DEMAND(n <= s_.size() - at_);
+    std::memcpy(p, s_.data() + at_, n);
+    at_ += n;
+  }
+  template <class T>
+  T get() {
+    T v;
+    get(&v, sizeof v);
+    return v;
+  }
+  std::string getString() {
+    const auto n = get<std::uint64_t>();
+    PROPS_DEMAND(n <= s_.size() - at_);
+    std::string t = s_.substr(at_, n);
+    at_ += n;
+    return t;
+  }
+  std::string rest() const { return s_.substr(at_); }
+
+ private:
+  const std::string& s_;
+  std::size_t at_ = 0;
+};
+
+std::string encodeDie(const DieModel& die) {
+  Bytes b;
+  b.putString(die.format);
+  b.putString(die.file_unit);
+  b.put(die.chordal_tol_m);
+  b.put(die.angular_tol_rad);
+  b.put(die.area_m2);
+  b.put(die.mesh_max_dev_m);
+  b.put(die.bounds.min());
+  b.put(die.bounds.max());
+  b.put(static_cast<std::uint64_t>(die.import_warnings.size()));
+  for (const std::string& w : die.import_warnings) b.putString(w);
+  b.put(static_cast<std::uint64_t>(die.faces.size()));
+  for (const DieFace& f : die.faces) {
+    b.put(f.index);
+    b.putString(f.surface_type);
+    b.put(f.u_degree);
+    b.put(f.v_degree);
+    b.put(f.trimmed);
+    b.put(f.area_m2);
+    b.put(f.first_triangle);
+    b.put(f.triangle_count);
+    b.put(f.mesh_max_dev_m);
+  }
+  b.put(static_cast<std::uint64_t>(die.mesh.vertices.size()));
+  for (const Vec3& v : die.mesh.vertices) b.put(v);
+  b.put(static_cast<std::uint64_t>(die.mesh.triangles.size()));
+  for (const auto& t : die.mesh.triangles) b.put(t);
+  std::ostringstream brep(std::ios::binary);
+  BinTools::Write(die.shape->shape, brep, Standard_True, Standard_False,
+                  BinTools_FormatVersion_CURRENT);
+  b.str() += brep.str();
+  return std::move(b.str());
+}
+
+DieModel decodeDie(const std::string& path, const std::string& bytes) {
+  ByteReader r(bytes);
+  DieModel die;
+  die.file = path;
+  die.format = r.getString();
+  die.file_unit = r.getString();
+  die.chordal_tol_m = r.get<double>();
+  die.angular_tol_rad = r.get<double>();
+  die.area_m2 = r.get<double>();
+  die.mesh_max_dev_m = r.get<double>();
+  const Vec3 lo = r.get<Vec3>(), hi = r.get<Vec3>();
+  die.bounds = Eigen::AlignedBox3d(lo, hi);
+  die.import_warnings.resize(r.get<std::uint64_t>());
+  for (std::string& w : die.import_warnings) w = r.getString();
+  die.faces.resize(r.get<std::uint64_t>());
+  for (DieFace& f : die.faces) {
+    f.index = r.get<int>();
+    f.surface_type = r.getString();
+    f.u_degree = r.get<int>();
+    f.v_degree = r.get<int>();
+    f.trimmed = r.get<bool>();
+    f.area_m2 = r.get<double>();
+    f.first_triangle = r.get<int>();
+    f.triangle_count = r.get<int>();
+    f.mesh_max_dev_m = r.get<double>();
+  }
+  die.mesh.vertices.resize(r.get<std::uint64_t>());
+  for (Vec3& v : die.mesh.vertices) v = r.get<Vec3>();
+  die.mesh.triangles.resize(r.get<std::uint64_t>());
+  for (auto& t : die.mesh.triangles) t = r.get<Eigen::Vector3i>();
+  auto cad = std::make_shared<CadShape>();
+  std::istringstream brep(r.rest(), std::ios::binary);
+  BinTools::Read(cad->shape, brep);
+  for (TopExp_Explorer ex(cad->shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    cad->faces.push_back(TopoDS::Face(ex.Current()));
+  }
+  PROPS_DEMAND(cad->faces.size() == die.faces.size());
+  die.shape = cad;
+  return die;
+}
+
+}  // namespace
+
+DieModel importDie(const std::string& path, const CadImportOptions& options) {
+  if (!(options.chordal_tol_m > 0) || !(options.angular_tol_rad > 0)) {
+    throw InputError("the mesh tolerances must be positive");
+  }
+  checkInputFile(path, "CAD file");
+  const std::string ext = extensionOf(path);
+  if (ext == "stl") return importStl(path, options);
+  if (ext != "igs" && ext != "iges" && ext != "stp" && ext != "step") {
+    throw InputError(path + ": unknown CAD format '." + ext +
+                     "' (expected .iges/.igs, .step/.stp or .stl)");
+  }
+  if (!(options.time_limit_s > 0) || !(options.memory_limit_mib > 0)) {
+    throw InputError(path + ": the import's time and memory limits must be positive");
+  }
+  const IsolatedResult result = runIsolated(
+      [&] { return encodeDie(importOcct(path, ext, options)); },
+      IsolationLimits{options.time_limit_s, options.memory_limit_mib});
+  std::ostringstream limit;
+  switch (result.outcome) {
+    case IsolatedOutcome::kOk:
+      break;
+    case IsolatedOutcome::kFailed:
+      throw InputError(result.payload);
+    case IsolatedOutcome::kCrashed:
+      throw InputError(path + ": the CAD reader (OpenCASCADE) crashed on this file with " +
+                       (result.signal ? describeSignal(result.signal) : result.payload) +
+                       ": the file is damaged or uses what the reader cannot handle");
+    case IsolatedOutcome::kTimedOut:
+      limit << options.time_limit_s;
+      throw InputError(path + ": reading, healing and meshing the file took longer than its " +
+                       limit.str() + " s limit: the file is damaged or too large");
+    case IsolatedOutcome::kOutOfMemory:
+      limit << options.memory_limit_mib;
+      throw InputError(path + ": reading, healing and meshing the file needed more than its " +
+                       limit.str() + " MiB memory limit: the file is damaged or too large");
+  }
+  silenceOcct();
+  try {
+    return decodeDie(path, result.payload);
+  } catch (const Standard_Failure& e) {
+    throw std::runtime_error(path + ": the imported shape did not come back from the child "
+                             "process: " + std::string(e.GetMessageString()));
+  }
 }
 
 }  // namespace props

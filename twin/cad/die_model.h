@@ -21,10 +21,19 @@ struct CadImportOptions {
   double angular_tol_rad = 0.2;  // and angular deflection
   // The file's own unit is honoured; this is used only where the file states none (STL).
   std::optional<LengthUnit> unit_if_unstated;
+  // A STEP or IGES file whose entities do not all come through (a reference to nothing, an
+  // entity that fails to load or transfer, fewer faces than the file holds, faces that do not
+  // meet) is refused; lenient, it is accepted and DieModel::import_warnings lists what was lost.
+  bool lenient = false;
+  // STEP and IGES are read, healed and meshed in a child process with these limits, so that a
+  // crash, a hang or runaway memory inside OpenCASCADE is an error naming the file.
+  double time_limit_s = 300.0;
+  double memory_limit_mib = 8192.0;
 };
 
 // Throws InputError naming the file (and, where known, the entity or line) for unreadable,
-// truncated or unit-less files and for files without faces.
+// truncated, damaged or unit-less files, for files without faces and for files on which the
+// CAD reader crashes or runs past its limits.
 DieModel importDie(const std::string& path, const CadImportOptions& options = {});
 
 // The die's exact faces as surface patches, for planning code: one entry per face of the die,

@@ -82,6 +82,7 @@ DieModel importScenarioDie(const Scenario& scenario, const CadImportOptions& opt
   }
   CadImportOptions o = options;
   if (!o.unit_if_unstated) o.unit_if_unstated = scenario.cell.die.unit;
+  o.lenient = o.lenient || scenario.cell.die.lenient;
   return importDie(scenario.cell.die.cad_file, o);
 }
 

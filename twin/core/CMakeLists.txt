@@ -17,6 +17,8 @@ add_library(props_core
   die.cpp
   sha256.cpp
   file_name.cpp
+  input_file.cpp
+  isolated_call.cpp
 )
 add_library(props::core ALIAS props_core)
 target_include_directories(props_core PUBLIC ${PROJECT_SOURCE_DIR})

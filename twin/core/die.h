@@ -35,6 +35,7 @@ struct DieModel {
   double area_m2 = 0.0;
   Eigen::AlignedBox3d bounds;  // of the exact faces (metres)
   double mesh_max_dev_m = 0.0;
+  std::vector<std::string> import_warnings;  // what a lenient import let through (see importDie)
   std::shared_ptr<const CadShape> shape;  // null for STL (no exact surfaces)
 };
 

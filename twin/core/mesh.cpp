@@ -10,17 +10,10 @@
 #include <unordered_map>
 
 #include "twin/core/error.h"
+#include "twin/core/input_file.h"
 
 namespace props {
 namespace {
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the mesh file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Binary STL: 80-byte header, uint32 count, then 50 bytes a triangle. Its size must match.
 bool looksBinary(const std::string& data) {
@@ -97,7 +90,7 @@ TriangleMesh parseAscii(const std::string& path, const std::string& data) {
 }  // namespace
 
 TriangleMesh readStl(const std::string& path) {
-  const std::string data = readAll(path);
+  const std::string data = readInputFile(path, "mesh file");
   TriangleMesh mesh = looksBinary(data) ? parseBinary(data) : parseAscii(path, data);
   if (mesh.triangles.empty()) throw InputError(path + ": the STL file has no triangles");
   for (const Vec3& v : mesh.vertices) {

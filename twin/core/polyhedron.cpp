@@ -141,6 +141,10 @@ ConvexPolyhedron ConvexPolyhedron::fromPlanes(std::vector<Plane> planes) {
     throw std::invalid_argument("a bounded convex polyhedron needs at least 4 planes, got " +
                                 std::to_string(planes.size()));
   }
+  if (planes.size() > kMaxPolyhedronPlanes) {
+    throw std::invalid_argument("a convex polyhedron of " + std::to_string(planes.size()) +
+                                " planes; the limit is " + std::to_string(kMaxPolyhedronPlanes));
+  }
   double scale = 0.0;
   for (std::size_t j = 0; j < planes.size(); ++j) {
     Plane& p = planes[j];

@@ -14,6 +14,9 @@ struct Plane {
   double d = 0.0;
 };
 
+// The most planes a polyhedron given by its planes may have: building it is quadratic in them.
+constexpr std::size_t kMaxPolyhedronPlanes = 4096;
+
 // O = intersection of {x : n_j.x <= d_j}. Holds both forms, planes and vertices, and the volume
 // centroid that the pierce-point test uses as C. Immutable once built.
 class ConvexPolyhedron {
@@ -43,6 +46,7 @@ class ConvexPolyhedron {
   // triple of planes, redundant planes are dropped and normals are normalized. Throws
   // std::invalid_argument naming the plane for a zero or non-finite normal, and saying so when the
   // half-spaces are unbounded, empty, or bound no volume (flat).
+  // At most kMaxPolyhedronPlanes planes (the work grows with their square).
   static ConvexPolyhedron fromPlanes(std::vector<Plane> planes);
 
   const std::vector<Vec3>& vertices() const { return vertices_; }

@@ -35,6 +35,7 @@ struct DieEntry {
   std::string cad_file;
   LengthUnit unit = LengthUnit::kMillimetre;
   Iso3 X_WD = Iso3::Identity();
+  bool lenient = false;  // accept a damaged STEP/IGES file, listing what was lost
 };
 
 enum class PartKind { kTable, kToolStand, kFixture };

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "twin/core/error.h"
+#include "twin/core/input_file.h"
 
 namespace props {
 namespace {
@@ -39,6 +40,7 @@ std::vector<std::string> jointHeader(int dof) {
 
 std::vector<Eigen::VectorXd> readNumericCsv(const std::string& path,
                                             const std::vector<std::string>& header) {
+  checkInputFile(path, "CSV file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the file");
   const int width = static_cast<int>(header.size());

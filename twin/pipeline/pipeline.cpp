@@ -1,5 +1,6 @@
 #include "twin/pipeline/pipeline.h"
 
+#include <iostream>
 #include <chrono>
 #include <stdexcept>
 
@@ -128,6 +129,9 @@ RunJob loadRunJob(const std::string& scenario_file) {
   job.robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioUrdfOptions(s));
   if (s.cell.die.cad_file.empty()) throw InputError(scenario_file + ": the scenario has no die");
   job.die = importScenarioDie(s);
+  for (const std::string& w : job.die.import_warnings) {
+    std::cerr << "props: warning: " << job.die.file << ": " << w << "\n";
+  }
   const std::vector<ToolPath> paths_D = planToolPaths(job.die, toolPathOptions(s));
   job.polished = s.process.faces;
   if (job.polished.empty()) {

@@ -297,7 +297,8 @@ nlohmann::json summaryJson(const RunContext& ctx, double elapsed_s) {
               {"faces", job.die.faces.size()},
               {"area_m2", job.die.area_m2},
               {"triangles", job.die.mesh.triangles.size()},
-              {"mesh_max_dev_m", job.die.mesh_max_dev_m}};
+              {"mesh_max_dev_m", job.die.mesh_max_dev_m},
+              {"import_warnings", job.die.import_warnings}};
   const ToolPathStats& st = job.path_stats;
   j["toolpaths"] = {{"file", "toolpath.csv"},
                     {"pattern", toString(s.process.pattern)},

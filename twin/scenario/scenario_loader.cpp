@@ -1,3 +1,4 @@
+#include "twin/core/input_file.h"
 #include "twin/scenario/scenario_loader.h"
 
 #include <cmath>
@@ -15,6 +16,8 @@
 namespace props {
 namespace fs = std::filesystem;
 namespace {
+
+constexpr std::uintmax_t kMaxScenarioBytes = std::uintmax_t{16} << 20;  // 16 MiB of YAML
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
@@ -312,7 +315,7 @@ RobotPlacement readRobot(const MapReader& m) {
 }
 
 DieEntry readDie(const MapReader& m) {
-  m.allow({"name", "file", "unit", "pose"});
+  m.allow({"name", "file", "unit", "pose", "lenient"});
   DieEntry d;
   d.name = m.string("name", "die");
   d.cad_file = m.existingFile("file");
@@ -325,6 +328,7 @@ DieEntry readDie(const MapReader& m) {
   }
   d.unit = choice(m, "unit", LengthUnit::kMillimetre);
   d.X_WD = readPose(m, "pose");
+  d.lenient = m.boolean("lenient", false);
   return d;
 }
 
@@ -490,7 +494,8 @@ std::vector<CameraEntry> readCameras(const std::string& path, const YAML::Node& 
 
 Scenario loadScenario(const std::string& path) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": no such scenario file");
+  if (!fs::exists(path, ec)) throw InputError(path + ": no such scenario file");
+  checkInputFile(path, "scenario file", kMaxScenarioBytes);
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -16,6 +16,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "twin/core/error.h"
+#include "twin/core/input_file.h"
 #include "twin/core/mesh.h"
 #include "twin/core/primitives.h"
 #include "twin/urdf/package_resolver.h"
@@ -396,15 +397,7 @@ struct Loader {
   }
 };
 
-std::string readText(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string readText(const std::string& path) { return readInputFile(path, "URDF file"); }
 
 }  // namespace
 
