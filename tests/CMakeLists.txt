@@ -104,3 +104,13 @@ target_link_libraries(props_render_tests PRIVATE props::render props::scenario p
                                                  GTest::gtest_main props_warnings)
 target_compile_definitions(props_render_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_render_tests DISCOVERY_TIMEOUT 60)
+
+# Mutated copies of the repository's own input files against `props` (tests/fuzz/file_fuzz.cpp):
+# no crash, no hang, no exit status above 5, no damaged CAD file silently accepted.
+add_executable(props_file_fuzz fuzz/file_fuzz.cpp)
+target_link_libraries(props_file_fuzz PRIVATE nlohmann_json::nlohmann_json props_warnings)
+target_compile_definitions(props_file_fuzz PRIVATE ${PROPS_TEST_DEFINITIONS})
+set_target_properties(props_file_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(props_file_fuzz props)
+add_test(NAME fuzz.files COMMAND props_file_fuzz --props $<TARGET_FILE:props> --cases 200 --seed 1)
+set_tests_properties(fuzz.files PROPERTIES TIMEOUT 900)

@@ -24,7 +24,14 @@
 #include <Message_Printer.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Reader.hxx>
+#include <StepGeom_BSplineCurveWithKnots.hxx>
+#include <StepGeom_BSplineCurveWithKnotsAndRationalBSplineCurve.hxx>
+#include <StepGeom_BSplineSurfaceWithKnots.hxx>
+#include <StepGeom_BSplineSurfaceWithKnotsAndRationalBSplineSurface.hxx>
+#include <StepGeom_RationalBSplineCurve.hxx>
+#include <StepGeom_RationalBSplineSurface.hxx>
 #include <StepShape_FaceSurface.hxx>
+#include <TColStd_HArray1OfInteger.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
 #include <TCollection_HAsciiString.hxx>
@@ -94,6 +101,14 @@ void checkIgesStructure(const std::string& path) {
                        (final_record ? ": truncated IGES file: its last record has "
                                      : ": not an IGES record: it has ") +
                        std::to_string(line.size()) + " columns (fixed-format IGES has 80)");
+    }
+    for (std::size_t c = 0; c < line.size(); ++c) {
+      const auto byte = static_cast<unsigned char>(line[c]);
+      if (byte < 0x20 || byte > 0x7e) {
+        throw InputError(placeIn(path, n, static_cast<int>(c) + 1) +
+                         ": a byte that is not printable ASCII (" + std::to_string(byte) +
+                         "): IGES records are ASCII text");
+      }
     }
     const char section = line[72];
     if (order.find(section) == std::string::npos) {
@@ -187,6 +202,129 @@ std::vector<std::string> igesGlobalParameters(const std::string& path) {
     ++i;
   }
   return params;
+}
+
+// A real or integer as IGES writes it: 12, -3, 0., .5, 1.25E-3, 4.D0.
+bool isIgesNumber(const std::string& t) {
+  std::size_t i = 0;
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  std::size_t digits = 0;
+  while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++digits;
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < t.size() && (t[i] == 'E' || t[i] == 'e' || t[i] == 'D' || t[i] == 'd')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    std::size_t exponent = 0;
+    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++exponent;
+    if (exponent == 0) return false;
+  }
+  return i == t.size();
+}
+
+std::string trimmed(const std::string& t) {
+  const auto a = t.find_first_not_of(' '), b = t.find_last_not_of(' ');
+  return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+}
+
+// The fields of the directory and parameter sections, each of the kind IGES 5.3 gives it
+// (section 2.2.4): OpenCASCADE reads "30.32w59" as 30.32 and a letter in a directory field as
+// nothing, so a damaged number would pass as another part. Directory entries: on their first
+// line fields 1-8 are integers (blank is 0) and field 9 is the status digits; on their second,
+// fields 11-15 are integers. Parameters (columns 1-64, joined over an entity's records): each an
+// integer, a real, a Hollerith string nH... or empty, between the file's delimiters.
+void checkIgesFields(const std::string& path, char delimiter, char end) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  int n = 0;
+  std::string params;      // the current entity's parameter text, 64 columns a record
+  std::vector<int> lines;  // the file line of each record in `params`
+  auto checkParams = [&] {
+    std::size_t i = 0;
+    auto where = [&](std::size_t at) {
+      const std::size_t record = std::min(at / 64, lines.size() - 1);
+      return placeIn(path, lines[record], static_cast<int>(at % 64) + 1);
+    };
+    while (i < params.size()) {
+      while (i < params.size() && params[i] == ' ') ++i;
+      const std::size_t start = i;
+      std::size_t j = i;
+      while (j < params.size() && std::isdigit(static_cast<unsigned char>(params[j]))) ++j;
+      if (j > i && j < params.size() && params[j] == 'H') {
+        const std::size_t count = std::stoul(params.substr(i, j - i));
+        i = j + 1 + count;
+        if (i > params.size()) throw InputError(where(start) + ": a Hollerith string runs past its entity");
+        while (i < params.size() && params[i] == ' ') ++i;
+        if (i < params.size() && params[i] != delimiter && params[i] != end) {
+          throw InputError(where(i) + ": expected the parameter delimiter after a Hollerith string");
+        }
+      } else {
+        while (i < params.size() && params[i] != delimiter && params[i] != end) ++i;
+        const std::string token = trimmed(params.substr(start, i - start));
+        if (!token.empty() && !isIgesNumber(token)) {
+          throw InputError(where(start) + ": IGES parameter '" + token +
+                           "' is neither a number nor a Hollerith string");
+        }
+      }
+      if (i < params.size() && params[i] == end) break;
+      ++i;
+    }
+    params.clear();
+    lines.clear();
+  };
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.size() < 80) line.resize(80, ' ');
+    const char section = line[72];
+    if (section == 'D') {
+      const long seq = std::strtol(line.substr(73, 7).c_str(), nullptr, 10);
+      const bool first = seq % 2 == 1;
+      for (int f = 0; f < (first ? 9 : 5); ++f) {
+        const std::string field = trimmed(line.substr(static_cast<std::size_t>(8 * f), 8));
+        bool ok = true;
+        for (std::size_t k = 0; k < field.size(); ++k) {
+          const char c = field[k];
+          ok = ok && (std::isdigit(static_cast<unsigned char>(c)) || (k == 0 && c == '-' && f < 8));
+        }
+        if (!ok) {
+          throw InputError(placeIn(path, n, 8 * f + 1) + ": IGES directory field " +
+                           std::to_string(first ? f + 1 : f + 11) + " '" + field +
+                           "' is not an integer");
+        }
+      }
+    } else if (section == 'P') {
+      params += line.substr(0, 64);
+      lines.push_back(n);
+      if (line.substr(0, 64).find(end) != std::string::npos) {
+        // An entity's parameters end at the record delimiter outside a string; check then.
+        const std::string copy = params;
+        bool closed = false;
+        {
+          std::size_t i = 0;
+          while (i < copy.size()) {
+            std::size_t j = i;
+            while (j < copy.size() && std::isdigit(static_cast<unsigned char>(copy[j]))) ++j;
+            const bool token_start = i == 0 || copy[i - 1] == delimiter || copy[i - 1] == ' ';
+            if (token_start && j > i && j < copy.size() && copy[j] == 'H') {
+              i = j + 1 + std::stoul(copy.substr(i, j - i));
+              continue;
+            }
+            if (copy[i] == end) {
+              closed = true;
+              break;
+            }
+            ++i;
+          }
+        }
+        if (closed) checkParams();
+      }
+    }
+  }
+  if (!params.empty()) checkParams();
 }
 
 // IGES global parameters 14 (units flag) and 15 (units name), IGES 5.3 section 2.2.4.3.
@@ -300,6 +438,10 @@ int igesFacesInFile(const Handle(IGESData_IGESModel)& model) {
 TopoDS_Shape readIges(const std::string& path, std::string& unit, ReadReport& report) {
   checkIgesStructure(path);
   unit = igesUnit(path);
+  {
+    const std::vector<std::string> g = igesGlobalParameters(path);
+    checkIgesFields(path, g[0][0], g[1][0]);
+  }
   IGESControl_Reader reader;
   Interface_Static::SetCVal("xstep.cascade.unit", "M");
   if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) {
@@ -317,6 +459,53 @@ TopoDS_Shape readIges(const std::string& path, std::string& unit, ReadReport& re
   return reader.OneShape();
 }
 
+int sum(const Handle(TColStd_HArray1OfInteger)& a) {
+  int total = 0;
+  if (!a.IsNull()) {
+    for (int i = a->Lower(); i <= a->Upper(); ++i) total += a->Value(i);
+  }
+  return total;
+}
+
+// The lists of a STEP B-spline that must agree (ISO 10303-42): as many weights as control
+// points, knot multiplicities summing to the control points plus the degree plus one.
+// OpenCASCADE takes what it needs from a longer list and ignores the rest, so a damaged list
+// would pass as another part.
+std::string splineListProblem(const Handle(Standard_Transient)& e) {
+  std::ostringstream p;
+  auto knots = [&](int multiplicities, int points, int degree, const char* dir) {
+    if (multiplicities != points + degree + 1) {
+      p << dir << "knot multiplicities sum to " << multiplicities << ", expected " << points
+        << " control points + degree " << degree << " + 1; ";
+    }
+  };
+  auto weights = [&](int w, int points, const char* dir) {
+    if (w != points) p << w << " " << dir << "weights for " << points << " control points; ";
+  };
+  if (const auto s = Handle(StepGeom_BSplineSurfaceWithKnotsAndRationalBSplineSurface)::DownCast(e)) {
+    knots(sum(s->UMultiplicities()), s->NbControlPointsListI(), s->UDegree(), "u ");
+    knots(sum(s->VMultiplicities()), s->NbControlPointsListJ(), s->VDegree(), "v ");
+    weights(s->NbWeightsDataI(), s->NbControlPointsListI(), "u ");
+    weights(s->NbWeightsDataJ(), s->NbControlPointsListJ(), "v ");
+  } else if (const auto k = Handle(StepGeom_BSplineSurfaceWithKnots)::DownCast(e)) {
+    knots(sum(k->UMultiplicities()), k->NbControlPointsListI(), k->UDegree(), "u ");
+    knots(sum(k->VMultiplicities()), k->NbControlPointsListJ(), k->VDegree(), "v ");
+  } else if (const auto r = Handle(StepGeom_RationalBSplineSurface)::DownCast(e)) {
+    weights(r->NbWeightsDataI(), r->NbControlPointsListI(), "u ");
+    weights(r->NbWeightsDataJ(), r->NbControlPointsListJ(), "v ");
+  } else if (const auto c = Handle(StepGeom_BSplineCurveWithKnotsAndRationalBSplineCurve)::DownCast(e)) {
+    knots(sum(c->KnotMultiplicities()), c->NbControlPointsList(), c->Degree(), "");
+    weights(c->NbWeightsData(), c->NbControlPointsList(), "");
+  } else if (const auto ck = Handle(StepGeom_BSplineCurveWithKnots)::DownCast(e)) {
+    knots(sum(ck->KnotMultiplicities()), ck->NbControlPointsList(), ck->Degree(), "");
+  } else if (const auto cr = Handle(StepGeom_RationalBSplineCurve)::DownCast(e)) {
+    weights(cr->NbWeightsData(), cr->NbControlPointsList(), "");
+  }
+  std::string text = p.str();
+  if (text.size() >= 2) text.resize(text.size() - 2);
+  return text;
+}
+
 TopoDS_Shape readStep(const std::string& path, std::string& unit, ReadReport& report) {
   {
     std::ifstream in(path, std::ios::binary);
@@ -328,8 +517,37 @@ TopoDS_Shape readStep(const std::string& path, std::string& unit, ReadReport& re
     }
     std::stringstream all;
     all << in.rdbuf();
-    if (all.str().find("END-ISO-10303-21;") == std::string::npos) {
+    const std::string text = all.str();
+    if (text.find("END-ISO-10303-21;") == std::string::npos) {
       throw InputError(path + ": truncated STEP file: no 'END-ISO-10303-21;'");
+    }
+    // ISO 10303-21 is written in the basic alphabet, 32 to 126, other characters encoded in
+    // strings as \X\ escapes; line breaks carry no meaning. Strings and comments are let be
+    // (some systems write their names in UTF-8); elsewhere another byte is damage.
+    int line = 1, column = 0;
+    bool in_string = false, in_comment = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const auto byte = static_cast<unsigned char>(text[i]);
+      ++column;
+      if (byte == '\n') {
+        ++line;
+        column = 0;
+        continue;
+      }
+      if (in_comment) {
+        if (byte == '*' && i + 1 < text.size() && text[i + 1] == '/') in_comment = false;
+        continue;
+      }
+      if (byte == '\'') in_string = !in_string;
+      if (in_string) continue;
+      if (byte == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+        in_comment = true;
+        continue;
+      }
+      if ((byte < 0x20 && byte != '\r' && byte != '\t') || byte > 0x7e) {
+        throw InputError(placeIn(path, line, column) + ": a byte outside STEP's alphabet (" +
+                         std::to_string(byte) + "): STEP files are ASCII text");
+      }
     }
   }
   STEPControl_Reader reader;
@@ -340,7 +558,13 @@ TopoDS_Shape readStep(const std::string& path, std::string& unit, ReadReport& re
   const Handle(Interface_InterfaceModel) model = reader.Model();
   addFailures(reader.WS()->ModelCheckList(), model, "load", report);
   for (int i = 1; i <= model->NbEntities(); ++i) {
-    if (model->Value(i)->IsKind(STANDARD_TYPE(StepShape_FaceSurface))) ++report.faces_in_file;
+    const Handle(Standard_Transient) e = model->Value(i);
+    if (e->IsKind(STANDARD_TYPE(StepShape_FaceSurface))) ++report.faces_in_file;
+    const std::string problem = splineListProblem(e);
+    if (!problem.empty()) {
+      report.lost.push_back("load: entity " + std::string(model->StringLabel(e)->ToCString()) +
+                            " (" + e->DynamicType()->Name() + "): " + problem);
+    }
   }
   TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
   reader.FileUnits(lengths, angles, solid_angles);
