@@ -9,6 +9,8 @@ endif()
 option(PROPS_BUILD_TESTS "Build the tests" ${PROPS_TOP_LEVEL})
 option(PROPS_WERROR "Treat compiler warnings as errors" OFF)
 option(PROPS_COVERAGE "Instrument our targets for line and branch coverage (gcov; scripts/coverage.sh)" OFF)
+option(PROPS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
+option(PROPS_FUZZERS "Build the libFuzzer harnesses of the input readers (clang; scripts/fuzz.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -29,6 +31,20 @@ endif()
 if(PROPS_COVERAGE)
   target_compile_options(props_warnings INTERFACE --coverage -O0 -g)
   target_link_options(props_warnings INTERFACE --coverage)
+endif()
+
+# The sanitizers and the fuzzers' coverage instrumentation apply to everything built here, so
+# that our libraries are checked where the tests and harnesses call them.
+if(PROPS_SANITIZE OR PROPS_FUZZERS)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PROPS_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PROPS_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

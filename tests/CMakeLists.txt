@@ -114,3 +114,24 @@ set_target_properties(props_file_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJ
 add_dependencies(props_file_fuzz props)
 add_test(NAME fuzz.files COMMAND props_file_fuzz --props $<TARGET_FILE:props> --cases 200 --seed 1)
 set_tests_properties(fuzz.files PROPERTIES TIMEOUT 900)
+
+# libFuzzer harnesses of the readers (tests/fuzz/reader_fuzzer.cpp), one binary a reader; run
+# by scripts/fuzz.sh.
+if(PROPS_FUZZERS)
+  set(PROPS_FUZZ_READERS scenario urdf stl csv json)
+  set(reader 1)
+  foreach(name IN LISTS PROPS_FUZZ_READERS)
+    # The CSV and pair-file readers are compiled in, not linked with the pipeline and the
+    # commands, which would bring the whole program into the fuzz build.
+    add_executable(props_fuzz_${name} fuzz/reader_fuzzer.cpp
+                                      ${PROJECT_SOURCE_DIR}/twin/app/pair_file.cpp
+                                      ${PROJECT_SOURCE_DIR}/twin/pipeline/csv.cpp)
+    target_link_libraries(props_fuzz_${name} PRIVATE props::core props::urdf props::scenario
+                          nlohmann_json::nlohmann_json props_warnings)
+    target_compile_definitions(props_fuzz_${name} PRIVATE ${PROPS_TEST_DEFINITIONS}
+                               PROPS_FUZZ_READER=${reader})
+    target_link_options(props_fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(props_fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+    math(EXPR reader "${reader} + 1")
+  endforeach()
+endif()

@@ -110,3 +110,27 @@ TEST(Mesh, NotAnStlAndMissingFile) {
 
 }  // namespace
 }  // namespace props
+
+namespace props {
+namespace {
+
+// A link to /dev/zero, a FIFO or a folder is refused before a byte is read: /dev/zero would be
+// read forever.
+TEST(Mesh, OnlyRegularFilesAreRead) {
+  const auto link = std::filesystem::temp_directory_path() / "props_zero.stl";
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink("/dev/zero", link);
+  try {
+    readStl(link.string());
+    ADD_FAILURE() << "read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("props_zero.stl: cannot read the mesh file: it is a "
+                                         "character device, not a regular file"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(readStl(std::filesystem::temp_directory_path().string()), InputError);
+}
+
+}  // namespace
+}  // namespace props

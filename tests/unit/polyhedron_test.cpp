@@ -119,3 +119,30 @@ TEST(Polyhedron, UnionCountsPlanes) {
 
 }  // namespace
 }  // namespace props
+
+namespace props {
+namespace {
+
+// Building a polyhedron from its planes is quadratic in them: a 50,000-plane polyhedron (which
+// did not finish) is refused at once; the limit itself builds.
+TEST(Polyhedron, TooManyPlanesAreRefused) {
+  auto sphereish = [](int n) {
+    std::vector<Plane> planes;
+    for (int i = 0; i < n; ++i) {
+      const double z = 1.0 - (2.0 * i + 1.0) / n, r = std::sqrt(1.0 - z * z);
+      const double a = 2.399963229728653 * i;  // golden angle
+      planes.push_back({Vec3(r * std::cos(a), r * std::sin(a), z), 1.0});
+    }
+    return planes;
+  };
+  try {
+    ConvexPolyhedron::fromPlanes(sphereish(50000));
+    ADD_FAILURE() << "built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("50000 planes; the limit is 4096"), std::string::npos);
+  }
+  EXPECT_EQ(ConvexPolyhedron::fromPlanes(sphereish(200)).planes().size(), 200u);
+}
+
+}  // namespace
+}  // namespace props

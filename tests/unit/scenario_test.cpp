@@ -212,6 +212,22 @@ TEST(Scenario, NamesThatBecomePathsStayOneSafeComponent) {
               std::string::npos)
         << ec;
   }
+  // The run folder of outputs.dir: relative file names, inside the scenario's folder or the one
+  // above it; absolute paths, deeper climbs and the same hostile names are refused.
+  const std::string dirs[] = {"/tmp/evil", "../../etc", "\"a\\nb\"", ".", "..",
+                              "runs/../../../x", "\"a\\0b\"", std::string(10000, 'x')};
+  for (const std::string& dir : dirs) {
+    const std::string file =
+        scenarioFile("hostile_dir" + std::to_string(k++), robot + "outputs: {dir: " + dir + "}\n");
+    const std::string e = errorOf(file);
+    EXPECT_NE(e.find("key 'outputs.dir': expected a relative path of file names"),
+              std::string::npos)
+        << dir << ": " << e;
+  }
+  const Scenario d =
+      loadScenario(scenarioFile("fine_dir", robot + "outputs: {dir: ../results/runs/mine}\n"));
+  EXPECT_EQ(fs::path(d.outputs.dir),
+            (fs::temp_directory_path() / "../results/runs/mine").lexically_normal());
   // Control characters are shown escaped, long names cut.
   EXPECT_NE(errorOf(scenarioFile("hostile_nl", robot + "name: \"a\\nb\"\n")).find("got 'a\\x0ab'"),
             std::string::npos);

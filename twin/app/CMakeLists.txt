@@ -15,6 +15,7 @@ add_library(props_app STATIC
   import_command.cpp
   toolpath_command.cpp
   collide_command.cpp
+  pair_file.cpp
   collide_bench_command.cpp
   render_command.cpp
   video_command.cpp

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/commands.h"
+#include "twin/app/pair_file.h"
 #include "twin/collision/pair_check.h"
 #include "twin/core/error.h"
 #include "twin/core/input_file.h"
@@ -35,55 +36,7 @@ struct CollideArgs {
 // of never missing a collision with elongated parts.
 constexpr double kPierceEpsFraction = 1.25;
 
-constexpr std::uintmax_t kMaxPairFileBytes = std::uintmax_t{256} << 20;
-
 using nlohmann::json;
-
-Plane planeFrom(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 4) {
-    throw InputError(where + ": expected a plane [nx, ny, nz, d], got " + j.dump());
-  }
-  double v[4];
-  for (int k = 0; k < 4; ++k) {
-    if (!j[k].is_number()) throw InputError(where + ": expected numbers, got " + j.dump());
-    v[k] = j[k].get<double>();
-    if (!std::isfinite(v[k])) throw InputError(where + ": expected finite numbers");
-  }
-  Plane p;
-  p.n = Vec3(v[0], v[1], v[2]);
-  p.d = v[3];
-  const double norm = p.n.norm();
-  if (norm < 1e-12) throw InputError(where + ": zero normal [0, 0, 0]");
-  if (std::abs(norm - 1.0) > 1e-4) {
-    throw InputError(where + ": expected a unit normal, got one of length " + std::to_string(norm));
-  }
-  return p;
-}
-
-ConvexUnion partFrom(const json& j, const std::string& where) {
-  if (!j.is_array() || j.empty()) {
-    throw InputError(where + ": expected a non-empty list of convex polyhedra");
-  }
-  ConvexUnion K;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    const std::string at = where + "[" + std::to_string(i) + "]";
-    if (!j[i].is_array()) throw InputError(at + ": expected a list of planes");
-    if (j[i].size() > kMaxPolyhedronPlanes) {
-      throw InputError(at + ": " + std::to_string(j[i].size()) + " planes; the limit is " +
-                       std::to_string(kMaxPolyhedronPlanes) + " planes per polyhedron");
-    }
-    std::vector<Plane> planes;
-    for (std::size_t k = 0; k < j[i].size(); ++k) {
-      planes.push_back(planeFrom(j[i][k], at + "[" + std::to_string(k) + "]"));
-    }
-    try {
-      K.pieces.push_back(ConvexPolyhedron::fromPlanes(std::move(planes)));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(at + ": " + e.what());
-    }
-  }
-  return K;
-}
 
 CollisionMethod methodFrom(const std::string& name) {
   CollisionMethod m = CollisionMethod::kHybrid;
@@ -101,32 +54,18 @@ void runCollide(const CollideArgs& args) {
   const CollisionMethod method = methodFrom(args.method);
   if (args.eps_d >= 0.0 && !std::isfinite(args.eps_d))
     throw InputError("--eps-d: expected a finite length");
-  const std::string text = readInputFile(args.pairs, "pair file", kMaxPairFileBytes);
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(args.pairs + ": not valid JSON: " + e.what());
-  }
-  if (!doc.is_object() || !doc.contains("pairs") || !doc["pairs"].is_array()) {
-    throw InputError(args.pairs + ": expected an object {\"pairs\": [...]}");
-  }
-  const json& list = doc["pairs"];
+  const std::vector<PartPair> pairs = readPairFile(args.pairs);
   std::vector<PreparedPart> a, b;
   std::vector<double> eps;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string at = args.pairs + ": pairs[" + std::to_string(i) + "]";
-    if (!list[i].is_object() || !list[i].contains("a") || !list[i].contains("b")) {
-      throw InputError(at + ": expected an object {\"a\": PART, \"b\": PART}");
-    }
-    a.emplace_back(partFrom(list[i]["a"], at + ".a"));
-    b.emplace_back(partFrom(list[i]["b"], at + ".b"));
+  for (const PartPair& pair : pairs) {
+    a.emplace_back(pair.a);
+    b.emplace_back(pair.b);
     eps.push_back(args.eps_d >= 0.0 ? args.eps_d
                                     : kPierceEpsFraction * std::min(boundingRadius(a.back()),
                                                                     boundingRadius(b.back())));
   }
   // The checks alone, repeated until the clock can resolve them.
-  std::vector<bool> verdicts(list.size());
+  std::vector<bool> verdicts(pairs.size());
   const auto start = std::chrono::steady_clock::now();
   long checked = 0;
   double elapsed_ns = 0.0;

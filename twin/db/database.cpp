@@ -143,11 +143,13 @@ Database::Database(const std::string& path, bool create) : path_(path) {
   if (exists) {
     // Read the header before SQLite touches anything: a file that is not a database is left
     // exactly as it is.
+    // What was read decides, not a size taken apart from the read: another process may be
+    // creating the file right now (empty, then its first page, header and all, in one write).
     std::ifstream in(path, std::ios::binary);
     char header[16] = {};
     in.read(header, 16);
-    const auto size = fs::file_size(path, ec);
-    if (size > 0 && (in.gcount() < 16 || std::memcmp(header, "SQLite format 3", 16) != 0)) {
+    const auto got = in.gcount();
+    if (got > 0 && (got < 16 || std::memcmp(header, "SQLite format 3", 16) != 0)) {
       throw InputError(path + ": not an SQLite database (expected the header 'SQLite format 3')");
     }
   } else {

@@ -545,9 +545,31 @@ Scenario loadScenario(const std::string& path) {
     const MapReader o = m.map("outputs");
     o.allow({"dir", "images", "video", "cameras"});
     if (o.has("dir")) {
-      fs::path dir(o.string("dir"));
-      if (dir.is_relative()) dir = fs::path(path).parent_path() / dir;
-      s.outputs.dir = dir.lexically_normal().string();
+      // Confined: a relative path of safe file names, inside the scenario's folder or the one
+      // above it (scenarios/ beside results/); a run folder elsewhere is a flag's (--out).
+      const std::string text = o.string("dir");
+      const fs::path rel = fs::path(text).lexically_normal();
+      bool ok = !text.empty() && rel.is_relative();
+      int depth = 0, lowest = 0;
+      for (const fs::path& part : rel) {
+        const std::string name = part.string();
+        if (name == "..") {
+          lowest = std::min(lowest, --depth);
+        } else if (name == "." || name.empty()) {
+          continue;
+        } else if (isSafeFileName(name)) {
+          ++depth;
+        } else {
+          ok = false;
+        }
+      }
+      if (!ok || lowest < -1 || depth < 1) {
+        o.fail(o.get("dir"), "key '" + o.join("dir") + "': expected a relative path of file names "
+                             "inside the scenario's folder or the one above it (" +
+                             safeFileNameRule() + " each); a run folder elsewhere is given by "
+                             "props run --out");
+      }
+      s.outputs.dir = (fs::path(path).parent_path() / rel).lexically_normal().string();
     }
     s.outputs.images = o.boolean("images", s.outputs.images);
     s.outputs.video = o.boolean("video", s.outputs.video);
