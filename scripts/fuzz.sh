@@ -7,11 +7,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-30}"
+mkdir -p build-fuzz
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DPROPS_FUZZERS=ON -DPROPS_WERROR=OFF > build-fuzz.configure.log
+  -DPROPS_FUZZERS=ON -DPROPS_WERROR=OFF > build-fuzz/configure.log
 readers=(scenario urdf stl csv json)
-cmake --build build-fuzz -j2 --target "${readers[@]/#/props_fuzz_}" > build-fuzz.build.log
-rm -f build-fuzz.configure.log build-fuzz.build.log
+cmake --build build-fuzz -j2 --target "${readers[@]/#/props_fuzz_}" > build-fuzz/build.log
 
 corpus=build-fuzz/corpus
 rm -rf "$corpus" build-fuzz/findings
@@ -30,7 +30,7 @@ for r in "${readers[@]}"; do
   log="build-fuzz/fuzz_$r.log"
   set +e
   ASAN_OPTIONS=detect_leaks=0 "build-fuzz/props_fuzz_$r" "$corpus/$r" \
-    -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=20 -max_len=65536 \
+    -seed=1 -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=20 -max_len=65536 \
     -artifact_prefix="build-fuzz/findings/${r}_" -print_final_stats=1 > "$log" 2>&1
   rc=$?
   set -e

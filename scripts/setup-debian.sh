@@ -14,6 +14,7 @@ packages=(
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev libocct-ocaf-dev libocct-visualization-dev libtbb-dev
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
+  clang libclang-rt-14-dev
 )
 
 missing=()

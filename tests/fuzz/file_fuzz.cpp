@@ -8,8 +8,9 @@
 // A run passes when no mutated file crashes `props` (a signal), hangs it (the time limit), or
 // makes it exit with a status above 5, and when every mutated CAD file it accepts has the faces
 // and the area of the original, comes with a warning, or differs from the original only in the
-// values of its numbers (a valid file of another part: nothing can tell it from one made so). Prints one line a file kind and exits 1
-// on any failure, naming the files (kept under --keep, else in the temporary folder).
+// values of its numbers (a valid file of another part: nothing can tell it from one made so).
+// Prints one line a file kind and exits 1 on any failure, naming the files (kept under --keep, else
+// in the temporary folder).
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -51,8 +52,9 @@ const std::vector<Seed> kSeeds = {
     {"iges", "models/dies/rounded_cube/single_rounded_cube.iges", 10},
     {"iges", "tests/data/cad/128-000.igs", 5},
     {"stl", "models/robots/nachi7601/meshes/wrist_pyramid.stl", 5},
-    {"stl", "models/robots/ros-industrial_universal_robot/ur_description/meshes/ur5/collision/"
-            "base.stl",
+    {"stl",
+     "models/robots/ros-industrial_universal_robot/ur_description/meshes/ur5/collision/"
+     "base.stl",
      5},
     {"urdf", "models/robots/nachi7601/urdf/nachi7601.urdf", 10},
     {"urdf", "models/robots/ros-industrial_abb/abb_irb2400_support/urdf/irb2400.urdf", 10},
@@ -88,12 +90,15 @@ fs::path shadow(const fs::path& root, const std::string& relative) {
   for (const auto& e : fs::directory_iterator(src)) {
     const fs::path name = e.path().filename();
     std::error_code ec;
-    if (name != parts.back() && !fs::exists(dst / name, ec)) fs::create_symlink(e.path(), dst / name, ec);
+    if (name != parts.back() && !fs::exists(dst / name, ec))
+      fs::create_symlink(e.path(), dst / name, ec);
   }
   return dst;
 }
 
-bool isDigit(char c) { return c >= '0' && c <= '9'; }
+bool isDigit(char c) {
+  return c >= '0' && c <= '9';
+}
 
 // The file's tokens: numbers ([+-]digits[.digits][E|D[+-]digits]), words, single other
 // characters; spaces and line breaks dropped.
@@ -115,8 +120,8 @@ std::vector<std::string> tokens(const std::string& s) {
     while (j < s.size() && isDigit(s[j])) ++j;
     if (j > digits_at && !(j == digits_at + 1 && s[digits_at] == '.')) {
       if (j < s.size() && std::strchr("EeDd", s[j]) && j + 1 < s.size() &&
-          (isDigit(s[j + 1]) || ((s[j + 1] == '+' || s[j + 1] == '-') && j + 2 < s.size() &&
-                                 isDigit(s[j + 2])))) {
+          (isDigit(s[j + 1]) ||
+           ((s[j + 1] == '+' || s[j + 1] == '-') && j + 2 < s.size() && isDigit(s[j + 2])))) {
         j += 2;
         while (j < s.size() && isDigit(s[j])) ++j;
       }
@@ -151,7 +156,9 @@ bool numbersOnly(const std::string& original, const std::string& mutated) {
 // One to four edits: a bit flipped, a byte replaced, a digit changed (numbers are where text
 // formats keep their meaning), a run deleted or repeated, bytes inserted, the end cut off.
 std::string mutate(std::string s, std::mt19937& rng) {
-  auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  auto pick = [&](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
   const int edits = 1 + static_cast<int>(pick(4));
   for (int k = 0; k < edits && !s.empty(); ++k) {
     const std::size_t at = pick(s.size());
@@ -275,12 +282,18 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--props") exe = next();
-    else if (a == "--cases") cases = std::stoi(next());
-    else if (a == "--seed") seed_value = static_cast<unsigned>(std::stoul(next()));
-    else if (a == "--time-limit-s") limit_s = std::stod(next());
-    else if (a == "--keep") keep = next();
-    else if (a == "--verbose") verbose = true;
+    if (a == "--props")
+      exe = next();
+    else if (a == "--cases")
+      cases = std::stoi(next());
+    else if (a == "--seed")
+      seed_value = static_cast<unsigned>(std::stoul(next()));
+    else if (a == "--time-limit-s")
+      limit_s = std::stod(next());
+    else if (a == "--keep")
+      keep = next();
+    else if (a == "--verbose")
+      verbose = true;
     else {
       std::cerr << "props_file_fuzz: unknown argument " << a << "\n";
       return 2;
@@ -291,9 +304,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   exe = fs::absolute(exe).string();
-  const fs::path root = keep.empty() ? fs::temp_directory_path() /
-                                           ("props_file_fuzz_" + std::to_string(::getpid()))
-                                     : fs::path(keep);
+  const fs::path root =
+      keep.empty() ? fs::temp_directory_path() / ("props_file_fuzz_" + std::to_string(::getpid()))
+                   : fs::path(keep);
   fs::remove_all(root);
   fs::create_directories(root);
 
@@ -312,7 +325,8 @@ int main(int argc, char** argv) {
     while (r >= kSeeds[which].share) r -= kSeeds[which++].share;
     const Seed& seed = kSeeds[which];
     const fs::path dir = shadow(root / ("case" + std::to_string(c)), seed.relative);
-    const fs::path file = dir / ("fuzz" + std::to_string(c) + fs::path(seed.relative).extension().string());
+    const fs::path file =
+        dir / ("fuzz" + std::to_string(c) + fs::path(seed.relative).extension().string());
     const std::string source = readAll(kSource + "/" + seed.relative);
     const std::string mutated = mutate(source, rng);
     {
@@ -362,8 +376,9 @@ int main(int argc, char** argv) {
           ++t.accepted_changed;
           std::ostringstream v;
           v.precision(10);
-          v << "accepted with " << j["faces"].get<long>() << " faces and " << j["area_m2"].get<double>()
-            << " m^2 (the original: " << faces << ", " << area << ") and no warning";
+          v << "accepted with " << j["faces"].get<long>() << " faces and "
+            << j["area_m2"].get<double>() << " m^2 (the original: " << faces << ", " << area
+            << ") and no warning";
           verdict = v.str();
         }
       }
@@ -371,8 +386,8 @@ int main(int argc, char** argv) {
     if (!verdict.empty()) failures.push_back(file.string() + ": " + verdict);
     if (verbose) {
       std::cout << file.string() << ": "
-                << (verdict.empty() ? (o.status == 0 ? "accepted" : "rejected, exit " +
-                                                                          std::to_string(o.status))
+                << (verdict.empty() ? (o.status == 0 ? "accepted"
+                                                     : "rejected, exit " + std::to_string(o.status))
                                     : verdict)
                 << "\n";
     }
@@ -396,10 +411,10 @@ int main(int argc, char** argv) {
     all.bad_status += t.bad_status;
     all.accepted_changed += t.accepted_changed;
   }
-  std::printf("%d mutated files (seed %u) in %.1f s; %d crashed, %d hung, %d exit > 5, %d CAD "
-              "files accepted changed without a warning\n",
-              all.cases, seed_value, seconds, all.crashed, all.hung, all.bad_status,
-              all.accepted_changed);
+  std::printf(
+      "%d mutated files (seed %u) in %.1f s; %d crashed, %d hung, %d exit > 5, %d CAD "
+      "files accepted changed without a warning\n",
+      all.cases, seed_value, seconds, all.crashed, all.hung, all.bad_status, all.accepted_changed);
   for (const std::string& f : failures) std::printf("FAIL %s\n", f.c_str());
   if (keep.empty() && failures.empty()) fs::remove_all(root);
   return failures.empty() ? 0 : 1;

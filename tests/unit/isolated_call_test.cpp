@@ -26,8 +26,8 @@ TEST(IsolatedCall, ResultComesBackByteForByte) {
 }
 
 TEST(IsolatedCall, ThrownErrorIsItsMessage) {
-  const IsolatedResult r = runIsolated(
-      []() -> std::string { throw InputError("part.step: entity #16: bad"); }, {});
+  const IsolatedResult r =
+      runIsolated([]() -> std::string { throw InputError("part.step: entity #16: bad"); }, {});
   EXPECT_EQ(r.outcome, IsolatedOutcome::kFailed);
   EXPECT_EQ(r.payload, "part.step: entity #16: bad");
 }
@@ -42,11 +42,7 @@ TEST(IsolatedCall, CrashIsAnOutcomeNotTheEnd) {
   EXPECT_EQ(r.outcome, IsolatedOutcome::kCrashed);
   EXPECT_EQ(r.signal, SIGSEGV);
   EXPECT_NE(describeSignal(r.signal).find("SIGSEGV"), std::string::npos);
-  const IsolatedResult a = runIsolated(
-      []() -> std::string {
-        std::abort();
-      },
-      {});
+  const IsolatedResult a = runIsolated([]() -> std::string { std::abort(); }, {});
   EXPECT_EQ(a.outcome, IsolatedOutcome::kCrashed);
   EXPECT_EQ(a.signal, SIGABRT);
 }

@@ -214,8 +214,8 @@ TEST(Scenario, NamesThatBecomePathsStayOneSafeComponent) {
   }
   // The run folder of outputs.dir: relative file names, inside the scenario's folder or the one
   // above it; absolute paths, deeper climbs and the same hostile names are refused.
-  const std::string dirs[] = {"/tmp/evil", "../../etc", "\"a\\nb\"", ".", "..",
-                              "runs/../../../x", "\"a\\0b\"", std::string(10000, 'x')};
+  const std::string dirs[] = {"/tmp/evil", "../../etc",       "\"a\\nb\"", ".",
+                              "..",        "runs/../../../x", "\"a\\0b\"", std::string(10000, 'x')};
   for (const std::string& dir : dirs) {
     const std::string file =
         scenarioFile("hostile_dir" + std::to_string(k++), robot + "outputs: {dir: " + dir + "}\n");

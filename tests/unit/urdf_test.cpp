@@ -266,7 +266,8 @@ TEST(Urdf, UnsupportedMeshFormatAndJointType) {
 }
 
 TEST(Urdf, MissingFileAndNotARobot) {
-  EXPECT_TRUE(has(errorOf(kData + "/no_such.urdf"), "no_such.urdf: cannot open the URDF file: no such file"));
+  EXPECT_TRUE(has(errorOf(kData + "/no_such.urdf"),
+                  "no_such.urdf: cannot open the URDF file: no such file"));
   EXPECT_TRUE(has(errorOf(kData + "/unknown_key.yaml"), "malformed XML"));
 }
 

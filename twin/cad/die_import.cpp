@@ -1,6 +1,6 @@
 #include <BRepAdaptor_Surface.hxx>
-#include <BRepCheck_Analyzer.hxx>
 #include <BRepBndLib.hxx>
+#include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
@@ -24,6 +24,7 @@
 #include <Message_Printer.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPControl_Reader.hxx>
+#include <Standard_Failure.hxx>
 #include <StepGeom_BSplineCurveWithKnots.hxx>
 #include <StepGeom_BSplineCurveWithKnotsAndRationalBSplineCurve.hxx>
 #include <StepGeom_BSplineSurfaceWithKnots.hxx>
@@ -32,7 +33,6 @@
 #include <StepGeom_RationalBSplineSurface.hxx>
 #include <StepShape_FaceSurface.hxx>
 #include <TColStd_HArray1OfInteger.hxx>
-#include <Standard_Failure.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
 #include <TCollection_HAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
@@ -42,9 +42,9 @@
 #include <XSControl_WorkSession.hxx>
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <cmath>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -256,10 +256,12 @@ void checkIgesFields(const std::string& path, char delimiter, char end) {
       if (j > i && j < params.size() && params[j] == 'H') {
         const std::size_t count = std::stoul(params.substr(i, j - i));
         i = j + 1 + count;
-        if (i > params.size()) throw InputError(where(start) + ": a Hollerith string runs past its entity");
+        if (i > params.size())
+          throw InputError(where(start) + ": a Hollerith string runs past its entity");
         while (i < params.size() && params[i] == ' ') ++i;
         if (i < params.size() && params[i] != delimiter && params[i] != end) {
-          throw InputError(where(i) + ": expected the parameter delimiter after a Hollerith string");
+          throw InputError(where(i) +
+                           ": expected the parameter delimiter after a Hollerith string");
         }
       } else {
         while (i < params.size() && params[i] != delimiter && params[i] != end) ++i;
@@ -373,12 +375,13 @@ std::string igesUnit(const std::string& path) {
 struct ReadReport {
   std::vector<std::string> lost;   // refused, unless the import is lenient
   std::vector<std::string> notes;  // accepted, with a warning
-  int faces_in_file = 0;  // the face entities the file holds, to compare with the shape's
+  int faces_in_file = 0;           // the face entities the file holds, to compare with the shape's
 };
 
 // The failures (not the warnings) of a load or transfer check, each naming its entity.
-void addFailures(const Interface_CheckIterator& checks, const Handle(Interface_InterfaceModel)& model,
-                 const char* stage, ReadReport& report) {
+void addFailures(const Interface_CheckIterator& checks,
+                 const Handle(Interface_InterfaceModel) & model, const char* stage,
+                 ReadReport& report) {
   for (Interface_CheckIterator it = checks; it.More(); it.Next()) {
     const Handle(Interface_Check)& check = it.Value();
     if (check.IsNull() || !check->HasFailed()) continue;
@@ -411,8 +414,18 @@ void addUntransferredRoots(const XSControl_Reader& reader, int transferred, Read
 // subordinate to another entity): the surfaces of IGES 5.3 section 4.
 bool isIgesSurfaceType(int type) {
   switch (type) {
-    case 108: case 114: case 118: case 120: case 122: case 128: case 140:
-    case 190: case 192: case 194: case 196: case 198:
+    case 108:
+    case 114:
+    case 118:
+    case 120:
+    case 122:
+    case 128:
+    case 140:
+    case 190:
+    case 192:
+    case 194:
+    case 196:
+    case 198:
       return true;
     default:
       return false;
@@ -421,7 +434,7 @@ bool isIgesSurfaceType(int type) {
 
 // The faces an IGES file holds: its Face (510) entities, its visible trimmed (144) and bounded
 // (143) surfaces, and its visible surfaces that stand alone.
-int igesFacesInFile(const Handle(IGESData_IGESModel)& model) {
+int igesFacesInFile(const Handle(IGESData_IGESModel) & model) {
   int faces = 0;
   for (int i = 1; i <= model->NbEntities(); ++i) {
     const Handle(IGESData_IGESEntity) e = model->Entity(i);
@@ -459,7 +472,7 @@ TopoDS_Shape readIges(const std::string& path, std::string& unit, ReadReport& re
   return reader.OneShape();
 }
 
-int sum(const Handle(TColStd_HArray1OfInteger)& a) {
+int sum(const Handle(TColStd_HArray1OfInteger) & a) {
   int total = 0;
   if (!a.IsNull()) {
     for (int i = a->Lower(); i <= a->Upper(); ++i) total += a->Value(i);
@@ -471,7 +484,7 @@ int sum(const Handle(TColStd_HArray1OfInteger)& a) {
 // points, knot multiplicities summing to the control points plus the degree plus one.
 // OpenCASCADE takes what it needs from a longer list and ignores the rest, so a damaged list
 // would pass as another part.
-std::string splineListProblem(const Handle(Standard_Transient)& e) {
+std::string splineListProblem(const Handle(Standard_Transient) & e) {
   std::ostringstream p;
   auto knots = [&](int multiplicities, int points, int degree, const char* dir) {
     if (multiplicities != points + degree + 1) {
@@ -482,7 +495,8 @@ std::string splineListProblem(const Handle(Standard_Transient)& e) {
   auto weights = [&](int w, int points, const char* dir) {
     if (w != points) p << w << " " << dir << "weights for " << points << " control points; ";
   };
-  if (const auto s = Handle(StepGeom_BSplineSurfaceWithKnotsAndRationalBSplineSurface)::DownCast(e)) {
+  if (const auto s =
+          Handle(StepGeom_BSplineSurfaceWithKnotsAndRationalBSplineSurface)::DownCast(e)) {
     knots(sum(s->UMultiplicities()), s->NbControlPointsListI(), s->UDegree(), "u ");
     knots(sum(s->VMultiplicities()), s->NbControlPointsListJ(), s->VDegree(), "v ");
     weights(s->NbWeightsDataI(), s->NbControlPointsListI(), "u ");
@@ -493,7 +507,8 @@ std::string splineListProblem(const Handle(Standard_Transient)& e) {
   } else if (const auto r = Handle(StepGeom_RationalBSplineSurface)::DownCast(e)) {
     weights(r->NbWeightsDataI(), r->NbControlPointsListI(), "u ");
     weights(r->NbWeightsDataJ(), r->NbControlPointsListJ(), "v ");
-  } else if (const auto c = Handle(StepGeom_BSplineCurveWithKnotsAndRationalBSplineCurve)::DownCast(e)) {
+  } else if (const auto c =
+                 Handle(StepGeom_BSplineCurveWithKnotsAndRationalBSplineCurve)::DownCast(e)) {
     knots(sum(c->KnotMultiplicities()), c->NbControlPointsList(), c->Degree(), "");
     weights(c->NbWeightsData(), c->NbControlPointsList(), "");
   } else if (const auto ck = Handle(StepGeom_BSplineCurveWithKnots)::DownCast(e)) {
@@ -823,8 +838,7 @@ DieModel importOcct(const std::string& path, const std::string& ext,
   try {
     checkShape(shape, cad->faces, report);
   } catch (const Standard_Failure& e) {
-    report.lost.push_back("shape: the B-rep check failed: " +
-                          std::string(e.GetMessageString()));
+    report.lost.push_back("shape: the B-rep check failed: " + std::string(e.GetMessageString()));
   }
   if (!report.lost.empty() && !options.lenient) {
     std::string text = path + ": the file is damaged: " + std::to_string(report.lost.size()) +
@@ -1028,9 +1042,9 @@ DieModel importDie(const std::string& path, const CadImportOptions& options) {
   if (!(options.time_limit_s > 0) || !(options.memory_limit_mib > 0)) {
     throw InputError(path + ": the import's time and memory limits must be positive");
   }
-  const IsolatedResult result = runIsolated(
-      [&] { return encodeDie(importOcct(path, ext, options)); },
-      IsolationLimits{options.time_limit_s, options.memory_limit_mib});
+  const IsolatedResult result =
+      runIsolated([&] { return encodeDie(importOcct(path, ext, options)); },
+                  IsolationLimits{options.time_limit_s, options.memory_limit_mib});
   std::ostringstream limit;
   switch (result.outcome) {
     case IsolatedOutcome::kOk:
@@ -1054,8 +1068,10 @@ DieModel importDie(const std::string& path, const CadImportOptions& options) {
   try {
     return decodeDie(path, result.payload);
   } catch (const Standard_Failure& e) {
-    throw std::runtime_error(path + ": the imported shape did not come back from the child "
-                             "process: " + std::string(e.GetMessageString()));
+    throw std::runtime_error(path +
+                             ": the imported shape did not come back from the child "
+                             "process: " +
+                             std::string(e.GetMessageString()));
   }
 }
 

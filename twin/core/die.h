@@ -36,7 +36,7 @@ struct DieModel {
   Eigen::AlignedBox3d bounds;  // of the exact faces (metres)
   double mesh_max_dev_m = 0.0;
   std::vector<std::string> import_warnings;  // what a lenient import let through (see importDie)
-  std::shared_ptr<const CadShape> shape;  // null for STL (no exact surfaces)
+  std::shared_ptr<const CadShape> shape;     // null for STL (no exact surfaces)
 };
 
 // A point of the surface grid on a face (for collision marks): its parameters, position and the

@@ -16,12 +16,12 @@ void checkInputFile(const std::string& path, const char* what, std::uintmax_t ma
     throw InputError(path + ": cannot open the " + what + ": no such file");
   }
   if (!fs::is_regular_file(status)) {
-    const char* kind = fs::is_directory(status)           ? "a folder"
-                       : fs::is_character_file(status)    ? "a character device"
-                       : fs::is_block_file(status)        ? "a block device"
-                       : fs::is_fifo(status)              ? "a FIFO"
-                       : fs::is_socket(status)            ? "a socket"
-                                                          : "not a regular file";
+    const char* kind = fs::is_directory(status)        ? "a folder"
+                       : fs::is_character_file(status) ? "a character device"
+                       : fs::is_block_file(status)     ? "a block device"
+                       : fs::is_fifo(status)           ? "a FIFO"
+                       : fs::is_socket(status)         ? "a socket"
+                                                       : "not a regular file";
     throw InputError(path + ": cannot read the " + what + ": it is " + kind +
                      ", not a regular file");
   }

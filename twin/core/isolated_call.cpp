@@ -4,15 +4,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <poll.h>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <csignal>
 #include <fstream>
 #include <new>
-#include <poll.h>
 #include <stdexcept>
 #include <thread>
 
@@ -161,7 +161,7 @@ IsolatedResult runIsolated(const std::function<std::string()>& work,
   }
   const char kind = bytes[0];
   r.payload = bytes.substr(1);
-  r.outcome = kind == kResult    ? IsolatedOutcome::kOk
+  r.outcome = kind == kResult     ? IsolatedOutcome::kOk
               : kind == kNoMemory ? IsolatedOutcome::kOutOfMemory
                                   : IsolatedOutcome::kFailed;
   return r;

@@ -1,7 +1,7 @@
 #include "twin/pipeline/pipeline.h"
 
-#include <iostream>
 #include <chrono>
+#include <iostream>
 #include <stdexcept>
 
 #include "twin/cad/die_model.h"

@@ -1,5 +1,5 @@
-#include "twin/core/input_file.h"
 #include "twin/scenario/scenario_loader.h"
+#include "twin/core/input_file.h"
 
 #include <cmath>
 #include <cstdio>
@@ -564,10 +564,12 @@ Scenario loadScenario(const std::string& path) {
         }
       }
       if (!ok || lowest < -1 || depth < 1) {
-        o.fail(o.get("dir"), "key '" + o.join("dir") + "': expected a relative path of file names "
-                             "inside the scenario's folder or the one above it (" +
-                             safeFileNameRule() + " each); a run folder elsewhere is given by "
-                             "props run --out");
+        o.fail(o.get("dir"), "key '" + o.join("dir") +
+                                 "': expected a relative path of file names "
+                                 "inside the scenario's folder or the one above it (" +
+                                 safeFileNameRule() +
+                                 " each); a run folder elsewhere is given by "
+                                 "props run --out");
       }
       s.outputs.dir = (fs::path(path).parent_path() / rel).lexically_normal().string();
     }

@@ -397,7 +397,9 @@ struct Loader {
   }
 };
 
-std::string readText(const std::string& path) { return readInputFile(path, "URDF file"); }
+std::string readText(const std::string& path) {
+  return readInputFile(path, "URDF file");
+}
 
 }  // namespace
 
