@@ -21,8 +21,11 @@ cp scenarios/*.yaml "$corpus/scenario/"
 cp models/robots/nachi7601/urdf/nachi7601.urdf \
    models/robots/ros-industrial_abb/abb_irb2400_support/urdf/irb2400.urdf "$corpus/urdf/"
 cp models/robots/nachi7601/meshes/*.stl "$corpus/stl/"
-cp tests/fuzz/corpus/csv/* tests/data/bad_joints.csv "$corpus/csv/"
-cp tests/fuzz/corpus/json/* "$corpus/json/"
+cp tests/data/bad_joints.csv "$corpus/csv/"
+# tests/fuzz/corpus/READER/: seeds of our own and the findings fixed so far (each run again).
+for r in "${readers[@]}"; do
+  if [ -d "tests/fuzz/corpus/$r" ]; then cp "tests/fuzz/corpus/$r"/* "$corpus/$r/"; fi
+done
 
 failed=0
 printf '%-9s %10s %8s %s\n' reader executions findings "coverage (edges)"

@@ -236,6 +236,23 @@ TEST(Scenario, NamesThatBecomePathsStayOneSafeComponent) {
   EXPECT_EQ(s.name, "props_scenario_my_job__v2_");
 }
 
+// Found by the scenario fuzzer (tests/fuzz/corpus/scenario/list_as_key.yaml): a flow list as a
+// key of a mapping made yaml-cpp throw past the loader, which ended the program.
+TEST(Scenario, KeysThatAreNotNamesAreErrors) {
+  const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf}\n";
+  const std::string list_key = scenarioFile(
+      "list_key",
+      robot + "die: {file: ROOT/models/dies/phone_cover/phone_cover.step, pose: {[1, 2]: 3}}\n");
+  const std::string e = errorOf(list_key);
+  EXPECT_EQ(e.rfind(list_key + ":2:", 0), 0u) << e;
+  EXPECT_NE(e.find("a key must be a name, not a list or a mapping"), std::string::npos) << e;
+  const std::string paths =
+      scenarioFile("map_path",
+                   "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf, "
+                   "package_paths: [{a: b}]}\n");
+  EXPECT_NE(errorOf(paths).find("expected a list of folders"), std::string::npos) << errorOf(paths);
+}
+
 TEST(Scenario, DuplicateKeysHugeFaceIndicesAndAbsurdFeedsAreErrors) {
   // YAML keeps one of two equal keys without a word; a face index of 1e20 wraps when made an int;
   // a feed of 1e9 mm/s is a unit slip: each is refused, naming the file, line and key.

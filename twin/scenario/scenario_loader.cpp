@@ -42,6 +42,7 @@ class MapReader {
   void allow(const std::set<std::string>& allowed) const {
     std::map<std::string, int> seen;  // key -> its line
     for (const auto& kv : node_) {
+      if (!kv.first.IsScalar()) fail(kv.first, "a key must be a name, not a list or a mapping");
       const std::string key = kv.first.as<std::string>();
       // YAML would keep one of the two values without a word: a repeated key is an error.
       const auto [first, fresh] = seen.emplace(key, kv.first.Mark().line + 1);
@@ -299,6 +300,9 @@ RobotPlacement readRobot(const MapReader& m) {
     const YAML::Node list = m.get("package_paths");
     if (!list.IsSequence()) m.fail(list, "key '" + m.join("package_paths") + "': expected a list");
     for (std::size_t i = 0; i < list.size(); ++i) {
+      if (!list[i].IsScalar()) {
+        m.fail(list[i], "key '" + m.join("package_paths") + "': expected a list of folders");
+      }
       fs::path p(list[i].as<std::string>());
       if (p.is_relative()) p = fs::path(m.file()).parent_path() / p;
       std::error_code ec;
@@ -492,7 +496,9 @@ std::vector<CameraEntry> readCameras(const std::string& path, const YAML::Node& 
 
 }  // namespace
 
-Scenario loadScenario(const std::string& path) {
+namespace {
+
+Scenario readScenario(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path + ": no such scenario file");
   checkInputFile(path, "scenario file", kMaxScenarioBytes);
@@ -578,6 +584,18 @@ Scenario loadScenario(const std::string& path) {
     if (o.has("cameras")) s.outputs.cameras = readCameras(path, o.get("cameras"));
   }
   return s;
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path) {
+  // Every node is checked for its kind before it is converted; a conversion yaml-cpp still
+  // refuses is bad input all the same, said with its place.
+  try {
+    return readScenario(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(placeIn(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
+  }
 }
 
 }  // namespace props
