@@ -120,6 +120,21 @@ TEST(CliCollide, DegenerateHalfSpacesAreRefusedAndNothingIsWritten) {
   EXPECT_EQ(parse.status, 1);
   EXPECT_NE(parse.out.find(broken.string() + ": not valid JSON"), std::string::npos) << parse.out;
   EXPECT_FALSE(fs::exists(out));
+  // Found by the pair-file fuzzer: a number too large for a double ended the program (an
+  // exception JSON's parser throws besides its syntax errors).
+  std::ofstream(broken) << "{\"pairs\": [1e77777777]}";
+  const Result huge = props("collide --pairs " + broken.string() + " --out " + out.string());
+  EXPECT_EQ(huge.status, 1) << huge.out;
+  EXPECT_NE(huge.out.find(broken.string() + ": not valid JSON"), std::string::npos) << huge.out;
+  // A polyhedron of more planes than the limit is refused before it is built.
+  std::string planes;
+  for (int i = 0; i < 5000; ++i) planes += std::string(i ? "," : "") + "[1,0,0,1]";
+  std::ofstream(broken) << "{\"pairs\": [{\"a\": [[" + planes + "]], \"b\": [" + kUnit + "]}]}";
+  const Result many = props("collide --pairs " + broken.string() + " --out " + out.string());
+  EXPECT_EQ(many.status, 1) << many.out;
+  EXPECT_NE(many.out.find("5000 planes; the limit is 4096 planes per polyhedron"),
+            std::string::npos)
+      << many.out;
 }
 
 }  // namespace

@@ -33,6 +33,12 @@
 
 #include <nlohmann/json.hpp>
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PROPS_ASAN 1
+#endif
+#endif
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -215,9 +221,11 @@ Outcome runProps(const std::string& exe, const std::vector<std::string>& args, d
   if (pid == 0) {
     const rlimit core{0, 0};
     ::setrlimit(RLIMIT_CORE, &core);
+#if !defined(__SANITIZE_ADDRESS__) && !defined(PROPS_ASAN)  // ASan reserves terabytes of shadow
     const rlim_t mem = rlim_t{16} << 30;  // the importer's child has its own, lower limit
     const rlimit as{mem, mem};
     ::setrlimit(RLIMIT_AS, &as);
+#endif
     std::FILE* o = std::fopen(out_file.c_str(), "w");
     if (o) ::dup2(::fileno(o), 1);
     std::FILE* e = std::fopen(err_file.c_str(), "w");

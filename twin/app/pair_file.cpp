@@ -68,7 +68,7 @@ std::vector<PartPair> readPairFile(const std::string& path) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, and a number too large for a double
     throw InputError(path + ": not valid JSON: " + e.what());
   }
   if (!doc.is_object() || !doc.contains("pairs") || !doc["pairs"].is_array()) {
