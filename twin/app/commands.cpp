@@ -26,6 +26,8 @@ void buildApp(CLI::App& app) {
   addRenderCommand(app);
   addVideoCommand(app);
   addPlanCommand(app);
+  addCheckCommand(app);
+  addReplayCommand(app);
 }
 
 int runMain(int argc, char** argv) {

@@ -27,6 +27,8 @@ void addCollideBenchCommand(CLI::App& app);
 void addRenderCommand(CLI::App& app);
 void addVideoCommand(CLI::App& app);
 void addPlanCommand(CLI::App& app);
+void addCheckCommand(CLI::App& app);
+void addReplayCommand(CLI::App& app);
 
 // Builds the whole `props` program: its flags and every subcommand.
 void buildApp(CLI::App& app);

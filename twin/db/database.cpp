@@ -221,6 +221,38 @@ std::int64_t Database::createTask(const Scenario& scenario, const std::string& s
   return sqlite3_last_insert_rowid(db_);
 }
 
+void Database::storeInputs(std::int64_t task, const std::string& props_version,
+                           const std::string& scenario_text,
+                           const std::vector<InputFileRow>& inputs) {
+  Statement t(*this, "UPDATE task SET props_version = ?2, scenario_text = ?3 WHERE id = ?1");
+  t.bind(1, task).bind(2, props_version).bind(3, scenario_text).run();
+  Statement s(*this,
+              "INSERT OR REPLACE INTO task_input (task_id, role, file, sha256) "
+              "VALUES (?1, ?2, ?3, ?4)");
+  for (const InputFileRow& r : inputs) {
+    s.bind(1, task).bind(2, r.role).bind(3, r.file).bind(4, r.sha256).run();
+    s.reset();
+  }
+}
+
+void Database::storeMetrics(std::int64_t task,
+                            const std::vector<std::pair<std::string, std::string>>& metrics) {
+  Statement s(*this,
+              "INSERT OR REPLACE INTO task_metric (task_id, name, value) VALUES (?1, ?2, ?3)");
+  for (const auto& [name, value] : metrics) {
+    s.bind(1, task).bind(2, name).bind(3, value).run();
+    s.reset();
+  }
+}
+
+std::vector<InputFileRow> Database::loadInputs(std::int64_t task) {
+  Statement s(*this, "SELECT role, file, sha256 FROM task_input WHERE task_id = ?1 ORDER BY file");
+  s.bind(1, task);
+  std::vector<InputFileRow> rows;
+  while (s.step()) rows.push_back({s.text(0), s.text(1), s.text(2)});
+  return rows;
+}
+
 void Database::finishTask(std::int64_t task, const std::string& status,
                           const std::string& finished_utc, const std::string& run_dir) {
   Statement s(*this, "UPDATE task SET status = ?2, finished_utc = ?3, run_dir = ?4 WHERE id = ?1");

@@ -31,6 +31,11 @@ struct CollisionMarkRow {
   double tilt_rad = 0.0;  // free: how far the chosen axis leans from the planned one
 };
 
+// An input file of a task: its role (scenario, urdf, mesh, die), absolute path and sha256.
+struct InputFileRow {
+  std::string role, file, sha256;
+};
+
 struct TaskRow {
   std::int64_t id = 0;
   // status: running, complete or failed; `interrupted` when it is running but the process that
@@ -104,7 +109,16 @@ class Database {
                         const std::vector<SampleBlock>& blocks, const RunValidation& validation,
                         const std::string& metrics_json);
 
+  // What the run can be replayed from: the program's version, the scenario file's text, and
+  // each input file with its role (scenario, urdf, mesh, die) and sha256.
+  void storeInputs(std::int64_t task, const std::string& props_version,
+                   const std::string& scenario_text, const std::vector<InputFileRow>& inputs);
+  // The run's metrics: name and value as JSON text (twin/pipeline/metrics.h).
+  void storeMetrics(std::int64_t task,
+                    const std::vector<std::pair<std::string, std::string>>& metrics);
+
   // --- Loads ---
+  std::vector<InputFileRow> loadInputs(std::int64_t task);
   std::vector<TaskRow> tasks();
   TaskDetail taskDetail(std::int64_t task);
   KinematicChain loadChain(std::int64_t robot_id);

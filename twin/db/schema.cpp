@@ -279,6 +279,26 @@ CREATE TABLE collision_mark (
 );
 CREATE INDEX collision_mark_task ON collision_mark(task_id);
 )sql",
+      // Version 5: what a run can be replayed and checked from (props replay, props check): the
+      // program's version, the scenario file as it was, every input file's sha256, and the
+      // run's metrics (twin/pipeline/metrics.h; value as JSON text).
+      R"sql(
+ALTER TABLE task ADD COLUMN props_version TEXT;
+ALTER TABLE task ADD COLUMN scenario_text TEXT;
+CREATE TABLE task_input (
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  role TEXT NOT NULL CHECK (role IN ('scenario', 'urdf', 'mesh', 'die')),
+  file TEXT NOT NULL,
+  sha256 TEXT NOT NULL CHECK (length(sha256) = 64),
+  PRIMARY KEY (task_id, file)
+) WITHOUT ROWID;
+CREATE TABLE task_metric (
+  task_id INTEGER NOT NULL REFERENCES task(id) ON DELETE CASCADE,
+  name TEXT NOT NULL,
+  value TEXT NOT NULL,
+  PRIMARY KEY (task_id, name)
+) WITHOUT ROWID;
+)sql",
   };
   return m;
 }
@@ -304,6 +324,8 @@ const std::vector<ExportableTable>& exportableTables() {
       {"run_sample", "run_id IN (SELECT id FROM run WHERE task_id = ?1)"},
       {"run_failed_segment", "run_id IN (SELECT id FROM run WHERE task_id = ?1)"},
       {"export", "task_id = ?1"},
+      {"task_input", "task_id = ?1"},
+      {"task_metric", "task_id = ?1"},
   };
   return t;
 }

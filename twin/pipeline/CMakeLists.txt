@@ -17,6 +17,8 @@ add_library(props_pipeline STATIC
   summary.cpp
   report.cpp
   csv.cpp
+  metrics.cpp
+  replay.cpp
 )
 add_library(props::pipeline ALIAS props_pipeline)
 target_link_libraries(props_pipeline PUBLIC props::core props::urdf props::scenario props::db

@@ -7,8 +7,11 @@
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
 #include "twin/core/file_name.h"
+#include "twin/core/input_file.h"
 #include "twin/db/database.h"
 #include "twin/pipeline/csv.h"
+#include "twin/pipeline/metrics.h"
+#include "twin/pipeline/replay.h"
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/stages.h"
 #include "twin/pipeline/summary.h"
@@ -58,6 +61,20 @@ void finishFolder(RunContext& ctx, double elapsed_s) {
   }
   writeFileAtomically((ctx.staging / "summary.json").string(),
                       summaryJson(ctx, elapsed_s).dump(2) + "\n");
+  // What props replay and props check read back (replay.h, metrics.h).
+  const std::vector<Metric> metrics = runMetrics(ctx);
+  writeFileAtomically((ctx.staging / "metrics.json").string(),
+                      metricsFileJson(ctx.job.scenario.name, metrics).dump(2) + "\n");
+  writeFileAtomically((ctx.staging / "inputs.json").string(),
+                      inputsJson(ctx.job.scenario.file, ctx.inputs).dump(2) + "\n");
+  writeFileAtomically((ctx.staging / "scenario.yaml").string(), ctx.scenario_text);
+  {
+    std::vector<std::pair<std::string, std::string>> rows;
+    for (const Metric& m : metrics) rows.emplace_back(m.name, m.value.dump());
+    Database::Transaction t(*ctx.db);
+    ctx.db->storeMetrics(ctx.task, rows);
+    t.commit();
+  }
   // A folder named by the program (no --out, no outputs.dir) that another run took meanwhile:
   // the next free name, -2, -3, ...
   const bool named_here = ctx.options.out.empty() && ctx.job.scenario.outputs.dir.empty();
@@ -88,6 +105,7 @@ void removeStaleStaging(const fs::path& dir) {
 void createTask(RunContext& ctx) {
   Database::Transaction t(*ctx.db);
   ctx.task = ctx.db->createTask(ctx.job.scenario, utcStamp());
+  ctx.db->storeInputs(ctx.task, PROPS_VERSION, ctx.scenario_text, ctx.inputs);
   t.commit();
 }
 
@@ -118,6 +136,17 @@ StageList simulateStages() {
   s.push_back(makeCellStage());
   s.push_back(makeToolPathsStage());
   s.push_back(makeTrajectoryStage());
+  s.push_back(makePhysicsStage());
+  return s;
+}
+
+StageList checkStages() {
+  StageList s;
+  s.push_back(makeDevicesStage());
+  s.push_back(makeCellStage());
+  s.push_back(makeToolPathsStage());
+  s.push_back(makeTrajectoryStage());
+  s.push_back(makeCollisionStage());
   s.push_back(makePhysicsStage());
   return s;
 }
@@ -171,6 +200,10 @@ std::unique_ptr<RunContext> runPipeline(RunJob job, const RunOptions& options,
   }
   const fs::path db_path(options.db);
   if (db_path.has_parent_path()) fs::create_directories(db_path.parent_path(), ec);
+  ctx->inputs = jobInputs(ctx->job);
+  if (!ctx->inputs.empty() && ctx->inputs.front().role == "scenario") {
+    ctx->scenario_text = readInputFile(ctx->inputs.front().file, "scenario file");
+  }
   Database db(options.db);
   ctx->db = &db;
   Progress progress(options.progress);

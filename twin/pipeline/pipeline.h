@@ -22,6 +22,9 @@ using StageList = std::vector<std::unique_ptr<Stage>>;
 StageList runStages();
 // devices, cell, toolpaths, trajectory, physics.
 StageList simulateStages();
+// devices, cell, toolpaths, trajectory, collision, physics: every stage a metric comes from
+// (props check, props replay), without the pictures.
+StageList checkStages();
 
 // The scenario, its robot, its die (twin/cad) and its tool paths in the world frame. Throws
 // InputError for bad input (naming the file) and for a scenario without a die.

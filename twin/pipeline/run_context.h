@@ -14,6 +14,7 @@
 #include "twin/core/scenario.h"
 #include "twin/core/tool_path.h"
 #include "twin/core/trajectory.h"
+#include "twin/db/database.h"
 #include "twin/pipeline/progress.h"
 #include "twin/pipeline/reports.h"
 #include "twin/pipeline/stage.h"
@@ -51,6 +52,11 @@ struct RunContext {
   std::int64_t task = 0;
   std::int64_t die_id = 0;
   Progress* progress = nullptr;
+
+  // What the run can be replayed from (replay.h): the input files with their sha256 and the
+  // scenario file's text, taken when the run starts.
+  std::vector<InputFileRow> inputs;
+  std::string scenario_text;
 
   // The one trajectory: built by the trajectory stage, followed by every stage after it.
   std::optional<Trajectory> trajectory;

@@ -1,0 +1,146 @@
+// props check and props replay as a user runs them: a baseline written and held, a worse run
+// (a stiffer spring) caught as a regression naming the metrics that moved, a run made again
+// with the same metrics, and a changed die file named instead of used.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_harness.h"
+
+namespace props_cli {
+namespace {
+
+fs::path scratch(const std::string& name) {
+  return scratchPath("props_check_cli_", name);
+}
+
+// The default scenario cut down to the pocket's floor at a wide step-over (a few seconds a run),
+// with its paths absolute and its die a copy in `dir` (so that the test can change it).
+fs::path smallScenario(const fs::path& dir, const std::string& name, int stiffness) {
+  fs::create_directories(dir);
+  const fs::path die = dir / "phone_cover.step";
+  if (!fs::exists(die)) fs::copy_file(kSource + "/models/dies/phone_cover/phone_cover.step", die);
+  std::string s = readAll(kSource + "/scenarios/default.yaml");
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const auto at = s.find(a);
+    EXPECT_NE(at, std::string::npos) << a;
+    if (at != std::string::npos) s.replace(at, a.size(), b);
+  };
+  replace("name: default", "name: " + name);
+  replace("../models/robots", kSource + "/models/robots");
+  replace("../models/dies/phone_cover/phone_cover.step", die.string());
+  replace("faces: [6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22]", "faces: [22]");
+  replace("step_over_mm: 5", "step_over_mm: 25");
+  replace("stiffness_n_per_m: 2000", "stiffness_n_per_m: " + std::to_string(stiffness));
+  const fs::path file = dir / (name + ".yaml");
+  std::ofstream(file) << s;
+  return file;
+}
+
+TEST(CheckCli, BaselineHoldsAndAStifferSpringIsARegression) {
+  const fs::path dir = scratch("check");
+  const fs::path scenario = smallScenario(dir, "small", 2000);
+  const std::string db = " --db " + (dir / "props.db").string();
+  const fs::path baseline = dir / "baselines" / "small.json";
+
+  const Result none = props("check " + scenario.string() + db);
+  EXPECT_EQ(none.status, 1) << none.out;
+  EXPECT_TRUE(has(none.out, baseline.string() + ": no baseline for scenario 'small'")) << none.out;
+
+  const Result update =
+      props("check " + scenario.string() + " --update --out " + (dir / "r1").string() + db);
+  ASSERT_EQ(update.status, 0) << update.out;
+  ASSERT_TRUE(fs::exists(baseline));
+  const nlohmann::json b = nlohmann::json::parse(readAll(baseline));
+  EXPECT_EQ(b["scenario"], "small");
+  EXPECT_TRUE(b["metrics"]["trajectory.sha256"]["exact"].get<bool>());
+  EXPECT_EQ(b["metrics"]["trajectory.sha256"]["value"], sha256sum(dir / "r1" / "trajectory.csv"));
+  EXPECT_FALSE(b["metrics"]["contact.force_rms_err_n"]["exact"].get<bool>());
+  // The run folder's own metrics are the same file as the baseline, value for value.
+  const nlohmann::json own = nlohmann::json::parse(readAll(dir / "r1" / "metrics.json"));
+  EXPECT_EQ(own["metrics"], b["metrics"]);
+
+  const Result same =
+      props("check " + scenario.string() + " --json --out " + (dir / "r2").string() + db);
+  ASSERT_EQ(same.status, 0) << same.out;
+  const nlohmann::json j = nlohmann::json::parse(same.out);
+  EXPECT_FALSE(j["regression"].get<bool>());
+  EXPECT_EQ(j["regressed"], 0);
+  EXPECT_EQ(j["missing"], 0);
+
+  // Three times as stiff: pressed less deep (a new trajectory), and the force off its target.
+  const fs::path stiff = smallScenario(dir, "stiff", 6000);
+  const Result worse = props("check " + stiff.string() + " --baseline " + baseline.string() +
+                             " --out " + (dir / "r3").string() + db);
+  EXPECT_EQ(worse.status, 4) << worse.out;
+  for (const char* m : {"contact.force_mean_n", "trajectory.sha256", "regressed"}) {
+    EXPECT_TRUE(has(worse.out, m)) << m << "\n" << worse.out;
+  }
+  EXPECT_FALSE(has(worse.out, "collision.colliding_moves")) << worse.out;  // holds: not listed
+
+  // The tolerances and directions the baseline states are the ones used: a baseline whose RMS
+  // error was 1 N worse is improved on; a mean force 1 N off holds within 2 N, not within 0.05.
+  nlohmann::json edited = b;
+  auto& metrics = edited["metrics"];
+  metrics["contact.force_rms_err_n"]["value"] =
+      metrics["contact.force_rms_err_n"]["value"].get<double>() + 1.0;
+  metrics["contact.force_mean_n"]["value"] =
+      metrics["contact.force_mean_n"]["value"].get<double>() + 1.0;
+  metrics["contact.force_mean_n"]["abs_tol"] = 2.0;
+  const fs::path edited_file = dir / "edited.json";
+  std::ofstream(edited_file) << edited.dump(2);
+  const Result better = props("check " + scenario.string() + " --baseline " + edited_file.string() +
+                              " --out " + (dir / "r4").string() + db);
+  EXPECT_EQ(better.status, 0) << better.out;
+  EXPECT_TRUE(has(better.out, "1 improved")) << better.out;
+  metrics["contact.force_mean_n"]["abs_tol"] = 0.05;
+  std::ofstream(edited_file) << edited.dump(2);
+  const Result off = props("check " + scenario.string() + " --baseline " + edited_file.string() +
+                           " --out " + (dir / "r5").string() + db);
+  EXPECT_EQ(off.status, 4) << off.out;
+  EXPECT_TRUE(has(off.out, "contact.force_mean_n")) << off.out;
+}
+
+TEST(CheckCli, ReplayGivesTheSameMetricsAndNamesAChangedDie) {
+  const fs::path dir = scratch("replay");
+  const fs::path scenario = smallScenario(dir, "small", 2000);
+  const std::string db = " --db " + (dir / "props.db").string();
+  const Result run = props("run " + scenario.string() + " --out " + (dir / "r1").string() + db);
+  ASSERT_EQ(run.status, 0) << run.out;
+  for (const char* f : {"inputs.json", "metrics.json", "scenario.yaml"}) {
+    EXPECT_TRUE(fs::exists(dir / "r1" / f)) << f;
+  }
+  EXPECT_EQ(readAll(dir / "r1" / "scenario.yaml"), readAll(scenario));
+  const nlohmann::json inputs = nlohmann::json::parse(readAll(dir / "r1" / "inputs.json"));
+  std::set<std::string> roles;
+  for (const auto& f : inputs["files"]) {
+    roles.insert(f["role"].get<std::string>());
+    EXPECT_EQ(f["sha256"], sha256sum(f["file"].get<std::string>())) << f;
+  }
+  EXPECT_EQ(roles, (std::set<std::string>{"scenario", "urdf", "mesh", "die"}));
+
+  const Result replay =
+      props("replay " + (dir / "r1").string() + " --json --out " + (dir / "r2").string() + db);
+  ASSERT_EQ(replay.status, 0) << replay.out;
+  const nlohmann::json j = nlohmann::json::parse(replay.out);
+  EXPECT_TRUE(j["same"].get<bool>()) << replay.out;
+  EXPECT_EQ(sha256sum(dir / "r1" / "trajectory.csv"), sha256sum(dir / "r2" / "trajectory.csv"));
+
+  // The die changed since: named, and nothing run.
+  std::ofstream(dir / "phone_cover.step", std::ios::app) << "\n";
+  const Result changed =
+      props("replay " + (dir / "r1").string() + " --out " + (dir / "r3").string() + db);
+  EXPECT_EQ(changed.status, 1) << changed.out;
+  EXPECT_TRUE(has(changed.out, (dir / "phone_cover.step").string() + " (die): changed, sha256 was"))
+      << changed.out;
+  EXPECT_FALSE(fs::exists(dir / "r3"));
+  EXPECT_EQ(props("replay " + dir.string() + db).status, 1);  // not a run folder
+}
+
+}  // namespace
+}  // namespace props_cli
