@@ -13,7 +13,7 @@ packages=(
   liborocos-kdl-dev libkdl-parser-dev
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev libocct-ocaf-dev libocct-visualization-dev libtbb-dev
-  libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
+  libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg chromium
   clang libclang-rt-14-dev
 )
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_harness.h"
+#include "twin/png/png_reader.h"
 
 namespace props_cli {
 namespace {
@@ -104,6 +105,66 @@ TEST(CheckCli, BaselineHoldsAndAStifferSpringIsARegression) {
                            " --out " + (dir / "r5").string() + db);
   EXPECT_EQ(off.status, 4) << off.out;
   EXPECT_TRUE(has(off.out, "contact.force_mean_n")) << off.out;
+}
+
+// report.html in a real headless browser (Debian's chromium): the page loads from the folder
+// alone (no network), every image and plot in it is there and decodes, and its screenshot is not
+// blank. `props plot` draws the same plots from the run folder's files.
+TEST(CheckCli, TheReportOpensInABrowserWithEveryImage) {
+  const fs::path dir = scratch("report");
+  const fs::path scenario = smallScenario(dir, "small", 2000);
+  const Result run = props("run " + scenario.string() + " --out " + (dir / "r").string() +
+                           " --db " + (dir / "props.db").string());
+  ASSERT_EQ(run.status, 0) << run.out;
+  const std::string page = readAll(dir / "r" / "report.html");
+  for (const char* part : {"<h2>Stages</h2>", "<h2>Program</h2>", "<h2>The cell</h2>",
+                           "<h2>Polish points</h2>", "<h2>Contact force</h2>", "<h2>Tracking</h2>",
+                           "report/marks.png", "report/force_path0.png", "report/tracking.png"}) {
+    EXPECT_TRUE(has(page, part)) << part;
+  }
+  EXPECT_FALSE(has(page, "http://") || has(page, "https://") || has(page, "<script"));
+  for (const char* what : {"force", "tracking", "marks"}) {
+    const fs::path out = dir / (std::string(what) + ".png");
+    const Result plot =
+        props("plot " + (dir / "r").string() + " --what " + what + " --out " + out.string());
+    EXPECT_EQ(plot.status, 0) << plot.out;
+    EXPECT_GT(props::readPng(out.string()).width, 0);
+  }
+  EXPECT_EQ(props("plot " + (dir / "r").string() + " --what speed --out x.png").status, 1);
+
+  if (shell("command -v chromium > /dev/null").status != 0) {
+    GTEST_SKIP() << "chromium is not installed (scripts/setup-debian.sh installs it)";
+  }
+  // A page beside the report that loads it in a frame and lists the images that did not load.
+  std::ofstream(dir / "r" / "check.html")
+      << "<!DOCTYPE html><html><body><pre id=\"out\">NOT RUN</pre>"
+         "<iframe id=\"f\" src=\"report.html\" width=\"1200\" height=\"800\"></iframe><script>"
+         "document.getElementById('f').addEventListener('load', function () {"
+         "var imgs = Array.prototype.slice.call(this.contentDocument.images);"
+         "var bad = imgs.filter(function (i) { return !(i.complete && i.naturalWidth > 0); });"
+         "document.getElementById('out').textContent = 'LOADED ' + imgs.length + ' BROKEN ' + "
+         "bad.length + ' ' + bad.map(function (i) { return i.getAttribute('src'); }).join(' ');"
+         "});</script></body></html>";
+  const std::string chromium =
+      "chromium --headless=new --no-sandbox --disable-gpu --allow-file-access-from-files "
+      "--virtual-time-budget=10000 ";
+  const Result dom =
+      shell(chromium + "--dump-dom file://" + (dir / "r" / "check.html").string() + " 2>/dev/null");
+  ASSERT_TRUE(has(dom.out, "LOADED ")) << dom.out;
+  EXPECT_TRUE(has(dom.out, " BROKEN 0 ")) << dom.out.substr(dom.out.find("LOADED"), 300);
+  const std::size_t images = std::stoul(dom.out.substr(dom.out.find("LOADED ") + 7));
+  EXPECT_GE(images, 3u);
+  const fs::path shot = dir / "shot.png";
+  const Result screenshot =
+      shell(chromium + "--hide-scrollbars --window-size=1280,2400 --screenshot=" + shot.string() +
+            " file://" + (dir / "r" / "report.html").string() + " 2>&1");
+  ASSERT_TRUE(fs::exists(shot)) << screenshot.out;
+  const props::RgbImage img = props::readPng(shot.string());
+  std::size_t inked = 0;
+  for (std::size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+    inked += img.rgb[i] < 200 || img.rgb[i + 1] < 200 || img.rgb[i + 2] < 200;
+  }
+  EXPECT_GT(inked, img.rgb.size() / 3 / 50) << "the screenshot is (nearly) blank";
 }
 
 TEST(CheckCli, ReplayGivesTheSameMetricsAndNamesAChangedDie) {

@@ -28,6 +28,7 @@ void buildApp(CLI::App& app) {
   addPlanCommand(app);
   addCheckCommand(app);
   addReplayCommand(app);
+  addPlotCommand(app);
 }
 
 int runMain(int argc, char** argv) {

@@ -19,6 +19,7 @@ add_library(props_pipeline STATIC
   csv.cpp
   metrics.cpp
   replay.cpp
+  run_report.cpp
 )
 add_library(props::pipeline ALIAS props_pipeline)
 target_link_libraries(props_pipeline PUBLIC props::core props::urdf props::scenario props::db

@@ -12,6 +12,7 @@
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/metrics.h"
 #include "twin/pipeline/replay.h"
+#include "twin/pipeline/run_report.h"
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/stages.h"
 #include "twin/pipeline/summary.h"
@@ -68,6 +69,7 @@ void finishFolder(RunContext& ctx, double elapsed_s) {
   writeFileAtomically((ctx.staging / "inputs.json").string(),
                       inputsJson(ctx.job.scenario.file, ctx.inputs).dump(2) + "\n");
   writeFileAtomically((ctx.staging / "scenario.yaml").string(), ctx.scenario_text);
+  writeRunReport(ctx);
   {
     std::vector<std::pair<std::string, std::string>> rows;
     for (const Metric& m : metrics) rows.emplace_back(m.name, m.value.dump());

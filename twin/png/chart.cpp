@@ -30,7 +30,7 @@ std::string tickLabel(double v, bool log) {
   if (log) {
     std::snprintf(buf, sizeof buf, "1E%d", static_cast<int>(std::lround(v)));
   } else {
-    std::snprintf(buf, sizeof buf, "%g", v);
+    std::snprintf(buf, sizeof buf, "%.5g", v);
   }
   return buf;
 }
@@ -69,7 +69,14 @@ RgbImage lineChart(const ChartSpec& spec, const std::vector<ChartSeries>& series
   const Color black = {0, 0, 0}, grid = {225, 225, 225};
 
   // Grid and ticks: decades on log axes, ten steps on linear ones.
-  const int x_steps = spec.log_x ? static_cast<int>(std::lround(x_hi - x_lo)) : 10;
+  int x_steps = spec.log_x ? static_cast<int>(std::lround(x_hi - x_lo)) : 10;
+  // Fewer ticks where their labels would run into each other.
+  for (int widest = 0; !spec.log_x && x_steps > 2; x_steps /= 2, widest = 0) {
+    for (int i = 0; i <= x_steps; ++i) {
+      widest = std::max(widest, textWidth(tickLabel(x_lo + (x_hi - x_lo) * i / x_steps, false), 2));
+    }
+    if ((widest + 12) * x_steps <= pw) break;
+  }
   for (int i = 0; i <= x_steps; ++i) {
     const double v = x_lo + (x_hi - x_lo) * i / x_steps;
     const double X = left + static_cast<double>(pw) * i / x_steps;
@@ -77,7 +84,8 @@ RgbImage lineChart(const ChartSpec& spec, const std::vector<ChartSeries>& series
     const std::string label = tickLabel(v, spec.log_x);
     drawText(img, static_cast<int>(X) - textWidth(label, 2) / 2, top + ph + 10, label, 2, black);
   }
-  const int y_steps = spec.log_y ? static_cast<int>(std::lround(y_hi - y_lo)) : 10;
+  int y_steps = spec.log_y ? static_cast<int>(std::lround(y_hi - y_lo)) : 10;
+  while (!spec.log_y && y_steps > 2 && ph / y_steps < 24) y_steps /= 2;  // labels 14 px high
   for (int i = 0; i <= y_steps; ++i) {
     const double v = y_lo + (y_hi - y_lo) * i / y_steps;
     const double Y = top + ph - static_cast<double>(ph) * i / y_steps;
@@ -97,9 +105,10 @@ RgbImage lineChart(const ChartSpec& spec, const std::vector<ChartSeries>& series
         continue;
       }
       const double X = px(s.x[i]), Y = py(s.y[i]);
-      if (have) line(img, X0, Y0, X, Y, s.color, 3);
-      for (int dy = -4; dy <= 4; ++dy) {
-        for (int dx = -4; dx <= 4; ++dx)
+      if (have) line(img, X0, Y0, X, Y, s.color, s.line_width);
+      const int r = s.marker_radius;
+      for (int dy = -r; dy <= r; ++dy) {
+        for (int dx = -r; dx <= r; ++dx)
           img.set(static_cast<int>(X) + dx, static_cast<int>(Y) + dy, s.color[0], s.color[1],
                   s.color[2]);
       }
@@ -116,6 +125,7 @@ RgbImage lineChart(const ChartSpec& spec, const std::vector<ChartSeries>& series
   // Legend, top right inside the plot.
   int ly = top + 12;
   for (const auto& s : series) {
+    if (s.name.empty()) continue;
     const int lx = left + pw - 20 - textWidth(s.name, 2) - 40;
     line(img, lx, ly + 7, lx + 30, ly + 7, s.color, 3);
     drawText(img, lx + 40, ly, s.name, 2, black);

@@ -11,9 +11,11 @@
 namespace props {
 
 struct ChartSeries {
-  std::string name;
-  std::vector<double> x, y;  // points with non-finite y are skipped
+  std::string name;          // empty: left out of the legend
+  std::vector<double> x, y;  // a point with a non-finite y is skipped and breaks the line
   std::array<std::uint8_t, 3> color = {31, 119, 180};
+  int marker_radius = 4;  // a square at each point (0: none), for a few points
+  int line_width = 3;     // 1 for dense time series
 };
 
 struct ChartSpec {

@@ -1,0 +1,44 @@
+#pragma once
+// The run as a person reads it: report.html in the run folder (the cell's images, the contact
+// force along each path with its band and the failed segments, the tracking errors, the polish
+// points marked on a top view of the die, the stage table, the program's figures), and the
+// single plots of `props plot`, drawn by the same functions from the same data.
+
+#include <string>
+#include <vector>
+
+#include "twin/core/force_run.h"
+#include "twin/pipeline/run_context.h"
+#include "twin/png/png_writer.h"
+
+namespace props {
+
+// A polish point as marks.csv has it (planners/good_path.h: marksCsv).
+struct MarkPoint {
+  int face = -1, pass = 0, idx = 0;
+  Vec3 p_W = Vec3::Zero();
+  int mark = 0;  // 0 free, 1 colliding, 2 unreachable
+};
+
+// marks.csv back; throws InputError naming the file and line.
+std::vector<MarkPoint> readMarksCsv(const std::string& path);
+
+// The contact force of the polish samples of `path` (-1: every path) against time, with the
+// band's edges and each failed segment of that path in red.
+RgbImage forcePlot(const std::vector<RunSample>& samples, const ForceBand& band,
+                   const std::vector<FailedSegment>& failed, int path, int width = 960,
+                   int height = 360);
+
+// The arm's tracking along the run: the largest joint error (mrad) and the TCP's distance from
+// its command (mm) against time.
+RgbImage trackingPlot(const std::vector<RunSample>& samples, int width = 960, int height = 360);
+
+// The polish points seen from above (world x right, y up), green free, red colliding, grey
+// unreachable, with a legend.
+RgbImage marksPlot(const std::vector<MarkPoint>& marks, int width = 720, int height = 560);
+
+// Writes report.html and report/*.png into the run's staging folder: what the run's stages left
+// there (images, marks.csv) and its typed results. Returns the files written, relative.
+std::vector<std::string> writeRunReport(const RunContext& ctx);
+
+}  // namespace props
