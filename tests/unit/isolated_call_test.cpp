@@ -17,6 +17,14 @@
 namespace props {
 namespace {
 
+// AddressSanitizer takes the child's segfault and its running out of memory for its own: it
+// reports them and exits with status 1, so the child ends without a result and no signal.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kUnderAsan = true;
+#else
+constexpr bool kUnderAsan = false;
+#endif
+
 TEST(IsolatedCall, ResultComesBackByteForByte) {
   std::string bytes;
   for (int i = 0; i < 300000; ++i) bytes += static_cast<char>(i * 7);  // more than a pipe holds
@@ -40,8 +48,10 @@ TEST(IsolatedCall, CrashIsAnOutcomeNotTheEnd) {
       },
       {});
   EXPECT_EQ(r.outcome, IsolatedOutcome::kCrashed);
-  EXPECT_EQ(r.signal, SIGSEGV);
-  EXPECT_NE(describeSignal(r.signal).find("SIGSEGV"), std::string::npos);
+  if (!kUnderAsan) {
+    EXPECT_EQ(r.signal, SIGSEGV);
+  }
+  EXPECT_NE(describeSignal(SIGSEGV).find("SIGSEGV"), std::string::npos);
   const IsolatedResult a = runIsolated([]() -> std::string { std::abort(); }, {});
   EXPECT_EQ(a.outcome, IsolatedOutcome::kCrashed);
   EXPECT_EQ(a.signal, SIGABRT);
@@ -64,7 +74,7 @@ TEST(IsolatedCall, RunawayMemoryStopsAtTheLimit) {
         return std::to_string(blocks.size());
       },
       {30.0, 256.0});
-  EXPECT_EQ(r.outcome, IsolatedOutcome::kOutOfMemory);
+  EXPECT_EQ(r.outcome, kUnderAsan ? IsolatedOutcome::kCrashed : IsolatedOutcome::kOutOfMemory);
 }
 
 }  // namespace

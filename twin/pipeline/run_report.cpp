@@ -272,17 +272,6 @@ std::vector<std::string> writeRunReport(const RunContext& ctx) {
   }
   body << "</table>\n";
 
-  // The cell's images.
-  if (ctx.images && !ctx.images->shots.empty()) {
-    body << "<h2>The cell</h2>\n<div class=\"images\">\n";
-    for (const ImageShot& s : ctx.images->shots) {
-      const std::string caption = s.home ? s.view + " at home" : s.view + ", " + s.note;
-      body << "<figure><img src=\"" << html(s.file) << "\" alt=\"" << html(caption)
-           << "\"><figcaption>" << html(caption) << "</figcaption></figure>\n";
-    }
-    body << "</div>\n";
-  }
-
   // The polish points marked.
   const fs::path marks_file = dir / "marks.csv";
   if (fs::exists(marks_file)) {
@@ -322,6 +311,17 @@ std::vector<std::string> writeRunReport(const RunContext& ctx) {
     body << "<h2>Tracking</h2>\n<img src=\"" << f << "\" alt=\"tracking errors\">\n";
   }
 
+  // The cell's images, last: the figures a person looks at first come before them.
+  if (ctx.images && !ctx.images->shots.empty()) {
+    body << "<h2>The cell</h2>\n<div class=\"images\">\n";
+    for (const ImageShot& s : ctx.images->shots) {
+      const std::string caption = s.home ? s.view + " at home" : s.view + ", " + s.note;
+      body << "<figure><img src=\"" << html(s.file) << "\" alt=\"" << html(caption)
+           << "\"><figcaption>" << html(caption) << "</figcaption></figure>\n";
+    }
+    body << "</div>\n";
+  }
+
   // Self-contained: the style is in the page, the images beside it; no script, no network.
   std::ostringstream page;
   page << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
@@ -331,7 +331,7 @@ std::vector<std::string> writeRunReport(const RunContext& ctx) {
           "padding:2px 8px;text-align:left;font-size:90%}\n"
        << "tr.failed td,tr.not_validated td{background:#fde0dc}tr.ok td{background:#e6f4ea}\n"
        << "img{max-width:100%;border:1px solid #ddd}figure{display:inline-block;margin:4px;"
-          "width:31%}figure img{width:100%}\n"
+          "width:19%}figure img{width:100%}\n"
        << ".plots img{width:48%;margin:2px}\n"
        << "@media print{.plots img{width:48%;page-break-inside:avoid}figure{width:45%}}\n"
        << "</style>\n</head>\n<body>\n"
