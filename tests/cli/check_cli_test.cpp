@@ -62,6 +62,16 @@ TEST(CheckCli, BaselineHoldsAndAStifferSpringIsARegression) {
   EXPECT_TRUE(b["metrics"]["trajectory.sha256"]["exact"].get<bool>());
   EXPECT_EQ(b["metrics"]["trajectory.sha256"]["value"], sha256sum(dir / "r1" / "trajectory.csv"));
   EXPECT_FALSE(b["metrics"]["contact.force_rms_err_n"]["exact"].get<bool>());
+  // The smallest clearance along the program: found, and the pair that comes that near named.
+  const double clearance = b["metrics"]["collision.smallest_clearance_m"]["value"].get<double>();
+  EXPECT_GE(clearance, 0.0);
+  EXPECT_LE(clearance, 0.05);
+  const nlohmann::json collisions = nlohmann::json::parse(readAll(dir / "r1" / "collisions.json"));
+  EXPECT_EQ(collisions["smallest_clearance_m"].get<double>(), clearance);
+  if (clearance < 0.05) {
+    EXPECT_FALSE(collisions["smallest_clearance_pair"].get<std::string>().empty());
+    EXPECT_GE(collisions["smallest_clearance_knot"].get<long>(), 0);
+  }
   // The run folder's own metrics are the same file as the baseline, value for value.
   const nlohmann::json own = nlohmann::json::parse(readAll(dir / "r1" / "metrics.json"));
   EXPECT_EQ(own["metrics"], b["metrics"]);

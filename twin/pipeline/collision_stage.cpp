@@ -37,6 +37,44 @@ void checkKnots(const CellCollision& cell, const Trajectory& traj, CellCollision
   }
 }
 
+// The smallest clearance along the trajectory's knots: the largest c (to the resolution) for
+// which no knot has a pair nearer than c, by bisection on the exact within-test. Each round
+// starts at the knot found last, which usually answers at once.
+void smallestClearance(const CellCollision& cell, const Trajectory& traj, CellCollisionData& data,
+                       CollisionReport& r) {
+  const std::size_t n = traj.knots.size();
+  std::size_t last = 0;
+  auto firstWithin = [&](double c) -> long {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = (last + i) % n;
+      if (cell.withinClearance(traj.knots[k].q, c, data)) return static_cast<long>(k);
+    }
+    return -1;
+  };
+  double lo = 0.0, hi = kClearanceCeilingM;
+  long at = firstWithin(hi);
+  if (at < 0) {
+    r.smallest_clearance_m = hi;
+    return;
+  }
+  while (hi - lo > kClearanceResolutionM) {
+    const double mid = 0.5 * (lo + hi);
+    const long k = firstWithin(mid);
+    if (k >= 0) {
+      hi = mid;
+      at = k;
+      last = static_cast<std::size_t>(k);
+    } else {
+      lo = mid;
+    }
+  }
+  r.smallest_clearance_m = lo;
+  r.clearance_knot = at;
+  std::vector<CellContact> near;
+  cell.withinClearance(traj.knots[static_cast<std::size_t>(at)].q, hi, data, &near);
+  if (!near.empty()) r.clearance_pair = cell.partPair(near.front());
+}
+
 // The joint-space moves between paths (the eased knots): the straight segment in joint space.
 void checkMoves(const CellCollision& cell, const Trajectory& traj, CellCollisionData& data,
                 CollisionReport& r) {
@@ -73,6 +111,7 @@ class CollisionStage final : public Stage {
       r.self_pairs_always_colliding.emplace_back(cell.describe({p.a, CellBody::kRobot, p.b}),
                                                  p.share);
     }
+    if (r.colliding_configurations == 0) smallestClearance(cell, *traj, *data, r);
     r.skipped_paths = traj->skipped.size();
     r.die_solid = cell.dieIsSolid();
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -119,6 +119,7 @@ std::vector<Metric> runMetrics(const RunContext& ctx) {
         exact("collision.colliding_configurations", ctx.collision->colliding_configurations));
     m.push_back(exact("collision.colliding_moves", ctx.collision->colliding_moves));
     m.push_back(exact("collision.configurations", ctx.collision->configurations));
+    m.push_back(exact("collision.smallest_clearance_m", ctx.collision->smallest_clearance_m));
   }
   if (ctx.physics) {
     const RunValidation& v = ctx.physics->record.validation;

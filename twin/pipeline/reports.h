@@ -51,8 +51,17 @@ struct CollisionReport {
   std::size_t skipped_paths = 0;
   bool die_solid = false;
   std::vector<std::pair<std::string, double>> self_pairs_always_colliding;  // pair, share
+  // The smallest clearance over the trajectory's knots, found to kClearanceResolutionM by exact
+  // within-tests: every knot is clear by at least this much, and at `clearance_knot` the pair
+  // `clearance_pair` comes nearer than this plus the resolution. 0 when something collides;
+  // kClearanceCeilingM (and knot -1) when everything is clear by more.
+  double smallest_clearance_m = 0.0;
+  long clearance_knot = -1;
+  std::string clearance_pair;
   double wall_s = 0.0;
 };
+
+constexpr double kClearanceCeilingM = 0.05, kClearanceResolutionM = 1e-4;
 
 struct PhysicsReport {
   RunRecord record;

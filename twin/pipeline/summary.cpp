@@ -264,6 +264,9 @@ nlohmann::json collisionsJson(const CollisionReport& r) {
           {"skipped_paths", r.skipped_paths},
           {"die_solid", r.die_solid},
           {"self_pairs_always_colliding", ignored},
+          {"smallest_clearance_m", r.smallest_clearance_m},
+          {"smallest_clearance_knot", r.clearance_knot},
+          {"smallest_clearance_pair", r.clearance_pair},
           {"wall_s", r.wall_s}};
 }
 
