@@ -12,8 +12,8 @@
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/metrics.h"
 #include "twin/pipeline/replay.h"
-#include "twin/pipeline/run_report.h"
 #include "twin/pipeline/report.h"
+#include "twin/pipeline/run_report.h"
 #include "twin/pipeline/stages.h"
 #include "twin/pipeline/summary.h"
 #include "twin/scenario/scenario_loader.h"
@@ -120,13 +120,7 @@ void finishTask(RunContext& ctx, const char* status, const std::string& dir) {
 }  // namespace
 
 StageList runStages() {
-  StageList s;
-  s.push_back(makeDevicesStage());
-  s.push_back(makeCellStage());
-  s.push_back(makeToolPathsStage());
-  s.push_back(makeTrajectoryStage());
-  s.push_back(makeCollisionStage());
-  s.push_back(makePhysicsStage());
+  StageList s = checkStages();
   s.push_back(makeImagesStage());
   s.push_back(makeVideoStage());
   return s;
