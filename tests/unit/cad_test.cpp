@@ -240,6 +240,40 @@ TEST(CadImport, LimitsEndTheReaderNotTheProgram) {
   EXPECT_EQ(m.find(kPhoneStep + ": "), 0u) << m;
 }
 
+// die.unit over a file's own unit (a part exported in the wrong unit) and die.scale (a part
+// modelled at another size): the shape scaled before it is measured and meshed, and a warning
+// naming both units.
+TEST(CadImport, UnitOverTheFilesOwnAndScale) {
+  const DieModel mm = importDie(kPhoneStep);
+  EXPECT_EQ(mm.unit, "mm");
+  CadImportOptions in;
+  in.unit_override = LengthUnit::kInch;
+  const DieModel inch = importDie(kPhoneStep, in);
+  EXPECT_EQ(inch.file_unit, "mm");
+  EXPECT_EQ(inch.unit, "in");
+  EXPECT_NEAR(inch.area_m2, mm.area_m2 * 25.4 * 25.4, 1e-9 * inch.area_m2);
+  EXPECT_NEAR(inch.bounds.max().x(), mm.bounds.max().x() * 25.4, 1e-6);
+  ASSERT_EQ(inch.import_warnings.size(), 1u);
+  EXPECT_NE(inch.import_warnings[0].find(
+                "the file states its unit as mm; its coordinates are read in in as asked"),
+            std::string::npos)
+      << inch.import_warnings[0];
+  CadImportOptions twice;
+  twice.scale = 2.0;
+  const DieModel big = importDie(kPhoneStep, twice);
+  EXPECT_EQ(big.faces.size(), mm.faces.size());
+  EXPECT_NEAR(big.area_m2, 4.0 * mm.area_m2, 1e-9);
+  EXPECT_NEAR(big.bounds.min().x(), 2.0 * mm.bounds.min().x(), 1e-6);
+  EXPECT_TRUE(big.import_warnings.empty());
+  CadImportOptions same;
+  same.unit_override = LengthUnit::kMillimetre;
+  EXPECT_TRUE(importDie(kPhoneStep, same).import_warnings.empty());
+  CadImportOptions bad;
+  bad.scale = -1.0;
+  EXPECT_NE(errorOf([&] { importDie(kPhoneStep, bad); }).find("the scale must be a positive"),
+            std::string::npos);
+}
+
 TEST(CadToolPaths, FaceOutOfRangeIsAnError) {
   const DieModel die = importDie(kCube);
   ToolPathOptions o;

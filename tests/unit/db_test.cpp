@@ -68,7 +68,7 @@ Scenario defaultScenario() {
 TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
   const std::string path = freshPath("schema");
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 5);
+  EXPECT_EQ(db.schemaVersion(), 6);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   for (const char* table : {"die",
@@ -359,7 +359,7 @@ TEST(Database, VersionOneFilesMigrateWithTheirData) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 5);
+  EXPECT_EQ(db.schemaVersion(), 6);
   ASSERT_EQ(db.tasks().size(), 1u);
   EXPECT_EQ(db.tasks()[0].scenario_name, "old");
   EXPECT_EQ(db.integrityCheck(), "ok");
@@ -416,7 +416,7 @@ TEST(Database, SamplesOfVersionTwoFilesExportBesideCompactOnes) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 5);
+  EXPECT_EQ(db.schemaVersion(), 6);
   std::vector<RunSample> samples(2);
   samples[0].t_s = 0.001;
   samples[0].global_point = 4;

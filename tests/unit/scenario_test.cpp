@@ -253,6 +253,25 @@ TEST(Scenario, KeysThatAreNotNamesAreErrors) {
   EXPECT_NE(errorOf(paths).find("expected a list of folders"), std::string::npos) << errorOf(paths);
 }
 
+// die.unit is honoured when written (over a CAD file's own unit), die.scale is a factor above 0.
+TEST(Scenario, DieUnitAndScale) {
+  const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf}\n";
+  const std::string die = "die: {file: ROOT/models/dies/phone_cover/phone_cover.step";
+  const Scenario plain = loadScenario(scenarioFile("die_plain", robot + die + "}\n"));
+  EXPECT_FALSE(plain.cell.die.unit_given);
+  EXPECT_EQ(plain.cell.die.scale, 1.0);
+  const Scenario given =
+      loadScenario(scenarioFile("die_given", robot + die + ", unit: in, scale: 2.5}\n"));
+  EXPECT_TRUE(given.cell.die.unit_given);
+  EXPECT_EQ(given.cell.die.unit, LengthUnit::kInch);
+  EXPECT_EQ(given.cell.die.scale, 2.5);
+  for (const char* bad : {"0", "-1", "1e9", ".nan"}) {
+    const std::string e =
+        errorOf(scenarioFile("die_scale", robot + die + ", scale: " + bad + "}\n"));
+    EXPECT_NE(e.find("key 'die.scale'"), std::string::npos) << bad << ": " << e;
+  }
+}
+
 TEST(Scenario, DuplicateKeysHugeFaceIndicesAndAbsurdFeedsAreErrors) {
   // YAML keeps one of two equal keys without a word; a face index of 1e20 wraps when made an int;
   // a feed of 1e9 mm/s is a unit slip: each is refused, naming the file, line and key.

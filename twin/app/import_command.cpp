@@ -22,6 +22,7 @@ struct ImportArgs {
   bool json = false;
   bool faces = false;
   bool lenient = false;
+  double scale = 1.0;
   double time_limit_s = CadImportOptions{}.time_limit_s;
   double memory_limit_mib = CadImportOptions{}.memory_limit_mib;
 };
@@ -38,7 +39,8 @@ void runImport(const ImportArgs& args) {
   CadImportOptions options;
   options.chordal_tol_m = args.mesh_tol_m;
   options.angular_tol_rad = args.angle_tol_deg * M_PI / 180.0;
-  if (!args.unit.empty()) options.unit_if_unstated = parseUnit(args.unit);
+  if (!args.unit.empty()) options.unit_if_unstated = options.unit_override = parseUnit(args.unit);
+  options.scale = args.scale;
   options.lenient = args.lenient;
   options.time_limit_s = args.time_limit_s;
   options.memory_limit_mib = args.memory_limit_mib;
@@ -57,6 +59,8 @@ void runImport(const ImportArgs& args) {
     j["file"] = die.file;
     j["format"] = die.format;
     j["file_unit"] = die.file_unit;
+    j["unit"] = die.unit;
+    j["scale"] = die.scale;
     j["faces"] = die.faces.size();
     j["bspline_faces"] = bspline;
     j["trimmed_faces"] = trimmed;
@@ -114,7 +118,12 @@ void addImportCommand(CLI::App& app) {
   cmd->add_option("--angle-tol-deg", args->angle_tol_deg, "Angular tolerance of the mesh, degrees")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--unit", args->unit, "Unit of an STL file (m, mm, in; default mm)");
+  cmd->add_option("--unit", args->unit,
+                  "Unit the coordinates are in (m, mm, in): an STL file's (default mm), or over "
+                  "an IGES/STEP file's own, with a warning");
+  cmd->add_option("--scale", args->scale, "Make the part this many times larger")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--faces", args->faces, "List every face");
   cmd->add_flag("--lenient", args->lenient,
                 "Accept a STEP/IGES file whose entities do not all come through, listing what "

@@ -1,5 +1,6 @@
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
@@ -735,11 +736,14 @@ DieModel importStl(const std::string& path, const CadImportOptions& options) {
   DieModel die;
   die.file = path;
   die.format = "stl";
-  const LengthUnit unit = options.unit_if_unstated.value_or(LengthUnit::kMillimetre);
+  const LengthUnit unit =
+      options.unit_override.value_or(options.unit_if_unstated.value_or(LengthUnit::kMillimetre));
   die.file_unit = toString(unit);
+  die.unit = die.file_unit;
+  die.scale = options.scale;
   die.mesh = readStl(path);
   die.mesh.weld();
-  const double s = metresPer(unit);
+  const double s = metresPer(unit) * options.scale;
   for (Vec3& v : die.mesh.vertices) v *= s;
   if (die.mesh.triangles.empty()) throw InputError(path + ": the STL file has no triangles");
   DieFace f;
@@ -827,7 +831,28 @@ DieModel importOcct(const std::string& path, const std::string& ext,
     throw InputError(path +
                      ": OpenCASCADE failed to read the file: " + std::string(e.GetMessageString()));
   }
-  (void)metresPerUnit(die.file_unit);  // every unit named above converts
+  // The unit the coordinates are read in (die.unit over the file's) and die.scale: one scaling
+  // of the shape, before anything is measured or meshed.
+  die.unit = options.unit_override ? toString(*options.unit_override) : die.file_unit;
+  die.scale = options.scale;
+  const double factor = options.scale * metresPerUnit(die.unit) / metresPerUnit(die.file_unit);
+  if (die.unit != die.file_unit) {
+    std::ostringstream note;
+    note << "the file states its unit as " << die.file_unit << "; its coordinates are read in "
+         << die.unit << " as asked (die.unit, props import --unit): the part "
+         << (factor > options.scale ? "grows" : "shrinks") << " by a factor of "
+         << factor / options.scale;
+    report.notes.push_back(note.str());
+  }
+  if (factor != 1.0) {
+    try {
+      gp_Trsf scaling;
+      scaling.SetScale(gp_Pnt(0, 0, 0), factor);
+      shape = BRepBuilderAPI_Transform(shape, scaling, Standard_True).Shape();
+    } catch (const Standard_Failure& e) {
+      throw InputError(path + ": scaling the part failed: " + std::string(e.GetMessageString()));
+    }
+  }
 
   auto cad = std::make_shared<CadShape>();
   cad->shape = shape;
@@ -954,6 +979,8 @@ std::string encodeDie(const DieModel& die) {
   Bytes b;
   b.putString(die.format);
   b.putString(die.file_unit);
+  b.putString(die.unit);
+  b.put(die.scale);
   b.put(die.chordal_tol_m);
   b.put(die.angular_tol_rad);
   b.put(die.area_m2);
@@ -991,6 +1018,8 @@ DieModel decodeDie(const std::string& path, const std::string& bytes) {
   die.file = path;
   die.format = r.getString();
   die.file_unit = r.getString();
+  die.unit = r.getString();
+  die.scale = r.get<double>();
   die.chordal_tol_m = r.get<double>();
   die.angular_tol_rad = r.get<double>();
   die.area_m2 = r.get<double>();
@@ -1033,6 +1062,9 @@ DieModel importDie(const std::string& path, const CadImportOptions& options) {
     throw InputError("the mesh tolerances must be positive");
   }
   checkInputFile(path, "CAD file");
+  if (!(options.scale > 0.0) || !std::isfinite(options.scale)) {
+    throw InputError(path + ": the scale must be a positive number");
+  }
   const std::string ext = extensionOf(path);
   if (ext == "stl") return importStl(path, options);
   if (ext != "igs" && ext != "iges" && ext != "stp" && ext != "step") {

@@ -21,6 +21,11 @@ struct CadImportOptions {
   double angular_tol_rad = 0.2;  // and angular deflection
   // The file's own unit is honoured; this is used only where the file states none (STL).
   std::optional<LengthUnit> unit_if_unstated;
+  // The unit the coordinates are read in, over the one the file states (a part exported in the
+  // wrong unit); a warning names both.
+  std::optional<LengthUnit> unit_override;
+  // The part made this many times larger about the die frame's origin (modelled at another size).
+  double scale = 1.0;
   // A STEP or IGES file whose entities do not all come through (a reference to nothing, an
   // entity that fails to load or transfer, fewer faces than the file holds, faces that do not
   // meet) is refused; lenient, it is accepted and DieModel::import_warnings lists what was lost.

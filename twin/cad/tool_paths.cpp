@@ -82,6 +82,8 @@ DieModel importScenarioDie(const Scenario& scenario, const CadImportOptions& opt
   }
   CadImportOptions o = options;
   if (!o.unit_if_unstated) o.unit_if_unstated = scenario.cell.die.unit;
+  if (scenario.cell.die.unit_given) o.unit_override = scenario.cell.die.unit;
+  o.scale = scenario.cell.die.scale;
   o.lenient = o.lenient || scenario.cell.die.lenient;
   return importDie(scenario.cell.die.cad_file, o);
 }

@@ -29,6 +29,8 @@ struct DieModel {
   std::string file;
   std::string format;     // iges, step, stl
   std::string file_unit;  // the unit the file states (or was given), e.g. mm, in, m
+  std::string unit;       // the unit its coordinates were read in: file_unit, or die.unit over it
+  double scale = 1.0;     // die.scale: the part made this many times larger
   std::vector<DieFace> faces;
   TriangleMesh mesh;  // every face, die frame, metres; triangles grouped by face, outward wound
   double chordal_tol_m = 0.0, angular_tol_rad = 0.0;  // the meshing tolerances

@@ -309,8 +309,9 @@ std::int64_t Database::storeTool(std::int64_t task, const Tool& tool) {
 }
 
 std::int64_t Database::storeDie(std::int64_t task, const DieEntry& die) {
-  Statement s(*this, "INSERT INTO die (name, cad_file, unit) VALUES (?1, ?2, ?3)");
-  s.bind(1, die.name).bind(2, die.cad_file).bind(3, std::string(toString(die.unit))).run();
+  Statement s(*this, "INSERT INTO die (name, cad_file, unit, scale) VALUES (?1, ?2, ?3, ?4)");
+  s.bind(1, die.name).bind(2, die.cad_file).bind(3, std::string(toString(die.unit)));
+  s.bind(4, die.scale).run();
   const std::int64_t id = sqlite3_last_insert_rowid(db_);
   Statement t(*this, "UPDATE task SET die_id = ?2 WHERE id = ?1");
   t.bind(1, task).bind(2, id).run();

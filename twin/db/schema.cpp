@@ -299,6 +299,11 @@ CREATE TABLE task_metric (
   PRIMARY KEY (task_id, name)
 ) WITHOUT ROWID;
 )sql",
+      // Version 6: die.scale, the factor the part was made larger by (die.unit, the unit its
+      // coordinates were read in, is the column it always was).
+      R"sql(
+ALTER TABLE die ADD COLUMN scale REAL NOT NULL DEFAULT 1 CHECK (scale > 0);
+)sql",
   };
   return m;
 }

@@ -297,6 +297,8 @@ nlohmann::json summaryJson(const RunContext& ctx, double elapsed_s) {
   j["die"] = {{"file", job.die.file},
               {"format", job.die.format},
               {"file_unit", job.die.file_unit},
+              {"unit", job.die.unit},
+              {"scale", job.die.scale},
               {"faces", job.die.faces.size()},
               {"area_m2", job.die.area_m2},
               {"triangles", job.die.mesh.triangles.size()},

@@ -319,7 +319,7 @@ RobotPlacement readRobot(const MapReader& m) {
 }
 
 DieEntry readDie(const MapReader& m) {
-  m.allow({"name", "file", "unit", "pose", "lenient"});
+  m.allow({"name", "file", "unit", "scale", "pose", "lenient"});
   DieEntry d;
   d.name = m.string("name", "die");
   d.cad_file = m.existingFile("file");
@@ -331,6 +331,14 @@ DieEntry readDie(const MapReader& m) {
                               ext + "'");
   }
   d.unit = choice(m, "unit", LengthUnit::kMillimetre);
+  d.unit_given = m.has("unit");
+  if (m.has("scale")) {
+    d.scale = m.number("scale");
+    if (!(d.scale > 0.0) || d.scale > 1e6) {
+      m.fail(m.get("scale"),
+             "key '" + m.join("scale") + "': expected a factor above 0 (at most 1e6)");
+    }
+  }
   d.X_WD = readPose(m, "pose");
   d.lenient = m.boolean("lenient", false);
   return d;
