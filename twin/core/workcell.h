@@ -35,7 +35,7 @@ struct DieEntry {
   std::string cad_file;
   LengthUnit unit = LengthUnit::kMillimetre;
   Iso3 X_WD = Iso3::Identity();
-  bool lenient = false;  // accept a damaged STEP/IGES file, listing what was lost
+  bool lenient = false;     // accept a damaged STEP/IGES file, listing what was lost
   bool unit_given = false;  // die.unit written in the scenario: it overrides a file's own unit
   double scale = 1.0;       // die.scale
 };
