@@ -11,7 +11,9 @@
 #include <sstream>
 #include <tuple>
 
+#include "twin/core/error.h"
 #include "twin/core/ik.h"
+#include "twin/core/input_file.h"
 #include "twin/core/kinematics.h"
 
 namespace props {
@@ -273,6 +275,55 @@ std::string marksCsv(const std::vector<PointRecord>& points) {
       << ',' << r.p_W.z() << ',' << int(r.mark) << ',' << reason << '\n';
   }
   return o.str();
+}
+
+std::vector<PointRecord> readMarksCsv(const std::string& path) {
+  std::istringstream in(readInputFile(path, "marks file"));
+  std::string line;
+  int n = 0;
+  std::vector<PointRecord> marks;
+  while (std::getline(in, line)) {
+    ++n;
+    if (n == 1) {
+      if (line.rfind("face,pass,idx,x,y,z,mark", 0) != 0) {
+        throw InputError(placeIn(path, 1) +
+                         ": expected the header face,pass,idx,x,y,z,mark,reason");
+      }
+      continue;
+    }
+    if (line.empty()) continue;
+    std::istringstream cells(line);
+    std::string cell;
+    std::vector<std::string> v;
+    while (v.size() < 7 && std::getline(cells, cell, ',')) v.push_back(cell);
+    PointRecord m;
+    int mark = -1;
+    try {
+      if (v.size() < 7) throw std::invalid_argument("short");
+      m.face = std::stoi(v[0]);
+      m.pass = std::stoi(v[1]);
+      m.global_point = std::stoi(v[2]);
+      m.p_W = Vec3(std::stod(v[3]), std::stod(v[4]), std::stod(v[5]));
+      mark = std::stoi(v[6]);
+    } catch (const std::exception&) {
+      throw InputError(placeIn(path, n) + ": expected face,pass,idx,x,y,z,mark,reason");
+    }
+    if (mark < 0 || mark > 2 || !m.p_W.allFinite()) {
+      throw InputError(placeIn(path, n) + ": a mark is 0, 1 or 2 at a finite point");
+    }
+    m.mark = static_cast<PointMark>(mark);
+    const std::size_t reason_at = [&] {
+      std::size_t at = 0;
+      for (int commas = 0; commas < 7 && at != std::string::npos; ++commas) {
+        at = line.find(',', at);
+        if (at != std::string::npos) ++at;
+      }
+      return at;
+    }();
+    if (reason_at != std::string::npos) m.reason = line.substr(reason_at);
+    marks.push_back(m);
+  }
+  return marks;
 }
 
 std::string goodPathCsv(const Trajectory& t, int dof) {

@@ -119,6 +119,9 @@ double airTime(const Trajectory& t);
 
 // marks.csv: face,pass,idx,x,y,z,mark,reason (a row per polish point, idx its global index).
 std::string marksCsv(const std::vector<PointRecord>& points);
+// marks.csv back (face, pass, global_point, p_W, mark, reason); throws InputError naming the file
+// and line.
+std::vector<PointRecord> readMarksCsv(const std::string& path);
 // good_path.csv: t_s,kind,path,point,q1..qN,x,y,z,qw,qx,qy,qz (a row per knot; joints in
 // radians, the TCP pose in the world frame).
 std::string goodPathCsv(const Trajectory& t, int dof);

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "planners/joint_planner.h"
 #include "twin/collision/cell_collision.h"
+#include "twin/core/error.h"
 #include "twin/core/kinematics.h"
 #include "twin/core/primitives.h"
 #include "twin/scenario/scenario_loader.h"
@@ -67,6 +70,32 @@ bool allSegmentsFree(const CellCollision& cc, const std::vector<Eigen::VectorXd>
     if (cc.checkMotion(path[i - 1], path[i], *data).collides) return false;
   }
   return true;
+}
+
+// marks.csv: its reader gives back what its writer wrote (the reason's commas made ';').
+TEST(GoodPath, MarksCsvReadsBackWhatWasWritten) {
+  PointRecord a, b;
+  a.face = 6;
+  a.pass = 2;
+  a.global_point = 17;
+  a.p_W = Vec3(1.25, -0.125, 0.8125);
+  b.face = 22;
+  b.global_point = 18;
+  b.mark = PointMark::kColliding;
+  b.reason = "link_5 vs die, tool:holder vs die";
+  const std::string file = ::testing::TempDir() + "props_marks.csv";
+  std::ofstream(file) << marksCsv({a, b});
+  const std::vector<PointRecord> back = readMarksCsv(file);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].face, 6);
+  EXPECT_EQ(back[0].pass, 2);
+  EXPECT_EQ(back[0].global_point, 17);
+  EXPECT_EQ(back[0].p_W, a.p_W);
+  EXPECT_EQ(back[0].mark, PointMark::kFree);
+  EXPECT_EQ(back[1].mark, PointMark::kColliding);
+  EXPECT_EQ(back[1].reason, "link_5 vs die; tool:holder vs die");
+  std::ofstream(file) << "face,pass,idx,x,y,z,mark,reason\n1,0,3,0,0,0,7,\n";
+  EXPECT_THROW(readMarksCsv(file), InputError);
 }
 
 TEST(JointPlanner, AWallForcesADetourAndTheSameSeedGivesTheSamePath) {

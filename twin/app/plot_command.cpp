@@ -5,13 +5,11 @@
 #include <iostream>
 #include <memory>
 
-#include <nlohmann/json.hpp>
-
 #include "twin/app/commands.h"
 #include "twin/core/error.h"
-#include "twin/core/input_file.h"
 #include "twin/db/sample_codec.h"
 #include "twin/pipeline/run_report.h"
+#include "twin/pipeline/summary.h"
 
 namespace props {
 namespace {
@@ -22,27 +20,6 @@ struct PlotArgs {
   std::string run_dir, what, out;
   int path = -1;
 };
-
-// The band and the failed segments from run.json (twin/pipeline/summary.cpp: runMetricsJson).
-void readRunJson(const std::string& file, ForceBand& band, std::vector<FailedSegment>& failed) {
-  try {
-    const nlohmann::json j = nlohmann::json::parse(readInputFile(file, "run file"));
-    band.target_n = j.at("force_target_n").get<double>();
-    band.tolerance_n = j.at("force_band_n").at(1).get<double>() - band.target_n;
-    for (const auto& f : j.at("failed_segments")) {
-      FailedSegment s;
-      s.path = f.at("path").get<int>();
-      s.pass = f.at("pass").get<int>();
-      s.t_begin_s = f.at("t_begin_s").get<double>();
-      s.t_end_s = f.at("t_end_s").get<double>();
-      s.samples = f.at("samples").get<int>();
-      s.reason = f.at("reason").get<std::string>();
-      failed.push_back(s);
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file + ": expected a run's run.json: " + e.what());
-  }
-}
 
 void runPlot(const PlotArgs& args) {
   const fs::path dir(args.run_dir);
@@ -58,10 +35,8 @@ void runPlot(const PlotArgs& args) {
     if (args.what == "tracking") {
       image = trackingPlot(samples);
     } else {
-      ForceBand band;
-      std::vector<FailedSegment> failed;
-      readRunJson((dir / "run.json").string(), band, failed);
-      image = forcePlot(samples, band, failed, args.path);
+      const RunValidation v = readRunJson((dir / "run.json").string());
+      image = forcePlot(samples, v.band, v.failed, args.path);
     }
   } else {
     throw InputError("--what '" + args.what + "': expected force, tracking or marks");

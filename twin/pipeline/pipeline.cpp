@@ -69,7 +69,7 @@ void finishFolder(RunContext& ctx, double elapsed_s) {
   writeFileAtomically((ctx.staging / "inputs.json").string(),
                       inputsJson(ctx.job.scenario.file, ctx.inputs).dump(2) + "\n");
   writeFileAtomically((ctx.staging / "scenario.yaml").string(), ctx.scenario_text);
-  writeRunReport(ctx);
+  writeRunReport(ctx, metrics);
   {
     std::vector<std::pair<std::string, std::string>> rows;
     for (const Metric& m : metrics) rows.emplace_back(m.name, m.value.dump());

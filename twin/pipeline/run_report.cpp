@@ -9,8 +9,6 @@
 #include <set>
 #include <sstream>
 
-#include "twin/core/error.h"
-#include "twin/core/input_file.h"
 #include "twin/pipeline/metrics.h"
 #include "twin/pipeline/report.h"
 #include "twin/png/bitmap_font.h"
@@ -79,44 +77,6 @@ std::string number(double v, int precision = 4) {
 }
 
 }  // namespace
-
-std::vector<MarkPoint> readMarksCsv(const std::string& path) {
-  std::istringstream in(readInputFile(path, "marks file"));
-  std::string line;
-  int n = 0;
-  std::vector<MarkPoint> marks;
-  while (std::getline(in, line)) {
-    ++n;
-    if (n == 1) {
-      if (line.rfind("face,pass,idx,x,y,z,mark", 0) != 0) {
-        throw InputError(placeIn(path, 1) +
-                         ": expected the header face,pass,idx,x,y,z,mark,reason");
-      }
-      continue;
-    }
-    if (line.empty()) continue;
-    std::istringstream cells(line);
-    std::string cell;
-    std::vector<std::string> v;
-    while (v.size() < 7 && std::getline(cells, cell, ',')) v.push_back(cell);
-    MarkPoint m;
-    try {
-      if (v.size() < 7) throw std::invalid_argument("short");
-      m.face = std::stoi(v[0]);
-      m.pass = std::stoi(v[1]);
-      m.idx = std::stoi(v[2]);
-      m.p_W = Vec3(std::stod(v[3]), std::stod(v[4]), std::stod(v[5]));
-      m.mark = std::stoi(v[6]);
-    } catch (const std::exception&) {
-      throw InputError(placeIn(path, n) + ": expected face,pass,idx,x,y,z,mark,reason");
-    }
-    if (m.mark < 0 || m.mark > 2 || !m.p_W.allFinite()) {
-      throw InputError(placeIn(path, n) + ": a mark is 0, 1 or 2 at a finite point");
-    }
-    marks.push_back(m);
-  }
-  return marks;
-}
 
 RgbImage forcePlot(const std::vector<RunSample>& samples, const ForceBand& band,
                    const std::vector<FailedSegment>& failed, int path, int width, int height) {
@@ -189,12 +149,12 @@ RgbImage trackingPlot(const std::vector<RunSample>& samples, int width, int heig
   return lineChart(spec, {joint, tcp});
 }
 
-RgbImage marksPlot(const std::vector<MarkPoint>& marks, int width, int height) {
+RgbImage marksPlot(const std::vector<PointRecord>& marks, int width, int height) {
   RgbImage img(width, height);
   const int margin = 40, legend = 24;
   drawText(img, margin, 10, "POLISH POINTS FROM ABOVE (X RIGHT, Y UP)", 2, {0, 0, 0});
   Eigen::AlignedBox2d box;
-  for (const MarkPoint& m : marks) box.extend(m.p_W.head<2>());
+  for (const PointRecord& m : marks) box.extend(m.p_W.head<2>());
   if (box.isEmpty()) {
     drawText(img, margin, height / 2, "NO POLISH POINTS", 2, {0, 0, 0});
     return img;
@@ -208,8 +168,8 @@ RgbImage marksPlot(const std::vector<MarkPoint>& marks, int width, int height) {
   // Free first, so that the marked points lie on top.
   for (int pass = 0; pass < 3; ++pass) {
     const int want = pass == 0 ? 0 : pass == 1 ? 2 : 1;
-    for (const MarkPoint& m : marks) {
-      if (m.mark != want) continue;
+    for (const PointRecord& m : marks) {
+      if (static_cast<int>(m.mark) != want) continue;
       ++counts[want];
       const int x = static_cast<int>(std::lround(width / 2.0 + (m.p_W.x() - mid.x()) * scale));
       const int y = static_cast<int>(
@@ -234,7 +194,7 @@ RgbImage marksPlot(const std::vector<MarkPoint>& marks, int width, int height) {
   return img;
 }
 
-std::vector<std::string> writeRunReport(const RunContext& ctx) {
+std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector<Metric>& metrics) {
   std::vector<std::string> files;
   const fs::path dir = ctx.staging;
   fs::create_directories(dir / "report");
@@ -263,7 +223,6 @@ std::vector<std::string> writeRunReport(const RunContext& ctx) {
 
   // The program.
   body << "<h2>Program</h2>\n<table>\n";
-  const std::vector<Metric> metrics = runMetrics(ctx);
   for (const Metric& m : metrics) {
     const std::string v = m.value.is_number_float() ? number(m.value.get<double>(), 6)
                           : m.value.is_string()     ? m.value.get<std::string>()

@@ -7,21 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "planners/good_path.h"
 #include "twin/core/force_run.h"
+#include "twin/pipeline/metrics.h"
 #include "twin/pipeline/run_context.h"
 #include "twin/png/png_writer.h"
 
 namespace props {
-
-// A polish point as marks.csv has it (planners/good_path.h: marksCsv).
-struct MarkPoint {
-  int face = -1, pass = 0, idx = 0;
-  Vec3 p_W = Vec3::Zero();
-  int mark = 0;  // 0 free, 1 colliding, 2 unreachable
-};
-
-// marks.csv back; throws InputError naming the file and line.
-std::vector<MarkPoint> readMarksCsv(const std::string& path);
 
 // The contact force of the polish samples of `path` (-1: every path) against time, with the
 // band's edges and each failed segment of that path in red.
@@ -35,10 +27,11 @@ RgbImage trackingPlot(const std::vector<RunSample>& samples, int width = 960, in
 
 // The polish points seen from above (world x right, y up), green free, red colliding, grey
 // unreachable, with a legend.
-RgbImage marksPlot(const std::vector<MarkPoint>& marks, int width = 720, int height = 560);
+RgbImage marksPlot(const std::vector<PointRecord>& marks, int width = 720, int height = 560);
 
 // Writes report.html and report/*.png into the run's staging folder: what the run's stages left
-// there (images, marks.csv) and its typed results. Returns the files written, relative.
-std::vector<std::string> writeRunReport(const RunContext& ctx);
+// there (images, marks.csv), its typed results and its metrics (runMetrics, computed once by the
+// caller). Returns the files written, relative.
+std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector<Metric>& metrics);
 
 }  // namespace props

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "twin/core/error.h"
+#include "twin/core/input_file.h"
 #include "twin/core/kinematics.h"
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/report.h"
@@ -206,6 +208,28 @@ nlohmann::json runMetricsJson(const RunRecord& rec) {
           {"exportable", v.validated},
           {"failed_segments", failed},
           {"passes", passes}};
+}
+
+RunValidation readRunJson(const std::string& path) {
+  RunValidation v;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(readInputFile(path, "run file"));
+    v.band.target_n = j.at("force_target_n").get<double>();
+    v.band.tolerance_n = j.at("force_band_n").at(1).get<double>() - v.band.target_n;
+    for (const auto& f : j.at("failed_segments")) {
+      FailedSegment s;
+      s.path = f.at("path").get<int>();
+      s.pass = f.at("pass").get<int>();
+      s.t_begin_s = f.at("t_begin_s").get<double>();
+      s.t_end_s = f.at("t_end_s").get<double>();
+      s.samples = f.at("samples").get<int>();
+      s.reason = f.at("reason").get<std::string>();
+      v.failed.push_back(s);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": expected a run's run.json: " + e.what());
+  }
+  return v;
 }
 
 std::string samplesCsv(const std::vector<RunSample>& samples) {

@@ -15,6 +15,10 @@ namespace props {
 // The run's metrics as one JSON object (the keys of `props simulate --json`, run.json).
 nlohmann::json runMetricsJson(const RunRecord& record);
 
+// run.json back, what the plots need of it: the force band and the failed segments (path, pass,
+// t_begin_s, t_end_s, samples, reason). Throws InputError naming the file.
+RunValidation readRunJson(const std::string& path);
+
 // Every sample as CSV (run.csv; the columns of `props db FILE export-csv TASK run_sample` but
 // t_s first and the point both per path and over all paths).
 std::string samplesCsv(const std::vector<RunSample>& samples);
