@@ -144,6 +144,18 @@ void FaceGeometry::pointNormal(double u, double v, Vec3& p, Vec3& n) const {
   if (reversed_) n = -n;
 }
 
+void FaceGeometry::derivatives(double u, double v, SurfaceDerivatives& d) const {
+  gp_Pnt P;
+  gp_Vec du, dv, duu, dvv, duv;
+  surface_.D2(u, v, P, du, dv, duu, dvv, duv);
+  d.p = toVec(P);
+  d.du = toVec(du);
+  d.dv = toVec(dv);
+  d.duu = toVec(duu);
+  d.duv = toVec(duv);
+  d.dvv = toVec(dvv);
+}
+
 bool FaceGeometry::inside(double u, double v) const {
   return classifier_->Perform(gp_Pnt2d(u, v)) != TopAbs_OUT;
 }

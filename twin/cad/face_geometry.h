@@ -53,6 +53,8 @@ class FaceGeometry {
   // parameterization is singular (a pole) the normal comes from higher derivatives or a point
   // nudged into the face.
   void pointNormal(double u, double v, Vec3& p, Vec3& n) const;
+  // The point and its first and second partial derivatives (the surface's own D2).
+  void derivatives(double u, double v, SurfaceDerivatives& d) const;
   // Inside the trimmed face or on its boundary (OpenCASCADE's classifier: exact, slow).
   bool inside(double u, double v) const;
   // The same from the trim polygon: fast, exact but within about 1e-9 of the parameter range

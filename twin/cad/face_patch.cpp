@@ -26,6 +26,14 @@ void FacePatch::pointNormal(double u, double v, Vec3& p, Vec3& n) const {
   }
 }
 
+void FacePatch::derivatives(double u, double v, SurfaceDerivatives& d) const {
+  try {
+    g_.derivatives(u, v, d);
+  } catch (const Standard_Failure& e) {
+    throw SurfaceError(e.GetMessageString());
+  }
+}
+
 bool FacePatch::inside(double u, double v) const {
   try {
     return g_.inside(u, v);

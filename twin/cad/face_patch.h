@@ -20,6 +20,7 @@ class FacePatch final : public SurfacePatch {
   double v2() const override { return g_.v2(); }
   Vec3 point(double u, double v) const override;
   void pointNormal(double u, double v, Vec3& p, Vec3& n) const override;
+  void derivatives(double u, double v, SurfaceDerivatives& d) const override;
   bool inside(double u, double v) const override;
   bool insideFast(double u, double v) const override { return g_.insideFast(u, v); }
   std::vector<double> crossingsAtV(double v) const override { return g_.trim().crossingsAtV(v); }

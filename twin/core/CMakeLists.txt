@@ -15,6 +15,8 @@ add_library(props_core
   tool_path.cpp
   point_grid.cpp
   die.cpp
+  surface_patch.cpp
+  contact_surface.cpp
   sha256.cpp
   file_name.cpp
   input_file.cpp

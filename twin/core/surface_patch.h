@@ -14,6 +14,13 @@ struct UvPoint {
   double u = 0.0, v = 0.0;
 };
 
+// A point of a surface and its partial derivatives in u and v.
+struct SurfaceDerivatives {
+  Vec3 p = Vec3::Zero();
+  Vec3 du = Vec3::Zero(), dv = Vec3::Zero();
+  Vec3 duu = Vec3::Zero(), duv = Vec3::Zero(), dvv = Vec3::Zero();
+};
+
 // A surface could not be evaluated (the adapter's own failure, with its message).
 class SurfaceError : public std::runtime_error {
  public:
@@ -33,6 +40,10 @@ class SurfacePatch {
   virtual Vec3 point(double u, double v) const = 0;
   // The point and the unit outward normal (honouring the face's orientation).
   virtual void pointNormal(double u, double v, Vec3& p, Vec3& n) const = 0;
+  // The point and its first and second partial derivatives (the closest-point projection's
+  // Newton steps). By default central differences of point(); adapters override it with the
+  // surface's own.
+  virtual void derivatives(double u, double v, SurfaceDerivatives& d) const;
   // Inside the trim or on its boundary: exact, slow.
   virtual bool inside(double u, double v) const = 0;
   // The same from a polygon of the trim: fast, exact but within about 1e-9 of the parameter

@@ -512,6 +512,27 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
   return b.out;
 }
 
+namespace {
+
+// The velocity at knot j of the monotone cubic (PCHIP, Fritsch-Butland weights) through the
+// knots, joint by joint: zero at the ends, at a knot where a joint turns or holds, and where a
+// move eased from rest to rest begins or ends; else the weighted harmonic mean of the slopes on
+// either side, so that no joint overshoots the knots it moves between.
+void knotVelocity(const std::vector<TrajectoryKnot>& k, std::size_t j, Eigen::VectorXd& m) {
+  m.setZero(k[j].q.size());
+  if (j == 0 || j + 1 >= k.size() || k[j].eased || k[j + 1].eased) return;
+  const double h0 = k[j].t_s - k[j - 1].t_s, h1 = k[j + 1].t_s - k[j].t_s;
+  if (!(h0 > 0.0) || !(h1 > 0.0)) return;
+  const double w0 = 2.0 * h1 + h0, w1 = h1 + 2.0 * h0;
+  for (Eigen::Index a = 0; a < m.size(); ++a) {
+    const double d0 = (k[j].q[a] - k[j - 1].q[a]) / h0;
+    const double d1 = (k[j + 1].q[a] - k[j].q[a]) / h1;
+    if (d0 * d1 > 0.0) m[a] = (w0 + w1) / (w0 / d0 + w1 / d1);
+  }
+}
+
+}  // namespace
+
 std::size_t sampleTrajectory(const Trajectory& trajectory, double t, std::size_t hint,
                              Eigen::VectorXd& q, Eigen::VectorXd& qd) {
   const auto& k = trajectory.knots;
@@ -529,13 +550,18 @@ std::size_t sampleTrajectory(const Trajectory& trajectory, double t, std::size_t
   }
   const double span = k[i].t_s - k[i - 1].t_s;
   const double s = (t - k[i - 1].t_s) / span;
-  if (k[i].eased) {
-    q = k[i - 1].q + (s * s * (3.0 - 2.0 * s)) * (k[i].q - k[i - 1].q);
-    qd = (6.0 * s * (1.0 - s) / span) * (k[i].q - k[i - 1].q);
-    return i;
-  }
-  q = k[i - 1].q + s * (k[i].q - k[i - 1].q);
-  qd = (k[i].q - k[i - 1].q) / span;
+  // Cubic Hermite on [i-1, i] with the knots' velocities: an eased move (both zero) is
+  // 3s^2 - 2s^3 of its displacement.
+  thread_local Eigen::VectorXd m0, m1;
+  knotVelocity(k, i - 1, m0);
+  knotVelocity(k, i, m1);
+  const double s2 = s * s, s3 = s2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
+               h11 = s3 - s2;
+  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s,
+               d11 = 3 * s2 - 2 * s;
+  q = h00 * k[i - 1].q + (h10 * span) * m0 + h01 * k[i].q + (h11 * span) * m1;
+  qd = (d00 * k[i - 1].q + (d10 * span) * m0 + d01 * k[i].q + (d11 * span) * m1) / span;
   return i;
 }
 

@@ -141,8 +141,14 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
                            const std::vector<ToolPath>& paths_W, const Eigen::VectorXd& seed,
                            const TrajectoryOptions& options);
 
-// The commanded joint position and velocity at t (linear between knots), from knot `hint` on;
-// returns the knot index the time falls before, for the next call's hint (times increasing).
+// The commanded joint position and velocity at t, from knot `hint` on; returns the knot index the
+// time falls before, for the next call's hint (times increasing). Between knots each joint follows
+// the monotone cubic through them (PCHIP): velocities are continuous at every knot, so a corner of
+// a tool path is not a velocity step (a 90-degree corner at 30 mm/s was one, in one substep: an
+// impulse on the tip of 0.021 N s, a one-sample force spike), and no joint leaves the range of
+// the two knots it moves between, so the configurations between knots lie in the box the knots
+// span. The arm is at rest at the ends, where a joint turns or holds, and where a move eased
+// from rest to rest begins or ends (that move is 3u^2 - 2u^3 of its time, as before).
 std::size_t sampleTrajectory(const Trajectory& trajectory, double t, std::size_t hint,
                              Eigen::VectorXd& q, Eigen::VectorXd& qd);
 

@@ -6,7 +6,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <BulletCollision/CollisionDispatch/btActivatingCollisionAlgorithm.h>
+#include <BulletCollision/CollisionDispatch/btCollisionCreateFunc.h>
 #include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleInfoMap.h>
 #include <BulletCollision/CollisionShapes/btTriangleMesh.h>
@@ -18,6 +21,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
+#include "twin/core/contact_surface.h"
 #include "twin/core/error.h"
 
 namespace props {
@@ -50,14 +54,133 @@ btTransform btPose(const Iso3& X) {
 // information get the face normal where they fall on an edge between coplanar-ish triangles.
 bool adjustInternalEdges(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int part_a,
                          int index_a, const btCollisionObjectWrapper* b, int part_b, int index_b) {
+  // Only a triangle of the mesh has edges to adjust (not a contact with the exact surface).
   const int flag = btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK;
-  if (b->getCollisionObject()->getCollisionFlags() & flag) {
+  auto triangle = [](const btCollisionObjectWrapper* w) {
+    return w->getCollisionShape()->getShapeType() == TRIANGLE_SHAPE_PROXYTYPE;
+  };
+  if ((b->getCollisionObject()->getCollisionFlags() & flag) && triangle(b)) {
     btAdjustInternalEdgeContacts(cp, b, a, part_b, index_b);
-  } else if (a->getCollisionObject()->getCollisionFlags() & flag) {
+  } else if ((a->getCollisionObject()->getCollisionFlags() & flag) && triangle(a)) {
     btAdjustInternalEdgeContacts(cp, a, b, part_a, index_a);
   }
   return true;
 }
+
+// Substeps by the contact that carried the tip.
+struct ContactCounters {
+  long exact = 0;  // the exact surface's foot point
+  long mesh = 0;   // the mesh (the foot fell on no face's trim: a sharp edge, a face left out)
+};
+
+// The ball tip against the die: one contact point at the foot of the ball's centre on the die's
+// exact surface (ContactSurface), with that surface's normal and penetration, kept from substep
+// to substep (its impulse warm-starts the solver). Where the exact surface has no foot within
+// reach, Bullet's own ball-against-mesh algorithm takes over, and its points are dropped again
+// as soon as the exact surface has one: the two never both carry the tip.
+class ExactTipAlgorithm : public btActivatingCollisionAlgorithm {
+ public:
+  ExactTipAlgorithm(const btCollisionAlgorithmConstructionInfo& ci,
+                    const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
+                    bool swapped, ContactSurface* surface, btCollisionAlgorithm* mesh,
+                    ContactCounters* counters)
+      : btActivatingCollisionAlgorithm(ci, body0, body1),
+        swapped_(swapped),
+        surface_(surface),
+        mesh_(mesh),
+        counters_(counters) {
+    manifold_ = m_dispatcher->getNewManifold(body0->getCollisionObject(),
+                                             body1->getCollisionObject());
+  }
+  ~ExactTipAlgorithm() override {
+    if (manifold_) m_dispatcher->releaseManifold(manifold_);
+    if (mesh_) {
+      mesh_->~btCollisionAlgorithm();
+      m_dispatcher->freeCollisionAlgorithm(mesh_);
+    }
+  }
+
+  void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
+                        const btDispatcherInfo& info, btManifoldResult* out) override {
+    const btCollisionObjectWrapper* tip = swapped_ ? body1 : body0;
+    const auto* ball = static_cast<const btSphereShape*>(tip->getCollisionShape());
+    const double r = double(ball->getRadius());
+    const double threshold = double(manifold_->getContactBreakingThreshold());
+    const btVector3 c = tip->getWorldTransform().getOrigin();
+    SurfaceFoot foot;
+    if (surface_->closest(Vec3(c.x(), c.y(), c.z()), r + threshold, foot)) {
+      clearMesh();
+      out->setPersistentManifold(manifold_);
+      // One point: the others (an earlier foot the tip has slid away from) go, the remaining
+      // point's impulse carries over to the new one.
+      while (manifold_->getNumContacts() > 1) manifold_->removeContactPoint(1);
+      const btScalar impulse =
+          manifold_->getNumContacts() ? manifold_->getContactPoint(0).m_appliedImpulse : 0;
+      const double depth = foot.distance_m - r;
+      const Vec3& n = foot.n_W;
+      if (!swapped_) {
+        out->addContactPoint(bt(n), bt(foot.p_W), btScalar(depth));
+      } else {
+        out->addContactPoint(bt(-n), bt(foot.p_W + depth * n), btScalar(depth));
+      }
+      if (manifold_->getNumContacts() > 1) {
+        manifold_->getContactPoint(1).m_appliedImpulse = impulse;
+        manifold_->removeContactPoint(0);
+      }
+      out->refreshContactPoints();
+      if (manifold_->getNumContacts() > 0) ++counters_->exact;
+      return;
+    }
+    manifold_->clearManifold();
+    if (!mesh_) return;
+    mesh_->processCollision(body0, body1, info, out);
+    btManifoldArray manifolds;
+    mesh_->getAllContactManifolds(manifolds);
+    for (int i = 0; i < manifolds.size(); ++i) {
+      if (manifolds[i]->getNumContacts() > 0) {
+        ++counters_->mesh;
+        break;
+      }
+    }
+  }
+
+  btScalar calculateTimeOfImpact(btCollisionObject*, btCollisionObject*, const btDispatcherInfo&,
+                                 btManifoldResult*) override {
+    return btScalar(1);
+  }
+
+  void getAllContactManifolds(btManifoldArray& manifolds) override {
+    if (manifold_) manifolds.push_back(manifold_);
+    if (mesh_) mesh_->getAllContactManifolds(manifolds);
+  }
+
+  struct CreateFunc : public btCollisionAlgorithmCreateFunc {
+    ContactSurface* surface = nullptr;
+    btCollisionAlgorithmCreateFunc* mesh = nullptr;  // Bullet's own for the pair
+    ContactCounters* counters = nullptr;
+    btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
+                                                   const btCollisionObjectWrapper* body0,
+                                                   const btCollisionObjectWrapper* body1) override {
+      btCollisionAlgorithm* inner = mesh ? mesh->CreateCollisionAlgorithm(ci, body0, body1) : nullptr;
+      void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(ExactTipAlgorithm));
+      return new (mem) ExactTipAlgorithm(ci, body0, body1, m_swapped, surface, inner, counters);
+    }
+  };
+
+ private:
+  void clearMesh() {
+    if (!mesh_) return;
+    btManifoldArray manifolds;
+    mesh_->getAllContactManifolds(manifolds);
+    for (int i = 0; i < manifolds.size(); ++i) manifolds[i]->clearManifold();
+  }
+
+  bool swapped_ = false;
+  ContactSurface* surface_ = nullptr;
+  btCollisionAlgorithm* mesh_ = nullptr;
+  ContactCounters* counters_ = nullptr;
+  btPersistentManifold* manifold_ = nullptr;
+};
 
 // A body of the multibody: every robot link that one chain joint moves, lumped.
 struct BodyFrame {
@@ -124,6 +247,11 @@ struct PhysicsCell::Impl {
   std::vector<BodyFrame> bodies;      // arm bodies
   Iso3 X_Flast_F = Iso3::Identity();  // the flange in the last arm body's frame
   Vec3 axis_tipframe = Vec3::UnitZ();
+
+  // The ball's contact with the die's exact surface (null: the mesh's), and its counters.
+  ContactSurface* exact = nullptr;
+  ContactCounters counters;
+  ExactTipAlgorithm::CreateFunc exact_func, exact_func_swapped;
 
   // Bullet, in the order it is torn down (reverse).
   btDefaultCollisionConfiguration config;
@@ -365,6 +493,18 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
     addStatic(shape, identity, kDieGroup, kTipGroup);
     if (options.smooth_internal_edges) {
       die_edges = std::make_unique<btTriangleInfoMap>();
+      // Bullet's defaults are for metre-sized triangles: its connectivity test skips triangles
+      // whose |e1 x e2|^2 is below m_equalVertexThreshold (1e-8: legs under about 10 mm), and
+      // with those a die mesh gets an empty map. The edge distance is a tenth of the mean edge.
+      double edge_sum = 0.0;
+      for (const auto& t : die_W.triangles) {
+        for (int k = 0; k < 3; ++k)
+          edge_sum += (die_W.vertices[t[(k + 1) % 3]] - die_W.vertices[t[k]]).norm();
+      }
+      die_edges->m_equalVertexThreshold = btScalar(1e-20);
+      die_edges->m_zeroAreaThreshold = btScalar(1e-20);
+      die_edges->m_edgeDistanceThreshold =
+          btScalar(0.1 * edge_sum / (3.0 * static_cast<double>(die_W.triangles.size())));
       btGenerateInternalEdgeInfo(shape, die_edges.get());
       statics.back()->setCollisionFlags(statics.back()->getCollisionFlags() |
                                         btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
@@ -374,6 +514,23 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
   for (const CellPart& part : cell.parts) {
     if (part.shape_P.empty()) continue;
     addStatic(hulls(part.shape_P, Iso3::Identity()), btPose(part.X_WP), kStaticGroup, kTipGroup);
+  }
+
+  // The ball meets the die's exact surface (see ExactTipAlgorithm); a disc tip meets the mesh.
+  if (exact && tool.tip_shape == TipShape::kSphere && !die_W.triangles.empty()) {
+    for (auto* f : {&exact_func, &exact_func_swapped}) {
+      f->surface = exact;
+      f->counters = &counters;
+    }
+    exact_func.mesh =
+        config.getCollisionAlgorithmCreateFunc(SPHERE_SHAPE_PROXYTYPE, TRIANGLE_MESH_SHAPE_PROXYTYPE);
+    exact_func_swapped.mesh =
+        config.getCollisionAlgorithmCreateFunc(TRIANGLE_MESH_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE);
+    exact_func_swapped.m_swapped = true;
+    dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, TRIANGLE_MESH_SHAPE_PROXYTYPE,
+                                           &exact_func);
+    dispatcher.registerCollisionCreateFunc(TRIANGLE_MESH_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
+                                           &exact_func_swapped);
   }
 
   world.setGravity(btVector3(0, 0, btScalar(-options.gravity_m_s2)));
@@ -394,7 +551,7 @@ Iso3 PhysicsCell::Impl::bodyPose(int link) const {
 }
 
 PhysicsCell::PhysicsCell(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
-                         const PhysicsOptions& options)
+                         const PhysicsOptions& options, ContactSurface* exact)
     : impl_(std::make_unique<Impl>()) {
   checkCompliance(cell.tool);
   if (!(options.substep_hz > 0.0))
@@ -404,6 +561,7 @@ PhysicsCell::PhysicsCell(const RobotModel& robot, const Workcell& cell, const Tr
   impl_->compliance = cell.tool.compliance;
   impl_->dt = 1.0 / options.substep_hz;
   impl_->dispatcher.setThreshold(options.contact_distance_m);
+  impl_->exact = exact;
   impl_->build(robot, cell, die_W);
   reset(Eigen::VectorXd::Zero(robot.chain.dof()));
 }
@@ -498,6 +656,18 @@ void PhysicsCell::linkPoses(std::vector<Iso3>& X_WL) const {
   X_WL.resize(m.body_of_link.size());
   for (std::size_t l = 0; l < X_WL.size(); ++l)
     X_WL[l] = m.bodyPose(m.body_of_link[l]) * m.X_F_L[l];
+}
+
+bool PhysicsCell::exactContact() const {
+  return impl_->exact_func.surface != nullptr;
+}
+
+long PhysicsCell::exactContactSubsteps() const {
+  return impl_->counters.exact;
+}
+
+long PhysicsCell::meshContactSubsteps() const {
+  return impl_->counters.mesh;
 }
 
 Vec3 PhysicsCell::tipCentre() const {

@@ -3,7 +3,8 @@
 // the project's RobotModel (one body per chain joint, at its links' combined centre of mass and
 // principal axes), the polishing tool as a prismatic link between flange and tip with a spring
 // (stiffness, preload, damping) applied as a joint force every substep and stroke limits, the die
-// as a static triangle mesh, and tables and stands as static convex hulls.
+// as a static triangle mesh (a ball tip meets its exact surface instead, where one is given: see
+// ContactSurface), and tables and stands as static convex hulls.
 //
 // Only the tip collides, with the die and the static parts (collision filtering); the arm's
 // links carry their convex pieces for display but collide with nothing: collision checking is
@@ -59,12 +60,16 @@ struct PhysicsState {
   Vec3 p_W_contact = Vec3::Zero();  // their force-weighted mean
 };
 
+class ContactSurface;
+
 class PhysicsCell {
  public:
-  // die_W: the die's mesh in the world frame (may be empty). Throws InputError for a tool whose
-  // compliance is unusable (zero axis, stroke or stiffness not positive).
+  // die_W: the die's mesh in the world frame (may be empty). exact: the die's exact surface in
+  // the same place (not owned; may be null), which a ball tip meets instead of the mesh wherever
+  // it has a foot point. Throws InputError for a tool whose compliance is unusable (zero axis,
+  // stroke or stiffness not positive).
   PhysicsCell(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W,
-              const PhysicsOptions& options = {});
+              const PhysicsOptions& options = {}, ContactSurface* exact = nullptr);
   ~PhysicsCell();
   PhysicsCell(const PhysicsCell&) = delete;
   PhysicsCell& operator=(const PhysicsCell&) = delete;
@@ -85,6 +90,12 @@ class PhysicsCell {
   void linkPoses(std::vector<Iso3>& X_WL) const;
   // The tip body's centre (sphere centre, disc centre) in the world.
   Vec3 tipCentre() const;
+
+  // Whether the tip meets the exact surface, and the substeps so far in which its contact came
+  // from the exact surface and from the mesh (where the exact surface had no foot).
+  bool exactContact() const;
+  long exactContactSubsteps() const;
+  long meshContactSubsteps() const;
 
   // Sets the tool's compression directly (tests of the kinematics).
   void setCompression(double x_m);

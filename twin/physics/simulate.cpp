@@ -53,7 +53,7 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
     physics.contact_distance_m = std::max(
         physics.contact_distance_m, options.contact_travel_substeps * fastest / physics.substep_hz);
   }
-  PhysicsCell world(robot, cell, die_W, physics);
+  PhysicsCell world(robot, cell, die_W, physics, options.exact_surface);
   const double dt = world.substep_s();
   rec.substep_s = dt;
   world.reset(traj.knots.front().q);
@@ -97,6 +97,9 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
     rec.samples.push_back(x);
   }
   rec.sim_time_s = static_cast<double>(steps) * dt;
+  rec.contact_model = world.exactContact() ? "exact surface" : "mesh";
+  rec.exact_contact_substeps = world.exactContactSubsteps();
+  rec.mesh_contact_substeps = world.meshContactSubsteps();
   rec.validation = validateRun(rec.samples, options.band, c.stroke_m);
   // A path the arm cannot follow is not validated either: the gate holds it back.
   for (const SkippedPath& skip : traj.skipped) {

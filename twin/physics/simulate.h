@@ -27,6 +27,8 @@ struct SimulationOptions {
   // 0.15 mm).
   double contact_travel_substeps = 4.0;
   ForceBand band;
+  // The die's exact surface in the world, for a ball tip's contact (not owned; null: the mesh).
+  ContactSurface* exact_surface = nullptr;
   Eigen::VectorXd seed;  // the IK seed of the first point; empty: the middle of each range
   // Called now and then with the share of the substeps done (0 to 1); may be empty.
   std::function<void(double)> progress;
@@ -42,6 +44,11 @@ struct RunRecord {
   double real_time_factor = 0.0;
   int knots = 0;
   int skipped_paths = 0;  // paths the arm cannot follow (failed segments "unreachable")
+  // What the tip met: "exact surface" or "mesh"; substeps whose contact came from each (the
+  // exact surface falls back to the mesh where it has no foot point, e.g. on a sharp edge).
+  std::string contact_model = "mesh";
+  long exact_contact_substeps = 0;
+  long mesh_contact_substeps = 0;
   std::vector<RunSample> samples;
   RunValidation validation;
 };

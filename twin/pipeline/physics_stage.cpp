@@ -3,6 +3,8 @@
 // with the task; run.samples (and run.csv on request) and run.json go into the folder. A run that
 // fails validation is a result (not_validated: the export gate), not an error.
 
+#include "twin/cad/die_model.h"
+#include "twin/core/contact_surface.h"
 #include "twin/db/database.h"
 #include "twin/db/sample_codec.h"
 #include "twin/pipeline/report.h"
@@ -27,6 +29,16 @@ class PhysicsStage final : public Stage {
     o.band = {s.process.force_target_n, s.process.force_tolerance_n};
     if (ctx.progress) o.progress = [&ctx](double f) { ctx.progress->update("physics", f); };
     const TrajectoryOptions topt = trajectoryOptions(s);
+    // A ball tip meets the die's exact faces (every face: it may touch one it does not polish).
+    std::unique_ptr<ContactSurface> exact;
+    const DieModel& die = ctx.job.die;
+    if (die.shape && s.cell.tool.tip_shape == TipShape::kSphere) {
+      std::vector<int> all(die.faces.size());
+      for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
+      exact = std::make_unique<ContactSurface>(dieFacePatches(die, all), die.mesh, die.faces,
+                                               s.cell.die.X_WD);
+      o.exact_surface = exact.get();
+    }
     PhysicsReport r;
     r.record = simulateTrajectory(
         ctx.job.robot, s.cell, transformedMesh(ctx.job.die.mesh, s.cell.die.X_WD), *traj,

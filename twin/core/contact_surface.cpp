@@ -1,0 +1,175 @@
+#include "twin/core/contact_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace props {
+namespace {
+
+constexpr int kSamples = 24;          // per direction, for cold starts
+constexpr double kWarmReach = 2e-3;   // a warm start serves queries this near the last one
+constexpr double kBoxSlack = 1e-3;    // a face's mesh box grown by this (chordal error, margins)
+constexpr double kStepTol = 1e-11;    // Newton converged: 3D step below this
+constexpr double kTangentTol = 1e-7;  // a foot: q - p along the normal within this
+constexpr double kPi = 3.14159265358979323846;
+
+}  // namespace
+
+struct ContactSurface::Face {
+  std::unique_ptr<SurfacePatch> patch;
+  Eigen::AlignedBox3d box_D;
+  struct Sample {
+    double u, v;
+    Vec3 p;
+  };
+  std::vector<Sample> samples;  // filled on the first cold start
+  bool warm = false;
+  double u = 0.0, v = 0.0;
+  Vec3 last_q_D = Vec3::Zero();
+};
+
+ContactSurface::ContactSurface(std::vector<std::unique_ptr<SurfacePatch>> faces,
+                               const TriangleMesh& mesh_D, const std::vector<DieFace>& die_faces,
+                               const Iso3& X_WD)
+    : X_WD_(X_WD) {
+  faces_.resize(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    faces_[f].patch = std::move(faces[f]);
+    if (f >= die_faces.size()) continue;
+    const DieFace& df = die_faces[f];
+    for (int t = df.first_triangle; t < df.first_triangle + df.triangle_count; ++t) {
+      if (t < 0 || t >= static_cast<int>(mesh_D.triangles.size())) break;
+      for (int k = 0; k < 3; ++k)
+        faces_[f].box_D.extend(mesh_D.vertices[static_cast<std::size_t>(mesh_D.triangles[t][k])]);
+    }
+  }
+}
+
+ContactSurface::~ContactSurface() = default;
+
+// Newton's method on |S(u, v) - q|^2 / 2 with the surface's second derivatives (Gauss-Newton
+// where the Hessian is not positive definite), steps clamped to the parameter rectangle and
+// halved until the distance falls. True when it converged.
+bool ContactSurface::project(Face& face, const Vec3& q, double& u, double& v) {
+  const SurfacePatch& s = *face.patch;
+  const double u1 = s.u1(), u2 = s.u2(), v1 = s.v1(), v2 = s.v2();
+  SurfaceDerivatives d;
+  s.derivatives(u, v, d);
+  for (int it = 0; it < 40; ++it) {
+    ++stats_.newton_steps;
+    const Vec3 r = d.p - q;
+    const double gu = d.du.dot(r), gv = d.dv.dot(r);
+    double huu = d.du.dot(d.du) + d.duu.dot(r);
+    double huv = d.du.dot(d.dv) + d.duv.dot(r);
+    double hvv = d.dv.dot(d.dv) + d.dvv.dot(r);
+    if (!(huu > 0.0) || !(huu * hvv - huv * huv > 0.0)) {
+      huu = d.du.dot(d.du);
+      huv = d.du.dot(d.dv);
+      hvv = d.dv.dot(d.dv);
+    }
+    const double det = huu * hvv - huv * huv;
+    if (!(det > 0.0)) return false;
+    double su = -(hvv * gu - huv * gv) / det;
+    double sv = -(huu * gv - huv * gu) / det;
+    const double f0 = r.squaredNorm();
+    SurfaceDerivatives dn;
+    double un = u, vn = v;
+    bool better = false;
+    for (int half = 0; half < 12; ++half) {
+      un = std::clamp(u + su, u1, u2);
+      vn = std::clamp(v + sv, v1, v2);
+      s.derivatives(un, vn, dn);
+      if ((dn.p - q).squaredNorm() <= f0) {
+        better = true;
+        break;
+      }
+      su *= 0.5;
+      sv *= 0.5;
+    }
+    if (!better) return true;  // no step lowers the distance: a minimum (or the rectangle's edge)
+    const double step = (dn.p - d.p).norm();
+    u = un;
+    v = vn;
+    d = dn;
+    if (step < kStepTol) return true;
+  }
+  return false;
+}
+
+bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot) {
+  ++stats_.queries;
+  const Vec3 q = X_WD_.inverse() * q_W;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    Face& face = faces_[f];
+    if (!face.patch || face.box_D.isEmpty()) continue;
+    if (face.box_D.exteriorDistance(q) > reach_m + kBoxSlack) {
+      face.warm = false;
+      continue;
+    }
+    ++stats_.near_faces;
+    const SurfacePatch& s = *face.patch;
+    double u = face.u, v = face.v;
+    if (!face.warm || (q - face.last_q_D).norm() > kWarmReach) {
+      ++stats_.cold_starts;
+      if (face.samples.empty()) {
+        for (int i = 0; i <= kSamples; ++i) {
+          for (int j = 0; j <= kSamples; ++j) {
+            const double su = s.u1() + (s.u2() - s.u1()) * i / kSamples;
+            const double sv = s.v1() + (s.v2() - s.v1()) * j / kSamples;
+            face.samples.push_back({su, sv, s.point(su, sv)});
+          }
+        }
+      }
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Face::Sample& x : face.samples) {
+        const double d2 = (x.p - q).squaredNorm();
+        if (d2 < nearest) {
+          nearest = d2;
+          u = x.u;
+          v = x.v;
+        }
+      }
+    }
+    const bool converged = project(face, q, u, v);
+    face.warm = converged;
+    face.u = u;
+    face.v = v;
+    face.last_q_D = q;
+    if (!converged || !s.insideFast(u, v)) continue;
+    Vec3 p, n;
+    s.pointNormal(u, v, p, n);
+    const Vec3 r = q - p;
+    const double along = r.dot(n);
+    if ((r - along * n).norm() > kTangentTol + 1e-9 * r.norm()) continue;  // clamped: no foot
+    if (along > reach_m) continue;
+    if (r.norm() >= best) continue;
+    best = r.norm();
+    foot.face = static_cast<int>(f);
+    foot.u = u;
+    foot.v = v;
+    foot.p_W = X_WD_ * p;
+    foot.n_W = X_WD_.linear() * n;
+  }
+  if (!std::isfinite(best)) return false;
+  ++stats_.found;
+  if (bump_.radius_m > 0.0 && bump_.height_m != 0.0) {
+    // The raised cosine h(s) = height (1 + cos(pi s / R)) / 2 of the distance s from the centre,
+    // along the normal; the normal tilts by the slope.
+    const Vec3 w = foot.p_W - bump_.centre_W;
+    const Vec3 t = w - w.dot(foot.n_W) * foot.n_W;
+    const double s = t.norm();
+    if (s < bump_.radius_m) {
+      const double R = bump_.radius_m;
+      const double h = 0.5 * bump_.height_m * (1.0 + std::cos(kPi * s / R));
+      const double slope = -0.5 * bump_.height_m * kPi / R * std::sin(kPi * s / R);
+      foot.p_W += h * foot.n_W;
+      if (s > 0.0) foot.n_W = (foot.n_W - slope * t / s).normalized();
+    }
+  }
+  foot.distance_m = (q_W - foot.p_W).dot(foot.n_W);
+  return true;
+}
+
+}  // namespace props
