@@ -378,7 +378,7 @@ TEST(Database, RunsStoreSamplesAndFailedSegments) {
     samples[i].contacts = i;
   }
   RunValidation v;
-  v.failed.push_back({0, 1, 4, 9, 0.1, 0.2, 100, "contact loss", 0.0, ""});
+  v.failed.push_back({0, 1, 4, 9, 0.1, 0.2, 100, 0.1, "contact loss", 0.0, ""});
   db.storeRun(task, 0.001, 0.003, 0.0001, samples, v, "{}");
   t.commit();
   std::ostringstream csv;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace props {
 namespace {
@@ -66,14 +68,41 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
   PassResult* current = nullptr;
   double approach_max = 0.0;
   bool approach_seen = false;
+  // The approach's force averaged over the tool's time constant (ForceBand::min_excursion_s):
+  // the impact of the preloaded tip landing is an impulse whose one-substep peak grows with the
+  // substep rate; what the die feels is its mean over the time the tool responds in.
+  std::vector<double> window;
+  std::size_t window_at = 0;
+  double window_sum = 0.0;
   double pass_start_t = 0.0, settle_t = -1.0;
   const char* open_reason = nullptr;  // the failed segment being extended
 
+  // The substep, from the samples' spacing: a segment of n samples lasts n substeps.
+  const double dt = samples.size() > 1 ? samples[1].t_s - samples[0].t_s : 0.0;
+  const std::size_t window_n =
+      dt > 0.0 ? std::max<std::size_t>(1, static_cast<std::size_t>(
+                                              std::lround(band.min_excursion_s / dt)))
+               : 1;
+  std::size_t pass_first_failed = 0;  // v.failed's segments of the current pass start here
+  // A segment just ended: it stays failed, or (short and small) becomes a blip.
+  auto closeSegment = [&] {
+    if (!open_reason) return;
+    open_reason = nullptr;
+    FailedSegment& f = v.failed.back();
+    const bool hard = f.reason == "stroke limit" || f.reason == "contact loss" ||
+                      f.worst_force_n > band.hardHigh() || f.worst_force_n < band.hardLow();
+    const double duration = f.samples * dt;
+    f.duration_s = duration;
+    if (hard || duration >= band.min_excursion_s - 1e-12) return;
+    v.blips.push_back(f);
+    v.failed.pop_back();
+  };
   auto closePass = [&] {
+    closeSegment();
     if (!current) return;
     current->stats = pass_acc.finish();
     current->settling_s = settle_t < 0.0 ? -1.0 : settle_t - pass_start_t;
-    current->ok = current->stats.in_band == current->stats.samples && !current->stroke_hit;
+    current->ok = v.failed.size() == pass_first_failed && !current->stroke_hit;
     pass_acc = Accumulator{};
   };
 
@@ -82,19 +111,39 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
     v.max_tcp_error_m = std::max(v.max_tcp_error_m, (x.p_WC - x.p_WC_cmd).norm());
     if (x.kind != MoveKind::kPolish) {
       if (x.kind == MoveKind::kApproach) {
-        approach_max = approach_seen ? std::max(approach_max, x.force_n) : x.force_n;
+        if (!approach_seen) {
+          window.assign(window_n, 0.0);
+          window_at = 0;
+          window_sum = 0.0;
+        }
+        window_sum += x.force_n - window[window_at];
+        window[window_at] = x.force_n;
+        window_at = (window_at + 1) % window_n;
+        const double mean = window_sum / static_cast<double>(window_n);
+        approach_max = approach_seen ? std::max(approach_max, mean) : mean;
         approach_seen = true;
       }
-      open_reason = nullptr;
+      closeSegment();
       continue;
     }
     if (!current || current->path != x.path || current->pass != x.pass) {
       closePass();
+      pass_first_failed = v.failed.size();
       v.passes.push_back(PassResult{});
       current = &v.passes.back();
       current->path = x.path;
       current->pass = x.pass;
       current->overshoot_n = approach_seen ? std::max(0.0, approach_max - band.target_n) : 0.0;
+      if (approach_seen && approach_max > band.hardHigh()) {
+        FailedSegment f;
+        f.path = x.path;
+        f.pass = x.pass;
+        f.first_point = f.last_point = x.global_point;
+        f.t_begin_s = f.t_end_s = x.t_s;
+        f.reason = "overshoot";
+        f.worst_force_n = approach_max;
+        v.failed.push_back(f);
+      }
       approach_seen = false;
       pass_start_t = x.t_s;
       settle_t = x.t_s;
@@ -111,7 +160,7 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
     const char* reason = failureOf(x, band, stroke_m);
     if (reason && std::string(reason) == "stroke limit") current->stroke_hit = true;
     if (!reason) {
-      open_reason = nullptr;
+      closeSegment();
       continue;
     }
     if (open_reason && std::string(open_reason) == reason) {
@@ -122,6 +171,7 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
       f.worst_force_n = worse(reason, f.worst_force_n, x.force_n);
       continue;
     }
+    closeSegment();
     FailedSegment f;
     f.path = x.path;
     f.pass = x.pass;
@@ -138,6 +188,45 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
   v.validated = !v.passes.empty() && std::all_of(v.passes.begin(), v.passes.end(),
                                                  [](const PassResult& p) { return p.ok; });
   return v;
+}
+
+std::string explain(const FailedSegment& f, const ForceBand& band) {
+  char where[160], what[400];
+  std::snprintf(where, sizeof where, "path %d pass %d, points %d-%d, t %.3f-%.3f s", f.path,
+                f.pass, f.first_point, f.last_point, f.t_begin_s, f.t_end_s);
+  const double ms = 1e3 * f.duration_s;
+  const std::string& r = f.reason;
+  if (r == "above band" || r == "below band") {
+    std::snprintf(what, sizeof what,
+                  "the contact force %s %.1f N, %s the band %.1f-%.1f N, for %d samples (%.0f ms):"
+                  " the tool presses %s than the process asks",
+                  r == "above band" ? "rose to" : "fell to", f.worst_force_n,
+                  r == "above band" ? "above" : "below", band.low(), band.high(), f.samples,
+                  ms, r == "above band" ? "harder" : "more lightly");
+  } else if (r == "contact loss") {
+    std::snprintf(what, sizeof what,
+                  "the tool lost contact with the die for %d samples (%.0f ms): that stretch is "
+                  "not polished (the die lower or farther than planned, or the tool lifting off)",
+                  f.samples, ms);
+  } else if (r == "stroke limit") {
+    std::snprintf(what, sizeof what,
+                  "the tool's slide reached the end of its stroke for %d samples (%.0f ms), the "
+                  "force up to %.1f N: the die is higher or nearer than planned, or the arm is "
+                  "off its path",
+                  f.samples, ms, f.worst_force_n);
+  } else if (r == "overshoot") {
+    std::snprintf(what, sizeof what,
+                  "the approach into the pass hit the die with %.1f N, beyond the limit %.1f N "
+                  "(twice the tolerance above the target): approach more slowly",
+                  f.worst_force_n, band.hardHigh());
+  } else if (r == "tracking") {
+    std::snprintf(what, sizeof what, "the arm did not follow its command: %s", f.detail.c_str());
+  } else if (r == "unreachable") {
+    std::snprintf(what, sizeof what, "the arm cannot follow this path: %s", f.detail.c_str());
+  } else {
+    std::snprintf(what, sizeof what, "%s", r.c_str());
+  }
+  return std::string(where) + ": " + what;
 }
 
 }  // namespace props

@@ -30,11 +30,21 @@ struct RunSample {
   Vec3 p_W_contact = Vec3::Zero();  // their force-weighted mean (zero without contact)
 };
 
+// The band and the rules of the gate. An excursion out of the band fails its pass when it lasts
+// at least min_excursion_s, or goes beyond twice the tolerance (the hard limit), or the tool
+// lost contact or reached its stroke. A shorter, smaller one is a blip: reported, not failing.
+// min_excursion_s is the tool's own time constant, damping / stiffness (20 ms for the default
+// tool's 40 N s/m and 2,000 N/m): the compliant tool does not follow a disturbance shorter than
+// that, and the polish a pass leaves (Preston: removal ~ pressure x speed x time) changes by
+// less than the band allows over it. 0: every sample out of band fails its pass.
 struct ForceBand {
   double target_n = 20.0;
   double tolerance_n = 5.0;
+  double min_excursion_s = 0.0;
   double low() const { return target_n - tolerance_n; }
   double high() const { return target_n + tolerance_n; }
+  double hardLow() const { return target_n - 2.0 * tolerance_n; }
+  double hardHigh() const { return target_n + 2.0 * tolerance_n; }
 };
 
 // A stretch of a polish pass where the force left its band, or the tool lost contact or ran
@@ -45,10 +55,17 @@ struct FailedSegment {
   int first_point = -1, last_point = -1;  // global point indices
   double t_begin_s = 0.0, t_end_s = 0.0;
   int samples = 0;
-  std::string reason;  // "above band", "below band", "contact loss", "stroke limit", "unreachable"
+  double duration_s = 0.0;  // samples x the substep
+  // "above band", "below band", "contact loss", "stroke limit", "overshoot" (the approach into
+  // the pass beyond the hard limit), "tracking" (the arm off its command, see simulate.h),
+  // "unreachable"
+  std::string reason;
   double worst_force_n = 0.0;
-  std::string detail;  // for "unreachable": the point and the IK status
+  std::string detail;  // for "unreachable": the point and the IK status; "tracking": the joint
 };
+
+// The failure in words for a robot programmer: where, what, for how long, what it means.
+std::string explain(const FailedSegment& f, const ForceBand& band);
 
 struct ForceStats {
   int samples = 0;
@@ -65,7 +82,9 @@ struct PassResult {
   int path = -1;
   int pass = 0;
   ForceStats stats;
-  double overshoot_n = 0.0;  // largest force on the approach into this pass above the target
+  // Largest force on the approach into this pass above the target, the force averaged over
+  // ForceBand::min_excursion_s (one sample when that is 0).
+  double overshoot_n = 0.0;
   double settling_s = -1.0;  // from the pass's start until the force stays within 2 % of the
                              // target (-1: it never does)
   bool stroke_hit = false;
@@ -77,13 +96,15 @@ struct RunValidation {
   ForceStats stats;  // over every polish sample
   std::vector<PassResult> passes;
   std::vector<FailedSegment> failed;
+  std::vector<FailedSegment> blips;  // excursions shorter and smaller than fail (see ForceBand)
   double max_joint_error_rad = 0.0;
   double max_tcp_error_m = 0.0;
   bool validated = false;  // every pass in band, in contact and off its stroke limit
 };
 
 // Validates the polish samples pass by pass. `stroke_m` flags samples whose compression reaches
-// the stroke (within 0.1 mm).
+// the stroke (within 0.1 mm). A pass fails on a failed segment in it, or when the force on the
+// approach into it overshoots beyond the hard limit.
 RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand& band,
                           double stroke_m);
 

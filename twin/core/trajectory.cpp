@@ -383,7 +383,9 @@ bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int p
 // Stretches knot durations until no joint's speed changes between consecutive linear moves by
 // more than its acceleration limit allows over them (the joint's speed limit reached in
 // accel_time_s): a forward pass slows the moves that speed up, a backward pass those before a
-// slow-down. Eased moves and holds start and end at rest, so they count as speed 0.
+// slow-down. Eased moves and holds start and end at rest, so they count as speed 0; so do the
+// knots where the kind of move changes (sampleTrajectory starts and ends a pass at rest): the
+// move after one may reach, and the move before one must lose, its speed within its own time.
 void limitAcceleration(const KinematicChain& chain, const TrajectoryOptions& options,
                        std::vector<TrajectoryKnot>& knots) {
   if (!(options.accel_time_s > 0.0) || knots.size() < 3) return;
@@ -412,7 +414,22 @@ void limitAcceleration(const KinematicChain& chain, const TrajectoryOptions& opt
       T[i] *= 1.1;
     }
   };
+  // Knot i where the kind of move changes, the arm at rest.
+  auto rest = [&](std::size_t i) { return i + 1 < m && knots[i].kind != knots[i + 1].kind; };
+  auto fitRest = [&](std::size_t i) {
+    if (knots[i].eased) return;
+    for (int guard = 0; guard < 200; ++guard) {
+      bool ok = true;
+      for (int j = 0; j < n && ok; ++j) ok = std::abs(speed(i, j)) <= accel[j] * T[i];
+      if (ok) return;
+      T[i] *= 1.1;
+    }
+  };
   for (std::size_t i = 2; i < m; ++i) {
+    if (rest(i - 1)) {
+      fitRest(i);
+      continue;
+    }
     // Forward: a move faster than the one before is slowed to what it can reach.
     bool faster = false;
     for (int j = 0; j < n; ++j)
@@ -420,6 +437,10 @@ void limitAcceleration(const KinematicChain& chain, const TrajectoryOptions& opt
     if (faster) fit(i, i - 1);
   }
   for (std::size_t i = m - 2; i >= 1; --i) {
+    if (rest(i)) {
+      fitRest(i);
+      continue;
+    }
     bool faster = false;
     for (int j = 0; j < n; ++j)
       faster = faster || std::abs(speed(i, j)) > std::abs(speed(i + 1, j));
@@ -515,12 +536,14 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
 namespace {
 
 // The velocity at knot j of the monotone cubic (PCHIP, Fritsch-Butland weights) through the
-// knots, joint by joint: zero at the ends, at a knot where a joint turns or holds, and where a
-// move eased from rest to rest begins or ends; else the weighted harmonic mean of the slopes on
+// knots, joint by joint: zero at the ends, at a knot where a joint turns or holds, where a move
+// eased from rest to rest begins or ends, and where the kind of move changes (a pass starts and
+// ends at rest: the approach lands, the retract lifts off, neither blends into the pass); else the weighted harmonic mean of the slopes on
 // either side, so that no joint overshoots the knots it moves between.
 void knotVelocity(const std::vector<TrajectoryKnot>& k, std::size_t j, Eigen::VectorXd& m) {
   m.setZero(k[j].q.size());
   if (j == 0 || j + 1 >= k.size() || k[j].eased || k[j + 1].eased) return;
+  if (k[j].kind != k[j + 1].kind) return;
   const double h0 = k[j].t_s - k[j - 1].t_s, h1 = k[j + 1].t_s - k[j].t_s;
   if (!(h0 > 0.0) || !(h1 > 0.0)) return;
   const double w0 = 2.0 * h1 + h0, w1 = h1 + 2.0 * h0;

@@ -147,8 +147,9 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
 // a tool path is not a velocity step (a 90-degree corner at 30 mm/s was one, in one substep: an
 // impulse on the tip of 0.021 N s, a one-sample force spike), and no joint leaves the range of
 // the two knots it moves between, so the configurations between knots lie in the box the knots
-// span. The arm is at rest at the ends, where a joint turns or holds, and where a move eased
-// from rest to rest begins or ends (that move is 3u^2 - 2u^3 of its time, as before).
+// span. The arm is at rest at the ends, where a joint turns or holds, where the kind of move
+// changes (a pass starts and ends at rest) and where a move eased from rest to rest begins or
+// ends (that move is 3u^2 - 2u^3 of its time, as before).
 std::size_t sampleTrajectory(const Trajectory& trajectory, double t, std::size_t hint,
                              Eigen::VectorXd& q, Eigen::VectorXd& qd);
 

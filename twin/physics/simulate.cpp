@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace props {
 
@@ -67,6 +68,9 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
   Eigen::VectorXd q(n), qd(n), q_target(n);
   PhysicsState state;
   std::size_t hint = 1;
+  rec.joint_tracking_max_rad.assign(static_cast<std::size_t>(n), 0.0);
+  rec.joint_tracking_max_t_s.assign(static_cast<std::size_t>(n), 0.0);
+  double worst_tcp = 0.0, worst_tcp_t = 0.0;
   const std::size_t report_every = std::max<std::size_t>(1, steps / 200);
   for (std::size_t s = 1; s <= steps; ++s) {
     if (options.progress && s % report_every == 0) options.progress(double(s) / double(steps));
@@ -88,12 +92,24 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
     x.p_WC_cmd = (X_WB * forwardKinematics(robot.chain, q) * X_FC).translation();
     x.p_WC = (state.X_WF * X_FC).translation();
     x.joint_error_rad = (state.q - q).cwiseAbs().maxCoeff();
+    for (int j = 0; j < n; ++j) {
+      const double e = std::abs(state.q[j] - q[j]);
+      if (e > rec.joint_tracking_max_rad[j]) {
+        rec.joint_tracking_max_rad[j] = e;
+        rec.joint_tracking_max_t_s[j] = t;
+      }
+    }
     x.compression_m = state.compression_m;
     x.force_n = state.f_W_die.dot(state.axis_W);
     x.lateral_force_n = (state.f_W_die - x.force_n * state.axis_W).norm();
     x.spring_force_n = c.stiffness_n_per_m * state.compression_m + c.preload_n;
     x.contacts = state.contacts;
     x.p_W_contact = state.p_W_contact;
+    const double tcp_error = (x.p_WC - x.p_WC_cmd).norm();
+    if (tcp_error > worst_tcp) {
+      worst_tcp = tcp_error;
+      worst_tcp_t = t;
+    }
     rec.samples.push_back(x);
   }
   rec.sim_time_s = static_cast<double>(steps) * dt;
@@ -101,6 +117,34 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
   rec.exact_contact_substeps = world.exactContactSubsteps();
   rec.mesh_contact_substeps = world.meshContactSubsteps();
   rec.validation = validateRun(rec.samples, options.band, c.stroke_m);
+  if (worst_tcp > options.max_tcp_error_m) {
+    // The joint that lagged most, and the sample where the TCP was farthest off.
+    int joint = 0;
+    for (int j = 1; j < n; ++j) {
+      if (rec.joint_tracking_max_rad[j] > rec.joint_tracking_max_rad[joint]) joint = j;
+    }
+    const std::size_t at = std::min(
+        rec.samples.size() - 1, static_cast<std::size_t>(std::lround(worst_tcp_t / dt)) - 1);
+    const RunSample& x = rec.samples[at];
+    char detail[300];
+    std::snprintf(detail, sizeof detail,
+                  "the TCP was %.2f mm off its command at t %.3f s (bound %.2f mm); joint %s "
+                  "lagged most, %.4f rad at t %.3f s: the joint servos cannot carry this arm "
+                  "along the trajectory (too heavy for its effort limits or too fast)",
+                  1e3 * worst_tcp, worst_tcp_t, 1e3 * options.max_tcp_error_m,
+                  robot.chain.joints[joint].name.c_str(), rec.joint_tracking_max_rad[joint],
+                  rec.joint_tracking_max_t_s[joint]);
+    FailedSegment f;
+    f.path = x.path;
+    f.pass = x.pass;
+    f.first_point = f.last_point = x.global_point;
+    f.t_begin_s = f.t_end_s = worst_tcp_t;
+    f.samples = 1;
+    f.reason = "tracking";
+    f.detail = detail;
+    rec.validation.failed.insert(rec.validation.failed.begin(), f);
+    rec.validation.validated = false;
+  }
   // A path the arm cannot follow is not validated either: the gate holds it back.
   for (const SkippedPath& skip : traj.skipped) {
     FailedSegment f;

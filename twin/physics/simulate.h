@@ -27,6 +27,10 @@ struct SimulationOptions {
   // 0.15 mm).
   double contact_travel_substeps = 4.0;
   ForceBand band;
+  // The arm must follow its command within this at the TCP, on every move, or the run fails
+  // validation ("tracking", naming the joint that lagged most): a force measured with the arm
+  // elsewhere than planned says nothing about the program.
+  double max_tcp_error_m = 1e-3;
   // The die's exact surface in the world, for a ball tip's contact (not owned; null: the mesh).
   ContactSurface* exact_surface = nullptr;
   Eigen::VectorXd seed;  // the IK seed of the first point; empty: the middle of each range
@@ -49,6 +53,9 @@ struct RunRecord {
   std::string contact_model = "mesh";
   long exact_contact_substeps = 0;
   long mesh_contact_substeps = 0;
+  // Per arm joint: the largest |q_cmd - q| over the run and when.
+  std::vector<double> joint_tracking_max_rad;
+  std::vector<double> joint_tracking_max_t_s;
   std::vector<RunSample> samples;
   RunValidation validation;
 };

@@ -27,6 +27,9 @@ class PhysicsStage final : public Stage {
     SimulationOptions o;
     o.physics.substep_hz = ctx.options.substep_hz;
     o.band = {s.process.force_target_n, s.process.force_tolerance_n};
+    // The tool's time constant (see ForceBand): an excursion shorter than it is a blip.
+    const Compliance& c = s.cell.tool.compliance;
+    o.band.min_excursion_s = c.damping_n_s_per_m / c.stiffness_n_per_m;
     if (ctx.progress) o.progress = [&ctx](double f) { ctx.progress->update("physics", f); };
     const TrajectoryOptions topt = trajectoryOptions(s);
     // A ball tip meets the die's exact faces (every face: it may touch one it does not polish).

@@ -1,5 +1,6 @@
 #include "twin/pipeline/summary.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -13,7 +14,7 @@ namespace props {
 namespace fs = std::filesystem;
 namespace {
 
-nlohmann::json segmentJson(const FailedSegment& f) {
+nlohmann::json segmentJson(const FailedSegment& f, const ForceBand& band) {
   return {{"path", f.path},
           {"pass", f.pass},
           {"first_point", f.first_point},
@@ -23,7 +24,8 @@ nlohmann::json segmentJson(const FailedSegment& f) {
           {"samples", f.samples},
           {"reason", f.reason},
           {"worst_force_n", f.worst_force_n},
-          {"detail", f.detail}};
+          {"detail", f.detail},
+          {"why", explain(f, band)}};
 }
 
 nlohmann::json passJson(const PassResult& p) {
@@ -183,7 +185,15 @@ void addReport(nlohmann::json& j, const std::string& name, const RunContext& ctx
 nlohmann::json runMetricsJson(const RunRecord& rec) {
   const RunValidation& v = rec.validation;
   nlohmann::json failed = nlohmann::json::array();
-  for (const FailedSegment& f : v.failed) failed.push_back(segmentJson(f));
+  for (const FailedSegment& f : v.failed) failed.push_back(segmentJson(f, v.band));
+  // Blips: the worst few, and how many.
+  std::vector<FailedSegment> blips = v.blips;
+  std::sort(blips.begin(), blips.end(), [&](const FailedSegment& a, const FailedSegment& b) {
+    return std::abs(a.worst_force_n - v.band.target_n) > std::abs(b.worst_force_n - v.band.target_n);
+  });
+  if (blips.size() > 20) blips.resize(20);
+  nlohmann::json worst_blips = nlohmann::json::array();
+  for (const FailedSegment& f : blips) worst_blips.push_back(segmentJson(f, v.band));
   nlohmann::json passes = nlohmann::json::array();
   for (const PassResult& p : v.passes) passes.push_back(passJson(p));
   return {{"samples", rec.samples.size()},
@@ -204,6 +214,12 @@ nlohmann::json runMetricsJson(const RunRecord& rec) {
           {"max_joint_tracking_err_rad", v.max_joint_error_rad},
           {"max_tcp_tracking_err_m", v.max_tcp_error_m},
           {"unreachable_paths", rec.skipped_paths},
+          {"min_excursion_s", v.band.min_excursion_s},
+          {"force_hard_limits_n", {v.band.hardLow(), v.band.hardHigh()}},
+          {"blips", v.blips.size()},
+          {"worst_blips", worst_blips},
+          {"joint_tracking_max_rad", rec.joint_tracking_max_rad},
+          {"joint_tracking_max_t_s", rec.joint_tracking_max_t_s},
           {"contact_model", rec.contact_model},
           {"exact_contact_substeps", rec.exact_contact_substeps},
           {"mesh_contact_substeps", rec.mesh_contact_substeps},
