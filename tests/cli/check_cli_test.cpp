@@ -84,14 +84,16 @@ TEST(CheckCli, BaselineHoldsAndAStifferSpringIsARegression) {
   EXPECT_EQ(j["regressed"], 0);
   EXPECT_EQ(j["missing"], 0);
 
-  // Three times as stiff: pressed less deep (a new trajectory), and the force off its target.
+  // Three times as stiff: pressed less deep (a new trajectory, a regression), while the force
+  // holds its target (the press depth follows the stiffness; the contact is the exact surface's).
   const fs::path stiff = smallScenario(dir, "stiff", 6000);
   const Result worse = props("check " + stiff.string() + " --baseline " + baseline.string() +
                              " --out " + (dir / "r3").string() + db);
   EXPECT_EQ(worse.status, 4) << worse.out;
-  for (const char* m : {"contact.force_mean_n", "trajectory.sha256", "regressed"}) {
+  for (const char* m : {"trajectory.sha256", "trajectory.knots", "regressed"}) {
     EXPECT_TRUE(has(worse.out, m)) << m << "\n" << worse.out;
   }
+  EXPECT_FALSE(has(worse.out, "contact.force_mean_n")) << worse.out;
   EXPECT_FALSE(has(worse.out, "collision.colliding_moves")) << worse.out;  // holds: not listed
 
   // The tolerances and directions the baseline states are the ones used: a baseline whose RMS

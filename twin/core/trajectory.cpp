@@ -383,9 +383,8 @@ bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int p
 // Stretches knot durations until no joint's speed changes between consecutive linear moves by
 // more than its acceleration limit allows over them (the joint's speed limit reached in
 // accel_time_s): a forward pass slows the moves that speed up, a backward pass those before a
-// slow-down. Eased moves and holds start and end at rest, so they count as speed 0; so do the
-// knots where the kind of move changes (sampleTrajectory starts and ends a pass at rest): the
-// move after one may reach, and the move before one must lose, its speed within its own time.
+// slow-down. Eased moves and holds start and end at rest, so they count as speed 0. Then the
+// cubic sampleTrajectory follows between the knots is held to the same limits (see below).
 void limitAcceleration(const KinematicChain& chain, const TrajectoryOptions& options,
                        std::vector<TrajectoryKnot>& knots) {
   if (!(options.accel_time_s > 0.0) || knots.size() < 3) return;
@@ -414,22 +413,7 @@ void limitAcceleration(const KinematicChain& chain, const TrajectoryOptions& opt
       T[i] *= 1.1;
     }
   };
-  // Knot i where the kind of move changes, the arm at rest.
-  auto rest = [&](std::size_t i) { return i + 1 < m && knots[i].kind != knots[i + 1].kind; };
-  auto fitRest = [&](std::size_t i) {
-    if (knots[i].eased) return;
-    for (int guard = 0; guard < 200; ++guard) {
-      bool ok = true;
-      for (int j = 0; j < n && ok; ++j) ok = std::abs(speed(i, j)) <= accel[j] * T[i];
-      if (ok) return;
-      T[i] *= 1.1;
-    }
-  };
   for (std::size_t i = 2; i < m; ++i) {
-    if (rest(i - 1)) {
-      fitRest(i);
-      continue;
-    }
     // Forward: a move faster than the one before is slowed to what it can reach.
     bool faster = false;
     for (int j = 0; j < n; ++j)
@@ -437,14 +421,43 @@ void limitAcceleration(const KinematicChain& chain, const TrajectoryOptions& opt
     if (faster) fit(i, i - 1);
   }
   for (std::size_t i = m - 2; i >= 1; --i) {
-    if (rest(i)) {
-      fitRest(i);
-      continue;
-    }
     bool faster = false;
     for (int j = 0; j < n; ++j)
       faster = faster || std::abs(speed(i, j)) > std::abs(speed(i + 1, j));
     if (faster) fit(i, i + 1);
+  }
+  // Then the cubic itself (sampleTrajectory: PCHIP, at rest where a pass starts or ends or an
+  // eased move begins or ends): its acceleration at either end of move i, (6 d - 4 m0 - 2 m1) / T
+  // and (2 m0 + 4 m1 - 6 d) / T for the move's mean speed d and the knots' velocities m0, m1,
+  // within each joint's limit, the move stretched until it is; sweeps until none stretches (a
+  // slower move changes its neighbours' knot velocities).
+  auto at = [&](std::size_t i, int j) {  // knotVelocity's, from the T being fitted
+    if (i == 0 || i + 1 >= m || knots[i].eased || knots[i + 1].eased) return 0.0;
+    if (knots[i].kind != knots[i + 1].kind) return 0.0;
+    const double d0 = speed(i, j), d1 = speed(i + 1, j);
+    if (!(d0 * d1 > 0.0)) return 0.0;
+    const double w0 = 2.0 * T[i + 1] + T[i], w1 = T[i + 1] + 2.0 * T[i];
+    return (w0 + w1) / (w0 / d0 + w1 / d1);
+  };
+  auto cubicOk = [&](std::size_t i) {
+    for (int j = 0; j < n; ++j) {
+      const double d = speed(i, j), m0 = at(i - 1, j), m1 = at(i, j);
+      const double a0 = (6.0 * d - 4.0 * m0 - 2.0 * m1) / T[i];
+      const double a1 = (2.0 * m0 + 4.0 * m1 - 6.0 * d) / T[i];
+      if (std::max(std::abs(a0), std::abs(a1)) > accel[j]) return false;
+    }
+    return true;
+  };
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    bool stretched = false;
+    for (std::size_t i = 1; i < m; ++i) {
+      if (knots[i].eased || !(T[i] > 0.0)) continue;
+      for (int guard = 0; guard < 200 && !cubicOk(i); ++guard) {
+        T[i] *= 1.05;
+        stretched = true;
+      }
+    }
+    if (!stretched) break;
   }
   for (std::size_t i = 1; i < m; ++i) knots[i].t_s = knots[i - 1].t_s + T[i];
 }
