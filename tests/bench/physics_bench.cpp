@@ -8,7 +8,15 @@
 //   props_physics_bench --die      (raster passes over the default scenario's CAD die, found by
 //                                   casting down onto its mesh, normals from vertex normals)
 //   props_physics_bench --static   (pressing still on the plate at 2, 5 and 8 mm compression)
+//   props_physics_bench --table [--hz 1000,4000] [--feed 10,30,100] [--tess 0.5,1,2,5]
+//                   (a 100 mm plate with a 2 mm crown meshed at each cell size, three passes;
+//                    the ball against the mesh with Bullet's internal-edge thresholds, with
+//                    thresholds scaled to the triangles, and against the exact surface: force
+//                    RMS error, peak, spring-model error, contact-normal error against the
+//                    crown's exact normal, p99 and max, contact loss, real-time factor)
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -87,6 +95,81 @@ props::ToolPath dieRaster(const props::TriangleMesh& m, const props::Vec3& centr
   return path;
 }
 
+// The p-th quantile (0-1) of values (sorted in place).
+double quantile(std::vector<double>& v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double last = static_cast<double>(v.size() - 1);
+  return v[static_cast<std::size_t>(std::min(last, p * last + 0.5))];
+}
+
+// The --table mode: see the header.
+int contactTable(const props::RobotModel& robot, const props::Scenario& s,
+                 const std::vector<double>& rates, const std::vector<double>& feeds,
+                 const std::vector<double>& cells_mm) {
+  using namespace props;
+  const double size = 0.1, h = size / 2, b = 0.002;
+  const Vec3 centre(1.2, 0.0, 0.80);
+  std::printf("crowned plate %.0f mm, crown %.0f mm (radius %.2f m); ball r = %.0f mm; 3 passes "
+              "of 60 mm; target %.0f N\n",
+              size * 1e3, b * 1e3, h * h / (2 * b), s.cell.tool.tip_radius_m * 1e3,
+              s.process.force_target_n);
+  std::printf("%6s %5s %6s %-14s %9s %9s %8s %9s %10s %10s %6s %6s\n", "hz", "feed", "tess",
+              "contact", "rms_err", "peak_n", "peak_%", "spring", "normal_p99", "normal_max",
+              "loss", "rtf");
+  for (const double hz : rates) {
+    for (const double feed : feeds) {
+      for (const double cell : cells_mm) {
+        const int n = std::max(2, static_cast<int>(std::lround(size / (cell * 1e-3))));
+        const Plate plate = flatPlate(centre, size, n, b);
+        ToolPath path = raster(plate, 3, {0, 0, 0}, feed * 1e-3);
+        for (ToolPathPoint& p : path.points) {
+          const double y = p.p_P.y() - centre.y();
+          const double up = p.kind == MoveKind::kPolish ? 0.0 : 0.02;
+          p.p_P.z() = centre.z() + b * (1 - (y / h) * (y / h)) + up;
+          p.axis_P = -Vec3(0, 2 * b * y / (h * h), 1).normalized();
+        }
+        for (int mode = 0; mode < 3; ++mode) {
+          SimulationOptions o;
+          o.physics.substep_hz = hz;
+          o.physics.bullet_edge_thresholds = mode == 0;
+          o.band = {s.process.force_target_n, s.process.force_tolerance_n,
+                    s.cell.tool.compliance.damping_n_s_per_m /
+                        s.cell.tool.compliance.stiffness_n_per_m};
+          auto exact = plateSurface(plate, size, b);
+          if (mode == 2) o.exact_surface = exact.get();
+          const RunRecord r = simulateRun(robot, s.cell, plate.mesh_W, {path}, o);
+          const char* name = mode == 0 ? "mesh, bullet" : mode == 1 ? "mesh, scaled" : "exact";
+          if (!r.ok) {
+            std::printf("%6.0f %5.0f %6.1f %-14s failed: %s\n", hz, feed, cell, name,
+                        r.failure.c_str());
+            continue;
+          }
+          std::vector<double> err_deg;
+          double peak = -1e9;
+          for (const RunSample& x : r.samples) {
+            if (x.kind != MoveKind::kPolish || x.contacts == 0) continue;
+            peak = std::max(peak, x.force_n - s.process.force_target_n);
+            const double y = x.p_W_contact.y() - centre.y();
+            const Vec3 n_exact = Vec3(0, 2 * b * y / (h * h), 1).normalized();
+            const double c = std::clamp(n_exact.dot(x.n_W_contact), -1.0, 1.0);
+            err_deg.push_back(std::acos(c) * 180.0 / M_PI);
+          }
+          const double p99 = quantile(err_deg, 0.99);
+          const double worst = err_deg.empty() ? 0.0 : err_deg.back();
+          const RunValidation& v = r.validation;
+          std::printf("%6.0f %5.0f %6.1f %-14s %9.4f %9.3f %8.2f %9.4f %10.4f %10.4f %6d %6.1f\n",
+                      hz, feed, cell, name, v.stats.rms_err_n, peak,
+                      100.0 * peak / s.process.force_target_n, v.stats.spring_rms_err_n, p99,
+                      worst, v.stats.contact_loss, r.real_time_factor);
+          std::fflush(stdout);
+        }
+      }
+    }
+  }
+  return 0;
+}
+
 std::vector<double> numbers(const std::string& list) {
   std::vector<double> out;
   std::stringstream ss(list);
@@ -103,7 +186,8 @@ int main(int argc, char** argv) {
   bool crown = false, disc = false, still = false, cad_die = false;
   std::string csv;
   double friction = -1;
-  bool raw_edges = false;
+  bool raw_edges = false, table = false;
+  std::vector<double> cells = {0.5, 1, 2, 5};
   int iterations = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -128,6 +212,10 @@ int main(int argc, char** argv) {
       friction = std::atof(next().c_str());
     else if (a == "--raw-edges")
       raw_edges = true;
+    else if (a == "--table")
+      table = true;
+    else if (a == "--tess")
+      cells = numbers(next());
     else if (a == "--iterations")
       iterations = std::atoi(next().c_str());
     else {
@@ -142,6 +230,15 @@ int main(int argc, char** argv) {
   uo.base_link = s.cell.robot.base_link;
   uo.tip_link = s.cell.robot.tip_link;
   const RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, uo);
+  if (table) {
+    bool rates_given = false, feeds_given = false;
+    for (int i = 1; i < argc; ++i) {
+      rates_given |= std::string(argv[i]) == "--hz";
+      feeds_given |= std::string(argv[i]) == "--feed";
+    }
+    return contactTable(robot, s, rates_given ? rates : std::vector<double>{1000, 4000},
+                        feeds_given ? feeds : std::vector<double>{10, 30, 100}, cells);
+  }
   Plate plate = flatPlate(Vec3(1.2, 0.0, 0.80), 0.3, crown ? 60 : 12, crown ? 0.02 : 0.0);
   ToolPath die_path;
   if (cad_die) {

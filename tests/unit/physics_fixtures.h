@@ -3,9 +3,11 @@
 // cell's table and raster passes over it, and the arm's pose pressing at a point.
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
+#include "twin/core/contact_surface.h"
 #include "twin/core/ik.h"
 #include "twin/core/mesh.h"
 #include "twin/core/robot.h"
@@ -41,6 +43,51 @@ inline Plate flatPlate(const Vec3& centre_W = Vec3(1.2, 0.0, 0.80), double size_
     }
   }
   return p;
+}
+
+// The plate's exact top face (flatPlate's, crown included) as a surface patch: u, v the offsets
+// from the plate's centre along x and y; derivatives by SurfacePatch's central differences.
+class PlatePatch final : public SurfacePatch {
+ public:
+  PlatePatch(const Vec3& centre_W, double size_m, double bump_m)
+      : c_(centre_W), h_(size_m / 2), b_(bump_m) {}
+  double u1() const override { return -h_; }
+  double u2() const override { return h_; }
+  double v1() const override { return -h_; }
+  double v2() const override { return h_; }
+  Vec3 point(double u, double v) const override {
+    return c_ + Vec3(u, v, b_ * (1 - (v / h_) * (v / h_)));
+  }
+  void pointNormal(double u, double v, Vec3& p, Vec3& n) const override {
+    p = point(u, v);
+    n = Vec3(0, 2 * b_ * v / (h_ * h_), 1).normalized();
+  }
+  bool inside(double u, double v) const override { return insideFast(u, v); }
+  bool insideFast(double u, double v) const override {
+    return std::abs(u) <= h_ && std::abs(v) <= h_;
+  }
+  std::vector<double> crossingsAtV(double) const override { return {-h_, h_}; }
+  std::vector<double> crossingsAtU(double) const override { return {-h_, h_}; }
+  double chordError() const override { return 0.0; }
+  std::vector<Vec3> boundaryPoints(double) const override { return {}; }
+
+ private:
+  Vec3 c_;
+  double h_, b_;
+};
+
+// The plate's exact surface for the tip's contact, placed at X_WD (identity: where the mesh is;
+// else moved as a die placed in error would be).
+inline std::unique_ptr<ContactSurface> plateSurface(const Plate& plate, double size_m = 0.3,
+                                                    double bump_m = 0.0,
+                                                    const Iso3& X_WD = Iso3::Identity()) {
+  std::vector<std::unique_ptr<SurfacePatch>> faces;
+  faces.push_back(std::make_unique<PlatePatch>(plate.centre_W - bump_m * Vec3::UnitZ(), size_m,
+                                               bump_m));
+  DieFace face;
+  face.triangle_count = static_cast<int>(plate.mesh_W.triangles.size());
+  return std::make_unique<ContactSurface>(std::move(faces), plate.mesh_W,
+                                          std::vector<DieFace>{face}, X_WD);
 }
 
 // Raster passes along x over the plate's centre, 5 mm apart, each with its approach from and

@@ -6,6 +6,7 @@
 #include "twin/physics/simulate.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -137,6 +138,153 @@ TEST(Physics, DigInAndLiftOffFailTheirPasses) {
   }
   EXPECT_TRUE(stroke);
   EXPECT_TRUE(lost);
+}
+
+TEST(ContactSurface, FindsTheExactFootOnAPlateAndACrown) {
+  // The foot of points above the plate and above a 20 mm crown (z = b (1 - (y/h)^2)): on the
+  // surface, the offset along its normal, the normal the patch's own (checked against a dense
+  // search), a point beyond reach not found, and the warm start reused along a line.
+  for (const double bump : {0.0, 0.02}) {
+    const Plate plate = flatPlate(Vec3(1.2, 0.0, 0.80), 0.3, 12, bump);
+    auto surface = plateSurface(plate, 0.3, bump);
+    const PlatePatch patch(plate.centre_W - bump * Vec3::UnitZ(), 0.3, bump);
+    for (int i = 0; i < 40; ++i) {
+      const double x = -0.1 + 0.0007 * i, y = -0.12 + 0.0006 * i, up = 0.004 + 0.0001 * i;
+      Vec3 p0, n0;
+      patch.pointNormal(x, y, p0, n0);
+      const Vec3 q = p0 + up * n0;
+      SurfaceFoot foot;
+      ASSERT_TRUE(surface->closest(q, 0.01, foot)) << i;
+      EXPECT_LT((foot.p_W - p0).norm(), 1e-9) << i;
+      EXPECT_LT((foot.n_W - n0).norm(), 1e-9) << i;
+      EXPECT_NEAR(foot.distance_m, up, 1e-9) << i;
+      // Nothing nearer on a 0.5 mm grid around it.
+      double nearest = 1e9;
+      for (double du = -0.01; du <= 0.01; du += 0.0005)
+        for (double dv = -0.01; dv <= 0.01; dv += 0.0005)
+          nearest = std::min(nearest, (patch.point(x + du, y + dv) - q).norm());
+      EXPECT_LE(foot.distance_m, nearest + 1e-12) << i;
+    }
+    SurfaceFoot foot;
+    EXPECT_FALSE(surface->closest(plate.centre_W + Vec3(0, 0, 0.05), 0.01, foot));
+    EXPECT_GT(surface->stats().found, 0);
+    EXPECT_LT(surface->stats().cold_starts, 10);  // warm starts along the line
+  }
+}
+
+TEST(ContactSurface, ABumpRaisesTheSurfaceByItsHeightAtItsCentre) {
+  const Plate plate = flatPlate();
+  auto surface = plateSurface(plate);
+  surface->setBump({plate.centre_W, 0.003, 0.01});
+  SurfaceFoot foot;
+  ASSERT_TRUE(surface->closest(plate.centre_W + Vec3(0, 0, 0.008), 0.01, foot));
+  EXPECT_NEAR(foot.distance_m, 0.005, 1e-9);
+  EXPECT_NEAR(foot.p_W.z(), plate.centre_W.z() + 0.003, 1e-9);
+  // Half way out, half the height and the normal tilted outwards; beyond the radius, none.
+  ASSERT_TRUE(surface->closest(plate.centre_W + Vec3(0.005, 0, 0.008), 0.01, foot));
+  EXPECT_NEAR(foot.p_W.z(), plate.centre_W.z() + 0.0015, 1e-9);
+  EXPECT_GT(foot.n_W.x(), 0.1);
+  ASSERT_TRUE(surface->closest(plate.centre_W + Vec3(0.02, 0, 0.008), 0.01, foot));
+  EXPECT_NEAR(foot.p_W.z(), plate.centre_W.z(), 1e-12);
+}
+
+TEST(Physics, TheBallMeetsTheExactSurfaceNotTheFacets) {
+  // The crowned plate meshed coarsely (25 mm squares: facets up to 1.5 degrees off the crown):
+  // against the mesh the force along the axis wanders with the facets; against the exact
+  // surface it holds the spring model within 0.5 % RMS, every substep carried by the exact foot.
+  const Cell& c = cell();
+  const Plate plate = flatPlate(Vec3(1.2, 0.0, 0.80), 0.3, 12, 0.02);
+  auto surface = plateSurface(plate, 0.3, 0.02);
+  SimulationOptions o;
+  o.band = {20.0, 5.0, 0.02};
+  ToolPath path = raster(plate, 2, {0, 0});
+  // The raster's points follow the crown (its passes are at y = +-2.5 mm, the crown's top).
+  for (ToolPathPoint& p : path.points) {
+    const double v = p.p_P.y() - plate.centre_W.y();
+    p.p_P.z() += 0.02 * (1 - (v / 0.15) * (v / 0.15)) - 0.02;
+  }
+  o.exact_surface = surface.get();
+  const RunRecord exact = simulateRun(c.robot, c.s.cell, plate.mesh_W, {path}, o);
+  ASSERT_TRUE(exact.ok) << exact.failure;
+  EXPECT_EQ(exact.contact_model, "exact surface");
+  EXPECT_TRUE(exact.validation.validated);
+  EXPECT_GT(exact.exact_contact_substeps, 0);
+  EXPECT_EQ(exact.mesh_contact_substeps, 0);
+  EXPECT_LE(exact.validation.stats.spring_rms_err_n, 0.005 * 20.0);
+  EXPECT_EQ(exact.validation.stats.contact_loss, 0);
+  o.exact_surface = nullptr;
+  const RunRecord mesh = simulateRun(c.robot, c.s.cell, plate.mesh_W, {path}, o);
+  ASSERT_TRUE(mesh.ok) << mesh.failure;
+  EXPECT_EQ(mesh.contact_model, "mesh");
+  EXPECT_GT(mesh.validation.stats.max_err_n, exact.validation.stats.max_err_n);
+  std::printf("crowned plate, 25 mm facets: max force error %.3f N on the mesh, %.3f N exact\n",
+              mesh.validation.stats.max_err_n, exact.validation.stats.max_err_n);
+}
+
+TEST(Physics, FaultsInTheSimulatedWorldFailExactlyWhenTheForceLeavesItsBand) {
+  // The compliant tool absorbs what is under tolerance / stiffness (5 N / 2,000 N/m = 2.5 mm):
+  // the plate 3 mm higher than planned, or a 3 mm bump under pass 1, fails with the pass named;
+  // 1 mm of either validates, the force moved by about 2 N; none validates.
+  const Cell& c = cell();
+  const Plate plate = flatPlate();
+  const ToolPath path = raster(plate, 3, {0, 0, 0});
+  SimulationOptions o;
+  o.band = {20.0, 5.0, 0.02};
+  auto run = [&](double raise_m, double bump_m) {
+    auto surface = plateSurface(plate, 0.3, 0.0,
+                                Iso3(Eigen::Translation3d(0, 0, raise_m)));
+    if (bump_m != 0.0) surface->setBump({plate.centre_W, bump_m, 0.01});
+    SimulationOptions so = o;
+    so.exact_surface = surface.get();
+    const Plate moved = flatPlate(plate.centre_W + Vec3(0, 0, raise_m));
+    return simulateRun(c.robot, c.s.cell, moved.mesh_W, {path}, so);
+  };
+  const RunRecord none = run(0.0, 0.0);
+  EXPECT_TRUE(none.validation.validated);
+  const RunRecord high3 = run(0.003, 0.0);
+  EXPECT_FALSE(high3.validation.validated);
+  ASSERT_FALSE(high3.validation.failed.empty());
+  EXPECT_EQ(high3.validation.failed[0].reason, "above band");
+  EXPECT_NEAR(high3.validation.stats.mean_n, 26.0, 0.5);
+  const RunRecord high1 = run(0.001, 0.0);
+  EXPECT_TRUE(high1.validation.validated);
+  EXPECT_NEAR(high1.validation.stats.mean_n, 22.0, 0.3);
+  // The bump sits under pass 1 (y = 0), at the passes' middle.
+  const RunRecord bump3 = run(0.0, 0.003);
+  EXPECT_FALSE(bump3.validation.validated);
+  ASSERT_FALSE(bump3.validation.failed.empty());
+  for (const FailedSegment& f : bump3.validation.failed) {
+    EXPECT_EQ(f.pass, 1) << f.reason;
+    EXPECT_EQ(f.reason, "above band");
+    EXPECT_NEAR(f.first_point, 0.5 * static_cast<double>(path.points.size()), 8);
+    EXPECT_GT(f.worst_force_n, 25.0);
+  }
+  const RunRecord bump1 = run(0.0, 0.001);
+  EXPECT_TRUE(bump1.validation.validated);
+  EXPECT_GT(bump1.validation.stats.max_err_n, 1.5);
+  EXPECT_LT(bump1.validation.stats.max_err_n, 3.0);
+}
+
+TEST(Physics, AnArmThatDoesNotFollowItsCommandFailsOnTracking) {
+  // The same passes with the arm's efforts cut to a hundredth: it sags under its own weight,
+  // the TCP leaves its command by more than 1 mm, and the gate names "tracking" and the joint.
+  const Cell& c = cell();
+  const Plate plate = flatPlate();
+  RobotModel weak = c.robot;
+  for (ZrpJoint& j : weak.chain.joints) j.limits.effort *= 0.01;
+  SimulationOptions o;
+  o.band = {20.0, 5.0, 0.02};
+  const RunRecord rec = simulateRun(weak, c.s.cell, plate.mesh_W, {raster(plate, 1, {0})}, o);
+  ASSERT_TRUE(rec.ok) << rec.failure;
+  EXPECT_FALSE(rec.validation.validated);
+  ASSERT_FALSE(rec.validation.failed.empty());
+  EXPECT_EQ(rec.validation.failed[0].reason, "tracking");
+  EXPECT_NE(rec.validation.failed[0].detail.find("joint"), std::string::npos);
+  EXPECT_GT(rec.validation.max_tcp_error_m, 1e-3);
+  ASSERT_EQ(rec.joint_tracking_max_rad.size(), 6u);
+  // And the strong arm tracks: every joint within 1e-3 rad.
+  const RunRecord ok = simulateRun(c.robot, c.s.cell, plate.mesh_W, {raster(plate, 1, {0})}, o);
+  for (double e : ok.joint_tracking_max_rad) EXPECT_LT(e, 1e-3);
 }
 
 TEST(Physics, APathOutOfReachIsLeftOutAndFailsTheGate) {

@@ -272,6 +272,44 @@ TEST(Scenario, DieUnitAndScale) {
   }
 }
 
+TEST(Scenario, PhysicsFaults) {
+  // physics.die_error moves the simulated die in its own frame; physics.bump sits at a die-frame
+  // point or a polish point; a bump needs one of the two, a height, and sane sizes.
+  const std::string robot = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf}\n";
+  const Scenario none = loadScenario(scenarioFile("no_faults", robot));
+  EXPECT_FALSE(none.physics.die_error);
+  EXPECT_FALSE(none.physics.bump);
+  const Scenario s = loadScenario(scenarioFile(
+      "faults", robot + "physics:\n  die_error: {xyz_mm: [0, 0, 3], rpy_deg: [0, 0, 90]}\n"
+                        "  bump: {at_mm: [10, 20, 30], height_mm: -1.5, radius_mm: 8}\n"));
+  EXPECT_TRUE(s.physics.die_error);
+  EXPECT_LT((s.physics.X_D_Dsim.translation() - Vec3(0, 0, 0.003)).norm(), 1e-15);
+  EXPECT_NEAR((s.physics.X_D_Dsim.linear() * Vec3::UnitX()).y(), 1.0, 1e-12);
+  EXPECT_TRUE(s.physics.bump);
+  EXPECT_LT((s.physics.bump_at_D - Vec3(0.01, 0.02, 0.03)).norm(), 1e-15);
+  EXPECT_EQ(s.physics.bump_point, -1);
+  EXPECT_DOUBLE_EQ(s.physics.bump_height_m, -0.0015);
+  EXPECT_DOUBLE_EQ(s.physics.bump_radius_m, 0.008);
+  const Scenario p = loadScenario(
+      scenarioFile("bump_point", robot + "physics: {bump: {point: 450, height_mm: 3}}\n"));
+  EXPECT_EQ(p.physics.bump_point, 450);
+  EXPECT_DOUBLE_EQ(p.physics.bump_radius_m, 0.01);
+  const std::pair<const char*, const char*> bad[] = {
+      {"physics: {bump: {height_mm: 3}}", "expected one of 'physics.bump.at_m'"},
+      {"physics: {bump: {point: 3, at_mm: [0, 0, 0], height_mm: 3}}", "expected one of"},
+      {"physics: {bump: {point: 3}}", "missing required key 'physics.bump.height_m'"},
+      {"physics: {bump: {point: 3, height_mm: 0}}", "expected a non-zero height"},
+      {"physics: {bump: {point: 3, height_mm: 3, radius_mm: -1}}", "expected a radius above 0"},
+      {"physics: {bump: {point: -3, height_mm: 3}}", "expected a whole number >= 0"},
+      {"physics: {die_error: {xyz_m: [2, 0, 0]}}", "expected an error of at most 1 m"},
+      {"physics: {die_eror: {xyz_mm: [0, 0, 1]}}", "physics.die_eror"},
+  };
+  for (const auto& [text, want] : bad) {
+    const std::string e = errorOf(scenarioFile("bad_fault", robot + text + "\n"));
+    EXPECT_NE(e.find(want), std::string::npos) << text << ": " << e;
+  }
+}
+
 TEST(Scenario, DuplicateKeysHugeFaceIndicesAndAbsurdFeedsAreErrors) {
   // YAML keeps one of two equal keys without a word; a face index of 1e20 wraps when made an int;
   // a feed of 1e9 mm/s is a unit slip: each is refused, naming the file, line and key.

@@ -101,10 +101,12 @@ bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot)
   ++stats_.queries;
   const Vec3 q = X_WD_.inverse() * q_W;
   double best = std::numeric_limits<double>::infinity();
+  // A bump raises the surface: the smooth faces are searched that much farther.
+  const double search = reach_m + (bump_.radius_m > 0.0 ? std::max(0.0, bump_.height_m) : 0.0);
   for (std::size_t f = 0; f < faces_.size(); ++f) {
     Face& face = faces_[f];
     if (!face.patch || face.box_D.isEmpty()) continue;
-    if (face.box_D.exteriorDistance(q) > reach_m + kBoxSlack) {
+    if (face.box_D.exteriorDistance(q) > search + kBoxSlack) {
       face.warm = false;
       continue;
     }
@@ -143,7 +145,7 @@ bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot)
     const Vec3 r = q - p;
     const double along = r.dot(n);
     if ((r - along * n).norm() > kTangentTol + 1e-9 * r.norm()) continue;  // clamped: no foot
-    if (along > reach_m) continue;
+    if (along > search) continue;
     if (r.norm() >= best) continue;
     best = r.norm();
     foot.face = static_cast<int>(f);
@@ -169,7 +171,7 @@ bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot)
     }
   }
   foot.distance_m = (q_W - foot.p_W).dot(foot.n_W);
-  return true;
+  return foot.distance_m <= reach_m;
 }
 
 }  // namespace props

@@ -28,6 +28,9 @@ struct RunSample {
   double spring_force_n = 0.0;      // the spring model: stiffness x compression + preload
   int contacts = 0;                 // contact points carrying force
   Vec3 p_W_contact = Vec3::Zero();  // their force-weighted mean (zero without contact)
+  // Their normals' force-weighted mean, out of the die (zero without contact). Kept in memory
+  // for the benchmark and tests only: run.samples and the database do not store it.
+  Vec3 n_W_contact = Vec3::Zero();
 };
 
 // The band and the rules of the gate. An excursion out of the band fails its pass when it lasts

@@ -51,6 +51,22 @@ struct PlanningParams {
   std::uint32_t seed = 1;
 };
 
+// Faults put into the simulated world and not into the plan: what the physics gate must catch
+// (a die placed other than the program assumes, a bump or a dent on a face).
+struct PhysicsFaults {
+  // The die in the simulated world, in the planned die's frame (identity: where planned).
+  Iso3 X_D_Dsim = Iso3::Identity();
+  bool die_error = false;
+  // A bump on the die's surface (a raised cosine; negative height: a dent), centred at the
+  // surface point nearest `bump_at_D` (die frame), or at polish point `bump_point` (toolpath.csv's
+  // seq) when that is >= 0.
+  bool bump = false;
+  Vec3 bump_at_D = Vec3::Zero();
+  int bump_point = -1;
+  double bump_height_m = 0.0;
+  double bump_radius_m = 0.01;
+};
+
 struct CameraEntry {
   std::string name;
   Vec3 eye_W = Vec3(3, -3, 3);
@@ -72,6 +88,7 @@ struct Scenario {
   Workcell cell;
   ProcessParams process;
   PlanningParams planning;
+  PhysicsFaults physics;
   OutputOptions outputs;
 };
 

@@ -501,10 +501,12 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
         for (int k = 0; k < 3; ++k)
           edge_sum += (die_W.vertices[t[(k + 1) % 3]] - die_W.vertices[t[k]]).norm();
       }
-      die_edges->m_equalVertexThreshold = btScalar(1e-20);
-      die_edges->m_zeroAreaThreshold = btScalar(1e-20);
-      die_edges->m_edgeDistanceThreshold =
-          btScalar(0.1 * edge_sum / (3.0 * static_cast<double>(die_W.triangles.size())));
+      if (!options.bullet_edge_thresholds) {
+        die_edges->m_equalVertexThreshold = btScalar(1e-20);
+        die_edges->m_zeroAreaThreshold = btScalar(1e-20);
+        die_edges->m_edgeDistanceThreshold =
+            btScalar(0.1 * edge_sum / (3.0 * static_cast<double>(die_W.triangles.size())));
+      }
       btGenerateInternalEdgeInfo(shape, die_edges.get());
       statics.back()->setCollisionFlags(statics.back()->getCollisionFlags() |
                                         btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
@@ -623,7 +625,7 @@ void PhysicsCell::read(PhysicsState& s) const {
   s.X_WF = m.bodyPose(m.n_arm - 1) * m.X_Flast_F;
   s.axis_W = ei(m.mb->localDirToWorld(m.n_arm, btVector3(0, 0, 1)));
   // The substep's contact impulses on the tip, from every manifold it is in.
-  Vec3 f_tip = Vec3::Zero(), p_sum = Vec3::Zero();
+  Vec3 f_tip = Vec3::Zero(), p_sum = Vec3::Zero(), n_sum = Vec3::Zero();
   double weight = 0.0;
   int count = 0;
   const int manifolds = m.dispatcher.getNumManifolds();
@@ -642,6 +644,7 @@ void PhysicsCell::read(PhysicsState& s) const {
                      double(pt.m_appliedImpulseLateral2) * ei(pt.m_lateralFrictionDir2);
       f_tip += sign * J / m.dt;
       p_sum += impulse * ei(tip0 ? pt.getPositionWorldOnB() : pt.getPositionWorldOnA());
+      n_sum += sign * impulse * ei(pt.m_normalWorldOnB);
       weight += impulse;
       ++count;
     }
@@ -649,6 +652,7 @@ void PhysicsCell::read(PhysicsState& s) const {
   s.f_W_die = -f_tip;
   s.contacts = count;
   s.p_W_contact = weight > 0.0 ? Vec3(p_sum / weight) : Vec3::Zero();
+  s.n_W_contact = n_sum.norm() > 0.0 ? Vec3(n_sum.normalized()) : Vec3::Zero();
 }
 
 void PhysicsCell::linkPoses(std::vector<Iso3>& X_WL) const {

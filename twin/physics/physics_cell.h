@@ -45,6 +45,9 @@ struct PhysicsOptions {
   // 0.1 mm 0.155 N, but the plate test loses contact on an edge. simulateRun raises it with the
   // feed (SimulationOptions::contact_travel_substeps).
   double contact_distance_m = 1.5e-4;
+  // Bullet's own thresholds for the internal-edge map (the benchmark's "before": an empty map
+  // on triangles with legs under about 10 mm); false: thresholds scaled to the die's triangles.
+  bool bullet_edge_thresholds = false;
 };
 
 // The tool and contact state after a substep. Forces are the contact impulses of the substep
@@ -58,6 +61,7 @@ struct PhysicsState {
   Vec3 f_W_die = Vec3::Zero();      // total contact force on the die and static parts
   int contacts = 0;                 // contact points carrying force
   Vec3 p_W_contact = Vec3::Zero();  // their force-weighted mean
+  Vec3 n_W_contact = Vec3::Zero();  // their normals' force-weighted mean, out of the die (unit)
 };
 
 class ContactSurface;

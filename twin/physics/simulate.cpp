@@ -105,6 +105,7 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
     x.spring_force_n = c.stiffness_n_per_m * state.compression_m + c.preload_n;
     x.contacts = state.contacts;
     x.p_W_contact = state.p_W_contact;
+    x.n_W_contact = state.n_W_contact;
     const double tcp_error = (x.p_WC - x.p_WC_cmd).norm();
     if (tcp_error > worst_tcp) {
       worst_tcp = tcp_error;

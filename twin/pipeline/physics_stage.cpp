@@ -5,6 +5,7 @@
 
 #include "twin/cad/die_model.h"
 #include "twin/core/contact_surface.h"
+#include "twin/core/error.h"
 #include "twin/db/database.h"
 #include "twin/db/sample_codec.h"
 #include "twin/pipeline/report.h"
@@ -32,22 +33,64 @@ class PhysicsStage final : public Stage {
     o.band.min_excursion_s = c.damping_n_s_per_m / c.stiffness_n_per_m;
     if (ctx.progress) o.progress = [&ctx](double f) { ctx.progress->update("physics", f); };
     const TrajectoryOptions topt = trajectoryOptions(s);
+    // The die in the simulated world: where planned, or moved by physics.die_error.
+    const PhysicsFaults& faults = s.physics;
+    const Iso3 X_WDsim = s.cell.die.X_WD * faults.X_D_Dsim;
     // A ball tip meets the die's exact faces (every face: it may touch one it does not polish).
     std::unique_ptr<ContactSurface> exact;
     const DieModel& die = ctx.job.die;
     if (die.shape && s.cell.tool.tip_shape == TipShape::kSphere) {
       std::vector<int> all(die.faces.size());
       for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
-      exact = std::make_unique<ContactSurface>(dieFacePatches(die, all), die.mesh, die.faces,
-                                               s.cell.die.X_WD);
+      exact =
+          std::make_unique<ContactSurface>(dieFacePatches(die, all), die.mesh, die.faces, X_WDsim);
       o.exact_surface = exact.get();
     }
+    nlohmann::json fault_json = nlohmann::json::object();
+    if (faults.die_error) {
+      const Vec3 xyz = faults.X_D_Dsim.translation();
+      const double angle = Eigen::AngleAxisd(faults.X_D_Dsim.linear()).angle();
+      fault_json["die_error"] = {{"xyz_m", {xyz.x(), xyz.y(), xyz.z()}},
+                                 {"rotation_deg", angle * 180.0 / M_PI}};
+    }
+    if (faults.bump) {
+      if (!exact) {
+        throw InputError(s.file +
+                         ": key 'physics.bump': a bump needs a ball tip on a die with exact "
+                         "surfaces (IGES or STEP)");
+      }
+      Vec3 at_D = faults.bump_at_D;
+      if (faults.bump_point >= 0) {
+        int seq = 0;
+        bool found = false;
+        for (const ToolPath& path : ctx.job.paths_W) {
+          for (const ToolPathPoint& pt : path.points) {
+            if (seq++ == faults.bump_point) {
+              at_D = s.cell.die.X_WD.inverse() * pt.p_P;
+              found = true;
+            }
+          }
+        }
+        if (!found) {
+          throw InputError(s.file + ": key 'physics.bump.point': the tool paths have " +
+                           std::to_string(seq) + " points (seq 0 to " + std::to_string(seq - 1) +
+                           " in toolpath.csv), not " + std::to_string(faults.bump_point));
+        }
+      }
+      exact->setBump({X_WDsim * at_D, faults.bump_height_m, faults.bump_radius_m});
+      fault_json["bump"] = {{"at_die_m", {at_D.x(), at_D.y(), at_D.z()}},
+                            {"point", faults.bump_point},
+                            {"height_m", faults.bump_height_m},
+                            {"radius_m", faults.bump_radius_m}};
+    }
     PhysicsReport r;
-    r.record = simulateTrajectory(
-        ctx.job.robot, s.cell, transformedMesh(ctx.job.die.mesh, s.cell.die.X_WD), *traj,
-        topt.press_depth_m, fastestFeed(ctx.job.paths_W, topt.default_feed_m_per_s), o);
+    r.record = simulateTrajectory(ctx.job.robot, s.cell, transformedMesh(die.mesh, X_WDsim), *traj,
+                                  topt.press_depth_m,
+                                  fastestFeed(ctx.job.paths_W, topt.default_feed_m_per_s), o);
     if (!r.record.ok) return {StageStatus::kFailed, r.record.failure};
-    const nlohmann::json metrics = runMetricsJson(r.record);
+    nlohmann::json metrics = runMetricsJson(r.record);
+    // The faults the simulated world was given (none: empty).
+    metrics["faults"] = fault_json;
     // Encoded once: the database's blocks are run.samples' blocks.
     const std::vector<SampleBlock> blocks =
         encodeSampleBlocks(r.record.samples, r.record.substep_s);

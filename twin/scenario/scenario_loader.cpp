@@ -457,6 +457,50 @@ PlanningParams readPlanning(const MapReader& m) {
   return p;
 }
 
+// physics: {die_error: {xyz_mm|xyz_m, rpy_deg|rpy_rad}, bump: {at_mm|at_m: [x, y, z] | point: N,
+// height_mm|height_m, radius_mm|radius_m}}
+PhysicsFaults readPhysics(const MapReader& m) {
+  m.allow({"die_error", "bump"});
+  PhysicsFaults f;
+  if (m.has("die_error")) {
+    f.die_error = true;
+    f.X_D_Dsim = readPose(m, "die_error");
+    if (f.X_D_Dsim.translation().norm() > 1.0) {
+      m.fail(m.get("die_error"),
+             "key '" + m.join("die_error") + "': expected an error of at most 1 m");
+    }
+  }
+  if (m.has("bump")) {
+    const MapReader b = m.map("bump");
+    std::set<std::string> keys = {"point"};
+    MapReader::addUnitKeys(keys, "at", kLength);
+    MapReader::addUnitKeys(keys, "height", kLength);
+    MapReader::addUnitKeys(keys, "radius", kLength);
+    b.allow(keys);
+    f.bump = true;
+    const bool at = b.unitKey("at", kLength) != nullptr;
+    if (at == b.has("point")) {
+      b.fail(b.node(), "key '" + m.join("bump") + "': expected one of " +
+                           b.unitNames("at", kLength) + " (die frame) or '" + b.join("point") +
+                           "' (a polish point's seq in toolpath.csv)");
+    }
+    if (at) f.bump_at_D = b.vectorQuantity("at", kLength, Vec3::Zero());
+    if (b.has("point")) {
+      const double point = b.number("point");
+      if (!(point >= 0.0 && point <= 1e9 && point == std::floor(point)))
+        b.fail(b.get("point"), "key '" + b.join("point") + "': expected a whole number >= 0");
+      f.bump_point = static_cast<int>(point);
+    }
+    f.bump_height_m = b.quantity("height", kLength);
+    f.bump_radius_m = b.quantity("radius", kLength, f.bump_radius_m);
+    if (!(std::abs(f.bump_height_m) <= 0.05) || f.bump_height_m == 0.0)
+      b.fail(b.node(), "key '" + b.join("height") + "': expected a non-zero height of at most 50 mm");
+    if (!(f.bump_radius_m > 0.0 && f.bump_radius_m <= 1.0))
+      b.fail(b.node(), "key '" + b.join("radius") + "': expected a radius above 0, at most 1 m");
+  }
+  return f;
+}
+
 // cameras: [{name, eye_m|eye_mm, target_m|target_mm, up: [x, y, z], fov_deg|fov_rad}]
 std::vector<CameraEntry> readCameras(const std::string& path, const YAML::Node& list) {
   const std::set<std::string> reserved = {"iso", "top", "front", "side", "grid"};
@@ -518,7 +562,7 @@ Scenario readScenario(const std::string& path) {
                      ": malformed YAML: " + e.msg);
   }
   const MapReader m(path, root, "");
-  m.allow({"name", "robot", "die", "parts", "tool", "process", "planning", "outputs"});
+  m.allow({"name", "robot", "die", "parts", "tool", "process", "planning", "physics", "outputs"});
   Scenario s;
   s.file = path;
   // The name goes into the run folder's name: one safe file-name component. Given, it must be
@@ -555,6 +599,7 @@ Scenario readScenario(const std::string& path) {
   if (m.has("tool")) s.cell.tool = readTool(m.map("tool"));
   if (m.has("process")) s.process = readProcess(m.map("process"));
   if (m.has("planning")) s.planning = readPlanning(m.map("planning"));
+  if (m.has("physics")) s.physics = readPhysics(m.map("physics"));
   if (m.has("outputs")) {
     const MapReader o = m.map("outputs");
     o.allow({"dir", "images", "video", "cameras"});
