@@ -95,6 +95,8 @@ props::ToolPath dieRaster(const props::TriangleMesh& m, const props::Vec3& centr
   return path;
 }
 
+void writeCsv(const std::string& csv, const props::RunRecord& last);
+
 // The p-th quantile (0-1) of values (sorted in place).
 double quantile(std::vector<double>& v, double p) {
   if (v.empty()) return 0.0;
@@ -106,7 +108,7 @@ double quantile(std::vector<double>& v, double p) {
 // The --table mode: see the header.
 int contactTable(const props::RobotModel& robot, const props::Scenario& s,
                  const std::vector<double>& rates, const std::vector<double>& feeds,
-                 const std::vector<double>& cells_mm) {
+                 const std::vector<double>& cells_mm, props::RunRecord& last) {
   using namespace props;
   const double size = 0.1, h = size / 2, b = 0.002;
   const Vec3 centre(1.2, 0.0, 0.80);
@@ -139,6 +141,7 @@ int contactTable(const props::RobotModel& robot, const props::Scenario& s,
           auto exact = plateSurface(plate, size, b);
           if (mode == 2) o.exact_surface = exact.get();
           const RunRecord r = simulateRun(robot, s.cell, plate.mesh_W, {path}, o);
+          last = r;
           const char* name = mode == 0 ? "mesh, bullet" : mode == 1 ? "mesh, scaled" : "exact";
           if (!r.ok) {
             std::printf("%6.0f %5.0f %6.1f %-14s failed: %s\n", hz, feed, cell, name,
@@ -236,8 +239,11 @@ int main(int argc, char** argv) {
       rates_given |= std::string(argv[i]) == "--hz";
       feeds_given |= std::string(argv[i]) == "--feed";
     }
-    return contactTable(robot, s, rates_given ? rates : std::vector<double>{1000, 4000},
-                        feeds_given ? feeds : std::vector<double>{10, 30, 100}, cells);
+    RunRecord last;
+    contactTable(robot, s, rates_given ? rates : std::vector<double>{1000, 4000},
+                 feeds_given ? feeds : std::vector<double>{10, 30, 100}, cells, last);
+    if (!csv.empty() && last.ok) writeCsv(csv, last);
+    return 0;
   }
   Plate plate = flatPlate(Vec3(1.2, 0.0, 0.80), 0.3, crown ? 60 : 12, crown ? 0.02 : 0.0);
   ToolPath die_path;
@@ -321,7 +327,15 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
-  if (!csv.empty() && last.ok) {
+  if (!csv.empty() && last.ok) writeCsv(csv, last);
+  return 0;
+}
+
+namespace {
+
+void writeCsv(const std::string& csv, const props::RunRecord& last) {
+  using namespace props;
+  {
     std::ofstream out(csv);
     out << "t_s,path,point,pass,kind,force_n,spring_n,lateral_n,compression_m,contacts,x_cmd,y_cmd,"
            "z_cmd,x,y,z,joint_err\n";
@@ -333,5 +347,6 @@ int main(int argc, char** argv) {
           << ',' << x.joint_error_rad << '\n';
     }
   }
-  return 0;
 }
+
+}  // namespace

@@ -1,0 +1,79 @@
+# The default job on a small real robot: the KUKA KR 6 R900 sixx from ROS-Industrial (its
+# unmodified URDF: 900 mm reach, spherical wrist), polishing the phone-cover die's cavity on a low
+# table, with the default scenario's tool and process. Its tool0 follows the ROS-Industrial KUKA
+# convention: x (not z) leaves the flange, so the tool is mounted turned 90 degrees about y (the
+# tool's z onto the flange's x). Units are in the keys (_m, _mm, _deg, _mm_s, _n...); paths are
+# relative to this file. `props run scenarios/kr6.yaml` runs it.
+name: kr6
+
+robot:
+  urdf: ../models/robots/ros-industrial_kuka_experimental/kuka_kr6_support/urdf/kr6r900sixx.urdf
+  base: base_link
+  tip: tool0
+  pose: {xyz_m: [0, 0, 0], rpy_deg: [0, 0, 0]}
+
+die:
+  name: phone_cover
+  file: ../models/dies/phone_cover/phone_cover.step
+  unit: mm
+  pose: {xyz_m: [0.62, 0.0, 0.30], rpy_deg: [0, 0, 0]}
+
+parts:
+  - name: working_table
+    kind: table
+    pose: {xyz_m: [0.72, 0.0, 0.0]}
+    shapes:
+      - box: {size_m: [0.50, 0.60, 0.05], pose: {xyz_m: [0, 0, 0.275]}}
+      - box: {size_m: [0.06, 0.06, 0.25], pose: {xyz_m: [0.20, 0.25, 0.125]}}
+      - box: {size_m: [0.06, 0.06, 0.25], pose: {xyz_m: [0.20, -0.25, 0.125]}}
+      - box: {size_m: [0.06, 0.06, 0.25], pose: {xyz_m: [-0.20, 0.25, 0.125]}}
+      - box: {size_m: [0.06, 0.06, 0.25], pose: {xyz_m: [-0.20, -0.25, 0.125]}}
+  - name: tool_stand
+    kind: tool_stand
+    pose: {xyz_m: [0.0, -0.9, 0.0], rpy_deg: [0, 0, 0]}
+    shapes:
+      - pyramid: {base_m: [0.40, 0.40], top_m: [0.20, 0.20], height_m: 0.90}
+      - box: {size_m: [0.30, 0.30, 0.04], pose: {xyz_m: [0, 0, 0.92]}}
+
+tool:
+  name: compliant_spindle
+  mount: {xyz_mm: [0, 0, 0], rpy_deg: [0, 90, 0]}  # the KUKA tool0: x leaves the flange
+  tcp: {xyz_mm: [0, 0, 180]}
+  tip: {shape: sphere, radius_mm: 5}  # no larger than the die's 6 mm fillets
+  compliance:
+    axis: [0, 0, 1]
+    stroke_mm: 12
+    stiffness_n_per_m: 2000
+    preload_n: 10
+    damping_n_s_per_m: 40
+  # Holder, spindle and a stem towards the ball, the parts that do not slide: the stem ends 15 mm
+  # behind the ball's centre (more than the press, 5 mm), the spindle stays above the 32 mm deep
+  # pocket while the ball works the fillets beside the walls.
+  shapes:
+    - cylinder: {radius_mm: 45, length_mm: 80, pose: {xyz_mm: [0, 0, 40]}}
+    - cylinder: {radius_mm: 20, length_mm: 40, pose: {xyz_mm: [0, 0, 100]}}
+    - cylinder: {radius_mm: 3, length_mm: 40, pose: {xyz_mm: [0, 0, 140]}}
+
+process:
+  feed_rate_mm_s: 30
+  approach_height_mm: 20
+  pattern: zigzag
+  # The whole cavity, as the default job: walls (6-13), fillets (14-21) and floor (22), the walls
+  # with a tilted tool.
+  faces: [6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22]
+  step_over_mm: 5
+  spacing_mm: 2
+  # The ball works the fillets with its side: the tool leans at most 30 degrees from an axis that
+  # is itself 15 degrees off plumb away from the robot (the IRB's compact wrist meets the spindle
+  # when the tool leans back at it), which keeps the spindle out of the pocket.
+  max_tool_tilt_deg: 30
+  tool_lean_deg: -15
+  force_target_n: 20
+  force_tolerance_n: 5
+
+outputs:
+  images: true
+  video: false
+  # Cameras of this job besides the presets (iso, top, front, side, grid): a close look at the die.
+  cameras:
+    - {name: die_closeup, eye_m: [0.32, -0.42, 0.67], target_m: [0.62, 0.0, 0.33], fov_deg: 35}
