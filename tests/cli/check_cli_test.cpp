@@ -215,5 +215,35 @@ TEST(CheckCli, ReplayGivesTheSameMetricsAndNamesAChangedDie) {
   EXPECT_EQ(props("replay " + dir.string() + db).status, 1);  // not a run folder
 }
 
+TEST(FaultCli, ADieThreeMillimetresHighFailsTheGateAndNamesItsPasses) {
+  // physics.die_error moves the simulated die, not the plan: 3 mm into the tool is 6 N at
+  // 2,000 N/m, past the 5 N tolerance, so the run fails validation (exit 3) with its passes named
+  // and the fault recorded in run.json; a bump at a polish point that does not exist is an error
+  // naming the key (exit 1).
+  const fs::path dir = scratch("fault");
+  const fs::path base = smallScenario(dir, "fault", 2000);
+  std::string text = readAll(base);
+  std::ofstream(dir / "high.yaml") << text << "\nphysics:\n  die_error: {xyz_mm: [0, 0, 3]}\n";
+  const Result high = props("simulate " + (dir / "high.yaml").string() + " --quiet --out " +
+                            (dir / "r_high").string() + " --db " + (dir / "props.db").string());
+  EXPECT_EQ(high.status, 3) << high.out;
+  EXPECT_TRUE(has(high.out, "presses harder than the process asks")) << high.out;
+  const nlohmann::json run = nlohmann::json::parse(readAll(dir / "r_high" / "run.json"));
+  EXPECT_FALSE(run["validated"].get<bool>());
+  EXPECT_NEAR(run["faults"]["die_error"]["xyz_m"][2].get<double>(), 0.003, 1e-12);
+  ASSERT_FALSE(run["failed_segments"].empty());
+  EXPECT_EQ(run["failed_segments"][0]["reason"], "above band");
+  EXPECT_GT(run["largest_pass_mean_err_n"].get<double>(), 5.0);
+  EXPECT_EQ(run["contact_model"], "exact surface");
+
+  std::ofstream(dir / "nowhere.yaml")
+      << text << "\nphysics:\n  bump: {point: 999999, height_mm: 1}\n";
+  const Result nowhere = props("simulate " + (dir / "nowhere.yaml").string() + " --quiet --out " +
+                               (dir / "r_nowhere").string() + " --db " +
+                               (dir / "props.db").string());
+  EXPECT_EQ(nowhere.status, 1) << nowhere.out;
+  EXPECT_TRUE(has(nowhere.out, "key 'physics.bump.point': the tool paths have")) << nowhere.out;
+}
+
 }  // namespace
 }  // namespace props_cli

@@ -54,6 +54,7 @@ class PhysicsStage final : public Stage {
                                  {"rotation_deg", angle * 180.0 / M_PI}};
     }
     if (faults.bump) {
+      // loadRunJob has checked both (a ball tip, an exact die, a point the paths have).
       if (!exact) {
         throw InputError(s.file +
                          ": key 'physics.bump': a bump needs a ball tip on a die with exact "

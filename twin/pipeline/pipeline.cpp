@@ -165,6 +165,22 @@ RunJob loadRunJob(const std::string& scenario_file) {
   job.coverage = faceCoverage(job.die, paths_D, job.polished, s.cell.tool.tip_radius_m);
   job.paths_W = toolPathsInWorld(paths_D, s.cell.die.X_WD);
   job.path_stats = toolPathStats(job.paths_W);
+  // A fault's bump at a polish point: one the paths have, checked before anything runs.
+  if (s.physics.bump) {
+    if (!job.die.shape || s.cell.tool.tip_shape != TipShape::kSphere) {
+      throw InputError(scenario_file +
+                       ": key 'physics.bump': a bump needs a ball tip on a die with exact "
+                       "surfaces (IGES or STEP)");
+    }
+    std::size_t points = 0;
+    for (const ToolPath& path : job.paths_W) points += path.points.size();
+    if (s.physics.bump_point >= 0 && static_cast<std::size_t>(s.physics.bump_point) >= points) {
+      throw InputError(scenario_file + ": key 'physics.bump.point': the tool paths have " +
+                       std::to_string(points) + " points (seq 0 to " +
+                       std::to_string(points - 1) + " in toolpath.csv), not " +
+                       std::to_string(s.physics.bump_point));
+    }
+  }
   return job;
 }
 

@@ -11,6 +11,7 @@
 
 #include "twin/pipeline/metrics.h"
 #include "twin/pipeline/report.h"
+#include "twin/pipeline/summary.h"
 #include "twin/png/bitmap_font.h"
 #include "twin/png/chart.h"
 
@@ -244,7 +245,15 @@ std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector
     const RunValidation& v = rec.validation;
     body << "<h2>Contact force</h2>\n<p>Band " << number(v.band.low()) << " to "
          << number(v.band.high()) << " N; " << v.failed.size() << " failed segments; "
-         << (v.validated ? "validated" : "not validated") << ".</p>\n";
+         << (v.validated ? "validated" : "not validated") << ". Contact: "
+         << html(rec.contact_model) << ".";
+    if (const PassResult* worst = largestPassShift(v)) {
+      body << " The force moved by up to " << number(worst->stats.mean_n - v.band.target_n)
+           << " N from its target over a pass (path " << worst->path << " pass " << worst->pass
+           << ")";
+    }
+    body << "; " << v.blips.size() << " blips shorter than the tool's time constant ("
+         << number(1e3 * v.band.min_excursion_s) << " ms) and within twice the tolerance.</p>\n";
     std::set<int> paths;
     for (const RunSample& s : rec.samples) {
       if (s.kind == MoveKind::kPolish) paths.insert(s.path);
@@ -258,11 +267,12 @@ std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector
     body << "</div>\n";
     if (!v.failed.empty()) {
       body << "<table><tr><th>path</th><th>pass</th><th>t (s)</th><th>samples</th><th>reason</th>"
-              "<th>worst (N)</th></tr>\n";
+              "<th>worst (N)</th><th>what it means</th></tr>\n";
       for (const FailedSegment& f : v.failed) {
         body << "<tr><td>" << f.path << "</td><td>" << f.pass << "</td><td>"
              << number(f.t_begin_s, 6) << "</td><td>" << f.samples << "</td><td>" << html(f.reason)
-             << "</td><td>" << number(f.worst_force_n) << "</td></tr>\n";
+             << "</td><td>" << number(f.worst_force_n) << "</td><td>" << html(explain(f, v.band))
+             << "</td></tr>\n";
       }
       body << "</table>\n";
     }

@@ -182,6 +182,17 @@ void addReport(nlohmann::json& j, const std::string& name, const RunContext& ctx
 
 }  // namespace
 
+const PassResult* largestPassShift(const RunValidation& v) {
+  const PassResult* worst = nullptr;
+  for (const PassResult& p : v.passes) {
+    if (!p.stats.samples) continue;
+    if (!worst || std::abs(p.stats.mean_n - v.band.target_n) >
+                      std::abs(worst->stats.mean_n - v.band.target_n))
+      worst = &p;
+  }
+  return worst;
+}
+
 nlohmann::json runMetricsJson(const RunRecord& rec) {
   const RunValidation& v = rec.validation;
   nlohmann::json failed = nlohmann::json::array();
@@ -215,6 +226,8 @@ nlohmann::json runMetricsJson(const RunRecord& rec) {
           {"max_tcp_tracking_err_m", v.max_tcp_error_m},
           {"unreachable_paths", rec.skipped_paths},
           {"min_excursion_s", v.band.min_excursion_s},
+          {"largest_pass_mean_err_n",
+           largestPassShift(v) ? largestPassShift(v)->stats.mean_n - v.band.target_n : 0.0},
           {"force_hard_limits_n", {v.band.hardLow(), v.band.hardHigh()}},
           {"blips", v.blips.size()},
           {"worst_blips", worst_blips},
@@ -381,15 +394,19 @@ std::string physicsText(const RunContext& ctx) {
       << v.stats.max_err_n << " N max error; " << 100.0 * v.stats.in_band_fraction()
       << " % in band [" << v.band.low() << ", " << v.band.high() << "] N; " << v.stats.contact_loss
       << " contact-loss samples; spring model " << v.stats.spring_rms_err_n << " N RMS\n";
-  for (const FailedSegment& f : v.failed) {
-    if (f.reason == "unreachable") {
-      out << "  path " << f.path << ": unreachable: " << f.detail << "\n";
-      continue;
-    }
-    out << "  pass " << f.pass << " of path " << f.path << ": " << f.reason << " at points "
-        << f.first_point << ".." << f.last_point << " (t " << f.t_begin_s << ".." << f.t_end_s
-        << " s, worst " << f.worst_force_n << " N)\n";
+  const PassResult* worst = largestPassShift(v);
+  if (worst) {
+    out << "the force moved by up to " << worst->stats.mean_n - v.band.target_n
+        << " N from its target over a pass (path " << worst->path << " pass " << worst->pass
+        << " mean " << worst->stats.mean_n << " N); " << v.blips.size()
+        << " blips shorter than the tool's " << 1e3 * v.band.min_excursion_s
+        << " ms time constant\n";
   }
+  // The first few failures in words, and how many there are.
+  const std::size_t shown = std::min<std::size_t>(v.failed.size(), 10);
+  for (std::size_t i = 0; i < shown; ++i) out << "  " << explain(v.failed[i], v.band) << "\n";
+  if (v.failed.size() > shown)
+    out << "  ... and " << v.failed.size() - shown << " more (run.json: failed_segments)\n";
   out << (v.validated ? "validated: exportable" : "NOT validated: not exportable") << "; task "
       << ctx.task << ", run " << ctx.physics->run_id << "; wrote " << ctx.dir.string() << "\n";
   return out.str();

@@ -12,6 +12,10 @@
 
 namespace props {
 
+// The pass whose mean force is farthest from the target (null: no pass): how far a fault, or
+// the die's own shape, moved the force.
+const PassResult* largestPassShift(const RunValidation& v);
+
 // The run's metrics as one JSON object (the keys of `props simulate --json`, run.json).
 nlohmann::json runMetricsJson(const RunRecord& record);
 
