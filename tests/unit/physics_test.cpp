@@ -265,6 +265,42 @@ TEST(Physics, FaultsInTheSimulatedWorldFailExactlyWhenTheForceLeavesItsBand) {
   EXPECT_LT(bump1.validation.stats.max_err_n, 3.0);
 }
 
+TEST(Physics, FeedforwardCarriesTheArmSoTheServosDoNot) {
+  // Held still, the inverse dynamics is gravity's torque: fed forward, the servos carry (almost)
+  // nothing; without it, Bullet's servos carry it all and their torques equal it (the
+  // recursive Newton-Euler agrees with Bullet's own dynamics of the same bodies). Moving, the
+  // torque grows linearly with the acceleration (M(q) qdd).
+  const Cell& c = cell();
+  Eigen::VectorXd q(6);
+  q << 0.2, 0.4, -0.3, 0.5, 0.6, -0.4;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  PhysicsOptions on, off;
+  off.feedforward = false;
+  PhysicsCell held(c.robot, c.s.cell, TriangleMesh{}, on), bare(c.robot, c.s.cell, TriangleMesh{},
+                                                                  off);
+  const Eigen::VectorXd g = held.inverseDynamics(q, zero, zero);
+  // The torque of gravity on the shoulder and elbow is large, on the wrist's roll small.
+  EXPECT_GT(std::abs(g[1]), 50.0);
+  EXPECT_GT(std::abs(g[2]), 20.0);
+  held.reset(q);
+  bare.reset(q);
+  for (int i = 0; i < 500; ++i) {
+    held.step(q, zero, zero);
+    bare.step(q, zero, zero);
+  }
+  const Eigen::VectorXd servo_on = held.servoTorques(), servo_off = bare.servoTorques();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LT(std::abs(servo_on[k]), 0.02 * std::abs(g[k]) + 0.5) << k;
+    EXPECT_NEAR(servo_off[k], g[k], 0.05 * std::abs(g[k]) + 0.5) << k;
+  }
+  Eigen::VectorXd qdd(6);
+  qdd << 1.0, -0.5, 0.8, 0.0, 0.3, 2.0;
+  const Eigen::VectorXd moving = held.inverseDynamics(q, zero, qdd);
+  EXPECT_GT((moving - g).norm(), 1.0);  // inertia: M(q) qdd
+  const Eigen::VectorXd twice = held.inverseDynamics(q, zero, 2.0 * qdd);
+  EXPECT_LT(((twice - g) - 2.0 * (moving - g)).norm(), 1e-9 * (1.0 + twice.norm()));
+}
+
 TEST(Physics, AnArmThatDoesNotFollowItsCommandFailsOnTracking) {
   // The same passes with the arm's efforts cut to a hundredth: it sags under its own weight,
   // the TCP leaves its command by more than 1 mm, and the gate names "tracking" and the joint.
@@ -382,24 +418,35 @@ TEST(Trajectory, ALeaningBallTouchesWhereItsCentreStandsAlongTheNormal) {
 }
 
 TEST(Physics, TwoRunsRecordBitIdenticalSamples) {
+  // Against the mesh and against the exact surface (each run with a surface of its own: the
+  // warm starts are state), two runs of the same paths record the same bits.
   const Cell& c = cell();
   const Plate plate = flatPlate();
-  SimulationOptions o;
   const std::vector<ToolPath> paths = {raster(plate, 2, {0, 0})};
-  const RunRecord a = simulateRun(c.robot, c.s.cell, plate.mesh_W, paths, o);
-  const RunRecord b = simulateRun(c.robot, c.s.cell, plate.mesh_W, paths, o);
-  ASSERT_TRUE(a.ok && b.ok);
-  ASSERT_EQ(a.samples.size(), b.samples.size());
-  int differing = 0;
-  for (std::size_t i = 0; i < a.samples.size(); ++i) {
-    const RunSample &x = a.samples[i], &y = b.samples[i];
-    const double ax[] = {x.t_s,      x.force_n,  x.lateral_force_n, x.compression_m,  x.p_WC.x(),
-                         x.p_WC.y(), x.p_WC.z(), x.p_W_contact.x(), x.joint_error_rad};
-    const double bx[] = {y.t_s,      y.force_n,  y.lateral_force_n, y.compression_m,  y.p_WC.x(),
-                         y.p_WC.y(), y.p_WC.z(), y.p_W_contact.x(), y.joint_error_rad};
-    differing += std::memcmp(ax, bx, sizeof ax) != 0 || x.contacts != y.contacts;
+  for (const bool exact : {false, true}) {
+    auto run = [&] {
+      SimulationOptions o;
+      auto surface = plateSurface(plate);
+      if (exact) o.exact_surface = surface.get();
+      return simulateRun(c.robot, c.s.cell, plate.mesh_W, paths, o);
+    };
+    const RunRecord a = run(), b = run();
+    ASSERT_TRUE(a.ok && b.ok);
+    EXPECT_EQ(a.contact_model, exact ? "exact surface" : "mesh");
+    ASSERT_EQ(a.samples.size(), b.samples.size());
+    int differing = 0;
+    for (std::size_t i = 0; i < a.samples.size(); ++i) {
+      const RunSample &x = a.samples[i], &y = b.samples[i];
+      const double ax[] = {x.t_s,      x.force_n,  x.lateral_force_n, x.compression_m,
+                           x.p_WC.x(), x.p_WC.y(), x.p_WC.z(),        x.p_W_contact.x(),
+                           x.joint_error_rad};
+      const double bx[] = {y.t_s,      y.force_n,  y.lateral_force_n, y.compression_m,
+                           y.p_WC.x(), y.p_WC.y(), y.p_WC.z(),        y.p_W_contact.x(),
+                           y.joint_error_rad};
+      differing += std::memcmp(ax, bx, sizeof ax) != 0 || x.contacts != y.contacts;
+    }
+    EXPECT_EQ(differing, 0) << exact;
   }
-  EXPECT_EQ(differing, 0);
 }
 
 TEST(Physics, BadComplianceIsAnInputError) {

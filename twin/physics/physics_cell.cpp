@@ -268,6 +268,12 @@ struct PhysicsCell::Impl {
   btMultiBodyLinkCollider* tip = nullptr;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
   std::vector<btMultiBodyJointMotor*> motors;
+  std::vector<double> efforts;       // per arm joint
+  std::vector<ZrpJoint> joints;      // the chain's
+  Eigen::VectorXd feedforward;       // the last substep's inverse-dynamics torques
+  Vec3 gravity_B = Vec3::Zero();     // gravity in the robot's base frame
+  double tip_mass_on_flange = 0.0;   // the slide's mass, carried by the last body laterally
+  Vec3 tip_c_B0 = Vec3::Zero();      // where it sits, base frame, q = 0
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
 
@@ -323,6 +329,8 @@ struct PhysicsCell::Impl {
 
   void build(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W);
   Iso3 bodyPose(int link) const;
+  void inverseDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       const Eigen::VectorXd& qdd, Eigen::VectorXd& tau) const;
 };
 
 namespace {
@@ -387,6 +395,7 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
       Quat::FromTwoVectors(X_BC0.linear() * Vec3::UnitZ(), axis_B).toRotationMatrix() *
       X_BC0.linear();
   X_B_tip.translation() = X_BC0.translation() - tip_offset * axis_B;
+  tip_c_B0 = X_B_tip.translation();
 
   // The multibody: fixed base in the robot's base frame, one revolute or prismatic link per
   // chain joint, then the tool's prismatic joint (compression along -axis).
@@ -470,8 +479,13 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
   world.addMultiBodyConstraint(limit.get());
   constraints.push_back(std::move(limit));
   // The arm's servos, each limited to its joint's effort.
+  joints = chain.joints;
+  gravity_B = X_WB.linear().transpose() * Vec3(0, 0, -options.gravity_m_s2);
+  tip_mass_on_flange = options.tip_mass_kg;
+  feedforward = Eigen::VectorXd::Zero(n_arm);
   for (int k = 0; k < n_arm; ++k) {
     const double effort = chain.joints[k].limits.effort > 0 ? chain.joints[k].limits.effort : 1e4;
+    efforts.push_back(effort);
     auto motor =
         std::make_unique<btMultiBodyJointMotor>(mb.get(), k, btScalar(0), btScalar(effort * dt));
     motors.push_back(motor.get());
@@ -539,6 +553,54 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
   world.getSolverInfo().m_numIterations = options.solver_iterations;
 }
 
+// The recursive Newton-Euler algorithm on the lumped bodies (each chain joint's links, the tool
+// body and, for the flange, the slide's mass), in the robot's base frame: the joint torques that
+// give the accelerations qdd at (q, qd) under gravity. Joint k's axis and a point on it move
+// with the product of the screws before it; body k's centre and inertia with those up to it.
+void PhysicsCell::Impl::inverseDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                        const Eigen::VectorXd& qdd, Eigen::VectorXd& tau) const {
+  const int n = n_arm;
+  tau.setZero(n);
+  if (n == 0) return;
+  std::vector<Vec3> u(n), o(n), c(n), F(n), N(n);
+  Iso3 X = Iso3::Identity();  // the screws before joint k
+  Vec3 w = Vec3::Zero(), alpha = Vec3::Zero();
+  Vec3 a_o = -gravity_B, o_prev = Vec3::Zero();  // the base "accelerates" up against gravity
+  for (int k = 0; k < n; ++k) {
+    const ZrpJoint& j = joints[k];
+    u[k] = X.linear() * j.u_B;
+    o[k] = X * j.b_B;
+    a_o += alpha.cross(o[k] - o_prev) + w.cross(w.cross(o[k] - o_prev));
+    if (j.type == JointType::kRevolute) {
+      alpha += u[k] * qdd[k] + w.cross(u[k] * qd[k]);
+      w += u[k] * qd[k];
+    } else {
+      a_o += u[k] * qdd[k] + 2.0 * w.cross(u[k] * qd[k]);
+    }
+    X = X * jointScrew(j, q[k]);
+    const BodyFrame& b = bodies[k];
+    double m = b.mass;
+    Vec3 c_B = b.c_B;
+    if (k == n - 1 && tip_mass_on_flange > 0.0) {  // the slide, at the tip's centre
+      m += tip_mass_on_flange;
+      c_B = (b.mass * b.c_B + tip_mass_on_flange * tip_c_B0) / m;
+    }
+    c[k] = X * c_B;
+    const Mat3 I = X.linear() * b.I_B * X.linear().transpose();
+    const Vec3 a_c = a_o + alpha.cross(c[k] - o[k]) + w.cross(w.cross(c[k] - o[k]));
+    F[k] = m * a_c;
+    N[k] = I * alpha + w.cross(I * w);
+    o_prev = o[k];
+  }
+  Vec3 f = Vec3::Zero(), moment = Vec3::Zero();
+  for (int k = n - 1; k >= 0; --k) {
+    const Vec3 next_o = k + 1 < n ? o[k + 1] : o[k];
+    moment = N[k] + (c[k] - o[k]).cross(F[k]) + moment + (next_o - o[k]).cross(f);
+    f = F[k] + f;
+    tau[k] = joints[k].type == JointType::kRevolute ? u[k].dot(moment) : u[k].dot(f);
+  }
+}
+
 Iso3 PhysicsCell::Impl::bodyPose(int link) const {
   if (link < 0) return X_WB;
   const btVector3 o = mb->localPosToWorld(link, btVector3(0, 0, 0));
@@ -596,10 +658,29 @@ void PhysicsCell::setCompression(double x_m) {
 }
 
 void PhysicsCell::step(const Eigen::VectorXd& q_target, const Eigen::VectorXd& qd_target) {
+  step(q_target, qd_target, Eigen::VectorXd());
+}
+
+void PhysicsCell::step(const Eigen::VectorXd& q_target, const Eigen::VectorXd& qd_target,
+                       const Eigen::VectorXd& qdd_target) {
   Impl& m = *impl_;
+  // Feedforward: the inverse dynamics of the commanded motion at the commanded state, each
+  // joint's torque within its effort; the servo corrects what is left with the effort that
+  // remains.
+  if (m.options.feedforward) {
+    const Eigen::VectorXd qdd =
+        qdd_target.size() == m.n_arm ? qdd_target : Eigen::VectorXd::Zero(m.n_arm);
+    m.inverseDynamics(q_target + m.dt * qd_target, qd_target, qdd, m.feedforward);
+  } else {
+    m.feedforward.setZero(m.n_arm);
+  }
   for (int k = 0; k < m.n_arm; ++k) {
+    const double e = m.efforts[k];
+    m.feedforward[k] = std::clamp(m.feedforward[k], -e, e);
     m.motors[k]->setPositionTarget(btScalar(q_target[k]), 1);
     m.motors[k]->setVelocityTarget(btScalar(qd_target[k]), 1);
+    m.motors[k]->setMaxAppliedImpulse(
+        btScalar(std::max(0.0, e - std::abs(m.feedforward[k])) * m.dt));
   }
   // The spring, preload and damping push the tip out (against +q, the compression); the
   // actuator also carries the slide's weight when the tool compensates it.
@@ -612,6 +693,7 @@ void PhysicsCell::step(const Eigen::VectorXd& q_target, const Eigen::VectorXd& q
     f -= m.options.tip_mass_kg * Vec3(0, 0, -m.options.gravity_m_s2).dot(plus_q_W);
   }
   m.mb->clearForcesAndTorques();
+  for (int k = 0; k < m.n_arm; ++k) m.mb->addJointTorque(k, btScalar(m.feedforward[k]));
   m.mb->addJointTorque(m.n_arm, btScalar(f));
   m.world.stepSimulation(btScalar(m.dt), 0, btScalar(m.dt));
 }
@@ -660,6 +742,24 @@ void PhysicsCell::linkPoses(std::vector<Iso3>& X_WL) const {
   X_WL.resize(m.body_of_link.size());
   for (std::size_t l = 0; l < X_WL.size(); ++l)
     X_WL[l] = m.bodyPose(m.body_of_link[l]) * m.X_F_L[l];
+}
+
+Eigen::VectorXd PhysicsCell::feedforwardTorques() const {
+  return impl_->feedforward;
+}
+
+Eigen::VectorXd PhysicsCell::servoTorques() const {
+  const Impl& m = *impl_;
+  Eigen::VectorXd t(m.n_arm);
+  for (int k = 0; k < m.n_arm; ++k) t[k] = double(m.motors[k]->getAppliedImpulse(0)) / m.dt;
+  return t;
+}
+
+Eigen::VectorXd PhysicsCell::inverseDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                             const Eigen::VectorXd& qdd) const {
+  Eigen::VectorXd tau;
+  impl_->inverseDynamics(q, qd, qdd, tau);
+  return tau;
 }
 
 bool PhysicsCell::exactContact() const {

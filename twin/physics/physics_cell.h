@@ -9,7 +9,8 @@
 // Only the tip collides, with the die and the static parts (collision filtering); the arm's
 // links carry their convex pieces for display but collide with nothing: collision checking is
 // the pierce-point checker's job. The arm joints follow commanded positions and velocities
-// through btMultiBodyJointMotor constraints limited to each joint's effort.
+// through btMultiBodyJointMotor constraints, with the inverse dynamics of the commanded motion
+// as a feedforward torque; feedforward and servo together within each joint's effort.
 //
 // Bullet is hidden behind this class: nothing outside twin/physics includes its headers.
 
@@ -48,6 +49,9 @@ struct PhysicsOptions {
   // Bullet's own thresholds for the internal-edge map (the benchmark's "before": an empty map
   // on triangles with legs under about 10 mm); false: thresholds scaled to the die's triangles.
   bool bullet_edge_thresholds = false;
+  // Each arm joint gets the inverse dynamics of its commanded motion as a feedforward torque
+  // (recursive Newton-Euler on the bodies Bullet simulates), the servo the rest of its effort.
+  bool feedforward = true;
 };
 
 // The tool and contact state after a substep. Forces are the contact impulses of the substep
@@ -86,6 +90,16 @@ class PhysicsCell {
   // One substep: each arm motor drives its joint to reach q_target + qd_target * dt at the
   // substep's end, and the tool's spring pushes the tip out.
   void step(const Eigen::VectorXd& q_target, const Eigen::VectorXd& qd_target);
+  // The same with the commanded acceleration at the substep's end, for the feedforward.
+  void step(const Eigen::VectorXd& q_target, const Eigen::VectorXd& qd_target,
+            const Eigen::VectorXd& qdd_target);
+
+  // The last substep's feedforward torques and the servos' torques (their impulses over the
+  // substep), per arm joint; and the inverse dynamics at a state (gravity included).
+  Eigen::VectorXd feedforwardTorques() const;
+  Eigen::VectorXd servoTorques() const;
+  Eigen::VectorXd inverseDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                  const Eigen::VectorXd& qdd) const;
 
   // The state after the last substep, into a preallocated `state`.
   void read(PhysicsState& state) const;

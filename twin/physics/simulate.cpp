@@ -65,7 +65,7 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
 
   // The substeps: command the end of each substep, then record what the world did.
   const int n = robot.chain.dof();
-  Eigen::VectorXd q(n), qd(n), q_target(n);
+  Eigen::VectorXd q(n), qd(n), q_target(n), qdd(n), qd_before = Eigen::VectorXd::Zero(n);
   PhysicsState state;
   std::size_t hint = 1;
   rec.joint_tracking_max_rad.assign(static_cast<std::size_t>(n), 0.0);
@@ -77,7 +77,9 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
     const double t = static_cast<double>(s) * dt;
     hint = sampleTrajectory(traj, t, hint, q, qd);
     q_target = q - dt * qd;  // the motor reaches q_target + qd dt at the substep's end
-    world.step(q_target, qd);
+    qdd = (qd - qd_before) / dt;  // the commanded acceleration over the substep
+    qd_before = qd;
+    world.step(q_target, qd, qdd);
     world.read(state);
 
     const std::size_t k = std::min(hint, traj.knots.size() - 1);
