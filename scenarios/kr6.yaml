@@ -1,9 +1,10 @@
 # The default job on a small real robot: the KUKA KR 6 R900 sixx from ROS-Industrial (its
 # unmodified URDF: 900 mm reach, spherical wrist), polishing the phone-cover die's cavity on a low
-# table, with the default scenario's tool and process. Its tool0 follows the ROS-Industrial KUKA
-# convention: x (not z) leaves the flange, so the tool is mounted turned 90 degrees about y (the
-# tool's z onto the flange's x). Units are in the keys (_m, _mm, _deg, _mm_s, _n...); paths are
-# relative to this file. `props run scenarios/kr6.yaml` runs it.
+# table, with the default scenario's tool and process. Its `flange` link has x out of the flange
+# (KUKA's own convention) and its `tool0` z (ROS-Industrial's, the chain's tip here), so the tool
+# mounts on tool0 unturned; with `tip: flange` it would need `rpy_deg: [0, 90, 0]` (props warns of
+# a tool that does not leave the flange, naming the mount to use). Units are in the keys (_m, _mm,
+# _deg, _mm_s, _n...); paths are relative to this file. `props run scenarios/kr6.yaml` runs it.
 name: kr6
 
 robot:
@@ -37,7 +38,7 @@ parts:
 
 tool:
   name: compliant_spindle
-  mount: {xyz_mm: [0, 0, 0], rpy_deg: [0, 90, 0]}  # the KUKA tool0: x leaves the flange
+  mount: {xyz_mm: [0, 0, 0], rpy_deg: [0, 0, 0]}
   tcp: {xyz_mm: [0, 0, 180]}
   tip: {shape: sphere, radius_mm: 5}  # no larger than the die's 6 mm fillets
   compliance:

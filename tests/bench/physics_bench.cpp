@@ -112,10 +112,11 @@ int contactTable(const props::RobotModel& robot, const props::Scenario& s,
   using namespace props;
   const double size = 0.1, h = size / 2, b = 0.002;
   const Vec3 centre(1.2, 0.0, 0.80);
-  std::printf("crowned plate %.0f mm, crown %.0f mm (radius %.2f m); ball r = %.0f mm; 3 passes "
-              "of 60 mm; target %.0f N\n",
-              size * 1e3, b * 1e3, h * h / (2 * b), s.cell.tool.tip_radius_m * 1e3,
-              s.process.force_target_n);
+  std::printf(
+      "crowned plate %.0f mm, crown %.0f mm (radius %.2f m); ball r = %.0f mm; 3 passes "
+      "of 60 mm; target %.0f N\n",
+      size * 1e3, b * 1e3, h * h / (2 * b), s.cell.tool.tip_radius_m * 1e3,
+      s.process.force_target_n);
   std::printf("%6s %5s %6s %-14s %9s %9s %8s %9s %10s %10s %6s %6s\n", "hz", "feed", "tess",
               "contact", "rms_err", "peak_n", "peak_%", "spring", "normal_p99", "normal_max",
               "loss", "rtf");
@@ -135,9 +136,9 @@ int contactTable(const props::RobotModel& robot, const props::Scenario& s,
           SimulationOptions o;
           o.physics.substep_hz = hz;
           o.physics.bullet_edge_thresholds = mode == 0;
-          o.band = {s.process.force_target_n, s.process.force_tolerance_n,
-                    s.cell.tool.compliance.damping_n_s_per_m /
-                        s.cell.tool.compliance.stiffness_n_per_m};
+          o.band = {
+              s.process.force_target_n, s.process.force_tolerance_n,
+              s.cell.tool.compliance.damping_n_s_per_m / s.cell.tool.compliance.stiffness_n_per_m};
           auto exact = plateSurface(plate, size, b);
           if (mode == 2) o.exact_surface = exact.get();
           const RunRecord r = simulateRun(robot, s.cell, plate.mesh_W, {path}, o);
@@ -163,8 +164,8 @@ int contactTable(const props::RobotModel& robot, const props::Scenario& s,
           const RunValidation& v = r.validation;
           std::printf("%6.0f %5.0f %6.1f %-14s %9.4f %9.3f %8.2f %9.4f %10.4f %10.4f %6d %6.1f\n",
                       hz, feed, cell, name, v.stats.rms_err_n, peak,
-                      100.0 * peak / s.process.force_target_n, v.stats.spring_rms_err_n, p99,
-                      worst, v.stats.contact_loss, r.real_time_factor);
+                      100.0 * peak / s.process.force_target_n, v.stats.spring_rms_err_n, p99, worst,
+                      v.stats.contact_loss, r.real_time_factor);
           std::fflush(stdout);
         }
       }

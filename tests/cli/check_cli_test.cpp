@@ -238,9 +238,9 @@ TEST(FaultCli, ADieThreeMillimetresHighFailsTheGateAndNamesItsPasses) {
 
   std::ofstream(dir / "nowhere.yaml")
       << text << "\nphysics:\n  bump: {point: 999999, height_mm: 1}\n";
-  const Result nowhere = props("simulate " + (dir / "nowhere.yaml").string() + " --quiet --out " +
-                               (dir / "r_nowhere").string() + " --db " +
-                               (dir / "props.db").string());
+  const Result nowhere =
+      props("simulate " + (dir / "nowhere.yaml").string() + " --quiet --out " +
+            (dir / "r_nowhere").string() + " --db " + (dir / "props.db").string());
   EXPECT_EQ(nowhere.status, 1) << nowhere.out;
   EXPECT_TRUE(has(nowhere.out, "key 'physics.bump.point': the tool paths have")) << nowhere.out;
 }

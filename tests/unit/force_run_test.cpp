@@ -174,8 +174,8 @@ TEST(ForceRun, EachFailureIsExplainedInWords) {
   const RunValidation v = validateRun(excursion(27, 10, 30), band, 0.012);
   ASSERT_EQ(v.failed.size(), 1u);
   const std::string why = explain(v.failed[0], band);
-  for (const char* part : {"path 0 pass 0", "points 10-39", "27.0 N", "15.0-25.0 N", "30 ms",
-                           "harder"}) {
+  for (const char* part :
+       {"path 0 pass 0", "points 10-39", "27.0 N", "15.0-25.0 N", "30 ms", "harder"}) {
     EXPECT_NE(why.find(part), std::string::npos) << part << ": " << why;
   }
   FailedSegment f;

@@ -82,8 +82,8 @@ inline std::unique_ptr<ContactSurface> plateSurface(const Plate& plate, double s
                                                     double bump_m = 0.0,
                                                     const Iso3& X_WD = Iso3::Identity()) {
   std::vector<std::unique_ptr<SurfacePatch>> faces;
-  faces.push_back(std::make_unique<PlatePatch>(plate.centre_W - bump_m * Vec3::UnitZ(), size_m,
-                                               bump_m));
+  faces.push_back(
+      std::make_unique<PlatePatch>(plate.centre_W - bump_m * Vec3::UnitZ(), size_m, bump_m));
   DieFace face;
   face.triangle_count = static_cast<int>(plate.mesh_W.triangles.size());
   return std::make_unique<ContactSurface>(std::move(faces), plate.mesh_W,

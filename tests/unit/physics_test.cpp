@@ -231,8 +231,7 @@ TEST(Physics, FaultsInTheSimulatedWorldFailExactlyWhenTheForceLeavesItsBand) {
   SimulationOptions o;
   o.band = {20.0, 5.0, 0.02};
   auto run = [&](double raise_m, double bump_m) {
-    auto surface = plateSurface(plate, 0.3, 0.0,
-                                Iso3(Eigen::Translation3d(0, 0, raise_m)));
+    auto surface = plateSurface(plate, 0.3, 0.0, Iso3(Eigen::Translation3d(0, 0, raise_m)));
     if (bump_m != 0.0) surface->setBump({plate.centre_W, bump_m, 0.01});
     SimulationOptions so = o;
     so.exact_surface = surface.get();
@@ -276,8 +275,8 @@ TEST(Physics, FeedforwardCarriesTheArmSoTheServosDoNot) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
   PhysicsOptions on, off;
   off.feedforward = false;
-  PhysicsCell held(c.robot, c.s.cell, TriangleMesh{}, on), bare(c.robot, c.s.cell, TriangleMesh{},
-                                                                  off);
+  PhysicsCell held(c.robot, c.s.cell, TriangleMesh{}, on),
+      bare(c.robot, c.s.cell, TriangleMesh{}, off);
   const Eigen::VectorXd g = held.inverseDynamics(q, zero, zero);
   // The torque of gravity on the shoulder and elbow is large, on the wrist's roll small.
   EXPECT_GT(std::abs(g[1]), 50.0);
@@ -437,12 +436,10 @@ TEST(Physics, TwoRunsRecordBitIdenticalSamples) {
     int differing = 0;
     for (std::size_t i = 0; i < a.samples.size(); ++i) {
       const RunSample &x = a.samples[i], &y = b.samples[i];
-      const double ax[] = {x.t_s,      x.force_n,  x.lateral_force_n, x.compression_m,
-                           x.p_WC.x(), x.p_WC.y(), x.p_WC.z(),        x.p_W_contact.x(),
-                           x.joint_error_rad};
-      const double bx[] = {y.t_s,      y.force_n,  y.lateral_force_n, y.compression_m,
-                           y.p_WC.x(), y.p_WC.y(), y.p_WC.z(),        y.p_W_contact.x(),
-                           y.joint_error_rad};
+      const double ax[] = {x.t_s,      x.force_n,  x.lateral_force_n, x.compression_m,  x.p_WC.x(),
+                           x.p_WC.y(), x.p_WC.z(), x.p_W_contact.x(), x.joint_error_rad};
+      const double bx[] = {y.t_s,      y.force_n,  y.lateral_force_n, y.compression_m,  y.p_WC.x(),
+                           y.p_WC.y(), y.p_WC.z(), y.p_W_contact.x(), y.joint_error_rad};
       differing += std::memcmp(ax, bx, sizeof ax) != 0 || x.contacts != y.contacts;
     }
     EXPECT_EQ(differing, 0) << exact;

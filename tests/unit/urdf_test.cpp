@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "twin/core/error.h"
+#include "twin/core/tool_mount.h"
 #include "twin/urdf/package_resolver.h"
 
 namespace props {
@@ -298,6 +299,48 @@ TEST(PackageResolver, RelativeAndFileUris) {
                   "nachi7601/meshes/base_pyramid.stl"));
   EXPECT_EQ(r.resolve("file://" + kNachi), fs::path(kNachi).lexically_normal().string());
   EXPECT_EQ(r.resolve("package://no_such_package/x.stl"), "");
+}
+
+TEST(ToolMount, AToolThatDoesNotLeaveTheFlangeIsNamedWithTheMountToUse) {
+  // Every robot here with a tool0, the tool on it unturned, points it out of the flange; on the
+  // KR 6's `flange` link (x out, KUKA's convention) and on the MH5's last link (it has no tool0;
+  // x out) the same mount stands at 90 degrees, and the mount the warning names turns it out.
+  Tool tool;
+  tool.name = "spindle";
+  for (const char* urdf :
+       {"/models/robots/nachi7601/urdf/nachi7601.urdf",
+        "/models/robots/ros-industrial_abb/abb_irb2400_support/urdf/irb2400.urdf",
+        "/models/robots/ros-industrial_fanuc/fanuc_m10ia_support/urdf/m10ia.urdf",
+        "/models/robots/ros-industrial_kuka_experimental/kuka_kr6_support/urdf/kr6r900sixx.urdf",
+        "/models/robots/ros-industrial_universal_robot/ur_description/urdf/ur5.urdf"}) {
+    const RobotModel r = loadUrdfRobot(kSource + urdf);
+    const auto c = checkToolMount(r, tool);
+    ASSERT_TRUE(c) << urdf;
+    EXPECT_LT(c->angle_rad, 1e-6) << urdf;
+    EXPECT_EQ(toolMountWarning(r, tool), "") << urdf;
+  }
+  UrdfOptions o;
+  o.tip_link = "flange";
+  const RobotModel kuka =
+      loadUrdfRobot(kSource +
+                        "/models/robots/ros-industrial_kuka_experimental/kuka_kr6_support/urdf/"
+                        "kr6r900sixx.urdf",
+                    o);
+  const std::string w = toolMountWarning(kuka, tool);
+  EXPECT_NE(w.find("tool 'spindle' points 90 degrees away"), std::string::npos) << w;
+  EXPECT_NE(w.find("tool.mount.rpy_deg: [0, 90, 0]"), std::string::npos) << w;
+  tool.X_FT.linear() = rotationFromRpy(Vec3(0, M_PI / 2, 0));
+  EXPECT_EQ(toolMountWarning(kuka, tool), "");
+  EXPECT_LT(checkToolMount(kuka, tool)->angle_rad, 1e-9);
+  tool.X_FT = Iso3::Identity();
+  const RobotModel mh5 = loadUrdfRobot(
+      kSource + "/models/robots/ros-industrial_motoman/motoman_mh5_support/urdf/mh5.urdf");
+  EXPECT_NE(toolMountWarning(mh5, tool).find("rpy_deg: [0, 90, 0]"), std::string::npos)
+      << toolMountWarning(mh5, tool);
+  // rpyFromRotation inverts rotationFromRpy.
+  for (const Vec3& rpy : {Vec3(0.3, -0.7, 2.9), Vec3(-3.0, 1.2, -0.4), Vec3(0, 0, 0)}) {
+    EXPECT_LT((rpyFromRotation(rotationFromRpy(rpy)) - rpy).norm(), 1e-12);
+  }
 }
 
 }  // namespace

@@ -17,6 +17,7 @@ add_library(props_core
   die.cpp
   surface_patch.cpp
   contact_surface.cpp
+  tool_mount.cpp
   sha256.cpp
   file_name.cpp
   input_file.cpp

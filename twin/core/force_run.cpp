@@ -80,8 +80,8 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
   // The substep, from the samples' spacing: a segment of n samples lasts n substeps.
   const double dt = samples.size() > 1 ? samples[1].t_s - samples[0].t_s : 0.0;
   const std::size_t window_n =
-      dt > 0.0 ? std::max<std::size_t>(1, static_cast<std::size_t>(
-                                              std::lround(band.min_excursion_s / dt)))
+      dt > 0.0 ? std::max<std::size_t>(
+                     1, static_cast<std::size_t>(std::lround(band.min_excursion_s / dt)))
                : 1;
   std::size_t pass_first_failed = 0;  // v.failed's segments of the current pass start here
   // A segment just ended: it stays failed, or (short and small) becomes a blip.
@@ -192,8 +192,8 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
 
 std::string explain(const FailedSegment& f, const ForceBand& band) {
   char where[160], what[400];
-  std::snprintf(where, sizeof where, "path %d pass %d, points %d-%d, t %.3f-%.3f s", f.path,
-                f.pass, f.first_point, f.last_point, f.t_begin_s, f.t_end_s);
+  std::snprintf(where, sizeof where, "path %d pass %d, points %d-%d, t %.3f-%.3f s", f.path, f.pass,
+                f.first_point, f.last_point, f.t_begin_s, f.t_end_s);
   const double ms = 1e3 * f.duration_s;
   const std::string& r = f.reason;
   if (r == "above band" || r == "below band") {
@@ -201,8 +201,8 @@ std::string explain(const FailedSegment& f, const ForceBand& band) {
                   "the contact force %s %.1f N, %s the band %.1f-%.1f N, for %d samples (%.0f ms):"
                   " the tool presses %s than the process asks",
                   r == "above band" ? "rose to" : "fell to", f.worst_force_n,
-                  r == "above band" ? "above" : "below", band.low(), band.high(), f.samples,
-                  ms, r == "above band" ? "harder" : "more lightly");
+                  r == "above band" ? "above" : "below", band.low(), band.high(), f.samples, ms,
+                  r == "above band" ? "harder" : "more lightly");
   } else if (r == "contact loss") {
     std::snprintf(what, sizeof what,
                   "the tool lost contact with the die for %d samples (%.0f ms): that stretch is "

@@ -12,6 +12,14 @@ Mat3 rotationFromRpy(const Vec3& rpy) {
   return (yaw * pitch * roll).toRotationMatrix();
 }
 
+Vec3 rpyFromRotation(const Mat3& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  if (std::abs(R(2, 0)) > 1.0 - 1e-12) {  // gimbal lock: the roll folded into the yaw
+    return Vec3(0.0, pitch, std::atan2(-R(0, 1), R(1, 1)));
+  }
+  return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+}
+
 Iso3 poseFromXyzRpy(const Vec3& xyz, const Vec3& rpy) {
   Iso3 X = Iso3::Identity();
   X.linear() = rotationFromRpy(rpy);

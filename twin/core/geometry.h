@@ -13,6 +13,9 @@ using Quat = Eigen::Quaterniond;
 
 // URDF's roll-pitch-yaw: fixed axes X, then Y, then Z, so R = Rz(yaw) Ry(pitch) Rx(roll).
 Mat3 rotationFromRpy(const Vec3& rpy);
+// The roll, pitch and yaw (URDF's fixed x-y-z angles) of a rotation: rotationFromRpy's inverse,
+// pitch within [-pi/2, pi/2].
+Vec3 rpyFromRotation(const Mat3& R);
 Iso3 poseFromXyzRpy(const Vec3& xyz, const Vec3& rpy);
 
 // Rotation by `angle` about the unit axis u (Rodrigues).

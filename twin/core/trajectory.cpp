@@ -551,8 +551,9 @@ namespace {
 // The velocity at knot j of the monotone cubic (PCHIP, Fritsch-Butland weights) through the
 // knots, joint by joint: zero at the ends, at a knot where a joint turns or holds, where a move
 // eased from rest to rest begins or ends, and where the kind of move changes (a pass starts and
-// ends at rest: the approach lands, the retract lifts off, neither blends into the pass); else the weighted harmonic mean of the slopes on
-// either side, so that no joint overshoots the knots it moves between.
+// ends at rest: the approach lands, the retract lifts off, neither blends into the pass); else the
+// weighted harmonic mean of the slopes on either side, so that no joint overshoots the knots it
+// moves between.
 void knotVelocity(const std::vector<TrajectoryKnot>& k, std::size_t j, Eigen::VectorXd& m) {
   m.setZero(k[j].q.size());
   if (j == 0 || j + 1 >= k.size() || k[j].eased || k[j + 1].eased) return;

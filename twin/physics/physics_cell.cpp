@@ -89,8 +89,8 @@ class ExactTipAlgorithm : public btActivatingCollisionAlgorithm {
         surface_(surface),
         mesh_(mesh),
         counters_(counters) {
-    manifold_ = m_dispatcher->getNewManifold(body0->getCollisionObject(),
-                                             body1->getCollisionObject());
+    manifold_ =
+        m_dispatcher->getNewManifold(body0->getCollisionObject(), body1->getCollisionObject());
   }
   ~ExactTipAlgorithm() override {
     if (manifold_) m_dispatcher->releaseManifold(manifold_);
@@ -100,8 +100,9 @@ class ExactTipAlgorithm : public btActivatingCollisionAlgorithm {
     }
   }
 
-  void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
-                        const btDispatcherInfo& info, btManifoldResult* out) override {
+  void processCollision(const btCollisionObjectWrapper* body0,
+                        const btCollisionObjectWrapper* body1, const btDispatcherInfo& info,
+                        btManifoldResult* out) override {
     const btCollisionObjectWrapper* tip = swapped_ ? body1 : body0;
     const auto* ball = static_cast<const btSphereShape*>(tip->getCollisionShape());
     const double r = double(ball->getRadius());
@@ -161,7 +162,8 @@ class ExactTipAlgorithm : public btActivatingCollisionAlgorithm {
     btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
                                                    const btCollisionObjectWrapper* body0,
                                                    const btCollisionObjectWrapper* body1) override {
-      btCollisionAlgorithm* inner = mesh ? mesh->CreateCollisionAlgorithm(ci, body0, body1) : nullptr;
+      btCollisionAlgorithm* inner =
+          mesh ? mesh->CreateCollisionAlgorithm(ci, body0, body1) : nullptr;
       void* mem = ci.m_dispatcher1->allocateCollisionAlgorithm(sizeof(ExactTipAlgorithm));
       return new (mem) ExactTipAlgorithm(ci, body0, body1, m_swapped, surface, inner, counters);
     }
@@ -268,12 +270,12 @@ struct PhysicsCell::Impl {
   btMultiBodyLinkCollider* tip = nullptr;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
   std::vector<btMultiBodyJointMotor*> motors;
-  std::vector<double> efforts;       // per arm joint
-  std::vector<ZrpJoint> joints;      // the chain's
-  Eigen::VectorXd feedforward;       // the last substep's inverse-dynamics torques
-  Vec3 gravity_B = Vec3::Zero();     // gravity in the robot's base frame
-  double tip_mass_on_flange = 0.0;   // the slide's mass, carried by the last body laterally
-  Vec3 tip_c_B0 = Vec3::Zero();      // where it sits, base frame, q = 0
+  std::vector<double> efforts;      // per arm joint
+  std::vector<ZrpJoint> joints;     // the chain's
+  Eigen::VectorXd feedforward;      // the last substep's inverse-dynamics torques
+  Vec3 gravity_B = Vec3::Zero();    // gravity in the robot's base frame
+  double tip_mass_on_flange = 0.0;  // the slide's mass, carried by the last body laterally
+  Vec3 tip_c_B0 = Vec3::Zero();     // where it sits, base frame, q = 0
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
 
@@ -538,10 +540,10 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
       f->surface = exact;
       f->counters = &counters;
     }
-    exact_func.mesh =
-        config.getCollisionAlgorithmCreateFunc(SPHERE_SHAPE_PROXYTYPE, TRIANGLE_MESH_SHAPE_PROXYTYPE);
-    exact_func_swapped.mesh =
-        config.getCollisionAlgorithmCreateFunc(TRIANGLE_MESH_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE);
+    exact_func.mesh = config.getCollisionAlgorithmCreateFunc(SPHERE_SHAPE_PROXYTYPE,
+                                                             TRIANGLE_MESH_SHAPE_PROXYTYPE);
+    exact_func_swapped.mesh = config.getCollisionAlgorithmCreateFunc(TRIANGLE_MESH_SHAPE_PROXYTYPE,
+                                                                     SPHERE_SHAPE_PROXYTYPE);
     exact_func_swapped.m_swapped = true;
     dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, TRIANGLE_MESH_SHAPE_PROXYTYPE,
                                            &exact_func);

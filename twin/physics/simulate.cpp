@@ -76,7 +76,7 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
     if (options.progress && s % report_every == 0) options.progress(double(s) / double(steps));
     const double t = static_cast<double>(s) * dt;
     hint = sampleTrajectory(traj, t, hint, q, qd);
-    q_target = q - dt * qd;  // the motor reaches q_target + qd dt at the substep's end
+    q_target = q - dt * qd;       // the motor reaches q_target + qd dt at the substep's end
     qdd = (qd - qd_before) / dt;  // the commanded acceleration over the substep
     qd_before = qd;
     world.step(q_target, qd, qdd);
@@ -126,8 +126,8 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
     for (int j = 1; j < n; ++j) {
       if (rec.joint_tracking_max_rad[j] > rec.joint_tracking_max_rad[joint]) joint = j;
     }
-    const std::size_t at = std::min(
-        rec.samples.size() - 1, static_cast<std::size_t>(std::lround(worst_tcp_t / dt)) - 1);
+    const std::size_t at = std::min(rec.samples.size() - 1,
+                                    static_cast<std::size_t>(std::lround(worst_tcp_t / dt)) - 1);
     const RunSample& x = rec.samples[at];
     char detail[300];
     std::snprintf(detail, sizeof detail,

@@ -6,6 +6,7 @@
 
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
+#include "twin/core/tool_mount.h"
 #include "twin/core/file_name.h"
 #include "twin/core/input_file.h"
 #include "twin/db/database.h"
@@ -152,6 +153,8 @@ RunJob loadRunJob(const std::string& scenario_file) {
   job.scenario = loadScenario(scenario_file);
   const Scenario& s = job.scenario;
   job.robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioUrdfOptions(s));
+  const std::string mount = toolMountWarning(job.robot, s.cell.tool);
+  if (!mount.empty()) std::cerr << "props: warning: " << scenario_file << ": " << mount << "\n";
   if (s.cell.die.cad_file.empty()) throw InputError(scenario_file + ": the scenario has no die");
   job.die = importScenarioDie(s);
   for (const std::string& w : job.die.import_warnings) {
@@ -176,9 +179,8 @@ RunJob loadRunJob(const std::string& scenario_file) {
     for (const ToolPath& path : job.paths_W) points += path.points.size();
     if (s.physics.bump_point >= 0 && static_cast<std::size_t>(s.physics.bump_point) >= points) {
       throw InputError(scenario_file + ": key 'physics.bump.point': the tool paths have " +
-                       std::to_string(points) + " points (seq 0 to " +
-                       std::to_string(points - 1) + " in toolpath.csv), not " +
-                       std::to_string(s.physics.bump_point));
+                       std::to_string(points) + " points (seq 0 to " + std::to_string(points - 1) +
+                       " in toolpath.csv), not " + std::to_string(s.physics.bump_point));
     }
   }
   return job;

@@ -245,8 +245,8 @@ std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector
     const RunValidation& v = rec.validation;
     body << "<h2>Contact force</h2>\n<p>Band " << number(v.band.low()) << " to "
          << number(v.band.high()) << " N; " << v.failed.size() << " failed segments; "
-         << (v.validated ? "validated" : "not validated") << ". Contact: "
-         << html(rec.contact_model) << ".";
+         << (v.validated ? "validated" : "not validated")
+         << ". Contact: " << html(rec.contact_model) << ".";
     if (const PassResult* worst = largestPassShift(v)) {
       body << " The force moved by up to " << number(worst->stats.mean_n - v.band.target_n)
            << " N from its target over a pass (path " << worst->path << " pass " << worst->pass

@@ -200,7 +200,8 @@ nlohmann::json runMetricsJson(const RunRecord& rec) {
   // Blips: the worst few, and how many.
   std::vector<FailedSegment> blips = v.blips;
   std::sort(blips.begin(), blips.end(), [&](const FailedSegment& a, const FailedSegment& b) {
-    return std::abs(a.worst_force_n - v.band.target_n) > std::abs(b.worst_force_n - v.band.target_n);
+    return std::abs(a.worst_force_n - v.band.target_n) >
+           std::abs(b.worst_force_n - v.band.target_n);
   });
   if (blips.size() > 20) blips.resize(20);
   nlohmann::json worst_blips = nlohmann::json::array();

@@ -494,7 +494,8 @@ PhysicsFaults readPhysics(const MapReader& m) {
     f.bump_height_m = b.quantity("height", kLength);
     f.bump_radius_m = b.quantity("radius", kLength, f.bump_radius_m);
     if (!(std::abs(f.bump_height_m) <= 0.05) || f.bump_height_m == 0.0)
-      b.fail(b.node(), "key '" + b.join("height") + "': expected a non-zero height of at most 50 mm");
+      b.fail(b.node(),
+             "key '" + b.join("height") + "': expected a non-zero height of at most 50 mm");
     if (!(f.bump_radius_m > 0.0 && f.bump_radius_m <= 1.0))
       b.fail(b.node(), "key '" + b.join("radius") + "': expected a radius above 0, at most 1 m");
   }
