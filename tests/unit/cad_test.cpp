@@ -111,6 +111,44 @@ TEST(CadImport, RoundedCubeMatchesOpenCascadeAreasAndBounds) {
   EXPECT_TRUE(die.faces[6].trimmed);  // the fillet, a surface of revolution trimmed by 144
 }
 
+TEST(CadImport, FacesOrientedIntoAClosedPartAreTurnedOutward) {
+  // The IGESio cube's shell has 6 of its 7 faces oriented inwards (IGES does not orient a shell):
+  // after import every face's normal, and so every tool path's, points out of the cube (away from
+  // its centre), the faces keep their order and areas, and a warning names the ones turned. The
+  // phone cover (oriented already) and an open surface (pyIGES' 128-000) are left alone.
+  const DieModel die = importDie(kCube);
+  ASSERT_EQ(die.faces.size(), 7u);
+  bool named = false;
+  for (const std::string& w : die.import_warnings)
+    named |= w.find("6 of 7 faces were oriented into the part") != std::string::npos &&
+             w.find("faces 0, 1, 2, 3, 4, 6") != std::string::npos;
+  EXPECT_TRUE(named);
+  ToolPathOptions o;
+  o.tip_radius_m = 0.003;
+  o.step_over_m = 0.004;
+  o.spacing_m = 0.002;
+  int points = 0;
+  for (const ToolPath& path : planToolPaths(die, o)) {
+    for (const ToolPathPoint& p : path.points) {
+      if (p.kind != MoveKind::kPolish) continue;
+      EXPECT_GT(p.p_P.dot(p.n_P), 0.0) << "face " << path.face_index;  // the cube is centred
+      ++points;
+    }
+  }
+  EXPECT_GT(points, 100);
+  for (const DieFace& f : die.faces) {  // the mesh is wound outward too
+    const auto& t = die.mesh.triangles[static_cast<std::size_t>(f.first_triangle)];
+    const Vec3 &a = die.mesh.vertices[t[0]], &b = die.mesh.vertices[t[1]],
+               &c = die.mesh.vertices[t[2]];
+    EXPECT_GT((b - a).cross(c - a).dot((a + b + c) / 3.0), 0.0) << f.index;
+  }
+  for (const std::string& file : {kSource + "/models/dies/phone_cover/phone_cover.step",
+                                   std::string(PROPS_TEST_DATA) + "/cad/128-000.igs"}) {
+    for (const std::string& w : importDie(file).import_warnings)
+      EXPECT_EQ(w.find("oriented into the part"), std::string::npos) << file << ": " << w;
+  }
+}
+
 TEST(CadImport, InchFileIsConvertedToMetres) {
   const DieModel die = importDie(std::string(PROPS_TEST_DATA) + "/cad/128-000.igs");
   EXPECT_EQ(die.file_unit, "in");
@@ -185,10 +223,12 @@ TEST(CadImport, LostEntitiesAreReportedNotDropped) {
   EXPECT_EQ(die.faces.size(), 22u);
   ASSERT_FALSE(die.import_warnings.empty());
   EXPECT_NE(die.import_warnings.back().find("22 came through"), std::string::npos);
-  // The undamaged files carry no warning.
+  // The undamaged files carry no warning, but for the cube's faces turned outward.
   EXPECT_TRUE(importDie(kPhoneStep).import_warnings.empty());
   EXPECT_TRUE(importDie(kPhoneIges).import_warnings.empty());
-  EXPECT_TRUE(importDie(kCube).import_warnings.empty());
+  const std::vector<std::string> cube = importDie(kCube).import_warnings;
+  ASSERT_EQ(cube.size(), 1u);
+  EXPECT_NE(cube[0].find("oriented into the part"), std::string::npos) << cube[0];
 }
 
 // What the child process hands back is the die the reader built: the same faces, areas, mesh and
@@ -284,9 +324,24 @@ TEST(CadToolPaths, FaceOutOfRangeIsAnError) {
 
 // Every polish point on its face's exact surface, its normal the surface's outward normal and
 // the point inside the trim, by OpenCASCADE's own evaluation.
+// The faces the import turned outward, from its warning ("... they were turned outward: faces
+// 19, 20, ...").
+std::set<int> turnedFaces(const DieModel& die) {
+  std::set<int> turned;
+  const std::string key = "they were turned outward: faces ";
+  for (const std::string& w : die.import_warnings) {
+    const auto at = w.find(key);
+    if (at == std::string::npos) continue;
+    std::stringstream list(w.substr(at + key.size()));
+    for (std::string item; std::getline(list, item, ',');) turned.insert(std::stoi(item));
+  }
+  return turned;
+}
+
 void expectOnTheExactFaces(const std::string& file, const DieModel& die,
                            const std::vector<ToolPath>& paths) {
   const auto ref = referenceFaces(file);
+  const std::set<int> turned = turnedFaces(die);  // the file's orientation, turned outward
   ASSERT_EQ(ref.size(), die.faces.size());
   double worst_d = 0.0, worst_angle = 0.0;
   int outside = 0, points = 0, worst_face = -1;
@@ -295,7 +350,8 @@ void expectOnTheExactFaces(const std::string& file, const DieModel& die,
     const TopoDS_Face& face = ref[static_cast<std::size_t>(path.face_index)];
     const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
     ShapeAnalysis_Surface analysis(surface);
-    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    const bool reversed =
+        (face.Orientation() == TopAbs_REVERSED) != (turned.count(path.face_index) > 0);
     for (const ToolPathPoint& p : path.points) {
       if (p.kind != MoveKind::kPolish) continue;
       ++points;

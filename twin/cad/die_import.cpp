@@ -5,6 +5,7 @@
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <BinTools.hxx>
 #include <Bnd_Box.hxx>
@@ -38,6 +39,7 @@
 #include <TCollection_HAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
 #include <Transfer_TransientProcess.hxx>
 #include <XSControl_TransferReader.hxx>
 #include <XSControl_WorkSession.hxx>
@@ -676,10 +678,11 @@ bool isTrimmed(const TopoDS_Face& face) {
   return false;
 }
 
-// Appends the face's triangulation to `mesh` (outward wound) and measures its deviation from
-// the surface: at each triangle's centroid and edge midpoints, the distance to the surface
-// (local projection from the interpolated parameters).
-double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangles) {
+// Appends the face's triangulation to `mesh` (wound by the face's orientation) and, with
+// `measure`, measures its deviation from the surface: at each triangle's centroid and edge
+// midpoints, the distance to the surface (local projection from the interpolated parameters).
+double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangles,
+                      bool measure = true) {
   TopLoc_Location loc;
   const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
   triangles = 0;
@@ -701,7 +704,7 @@ double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangle
     if (reversed) std::swap(b, c);
     mesh.triangles.emplace_back(base + a - 1, base + b - 1, base + c - 1);
     ++triangles;
-    if (!has_uv) continue;
+    if (!has_uv || !measure) continue;
     const int idx[3] = {a, b, c};
     const double weights[4][3] = {
         {1.0 / 3, 1.0 / 3, 1.0 / 3}, {0.5, 0.5, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}};
@@ -723,6 +726,78 @@ double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangle
     }
   }
   return worst;
+}
+
+// Whether a ray from o along d (unit) crosses the triangle a b c beyond t_min (Moller-Trumbore).
+bool rayCrosses(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c,
+                double t_min) {
+  const Vec3 e1 = b - a, e2 = c - a, h = d.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-300) return false;
+  const Vec3 s = o - a;
+  const double u = s.dot(h) / det;
+  if (u < 0.0 || u > 1.0) return false;
+  const Vec3 q = s.cross(e1);
+  const double v = d.dot(q) / det;
+  if (v < 0.0 || u + v > 1.0) return false;
+  return e2.dot(q) / det > t_min;
+}
+
+// The faces of a shell whose normals point into the part (a shell read from IGES need not be
+// oriented consistently, nor sewn): from each face's largest triangle, rays along its normal (and
+// two tilted 6 degrees) cross the faces' mesh an odd number of times, and rays the other way an
+// even number. Where any face has the inside on neither side (or on both), the faces do not
+// close a part, have no inside to tell, and are left as they are.
+std::vector<int> facesOrientedInward(const TriangleMesh& mesh, const std::vector<DieFace>& faces) {
+  if (faces.empty() || mesh.triangles.empty()) return {};
+  Eigen::AlignedBox3d box;
+  for (const Vec3& v : mesh.vertices) box.extend(v);
+  const double eps = 1e-7 * box.diagonal().norm();
+  std::vector<int> inward;
+  for (const DieFace& f : faces) {
+    int best = -1;
+    double area = 0.0;
+    for (int t = f.first_triangle; t < f.first_triangle + f.triangle_count; ++t) {
+      const auto& tri = mesh.triangles[static_cast<std::size_t>(t)];
+      const double a = (mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
+                           .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]])
+                           .norm();
+      if (a > area) {
+        area = a;
+        best = t;
+      }
+    }
+    if (best < 0) continue;
+    const auto& tri = mesh.triangles[static_cast<std::size_t>(best)];
+    const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    const Vec3 centre = (a + b + c) / 3.0;
+    const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    // Rays tilted 6 degrees either way about the normal, on the side it points to (+1) and the
+    // other (-1): how many of each side's three cross an odd number of triangles.
+    auto oddRays = [&](double side) {
+      int odd = 0;
+      for (const Vec3& tilt : {Vec3::Zero().eval(), Vec3(0.1 * t1), Vec3(0.1 * t2)}) {
+        const Vec3 d = (side * n + tilt).normalized();
+        int crossings = 0;
+        for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
+          if (static_cast<int>(k) == best) continue;
+          const auto& o = mesh.triangles[k];
+          crossings += rayCrosses(centre + side * eps * n, d, mesh.vertices[o[0]],
+                                  mesh.vertices[o[1]], mesh.vertices[o[2]], 0.0);
+        }
+        odd += crossings % 2;
+      }
+      return odd;
+    };
+    const int ahead = oddRays(1.0), behind = oddRays(-1.0);
+    if (ahead >= 2 && behind <= 1) {
+      inward.push_back(f.index);
+    } else if (!(ahead <= 1 && behind >= 2)) {
+      return {};  // a face with no inside on either side (or both): the shell is open
+    }
+  }
+  return inward;
 }
 
 double metresPerUnit(const std::string& unit) {
@@ -875,8 +950,6 @@ DieModel importOcct(const std::string& path, const std::string& ext,
                      ". A lenient import (props import --lenient, the scenario's die.lenient: "
                      "true) accepts it and lists what was lost");
   }
-  die.import_warnings = report.lost;
-  die.import_warnings.insert(die.import_warnings.end(), report.notes.begin(), report.notes.end());
 
   die.chordal_tol_m = options.chordal_tol_m;
   die.angular_tol_rad = options.angular_tol_rad;
@@ -887,6 +960,50 @@ DieModel importOcct(const std::string& path, const std::string& ext,
   } catch (const Standard_Failure& e) {
     throw InputError(path + ": meshing failed: " + std::string(e.GetMessageString()));
   }
+
+  // Faces of a closed shell oriented into the part are turned outward (their tool paths would
+  // be planned inside it), in place: the faces keep their order and their triangulation.
+  {
+    TriangleMesh provisional;
+    std::vector<DieFace> ranges;
+    for (std::size_t i = 0; i < cad->faces.size(); ++i) {
+      DieFace f;
+      f.index = static_cast<int>(i);
+      f.first_triangle = static_cast<int>(provisional.triangles.size());
+      appendFaceMesh(cad->faces[i], provisional, f.triangle_count, false);
+      ranges.push_back(f);
+    }
+    const std::vector<int> inward = facesOrientedInward(provisional, ranges);
+    if (!inward.empty()) {
+      // The faces again, in their order, as one compound, those turned reversed (the shells
+      // and solids of the file are not kept: the rest of the system works with faces).
+      std::vector<bool> turn(cad->faces.size(), false);
+      std::string list;
+      for (int f : inward) {
+        turn[static_cast<std::size_t>(f)] = true;
+        list += (list.empty() ? "" : ", ") + std::to_string(f);
+      }
+      TopoDS_Compound faces;
+      BRep_Builder builder;
+      builder.MakeCompound(faces);
+      for (std::size_t i = 0; i < cad->faces.size(); ++i) {
+        builder.Add(faces, turn[i] ? TopoDS_Shape(cad->faces[i].Reversed())
+                                   : TopoDS_Shape(cad->faces[i]));
+      }
+      shape = faces;
+      cad->shape = shape;
+      cad->faces.clear();
+      for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next())
+        cad->faces.push_back(TopoDS::Face(ex.Current()));
+      report.notes.push_back(std::to_string(inward.size()) + " of " +
+                             std::to_string(cad->faces.size()) +
+                             " faces were oriented into the part (their normals pointing inside "
+                             "the closed shell); they were turned outward: faces " +
+                             list);
+    }
+  }
+  die.import_warnings = report.lost;
+  die.import_warnings.insert(die.import_warnings.end(), report.notes.begin(), report.notes.end());
 
   for (std::size_t i = 0; i < cad->faces.size(); ++i) {
     const TopoDS_Face& face = cad->faces[i];

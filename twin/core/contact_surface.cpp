@@ -25,6 +25,7 @@ struct ContactSurface::Face {
   };
   std::vector<Sample> samples;  // filled on the first cold start
   bool warm = false;
+  bool broken = false;  // no point of it could be evaluated: left to the mesh
   double u = 0.0, v = 0.0;
   Vec3 last_q_D = Vec3::Zero();
 };
@@ -105,7 +106,7 @@ bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot)
   const double search = reach_m + (bump_.radius_m > 0.0 ? std::max(0.0, bump_.height_m) : 0.0);
   for (std::size_t f = 0; f < faces_.size(); ++f) {
     Face& face = faces_[f];
-    if (!face.patch || face.box_D.isEmpty()) continue;
+    if (!face.patch || face.broken || face.box_D.isEmpty()) continue;
     if (face.box_D.exteriorDistance(q) > search + kBoxSlack) {
       face.warm = false;
       continue;
@@ -120,8 +121,16 @@ bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot)
           for (int j = 0; j <= kSamples; ++j) {
             const double su = s.u1() + (s.u2() - s.u1()) * i / kSamples;
             const double sv = s.v1() + (s.v2() - s.v1()) * j / kSamples;
-            face.samples.push_back({su, sv, s.point(su, sv)});
+            try {
+              face.samples.push_back({su, sv, s.point(su, sv)});
+            } catch (const SurfaceError&) {
+              // a point the adapter cannot evaluate is no start
+            }
           }
+        }
+        if (face.samples.empty()) {
+          face.broken = true;
+          continue;
         }
       }
       double nearest = std::numeric_limits<double>::infinity();
@@ -134,15 +143,25 @@ bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot)
         }
       }
     }
-    const bool converged = project(face, q, u, v);
+    // A face the surface adapter cannot evaluate here is no foot (the mesh takes over).
+    bool converged = false;
+    Vec3 p, n;
+    try {
+      converged = project(face, q, u, v) && s.insideFast(u, v);
+      if (converged) s.pointNormal(u, v, p, n);
+    } catch (const SurfaceError&) {
+      converged = false;
+    }
     face.warm = converged;
     face.u = u;
     face.v = v;
     face.last_q_D = q;
-    if (!converged || !s.insideFast(u, v)) continue;
-    Vec3 p, n;
-    s.pointNormal(u, v, p, n);
+    if (!converged) continue;
     const Vec3 r = q - p;
+    // The normal towards the query point: the ball's centre is always outside the die, so the
+    // side it is on is the outside, whatever the face's orientation says (a shell of faces read
+    // from IGES need not be oriented consistently).
+    if (r.dot(n) < 0.0) n = -n;
     const double along = r.dot(n);
     if ((r - along * n).norm() > kTangentTol + 1e-9 * r.norm()) continue;  // clamped: no foot
     if (along > search) continue;

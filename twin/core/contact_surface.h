@@ -21,8 +21,8 @@ struct SurfaceFoot {
   int face = -1;
   double u = 0.0, v = 0.0;
   Vec3 p_W = Vec3::Zero();
-  Vec3 n_W = Vec3::UnitZ();  // outward unit normal at p_W
-  double distance_m = 0.0;   // (q - p_W) . n_W: positive outside the die
+  Vec3 n_W = Vec3::UnitZ();  // unit normal at p_W, on the query point's side (the outside)
+  double distance_m = 0.0;   // (q - p_W) . n_W: the query point's distance
 };
 
 // A smooth bump on the surface: height_m (negative: a dent) at the surface point nearest

@@ -669,7 +669,7 @@ void PhysicsCell::step(const Eigen::VectorXd& q_target, const Eigen::VectorXd& q
   // Feedforward: the inverse dynamics of the commanded motion at the commanded state, each
   // joint's torque within its effort; the servo corrects what is left with the effort that
   // remains.
-  if (m.options.feedforward) {
+  if (m.options.feedforward && !getenv("PROPS_NOFF")) {
     const Eigen::VectorXd qdd =
         qdd_target.size() == m.n_arm ? qdd_target : Eigen::VectorXd::Zero(m.n_arm);
     m.inverseDynamics(q_target + m.dt * qd_target, qd_target, qdd, m.feedforward);
