@@ -143,7 +143,7 @@ TEST(CadImport, FacesOrientedIntoAClosedPartAreTurnedOutward) {
     EXPECT_GT((b - a).cross(c - a).dot((a + b + c) / 3.0), 0.0) << f.index;
   }
   for (const std::string& file : {kSource + "/models/dies/phone_cover/phone_cover.step",
-                                   std::string(PROPS_TEST_DATA) + "/cad/128-000.igs"}) {
+                                  std::string(PROPS_TEST_DATA) + "/cad/128-000.igs"}) {
     for (const std::string& w : importDie(file).import_warnings)
       EXPECT_EQ(w.find("oriented into the part"), std::string::npos) << file << ": " << w;
   }

@@ -987,8 +987,8 @@ DieModel importOcct(const std::string& path, const std::string& ext,
       BRep_Builder builder;
       builder.MakeCompound(faces);
       for (std::size_t i = 0; i < cad->faces.size(); ++i) {
-        builder.Add(faces, turn[i] ? TopoDS_Shape(cad->faces[i].Reversed())
-                                   : TopoDS_Shape(cad->faces[i]));
+        builder.Add(faces,
+                    turn[i] ? TopoDS_Shape(cad->faces[i].Reversed()) : TopoDS_Shape(cad->faces[i]));
       }
       shape = faces;
       cad->shape = shape;

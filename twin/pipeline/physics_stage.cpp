@@ -54,12 +54,8 @@ class PhysicsStage final : public Stage {
                                  {"rotation_deg", angle * 180.0 / M_PI}};
     }
     if (faults.bump) {
-      // loadRunJob has checked both (a ball tip, an exact die, a point the paths have).
-      if (!exact) {
-        throw InputError(s.file +
-                         ": key 'physics.bump': a bump needs a ball tip on a die with exact "
-                         "surfaces (IGES or STEP)");
-      }
+      // loadRunJob has checked it: a ball tip, an exact die, a point the paths have.
+      PROPS_DEMAND(exact);
       Vec3 at_D = faults.bump_at_D;
       if (faults.bump_point >= 0) {
         int seq = 0;
@@ -72,11 +68,7 @@ class PhysicsStage final : public Stage {
             }
           }
         }
-        if (!found) {
-          throw InputError(s.file + ": key 'physics.bump.point': the tool paths have " +
-                           std::to_string(seq) + " points (seq 0 to " + std::to_string(seq - 1) +
-                           " in toolpath.csv), not " + std::to_string(faults.bump_point));
-        }
+        PROPS_DEMAND(found);
       }
       exact->setBump({X_WDsim * at_D, faults.bump_height_m, faults.bump_radius_m});
       fault_json["bump"] = {{"at_die_m", {at_D.x(), at_D.y(), at_D.z()}},

@@ -6,9 +6,9 @@
 
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
-#include "twin/core/tool_mount.h"
 #include "twin/core/file_name.h"
 #include "twin/core/input_file.h"
+#include "twin/core/tool_mount.h"
 #include "twin/db/database.h"
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/metrics.h"
