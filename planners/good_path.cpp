@@ -701,7 +701,14 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
       }
       const auto& in_home = pathHome(to);
       if (!in_home) {
-        why += "; the goal is cut off: no path from it to home either";
+        // Said once per path; when every path says it, the home may be what is boxed in.
+        std::ostringstream at;
+        at.precision(4);
+        for (Eigen::Index j = 0; j < home.size(); ++j)
+          at << (j ? ", " : "") << home[j] * 180.0 / M_PI;
+        why += "; the goal is cut off: no path from it to home either (home: q = [" + at.str() +
+               "] deg; if the arm is boxed in there, under a table or behind a part, give it "
+               "another: robot.home_deg)";
         return false;
       }
       via.assign(out_home->begin() + 1, out_home->end());

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 #include "twin/core/kinematics.h"
 #include "twin/core/sha256.h"
 #include "twin/db/sample_codec.h"
+#include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/render_support.h"
 #include "twin/pipeline/stages.h"
 #include "twin/pipeline/trajectory_file.h"
@@ -25,6 +27,45 @@ namespace props {
 namespace {
 
 namespace fs = std::filesystem;
+
+TEST(RunJob, TheRobotsHomeMustFitItsChain) {
+  // robot.home: one value per joint, inside each joint's limits; else an error naming the key.
+  const std::string root = PROPS_SOURCE_DIR;
+  std::string text;
+  {
+    std::ifstream in(root + "/scenarios/default.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  ASSERT_NE(text.find("../models"), std::string::npos);
+  auto write = [&](const std::string& name, const std::string& home) {
+    std::string t = text;
+    for (auto p = t.find("../models"); p != std::string::npos; p = t.find("../models"))
+      t.replace(p, 9, root + "/models");
+    t.replace(t.find("  tip: tool0\n"), 12, "  tip: tool0\n  home_deg: " + home + "\n");
+    const std::string file = (std::filesystem::temp_directory_path() / (name + ".yaml")).string();
+    std::ofstream(file) << t;
+    return file;
+  };
+  auto error = [](const std::string& file) {
+    try {
+      loadRunJob(file);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string few = write("props_home_few", "[0, 10, 20]");
+  EXPECT_NE(error(few).find("key 'robot.home': expected 6 joint values"), std::string::npos)
+      << error(few);
+  const std::string far = write("props_home_far", "[0, 10, 20, 0, 0, 400]");
+  EXPECT_NE(error(far).find("is outside its limits"), std::string::npos) << error(far);
+  const RunJob job = loadRunJob(write("props_home_ok", "[0, 10, 20, 0, -30, 0]"));
+  const Eigen::VectorXd home = jobHome(job);
+  ASSERT_EQ(home.size(), 6);
+  EXPECT_NEAR(home[4], -30.0 * M_PI / 180.0, 1e-15);
+}
 
 TEST(Sha256, KnownDigests) {
   EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");

@@ -3,6 +3,7 @@
 
 #include "twin/scenario/scenario_loader.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -270,6 +271,19 @@ TEST(Scenario, DieUnitAndScale) {
         errorOf(scenarioFile("die_scale", robot + die + ", scale: " + bad + "}\n"));
     EXPECT_NE(e.find("key 'die.scale'"), std::string::npos) << bad << ": " << e;
   }
+}
+
+TEST(Scenario, RobotHome) {
+  const std::string urdf = "robot: {urdf: ROOT/models/robots/nachi7601/urdf/nachi7601.urdf";
+  EXPECT_TRUE(loadScenario(scenarioFile("home_none", urdf + "}\n")).cell.robot.home.empty());
+  const Scenario s =
+      loadScenario(scenarioFile("home_deg", urdf + ", home_deg: [0, 90, -45, 0, 30, 180]}\n"));
+  ASSERT_EQ(s.cell.robot.home.size(), 6u);
+  EXPECT_NEAR(s.cell.robot.home[1], M_PI / 2, 1e-15);
+  EXPECT_NEAR(s.cell.robot.home[5], M_PI, 1e-15);
+  const std::string e =
+      errorOf(scenarioFile("home_both", urdf + ", home_deg: [0], home_rad: [0]}\n"));
+  EXPECT_NE(e.find("both given"), std::string::npos) << e;
 }
 
 TEST(Scenario, PhysicsFaults) {

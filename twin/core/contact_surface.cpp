@@ -14,10 +14,33 @@ constexpr double kStepTol = 1e-11;    // Newton converged: 3D step below this
 constexpr double kTangentTol = 1e-7;  // a foot: q - p along the normal within this
 constexpr double kPi = 3.14159265358979323846;
 
+// The closest point of triangle a b c to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
 }  // namespace
 
 struct ContactSurface::Face {
   std::unique_ptr<SurfacePatch> patch;
+  int first_triangle = 0, triangle_count = 0;  // in mesh_D_
   Eigen::AlignedBox3d box_D;
   struct Sample {
     double u, v;
@@ -33,12 +56,14 @@ struct ContactSurface::Face {
 ContactSurface::ContactSurface(std::vector<std::unique_ptr<SurfacePatch>> faces,
                                const TriangleMesh& mesh_D, const std::vector<DieFace>& die_faces,
                                const Iso3& X_WD)
-    : X_WD_(X_WD) {
+    : mesh_D_(mesh_D), X_WD_(X_WD) {
   faces_.resize(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
     faces_[f].patch = std::move(faces[f]);
     if (f >= die_faces.size()) continue;
     const DieFace& df = die_faces[f];
+    faces_[f].first_triangle = df.first_triangle;
+    faces_[f].triangle_count = df.triangle_count;
     for (int t = df.first_triangle; t < df.first_triangle + df.triangle_count; ++t) {
       if (t < 0 || t >= static_cast<int>(mesh_D.triangles.size())) break;
       for (int k = 0; k < 3; ++k)
@@ -173,7 +198,36 @@ bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot)
     foot.p_W = X_WD_ * p;
     foot.n_W = X_WD_.linear() * n;
   }
-  if (!std::isfinite(best)) return false;
+  if (!std::isfinite(best)) {
+    // No face has a foot inside its trim: the closest point of the near faces' triangles.
+    const double search2 = search * search;
+    double nearest = std::numeric_limits<double>::infinity();
+    Vec3 p_best = Vec3::Zero();
+    int face_best = -1;
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      const Face& face = faces_[f];
+      if (face.box_D.isEmpty() || face.box_D.exteriorDistance(q) > search + kBoxSlack) continue;
+      for (int t = face.first_triangle; t < face.first_triangle + face.triangle_count; ++t) {
+        if (t < 0 || t >= static_cast<int>(mesh_D_.triangles.size())) break;
+        const auto& tri = mesh_D_.triangles[static_cast<std::size_t>(t)];
+        const Vec3 p = closestOnTriangle(q, mesh_D_.vertices[tri[0]], mesh_D_.vertices[tri[1]],
+                                         mesh_D_.vertices[tri[2]]);
+        const double d2 = (q - p).squaredNorm();
+        if (d2 < nearest && d2 <= search2) {
+          nearest = d2;
+          p_best = p;
+          face_best = static_cast<int>(f);
+        }
+      }
+    }
+    if (face_best < 0 || !(nearest > 0.0)) return false;
+    ++stats_.on_edges;
+    foot.face = face_best;
+    foot.u = foot.v = std::numeric_limits<double>::quiet_NaN();
+    foot.p_W = X_WD_ * p_best;
+    foot.n_W = X_WD_.linear() * ((q - p_best) / std::sqrt(nearest));
+    best = std::sqrt(nearest);
+  }
   ++stats_.found;
   if (bump_.radius_m > 0.0 && bump_.height_m != 0.0) {
     // The raised cosine h(s) = height (1 + cos(pi s / R)) / 2 of the distance s from the centre,

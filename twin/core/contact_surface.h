@@ -38,6 +38,7 @@ struct ContactSurfaceStats {
   long near_faces = 0;   // faces projected onto
   long found = 0;        // calls that found a foot inside a face's trim
   long cold_starts = 0;  // projections started from the face's sample grid
+  long on_edges = 0;     // calls answered from the mesh (no face had a foot inside its trim)
   long newton_steps = 0;
 };
 
@@ -55,9 +56,10 @@ class ContactSurface {
   void setBump(const SurfaceBump& bump) { bump_ = bump; }
 
   // The closest point to q_W of the faces that come within reach_m of it: true when one lies
-  // inside its face's trim and q_W is at most reach_m outside the surface there (a foot on a
-  // trim boundary where faces meet at an angle, such as a sharp edge, is not found: the caller
-  // falls back to the mesh).
+  // inside its face's trim and q_W is at most reach_m outside the surface there. Where none does
+  // (the ball on a sharp edge, where faces meet at an angle and the closest point is on the
+  // edge), the closest point of those faces' mesh triangles, the normal towards q_W: the edges
+  // of the mesh lie on the faces' boundary curves.
   bool closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot);
 
   const ContactSurfaceStats& stats() const { return stats_; }
@@ -65,6 +67,7 @@ class ContactSurface {
  private:
   struct Face;
   std::vector<Face> faces_;
+  TriangleMesh mesh_D_;
   Iso3 X_WD_ = Iso3::Identity();
   SurfaceBump bump_;
   ContactSurfaceStats stats_;

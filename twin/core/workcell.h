@@ -18,6 +18,9 @@ struct RobotPlacement {
   std::string base_link;                   // empty: the URDF's root link
   std::string tip_link;                    // empty: tool0, else the single deepest leaf
   Iso3 X_WB = Iso3::Identity();            // robot base in the world (cell) frame
+  // The arm's home, where the program starts and ends (robot.home_deg); empty: the middle of
+  // each joint's range.
+  std::vector<double> home;
 };
 
 enum class LengthUnit { kMetre, kMillimetre, kInch };

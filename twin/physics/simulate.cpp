@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "twin/core/contact_surface.h"
+
 namespace props {
 
 double fastestFeed(const std::vector<ToolPath>& paths, double default_feed_m_per_s) {
@@ -119,6 +121,7 @@ RunRecord simulateTrajectory(const RobotModel& robot, const Workcell& cell,
   rec.contact_model = world.exactContact() ? "exact surface" : "mesh";
   rec.exact_contact_substeps = world.exactContactSubsteps();
   rec.mesh_contact_substeps = world.meshContactSubsteps();
+  if (options.exact_surface) rec.edge_contact_queries = options.exact_surface->stats().on_edges;
   rec.validation = validateRun(rec.samples, options.band, c.stroke_m);
   if (worst_tcp > options.max_tcp_error_m) {
     // The joint that lagged most, and the sample where the TCP was farthest off.

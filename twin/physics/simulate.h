@@ -53,6 +53,9 @@ struct RunRecord {
   std::string contact_model = "mesh";
   long exact_contact_substeps = 0;
   long mesh_contact_substeps = 0;
+  // Of the exact surface's answers, those from the near faces' mesh triangles: the ball on a
+  // sharp edge, where no face has a foot inside its trim (ContactSurface::closest).
+  long edge_contact_queries = 0;
   // Per arm joint: the largest |q_cmd - q| over the run and when.
   std::vector<double> joint_tracking_max_rad;
   std::vector<double> joint_tracking_max_t_s;

@@ -1,7 +1,9 @@
 #include "twin/pipeline/pipeline.h"
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "twin/cad/die_model.h"
@@ -153,6 +155,27 @@ RunJob loadRunJob(const std::string& scenario_file) {
   job.scenario = loadScenario(scenario_file);
   const Scenario& s = job.scenario;
   job.robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioUrdfOptions(s));
+  // robot.home: one value per joint of the chain, inside the joint limits.
+  const std::vector<double>& home = s.cell.robot.home;
+  const KinematicChain& chain = job.robot.chain;
+  if (!home.empty()) {
+    if (home.size() != static_cast<std::size_t>(chain.dof())) {
+      throw InputError(scenario_file + ": key 'robot.home': expected " +
+                       std::to_string(chain.dof()) + " joint values (the chain " + chain.base_link +
+                       " to " + chain.tip_link + "), got " + std::to_string(home.size()));
+    }
+    for (int j = 0; j < chain.dof(); ++j) {
+      const JointLimits& l = chain.joints[j].limits;
+      if (!std::isfinite(home[j]) ||
+          (l.bounded && !(home[j] >= l.lower - 1e-9 && home[j] <= l.upper + 1e-9))) {
+        std::ostringstream e;
+        e << scenario_file << ": key 'robot.home': joint " << chain.joints[j].name << " at "
+          << home[j] * 180.0 / M_PI << " deg is outside its limits [" << l.lower * 180.0 / M_PI
+          << ", " << l.upper * 180.0 / M_PI << "] deg";
+        throw InputError(e.str());
+      }
+    }
+  }
   const std::string mount = toolMountWarning(job.robot, s.cell.tool);
   if (!mount.empty()) std::cerr << "props: warning: " << scenario_file << ": " << mount << "\n";
   if (s.cell.die.cad_file.empty()) throw InputError(scenario_file + ": the scenario has no die");

@@ -41,12 +41,16 @@ TrajectoryOptions trajectoryOptions(const Scenario& scenario);
 GoodPathOptions goodPathOptions(const Scenario& scenario);
 
 struct RunJob;
-// The job's good path (the arm's home at mid-range).
+// The job's good path (from and back to the arm's home, jobHome).
 GoodPath jobGoodPath(const RunJob& job);
+
+// The arm's home: the scenario's robot.home (checked by loadRunJob), else the middle of each
+// joint's range.
+Eigen::VectorXd jobHome(const RunJob& job);
 // The surface grid of the job's planned faces at `spacing`, in the world, each point marked
 // (planners/good_path.h markGrid).
 std::vector<PointRecord> jobGridMarks(const RunJob& job, double spacing);
-// The job's trajectory, as the trajectory stage builds it (the IK seeded at mid-range): the good
+// The job's trajectory, as the trajectory stage builds it (the IK seeded at the home): the good
 // path's, or with planning.good_path false the tool paths joined by lift-and-move links.
 Trajectory jobTrajectory(const RunJob& job);
 

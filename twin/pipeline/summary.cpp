@@ -237,6 +237,7 @@ nlohmann::json runMetricsJson(const RunRecord& rec) {
           {"contact_model", rec.contact_model},
           {"exact_contact_substeps", rec.exact_contact_substeps},
           {"mesh_contact_substeps", rec.mesh_contact_substeps},
+          {"edge_contact_queries", rec.edge_contact_queries},
           {"validated", v.validated},
           {"exportable", v.validated},
           {"failed_segments", failed},

@@ -32,6 +32,14 @@ GoodPathOptions goodPathOptions(const Scenario& s) {
   return o;
 }
 
+Eigen::VectorXd jobHome(const RunJob& job) {
+  const std::vector<double>& home = job.scenario.cell.robot.home;
+  if (home.size() != static_cast<std::size_t>(job.robot.chain.dof())) {
+    return midRange(job.robot.chain);
+  }
+  return Eigen::Map<const Eigen::VectorXd>(home.data(), static_cast<Eigen::Index>(home.size()));
+}
+
 GoodPath jobGoodPath(const RunJob& job) {
   const Scenario& s = job.scenario;
   const TriangleMesh die_W = transformedMesh(job.die.mesh, s.cell.die.X_WD);
@@ -39,7 +47,7 @@ GoodPath jobGoodPath(const RunJob& job) {
   CellCollisionOptions air_options;
   air_options.tip_against_die = true;
   const CellCollision air(job.robot, s.cell, die_W, air_options);
-  return planGoodPath(job.robot, s.cell, polish, air, job.paths_W, midRange(job.robot.chain),
+  return planGoodPath(job.robot, s.cell, polish, air, job.paths_W, jobHome(job),
                       goodPathOptions(s));
 }
 
@@ -52,12 +60,12 @@ std::vector<PointRecord> jobGridMarks(const RunJob& job, double spacing) {
     g.n = X_WD.linear() * g.n;
   }
   const CellCollision polish(job.robot, s.cell, transformedMesh(job.die.mesh, X_WD));
-  return markGrid(job.robot, s.cell, polish, grid, midRange(job.robot.chain), goodPathOptions(s));
+  return markGrid(job.robot, s.cell, polish, grid, jobHome(job), goodPathOptions(s));
 }
 
 Trajectory jobTrajectory(const RunJob& job) {
   if (job.scenario.planning.good_path) return jobGoodPath(job).trajectory;
-  return buildTrajectory(job.robot, job.scenario.cell, job.paths_W, midRange(job.robot.chain),
+  return buildTrajectory(job.robot, job.scenario.cell, job.paths_W, jobHome(job),
                          trajectoryOptions(job.scenario));
 }
 

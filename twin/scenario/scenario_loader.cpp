@@ -293,7 +293,9 @@ ConvexUnion readShapes(const MapReader& parent, const std::string& key) {
 }
 
 RobotPlacement readRobot(const MapReader& m) {
-  m.allow({"urdf", "package_paths", "base", "tip", "pose"});
+  std::set<std::string> keys = {"urdf", "package_paths", "base", "tip", "pose"};
+  MapReader::addUnitKeys(keys, "home", kAngle);
+  m.allow(keys);
   RobotPlacement r;
   r.urdf_file = m.existingFile("urdf");
   if (m.has("package_paths")) {
@@ -315,6 +317,7 @@ RobotPlacement readRobot(const MapReader& m) {
   r.base_link = m.string("base", "");
   r.tip_link = m.string("tip", "");
   r.X_WB = readPose(m, "pose");
+  if (m.unitKey("home", kAngle)) r.home = m.listQuantity("home", kAngle, 0);
   return r;
 }
 
