@@ -56,7 +56,7 @@ struct ContactSurface::Face {
 ContactSurface::ContactSurface(std::vector<std::unique_ptr<SurfacePatch>> faces,
                                const TriangleMesh& mesh_D, const std::vector<DieFace>& die_faces,
                                const Iso3& X_WD)
-    : mesh_D_(mesh_D), X_WD_(X_WD) {
+    : mesh_D_(mesh_D), X_WD_(X_WD), X_DW_(X_WD.inverse()) {
   faces_.resize(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
     faces_[f].patch = std::move(faces[f]);
@@ -125,7 +125,7 @@ bool ContactSurface::project(Face& face, const Vec3& q, double& u, double& v) {
 
 bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot) {
   ++stats_.queries;
-  const Vec3 q = X_WD_.inverse() * q_W;
+  const Vec3 q = X_DW_ * q_W;
   double best = std::numeric_limits<double>::infinity();
   // A bump raises the surface: the smooth faces are searched that much farther.
   const double search = reach_m + (bump_.radius_m > 0.0 ? std::max(0.0, bump_.height_m) : 0.0);

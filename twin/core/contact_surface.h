@@ -69,6 +69,7 @@ class ContactSurface {
   std::vector<Face> faces_;
   TriangleMesh mesh_D_;
   Iso3 X_WD_ = Iso3::Identity();
+  Iso3 X_DW_ = Iso3::Identity();  // its inverse, once
   SurfaceBump bump_;
   ContactSurfaceStats stats_;
   bool project(Face& face, const Vec3& q_D, double& u, double& v);

@@ -276,6 +276,8 @@ struct PhysicsCell::Impl {
   Vec3 gravity_B = Vec3::Zero();    // gravity in the robot's base frame
   double tip_mass_on_flange = 0.0;  // the slide's mass, carried by the last body laterally
   Vec3 tip_c_B0 = Vec3::Zero();     // where it sits, base frame, q = 0
+  // inverseDynamics' per-body scratch, sized once (it runs every substep).
+  mutable std::vector<Vec3> id_u, id_o, id_c, id_F, id_N;
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
 
@@ -564,7 +566,8 @@ void PhysicsCell::Impl::inverseDynamics(const Eigen::VectorXd& q, const Eigen::V
   const int n = n_arm;
   tau.setZero(n);
   if (n == 0) return;
-  std::vector<Vec3> u(n), o(n), c(n), F(n), N(n);
+  for (auto* v : {&id_u, &id_o, &id_c, &id_F, &id_N}) v->resize(static_cast<std::size_t>(n));
+  std::vector<Vec3>&u = id_u, &o = id_o, &c = id_c, &F = id_F, &N = id_N;
   Iso3 X = Iso3::Identity();  // the screws before joint k
   Vec3 w = Vec3::Zero(), alpha = Vec3::Zero();
   Vec3 a_o = -gravity_B, o_prev = Vec3::Zero();  // the base "accelerates" up against gravity

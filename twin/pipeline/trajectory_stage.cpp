@@ -3,6 +3,7 @@
 
 #include "twin/cad/die_model.h"
 #include "twin/collision/cell_collision.h"
+#include "twin/core/error.h"
 #include "twin/core/kinematics.h"
 #include "twin/core/mesh.h"
 #include "twin/core/sha256.h"
@@ -34,9 +35,8 @@ GoodPathOptions goodPathOptions(const Scenario& s) {
 
 Eigen::VectorXd jobHome(const RunJob& job) {
   const std::vector<double>& home = job.scenario.cell.robot.home;
-  if (home.size() != static_cast<std::size_t>(job.robot.chain.dof())) {
-    return midRange(job.robot.chain);
-  }
+  if (home.empty()) return midRange(job.robot.chain);
+  PROPS_DEMAND(home.size() == static_cast<std::size_t>(job.robot.chain.dof()));  // loadRunJob's
   return Eigen::Map<const Eigen::VectorXd>(home.data(), static_cast<Eigen::Index>(home.size()));
 }
 
