@@ -38,6 +38,13 @@ target_link_libraries(props_physics_tests PRIVATE props::pipeline props::physics
 target_compile_definitions(props_physics_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_physics_tests DISCOVERY_TIMEOUT 60)
 
+# Robot programs: the six languages' writers and readers (twin/export).
+add_executable(props_export_tests unit/export_test.cpp)
+target_link_libraries(props_export_tests PRIVATE props::export props::urdf GTest::gtest_main
+                                                 props_warnings)
+target_compile_definitions(props_export_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+gtest_discover_tests(props_export_tests DISCOVERY_TIMEOUT 60)
+
 # The good path: OMPL repair, marking and runs (planners/).
 add_executable(props_planner_tests unit/planner_test.cpp)
 target_link_libraries(props_planner_tests PRIVATE props::planners props::urdf props::scenario

@@ -18,6 +18,7 @@ add_library(props_core
   surface_patch.cpp
   contact_surface.cpp
   tool_mount.cpp
+  robot_program.cpp
   sha256.cpp
   file_name.cpp
   input_file.cpp

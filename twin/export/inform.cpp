@@ -1,0 +1,243 @@
+// Yaskawa INFORM (.JBI): the job NAME, and for a long program the jobs NAME01, NAME02, ... that
+// it calls in order (CALL JOB:). Names are 8 characters. Each move has its own C position, used
+// exactly once: joint targets in pulses (///PULSE; degrees times the robot's pulses per degree
+// of each axis, the export settings), Cartesian ones in user frame 1 (///USER 1, ///RECTAN) in
+// mm and degrees (R = Rz(Rz) Ry(Ry) Rx(Rx)) with ///RCONF flip, lower arm, back, R >= 180,
+// T >= 180, S >= 180, 0, 0. On a Yaskawa the tool and the user frame live in the controller's
+// files, not in a job: the job states them in comment lines ('TOOL 1 ... and 'USER 1 ...) to be
+// entered there, and the reader takes them from those lines.
+#include <cmath>
+#include <map>
+
+#include "twin/core/error.h"
+#include "twin/export/export_support.h"
+
+namespace props::exporting {
+
+namespace {
+
+std::string cId(int n) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "C%05d", n);
+  return buf;
+}
+
+std::string frameLine(const std::string& what, const Iso3& X) {
+  const Vec3 zyx = zyxFromRotation(X.linear());
+  const Vec3 p = X.translation();
+  return "'" + what + " " + mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "," + deg(zyx[2]) +
+         "," + deg(zyx[1]) + "," + deg(zyx[0]);
+}
+
+std::string job(const RobotProgram& program, const std::string& name, std::size_t begin,
+                std::size_t end, const std::vector<std::string>& calls,
+                const std::vector<double>& ppd) {
+  std::string pos, inst;
+  int n = 0;
+  std::string type;  // the ///POSTYPE in force
+  std::vector<int> rconf;
+  for (std::size_t s = begin; s < end; ++s) {
+    const ProgramStep& step = program.steps[s];
+    switch (step.type) {
+      case ProgramStep::Type::kComment:
+        inst += "'" + safeComment(step.comment, 32) + "\n";
+        break;
+      case ProgramStep::Type::kToolOn:
+      case ProgramStep::Type::kToolOff:
+        inst += "DOUT OT#(" + std::to_string(program.tool_output) + ") " +
+                (step.type == ProgramStep::Type::kToolOn ? "ON" : "OFF") + "\n";
+        break;
+      case ProgramStep::Type::kMove: {
+        const ProgramMove& m = program.moves[static_cast<std::size_t>(step.move)];
+        const std::string id = cId(n++);
+        if (m.joint) {
+          if (type != "PULSE") {
+            pos += "///POSTYPE PULSE\n///PULSE\n";
+            type = "PULSE";
+          }
+          std::string v;
+          for (int j = 0; j < m.q.size(); ++j) {
+            v += (j ? "," : "") + std::to_string(std::llround(m.q[j] / kDeg * ppd[j]));
+          }
+          pos += id + "=" + v + "\n";
+          inst += "MOVJ " + id + " VJ=" + fixed(std::max(0.01, 100.0 * m.joint_speed_fraction), 2) +
+                  "\n";
+        } else {
+          const std::vector<int> f = configFlags(Language::kInform, m.q, m.config);
+          if (type != "USER") {
+            pos += "///USER 1\n///TOOL 1\n///POSTYPE USER\n///RECTAN\n";
+            type = "USER";
+            rconf.clear();
+          }
+          if (f != rconf) {
+            std::string r;
+            for (std::size_t k = 0; k < f.size(); ++k) r += (k ? "," : "") + std::to_string(f[k]);
+            pos += "///RCONF " + r + "\n";
+            rconf = f;
+          }
+          const Vec3 zyx = zyxFromRotation(m.X_UC.linear());
+          const Vec3 p = m.X_UC.translation();
+          pos += id + "=" + mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "," + deg(zyx[2]) +
+                 "," + deg(zyx[1]) + "," + deg(zyx[0]) + "\n";
+          inst += "MOVL " + id + " V=" + fixed(std::max(0.1, m.speed_m_per_s * 1000.0), 1) +
+                  (m.zone_m > 0.0 ? " PL=1" : "") + "\n";
+        }
+        break;
+      }
+    }
+  }
+  for (const std::string& c : calls) inst += "CALL JOB:" + c + "\n";
+  std::string head = "/JOB\n//NAME " + name + "\n//POS\n///NPOS " + std::to_string(n) +
+                     ",0,0,0,0,0\n";
+  std::string text = head + pos + "//INST\n///DATE 2026/01/01 00:00\n";
+  text += "///ATTR SC,RW\n///GROUP1 RB1\nNOP\n";
+  for (const std::string& l : headerLines(program)) text += "'" + safeComment(l, 32) + "\n";
+  std::string ppd_text;
+  for (std::size_t j = 0; j < ppd.size(); ++j) ppd_text += (j ? "," : "") + fixed(ppd[j], 4);
+  text += "'pulses per degree " + ppd_text + "\n";
+  text += frameLine("TOOL 1", program.X_FC) + "\n" + frameLine("USER 1", program.X_BU) + "\n";
+  text += inst + "END\n";
+  return text;
+}
+
+}  // namespace
+
+ExportedProgram writeInform(const RobotProgram& program, const ExportSettings& settings) {
+  const LanguageLimits& limits = limitsOf(Language::kInform);
+  ExportedProgram out;
+  out.program_name = safeIdentifier(program.name, limits.max_name_chars, true, "PROPS");
+  // Letters and digits only: an underscore is not in every controller's character set.
+  std::string base;
+  for (char c : out.program_name) {
+    if (c != '_') base += c;
+  }
+  out.program_name = base;
+  const std::vector<double> ppd = informPulsesPerDeg(settings, program.dof());
+  const auto parts = splitSteps(program, movesPerPart(limits, settings, 4, 160, 40));
+  if (parts.size() == 1) {
+    out.files.push_back({out.program_name + ".JBI",
+                         job(program, out.program_name, 0, program.steps.size(), {}, ppd)});
+    return out;
+  }
+  const std::size_t digits = parts.size() < 100 ? 2 : parts.size() < 1000 ? 3 : 4;
+  const std::string stem = out.program_name.substr(0, limits.max_name_chars - digits);
+  std::vector<std::string> names;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    std::string num = std::to_string(p + 1);
+    num.insert(0, digits - num.size(), '0');
+    names.push_back(stem + num);
+    out.files.push_back({names.back() + ".JBI", job(program, names.back(), parts[p].first,
+                                                    parts[p].second, {}, ppd)});
+  }
+  // The main job: no moves, the calls.
+  RobotProgram empty = program;
+  empty.steps.clear();
+  out.files.insert(out.files.begin(), {out.program_name + ".JBI",
+                                       job(empty, out.program_name, 0, 0, names, ppd)});
+  out.parts = parts.size();
+  return out;
+}
+
+ReadProgram readInform(const std::vector<ExportFile>& files, bool lenient) {
+  ReadProgram read;
+  ReadUnit unit;
+  for (const ExportFile& file : files) {
+    const auto lines = splitLines(file.text);
+    std::string name, section, type = "PULSE";
+    bool user = false;
+    std::vector<int> rconf;
+    std::vector<double> ppd;
+    std::map<std::string, ReadMove> positions;
+    std::map<std::string, std::vector<double>> pulses;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const int ln = static_cast<int>(i + 1);
+      const std::string t = trim(lines[i]);
+      if (t.empty()) continue;
+      const std::string u = upper(t);
+      std::vector<double> v;
+      if (startsWith(u, "//NAME ")) {
+        name = upper(trim(t.substr(7)));
+        unit.proc(name);
+      } else if (startsWith(u, "//INST")) {
+        section = "INST";
+      } else if (startsWith(u, "///POSTYPE ")) {
+        type = upper(trim(t.substr(11)));
+        user = type == "USER" || type == "BASE" || type == "ROBOT";
+      } else if (startsWith(u, "///RCONF ")) {
+        if (!parseNumbers(t.substr(9), v)) {
+          badLine(read, lenient, file.name, ln, lines[i], "expected the RCONF numbers");
+          continue;
+        }
+        rconf.assign(v.begin(), v.end());
+      } else if (startsWith(u, "///")) {
+        // ///NPOS, ///USER, ///TOOL, ///RECTAN, ///PULSE, ///DATE, ///ATTR, ///GROUP1 ...
+      } else if (startsWith(u, "//") || u == "/JOB") {
+        // //POS, //ARGINFO ...: sections whose lines are skipped one by one
+      } else if (section != "INST" && u.size() > 6 && u[0] == 'C' && u.find('=') == 6) {
+        if (!parseNumbers(t.substr(7), v) || v.size() < 6) {
+          badLine(read, lenient, file.name, ln, lines[i], "expected six numbers");
+          continue;
+        }
+        ReadMove rm;
+        if (type == "PULSE") {
+          rm.joint_target = true;
+          pulses[u.substr(0, 6)] = v;
+        } else {
+          rm.X_RC.translation() = Vec3(v[0], v[1], v[2]) / 1000.0;
+          rm.X_RC.linear() = rotationFromZyx(v[5] * kDeg, v[4] * kDeg, v[3] * kDeg);
+          rm.in_wobj = user;
+          rm.flags = rconf;
+          rm.has_flags = !rconf.empty();
+        }
+        positions[u.substr(0, 6)] = rm;
+      } else if (section != "INST") {
+        skipLine(read, file.name, ln, lines[i]);
+      } else if (startsWith(u, "'PULSES PER DEGREE ")) {
+        parseNumbers(t.substr(19), ppd);
+      } else if (startsWith(u, "'TOOL 1 ") || startsWith(u, "'USER 1 ")) {
+        if (!parseNumbers(t.substr(8), v) || v.size() != 6) {
+          badLine(read, lenient, file.name, ln, lines[i], "expected six numbers");
+          continue;
+        }
+        Iso3 X = Iso3::Identity();
+        X.translation() = Vec3(v[0], v[1], v[2]) / 1000.0;
+        X.linear() = rotationFromZyx(v[5] * kDeg, v[4] * kDeg, v[3] * kDeg);
+        (u[1] == 'T' ? read.X_FC : read.X_BU) = X;
+      } else if (u[0] == '\'') {
+        ++read.comments;
+      } else if (startsWith(u, "MOVJ C") || startsWith(u, "MOVL C")) {
+        const std::string id = u.substr(5, 6);
+        const auto it = positions.find(id);
+        if (it == positions.end()) {
+          badLine(read, lenient, file.name, ln, lines[i], "a move to an undeclared position");
+          continue;
+        }
+        ReadMove rm = it->second;
+        if (rm.joint_target) {
+          const std::vector<double>& p = pulses[id];
+          if (ppd.size() < p.size()) ppd.resize(p.size(), 1000.0);
+          rm.q.resize(static_cast<Eigen::Index>(p.size()));
+          for (std::size_t j = 0; j < p.size(); ++j) rm.q[j] = p[j] / ppd[j] * kDeg;
+        }
+        rm.linear = u[3] == 'L';
+        rm.file = file.name;
+        rm.line = ln;
+        unit.proc(name).push_back({static_cast<int>(unit.moves.size()), ""});
+        unit.moves.push_back(rm);
+      } else if (startsWith(u, "CALL JOB:")) {
+        std::string callee = upper(trim(t.substr(9)));
+        callee = callee.substr(0, callee.find_first_of(" \t"));
+        unit.proc(name).push_back({-1, callee});
+      } else if (startsWith(u, "DOUT OT#(")) {
+        (u.find(" ON") != std::string::npos ? read.tool_on : read.tool_off)++;
+      } else if (!(u == "NOP" || u == "END")) {
+        skipLine(read, file.name, ln, lines[i]);
+      }
+    }
+  }
+  if (!unit.procs.empty()) read.name = unit.procs.front().first;
+  expandCalls(unit, read.name, read);
+  return read;
+}
+
+}  // namespace props::exporting
