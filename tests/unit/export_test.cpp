@@ -32,9 +32,12 @@ const std::string kKr6 =
 
 // A configuration within the limits, its wrist and elbow clear of their singularities (where a
 // pose does not fix the joints, no controller's decoding can give them back).
-Eigen::VectorXd clearConfiguration(const KinematicChain& chain, std::mt19937_64& rng) {
+// half_turn: every joint within +-170 degrees too.
+Eigen::VectorXd clearConfiguration(const KinematicChain& chain, std::mt19937_64& rng,
+                                   bool half_turn = false) {
   for (;;) {
     Eigen::VectorXd q = randomConfiguration(chain, rng, 0.05);
+    if (half_turn && q.cwiseAbs().maxCoeff() > 2.96) continue;
     if (std::abs(std::sin(q[4])) > 0.1) return q;
   }
 }
@@ -132,7 +135,13 @@ TEST(Export, TenThousandPosesAtTheAwkwardRotations) {
     std::mt19937_64 rng(11);
     std::size_t points = 0;
     for (int k = 0; k < 50; ++k) {
-      const Trajectory t = walk(robot.chain, clearConfiguration(robot.chain, rng), 99, 1e-4, rng);
+      // Odd programs keep every joint within +-170 degrees, where every language's flags name
+      // the turn of each joint (KRL's T, a sign, and INFORM's RCONF, |q| >= 180, do not on an
+      // axis of more than 360 degrees such as the IRB 2400's sixth, +-400: there the decoding
+      // goes on from the joints before, as those controllers do).
+      const bool half_turn = k % 2 == 1;
+      const Trajectory t =
+          walk(robot.chain, clearConfiguration(robot.chain, rng, half_turn), 99, 1e-4, rng);
       const Iso3 X_FT = Iso3::Identity();
       const Iso3 X_TC = poseFromXyzRpy(Vec3(0, 0, 0.12), Vec3(0, 0, 0));
       const Iso3 X_BC0 = forwardKinematics(robot.chain, t.knots[0].q) * X_FT * X_TC;
@@ -145,6 +154,17 @@ TEST(Export, TenThousandPosesAtTheAwkwardRotations) {
       for (Language lang : allLanguages()) {
         SCOPED_TRACE(std::to_string(k));
         expectRoundTrip(lang, p, robot.chain);
+        // URScript has no flags: the nearest solution only. On the Nachi's offset wrist a
+        // pose has up to 16 solutions, two of them on one branch of the eight the flags name:
+        // there too the decoding goes on from the joints before.
+        if (lang == Language::kUrscript || !half_turn || file == kNachi) continue;
+        // And from each pose and its flags alone, as a controller decodes a target it jumps to.
+        const ExportedProgram out = writeProgram(lang, p);
+        const ExportCheck c =
+            verifyExport(lang, p, readProgram(lang, out.files), robot.chain, {}, {true});
+        EXPECT_TRUE(c.ok()) << toString(lang) << " (flags only): joints " << c.max_joint_err_rad
+                            << " rad, " << c.config_mismatches << " mismatches; "
+                            << (c.problems.empty() ? "" : c.problems.front());
       }
       points += p.moves.size();
     }

@@ -22,6 +22,7 @@ add_library(props_app STATIC
   plan_command.cpp
   check_command.cpp
   plot_command.cpp
+  export_command.cpp
 )
 target_link_libraries(props_app PUBLIC props::pipeline props::core props::urdf props::scenario props::db props::png props::cad
                                        props::collision props::physics props::render props::bench

@@ -29,6 +29,7 @@ void buildApp(CLI::App& app) {
   addCheckCommand(app);
   addReplayCommand(app);
   addPlotCommand(app);
+  addExportCommand(app);
 }
 
 int runMain(int argc, char** argv) {

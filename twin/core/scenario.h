@@ -80,6 +80,9 @@ struct OutputOptions {
   bool images = true;  // the four views (once rendering lands)
   bool video = false;
   std::vector<CameraEntry> cameras;  // besides the presets iso, top, front, side and grid
+  // The controller languages `props run` exports the program in when the run validates
+  // (programLanguageNames()); empty: none.
+  std::vector<std::string> export_languages;
 };
 
 struct Scenario {

@@ -21,6 +21,9 @@ struct RobotPlacement {
   // The arm's home, where the program starts and ends (robot.home_deg); empty: the middle of
   // each joint's range.
   std::vector<double> home;
+  // The controller's export settings (robot.export): INFORM's pulses per degree of each axis
+  // (empty: 1000 each, said in the job).
+  std::vector<double> inform_pulses_per_deg;
 };
 
 enum class LengthUnit { kMetre, kMillimetre, kInch };

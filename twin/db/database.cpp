@@ -245,6 +245,105 @@ void Database::storeMetrics(std::int64_t task,
   }
 }
 
+namespace {
+
+Iso3 poseFrom(const Database::Statement& s, int c) {
+  Iso3 X = Iso3::Identity();
+  X.translation() = Vec3(s.real(c), s.real(c + 1), s.real(c + 2));
+  X.linear() = Quat(s.real(c + 3), s.real(c + 4), s.real(c + 5), s.real(c + 6))
+                   .normalized()
+                   .toRotationMatrix();
+  return X;
+}
+
+}  // namespace
+
+std::int64_t Database::storeExport(std::int64_t task, const ExportRow& r) {
+  Statement s(*this,
+              "INSERT INTO export (task_id, language, file, created_utc, out_dir, files, sha256, "
+              "validated, forced, calibration, points, parts, max_pos_err_m, max_rot_err_rad, "
+              "max_joint_err_rad, config_mismatches, trajectory_sha256) VALUES (?1, ?2, ?3, ?4, "
+              "?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
+  s.bind(1, task).bind(2, r.language).bind(3, r.main_file).bind(4, r.created_utc);
+  s.bind(5, r.out_dir).bind(6, r.files_json).bind(7, r.sha256).bind(8, r.validated ? 1 : 0);
+  s.bind(9, r.forced ? 1 : 0).bind(10, r.calibration).bind(11, r.points).bind(12, r.parts);
+  s.bind(13, r.max_pos_err_m).bind(14, r.max_rot_err_rad).bind(15, r.max_joint_err_rad);
+  s.bind(16, r.config_mismatches).bind(17, r.trajectory_sha256).run();
+  return sqlite3_last_insert_rowid(db_);
+}
+
+std::vector<ExportRow> Database::loadExports(std::int64_t task) {
+  Statement s(*this,
+              "SELECT id, language, file, created_utc, COALESCE(out_dir, ''), COALESCE(files, ''), "
+              "COALESCE(sha256, ''), COALESCE(validated, 0), COALESCE(forced, 0), "
+              "COALESCE(calibration, 'none'), COALESCE(points, 0), COALESCE(parts, 0), "
+              "COALESCE(max_pos_err_m, 0), COALESCE(max_rot_err_rad, 0), "
+              "COALESCE(max_joint_err_rad, 0), COALESCE(config_mismatches, 0), "
+              "COALESCE(trajectory_sha256, '') FROM export WHERE task_id = ?1 ORDER BY id");
+  s.bind(1, task);
+  std::vector<ExportRow> rows;
+  while (s.step()) {
+    ExportRow r;
+    r.id = s.integer(0);
+    r.language = s.text(1), r.main_file = s.text(2), r.created_utc = s.text(3);
+    r.out_dir = s.text(4), r.files_json = s.text(5), r.sha256 = s.text(6);
+    r.validated = s.integer(7) != 0, r.forced = s.integer(8) != 0, r.calibration = s.text(9);
+    r.points = s.integer(10), r.parts = s.integer(11);
+    r.max_pos_err_m = s.real(12), r.max_rot_err_rad = s.real(13);
+    r.max_joint_err_rad = s.real(14), r.config_mismatches = s.integer(15);
+    r.trajectory_sha256 = s.text(16);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::vector<std::pair<std::string, std::string>> Database::loadMetrics(std::int64_t task) {
+  Statement s(*this, "SELECT name, value FROM task_metric WHERE task_id = ?1 ORDER BY name");
+  s.bind(1, task);
+  std::vector<std::pair<std::string, std::string>> out;
+  while (s.step()) out.emplace_back(s.text(0), s.text(1));
+  return out;
+}
+
+std::optional<Iso3> Database::loadLayoutPose(std::int64_t task, const std::string& object) {
+  Statement s(*this,
+              "SELECT x_m, y_m, z_m, qw, qx, qy, qz FROM layout WHERE task_id = ?1 AND object = "
+              "?2 ORDER BY id LIMIT 1");
+  s.bind(1, task).bind(2, object);
+  if (!s.step()) return std::nullopt;
+  return poseFrom(s, 0);
+}
+
+std::vector<int> Database::loadGoodPathFaces(std::int64_t task) {
+  Statement s(*this,
+              "SELECT COALESCE(face_index, -1) FROM good_path WHERE task_id = ?1 ORDER BY "
+              "COALESCE(seq, id)");
+  s.bind(1, task);
+  std::vector<int> faces;
+  while (s.step()) faces.push_back(static_cast<int>(s.integer(0)));
+  return faces;
+}
+
+std::vector<std::string> Database::loadFailedSegments(std::int64_t task) {
+  Statement s(*this,
+              "SELECT path, pass, first_point, last_point, reason FROM run_failed_segment WHERE "
+              "run_id = (SELECT MAX(id) FROM run WHERE task_id = ?1) ORDER BY seq");
+  s.bind(1, task);
+  std::vector<std::string> out;
+  while (s.step()) {
+    out.push_back("path " + std::to_string(s.integer(0)) + " pass " +
+                  std::to_string(s.integer(1)) + " points " + std::to_string(s.integer(2)) + "-" +
+                  std::to_string(s.integer(3)) + ": " + s.text(4));
+  }
+  return out;
+}
+
+std::string Database::robotName(std::int64_t robot_id) {
+  Statement s(*this, "SELECT name FROM robot WHERE id = ?1");
+  s.bind(1, robot_id);
+  return s.step() ? s.text(0) : "";
+}
+
 std::vector<InputFileRow> Database::loadInputs(std::int64_t task) {
   Statement s(*this, "SELECT role, file, sha256 FROM task_input WHERE task_id = ?1 ORDER BY file");
   s.bind(1, task);
@@ -617,18 +716,6 @@ std::vector<ToolPath> Database::loadToolPaths(std::int64_t task) {
   return out;
 }
 
-namespace {
-
-Iso3 poseFrom(const Database::Statement& s, int c) {
-  Iso3 X = Iso3::Identity();
-  X.translation() = Vec3(s.real(c), s.real(c + 1), s.real(c + 2));
-  X.linear() = Quat(s.real(c + 3), s.real(c + 4), s.real(c + 5), s.real(c + 6))
-                   .normalized()
-                   .toRotationMatrix();
-  return X;
-}
-
-}  // namespace
 
 KinematicChain Database::loadChain(std::int64_t robot_id) {
   Statement r(*this,

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,16 @@ struct CollisionMarkRow {
   int mark = 0;
   std::string reason;
   double tilt_rad = 0.0;  // free: how far the chosen axis leans from the planned one
+};
+
+// One export of a task's program in one language (props export).
+struct ExportRow {
+  std::int64_t id = 0;
+  std::string language, main_file, out_dir, files_json, sha256, created_utc;
+  std::string calibration = "none", trajectory_sha256;
+  bool validated = false, forced = false;
+  std::int64_t points = 0, parts = 0, config_mismatches = 0;
+  double max_pos_err_m = 0.0, max_rot_err_rad = 0.0, max_joint_err_rad = 0.0;
 };
 
 // An input file of a task: its role (scenario, urdf, mesh, die), absolute path and sha256.
@@ -116,9 +127,20 @@ class Database {
   // The run's metrics: name and value as JSON text (twin/pipeline/metrics.h).
   void storeMetrics(std::int64_t task,
                     const std::vector<std::pair<std::string, std::string>>& metrics);
+  std::int64_t storeExport(std::int64_t task, const ExportRow& row);
 
   // --- Loads ---
   std::vector<InputFileRow> loadInputs(std::int64_t task);
+  std::vector<std::pair<std::string, std::string>> loadMetrics(std::int64_t task);
+  std::vector<ExportRow> loadExports(std::int64_t task);
+  // The task's layout pose of `object` (robot, die) named `name` (empty: the first); nullopt
+  // when it has none.
+  std::optional<Iso3> loadLayoutPose(std::int64_t task, const std::string& object);
+  // The die face of each good-path run, in run order (-1: none).
+  std::vector<int> loadGoodPathFaces(std::int64_t task);
+  // The failed segments of the task's last physics run: "path P pass K points A-B: reason".
+  std::vector<std::string> loadFailedSegments(std::int64_t task);
+  std::string robotName(std::int64_t robot_id);
   std::vector<TaskRow> tasks();
   TaskDetail taskDetail(std::int64_t task);
   KinematicChain loadChain(std::int64_t robot_id);

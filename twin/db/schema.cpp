@@ -304,6 +304,25 @@ CREATE TABLE task_metric (
       R"sql(
 ALTER TABLE die ADD COLUMN scale REAL NOT NULL DEFAULT 1 CHECK (scale > 0);
 )sql",
+      // Version 7: each export of the program (props export, outputs.export): its folder, its
+      // files (JSON [{"name", "sha256"}]), the SHA-256 of that list, whether the run was
+      // validated or the export forced, the calibration used ('none' until there is one), and
+      // what reading it back measured. `file` is the main program's path.
+      R"sql(
+ALTER TABLE export ADD COLUMN out_dir TEXT;
+ALTER TABLE export ADD COLUMN files TEXT;
+ALTER TABLE export ADD COLUMN sha256 TEXT CHECK (sha256 IS NULL OR length(sha256) = 64);
+ALTER TABLE export ADD COLUMN validated INTEGER CHECK (validated IN (0, 1));
+ALTER TABLE export ADD COLUMN forced INTEGER CHECK (forced IN (0, 1));
+ALTER TABLE export ADD COLUMN calibration TEXT;
+ALTER TABLE export ADD COLUMN points INTEGER CHECK (points >= 0);
+ALTER TABLE export ADD COLUMN parts INTEGER CHECK (parts >= 0);
+ALTER TABLE export ADD COLUMN max_pos_err_m REAL;
+ALTER TABLE export ADD COLUMN max_rot_err_rad REAL;
+ALTER TABLE export ADD COLUMN max_joint_err_rad REAL;
+ALTER TABLE export ADD COLUMN config_mismatches INTEGER;
+ALTER TABLE export ADD COLUMN trajectory_sha256 TEXT;
+)sql",
   };
   return m;
 }

@@ -93,7 +93,11 @@ const std::vector<Language>& allLanguages() {
   return all;
 }
 
-const char* toString(Language language) { return entry(language).name; }
+const char* toString(Language language) {
+  const char* name = entry(language).name;
+  PROPS_DEMAND(programLanguageNames().at(static_cast<std::size_t>(language)) == name);
+  return name;
+}
 
 bool languageFrom(const std::string& name, Language& language) {
   for (const auto& e : entries()) {
@@ -172,6 +176,22 @@ bool ExportCheck::ok(double pos_tol, double rot_tol, double joint_tol) const {
 
 namespace {
 
+// The flags one a bit: KRL packs the branch into S and the joints' signs into T.
+std::vector<int> flagBits(Language language, const std::vector<int>& flags) {
+  if (language != Language::kKrl) return flags;
+  std::vector<int> bits;
+  for (int f : flags) {
+    for (int b = 0; b < 6; ++b) bits.push_back((f >> b) & 1);
+  }
+  return bits;
+}
+
+std::string flagText(const std::vector<int>& flags) {
+  std::string s;
+  for (int f : flags) s += (s.empty() ? "" : ",") + std::to_string(f);
+  return s;
+}
+
 void note(ExportCheck& check, const std::string& what) {
   if (check.problems.size() < 8) check.problems.push_back(what);
 }
@@ -191,9 +211,17 @@ void fitTurnWindows(Language language, Eigen::VectorXd& q, const Eigen::VectorXd
       Eigen::VectorXd c = q;
       c[j] = q[j] + 2.0 * kPi * k;
       if (lim.bounded && (c[j] < lim.lower - 1e-9 || c[j] > lim.upper + 1e-9)) continue;
-      const std::vector<int> f = configFlags(language, c, config);
-      int miss = 0;
-      for (std::size_t i = 0; i < f.size() && i < flags.size(); ++i) miss += f[i] != flags[i];
+      // A joint within 1e-6 rad of a window's border matches either side of it.
+      int miss = 1 << 20;
+      for (double nudge : {0.0, -1e-6, 1e-6}) {
+        Eigen::VectorXd d = c;
+        d[j] += nudge;
+        const std::vector<int> f = flagBits(language, configFlags(language, d, config));
+        const std::vector<int> want = flagBits(language, flags);
+        int m = 0;
+        for (std::size_t i = 0; i < f.size() && i < want.size(); ++i) m += f[i] != want[i];
+        miss = std::min(miss, m);
+      }
       const double dist = std::abs(c[j] - seed[j]);
       if (miss < best_miss || (miss == best_miss && dist < best_dist)) {
         best = c[j], best_miss = miss, best_dist = dist;
@@ -206,7 +234,8 @@ void fitTurnWindows(Language language, Eigen::VectorXd& q, const Eigen::VectorXd
 }  // namespace
 
 ExportCheck verifyExport(Language language, const RobotProgram& program, const ReadProgram& read,
-                         const KinematicChain& chain, const ExportSettings& settings) {
+                         const KinematicChain& chain, const ExportSettings& settings,
+                         const VerifyOptions& options) {
   ExportCheck check;
   check.points = read.moves.size();
   if (read.moves.size() != program.moves.size()) {
@@ -258,22 +287,36 @@ ExportCheck verifyExport(Language language, const RobotProgram& program, const R
       poseErr(X_BC, pm.X_BC, where);
       const std::optional<ArmConfig> branch =
           pm.config ? branchOf(language, rm.flags) : std::optional<ArmConfig>();
-      // As a controller moves: on from the joints before, staying on their branch; the flags'
-      // branch solved for when that is not it.
+      // As a controller moves on a linear move: on from the joints before (their branch and
+      // turns); from the flags alone where that fails, or where asked (flags_only: the
+      // flags' branch, from the middle of the joint ranges, into the flags' turn windows).
       const Iso3 X_BF = X_BC * X_FC.inverse();
       ik.config.reset();
-      IkResult r = solver.solveStep(X_BF, previous, ik);
-      if (!r.ok || (branch && solver.configOf(r.q) != branch)) {
+      IkResult r;
+      if (!options.flags_only) r = solver.solveStep(X_BF, previous, ik);
+      if (!r.ok) {
+        const Eigen::VectorXd seed = options.flags_only ? midRange(chain) : previous;
         ik.config = branch;
-        r = solver.solve(X_BF, previous, ik);
+        r = solver.solve(X_BF, seed, ik);
+        if (!r.ok) {
+          note(check, where + ": no solution on the flags' branch (" + toString(r.status) + ", " +
+                          std::to_string(r.position_error_m) + " m, " +
+                          std::to_string(r.rotation_error_rad) + " rad)");
+        }
+        if (rm.has_flags) fitTurnWindows(language, r.q, seed, branch, rm.flags, chain);
       }
       q = r.q;
-      if (rm.has_flags) fitTurnWindows(language, q, previous, branch, rm.flags, chain);
+      // Decoded onto other flags, and so onto other joints (at a branch's border, q5 = 0 say,
+      // the same joints may read as either branch: that is no mismatch).
       const std::vector<int> decoded = configFlags(language, q, solver.configOf(q));
-      if (rm.has_flags && decoded != rm.flags) {
+      const bool other_joints = (q - pm.q).cwiseAbs().maxCoeff() > 1e-6;
+      if (rm.has_flags && decoded != rm.flags && other_joints) {
         ++check.config_mismatches;
-        note(check, where + ": the flags read do not decode to a solution with the same flags");
-      } else if (!rm.has_flags && pm.config && solver.configOf(q) != pm.config) {
+        note(check, where + ": the flags read (" + flagText(rm.flags) +
+                        ") decode to joints whose flags are " + flagText(decoded) + ", " +
+                        std::to_string((q - pm.q).cwiseAbs().maxCoeff()) +
+                        " rad from the good path's");
+      } else if (!rm.has_flags && pm.config && solver.configOf(q) != pm.config && other_joints) {
         ++check.config_mismatches;
         note(check, where + ": decoded on another branch");
       }

@@ -7,10 +7,11 @@
 // parses the motion instructions it knows and counts the rest as skipped.
 //
 // verifyExport decodes every read-back target as the controller would: a joint target is its
-// joints; a Cartesian target is its pose (in its work object) and its configuration flags, turned
-// into joints by our IK on the branch the flags name, from the joints before it (a controller
-// moves continuously), inside the turn windows the flags name. Each language's flags are
-// computed from our joints by configFlags, so decoding gives back the good path's joints.
+// joints; a Cartesian target of a linear move is its pose (in its work object) solved on from the
+// joints before it (a controller moves continuously), its flags checked against the decoded
+// joints; with VerifyOptions::flags_only, from the pose and the flags alone (the branch they
+// name, inside the turn windows they name). Each language's flags are computed from our joints
+// by configFlags, so decoding gives back the good path's joints.
 
 #include <cstddef>
 #include <map>
@@ -112,9 +113,16 @@ struct ExportCheck {
   bool ok(double pos_tol = 1e-6, double rot_tol = 1e-6, double joint_tol = 1e-6) const;
 };
 
+struct VerifyOptions {
+  // Decode every Cartesian target from its pose and flags alone (the flags' branch, from the
+  // middle of the joint ranges, into their turn windows), not on from the joints before.
+  bool flags_only = false;
+};
+
 // Each read-back move against the program's, in order: poses (X_BU X_RC against X_BC), joints
 // (decoded as above) and flags.
 ExportCheck verifyExport(Language language, const RobotProgram& program, const ReadProgram& read,
-                         const KinematicChain& chain, const ExportSettings& settings = {});
+                         const KinematicChain& chain, const ExportSettings& settings = {},
+                         const VerifyOptions& options = {});
 
 }  // namespace props

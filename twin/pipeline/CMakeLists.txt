@@ -20,10 +20,12 @@ add_library(props_pipeline STATIC
   metrics.cpp
   replay.cpp
   run_report.cpp
+  program_export.cpp
+  export_stage.cpp
 )
 add_library(props::pipeline ALIAS props_pipeline)
 target_link_libraries(props_pipeline PUBLIC props::core props::urdf props::scenario props::db
                                             props::png props::cad props::collision props::physics
-                                            props::render props::planners
+                                            props::render props::planners props::export
                                             nlohmann_json::nlohmann_json
                                      PRIVATE props_warnings)

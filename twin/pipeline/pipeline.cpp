@@ -124,6 +124,7 @@ void finishTask(RunContext& ctx, const char* status, const std::string& dir) {
 
 StageList runStages() {
   StageList s = checkStages();
+  s.push_back(makeExportStage());
   s.push_back(makeImagesStage());
   s.push_back(makeVideoStage());
   return s;
@@ -175,6 +176,13 @@ RunJob loadRunJob(const std::string& scenario_file) {
         throw InputError(e.str());
       }
     }
+  }
+  const std::vector<double>& ppd = s.cell.robot.inform_pulses_per_deg;
+  if (!ppd.empty() && ppd.size() != static_cast<std::size_t>(chain.dof())) {
+    throw InputError(scenario_file + ": key 'robot.export.inform_pulses_per_deg': expected " +
+                     std::to_string(chain.dof()) + " values (one per joint of the chain " +
+                     chain.base_link + " to " + chain.tip_link + "), got " +
+                     std::to_string(ppd.size()));
   }
   const std::string mount = toolMountWarning(job.robot, s.cell.tool);
   if (!mount.empty()) std::cerr << "props: warning: " << scenario_file << ": " << mount << "\n";

@@ -92,6 +92,9 @@ nlohmann::json scenarioJson(const Scenario& s, const RobotModel& robot) {
   j["file"] = s.file;
   j["robot"] = robotJson(robot);
   j["robot"]["base_pose_in_world"] = poseJson(s.cell.robot.X_WB);
+  if (!s.cell.robot.inform_pulses_per_deg.empty()) {
+    j["robot"]["export"] = {{"inform_pulses_per_deg", s.cell.robot.inform_pulses_per_deg}};
+  }
   j["die"] = {{"name", s.cell.die.name},
               {"file", s.cell.die.cad_file},
               {"unit", toString(s.cell.die.unit)},
@@ -105,6 +108,7 @@ nlohmann::json scenarioJson(const Scenario& s, const RobotModel& robot) {
                      {"pose_in_world", poseJson(p.X_WP)}});
   }
   j["parts"] = parts;
+  j["outputs"] = {{"export", s.outputs.export_languages}};
   const Tool& t = s.cell.tool;
   j["tool"] = {{"name", t.name},
                {"mount_on_flange", poseJson(t.X_FT)},

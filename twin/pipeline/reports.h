@@ -85,6 +85,19 @@ struct ImagesReport {
   std::string note;
 };
 
+// One language the export stage wrote (outputs.export), as read back.
+struct ExportedLanguage {
+  std::string language, program, dir;  // dir: relative to the run folder
+  std::vector<std::string> files;
+  std::size_t points = 0, lines = 0, parts = 0, config_mismatches = 0;
+  double max_pos_err_m = 0.0, max_rot_err_rad = 0.0, max_joint_err_rad = 0.0;
+  std::int64_t export_id = 0;
+};
+
+struct ExportReport {
+  std::vector<ExportedLanguage> languages;
+};
+
 struct VideoReport {
   std::string file = "video.mp4";
   int frames = 0;

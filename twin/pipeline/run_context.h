@@ -67,6 +67,7 @@ struct RunContext {
   std::optional<PhysicsReport> physics;
   std::optional<ImagesReport> images;
   std::optional<VideoReport> video;
+  std::optional<ExportReport> exports;
   std::vector<StageRecord> records;
 
   // The trajectory when it was built and can be followed; null otherwise.

@@ -27,6 +27,9 @@ std::unique_ptr<Stage> makeCollisionStage();
 // Followed in Bullet at the run's substep; the run stored with the task, run.samples and run.json
 // in the folder; not_validated when the force leaves its band (the export gate).
 std::unique_ptr<Stage> makePhysicsStage();
+// The program in each of the scenario's outputs.export languages (export/<language>/, an
+// `export` row each), when the run is validated (program_export.h); skipped otherwise.
+std::unique_ptr<Stage> makeExportStage();
 // The scenario's views at home and at moments of the trajectory.
 std::unique_ptr<Stage> makeImagesStage();
 // The trajectory as a video (video.mp4).

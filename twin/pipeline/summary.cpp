@@ -169,6 +169,23 @@ void addReport(nlohmann::json& j, const std::string& name, const RunContext& ctx
       shots.push_back(shot);
     }
     j.update({{"views", views}, {"images", shots}, {"ms_per_frame", r.ms_per_frame}});
+  } else if (name == "export" && ctx.exports) {
+    nlohmann::json langs = nlohmann::json::array();
+    for (const ExportedLanguage& e : ctx.exports->languages) {
+      langs.push_back({{"language", e.language},
+                       {"program", e.program},
+                       {"dir", e.dir},
+                       {"files", e.files},
+                       {"points", e.points},
+                       {"lines", e.lines},
+                       {"parts", e.parts},
+                       {"max_pos_err_m", e.max_pos_err_m},
+                       {"max_rot_err_rad", e.max_rot_err_rad},
+                       {"max_joint_err_rad", e.max_joint_err_rad},
+                       {"config_mismatches", e.config_mismatches},
+                       {"export_id", e.export_id}});
+    }
+    j["languages"] = langs;
   } else if (name == "video" && ctx.video) {
     const VideoReport& r = *ctx.video;
     j.update({{"file", r.file},

@@ -1,6 +1,7 @@
 #include "twin/scenario/scenario_loader.h"
 #include "twin/core/input_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "twin/core/error.h"
 #include "twin/core/file_name.h"
 #include "twin/core/primitives.h"
+#include "twin/core/robot_program.h"
 
 namespace props {
 namespace fs = std::filesystem;
@@ -292,8 +294,31 @@ ConvexUnion readShapes(const MapReader& parent, const std::string& key) {
   return out;
 }
 
+// outputs.export: a list of language names, or "all".
+std::vector<std::string> readLanguages(const MapReader& o) {
+  const std::vector<std::string>& known = programLanguageNames();
+  std::string names;
+  for (const auto& n : known) names += (names.empty() ? "" : ", ") + n;
+  const YAML::Node n = o.get("export");
+  if (n.IsScalar() && n.as<std::string>() == "all") return known;
+  if (!n.IsSequence()) {
+    o.fail(n, "key '" + o.join("export") + "': expected a list of languages (" + names +
+                  ") or 'all'");
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string name = n[i].IsScalar() ? n[i].as<std::string>() : "";
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      o.fail(n[i], "key '" + o.join("export") + "': unknown language '" + printable(name) +
+                       "' (expected " + names + ")");
+    }
+    if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
+  }
+  return out;
+}
+
 RobotPlacement readRobot(const MapReader& m) {
-  std::set<std::string> keys = {"urdf", "package_paths", "base", "tip", "pose"};
+  std::set<std::string> keys = {"urdf", "package_paths", "base", "tip", "pose", "export"};
   MapReader::addUnitKeys(keys, "home", kAngle);
   m.allow(keys);
   RobotPlacement r;
@@ -318,6 +343,20 @@ RobotPlacement readRobot(const MapReader& m) {
   r.tip_link = m.string("tip", "");
   r.X_WB = readPose(m, "pose");
   if (m.unitKey("home", kAngle)) r.home = m.listQuantity("home", kAngle, 0);
+  if (m.has("export")) {
+    const MapReader e = m.map("export");
+    e.allow({"inform_pulses_per_deg"});
+    if (e.has("inform_pulses_per_deg")) {
+      r.inform_pulses_per_deg = e.numbers("inform_pulses_per_deg", 0);
+      for (double v : r.inform_pulses_per_deg) {
+        if (!(v > 0.0 && v < 1e7)) {
+          e.fail(e.get("inform_pulses_per_deg"),
+                 "key '" + e.join("inform_pulses_per_deg") +
+                     "': expected pulses per degree between 0 and 1e7 for each axis");
+        }
+      }
+    }
+  }
   return r;
 }
 
@@ -606,7 +645,7 @@ Scenario readScenario(const std::string& path) {
   if (m.has("physics")) s.physics = readPhysics(m.map("physics"));
   if (m.has("outputs")) {
     const MapReader o = m.map("outputs");
-    o.allow({"dir", "images", "video", "cameras"});
+    o.allow({"dir", "images", "video", "cameras", "export"});
     if (o.has("dir")) {
       // Confined: a relative path of safe file names, inside the scenario's folder or the one
       // above it (scenarios/ beside results/); a run folder elsewhere is a flag's (--out).
@@ -639,6 +678,7 @@ Scenario readScenario(const std::string& path) {
     s.outputs.images = o.boolean("images", s.outputs.images);
     s.outputs.video = o.boolean("video", s.outputs.video);
     if (o.has("cameras")) s.outputs.cameras = readCameras(path, o.get("cameras"));
+    if (o.has("export")) s.outputs.export_languages = readLanguages(o);
   }
   return s;
 }
