@@ -72,6 +72,8 @@ process:
   force_tolerance_n: 5
 
 outputs:
+  # The robot program, in these controller languages, when the run validates (export/).
+  export: all
   images: true
   video: false
   # Cameras of this job besides the presets (iso, top, front, side, grid): a close look at the die.

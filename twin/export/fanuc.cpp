@@ -116,6 +116,7 @@ ExportedProgram writeFanuc(const RobotProgram& program, const ExportSettings& se
       const std::string part = out.program_name + "_" + std::to_string(p + 1);
       main.add("  CALL " + part);
       LsWriter w;
+      for (const std::string& l : headerLines(program)) w.add("  ! " + safeComment(l, 32));
       w.add("  UTOOL_NUM=1");
       w.add("  UFRAME_NUM=1");
       writeSteps(program, parts[p].first, parts[p].second, w);
