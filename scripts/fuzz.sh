@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer harnesses of the input readers (scenario, URDF, STL, CSV, pair-file JSON)
+# Builds the libFuzzer harnesses of the input readers (scenario, URDF, STL, CSV, pair-file JSON,
+# the six robot-program readers)
 # with clang, AddressSanitizer and UndefinedBehaviorSanitizer in build-fuzz/, and runs each for
 # SECONDS (default 30) from a seed corpus of the repository's own files. Prints each harness's
 # executions and findings; exits 1 on a finding (its input is kept in build-fuzz/findings/).
@@ -10,7 +11,7 @@ seconds="${1:-30}"
 mkdir -p build-fuzz
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DPROPS_FUZZERS=ON -DPROPS_WERROR=OFF > build-fuzz/configure.log
-readers=(scenario urdf stl csv json)
+readers=(scenario urdf stl csv json program)
 cmake --build build-fuzz -j2 --target "${readers[@]/#/props_fuzz_}" > build-fuzz/build.log
 
 corpus=build-fuzz/corpus
@@ -22,6 +23,9 @@ cp models/robots/nachi7601/urdf/nachi7601.urdf \
    models/robots/ros-industrial_abb/abb_irb2400_support/urdf/irb2400.urdf "$corpus/urdf/"
 cp models/robots/nachi7601/meshes/*.stl "$corpus/stl/"
 cp tests/data/bad_joints.csv "$corpus/csv/"
+cp tests/data/export_golden/*/* "$corpus/program/"
+find tests/data/programs -type f ! -name 'LICENSE*' ! -name '*.md' ! -name '*.xml' \
+  -exec cp {} "$corpus/program/" \;
 # tests/fuzz/corpus/READER/: seeds of our own and the findings fixed so far (each run again).
 for r in "${readers[@]}"; do
   if [ -d "tests/fuzz/corpus/$r" ]; then cp "tests/fuzz/corpus/$r"/* "$corpus/$r/"; fi

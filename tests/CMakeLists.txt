@@ -126,7 +126,7 @@ set_tests_properties(fuzz.files PROPERTIES TIMEOUT 900)
 # libFuzzer harnesses of the readers (tests/fuzz/reader_fuzzer.cpp), one binary a reader; run
 # by scripts/fuzz.sh.
 if(PROPS_FUZZERS)
-  set(PROPS_FUZZ_READERS scenario urdf stl csv json)
+  set(PROPS_FUZZ_READERS scenario urdf stl csv json program)
   set(reader 1)
   foreach(name IN LISTS PROPS_FUZZ_READERS)
     # The CSV and pair-file readers are compiled in, not linked with the pipeline and the
@@ -135,7 +135,7 @@ if(PROPS_FUZZERS)
                                       ${PROJECT_SOURCE_DIR}/twin/app/pair_file.cpp
                                       ${PROJECT_SOURCE_DIR}/twin/pipeline/csv.cpp)
     target_link_libraries(props_fuzz_${name} PRIVATE props::core props::urdf props::scenario
-                          nlohmann_json::nlohmann_json props_warnings)
+                          props::export nlohmann_json::nlohmann_json props_warnings)
     target_compile_definitions(props_fuzz_${name} PRIVATE ${PROPS_TEST_DEFINITIONS}
                                PROPS_FUZZ_READER=${reader})
     target_link_options(props_fuzz_${name} PRIVATE -fsanitize=fuzzer)

@@ -568,7 +568,8 @@ TEST(Cli, RunAndSimulateFollowOneTrajectory) {
       followed.insert(stage["name"].get<std::string>());
     }
   }
-  EXPECT_EQ(followed, (std::set<std::string>{"trajectory", "collision", "physics", "images"}));
+  EXPECT_EQ(followed,
+            (std::set<std::string>{"trajectory", "collision", "physics", "export", "images"}));
   EXPECT_TRUE(summary["physics"].contains("spring_model_rms_err_n")) << summary["physics"];
   EXPECT_TRUE(fs::exists(dir / "run" / "run.samples"));
   EXPECT_TRUE(fs::exists(dir / "run" / "run.json"));

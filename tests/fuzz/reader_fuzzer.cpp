@@ -1,5 +1,6 @@
 // libFuzzer harnesses for the readers of input files, one binary a reader (PROPS_FUZZ_READER:
-// 1 scenario, 2 URDF, 3 STL, 4 CSV, 5 the collide pair file). Each input is written to a file in
+// 1 scenario, 2 URDF, 3 STL, 4 CSV, 5 the collide pair file, 6 the six robot-program readers,
+// strict and lenient). Each input is written to a file in
 // the harness's own temporary folder and read as `props` reads it. An InputError is the reader's
 // right answer to bad input; anything else (a crash, another exception, a sanitizer report, a
 // hang, runaway memory) is a finding. Built by scripts/fuzz.sh (clang, -DPROPS_FUZZERS=ON).
@@ -10,11 +11,15 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "twin/app/pair_file.h"
 #include "twin/core/error.h"
 #include "twin/core/mesh.h"
+#if PROPS_FUZZ_READER == 6
+#include "twin/export/export.h"
+#endif
 #include "twin/pipeline/csv.h"
 #include "twin/scenario/scenario_loader.h"
 #include "twin/urdf/urdf_loader.h"
@@ -51,8 +56,18 @@ void read(const fs::path& file) {
   (void)props::readNumericCsv(file.string(), props::jointHeader(6));
 #elif PROPS_FUZZ_READER == 5
   (void)props::readPairFile(file.string());
+#elif PROPS_FUZZ_READER == 6
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (props::Language lang : props::allLanguages()) {
+    (void)props::readProgram(lang, {{"fuzz.txt", text}}, true);
+    try {
+      (void)props::readProgram(lang, {{"fuzz.txt", text}}, false);
+    } catch (const props::InputError&) {
+    }
+  }
 #else
-#error "PROPS_FUZZ_READER must be 1 to 5"
+#error "PROPS_FUZZ_READER must be 1 to 6"
 #endif
 }
 
@@ -66,6 +81,8 @@ const char* fileName() {
       return "fuzz.stl";
     case 4:
       return "fuzz.csv";
+    case 6:
+      return "fuzz.txt";
     default:
       return "fuzz.json";
   }

@@ -68,7 +68,7 @@ Scenario defaultScenario() {
 TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
   const std::string path = freshPath("schema");
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 6);
+  EXPECT_EQ(db.schemaVersion(), 7);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   for (const char* table : {"die",
@@ -330,7 +330,7 @@ TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
   { Database db(path); }
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA journal_mode = DELETE; PRAGMA user_version = 7;", nullptr,
+  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA journal_mode = DELETE; PRAGMA user_version = 8;", nullptr,
                          nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(raw);
@@ -340,7 +340,7 @@ TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
     FAIL() << "opened";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              path + ": database schema version 7 is newer than this program's (" +
+              path + ": database schema version 8 is newer than this program's (" +
                   std::to_string(db::schemaVersion()) + "); it was left untouched");
   }
   EXPECT_EQ(readBytes(path), before);
@@ -359,7 +359,7 @@ TEST(Database, VersionOneFilesMigrateWithTheirData) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 6);
+  EXPECT_EQ(db.schemaVersion(), 7);
   ASSERT_EQ(db.tasks().size(), 1u);
   EXPECT_EQ(db.tasks()[0].scenario_name, "old");
   EXPECT_EQ(db.integrityCheck(), "ok");
@@ -391,6 +391,45 @@ TEST(Database, RunsStoreSamplesAndFailedSegments) {
   EXPECT_EQ(db.foreignKeyViolations(), 0);
 }
 
+TEST(Database, ExportRowsKeepWhatWasWrittenAndWhetherItWasValidated) {
+  const std::string path = freshPath("export");
+  Database db(path);
+  std::int64_t task = 0;
+  {
+    Database::Transaction t(db);
+    task = db.createTask(defaultScenario(), "T");
+    t.commit();
+  }
+  ExportRow r;
+  r.language = "rapid";
+  r.main_file = "/x/rapid/default.mod";
+  r.out_dir = "/x/rapid";
+  r.files_json = R"([{"name":"default.mod","sha256":"ab"}])";
+  r.sha256 = std::string(64, 'a');
+  r.created_utc = "T";
+  r.forced = true;
+  r.points = 12;
+  r.max_pos_err_m = 1e-9;
+  {
+    Database::Transaction t(db);
+    r.id = db.storeExport(task, r);
+    t.commit();
+  }
+  const std::vector<ExportRow> rows = db.loadExports(task);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].language, "rapid");
+  EXPECT_EQ(rows[0].files_json, r.files_json);
+  EXPECT_FALSE(rows[0].validated);
+  EXPECT_TRUE(rows[0].forced);
+  EXPECT_EQ(rows[0].calibration, "none");
+  EXPECT_EQ(rows[0].points, 12);
+  EXPECT_DOUBLE_EQ(rows[0].max_pos_err_m, 1e-9);
+  // A SHA-256 that is not 64 hex digits long is refused by the schema.
+  r.sha256 = "short";
+  Database::Transaction t(db);
+  EXPECT_THROW(db.storeExport(task, r), InputError);
+}
+
 TEST(Database, SamplesOfVersionTwoFilesExportBesideCompactOnes) {
   // A version-2 file keeps its run_sample rows; a run stored after the migration goes into
   // compact blocks; export-csv gives both in run_sample's columns, -0 as 0 and no contact as
@@ -416,7 +455,7 @@ TEST(Database, SamplesOfVersionTwoFilesExportBesideCompactOnes) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 6);
+  EXPECT_EQ(db.schemaVersion(), 7);
   std::vector<RunSample> samples(2);
   samples[0].t_s = 0.001;
   samples[0].global_point = 4;
