@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <sstream>
 
@@ -256,6 +257,23 @@ TEST(Export, HostileNamesMakeValidPrograms) {
 
 // The programs others wrote (tests/data/programs, from ../shared/data/programs with their
 // licenses): each reader parses the motion instructions it knows and skips the rest.
+TEST(Export, ReservedWordsAreNotProgramNames) {
+  const RobotModel robot = loadUrdfRobot(kIrb);
+  std::mt19937_64 rng(2);
+  const Trajectory t = walk(robot.chain, clearConfiguration(robot.chain, rng), 5, 0.01, rng);
+  RobotProgram p = buildRobotProgram(t, robot.chain, Iso3::Identity(), Iso3::Identity(),
+                                     Iso3::Identity(), Iso3::Identity(), {}, {});
+  for (const char* name : {"default", "END", "def", "Module", "main"}) {
+    p.name = name;
+    p.robot = name;
+    for (Language lang : allLanguages()) {
+      const ExportedProgram out = writeProgram(lang, p);
+      EXPECT_NE(exporting::upper(out.program_name), exporting::upper(name)) << toString(lang);
+      expectRoundTrip(lang, p, robot.chain);
+    }
+  }
+}
+
 TEST(Export, ReadersTakeProgramsWrittenByOthers) {
   const fs::path root = fs::path(PROPS_TEST_DATA) / "programs";
   const std::vector<std::pair<Language, std::string>> dirs = {
@@ -278,6 +296,8 @@ TEST(Export, ReadersTakeProgramsWrittenByOthers) {
           << e.path();
       ++files;
       moves += read.moves.size();
+      std::cout << "  " << toString(lang) << " " << e.path().filename().string() << ": "
+                << read.moves.size() << " moves, " << read.skipped << " lines skipped\n";
     }
   }
   EXPECT_GE(files, 10u);

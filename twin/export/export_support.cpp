@@ -45,8 +45,20 @@ std::string safeIdentifier(const std::string& raw, std::size_t max_chars, bool u
   while (!s.empty() && s.back() == '_') s.pop_back();
   if (s.empty()) s = fallback;
   if (!std::isalpha(static_cast<unsigned char>(s[0]))) s = fallback.substr(0, 1) + s;
+  // A reserved word of one of the languages (RAPID and KRL reserve DEFAULT) gets a suffix.
+  static const std::vector<std::string> reserved = {
+      "AND",    "CALL",   "CASE",   "CONST",   "DECL",    "DEF",    "DEFAULT", "DEFDAT",
+      "DEFFCT", "DO",     "ELSE",   "ELSEIF",  "END",     "ENDDAT", "ENDFOR",  "ENDFUNC",
+      "ENDIF",  "ENDMODULE", "ENDPROC", "ENDTRAP", "ENDWHILE", "EXIT", "FALSE", "FOR",
+      "FROM",   "FUNC",   "GLOBAL", "GOTO",    "IF",      "JMP",    "LBL",     "LOCAL",
+      "LOOP",   "MAIN",   "MOD",    "MODULE",  "NOP",     "NOT",    "OR",      "PERS",
+      "PROC",   "REPEAT", "RETURN", "RUN",     "SWITCH",  "TEST",   "THEN",    "THREAD",
+      "TO",     "TRAP",   "TRUE",   "UNTIL",   "VAR",     "WAIT",   "WHILE",   "XOR"};
   if (s.size() > max_chars) s.resize(max_chars);
   while (s.size() > 1 && s.back() == '_') s.pop_back();
+  if (std::find(reserved.begin(), reserved.end(), upper(s)) != reserved.end()) {
+    s = s.substr(0, std::min(s.size(), max_chars - 4)) + (upper_case ? "_PRG" : "_prg");
+  }
   return s;
 }
 

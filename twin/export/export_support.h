@@ -28,7 +28,8 @@ Mat3 rotationFromZyx(double a, double b, double c);
 
 // `raw` as an identifier: ASCII letters, digits and '_' (every other character, a newline or a
 // byte of a non-ASCII letter, becomes '_', runs of '_' one), starting with a letter (`prefix`
-// otherwise), upper case when `upper`, at most `max_chars` long; `fallback` when nothing is left.
+// otherwise), upper case when `upper`, at most `max_chars` long; `fallback` when nothing is left;
+// a reserved word of any of the languages (DEFAULT, END, MODULE...) with "_PRG" after it.
 std::string safeIdentifier(const std::string& raw, std::size_t max_chars, bool upper,
                            const std::string& fallback = "PROPS");
 // `raw` as comment text: printable ASCII letters, digits, spaces and ".,:=+-/()#%_" only (no
