@@ -14,12 +14,14 @@ namespace {
 
 using namespace props_cli;
 
-fs::path scratch(const std::string& name) { return scratchPath("props_export_", name); }
+fs::path scratch(const std::string& name) {
+  return scratchPath("props_export_", name);
+}
 
 TEST(ExportCli, TheDefaultRunExportsEveryLanguageProvedByReadingBack) {
   const fs::path dir = scratch("run"), db = scratch("run.db");
-  const Result run = props("run scenarios/default.yaml --quiet --db " + db.string() + " --out " +
-                           dir.string());
+  const Result run =
+      props("run scenarios/default.yaml --quiet --db " + db.string() + " --out " + dir.string());
   ASSERT_EQ(run.status, 0) << run.out;
   // The export stage (outputs.export: all) wrote a folder per language and a row each.
   const nlohmann::json summary = nlohmann::json::parse(readAll(dir / "summary.json"));
@@ -40,7 +42,8 @@ TEST(ExportCli, TheDefaultRunExportsEveryLanguageProvedByReadingBack) {
   EXPECT_TRUE(has(rows.out, "rapid")) << rows.out;
   // props export from the run folder: the fields, per language.
   const fs::path out = scratch("out");
-  const Result e = props("export " + dir.string() + " --lang all --out " + out.string() + " --json");
+  const Result e =
+      props("export " + dir.string() + " --lang all --out " + out.string() + " --json");
   ASSERT_EQ(e.status, 0) << e.out;
   const nlohmann::json j = nlohmann::json::parse(e.out);
   EXPECT_TRUE(j["validated"].get<bool>());
@@ -64,7 +67,8 @@ TEST(ExportCli, TheDefaultRunExportsEveryLanguageProvedByReadingBack) {
                                scratch("by_task").string());
   EXPECT_EQ(by_task.status, 0) << by_task.out;
   // A typo in --lang, and both a folder and --task: usage errors, nothing written.
-  const Result typo = props("export " + dir.string() + " --lang rapd --out " + scratch("typo").string());
+  const Result typo =
+      props("export " + dir.string() + " --lang rapd --out " + scratch("typo").string());
   EXPECT_EQ(typo.status, 1);
   EXPECT_TRUE(has(typo.out, "--lang 'rapd'")) << typo.out;
   EXPECT_FALSE(fs::exists(scratch("typo")));

@@ -114,16 +114,19 @@ Mat3 specialRotation(int kind, std::mt19937_64& rng) {
   const double small = 0.1 * exporting::kDeg;
   const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
   switch (kind % 4) {
-    case 0: return rotationAbout(axis, exporting::kPi + small * u(rng));
+    case 0:
+      return rotationAbout(axis, exporting::kPi + small * u(rng));
     case 1: {
       const double eps = (kind / 4) % 2 ? 1e-9 * u(rng) : small * u(rng);
-      return exporting::rotationFromZyx(3.0 * u(rng), (u(rng) > 0 ? 1 : -1) * exporting::kPi / 2 + eps,
-                                        3.0 * u(rng));
+      return exporting::rotationFromZyx(
+          3.0 * u(rng), (u(rng) > 0 ? 1 : -1) * exporting::kPi / 2 + eps, 3.0 * u(rng));
     }
     case 2:
-      return exporting::rotationFromZyx(exporting::kPi - small * std::abs(u(rng)) * (u(rng) > 0 ? 1 : -1),
-                                        0.5 * u(rng), exporting::kPi + small * u(rng));
-    default: return rotationAbout(axis, exporting::kPi * u(rng));
+      return exporting::rotationFromZyx(
+          exporting::kPi - small * std::abs(u(rng)) * (u(rng) > 0 ? 1 : -1), 0.5 * u(rng),
+          exporting::kPi + small * u(rng));
+    default:
+      return rotationAbout(axis, exporting::kPi * u(rng));
   }
 }
 
@@ -150,7 +153,8 @@ TEST(Export, TenThousandPosesAtTheAwkwardRotations) {
       X_UC0.linear() = specialRotation(k, rng);
       X_UC0.translation() = Vec3(0.3, -0.2, 0.1);
       const Iso3 X_WD = X_BC0 * X_UC0.inverse();  // robot base = world
-      RobotProgram p = buildRobotProgram(t, robot.chain, Iso3::Identity(), X_WD, X_FT, X_TC, {}, {});
+      RobotProgram p =
+          buildRobotProgram(t, robot.chain, Iso3::Identity(), X_WD, X_FT, X_TC, {}, {});
       p.name = "awkward";
       for (Language lang : allLanguages()) {
         SCOPED_TRACE(std::to_string(k));
@@ -187,6 +191,15 @@ TEST(Export, LongProgramsSplitWithinEachLimitAndCallEveryPartInOrder) {
     const LanguageLimits& lim = limitsOf(lang);
     const ExportedProgram out = writeProgram(lang, p);
     EXPECT_GT(out.parts, 1u);
+    std::size_t largest = 0, most_lines = 0;
+    for (const ExportFile& f : out.files) {
+      largest = std::max(largest, f.text.size());
+      most_lines =
+          std::max(most_lines, std::size_t(std::count(f.text.begin(), f.text.end(), '\n')));
+    }
+    std::cout << "  " << toString(lang) << ": " << out.parts << " parts, " << out.files.size()
+              << " files, at most " << most_lines << " lines and " << largest << " bytes a file"
+              << (out.warnings.empty() ? "" : "; " + out.warnings.front()) << "\n";
     for (const ExportFile& f : out.files) {
       EXPECT_TRUE(isSafeFileName(f.name)) << f.name;
       EXPECT_LE(std::count(f.text.begin(), f.text.end(), '\n'), std::ptrdiff_t(lim.max_lines));
@@ -276,10 +289,11 @@ TEST(Export, ReservedWordsAreNotProgramNames) {
 
 TEST(Export, ReadersTakeProgramsWrittenByOthers) {
   const fs::path root = fs::path(PROPS_TEST_DATA) / "programs";
-  const std::vector<std::pair<Language, std::string>> dirs = {
-      {Language::kRapid, "abb_rapid"},     {Language::kFanuc, "fanuc_ls"},
-      {Language::kKrl, "kuka_krl"},        {Language::kUrscript, "urscript"},
-      {Language::kInform, "yaskawa_jbi"}};
+  const std::vector<std::pair<Language, std::string>> dirs = {{Language::kRapid, "abb_rapid"},
+                                                              {Language::kFanuc, "fanuc_ls"},
+                                                              {Language::kKrl, "kuka_krl"},
+                                                              {Language::kUrscript, "urscript"},
+                                                              {Language::kInform, "yaskawa_jbi"}};
   std::size_t files = 0, moves = 0;
   for (const auto& [lang, dir] : dirs) {
     for (const auto& e : fs::recursive_directory_iterator(root / dir)) {
@@ -323,10 +337,9 @@ TEST(Export, GoldenFiles) {
     k.path = i == 5 ? -1 : 0;
     t.knots.push_back(k);
   }
-  RobotProgram p = buildRobotProgram(t, robot.chain, Iso3::Identity(),
-                                     poseFromXyzRpy(Vec3(1.2, 0, 0.4), Vec3(0, 0, 1.5)),
-                                     Iso3::Identity(), poseFromXyzRpy(Vec3(0, 0, 0.2), Vec3::Zero()),
-                                     {2}, {});
+  RobotProgram p = buildRobotProgram(
+      t, robot.chain, Iso3::Identity(), poseFromXyzRpy(Vec3(1.2, 0, 0.4), Vec3(0, 0, 1.5)),
+      Iso3::Identity(), poseFromXyzRpy(Vec3(0, 0, 0.2), Vec3::Zero()), {2}, {});
   p.name = "golden";
   p.robot = "nachi7601";
   p.header = "PROPS twin test program";
@@ -352,8 +365,9 @@ TEST(Export, GoldenFiles) {
 
 TEST(Export, ReadersNameTheFileAndLineOfAMalformedLine) {
   try {
-    readProgram(Language::kRapid,
-                {{"bad.mod", "MODULE m\n  CONST robtarget p1 := [[1,2,x],[1,0,0,0]];\nENDMODULE\n"}});
+    readProgram(
+        Language::kRapid,
+        {{"bad.mod", "MODULE m\n  CONST robtarget p1 := [[1,2,x],[1,0,0,0]];\nENDMODULE\n"}});
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.mod:2"), std::string::npos) << e.what();

@@ -113,11 +113,11 @@ void runExport(const ExportArgs& args) {
     if (!args.json) {
       std::cout << "props export: " << toString(lang) << ": " << e.program.files.size()
                 << " files in " << e.dir.string() << ", " << e.check.points << " points, "
-                << e.program.lines << " lines, " << e.program.parts << " parts; read back: "
-                << e.check.max_pos_err_m << " m, " << e.check.max_rot_err_rad << " rad, joints "
-                << e.check.max_joint_err_rad << " rad, " << e.check.config_mismatches
-                << " configuration mismatches" << (src.program.validated ? "" : "; NOT VALIDATED")
-                << "\n";
+                << e.program.lines << " lines, " << e.program.parts
+                << " parts; read back: " << e.check.max_pos_err_m << " m, "
+                << e.check.max_rot_err_rad << " rad, joints " << e.check.max_joint_err_rad
+                << " rad, " << e.check.config_mismatches << " configuration mismatches"
+                << (src.program.validated ? "" : "; NOT VALIDATED") << "\n";
       for (const std::string& w : e.program.warnings) {
         std::cerr << "props export: warning: " << toString(lang) << ": " << w << "\n";
       }

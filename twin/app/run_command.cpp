@@ -25,8 +25,8 @@ void reportStages(const RunContext& ctx) {
     if (r.outcome.note.empty()) continue;
     // An export the scenario asked for and did not get is said; one it did not ask for is not.
     const bool asked = r.name == "export" && !ctx.job.scenario.outputs.export_languages.empty();
-    if (r.outcome.status == StageStatus::kSkipped && r.name != "collision" &&
-        r.name != "physics" && !asked) {
+    if (r.outcome.status == StageStatus::kSkipped && r.name != "collision" && r.name != "physics" &&
+        !asked) {
       continue;
     }
     std::cerr << "props run: " << r.name << ": " << r.outcome.note << "\n";

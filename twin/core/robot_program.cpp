@@ -34,8 +34,8 @@ std::string pathComment(const TrajectoryKnot& k, const std::vector<int>& path_fa
 }  // namespace
 
 const std::vector<std::string>& programLanguageNames() {
-  static const std::vector<std::string> names = {"nachi",  "krl",    "rapid",
-                                                 "fanuc",  "inform", "urscript"};
+  static const std::vector<std::string> names = {"nachi", "krl",    "rapid",
+                                                 "fanuc", "inform", "urscript"};
   return names;
 }
 
@@ -77,8 +77,7 @@ RobotProgram buildRobotProgram(const Trajectory& trajectory, const KinematicChai
       if (m.joint) {
         m.joint_speed_fraction = easedSpeedFraction(chain, kn.q - before.q, m.time_s);
       } else {
-        const double d =
-            (m.X_BC.translation() - program.moves.back().X_BC.translation()).norm();
+        const double d = (m.X_BC.translation() - program.moves.back().X_BC.translation()).norm();
         m.speed_m_per_s = m.time_s > 0.0 ? d / m.time_s : 0.0;
       }
     } else {
@@ -100,8 +99,7 @@ RobotProgram buildRobotProgram(const Trajectory& trajectory, const KinematicChai
       last_path = kn.path;
       last_pass = kn.pass;
     }
-    program.steps.push_back(
-        {ProgramStep::Type::kMove, static_cast<int>(program.moves.size()), ""});
+    program.steps.push_back({ProgramStep::Type::kMove, static_cast<int>(program.moves.size()), ""});
     program.moves.push_back(std::move(m));
     const bool path_ends = k + 1 == knots.size() || knots[k + 1].path != kn.path;
     if (tool_on && kn.kind == MoveKind::kRetract && path_ends) {

@@ -26,10 +26,10 @@ namespace props {
 const std::vector<std::string>& programLanguageNames();
 
 struct ProgramMove {
-  bool joint = false;  // a joint move (the target is q); else linear to X_UC
-  Eigen::VectorXd q;   // the good path's joints at the target
-  Iso3 X_BC = Iso3::Identity();  // the TCP in the robot's base frame: FK(q) X_FC
-  Iso3 X_UC = Iso3::Identity();  // the same in the work object
+  bool joint = false;               // a joint move (the target is q); else linear to X_UC
+  Eigen::VectorXd q;                // the good path's joints at the target
+  Iso3 X_BC = Iso3::Identity();     // the TCP in the robot's base frame: FK(q) X_FC
+  Iso3 X_UC = Iso3::Identity();     // the same in the work object
   std::optional<ArmConfig> config;  // the branch of q (arms with a closed-form start)
   double speed_m_per_s = 0.0;       // linear: the TCP's speed on the move
   double time_s = 0.0;              // the move's duration in the trajectory
@@ -48,11 +48,11 @@ struct ProgramStep {
 };
 
 struct RobotProgram {
-  std::string name;      // the program's name before a language makes it safe
-  std::string header;    // who made it from what (run, task, scenario, trajectory sha256)
-  std::string robot;     // the robot's name
+  std::string name;    // the program's name before a language makes it safe
+  std::string header;  // who made it from what (run, task, scenario, trajectory sha256)
+  std::string robot;   // the robot's name
   bool validated = false;
-  std::string validation;  // "validated" or why not
+  std::string validation;        // "validated" or why not
   Iso3 X_FC = Iso3::Identity();  // TCP on the flange (the chain's tip)
   double tool_mass_kg = 0.0;
   Vec3 tool_com_F = Vec3::Zero();  // the tool's centre of mass on the flange
@@ -65,8 +65,8 @@ struct RobotProgram {
 };
 
 struct ProgramOptions {
-  double polish_zone_m = 0.0005;  // blending between polish points (a pass ends at rest)
-  double tool_mass_kg = 3.5;      // holder, spindle and slide (the physics twin's masses)
+  double polish_zone_m = 0.0005;       // blending between polish points (a pass ends at rest)
+  double tool_mass_kg = 3.5;           // holder, spindle and slide (the physics twin's masses)
   Vec3 tool_com_T = Vec3(0, 0, 0.08);  // in the tool frame
   int tool_output = 1;
 };

@@ -331,9 +331,9 @@ std::vector<std::string> Database::loadFailedSegments(std::int64_t task) {
   s.bind(1, task);
   std::vector<std::string> out;
   while (s.step()) {
-    out.push_back("path " + std::to_string(s.integer(0)) + " pass " +
-                  std::to_string(s.integer(1)) + " points " + std::to_string(s.integer(2)) + "-" +
-                  std::to_string(s.integer(3)) + ": " + s.text(4));
+    out.push_back("path " + std::to_string(s.integer(0)) + " pass " + std::to_string(s.integer(1)) +
+                  " points " + std::to_string(s.integer(2)) + "-" + std::to_string(s.integer(3)) +
+                  ": " + s.text(4));
   }
   return out;
 }
@@ -715,7 +715,6 @@ std::vector<ToolPath> Database::loadToolPaths(std::int64_t task) {
   }
   return out;
 }
-
 
 KinematicChain Database::loadChain(std::int64_t robot_id) {
   Statement r(*this,

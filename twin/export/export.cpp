@@ -52,10 +52,16 @@ const LanguageEntry& entry(Language language) {
 }
 
 // floor(q / 90 deg): ABB's quadrant of a joint.
-int quadrant(double q) { return static_cast<int>(std::floor(q / (kPi / 2.0) + 1e-12)); }
+int quadrant(double q) {
+  return static_cast<int>(std::floor(q / (kPi / 2.0) + 1e-12));
+}
 // FANUC's turn number: 0 for [-180, 180), 1 for [180, 540), -1 below.
-int turnNumber(double q) { return static_cast<int>(std::floor((q + kPi) / (2.0 * kPi) + 1e-12)); }
-int beyondHalfTurn(double q) { return std::abs(q) > kPi ? 1 : 0; }
+int turnNumber(double q) {
+  return static_cast<int>(std::floor((q + kPi) / (2.0 * kPi) + 1e-12));
+}
+int beyondHalfTurn(double q) {
+  return std::abs(q) > kPi ? 1 : 0;
+}
 
 // The branch a language's flags name (nullopt: they name none).
 std::optional<ArmConfig> branchOf(Language language, const std::vector<int>& f) {
@@ -109,7 +115,9 @@ bool languageFrom(const std::string& name, Language& language) {
   return false;
 }
 
-const LanguageLimits& limitsOf(Language language) { return entry(language).limits; }
+const LanguageLimits& limitsOf(Language language) {
+  return entry(language).limits;
+}
 
 std::vector<int> configFlags(Language language, const Eigen::VectorXd& q,
                              const std::optional<ArmConfig>& config) {
@@ -128,11 +136,17 @@ std::vector<int> configFlags(Language language, const Eigen::VectorXd& q,
       return {quadrant(at(0)), quadrant(at(3)), quadrant(at(5)),
               (c.front ? 0 : 4) + (c.up ? 0 : 2) + (c.noflip ? 0 : 1)};
     case Language::kFanuc:
-      return {c.noflip ? 0 : 1, c.up ? 0 : 1, c.front ? 0 : 1,
+      return {c.noflip ? 0 : 1,  c.up ? 0 : 1,      c.front ? 0 : 1,
               turnNumber(at(0)), turnNumber(at(3)), turnNumber(at(5))};
     case Language::kInform:
-      return {c.noflip ? 0 : 1, c.up ? 0 : 1, c.front ? 0 : 1, beyondHalfTurn(at(3)),
-              beyondHalfTurn(at(5)), beyondHalfTurn(at(0)), 0, 0};
+      return {c.noflip ? 0 : 1,
+              c.up ? 0 : 1,
+              c.front ? 0 : 1,
+              beyondHalfTurn(at(3)),
+              beyondHalfTurn(at(5)),
+              beyondHalfTurn(at(0)),
+              0,
+              0};
     case Language::kUrscript:
       return {};
   }
@@ -144,12 +158,24 @@ ExportedProgram writeProgram(Language language, const RobotProgram& program,
   if (program.moves.empty()) throw std::invalid_argument("the program has no moves");
   ExportedProgram out;
   switch (language) {
-    case Language::kNachi: out = writeNachi(program, settings); break;
-    case Language::kKrl: out = writeKrl(program, settings); break;
-    case Language::kRapid: out = writeRapid(program, settings); break;
-    case Language::kFanuc: out = writeFanuc(program, settings); break;
-    case Language::kInform: out = writeInform(program, settings); break;
-    case Language::kUrscript: out = writeUrscript(program, settings); break;
+    case Language::kNachi:
+      out = writeNachi(program, settings);
+      break;
+    case Language::kKrl:
+      out = writeKrl(program, settings);
+      break;
+    case Language::kRapid:
+      out = writeRapid(program, settings);
+      break;
+    case Language::kFanuc:
+      out = writeFanuc(program, settings);
+      break;
+    case Language::kInform:
+      out = writeInform(program, settings);
+      break;
+    case Language::kUrscript:
+      out = writeUrscript(program, settings);
+      break;
   }
   out.language = language;
   finishExport(out, limitsOf(language));
@@ -159,12 +185,18 @@ ExportedProgram writeProgram(Language language, const RobotProgram& program,
 ReadProgram readProgram(Language language, const std::vector<ExportFile>& files, bool lenient) {
   if (files.empty()) throw InputError("no file to read");
   switch (language) {
-    case Language::kNachi: return readNachi(files, lenient);
-    case Language::kKrl: return readKrl(files, lenient);
-    case Language::kRapid: return readRapid(files, lenient);
-    case Language::kFanuc: return readFanuc(files, lenient);
-    case Language::kInform: return readInform(files, lenient);
-    case Language::kUrscript: return readUrscript(files, lenient);
+    case Language::kNachi:
+      return readNachi(files, lenient);
+    case Language::kKrl:
+      return readKrl(files, lenient);
+    case Language::kRapid:
+      return readRapid(files, lenient);
+    case Language::kFanuc:
+      return readFanuc(files, lenient);
+    case Language::kInform:
+      return readInform(files, lenient);
+    case Language::kUrscript:
+      return readUrscript(files, lenient);
   }
   return {};
 }
@@ -252,8 +284,8 @@ ExportCheck verifyExport(Language language, const RobotProgram& program, const R
     const double r = rotationDistance(a.linear(), b.linear());
     check.max_pos_err_m = std::max(check.max_pos_err_m, p);
     check.max_rot_err_rad = std::max(check.max_rot_err_rad, r);
-    if (p > 1e-6 || r > 1e-6) note(check, what + ": " + std::to_string(p) + " m, " +
-                                              std::to_string(r) + " rad off");
+    if (p > 1e-6 || r > 1e-6)
+      note(check, what + ": " + std::to_string(p) + " m, " + std::to_string(r) + " rad off");
   };
   if (read.X_FC) poseErr(*read.X_FC, program.X_FC, "the tool");
   if (read.X_BU) poseErr(*read.X_BU, program.X_BU, "the work object");

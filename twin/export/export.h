@@ -84,9 +84,9 @@ struct ReadProgram {
   std::optional<Iso3> X_FC;        // the tool's TCP on the flange, when declared
   std::optional<Iso3> X_BU;        // the work object, when declared
   std::optional<double> tool_mass_kg;
-  int tool_on = 0, tool_off = 0;   // outputs switched on and off
+  int tool_on = 0, tool_off = 0;  // outputs switched on and off
   int comments = 0;
-  int skipped = 0;                 // lines the reader does not know
+  int skipped = 0;                            // lines the reader does not know
   std::vector<std::string> skipped_examples;  // the first few, "file:line: text"
 };
 
@@ -108,7 +108,7 @@ struct ExportCheck {
   double max_joint_err_rad = 0.0;
   double joint_quantum_rad = 0.0;  // INFORM pulses: half a pulse of the coarsest axis
   std::size_t config_mismatches = 0;
-  std::size_t count_mismatch = 0;  // moves written minus moves read, when they differ
+  std::size_t count_mismatch = 0;     // moves written minus moves read, when they differ
   std::vector<std::string> problems;  // the first few, for the message
   bool ok(double pos_tol = 1e-6, double rot_tol = 1e-6, double joint_tol = 1e-6) const;
 };

@@ -31,6 +31,21 @@ Mat3 rotationFromZyx(double a, double b, double c) {
       .toRotationMatrix();
 }
 
+std::string xyzRxRyRz(const Iso3& X) {
+  const Vec3 zyx = zyxFromRotation(X.linear());
+  const Vec3 p = X.translation();
+  return mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "," + deg(zyx[2]) + "," + deg(zyx[1]) +
+         "," + deg(zyx[0]);
+}
+
+Iso3 poseFromXyzRxRyRz(const std::vector<double>& v) {
+  PROPS_DEMAND(v.size() >= 6);
+  Iso3 X = Iso3::Identity();
+  X.translation() = Vec3(v[0], v[1], v[2]) / 1000.0;
+  X.linear() = rotationFromZyx(v[5] * kDeg, v[4] * kDeg, v[3] * kDeg);
+  return X;
+}
+
 std::string safeIdentifier(const std::string& raw, std::size_t max_chars, bool upper_case,
                            const std::string& fallback) {
   std::string s;
@@ -47,13 +62,13 @@ std::string safeIdentifier(const std::string& raw, std::size_t max_chars, bool u
   if (!std::isalpha(static_cast<unsigned char>(s[0]))) s = fallback.substr(0, 1) + s;
   // A reserved word of one of the languages (RAPID and KRL reserve DEFAULT) gets a suffix.
   static const std::vector<std::string> reserved = {
-      "AND",    "CALL",   "CASE",   "CONST",   "DECL",    "DEF",    "DEFAULT", "DEFDAT",
-      "DEFFCT", "DO",     "ELSE",   "ELSEIF",  "END",     "ENDDAT", "ENDFOR",  "ENDFUNC",
-      "ENDIF",  "ENDMODULE", "ENDPROC", "ENDTRAP", "ENDWHILE", "EXIT", "FALSE", "FOR",
-      "FROM",   "FUNC",   "GLOBAL", "GOTO",    "IF",      "JMP",    "LBL",     "LOCAL",
-      "LOOP",   "MAIN",   "MOD",    "MODULE",  "NOP",     "NOT",    "OR",      "PERS",
-      "PROC",   "REPEAT", "RETURN", "RUN",     "SWITCH",  "TEST",   "THEN",    "THREAD",
-      "TO",     "TRAP",   "TRUE",   "UNTIL",   "VAR",     "WAIT",   "WHILE",   "XOR"};
+      "AND",    "CALL",      "CASE",    "CONST",   "DECL",     "DEF",    "DEFAULT", "DEFDAT",
+      "DEFFCT", "DO",        "ELSE",    "ELSEIF",  "END",      "ENDDAT", "ENDFOR",  "ENDFUNC",
+      "ENDIF",  "ENDMODULE", "ENDPROC", "ENDTRAP", "ENDWHILE", "EXIT",   "FALSE",   "FOR",
+      "FROM",   "FUNC",      "GLOBAL",  "GOTO",    "IF",       "JMP",    "LBL",     "LOCAL",
+      "LOOP",   "MAIN",      "MOD",     "MODULE",  "NOP",      "NOT",    "OR",      "PERS",
+      "PROC",   "REPEAT",    "RETURN",  "RUN",     "SWITCH",   "TEST",   "THEN",    "THREAD",
+      "TO",     "TRAP",      "TRUE",    "UNTIL",   "VAR",      "WAIT",   "WHILE",   "XOR"};
   if (s.size() > max_chars) s.resize(max_chars);
   while (s.size() > 1 && s.back() == '_') s.pop_back();
   if (std::find(reserved.begin(), reserved.end(), upper(s)) != reserved.end()) {
@@ -77,37 +92,38 @@ std::string safeComment(const std::string& raw, std::size_t max_chars) {
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> splitSteps(const RobotProgram& program,
-                                                            std::size_t moves_per_part) {
-  PROPS_DEMAND(moves_per_part > 0);
+                                                            const LanguageLimits& limits,
+                                                            const ExportSettings& settings,
+                                                            const StepCost& cost) {
+  PROPS_DEMAND(cost.fixed_lines < limits.max_lines && cost.fixed_bytes < limits.max_file_bytes);
+  std::size_t max_moves = limits.max_positions > 0 ? limits.max_positions : SIZE_MAX;
+  if (settings.max_moves_per_part > 0) max_moves = std::min(max_moves, settings.max_moves_per_part);
   std::vector<std::pair<std::size_t, std::size_t>> parts;
-  std::size_t begin = 0, moves = 0;
+  std::size_t begin = 0, moves = 0, lines = cost.fixed_lines, bytes = cost.fixed_bytes;
   const auto& steps = program.steps;
   for (std::size_t i = 0; i < steps.size(); ++i) {
-    if (steps[i].type != ProgramStep::Type::kMove) continue;
-    if (moves == moves_per_part) {
-      // The part ends before the comments and switches that lead into this move.
+    std::size_t l = 1, b = 128;
+    if (steps[i].type == ProgramStep::Type::kMove) {
+      const bool joint = program.moves[static_cast<std::size_t>(steps[i].move)].joint;
+      l = joint ? cost.joint_lines : cost.linear_lines;
+      b = joint ? cost.joint_bytes : cost.linear_bytes;
+    }
+    const bool is_move = steps[i].type == ProgramStep::Type::kMove;
+    if (lines + l > limits.max_lines || bytes + b > limits.max_file_bytes ||
+        (is_move && moves == max_moves)) {
+      // The part ends before the comments and switches that lead into this step.
       std::size_t cut = i;
       while (cut > begin && steps[cut - 1].type != ProgramStep::Type::kMove) --cut;
+      PROPS_DEMAND(cut > begin);  // a part holds at least one move
       parts.emplace_back(begin, cut);
-      begin = cut;
-      moves = 0;
+      begin = cut, moves = 0, lines = cost.fixed_lines, bytes = cost.fixed_bytes;
+      for (std::size_t k = cut; k < i; ++k) lines += 1, bytes += 128;
     }
-    ++moves;
+    lines += l, bytes += b;
+    if (is_move) ++moves;
   }
   parts.emplace_back(begin, steps.size());
   return parts;
-}
-
-std::size_t movesPerPart(const LanguageLimits& limits, const ExportSettings& settings,
-                         std::size_t lines_per_move, std::size_t bytes_per_move,
-                         std::size_t fixed_lines, std::size_t fixed_bytes) {
-  // A comment and a tool switch can come with each move: two more lines at most.
-  std::size_t n = (limits.max_lines - fixed_lines) / (lines_per_move + 2);
-  n = std::min(n, (limits.max_file_bytes - fixed_bytes) / (bytes_per_move + 2 * 96));
-  if (limits.max_positions > 0) n = std::min(n, limits.max_positions);
-  if (settings.max_moves_per_part > 0) n = std::min(n, settings.max_moves_per_part);
-  PROPS_DEMAND(n > 0);
-  return n;
 }
 
 std::vector<std::string> headerLines(const RobotProgram& program) {
@@ -175,7 +191,8 @@ void finishExport(ExportedProgram& out, const LanguageLimits& limits) {
   out.lines = 0;
   std::size_t total = 0;
   for (const ExportFile& f : out.files) {
-    const std::size_t lines = static_cast<std::size_t>(std::count(f.text.begin(), f.text.end(), '\n'));
+    const std::size_t lines =
+        static_cast<std::size_t>(std::count(f.text.begin(), f.text.end(), '\n'));
     PROPS_DEMAND(lines <= limits.max_lines);
     PROPS_DEMAND(f.text.size() <= limits.max_file_bytes);
     out.lines += lines;

@@ -18,13 +18,21 @@ constexpr double kDeg = kPi / 180.0;
 // Fixed decimals, no "-0". Millimetres to 6 decimals (5e-10 m), degrees to 8 (2e-10 rad),
 // metres to 9, radians and quaternions to 12.
 std::string fixed(double value, int decimals);
-inline std::string mm(double metres) { return fixed(metres * 1000.0, 6); }
-inline std::string deg(double radians) { return fixed(radians / kDeg, 8); }
+inline std::string mm(double metres) {
+  return fixed(metres * 1000.0, 6);
+}
+inline std::string deg(double radians) {
+  return fixed(radians / kDeg, 8);
+}
 
 // R = Rz(a) Ry(b) Rx(c): KUKA's A, B, C; FANUC's R, P, W and INFORM's Rz, Ry, Rx; Nachi's yaw,
 // pitch, roll. b in [-90, 90] degrees; at b = +-90 the c folded into a.
 Vec3 zyxFromRotation(const Mat3& R);  // (a, b, c), radians
 Mat3 rotationFromZyx(double a, double b, double c);
+// "x,y,z,rx,ry,rz": mm and degrees, R = Rz(rz) Ry(ry) Rx(rx) (INFORM's and Nachi's order), and
+// back from those six numbers.
+std::string xyzRxRyRz(const Iso3& X);
+Iso3 poseFromXyzRxRyRz(const std::vector<double>& v);
 
 // `raw` as an identifier: ASCII letters, digits and '_' (every other character, a newline or a
 // byte of a non-ASCII letter, becomes '_', runs of '_' one), starting with a letter (`prefix`
@@ -37,17 +45,21 @@ std::string safeIdentifier(const std::string& raw, std::size_t max_chars, bool u
 // at most `max_chars`.
 std::string safeComment(const std::string& raw, std::size_t max_chars = 72);
 
-// The steps of `program` cut into parts of at most `moves_per_part` moves each (one part when it
-// fits); each part's [begin, end) range of steps. A comment or tool switch stays with the move
-// after it.
-std::vector<std::pair<std::size_t, std::size_t>> splitSteps(const RobotProgram& program,
-                                                            std::size_t moves_per_part);
+// What each step costs a language's file at most: a joint move, a linear move (lines, bytes),
+// any other step one line of at most 128 bytes, and a part's frame (header, declarations).
+struct StepCost {
+  std::size_t joint_lines = 1, joint_bytes = 256;
+  std::size_t linear_lines = 1, linear_bytes = 256;
+  std::size_t fixed_lines = 60, fixed_bytes = 8192;
+};
 
-// The moves a part may hold: the stated limits with `lines_per_move` and `bytes_per_move`
-// (upper bounds), `fixed_lines` and `fixed_bytes` for the part's frame.
-std::size_t movesPerPart(const LanguageLimits& limits, const ExportSettings& settings,
-                         std::size_t lines_per_move, std::size_t bytes_per_move,
-                         std::size_t fixed_lines = 60, std::size_t fixed_bytes = 8192);
+// The steps of `program` cut into parts that stay within the language's limits (lines, bytes
+// and positions a file, settings.max_moves_per_part) by the costs given; one part when it fits.
+// Each part's [begin, end) range of steps; a comment or tool switch stays with the move after it.
+std::vector<std::pair<std::size_t, std::size_t>> splitSteps(const RobotProgram& program,
+                                                            const LanguageLimits& limits,
+                                                            const ExportSettings& settings,
+                                                            const StepCost& cost);
 
 // The header text every file starts with (each language wraps it in its comment syntax):
 // the program's header and validation, cut into lines of safe comment text.

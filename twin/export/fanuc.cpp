@@ -55,15 +55,16 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
         break;
       case ProgramStep::Type::kToolOn:
       case ProgramStep::Type::kToolOff:
-        w.add("  DO[" + std::to_string(program.tool_output) + "]=" +
-              (step.type == ProgramStep::Type::kToolOn ? "ON" : "OFF"));
+        w.add("  DO[" + std::to_string(program.tool_output) +
+              "]=" + (step.type == ProgramStep::Type::kToolOn ? "ON" : "OFF"));
         break;
       case ProgramStep::Type::kMove: {
         const ProgramMove& m = program.moves[static_cast<std::size_t>(step.move)];
         const std::string id = "P[" + std::to_string(++w.point) + "]";
         w.pos += id + "{\n   GP1:\n\tUF : 1, UT : 1,";
         if (m.joint) {
-          const int pct = std::clamp(static_cast<int>(std::ceil(100.0 * m.joint_speed_fraction)), 1, 100);
+          const int pct =
+              std::clamp(static_cast<int>(std::ceil(100.0 * m.joint_speed_fraction)), 1, 100);
           w.add("J " + id + " " + std::to_string(pct) + "% FINE");
           w.pos += "\n";
           for (int j = 0; j < m.q.size(); ++j) {
@@ -102,7 +103,7 @@ ExportedProgram writeFanuc(const RobotProgram& program, const ExportSettings& se
   const LanguageLimits& limits = limitsOf(Language::kFanuc);
   ExportedProgram out;
   out.program_name = safeIdentifier(program.name, limits.max_name_chars - 6, true);
-  const auto parts = splitSteps(program, movesPerPart(limits, settings, 7, 300, 80));
+  const auto parts = splitSteps(program, limits, settings, {7, 320, 7, 320, 80, 8192});
   LsWriter main;
   for (const std::string& l : headerLines(program)) main.add("  ! " + safeComment(l, 32));
   setFrame(main, program.X_FC, "UTOOL[1]");
@@ -124,8 +125,8 @@ ExportedProgram writeFanuc(const RobotProgram& program, const ExportSettings& se
     }
     out.parts = parts.size();
   }
-  out.files.insert(out.files.begin(), {out.program_name + ".LS", lsFile(out.program_name,
-                                                                      "PROPS", main)});
+  out.files.insert(out.files.begin(),
+                   {out.program_name + ".LS", lsFile(out.program_name, "PROPS", main)});
   return out;
 }
 
@@ -156,8 +157,8 @@ ReadProgram readFanuc(const std::vector<ExportFile>& files, bool lenient) {
     const auto lines = splitLines(file.text);
     std::string prog, section;
     std::vector<std::pair<std::string, int>> pending;  // moves waiting for their /POS: id, index
-    std::map<std::string, int> move_of;                 // P[i] -> the move waiting for it
-    std::map<int, double> pr;                           // PR[91, k]
+    std::map<std::string, int> move_of;                // P[i] -> the move waiting for it
+    std::map<int, double> pr;                          // PR[91, k]
     std::string block_id, block;
     int block_line = 0;
     for (std::size_t i = 0; i < lines.size(); ++i) {

@@ -23,10 +23,7 @@ std::string cId(int n) {
 }
 
 std::string frameLine(const std::string& what, const Iso3& X) {
-  const Vec3 zyx = zyxFromRotation(X.linear());
-  const Vec3 p = X.translation();
-  return "'" + what + " " + mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "," + deg(zyx[2]) +
-         "," + deg(zyx[1]) + "," + deg(zyx[0]);
+  return "'" + what + " " + xyzRxRyRz(X);
 }
 
 std::string job(const RobotProgram& program, const std::string& name, std::size_t begin,
@@ -75,10 +72,7 @@ std::string job(const RobotProgram& program, const std::string& name, std::size_
             pos += "///RCONF " + r + "\n";
             rconf = f;
           }
-          const Vec3 zyx = zyxFromRotation(m.X_UC.linear());
-          const Vec3 p = m.X_UC.translation();
-          pos += id + "=" + mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "," + deg(zyx[2]) +
-                 "," + deg(zyx[1]) + "," + deg(zyx[0]) + "\n";
+          pos += id + "=" + xyzRxRyRz(m.X_UC) + "\n";
           inst += "MOVL " + id + " V=" + fixed(std::max(0.1, m.speed_m_per_s * 1000.0), 1) +
                   (m.zone_m > 0.0 ? " PL=1" : "") + "\n";
         }
@@ -87,8 +81,8 @@ std::string job(const RobotProgram& program, const std::string& name, std::size_
     }
   }
   for (const std::string& c : calls) inst += "CALL JOB:" + c + "\n";
-  std::string head = "/JOB\n//NAME " + name + "\n//POS\n///NPOS " + std::to_string(n) +
-                     ",0,0,0,0,0\n";
+  std::string head =
+      "/JOB\n//NAME " + name + "\n//POS\n///NPOS " + std::to_string(n) + ",0,0,0,0,0\n";
   std::string text = head + pos + "//INST\n///DATE 2026/01/01 00:00\n";
   text += "///ATTR SC,RW\n///GROUP1 RB1\nNOP\n";
   for (const std::string& l : headerLines(program)) text += "'" + safeComment(l, 32) + "\n";
@@ -113,7 +107,7 @@ ExportedProgram writeInform(const RobotProgram& program, const ExportSettings& s
   }
   out.program_name = base;
   const std::vector<double> ppd = informPulsesPerDeg(settings, program.dof());
-  const auto parts = splitSteps(program, movesPerPart(limits, settings, 4, 160, 40));
+  const auto parts = splitSteps(program, limits, settings, {4, 200, 7, 260, 40, 4096});
   if (parts.size() == 1) {
     out.files.push_back({out.program_name + ".JBI",
                          job(program, out.program_name, 0, program.steps.size(), {}, ppd)});
@@ -126,14 +120,14 @@ ExportedProgram writeInform(const RobotProgram& program, const ExportSettings& s
     std::string num = std::to_string(p + 1);
     num.insert(0, digits - num.size(), '0');
     names.push_back(stem + num);
-    out.files.push_back({names.back() + ".JBI", job(program, names.back(), parts[p].first,
-                                                    parts[p].second, {}, ppd)});
+    out.files.push_back({names.back() + ".JBI",
+                         job(program, names.back(), parts[p].first, parts[p].second, {}, ppd)});
   }
   // The main job: no moves, the calls.
   RobotProgram empty = program;
   empty.steps.clear();
-  out.files.insert(out.files.begin(), {out.program_name + ".JBI",
-                                       job(empty, out.program_name, 0, 0, names, ppd)});
+  out.files.insert(out.files.begin(),
+                   {out.program_name + ".JBI", job(empty, out.program_name, 0, 0, names, ppd)});
   out.parts = parts.size();
   return out;
 }
@@ -183,8 +177,7 @@ ReadProgram readInform(const std::vector<ExportFile>& files, bool lenient) {
           rm.joint_target = true;
           pulses[u.substr(0, 6)] = v;
         } else {
-          rm.X_RC.translation() = Vec3(v[0], v[1], v[2]) / 1000.0;
-          rm.X_RC.linear() = rotationFromZyx(v[5] * kDeg, v[4] * kDeg, v[3] * kDeg);
+          rm.X_RC = poseFromXyzRxRyRz(v);
           rm.in_wobj = user;
           rm.flags = rconf;
           rm.has_flags = !rconf.empty();
@@ -199,10 +192,7 @@ ReadProgram readInform(const std::vector<ExportFile>& files, bool lenient) {
           badLine(read, lenient, file.name, ln, lines[i], "expected six numbers");
           continue;
         }
-        Iso3 X = Iso3::Identity();
-        X.translation() = Vec3(v[0], v[1], v[2]) / 1000.0;
-        X.linear() = rotationFromZyx(v[5] * kDeg, v[4] * kDeg, v[3] * kDeg);
-        (u[1] == 'T' ? read.X_FC : read.X_BU) = X;
+        (u[1] == 'T' ? read.X_FC : read.X_BU) = poseFromXyzRxRyRz(v);
       } else if (u[0] == '\'') {
         ++read.comments;
       } else if (startsWith(u, "MOVJ C") || startsWith(u, "MOVL C")) {

@@ -18,14 +18,14 @@ namespace {
 std::string frame(const Iso3& X) {
   const Vec3 abc = zyxFromRotation(X.linear());
   const Vec3 p = X.translation();
-  return "{X " + mm(p.x()) + ",Y " + mm(p.y()) + ",Z " + mm(p.z()) + ",A " + deg(abc[0]) +
-         ",B " + deg(abc[1]) + ",C " + deg(abc[2]) + "}";
+  return "{X " + mm(p.x()) + ",Y " + mm(p.y()) + ",Z " + mm(p.z()) + ",A " + deg(abc[0]) + ",B " +
+         deg(abc[1]) + ",C " + deg(abc[2]) + "}";
 }
 
 const char* kAccess = "&ACCESS RVP\n&REL 1\n";
 
-void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
-                std::string& dat, std::string& src) {
+void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end, std::string& dat,
+                std::string& src) {
   double vel_cp = -1.0;
   for (std::size_t s = begin; s < end; ++s) {
     const ProgramStep& step = program.steps[s];
@@ -35,8 +35,8 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
         break;
       case ProgramStep::Type::kToolOn:
       case ProgramStep::Type::kToolOff:
-        src += "$OUT[" + std::to_string(program.tool_output) + "] = " +
-               (step.type == ProgramStep::Type::kToolOn ? "TRUE" : "FALSE") + "\n";
+        src += "$OUT[" + std::to_string(program.tool_output) +
+               "] = " + (step.type == ProgramStep::Type::kToolOn ? "TRUE" : "FALSE") + "\n";
         break;
       case ProgramStep::Type::kMove: {
         const ProgramMove& m = program.moves[static_cast<std::size_t>(step.move)];
@@ -79,7 +79,7 @@ ExportedProgram writeKrl(const RobotProgram& program, const ExportSettings& sett
   const LanguageLimits& limits = limitsOf(Language::kKrl);
   ExportedProgram out;
   out.program_name = safeIdentifier(program.name, limits.max_name_chars - 4, false, "props");
-  const auto parts = splitSteps(program, movesPerPart(limits, settings, 8, 260));
+  const auto parts = splitSteps(program, limits, settings, {8, 400, 3, 320, 20, 4096});
   std::string head;
   for (const std::string& l : headerLines(program)) head += "; " + l + "\n";
   double zone = 0.5;
@@ -237,9 +237,11 @@ ReadProgram readKrl(const std::vector<ExportFile>& files, bool lenient) {
           rm.line = ln;
           unit.proc(proc).push_back({static_cast<int>(unit.moves.size()), ""});
           unit.moves.push_back(rm);
-        } else if (startsWith(u, "$TOOL") && eq != std::string::npos && aggregate(t.substr(eq), f)) {
+        } else if (startsWith(u, "$TOOL") && eq != std::string::npos &&
+                   aggregate(t.substr(eq), f)) {
           read.X_FC = frameOf(f);
-        } else if (startsWith(u, "$BASE") && eq != std::string::npos && aggregate(t.substr(eq), f)) {
+        } else if (startsWith(u, "$BASE") && eq != std::string::npos &&
+                   aggregate(t.substr(eq), f)) {
           read.X_BU = frameOf(f);
         } else if (startsWith(u, "$LOAD.M") && eq != std::string::npos) {
           read.tool_mass_kg = std::strtod(t.c_str() + eq + 1, nullptr);
@@ -257,8 +259,7 @@ ReadProgram readKrl(const std::vector<ExportFile>& files, bool lenient) {
             skipLine(read, file.name, ln, lines[i]);
           }
         } else if (!(u == "END" || u == "ENDDAT" || startsWith(u, "DEFDAT") ||
-                     startsWith(u, "$VEL") || startsWith(u, "$APO") ||
-                     startsWith(u, "$LOAD"))) {
+                     startsWith(u, "$VEL") || startsWith(u, "$APO") || startsWith(u, "$LOAD"))) {
           skipLine(read, file.name, ln, lines[i]);
         }
       }

@@ -16,10 +16,7 @@ namespace props::exporting {
 namespace {
 
 std::string frameLine(const std::string& what, const Iso3& X) {
-  const Vec3 zyx = zyxFromRotation(X.linear());
-  const Vec3 p = X.translation();
-  return "'" + what + " " + mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "," + deg(zyx[2]) +
-         "," + deg(zyx[1]) + "," + deg(zyx[0]) + "\n";
+  return "'" + what + " " + xyzRxRyRz(X) + "\n";
 }
 
 std::string fileName(const std::string& robot, std::size_t number) {
@@ -54,14 +51,10 @@ std::string program(const RobotProgram& p, std::size_t begin, std::size_t end,
                   ",H=1,MS\n";
         } else {
           const std::vector<int> f = configFlags(Language::kNachi, m.q, m.config);
-          const Vec3 zyx = zyxFromRotation(m.X_BC.linear());
-          const Vec3 x = m.X_BC.translation();
           text += std::string("MOVEX A=") + (m.zone_m > 0.0 ? "3" : "1") + ",AC=0,SM=0,M1X,L,(" +
-                  mm(x.x()) + "," + mm(x.y()) + "," + mm(x.z()) + "," + deg(zyx[2]) + "," +
-                  deg(zyx[1]) + "," + deg(zyx[0]) + "),S=" +
-                  fixed(std::max(0.1, m.speed_m_per_s * 1000.0), 2) + ",H=1,MS,CONF=" +
-                  std::to_string(f[0]) + std::to_string(f[1]) + std::to_string(f[2]) +
-                  std::to_string(f[3]) + "\n";
+                  xyzRxRyRz(m.X_BC) + "),S=" + fixed(std::max(0.1, m.speed_m_per_s * 1000.0), 2) +
+                  ",H=1,MS,CONF=" + std::to_string(f[0]) + std::to_string(f[1]) +
+                  std::to_string(f[2]) + std::to_string(f[3]) + "\n";
         }
         break;
       }
@@ -76,9 +69,9 @@ std::string program(const RobotProgram& p, std::size_t begin, std::size_t end,
 ExportedProgram writeNachi(const RobotProgram& p, const ExportSettings& settings) {
   const LanguageLimits& limits = limitsOf(Language::kNachi);
   ExportedProgram out;
-  out.program_name = safeIdentifier(p.robot.empty() ? p.name : p.robot, limits.max_name_chars,
-                                    true, "PROPS");
-  const auto parts = splitSteps(p, movesPerPart(limits, settings, 1, 200, 20));
+  out.program_name =
+      safeIdentifier(p.robot.empty() ? p.name : p.robot, limits.max_name_chars, true, "PROPS");
+  const auto parts = splitSteps(p, limits, settings, {1, 200, 1, 200, 20, 4096});
   if (parts.size() == 1) {
     out.files.push_back({fileName(out.program_name, 1), program(p, 0, p.steps.size(), {})});
     return out;
@@ -87,8 +80,8 @@ ExportedProgram writeNachi(const RobotProgram& p, const ExportSettings& settings
   std::vector<std::size_t> numbers;
   for (std::size_t k = 0; k < parts.size(); ++k) {
     numbers.push_back(k + 2);
-    out.files.push_back({fileName(out.program_name, k + 2),
-                         program(p, parts[k].first, parts[k].second, {})});
+    out.files.push_back(
+        {fileName(out.program_name, k + 2), program(p, parts[k].first, parts[k].second, {})});
   }
   out.files.insert(out.files.begin(), {fileName(out.program_name, 1), program(p, 0, 0, numbers)});
   out.parts = parts.size();
@@ -117,10 +110,7 @@ ReadProgram readNachi(const std::vector<ExportFile>& files, bool lenient) {
           badLine(read, lenient, file.name, ln, lines[i], "expected six numbers");
           continue;
         }
-        Iso3 X = Iso3::Identity();
-        X.translation() = Vec3(v[0], v[1], v[2]) / 1000.0;
-        X.linear() = rotationFromZyx(v[5] * kDeg, v[4] * kDeg, v[3] * kDeg);
-        (u[1] == 'T' ? read.X_FC : read.X_BU) = X;
+        (u[1] == 'T' ? read.X_FC : read.X_BU) = poseFromXyzRxRyRz(v);
       } else if (u[0] == '\'') {
         ++read.comments;
       } else if (startsWith(u, "MOVEX ")) {
@@ -140,12 +130,12 @@ ReadProgram readNachi(const std::vector<ExportFile>& files, bool lenient) {
           rm.q.resize(static_cast<Eigen::Index>(v.size()));
           for (std::size_t j = 0; j < v.size(); ++j) rm.q[j] = v[j] * kDeg;
         } else if (v.size() >= 6) {
-          rm.X_RC.translation() = Vec3(v[0], v[1], v[2]) / 1000.0;
-          rm.X_RC.linear() = rotationFromZyx(v[5] * kDeg, v[4] * kDeg, v[3] * kDeg);
+          rm.X_RC = poseFromXyzRxRyRz(v);
           rm.in_wobj = false;
           const std::size_t conf = u.find("CONF=", close);
           if (conf != std::string::npos) {
-            for (std::size_t k = conf + 5; k < u.size() && std::isdigit(static_cast<unsigned char>(u[k])); ++k) {
+            for (std::size_t k = conf + 5;
+                 k < u.size() && std::isdigit(static_cast<unsigned char>(u[k])); ++k) {
               rm.flags.push_back(u[k] - '0');
             }
             rm.has_flags = !rm.flags.empty();

@@ -15,19 +15,22 @@ namespace props::exporting {
 
 namespace {
 
-std::string pos(const Vec3& p) { return "[" + mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "]"; }
+std::string pos(const Vec3& p) {
+  return "[" + mm(p.x()) + "," + mm(p.y()) + "," + mm(p.z()) + "]";
+}
 std::string quat(const Mat3& R) {
   const Quat q = canonicalQuaternion(R);
   return "[" + fixed(q.w(), 12) + "," + fixed(q.x(), 12) + "," + fixed(q.y(), 12) + "," +
          fixed(q.z(), 12) + "]";
 }
-std::string pose(const Iso3& X) { return "[" + pos(X.translation()) + "," + quat(X.linear()) + "]"; }
+std::string pose(const Iso3& X) {
+  return "[" + pos(X.translation()) + "," + quat(X.linear()) + "]";
+}
 
 const char* kExt = "[9E9,9E9,9E9,9E9,9E9,9E9]";
 
-void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
-                std::string& decl, std::string& body, const std::string& tool,
-                const std::string& wobj) {
+void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end, std::string& decl,
+                std::string& body, const std::string& tool, const std::string& wobj) {
   for (std::size_t s = begin; s < end; ++s) {
     const ProgramStep& step = program.steps[s];
     switch (step.type) {
@@ -51,12 +54,10 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
         } else {
           const std::vector<int> f = configFlags(Language::kRapid, m.q, m.config);
           decl += "  CONST robtarget " + id + " := [" + pos(m.X_UC.translation()) + "," +
-                  quat(m.X_UC.linear()) + ",[" + std::to_string(f[0]) + "," +
-                  std::to_string(f[1]) + "," + std::to_string(f[2]) + "," +
-                  std::to_string(f[3]) + "]," + kExt + "];\n";
+                  quat(m.X_UC.linear()) + ",[" + std::to_string(f[0]) + "," + std::to_string(f[1]) +
+                  "," + std::to_string(f[2]) + "," + std::to_string(f[3]) + "]," + kExt + "];\n";
           body += "    MoveL " + id + ", v1000\\V:=" + fixed(m.speed_m_per_s * 1000.0, 3) + ", " +
-                  (m.zone_m > 0.0 ? "zPolish" : "fine") + ", " + tool + "\\WObj:=" + wobj +
-                  ";\n";
+                  (m.zone_m > 0.0 ? "zPolish" : "fine") + ", " + tool + "\\WObj:=" + wobj + ";\n";
         }
         break;
       }
@@ -71,7 +72,7 @@ ExportedProgram writeRapid(const RobotProgram& program, const ExportSettings& se
   ExportedProgram out;
   out.program_name = safeIdentifier(program.name, limits.max_name_chars - 6, false, "Props");
   const std::string tool = "tPolish", wobj = "wDie";
-  const auto parts = splitSteps(program, movesPerPart(limits, settings, 2, 420));
+  const auto parts = splitSteps(program, limits, settings, {2, 420, 2, 420, 20, 4096});
   std::string head;
   for (const std::string& l : headerLines(program)) head += "  ! " + l + "\n";
   std::string main = "MODULE " + out.program_name + "\n" + head;
@@ -89,7 +90,8 @@ ExportedProgram writeRapid(const RobotProgram& program, const ExportSettings& se
   if (parts.size() == 1) {
     std::string decl, body;
     writeSteps(program, 0, program.steps.size(), decl, body, tool, wobj);
-    main += decl + "  PROC main()\n    ConfJ\\On;\n    ConfL\\On;\n" + body + "  ENDPROC\nENDMODULE\n";
+    main +=
+        decl + "  PROC main()\n    ConfJ\\On;\n    ConfL\\On;\n" + body + "  ENDPROC\nENDMODULE\n";
   } else {
     std::string calls;
     for (std::size_t p = 0; p < parts.size(); ++p) {
@@ -97,8 +99,8 @@ ExportedProgram writeRapid(const RobotProgram& program, const ExportSettings& se
       calls += "    " + part + ";\n";
       std::string decl, body;
       writeSteps(program, parts[p].first, parts[p].second, decl, body, tool, wobj);
-      out.files.push_back({part + ".mod", "MODULE " + part + "\n" + head + decl + "  PROC " +
-                                              part + "()\n" + body + "  ENDPROC\nENDMODULE\n"});
+      out.files.push_back({part + ".mod", "MODULE " + part + "\n" + head + decl + "  PROC " + part +
+                                              "()\n" + body + "  ENDPROC\nENDMODULE\n"});
     }
     main += "  PROC main()\n    ConfJ\\On;\n    ConfL\\On;\n" + calls + "  ENDPROC\nENDMODULE\n";
     out.parts = parts.size();
@@ -118,7 +120,8 @@ bool aggregateNumbers(const std::string& s, std::vector<double>& v) {
   std::size_t i = 0;
   while (i < flat.size()) {
     const std::size_t j = flat.find(',', i);
-    const std::string tok = trim(flat.substr(i, j == std::string::npos ? std::string::npos : j - i));
+    const std::string tok =
+        trim(flat.substr(i, j == std::string::npos ? std::string::npos : j - i));
     i = j == std::string::npos ? flat.size() : j + 1;
     if (tok.empty()) continue;
     if (tok == "TRUE" || tok == "FALSE" || tok.front() == '"') continue;
@@ -147,7 +150,8 @@ ReadProgram readRapid(const std::vector<ExportFile>& files, bool lenient) {
   static const std::regex decl_re(
       R"(^\s*(?:LOCAL\s+)?(CONST|PERS|VAR)\s+(robtarget|jointtarget|tooldata|wobjdata)\s+(\w+)\s*:=\s*(\[.*\])\s*;)",
       std::regex::icase);
-  static const std::regex move_re(R"(^\s*(MoveL|MoveJ|MoveAbsJ)\s+(\w+)\s*,(.*);)", std::regex::icase);
+  static const std::regex move_re(R"(^\s*(MoveL|MoveJ|MoveAbsJ)\s+(\w+)\s*,(.*);)",
+                                  std::regex::icase);
   static const std::regex proc_re(R"(^\s*(?:LOCAL\s+)?PROC\s+(\w+)\s*\(.*)", std::regex::icase);
   static const std::regex call_re(R"(^\s*(\w+)\s*;\s*(!.*)?$)");
   static const std::regex setdo_re(R"(^\s*SetDO\s+\w+\s*,\s*([01])\s*;)", std::regex::icase);

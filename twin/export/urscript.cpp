@@ -41,11 +41,12 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
         if (m.joint) {
           std::string a;
           for (int j = 0; j < m.q.size(); ++j) a += (j ? ", " : "") + fixed(m.q[j], 12);
-          text += indent + "movej([" + a + "], a=1.4, v=1.05, t=" +
-                  fixed(std::max(m.time_s, 0.01), 4) + ", r=0)\n";
+          text += indent + "movej([" + a +
+                  "], a=1.4, v=1.05, t=" + fixed(std::max(m.time_s, 0.01), 4) + ", r=0)\n";
         } else {
-          text += indent + "movel(pose_trans(wobj, " + poseText(m.X_UC) + "), a=0.5, v=" +
-                  fixed(std::max(m.speed_m_per_s, 1e-4), 6) + ", r=" + fixed(m.zone_m, 6) + ")\n";
+          text += indent + "movel(pose_trans(wobj, " + poseText(m.X_UC) +
+                  "), a=0.5, v=" + fixed(std::max(m.speed_m_per_s, 1e-4), 6) +
+                  ", r=" + fixed(m.zone_m, 6) + ")\n";
         }
         break;
       }
@@ -59,8 +60,9 @@ ExportedProgram writeUrscript(const RobotProgram& program, const ExportSettings&
   const LanguageLimits& limits = limitsOf(Language::kUrscript);
   ExportedProgram out;
   out.program_name = safeIdentifier(program.name, limits.max_name_chars, false, "props");
-  for (char& c : out.program_name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const auto parts = splitSteps(program, movesPerPart(limits, settings, 1, 200));
+  for (char& c : out.program_name)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto parts = splitSteps(program, limits, settings, {1, 260, 1, 260, 20, 4096});
   std::string text = "def " + out.program_name + "():\n";
   for (const std::string& l : headerLines(program)) text += "  # " + l + "\n";
   const Vec3 c = program.tool_com_F;
@@ -142,11 +144,15 @@ ReadProgram readUrscript(const std::vector<ExportFile>& files, bool lenient) {
         ++depth;
         skipLine(read, file.name, ln, lines[i]);
       } else if (startsWith(t, "set_tcp(")) {
-        if (poseAt(t, 7, X)) read.X_FC = X;
-        else badLine(read, lenient, file.name, ln, lines[i], "expected a pose");
+        if (poseAt(t, 7, X))
+          read.X_FC = X;
+        else
+          badLine(read, lenient, file.name, ln, lines[i], "expected a pose");
       } else if (startsWith(t, "wobj = p[") || startsWith(t, "global wobj = p[")) {
-        if (poseAt(t, t.find("p["), X)) read.X_BU = X;
-        else badLine(read, lenient, file.name, ln, lines[i], "expected a pose");
+        if (poseAt(t, t.find("p["), X))
+          read.X_BU = X;
+        else
+          badLine(read, lenient, file.name, ln, lines[i], "expected a pose");
       } else if (startsWith(t, "set_payload(")) {
         read.tool_mass_kg = std::strtod(t.c_str() + 12, nullptr);
       } else if (startsWith(t, "movel(") || startsWith(t, "movej(")) {

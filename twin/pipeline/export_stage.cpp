@@ -17,11 +17,13 @@ class ExportStage final : public Stage {
   StageOutcome run(RunContext& ctx) override {
     const std::vector<std::string>& names = ctx.job.scenario.outputs.export_languages;
     if (names.empty()) return {StageStatus::kSkipped, "outputs.export names no language"};
-    if (!ctx.followable()) return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
+    if (!ctx.followable())
+      return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
     const ExportSource src = exportSourceFromRun(ctx);
     if (!src.program.validated) {
       return {StageStatus::kSkipped, "not exported: the run is not validated (" +
-                                         src.program.validation + "); props export --force "
+                                         src.program.validation +
+                                         "); props export --force "
                                          "writes it marked NOT VALIDATED"};
     }
     ExportReport report;
@@ -52,6 +54,8 @@ class ExportStage final : public Stage {
 
 }  // namespace
 
-std::unique_ptr<Stage> makeExportStage() { return std::make_unique<ExportStage>(); }
+std::unique_ptr<Stage> makeExportStage() {
+  return std::make_unique<ExportStage>();
+}
 
 }  // namespace props

@@ -34,8 +34,7 @@ std::string metric(const std::vector<std::pair<std::string, std::string>>& metri
 
 }  // namespace
 
-ExportSource exportSourceFromTask(Database& db, std::int64_t task,
-                                  const fs::path& trajectory_file,
+ExportSource exportSourceFromTask(Database& db, std::int64_t task, const fs::path& trajectory_file,
                                   const std::vector<double>& inform_pulses_per_deg) {
   const TaskDetail detail = db.taskDetail(task);  // throws for a task the database lacks
   const TaskRow& t = detail.task;
@@ -69,7 +68,8 @@ ExportSource exportSourceFromTask(Database& db, std::int64_t task,
   const std::string text = readInputFile(trajectory_file.string(), "trajectory file");
   src.trajectory_sha256 = sha256Hex(text);
   const std::string recorded = metric(metrics, "trajectory.sha256");
-  if (recorded.empty()) throw InputError(where + " has no trajectory (its trajectory stage failed)");
+  if (recorded.empty())
+    throw InputError(where + " has no trajectory (its trajectory stage failed)");
   if (nlohmann::json::parse(recorded, nullptr, false) != src.trajectory_sha256) {
     throw InputError(trajectory_file.string() + ": not the trajectory of " + where +
                      " (its SHA-256 is " + src.trajectory_sha256 + ", the task's is " + recorded +
@@ -87,17 +87,18 @@ ExportSource exportSourceFromTask(Database& db, std::int64_t task,
   const std::string colliding_moves = metric(metrics, "collision.colliding_moves");
   const std::string validated = metric(metrics, "contact.validated");
   if (colliding.empty()) {
-    why = "its trajectory was not checked for collisions (props simulate runs no collision "
-          "stage; props run does)";
+    why =
+        "its trajectory was not checked for collisions (props simulate runs no collision "
+        "stage; props run does)";
   } else if (colliding != "0" || colliding_moves != "0") {
     why = "the collision check failed (" + colliding + " colliding configurations, " +
           colliding_moves + " colliding moves; collisions.json)";
   } else if (validated != "true") {
     const auto failed = db.loadFailedSegments(task);
-    why = validated.empty() ? std::string("it has no physics run")
-                            : "the physics gate failed (" + std::to_string(failed.size()) +
-                                  " failed segments" +
-                                  (failed.empty() ? "" : ", first: " + failed.front()) + ")";
+    why = validated.empty()
+              ? std::string("it has no physics run")
+              : "the physics gate failed (" + std::to_string(failed.size()) + " failed segments" +
+                    (failed.empty() ? "" : ", first: " + failed.front()) + ")";
   }
   src.program.validated = why.empty();
   src.program.validation = why.empty() ? "validated" : why;

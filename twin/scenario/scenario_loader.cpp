@@ -302,8 +302,8 @@ std::vector<std::string> readLanguages(const MapReader& o) {
   const YAML::Node n = o.get("export");
   if (n.IsScalar() && n.as<std::string>() == "all") return known;
   if (!n.IsSequence()) {
-    o.fail(n, "key '" + o.join("export") + "': expected a list of languages (" + names +
-                  ") or 'all'");
+    o.fail(n,
+           "key '" + o.join("export") + "': expected a list of languages (" + names + ") or 'all'");
   }
   std::vector<std::string> out;
   for (std::size_t i = 0; i < n.size(); ++i) {
