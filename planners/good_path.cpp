@@ -174,7 +174,9 @@ struct Planner {
       bool continuous = false;
       const IkResult r = solve(pt, axis, prev, q_seed, R_ref, c == 0, continuous);
       if (!r.ok) {
-        if (ik_status.empty()) ik_status = toString(r.status);
+        if (ik_status.empty()) {
+          ik_status = describeIkFailure(r, ik.chain(), options.trajectory.ik.tolerance);
+        }
         continue;
       }
       const std::string p = pairs(r.q);
@@ -193,7 +195,7 @@ struct Planner {
       rec.reason = collided;
     } else {
       rec.mark = PointMark::kUnreachable;
-      rec.reason = "IK " + ik_status;
+      rec.reason = ik_status;
     }
     return nodes;
   }

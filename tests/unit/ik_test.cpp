@@ -136,8 +136,68 @@ TEST(Ik, UnreachablePoseIsANotOkResult) {
   IkResult r;
   EXPECT_NO_THROW(r = solver.solve(X, midRange(robot.chain), options));
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.status, IkStatus::kNotConverged);
+  EXPECT_EQ(r.status, IkStatus::kOutOfReach);
   EXPECT_GT(r.position_error_m, 1.0);
+  EXPECT_EQ(r.iterations, 0);  // refused before any iteration
+  // The wrist centre is about 6 m out; the arm reaches about 1.9 m from its shoulder.
+  EXPECT_GT(r.reach_gap_m, 3.5);
+  EXPECT_LT(r.reach_gap_m, 5.0);
+  const std::string why = describeIkFailure(r, robot.chain, options.tolerance);
+  EXPECT_EQ(why.substr(0, 16), "out of reach by ") << why;
+}
+
+TEST(Ik, TheReachTestNeverRefusesAReachablePose) {
+  // The shell is a necessary condition: every pose an arm reaches has gap 0, on arms with
+  // spherical and with offset wrists, and poses just beyond the shell have a gap.
+  for (const std::string& file : {kNachi, kUr5, kIrb}) {
+    const RobotModel robot = loadUrdfRobot(file);
+    IkSolver solver(robot.chain);
+    std::mt19937_64 rng(13);
+    double largest_reach = 0.0;
+    for (int i = 0; i < 20000; ++i) {
+      const Eigen::VectorXd q = randomConfig(robot.chain, rng);
+      const Iso3 X = forwardKinematics(robot.chain, q);
+      ASSERT_EQ(solver.reachGap(X), 0.0) << file << " " << q.transpose();
+      largest_reach = std::max(largest_reach, X.translation().norm());
+    }
+    Iso3 far = Iso3::Identity();
+    far.translation() = Vec3(0, 0, 0.3) + Vec3(1, 1, 0).normalized() * (largest_reach + 0.5);
+    EXPECT_GT(solver.reachGap(far), 0.1) << file;
+  }
+}
+
+TEST(Ik, APoseMetOnlyOutsideTheLimitsNamesTheJoint) {
+  // Joint 1 of the Nachi stops at +-170 degrees (or so): a pose made with it at 175 degrees, on
+  // that pose's own branch, is met only outside the limit.
+  const RobotModel robot = loadUrdfRobot(kNachi);
+  IkSolver solver(robot.chain);
+  const JointLimits& l1 = robot.chain.joints[0].limits;
+  ASSERT_TRUE(l1.bounded);
+  Eigen::VectorXd q = midRange(robot.chain);
+  q << l1.upper + 0.1, 0.3, -0.2, 0.4, 0.8, 0.2;
+  const Iso3 X = forwardKinematics(robot.chain, q);
+  IkOptions options;
+  options.config = solver.configOf(q);
+  options.max_restarts = 2;
+  const IkResult r = solver.solve(X, midRange(robot.chain), options);
+  EXPECT_FALSE(r.ok);
+  ASSERT_EQ(r.status, IkStatus::kJointLimits) << toString(r.status);
+  EXPECT_EQ(r.limit_joint, 0);
+  EXPECT_NEAR(r.limit_value, l1.upper + 0.1, 1e-6);
+  const std::string why = describeIkFailure(r, robot.chain, options.tolerance);
+  EXPECT_NE(why.find(robot.chain.joints[0].name + " would be at"), std::string::npos) << why;
+  EXPECT_NE(why.find("outside its limits"), std::string::npos) << why;
+}
+
+TEST(Ik, ANotConvergedResultSaysItsErrorAndTheTolerance) {
+  IkResult r;
+  r.status = IkStatus::kNotConverged;
+  r.position_error_m = 1.17e-5;
+  r.rotation_error_rad = 3e-7;
+  const RobotModel robot = loadUrdfRobot(kIrb);
+  EXPECT_EQ(describeIkFailure(r, robot.chain, 1e-5),
+            "no start met the tolerance: position error 1.17e-05 m, rotation 3e-07 rad "
+            "(tolerance 1e-05)");
 }
 
 TEST(Ik, ASweepWhoseOptimumLiesPastALimitStopsAtTheBetterLimit) {

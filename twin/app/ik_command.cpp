@@ -86,6 +86,7 @@ void runIk(const IkArgs& args) {
   Eigen::VectorXd previous = base_seed;
   Eigen::VectorXd before;
   bool have_before = false;
+  int failures = 0;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
     IkResult r;
@@ -105,7 +106,13 @@ void runIk(const IkArgs& args) {
     }
     text += (r.ok ? "1," : "0,") + csvRow(r.q.data(), chain.dof()) + "," +
             std::to_string(r.iterations) + "," + csvRow(&us, 1) + "\n";
+    // Why a pose is not solved, on the terminal (the CSV keeps its columns): the first ten.
+    if (!r.ok && ++failures <= 10) {
+      std::cerr << "props ik: " << placeIn(args.poses, static_cast<int>(i) + 2) << ": "
+                << describeIkFailure(r, chain, options.tolerance) << "\n";
+    }
   }
+  if (failures > 10) std::cerr << "props ik: " << failures << " poses not solved in all\n";
   writeFileAtomically(args.out, text);
 }
 

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 
 namespace props {
 namespace {
 
 constexpr double kTwoPi = 6.28318530717958647692;
+constexpr double kPi = kTwoPi / 2.0;
 // In path mode a step this small is continuous even where the branch label flips (crossing a
 // singular wrist); larger steps must stay on the previous branch.
 constexpr double kContinuousStep = 0.1;
@@ -63,8 +66,40 @@ const char* toString(IkStatus status) {
       return "not_converged";
     case IkStatus::kBranchChange:
       return "branch_change";
+    case IkStatus::kOutOfReach:
+      return "out_of_reach";
+    case IkStatus::kJointLimits:
+      return "joint_limits";
   }
   return "?";
+}
+
+std::string describeIkFailure(const IkResult& r, const KinematicChain& chain, double tolerance) {
+  std::ostringstream m;
+  m.precision(3);
+  switch (r.status) {
+    case IkStatus::kSolved:
+      m << "solved";
+      break;
+    case IkStatus::kOutOfReach:
+      m << "out of reach by " << r.reach_gap_m << " m (the wrist centre beyond the arm's reach)";
+      break;
+    case IkStatus::kJointLimits: {
+      const JointLimits& l = chain.joints.at(static_cast<std::size_t>(r.limit_joint)).limits;
+      m << chain.joints[r.limit_joint].name << " would be at " << r.limit_value * 180.0 / kPi
+        << " deg, outside its limits [" << l.lower * 180.0 / kPi << ", " << l.upper * 180.0 / kPi
+        << "] deg";
+      break;
+    }
+    case IkStatus::kBranchChange:
+      m << "reachable only on another branch (the arm would have to turn over)";
+      break;
+    case IkStatus::kNotConverged:
+      m << "no start met the tolerance: position error " << r.position_error_m << " m, rotation "
+        << r.rotation_error_rad << " rad (tolerance " << tolerance << ")";
+      break;
+  }
+  return m.str();
 }
 
 IkSolver::IkSolver(const KinematicChain& chain) : chain_(chain) {
@@ -82,6 +117,46 @@ IkSolver::IkSolver(const KinematicChain& chain) : chain_(chain) {
   w_rotation_ = 1.0;
   suffix_.resize(chain_.dof());
   J_.resize(6, chain_.dof());
+  // The reach shell of the virtual robot's wrist centre. S on axis 2 lies on axis 2, so the
+  // distance |W - S| does not change with joint 2 (nor with 1, which turns both): it is a
+  // function of joint 3 alone, sampled over its range every 0.05 degree.
+  if (virtual_) {
+    const KinematicChain& v = virtual_->virtualChain();
+    const ZrpJoint &j1 = v.joints[0], &j2 = v.joints[1], &j3 = v.joints[2];
+    const Vec3 S = j2.b_B;
+    const JointLimits& l3 = j3.limits;
+    const double lo = l3.bounded ? l3.lower : -kPi, hi = l3.bounded ? l3.upper : kPi;
+    const int n = std::max(2, static_cast<int>((hi - lo) / (0.05 * kPi / 180.0)));
+    reach_min_ = std::numeric_limits<double>::infinity();
+    reach_max_ = 0.0;
+    for (int i = 0; i <= n; ++i) {
+      const double q3 = lo + (hi - lo) * i / n;
+      const double d = (jointScrew(j3, q3) * virtual_->wristCenter() - S).norm();
+      reach_min_ = std::min(reach_min_, d);
+      reach_max_ = std::max(reach_max_, d);
+    }
+    const Vec3 r = S - j1.b_B;
+    s_z_ = r.dot(j1.u_B);
+    s_rho_ = (r - s_z_ * j1.u_B).norm();
+    // Sampling misses at most a chord's sagitta. The real arm's tip is off the virtual one's by
+    // at most twice the wrist shifts: a turn about an axis moved by d moves a point by (R - I) d.
+    const double step = (hi - lo) / n;
+    reach_slack_ =
+        reach_max_ * step * step + 2.0 * (virtual_->shift5() + virtual_->shift6()) + 1e-6;
+  }
+}
+
+double IkSolver::reachGap(const Iso3& X_BT) const {
+  if (!virtual_) return 0.0;
+  const ZrpJoint& j1 = virtual_->virtualChain().joints[0];
+  const Vec3 W = X_BT * virtual_->wristInTip();
+  const Vec3 r = W - j1.b_B;
+  const double z = r.dot(j1.u_B);
+  const double rho = (r - z * j1.u_B).norm();
+  // Nearest and farthest points of S's circle.
+  const double near = std::hypot(rho - s_rho_, z - s_z_), far = std::hypot(rho + s_rho_, z - s_z_);
+  const double gap = std::max(near - reach_max_, reach_min_ - far) - reach_slack_;
+  return std::max(gap, 0.0);
 }
 
 std::optional<ArmConfig> IkSolver::configOf(const Eigen::VectorXd& q) const {
@@ -360,10 +435,37 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     throw std::invalid_argument("expected " + std::to_string(chain_.dof()) +
                                 " seed joint values, got " + std::to_string(seed.size()));
   }
+  // A pose whose wrist centre lies beyond the arm's reach is refused before any iteration.
+  if (const double gap = reachGap(X_BT); gap > 0.0) {
+    IkResult r;
+    r.q = seed;
+    r.status = IkStatus::kOutOfReach;
+    r.reach_gap_m = gap;
+    poseError(X_BT, seed, r.position_error_m, r.rotation_error_rad);
+    return r;
+  }
   int iterations = 0;
   IkResult best;
   best.q = seed;
   double best_err = std::numeric_limits<double>::infinity();
+  // A start that meets the pose with a joint outside its limits: the joint farthest out.
+  int limit_joint = -1;
+  double limit_value = 0.0, limit_excess = 0.0;
+  auto noteLimits = [&](const IkResult& r, const IkOptions& o) {
+    if (r.position_error_m > o.tolerance || r.rotation_error_rad > o.tolerance) return;
+    // Of this start, the joint farthest out; of the starts, the one that came nearest.
+    int joint = -1;
+    double worst = 0.0;
+    for (int k = 0; k < chain_.dof(); ++k) {
+      const JointLimits& l = chain_.joints[k].limits;
+      if (!l.bounded) continue;
+      const double excess = std::max(l.lower - r.q[k], r.q[k] - l.upper);
+      if (excess > worst) joint = k, worst = excess;
+    }
+    if (joint >= 0 && worst > 1e-9 && (limit_joint < 0 || worst < limit_excess)) {
+      limit_joint = joint, limit_value = r.q[joint], limit_excess = worst;
+    }
+  };
   auto tryFrom = [&](Eigen::VectorXd q) {
     attempt(X_BT, q, options, iterations);
     IkResult r = finish(X_BT, q, iterations, options);
@@ -405,6 +507,7 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
       freeNewton(start.second, kQuickNewtonIterations);
       IkResult r = finish(X_BT, start.second, iterations, options);
       if (r.ok) return r;
+      noteLimits(r, options);
       start.first = std::max(r.position_error_m, r.rotation_error_rad);
     }
     // Then more Newton steps from where each stopped, nearest the goal first, and only then the
@@ -418,6 +521,7 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
       freeNewton(start.second, options.max_newton_iterations);
       IkResult r = finish(X_BT, start.second, iterations, options);
       if (r.ok) return r;
+      noteLimits(r, options);
     }
     // Large wrist shifts leave some branches' starts far off: the position-deviation correction
     // (the paper's second step of the near-position method) re-aims each branch of the virtual
@@ -470,6 +574,11 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     if (tryFrom(q)) return best;
   }
   best.iterations = iterations;
+  if (limit_joint >= 0) {  // the pose is met, but only outside a joint's limits
+    best.status = IkStatus::kJointLimits;
+    best.limit_joint = limit_joint;
+    best.limit_value = limit_value;
+  }
   return best;
 }
 
@@ -578,6 +687,14 @@ IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,
   if (previous.size() != chain_.dof()) {
     throw std::invalid_argument("expected " + std::to_string(chain_.dof()) + " joint values, got " +
                                 std::to_string(previous.size()));
+  }
+  if (const double gap = reachGap(X_BT); gap > 0.0) {
+    IkResult r;
+    r.q = previous;
+    r.status = IkStatus::kOutOfReach;
+    r.reach_gap_m = gap;
+    poseError(X_BT, previous, r.position_error_m, r.rotation_error_rad);
+    return r;
   }
   const std::optional<ArmConfig> branch = configOf(previous);
   // The joint step the pose step asks for, to first order (damped least squares at the previous

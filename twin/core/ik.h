@@ -30,8 +30,10 @@ struct IkOptions {
 
 enum class IkStatus {
   kSolved,
-  kNotConverged,  // no attempt reached the tolerance (often: unreachable)
+  kNotConverged,  // no attempt reached the tolerance
   kBranchChange,  // path mode: the pose is reachable only on another branch
+  kOutOfReach,    // the wrist centre lies beyond the arm's reach (or inside its inner shell)
+  kJointLimits,   // the pose is met, but only with a joint outside its limits
 };
 const char* toString(IkStatus status);
 
@@ -42,7 +44,16 @@ struct IkResult {
   int iterations = 0;  // Newton steps plus deviation sweeps
   double position_error_m = 0.0;
   double rotation_error_rad = 0.0;
+  double reach_gap_m = 0.0;  // kOutOfReach: how far the wrist centre is beyond reach
+  int limit_joint = -1;      // kJointLimits: the joint out of its limits, and its value
+  double limit_value = 0.0;
 };
+
+// Why an IK result is not a solution, for a person: "out of reach by 0.31 m (the wrist centre
+// beyond the arm's reach)", "joint_4 would be at 200.0 deg, outside its limits [-190, 190] deg",
+// "no start met the tolerance: position error 1.17e-05 m, rotation 3e-07 rad (tolerance
+// 1e-05)", "reachable only on another branch".
+std::string describeIkFailure(const IkResult& r, const KinematicChain& chain, double tolerance);
 
 // The solver: a constant chain and its virtual robot, with a workspace. One per thread.
 class IkSolver {
@@ -101,6 +112,11 @@ class IkSolver {
     return newton(X_BT, q, tolerance, max_iterations, iterations, 1e-12, 1.0);
   }
 
+  // How far the pose's wrist centre lies outside the shell the arm's wrist centre can reach
+  // (0 inside it; the wrist shifts of an offset wrist allowed for): a necessary test, so a
+  // positive gap proves the pose unreachable. Always 0 without a virtual robot.
+  double reachGap(const Iso3& X_BT) const;
+
   // Pose error of q: position (m) and rotation angle (rad).
   void poseError(const Iso3& X_BT, const Eigen::VectorXd& q, double& position_m,
                  double& rotation_rad) const;
@@ -122,6 +138,10 @@ class IkSolver {
 
   KinematicChain chain_;
   std::optional<VirtualRobot> virtual_;
+  // The reach shell (reachGap): the wrist centre's distance from a point S on axis 2 lies in
+  // [reach_min_, reach_max_] over joint 3's range; S turns on a circle (radius s_rho_, height
+  // s_z_) about axis 1.
+  double reach_min_ = 0.0, reach_max_ = 0.0, s_rho_ = 0.0, s_z_ = 0.0, reach_slack_ = 0.0;
   double w_position_ = 1.0;  // deviation weights: 1/m^2 and 1/rad^2
   double w_rotation_ = 1.0;
   // Workspace (no allocation per pose).

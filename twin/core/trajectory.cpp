@@ -84,8 +84,7 @@ struct Builder {
     failure_pass = where.pass;
     std::ostringstream m;
     m << "path " << where.path << " point " << where.point << " (" << toString(where.kind)
-      << ", pass " << where.pass << "): IK " << toString(r.status) << ", position error "
-      << r.position_error_m << " m";
+      << ", pass " << where.pass << "): " << describeIkFailure(r, ik.chain(), options.ik.tolerance);
     out.failure = m.str();
   }
 

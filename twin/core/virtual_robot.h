@@ -61,6 +61,7 @@ class VirtualRobot {
   double shift5() const { return shift5_; }
   double shift6() const { return shift6_; }
   const Vec3& wristCenter() const { return W_; }
+  const Vec3& wristInTip() const { return w_T_; }  // the wrist centre in the tip frame
   const KinematicChain& virtualChain() const { return virtual_; }
 
  private:

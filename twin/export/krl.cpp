@@ -5,6 +5,7 @@
 // (bit 0: back, bit 1: elbow down, bit 2: wrist flipped, of our branch) and T (bit i: axis i+1
 // negative); joint points E6AXIS in degrees. LIN at $VEL.CP (m/s) with C_DIS blending
 // ($APO.CDIS, mm) between polish points; PTP at $VEL_AXIS (per cent of each axis' speed).
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -47,7 +48,9 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
             a += (j ? ",A" : "A") + std::to_string(j + 1) + " " + deg(m.q[j]);
           }
           dat += "DECL E6AXIS " + id + "={" + a + ",E1 0.0,E2 0.0,E3 0.0,E4 0.0,E5 0.0,E6 0.0}\n";
-          const std::string pct = fixed(std::max(1.0, 100.0 * m.joint_speed_fraction), 1);
+          // $VEL_AXIS is an INT, per cent of each axis' speed.
+          const std::string pct = std::to_string(
+              std::clamp(static_cast<int>(std::ceil(100.0 * m.joint_speed_fraction)), 1, 100));
           for (int j = 1; j <= m.q.size(); ++j) {
             src += "$VEL_AXIS[" + std::to_string(j) + "] = " + pct + "\n";
           }

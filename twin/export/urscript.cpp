@@ -69,7 +69,8 @@ ExportedProgram writeUrscript(const RobotProgram& program, const ExportSettings&
   text += "  set_tcp(" + poseText(program.X_FC) + ")\n";
   text += "  set_payload(" + fixed(program.tool_mass_kg, 3) + ", [" + fixed(c.x(), 9) + ", " +
           fixed(c.y(), 9) + ", " + fixed(c.z(), 9) + "])\n";
-  text += "  wobj = " + poseText(program.X_BU) + "\n";
+  // global: the parts' functions read it (a function sees no other function's locals).
+  text += "  global wobj = " + poseText(program.X_BU) + "\n";
   if (parts.size() == 1) {
     writeSteps(program, 0, program.steps.size(), "  ", text);
   } else {

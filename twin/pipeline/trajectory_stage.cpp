@@ -90,6 +90,32 @@ void storeGoodPath(RunContext& ctx, const GoodPath& g) {
 
 namespace {
 
+// "none of the 1711 polish points can be worked: 1711 unreachable (first: face 6 pass 0 point 0,
+// out of reach by 2.07 m ...), 0 colliding".
+std::string noPointMessage(const std::vector<PointRecord>& points) {
+  long unreachable = 0, colliding = 0;
+  const PointRecord *first_u = nullptr, *first_c = nullptr;
+  for (const PointRecord& p : points) {
+    if (p.mark == PointMark::kUnreachable) {
+      ++unreachable;
+      if (!first_u) first_u = &p;
+    } else if (p.mark == PointMark::kColliding) {
+      ++colliding;
+      if (!first_c) first_c = &p;
+    }
+  }
+  const auto where = [](const PointRecord& p) {
+    return "face " + std::to_string(p.face) + " pass " + std::to_string(p.pass) + " point " +
+           std::to_string(p.global_point) + ", " + p.reason;
+  };
+  std::string m = "none of the " + std::to_string(points.size()) +
+                  " polish points can be worked: " + std::to_string(unreachable) + " unreachable";
+  if (first_u) m += " (first: " + where(*first_u) + ")";
+  m += ", " + std::to_string(colliding) + " colliding";
+  if (first_c) m += " (first: " + where(*first_c) + ")";
+  return m;
+}
+
 class TrajectoryStage final : public Stage {
  public:
   const char* name() const override { return "trajectory"; }
@@ -105,6 +131,11 @@ class TrajectoryStage final : public Stage {
       storeGoodPath(ctx, g);
       r.plan = g.stats;
       r.failed_repairs = g.failed_repairs;
+      // No run at all: say why from the marks (out of reach, at a limit, colliding), first
+      // point first, instead of "no tool path points".
+      if (!g.trajectory.ok && g.stats.free == 0 && !g.points.empty()) {
+        g.trajectory.failure = noPointMessage(g.points);
+      }
       ctx.trajectory = std::move(g.trajectory);
     } else {
       ctx.trajectory = jobTrajectory(job);
