@@ -529,3 +529,47 @@ TEST(CadSurfaceGrid, PointsOnTheFacesWithNormals) {
 
 }  // namespace
 }  // namespace props
+
+namespace props {
+namespace {
+
+// The tilt cone's axis (process.approach_axis): given in the die's frame it turns with the die,
+// so the paths relative to the die are the same wherever the die is turned; given in the world
+// it stays there (a part placed on its side is still worked from above); the lean towards the
+// robot is measured in the world.
+TEST(ToolAxisCone, FollowsTheFrameItIsGivenIn) {
+  Scenario s;
+  s.cell.robot.X_WB = Iso3::Identity();
+  s.cell.die.X_WD = poseFromXyzRpy(Vec3(1.25, 0, 0.75), Vec3::Zero());
+  s.process.max_tool_tilt_rad = 0.5;
+  s.process.tool_lean_rad = 15.0 * M_PI / 180.0;
+  const Vec3 legacy = toolPathOptions(s).tilt_axis;  // die -z leaned towards the robot
+  s.process.approach_axis_given = true;
+  s.process.approach_axis = -Vec3::UnitZ();
+  EXPECT_LT((toolPathOptions(s).tilt_axis - legacy).norm(), 1e-12);
+  s.process.approach_axis_in_world = true;
+  EXPECT_LT((toolPathOptions(s).tilt_axis - legacy).norm(), 1e-12);
+  // Turned about x, about y and about z: in the die's frame the axis is the same, unleaned.
+  s.process.tool_lean_rad = 0.0;
+  for (const Vec3& rpy : {Vec3(M_PI / 2, 0, 0), Vec3(0, M_PI / 2, 0), Vec3(0, 0, M_PI / 6)}) {
+    s.cell.die.X_WD = poseFromXyzRpy(Vec3(1.25, 0, 0.75), rpy);
+    s.process.approach_axis_in_world = false;
+    EXPECT_LT((toolPathOptions(s).tilt_axis - -Vec3::UnitZ()).norm(), 1e-12) << rpy.transpose();
+    // In the world: the world's -z seen from the turned die.
+    s.process.approach_axis_in_world = true;
+    const Vec3 expected = s.cell.die.X_WD.linear().transpose() * -Vec3::UnitZ();
+    EXPECT_LT((toolPathOptions(s).tilt_axis - expected).norm(), 1e-12) << rpy.transpose();
+  }
+  // The lean in the world: towards the robot, whichever way the die is turned about z.
+  s.process.tool_lean_rad = 15.0 * M_PI / 180.0;
+  s.process.approach_axis_in_world = true;
+  s.cell.die.X_WD = poseFromXyzRpy(Vec3(1.25, 0, 0.75), Vec3(0, 0, M_PI / 6));
+  const Vec3 axis_W = s.cell.die.X_WD.linear() * toolPathOptions(s).tilt_axis;
+  EXPECT_LT((axis_W - Vec3(-std::sin(s.process.tool_lean_rad), 0, -std::cos(s.process.tool_lean_rad)))
+                .norm(),
+            1e-12)
+      << axis_W.transpose();
+}
+
+}  // namespace
+}  // namespace props

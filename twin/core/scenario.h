@@ -31,6 +31,11 @@ struct ProcessParams {
   // The cone's axis leans this far from plumb towards the robot's base: a tool that leans back
   // at the arm stays farther from its forearm's line (the wrist singularity).
   double tool_lean_rad = 0.0;
+  // The cone's axis before the lean (process.approach_axis: the way the tool points, from
+  // flange to tip), in the world or the die frame; none given: the die's -z.
+  bool approach_axis_given = false;
+  bool approach_axis_in_world = false;
+  Vec3 approach_axis = -Vec3::UnitZ();  // unit
 };
 
 // A camera of the scenario's own, by name: `props render --views NAME` and the run's images.

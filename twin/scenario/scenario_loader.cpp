@@ -430,7 +430,8 @@ Tool readTool(const MapReader& m) {
 }
 
 ProcessParams readProcess(const MapReader& m) {
-  std::set<std::string> keys = {"pattern", "faces", "force_target_n", "force_tolerance_n"};
+  std::set<std::string> keys = {"pattern", "faces", "force_target_n", "force_tolerance_n",
+                                "approach_axis"};
   MapReader::addUnitKeys(keys, "spacing", kLength);
   MapReader::addUnitKeys(keys, "feed_rate", kSpeed);
   MapReader::addUnitKeys(keys, "approach_height", kLength);
@@ -449,6 +450,22 @@ ProcessParams readProcess(const MapReader& m) {
       !(std::abs(p.tool_lean_rad) < 0.5 * M_PI)) {
     m.fail(m.node(), "keys '" + m.join("max_tool_tilt") + "_deg' and '" + m.join("tool_lean") +
                          "_deg': expected angles under 90 degrees (the tilt not negative)");
+  }
+  if (m.has("approach_axis")) {
+    // {world: [x, y, z]} or {die: [x, y, z]}: the way the tool points, in that frame.
+    const MapReader a = m.map("approach_axis");
+    a.allow({"world", "die"});
+    if (a.has("world") == a.has("die")) {
+      a.fail(a.node(), "key '" + m.join("approach_axis") +
+                           "': expected one of 'world' or 'die' with a direction [x, y, z]");
+    }
+    p.approach_axis_in_world = a.has("world");
+    const Vec3 v = a.vec3(p.approach_axis_in_world ? "world" : "die");
+    if (!(v.norm() > 1e-9)) {
+      a.fail(a.node(), "key '" + m.join("approach_axis") + "': the direction must not be zero");
+    }
+    p.approach_axis = v.normalized();
+    p.approach_axis_given = true;
   }
   if (m.has("faces")) {
     for (double f : m.numbers("faces", 0)) {
