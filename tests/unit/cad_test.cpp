@@ -565,9 +565,10 @@ TEST(ToolAxisCone, FollowsTheFrameItIsGivenIn) {
   s.process.approach_axis_in_world = true;
   s.cell.die.X_WD = poseFromXyzRpy(Vec3(1.25, 0, 0.75), Vec3(0, 0, M_PI / 6));
   const Vec3 axis_W = s.cell.die.X_WD.linear() * toolPathOptions(s).tilt_axis;
-  EXPECT_LT((axis_W - Vec3(-std::sin(s.process.tool_lean_rad), 0, -std::cos(s.process.tool_lean_rad)))
-                .norm(),
-            1e-12)
+  EXPECT_LT(
+      (axis_W - Vec3(-std::sin(s.process.tool_lean_rad), 0, -std::cos(s.process.tool_lean_rad)))
+          .norm(),
+      1e-12)
       << axis_W.transpose();
 }
 

@@ -72,7 +72,8 @@ TEST(Scenario, UnknownKeyIsAnErrorWithFileLineAndKey) {
   EXPECT_EQ(errorOf(kData + "/unknown_key.yaml"),
             kData +
                 "/unknown_key.yaml:5:3: unknown key 'process.spindle_speed_rpm' (expected one of: "
-                "approach_axis, approach_height_m, approach_height_mm, faces, feed_rate_m_s, feed_rate_mm_s, "
+                "approach_axis, approach_height_m, approach_height_mm, faces, feed_rate_m_s, "
+                "feed_rate_mm_s, "
                 "force_target_n, force_tolerance_n, max_tool_tilt_deg, max_tool_tilt_rad, pattern, "
                 "spacing_m, spacing_mm, step_over_m, step_over_mm, tool_lean_deg, tool_lean_rad)");
 }
@@ -299,11 +300,11 @@ TEST(Scenario, ApproachAxisInTheWorldOrTheDie) {
   const std::string both = errorOf(scenarioFile(
       "axis_both", urdf + "process: {approach_axis: {die: [0, 0, -1], world: [0, 0, -1]}}\n"));
   EXPECT_NE(both.find("expected one of 'world' or 'die'"), std::string::npos) << both;
-  const std::string zero = errorOf(
-      scenarioFile("axis_zero", urdf + "process: {approach_axis: {world: [0, 0, 0]}}\n"));
+  const std::string zero =
+      errorOf(scenarioFile("axis_zero", urdf + "process: {approach_axis: {world: [0, 0, 0]}}\n"));
   EXPECT_NE(zero.find("must not be zero"), std::string::npos) << zero;
-  const std::string typo = errorOf(
-      scenarioFile("axis_typo", urdf + "process: {approach_axis: {wrld: [0, 0, -1]}}\n"));
+  const std::string typo =
+      errorOf(scenarioFile("axis_typo", urdf + "process: {approach_axis: {wrld: [0, 0, -1]}}\n"));
   EXPECT_NE(typo.find("wrld"), std::string::npos) << typo;
 }
 

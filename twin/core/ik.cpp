@@ -430,20 +430,24 @@ IkResult IkSolver::finish(const Iso3& X_BT, const Eigen::VectorXd& q, int iterat
   return r;
 }
 
+std::optional<IkResult> IkSolver::outOfReach(const Iso3& X_BT, const Eigen::VectorXd& q) const {
+  const double gap = reachGap(X_BT);
+  if (!(gap > 0.0)) return std::nullopt;
+  IkResult r;
+  r.q = q;
+  r.status = IkStatus::kOutOfReach;
+  r.reach_gap_m = gap;
+  poseError(X_BT, q, r.position_error_m, r.rotation_error_rad);
+  return r;
+}
+
 IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const IkOptions& options) {
   if (seed.size() != chain_.dof()) {
     throw std::invalid_argument("expected " + std::to_string(chain_.dof()) +
                                 " seed joint values, got " + std::to_string(seed.size()));
   }
   // A pose whose wrist centre lies beyond the arm's reach is refused before any iteration.
-  if (const double gap = reachGap(X_BT); gap > 0.0) {
-    IkResult r;
-    r.q = seed;
-    r.status = IkStatus::kOutOfReach;
-    r.reach_gap_m = gap;
-    poseError(X_BT, seed, r.position_error_m, r.rotation_error_rad);
-    return r;
-  }
+  if (const auto far = outOfReach(X_BT, seed)) return *far;
   int iterations = 0;
   IkResult best;
   best.q = seed;
@@ -688,14 +692,7 @@ IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,
     throw std::invalid_argument("expected " + std::to_string(chain_.dof()) + " joint values, got " +
                                 std::to_string(previous.size()));
   }
-  if (const double gap = reachGap(X_BT); gap > 0.0) {
-    IkResult r;
-    r.q = previous;
-    r.status = IkStatus::kOutOfReach;
-    r.reach_gap_m = gap;
-    poseError(X_BT, previous, r.position_error_m, r.rotation_error_rad);
-    return r;
-  }
+  if (const auto far = outOfReach(X_BT, previous)) return *far;
   const std::optional<ArmConfig> branch = configOf(previous);
   // The joint step the pose step asks for, to first order (damped least squares at the previous
   // solution). A solution much farther than that is another solution, not the path's next one.

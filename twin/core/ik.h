@@ -122,6 +122,8 @@ class IkSolver {
                  double& rotation_rad) const;
 
  private:
+  // The kOutOfReach result (at q) when reachGap(X_BT) is positive.
+  std::optional<IkResult> outOfReach(const Iso3& X_BT, const Eigen::VectorXd& q) const;
   bool attempt(const Iso3& X_BT, Eigen::VectorXd& q, const IkOptions& options, int& iterations,
                bool tracking = false);
   // Levenberg-Marquardt: (J^T J + lambda (1 + diag J^T J)) dq = J^T e, lambda >= lambda_min,

@@ -20,7 +20,8 @@ std::string attr(const std::string& comment, int line_count) {
   return "/ATTR\nOWNER\t\t= MNEDITOR;\nCOMMENT\t\t= \"" + safeComment(comment, 16) +
          "\";\nPROG_SIZE\t= 0;\nCREATE\t\t= DATE 26-01-01  TIME 00:00:00;\nMODIFIED\t= DATE "
          "26-01-01  TIME 00:00:00;\nFILE_NAME\t= ;\nVERSION\t\t= 0;\nLINE_COUNT\t= " +
-         std::to_string(line_count) + ";\n"
+         std::to_string(line_count) +
+         ";\n"
          "MEMORY_SIZE\t= 0;\nPROTECT\t\t= READ_WRITE;\nTCD:  STACK_SIZE\t= 0,\n      "
          "TASK_PRIORITY\t= 50,\n      TIME_SLICE\t= 0,\n      BUSY_LAMP_OFF\t= 0,\n      "
          "ABORT_REQUEST\t= 0,\n      PAUSE_REQUEST\t= 0;\nDEFAULT_GROUP\t= 1,*,*,*,*;\n"
@@ -95,7 +96,8 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
 }
 
 std::string lsFile(const std::string& name, const std::string& comment, const LsWriter& w) {
-  return "/PROG  " + name + "\n" + attr(comment, w.line) + "/MN\n" + w.mn + "/POS\n" + w.pos + "/END\n";
+  return "/PROG  " + name + "\n" + attr(comment, w.line) + "/MN\n" + w.mn + "/POS\n" + w.pos +
+         "/END\n";
 }
 
 }  // namespace
