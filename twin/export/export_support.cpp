@@ -187,6 +187,16 @@ bool parseNumbers(const std::string& s, std::vector<double>& out) {
   return true;
 }
 
+int wholeNumber(double v, int fallback) {
+  if (!(std::abs(v) <= 1e6) || v != std::floor(v)) return fallback;
+  return static_cast<int>(v);
+}
+
+int leadingInt(const char* s) {
+  const long v = std::strtol(s, nullptr, 10);
+  return static_cast<int>(std::clamp<long>(v, -1000000, 1000000));
+}
+
 void finishExport(ExportedProgram& out, const LanguageLimits& limits) {
   out.lines = 0;
   std::size_t total = 0;

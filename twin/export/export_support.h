@@ -74,6 +74,12 @@ bool startsWith(const std::string& s, const std::string& prefix);
 // Numbers separated by commas (and spaces) in `s`; false when one is not a number.
 bool parseNumbers(const std::string& s, std::vector<double>& out);
 
+// A number read as a flag or an index: its value when it is a whole number within +-1e6 (a
+// double outside int's range converts to nothing defined), else `fallback`.
+int wholeNumber(double v, int fallback = 0);
+// The leading integer of `s` (strtol, clamped to +-1e6); 0 when there is none.
+int leadingInt(const char* s);
+
 // Counts lines, checks every file against the language's limits (a violation is our bug).
 void finishExport(ExportedProgram& out, const LanguageLimits& limits);
 

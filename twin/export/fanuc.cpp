@@ -205,7 +205,12 @@ ReadProgram readFanuc(const std::vector<ExportFile>& files, bool lenient) {
         } else if (startsWith(u, "DO[")) {
           (u.find("=ON") != std::string::npos ? read.tool_on : read.tool_off)++;
         } else if (startsWith(u, "PR[91,")) {
-          pr[std::atoi(u.c_str() + 6)] = std::strtod(u.c_str() + u.find('=') + 1, nullptr);
+          const std::size_t eq = u.find('=');
+          if (eq == std::string::npos) {
+            badLine(read, lenient, file.name, ln, lines[i], "expected PR[91,k]=value");
+            continue;
+          }
+          pr[leadingInt(u.c_str() + 6)] = std::strtod(u.c_str() + eq + 1, nullptr);
         } else if (startsWith(u, "UTOOL[1]=PR[91]") || startsWith(u, "UFRAME[1]=PR[91]")) {
           Iso3 X = Iso3::Identity();
           X.translation() = Vec3(pr[1], pr[2], pr[3]) / 1000.0;
@@ -243,7 +248,7 @@ ReadProgram readFanuc(const std::vector<ExportFile>& files, bool lenient) {
               rm.flags = {c.find('F') != std::string::npos ? 1 : 0,
                           c.find('D') != std::string::npos ? 1 : 0,
                           c.find('B') != std::string::npos ? 1 : 0};
-              for (double v : turns) rm.flags.push_back(static_cast<int>(v));
+              for (double v : turns) rm.flags.push_back(wholeNumber(v, 1 << 20));
               rm.has_flags = true;
               rest = block.substr(0, cfg) + block.substr(q2 + 1);
             }

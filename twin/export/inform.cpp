@@ -162,7 +162,8 @@ ReadProgram readInform(const std::vector<ExportFile>& files, bool lenient) {
           badLine(read, lenient, file.name, ln, lines[i], "expected the RCONF numbers");
           continue;
         }
-        rconf.assign(v.begin(), v.end());
+        rconf.clear();
+        for (double x : v) rconf.push_back(wholeNumber(x, 1 << 20));
       } else if (startsWith(u, "///")) {
         // ///NPOS, ///USER, ///TOOL, ///RECTAN, ///PULSE, ///DATE, ///ATTR, ///GROUP1 ...
       } else if (startsWith(u, "//") || u == "/JOB") {
@@ -207,7 +208,9 @@ ReadProgram readInform(const std::vector<ExportFile>& files, bool lenient) {
           const std::vector<double>& p = pulses[id];
           if (ppd.size() < p.size()) ppd.resize(p.size(), 1000.0);
           rm.q.resize(static_cast<Eigen::Index>(p.size()));
-          for (std::size_t j = 0; j < p.size(); ++j) rm.q[j] = p[j] / ppd[j] * kDeg;
+          for (std::size_t j = 0; j < p.size(); ++j) {
+            rm.q[j] = p[j] / (ppd[j] > 0.0 ? ppd[j] : 1000.0) * kDeg;
+          }
         }
         rm.linear = u[3] == 'L';
         rm.file = file.name;

@@ -165,7 +165,7 @@ bool pointOf(std::map<std::string, double>& f, ReadMove& rm) {
   if (!f.count("X")) return false;
   rm.X_RC = frameOf(f);
   if (f.count("S") && f.count("T")) {
-    rm.flags = {static_cast<int>(f["S"]), static_cast<int>(f["T"])};
+    rm.flags = {wholeNumber(f["S"], 1 << 20), wholeNumber(f["T"], 1 << 20)};
     rm.has_flags = true;
   }
   return true;

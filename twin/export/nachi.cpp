@@ -95,7 +95,7 @@ ReadProgram readNachi(const std::vector<ExportFile>& files, bool lenient) {
     // The program number from the name (ROBOT-A.NNN), else the file's name.
     std::string proc = file.name;
     const std::size_t dot = file.name.rfind('.');
-    if (dot != std::string::npos) proc = std::to_string(std::atoi(file.name.c_str() + dot + 1));
+    if (dot != std::string::npos) proc = std::to_string(leadingInt(file.name.c_str() + dot + 1));
     unit.proc(proc);
     const auto lines = splitLines(file.text);
     for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -147,7 +147,7 @@ ReadProgram readNachi(const std::vector<ExportFile>& files, bool lenient) {
         unit.proc(proc).push_back({static_cast<int>(unit.moves.size()), ""});
         unit.moves.push_back(rm);
       } else if (startsWith(u, "CALLP ")) {
-        unit.proc(proc).push_back({-1, std::to_string(std::atoi(u.c_str() + 6))});
+        unit.proc(proc).push_back({-1, std::to_string(leadingInt(u.c_str() + 6))});
       } else if (startsWith(u, "SET O")) {
         ++read.tool_on;
       } else if (startsWith(u, "RESET O")) {

@@ -180,7 +180,8 @@ ReadProgram readRapid(const std::vector<ExportFile>& files, bool lenient) {
         if (ltype == "ROBTARGET" && v.size() >= 11) {
           ReadMove rm;
           rm.X_RC = poseOf(v, 0);
-          rm.flags = {int(v[7]), int(v[8]), int(v[9]), int(v[10])};
+          rm.flags = {wholeNumber(v[7], 1 << 20), wholeNumber(v[8], 1 << 20),
+                      wholeNumber(v[9], 1 << 20), wholeNumber(v[10], 1 << 20)};
           rm.has_flags = true;
           targets[m[3].str()] = declared.size();
           declared.push_back(rm);
