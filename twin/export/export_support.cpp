@@ -126,6 +126,13 @@ std::vector<std::pair<std::size_t, std::size_t>> splitSteps(const RobotProgram& 
   return parts;
 }
 
+double blendZoneMm(const RobotProgram& program) {
+  for (const ProgramMove& m : program.moves) {
+    if (m.zone_m > 0.0) return m.zone_m * 1000.0;
+  }
+  return 0.5;
+}
+
 std::vector<std::string> headerLines(const RobotProgram& program) {
   std::vector<std::string> lines;
   lines.push_back(program.validated ? "validated" : "NOT VALIDATED: " + program.validation);

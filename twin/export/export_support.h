@@ -61,6 +61,10 @@ std::vector<std::pair<std::size_t, std::size_t>> splitSteps(const RobotProgram& 
                                                             const ExportSettings& settings,
                                                             const StepCost& cost);
 
+// The blending zone the program's polish moves use, mm (the first blending move's; 0.5 when
+// none blends): the one zone KRL's $APO.CDIS and RAPID's zPolish declare.
+double blendZoneMm(const RobotProgram& program);
+
 // The header text every file starts with (each language wraps it in its comment syntax):
 // the program's header and validation, cut into lines of safe comment text.
 std::vector<std::string> headerLines(const RobotProgram& program);

@@ -123,11 +123,9 @@ ExportedProgram writeInform(const RobotProgram& program, const ExportSettings& s
     out.files.push_back({names.back() + ".JBI",
                          job(program, names.back(), parts[p].first, parts[p].second, {}, ppd)});
   }
-  // The main job: no moves, the calls.
-  RobotProgram empty = program;
-  empty.steps.clear();
+  // The main job: no steps, the calls.
   out.files.insert(out.files.begin(),
-                   {out.program_name + ".JBI", job(empty, out.program_name, 0, 0, names, ppd)});
+                   {out.program_name + ".JBI", job(program, out.program_name, 0, 0, names, ppd)});
   out.parts = parts.size();
   return out;
 }

@@ -85,10 +85,7 @@ ExportedProgram writeKrl(const RobotProgram& program, const ExportSettings& sett
   const auto parts = splitSteps(program, limits, settings, {8, 400, 3, 320, 20, 4096});
   std::string head;
   for (const std::string& l : headerLines(program)) head += "; " + l + "\n";
-  double zone = 0.5;
-  for (auto it = program.moves.rbegin(); it != program.moves.rend(); ++it) {
-    if (it->zone_m > 0.0) zone = it->zone_m * 1000.0;
-  }
+  const double zone = blendZoneMm(program);
   const Vec3 c = program.tool_com_F;
   std::string src = std::string(kAccess) + "DEF " + out.program_name + "( )\n" + head;
   src += "$TOOL = " + frame(program.X_FC) + "\n";

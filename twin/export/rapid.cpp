@@ -81,10 +81,7 @@ ExportedProgram writeRapid(const RobotProgram& program, const ExportSettings& se
           fixed(program.tool_mass_kg, 3) + "," + pos(com) + ",[1,0,0,0],0,0,0]];\n";
   main += "  PERS wobjdata " + wobj + " := [FALSE,TRUE,\"\"," + pose(program.X_BU) +
           ",[[0,0,0],[1,0,0,0]]];\n";
-  double zone = 0.5;  // mm: the first blending move's
-  for (auto it = program.moves.rbegin(); it != program.moves.rend(); ++it) {
-    if (it->zone_m > 0.0) zone = it->zone_m * 1000.0;
-  }
+  const double zone = blendZoneMm(program);
   main += "  CONST zonedata zPolish := [FALSE," + fixed(zone, 3) + "," + fixed(1.5 * zone, 3) +
           "," + fixed(1.5 * zone, 3) + ",0.15," + fixed(1.5 * zone, 3) + ",0.15];\n";
   if (parts.size() == 1) {
