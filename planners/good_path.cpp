@@ -61,7 +61,7 @@ struct Previous {
 struct Planner {
   const RobotModel& robot;
   const Workcell& cell;
-  const CellCollision& collision;
+  const CellCollision* collision;  // null: reach only (nothing is marked colliding)
   const GoodPathOptions& options;
   IkSolver ik;
   std::unique_ptr<CellCollisionData> data;
@@ -69,8 +69,8 @@ struct Planner {
   Iso3 X_WB, X_BW, X_FC, X_CF;
   Vec3 axis_C;
 
-  Planner(const RobotModel& r, const Workcell& c, const CellCollision& cc, const GoodPathOptions& o)
-      : robot(r), cell(c), collision(cc), options(o), ik(r.chain), data(cc.makeData()) {
+  Planner(const RobotModel& r, const Workcell& c, const CellCollision* cc, const GoodPathOptions& o)
+      : robot(r), cell(c), collision(cc), options(o), ik(r.chain), data(cc ? cc->makeData() : nullptr) {
     X_WB = c.robot.X_WB;
     X_BW = X_WB.inverse();
     X_FC = c.tool.X_FT * c.tool.X_TC;
@@ -79,10 +79,10 @@ struct Planner {
   }
 
   std::string pairs(const Eigen::VectorXd& q) {
-    if (!collision.collides(q, *data, contacts)) return {};
+    if (!collision || !collision->collides(q, *data, contacts)) return {};
     std::vector<std::string> names;
     for (const CellContact& c : contacts) {
-      std::string n = collision.partPair(c);
+      std::string n = collision->partPair(c);
       if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
     }
     std::string out;
@@ -168,6 +168,7 @@ struct Planner {
     std::optional<Mat3> R_ref;
     const Vec3 planned = pt.axis_P.normalized();
     std::string collided, ik_status;
+    IkStatus first_status = IkStatus::kSolved;
     const std::vector<Vec3> axes = candidateAxes(pt);
     for (std::size_t c = 0; c < axes.size(); ++c) {
       const Vec3& axis = axes[c];
@@ -176,6 +177,7 @@ struct Planner {
       if (!r.ok) {
         if (ik_status.empty()) {
           ik_status = describeIkFailure(r, ik.chain(), options.trajectory.ik.tolerance);
+          first_status = r.status;
         }
         continue;
       }
@@ -196,6 +198,7 @@ struct Planner {
     } else {
       rec.mark = PointMark::kUnreachable;
       rec.reason = ik_status;
+      rec.ik_status = first_status;
     }
     return nodes;
   }
@@ -347,17 +350,21 @@ std::string goodPathCsv(const Trajectory& t, int dof) {
 namespace {
 
 // Marks every polish point and chooses its orientation; fills `chosen` (per record: the node,
-// -1 when not free) and `cut_before` (per record: a run starts here).
-void markAll(Planner& pl, const std::vector<ToolPath>& paths_W, const Eigen::VectorXd& home,
-             std::vector<PointRecord>& recs, std::vector<std::vector<Node>>& nodes) {
+// -1 when not free) and `cut_before` (per record: a run starts here). Stops once more than
+// max_not_free points are not free (-1: never), the rest left unmarked; returns the points marked.
+std::size_t markAll(Planner& pl, const std::vector<ToolPath>& paths_W, const Eigen::VectorXd& home,
+                    std::vector<PointRecord>& recs, std::vector<std::vector<Node>>& nodes,
+                    long max_not_free = -1) {
   nodes.assign(recs.size(), {});
   Eigen::VectorXd q_last = home;
   std::size_t r = 0;
+  long not_free = 0;
   for (const ToolPath& path : paths_W) {
     bool have_prev = false;
     Previous prev;
     for (const ToolPathPoint& pt : path.points) {
       if (pt.kind != MoveKind::kPolish) continue;
+      if (max_not_free >= 0 && not_free > max_not_free) return r;
       PointRecord& rec = recs[r];
       nodes[r] = pl.mark(pt, have_prev ? &prev : nullptr, q_last, rec);
       if (!nodes[r].empty()) {
@@ -368,10 +375,33 @@ void markAll(Planner& pl, const std::vector<ToolPath>& paths_W, const Eigen::Vec
         have_prev = true;
       } else {
         have_prev = false;
+        ++not_free;
       }
       ++r;
     }
   }
+  return r;
+}
+
+// The records, one per polish point, in the paths' order (unmarked: kFree, no configuration).
+std::vector<PointRecord> polishRecords(const std::vector<ToolPath>& paths_W) {
+  std::vector<PointRecord> recs;
+  int global = 0;
+  for (std::size_t pi = 0; pi < paths_W.size(); ++pi) {
+    for (std::size_t i = 0; i < paths_W[pi].points.size(); ++i, ++global) {
+      const ToolPathPoint& pt = paths_W[pi].points[i];
+      if (pt.kind != MoveKind::kPolish) continue;
+      PointRecord rec;
+      rec.path = int(pi);
+      rec.point = int(i);
+      rec.global_point = global;
+      rec.face = paths_W[pi].face_index;
+      rec.pass = pt.pass;
+      rec.p_W = pt.p_P;
+      recs.push_back(rec);
+    }
+  }
+  return recs;
 }
 
 // The point in the air approach_height_m back along p's axis, of kind `kind`.
@@ -415,11 +445,30 @@ bool airEnd(Planner& pl, const CellCollision& air, CellCollisionData& data,
 
 }  // namespace
 
+PolishMarks markPolishPoints(const RobotModel& robot, const Workcell& cell,
+                             const CellCollision* polish, const std::vector<ToolPath>& paths_W,
+                             const Eigen::VectorXd& home, const GoodPathOptions& options,
+                             long max_not_free) {
+  Planner pl(robot, cell, polish, options);
+  PolishMarks out;
+  out.points = polishRecords(paths_W);
+  std::vector<std::vector<Node>> nodes;
+  out.marked = markAll(pl, paths_W, home, out.points, nodes, max_not_free);
+  for (std::size_t i = 0; i < out.marked; ++i) {
+    if (nodes[i].empty()) continue;
+    PointRecord& rec = out.points[i];
+    rec.axis_W = nodes[i][0].axis_W;
+    rec.tilt_rad = nodes[i][0].tilt;
+    rec.q = nodes[i][0].q;
+  }
+  return out;
+}
+
 std::vector<PointRecord> markGrid(const RobotModel& robot, const Workcell& cell,
                                   const CellCollision& polish,
                                   const std::vector<SurfaceGridPoint>& grid_W,
                                   const Eigen::VectorXd& home, const GoodPathOptions& options) {
-  Planner pl(robot, cell, polish, options);
+  Planner pl(robot, cell, &polish, options);
   std::vector<PointRecord> out;
   Eigen::VectorXd seed = home;
   for (std::size_t i = 0; i < grid_W.size(); ++i) {
@@ -483,7 +532,7 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
                       const Eigen::VectorXd& home, const GoodPathOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   GoodPath out;
-  Planner pl(robot, cell, collision, options);
+  Planner pl(robot, cell, &collision, options);
   auto air_data = air.makeData();
   // The arm's home must be free: every move starts there.
   {
@@ -499,25 +548,7 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
   }
   // The records, one per polish point, in the paths' order.
   std::vector<PointRecord>& recs = out.points;
-  std::vector<std::pair<int, int>> where;  // per record: path, point
-  {
-    int global = 0;
-    for (std::size_t pi = 0; pi < paths_W.size(); ++pi) {
-      for (std::size_t i = 0; i < paths_W[pi].points.size(); ++i, ++global) {
-        const ToolPathPoint& pt = paths_W[pi].points[i];
-        if (pt.kind != MoveKind::kPolish) continue;
-        PointRecord rec;
-        rec.path = int(pi);
-        rec.point = int(i);
-        rec.global_point = global;
-        rec.face = paths_W[pi].face_index;
-        rec.pass = pt.pass;
-        rec.p_W = pt.p_P;
-        recs.push_back(rec);
-        where.emplace_back(int(pi), int(i));
-      }
-    }
-  }
+  recs = polishRecords(paths_W);
   std::vector<char> forced(recs.size(), 0);
   JointPlanner joint_planner(robot, air, options.repair);
   GoodPathStats& st = out.stats;

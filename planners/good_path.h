@@ -48,6 +48,7 @@ struct PointRecord {
   Vec3 p_W = Vec3::Zero();
   PointMark mark = PointMark::kFree;
   std::string reason;          // colliding: the pairs; unreachable: the IK status
+  IkStatus ik_status = IkStatus::kSolved;  // unreachable: the first failing attempt's status
   Vec3 axis_W = Vec3::Zero();  // free: the orientation chosen
   double tilt_rad = 0.0;       // free: how far it leans from the planned axis
   Eigen::VectorXd q;           // free: the configuration marked
@@ -103,6 +104,20 @@ struct DenseCheck {
 };
 DenseCheck denseCheck(const Trajectory& t, const CellCollision& polish, const CellCollision& air,
                       const GoodPathOptions& options);
+
+// The good path's marks alone (its first step), for placement studies (planners/layout.h): each
+// polish point of paths_W marked free (with its first free orientation: axis_W, tilt_rad, q),
+// colliding or unreachable as planGoodPath marks it. `polish` null: reach only, nothing is
+// marked colliding. Marking stops once more than max_not_free points are not free (-1: never):
+// only the first `marked` records are then marked, the rest are left as they were made.
+struct PolishMarks {
+  std::vector<PointRecord> points;
+  std::size_t marked = 0;
+};
+PolishMarks markPolishPoints(const RobotModel& robot, const Workcell& cell,
+                             const CellCollision* polish, const std::vector<ToolPath>& paths_W,
+                             const Eigen::VectorXd& home, const GoodPathOptions& options,
+                             long max_not_free = -1);
 
 // The surface grid (the paper's Fig. 11): each grid point (world frame, outward normal n) marked
 // as a polish point would be, the tool along -n first, then tilted: free (with the orientation

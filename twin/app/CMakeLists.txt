@@ -23,6 +23,7 @@ add_library(props_app STATIC
   check_command.cpp
   plot_command.cpp
   export_command.cpp
+  layout_command.cpp
 )
 target_link_libraries(props_app PUBLIC props::pipeline props::core props::urdf props::scenario props::db props::png props::cad
                                        props::collision props::physics props::render props::bench

@@ -30,6 +30,7 @@ void buildApp(CLI::App& app) {
   addReplayCommand(app);
   addPlotCommand(app);
   addExportCommand(app);
+  addLayoutCommand(app);
 }
 
 int runMain(int argc, char** argv) {

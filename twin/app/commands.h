@@ -31,6 +31,7 @@ void addCheckCommand(CLI::App& app);
 void addReplayCommand(CLI::App& app);
 void addPlotCommand(CLI::App& app);
 void addExportCommand(CLI::App& app);
+void addLayoutCommand(CLI::App& app);
 
 // Builds the whole `props` program: its flags and every subcommand.
 void buildApp(CLI::App& app);

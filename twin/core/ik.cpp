@@ -496,6 +496,9 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     }
     std::stable_sort(starts.begin(), starts.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (options.max_branches > 0 && starts.size() > static_cast<std::size_t>(options.max_branches)) {
+      starts.resize(static_cast<std::size_t>(options.max_branches));
+    }
     // First Newton alone from every branch (a branch whose real solution lies outside the
     // limits fails fast), then the full method from each.
     const double tol = std::max(1e-13, 1e-3 * options.tolerance);
@@ -530,9 +533,17 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     // Large wrist shifts leave some branches' starts far off: the position-deviation correction
     // (the paper's second step of the near-position method) re-aims each branch of the virtual
     // robot by the real arm's miss, and Newton goes again from the corrected starts.
+    if (options.max_branches > 0) {  // the nearest the seed first, as the starts
+      std::stable_sort(branches_.begin(), branches_.end(),
+                       [&](const VirtualSolution& a, const VirtualSolution& b) {
+                         return (a.q - seed).squaredNorm() < (b.q - seed).squaredNorm();
+                       });
+    }
+    int corrected = 0;
     for (const VirtualSolution& s : branches_) {
       if (!options.refine) break;
       if (options.config && s.config != *options.config) continue;
+      if (options.max_branches > 0 && corrected++ >= options.max_branches) break;
       Eigen::VectorXd q;
       if (!nearPosition(X_BT, s.q, virtual_->configOf(s.q), 2, q)) continue;
       freeNewton(q, options.max_newton_iterations);
@@ -572,9 +583,11 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     restarts.push_back(q);
   }
   for (auto& start : starts) {
+    if (!options.sweep_fallback && options.refine) break;
     if (tryFrom(start.second)) return best;
   }
   for (const Eigen::VectorXd& q : restarts) {
+    if (!options.sweep_fallback && options.refine) break;
     if (tryFrom(q)) return best;
   }
   best.iterations = iterations;

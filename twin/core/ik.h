@@ -23,6 +23,13 @@ struct IkOptions {
   int max_newton_iterations = 30;
   int max_sweeps = 400;   // deviation-function sweeps per attempt
   int max_restarts = 24;  // deterministic restarts after the branches fail
+  // solve: last, the full method (Newton between deviation sweeps) from every start, for poses
+  // that Newton alone does not reach. false: give up after the Newton starts and restarts (a
+  // survey of many poses, where a failure is an answer: planners/layout.h).
+  bool sweep_fallback = true;
+  // solve: Newton from at most this many of the virtual robot's branches, nearest the seed first
+  // (0: every branch), and as many corrected ones.
+  int max_branches = 0;
   // solveAxisStep: the largest move per call along the free roll towards the middle of the
   // joint ranges (0: the least joint motion only).
   double limit_margin_step_rad = 0.005;

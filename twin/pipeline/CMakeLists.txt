@@ -22,6 +22,7 @@ add_library(props_pipeline STATIC
   run_report.cpp
   program_export.cpp
   export_stage.cpp
+  layout_pictures.cpp
 )
 add_library(props::pipeline ALIAS props_pipeline)
 target_link_libraries(props_pipeline PUBLIC props::core props::urdf props::scenario props::db

@@ -712,4 +712,62 @@ Scenario loadScenario(const std::string& path) {
   }
 }
 
+namespace {
+
+// A number as the scenario files write it (6 decimals, trailing zeros dropped).
+YAML::Node plainNumber(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6f", std::abs(v) < 5e-7 ? 0.0 : v);
+  std::string s = text;
+  while (s.size() > 1 && s.back() == '0') s.pop_back();
+  if (s.back() == '.') s.pop_back();
+  return YAML::Node(s);
+}
+
+}  // namespace
+
+std::string placedScenarioText(const std::string& path,
+                               const std::vector<std::pair<std::string, Iso3>>& poses,
+                               const std::string& out_dir, const std::string& header) {
+  try {
+    YAML::Node root = YAML::Load(readInputFile(path, "scenario file"));
+    const fs::path from = fs::absolute(fs::path(path)).parent_path();
+    const fs::path to = fs::absolute(fs::path(out_dir)).lexically_normal();
+    // A path relative to the scenario's folder, made relative to the copy's.
+    auto rebase = [&](YAML::Node n) {
+      const fs::path p(n.as<std::string>());
+      if (p.is_absolute()) return;
+      n = (from / p).lexically_normal().lexically_relative(to).generic_string();
+    };
+    if (root["robot"] && root["robot"]["urdf"]) rebase(root["robot"]["urdf"]);
+    if (root["robot"] && root["robot"]["package_paths"]) {
+      for (YAML::Node p : root["robot"]["package_paths"]) rebase(p);
+    }
+    if (root["die"] && root["die"]["file"]) rebase(root["die"]["file"]);
+    // The run folder is confined to the scenario's own folder: the copy leaves it to --out.
+    if (root["outputs"] && root["outputs"]["dir"]) root["outputs"].remove("dir");
+    for (const auto& [key, X] : poses) {
+      YAML::Node pose(YAML::NodeType::Map);
+      YAML::Node xyz(YAML::NodeType::Sequence), rpy(YAML::NodeType::Sequence);
+      const Vec3 t = X.translation();
+      const Vec3 r = rpyFromRotation(X.linear()) * (180.0 / M_PI);
+      for (int k = 0; k < 3; ++k) {
+        xyz.push_back(plainNumber(t[k]));
+        rpy.push_back(plainNumber(r[k]));
+      }
+      xyz.SetStyle(YAML::EmitterStyle::Flow);
+      rpy.SetStyle(YAML::EmitterStyle::Flow);
+      pose["xyz_m"] = xyz;
+      pose["rpy_deg"] = rpy;
+      pose.SetStyle(YAML::EmitterStyle::Flow);
+      root[key]["pose"] = pose;
+    }
+    YAML::Emitter out;
+    out << root;
+    return header + out.c_str() + "\n";
+  } catch (const YAML::Exception& e) {
+    throw InputError(placeIn(path, e.mark.line + 1, e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
 }  // namespace props

@@ -4,6 +4,8 @@
 // expected; an unknown key is an error.
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "twin/core/scenario.h"
 
@@ -11,5 +13,14 @@ namespace props {
 
 // Throws InputError ("FILE:LINE:COL: key 'a.b': expected ..., got ...").
 Scenario loadScenario(const std::string& path);
+
+// The scenario file's text with new poses (key "die" or "robot": its `pose:` block set to X, as
+// xyz_m and rpy_deg), to be written in out_dir: relative paths (robot.urdf, robot.package_paths,
+// die.file) rewritten relative to out_dir so that they still resolve, outputs.dir dropped (a run
+// folder is confined to the scenario's own folder). Comments are not kept; `header` (comment
+// lines) goes first. Throws InputError naming the file for one that cannot be read.
+std::string placedScenarioText(const std::string& path,
+                               const std::vector<std::pair<std::string, Iso3>>& poses,
+                               const std::string& out_dir, const std::string& header = "");
 
 }  // namespace props

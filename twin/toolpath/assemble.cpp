@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "twin/toolpath/plan.h"
 #include "twin/toolpath/tool_axis.h"
 
 namespace props::toolpath {
@@ -101,9 +102,21 @@ ToolPath assemble(const SurfacePatch& f, const FacePlan& plan, const ToolPathOpt
   const SurfacePoint& last = plan.passes.back().back();
   path.points.push_back(pathPoint(last.p + h * last.n, last, -last.n, MoveKind::kRetract,
                                   static_cast<int>(plan.passes.size()) - 1, feed));
+  setToolAxes(path, o);
+  return path;
+}
+
+}  // namespace props::toolpath
+
+namespace props {
+
+void setToolAxes(ToolPath& path, const ToolPathOptions& o) {
+  using toolpath::limitTilt;
+  using toolpath::toolAxis;
   // Lead and tilt from the direction of travel along each run in contact; the moves onto and off
   // the surface keep the axis the tool has in contact.
   auto& pts = path.points;
+  for (ToolPathPoint& p : pts) p.axis_P = -p.n_P;
   if (o.lead_rad != 0.0 || o.tilt_rad != 0.0) {
     auto polish = [&](std::size_t i) { return pts[i].kind == MoveKind::kPolish; };
     std::vector<Vec3> axes(pts.size());
@@ -125,7 +138,6 @@ ToolPath assemble(const SurfacePatch& f, const FacePlan& plan, const ToolPathOpt
     if (pts[i].kind == MoveKind::kApproach && i + 1 < pts.size()) pts[i].axis_P = pts[i + 1].axis_P;
     if (pts[i].kind == MoveKind::kRetract && i > 0) pts[i].axis_P = pts[i - 1].axis_P;
   }
-  return path;
 }
 
-}  // namespace props::toolpath
+}  // namespace props

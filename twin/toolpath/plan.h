@@ -25,6 +25,12 @@ std::vector<ToolPath> planToolPaths(const DieModel& die,
                                     const std::vector<const SurfacePatch*>& faces,
                                     const ToolPathOptions& options);
 
+// The tool axes of a planned path set again from its points' normals by the options' rules
+// (along -n, lead and tilt from the direction of travel, the tilt limit about
+// options.tilt_axis; approach and retract points keep the axis of the contact next to them), as
+// planToolPaths sets them: for the same points under another cone (the die placed elsewhere).
+void setToolAxes(ToolPath& path, const ToolPathOptions& options);
+
 // Grid points on one face (index `face`) at most `spacing` apart (evenly in both directions in
 // the gap metric), inside the trim, with the outward normals; appended to grid.
 void appendSurfaceGrid(const SurfacePatch& patch, int face, double spacing,
