@@ -269,6 +269,42 @@ struct Evaluator {
   GoodPathOptions survey_marking;  // the grid's (LayoutOptions::grid_*)
   std::atomic<long> evaluations{0};
 
+  Evaluator(const RobotModel& r, const Scenario& s, const DieModel& d,
+            const std::vector<ToolPath>& p, const Eigen::VectorXd& h, const LayoutOptions& o)
+      : robot(r), scenario(s), die(d), paths_D(p), home(h), options(o) {
+    support = findSupport(s, d);
+    reach = chainReach(r.chain, s.cell.tool);
+    survey_marking = o.marking;
+    survey_marking.tilt_rings = std::min(o.marking.tilt_rings, o.grid_tilt_rings);
+    survey_marking.trajectory.ik.max_branches = o.grid_ik_branches;
+  }
+  // The collision models of the last placements checked (building one, mostly the die's solid,
+  // takes longer than marking every point of a placement the arm reaches), shared by threads.
+  struct KeptModel {
+    Iso3 X_WD, X_WB;
+    std::shared_ptr<const CellCollision> model;
+  };
+  static constexpr std::size_t kModelsKept = 12;
+  std::mutex models_mutex;
+  std::vector<KeptModel> models;
+
+  std::shared_ptr<const CellCollision> modelAt(const Placement& p) {
+    {
+      std::lock_guard<std::mutex> lock(models_mutex);
+      for (const KeptModel& k : models) {
+        if (k.X_WD.isApprox(p.X_WD, 1e-12) && k.X_WB.isApprox(p.X_WB, 1e-12)) return k.model;
+      }
+    }
+    Workcell cell = scenario.cell;
+    cell.die.X_WD = p.X_WD;
+    cell.robot.X_WB = p.X_WB;
+    auto m = std::make_shared<const CellCollision>(robot, cell, transformedMesh(die.mesh, p.X_WD));
+    std::lock_guard<std::mutex> lock(models_mutex);
+    if (models.size() >= kModelsKept) models.erase(models.begin());
+    models.push_back({p.X_WD, p.X_WB, m});
+    return m;
+  }
+
   // The placement scored: `stride` as in placedPaths, `faces` (non-empty) the paths of those
   // faces only, given up once it cannot beat `beat` (< kBonus: never) or once the share free
   // falls below `at_least` (0: never).
@@ -308,9 +344,11 @@ struct Evaluator {
     Workcell cell = scenario.cell;
     cell.die.X_WD = p.X_WD;
     cell.robot.X_WB = p.X_WB;
-    std::unique_ptr<CellCollision> model;
+    std::shared_ptr<const CellCollision> model;
     if (collision) {
-      model = std::make_unique<CellCollision>(robot, cell, transformedMesh(die.mesh, p.X_WD));
+      const auto m0 = Clock::now();
+      model = modelAt(p);
+      s.model_ms = msSince(m0);
     }
     const PolishMarks marks = markPolishPoints(
         robot, cell, model.get(), paths_W, home, survey ? survey_marking : options.marking,
@@ -537,16 +575,36 @@ void nearestForFailingFaces(Evaluator& ev, LayoutVary body, const Placement& fro
   std::stable_sort(order.begin(), order.end(), [&](const Placement* a, const Placement* b) {
     return placementDistance(*a, from) < placementDistance(*b, from);
   });
+  // Thinned: neighbours of the grid a few steps apart, so that the few tried cover more ground
+  // (and every face tries the same ones: their collision models are shared).
+  std::vector<const Placement*> spread;
+  for (const Placement* p : order) {
+    bool near = false;
+    for (const Placement* k : spread) {
+      near = std::hypot(p->x - k->x, p->y - k->y) < o.nearest_spread_steps * o.grid_m - 1e-9 &&
+             std::abs(std::remainder(p->yaw - k->yaw, 2.0 * M_PI)) <
+                 2.0 * o.yaw_step_rad - 1e-9;
+      if (near) break;
+    }
+    if (!near) spread.push_back(p);
+  }
+  order = std::move(spread);
   parallelFor(failing.size(), threads, [&](std::size_t i) {
     FaceShare& f = *failing[i];
-    int tried = 0;
+    int tried = 0, checked = 0;
     for (const Placement* p : order) {
       if (tried++ >= o.nearest_evaluations) break;
-      const PlacementScore one = ev.score(*p, body, 1, false, -1.0, {f.face}, o.face_ok_share);
-      if (one.points > 0 && one.reachable_fraction >= o.face_ok_share) {
-        f.nearest = *p;
-        break;
+      // Reach first; where the face is reached, with the collision model (when one is used).
+      const PlacementScore reach =
+          ev.score(*p, body, 1, false, -1.0, {f.face}, o.face_ok_share);
+      if (reach.points == 0 || reach.reachable_fraction < o.face_ok_share) continue;
+      if (o.collision) {
+        if (checked++ >= o.nearest_collision_checks) break;
+        const PlacementScore free = ev.score(*p, body, 1, true, -1.0, {f.face}, o.face_ok_share);
+        if (free.reachable_fraction < o.face_ok_share) continue;
       }
+      f.nearest = *p;
+      break;
     }
   });
 }
@@ -589,9 +647,7 @@ PlacementScore scorePlacement(const RobotModel& robot, const Scenario& scenario,
                               const Eigen::VectorXd& home, const Placement& placement,
                               LayoutVary body, const LayoutOptions& options, bool collision) {
   const LayoutOptions o = withLayoutIk(options);
-  Evaluator ev{robot, scenario, die, paths_D, home, o, {}, 1.0, {}, {}};
-  ev.support = findSupport(scenario, die);
-  ev.reach = chainReach(robot.chain, scenario.cell.tool);
+  Evaluator ev(robot, scenario, die, paths_D, home, o);
   return ev.score(placement, body, 1, collision);
 }
 
@@ -608,12 +664,7 @@ LayoutResult planLayout(const RobotModel& robot, const Scenario& scenario, const
   if (!(options.grid_m > 0.0) || !(options.yaw_step_rad > 0.0)) {
     throw InputError("layout: the grid and the yaw step must be positive");
   }
-  Evaluator ev{robot, scenario, die, paths_D, home, options, {}, 1.0, {}, {}};
-  ev.support = findSupport(scenario, die);
-  ev.reach = chainReach(robot.chain, scenario.cell.tool);
-  ev.survey_marking = options.marking;
-  ev.survey_marking.tilt_rings = std::min(options.marking.tilt_rings, options.grid_tilt_rings);
-  ev.survey_marking.trajectory.ik.max_branches = options.grid_ik_branches;
+  Evaluator ev(robot, scenario, die, paths_D, home, options);
   if (options.vary != LayoutVary::kRobot) {
     if (!ev.support.found) {
       throw InputError(scenario.file + ": die.pose: the die stands on no table (no part of kind " +

@@ -47,7 +47,13 @@ struct LayoutOptions {
   bool collision = true;     // false: reach only throughout
   // A face is worked at a placement when this share of its points is free.
   double face_ok_share = 0.995;
-  int nearest_evaluations = 400;  // per failing face: placements tried for its nearest one
+  // Per failing face: the grid placements tried for its nearest one, nearest first, and of those
+  // it reaches, the ones checked with the collision model.
+  // The grid placements tried are a few steps apart (nearest_spread_steps grid steps in
+  // position, two yaw steps in yaw).
+  int nearest_evaluations = 200;
+  int nearest_collision_checks = 8;
+  double nearest_spread_steps = 4.0;
   GoodPathOptions marking;        // the good path's options of the scenario (goodPathOptions)
   // The marking gives up sooner than the run's (marking): a pose inside the reach shell that no
   // start solves costs the run's solver 24 restarts of 30 Newton steps and 400 sweeps, at each
@@ -95,6 +101,7 @@ struct PlacementScore {
   double speed = 0.0;         // polish time at the feed / cycle_time_s
   double score = -1.0;        // reachable_fraction + 0.01 (margin + dexterity + speed) / 3
   double eval_ms = 0.0;
+  double model_ms = 0.0;  // of eval_ms: building the collision model at the placement
   std::vector<FaceShare> faces;
 };
 

@@ -46,7 +46,7 @@ target_compile_definitions(props_export_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_export_tests DISCOVERY_TIMEOUT 60)
 
 # The good path: OMPL repair, marking and runs (planners/).
-add_executable(props_planner_tests unit/planner_test.cpp)
+add_executable(props_planner_tests unit/planner_test.cpp unit/layout_test.cpp)
 target_link_libraries(props_planner_tests PRIVATE props::planners props::urdf props::scenario
                                                   GTest::gtest_main props_warnings)
 target_compile_definitions(props_planner_tests PRIVATE ${PROPS_TEST_DEFINITIONS})

@@ -82,6 +82,7 @@ nlohmann::json scoreJson(const PlacementScore& s, const Placement& p, LayoutVary
   j["cycle_time_s"] = s.cycle_time_s;
   j["collision_checked"] = s.collision;
   j["eval_ms"] = s.eval_ms;
+  j["collision_model_ms"] = s.model_ms;
   return j;
 }
 

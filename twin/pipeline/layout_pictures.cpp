@@ -95,6 +95,15 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   for (const auto* X : {&layout.given_placement.X_WD, &layout.best_placement.X_WD}) {
     for (const Eigen::Vector2d& p : footprint(die, *X)) window.extend(p);
   }
+  for (const CellPart& part : scenario.cell.parts) {
+    for (const ConvexPolyhedron& piece : part.shape_P.pieces) {
+      const Eigen::AlignedBox3d b_P = piece.bounds();
+      for (int k = 0; k < 8; ++k) {
+        window.extend(
+            (part.X_WP * b_P.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k))).head<2>());
+      }
+    }
+  }
   const Eigen::Vector2d pad(0.15, 0.15);
   window = Eigen::AlignedBox2d(window.min() - pad, window.max() + pad);
   const int width = 960, top = 56, bottom = 120, side = 24;
@@ -112,10 +121,14 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
            static_cast<int>(r1.y()), Rgb8{225, 225, 225});
   // Each grid position: the best share over its yaws.
   std::map<std::pair<long, long>, std::pair<Eigen::Vector2d, double>> cells;
+  Eigen::Vector2d low(1e9, 1e9);  // the grid's first position: squares keyed from it
+  for (const LayoutSample& g : layout.grid) {
+    low = low.cwiseMin(Eigen::Vector2d(g.placement.x, g.placement.y));
+  }
   for (const LayoutSample& g : layout.grid) {
     if (!g.score.feasible) continue;
-    const std::pair<long, long> key{std::lround(g.placement.x / grid_m),
-                                    std::lround(g.placement.y / grid_m)};
+    const std::pair<long, long> key{std::lround((g.placement.x - low.x()) / grid_m),
+                                    std::lround((g.placement.y - low.y()) / grid_m)};
     auto it = cells.find(key);
     const double v = shownShare(g.score);
     if (it == cells.end()) {
@@ -158,11 +171,13 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   // The robot's base, and where the best placement puts it when the robot is varied.
   auto robotMark = [&](const Iso3& X_WB, Rgb8 color, const std::string& label) {
     const Eigen::Vector2d b = px(X_WB.translation().head<2>());
-    fillCircle(img, b.x(), b.y(), std::max(6.0, 0.08 * scale), color);
-    const Vec3 ahead = X_WB * Vec3(0.25, 0, 0);
+    const double radius = std::max(6.0, 0.08 * scale);
+    fillCircle(img, b.x(), b.y(), radius, color);
+    const Vec3 ahead = X_WB * Vec3(0.25, 0, 0);  // its x axis
     const Eigen::Vector2d a = px(ahead.head<2>());
     drawLine(img, b.x(), b.y(), a.x(), a.y(), color, 2);
-    drawText(img, static_cast<int>(b.x()) + 12, static_cast<int>(b.y()) + 10, label, 2, color);
+    drawText(img, static_cast<int>(b.x() - 0.5 * textWidth(label, 2)),
+             static_cast<int>(b.y() + radius + 6), label, 2, color);
   };
   robotMark(layout.given_placement.X_WB, die_varied ? kInk : kGiven, die_varied ? "robot" : "robot (given)");
   if (!die_varied) robotMark(layout.best_placement.X_WB, kInk, "robot (best)");
@@ -189,7 +204,7 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   drawText(img, side + 380, ly + 20, "100 %", 1, kInk);
   const auto pose = [](const Placement& p) {
     return "x " + fixed(p.x, 3) + " m, y " + fixed(p.y, 3) + " m, yaw " +
-           fixed(p.yaw * 180.0 / M_PI, 1) + " deg";
+           fixed(std::remainder(p.yaw, 2.0 * M_PI) * 180.0 / M_PI, 1) + " deg";
   };
   drawText(img, side + 440, ly, "black: best, " + pose(best), 1, kInk);
   drawText(img, side + 440, ly + 14,
@@ -233,9 +248,9 @@ RgbImage facesPicture(const LayoutResult& layout, const Scenario& scenario, cons
   renderer->read(frame);
   RgbImage img(frame.width, frame.height + band, 255);
   std::copy(frame.rgb.begin(), frame.rgb.end(), img.rgb.begin());
-  drawText(img, 12, 10, scenario.name + ": the die's faces at the best placement", 2, kInk);
+  drawText(img, 12, 10, scenario.name + ": the faces of the die at the best placement, from above and at an angle", 2, kInk);
   int x = 12, y = frame.height + 10;
-  drawText(img, x, y, "share of each planned face's polish points free (red 0 %, green 100 %):", 1,
+  drawText(img, x, y, "the share of the polish points of each planned face that are free (red 0 %, green 100 %; grey: not planned):", 1,
            kInk);
   y += 16;
   for (const FaceShare& f : layout.best.faces) {
