@@ -56,7 +56,9 @@ double yawOf(const Mat3& R) {
   return std::atan2(R(1, 0), R(0, 0));
 }
 
-// The die's table: the table piece whose top the die stands on at the scenario's pose.
+// The die's table: the table piece whose top the die stands on at the scenario's pose (its box's
+// bottom within kStandsOn of the top, its centre over it).
+constexpr double kStandsOn = 0.01;
 struct Support {
   bool found = false;
   int part = -1, piece = -1;
@@ -75,7 +77,7 @@ Support findSupport(const Scenario& s, const DieModel& die) {
       const Eigen::AlignedBox3d b = placedBox(part.shape_P.pieces[k].bounds(), part.X_WP);
       const double top = b.max().z();
       if (c.x() < b.min().x() || c.x() > b.max().x() || c.y() < b.min().y() ||
-          c.y() > b.max().y() || top > die_W.min().z() + 0.01 || top <= best_z) {
+          c.y() > b.max().y() || std::abs(top - die_W.min().z()) > kStandsOn || top <= best_z) {
         continue;
       }
       best = {true, static_cast<int>(p), static_cast<int>(k),

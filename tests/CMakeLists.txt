@@ -64,7 +64,8 @@ target_compile_definitions(props_kdl_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_kdl_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(props_cli_tests cli/cli_test.cpp cli/collide_cli_test.cpp cli/render_cli_test.cpp
-                               cli/check_cli_test.cpp cli/export_cli_test.cpp)
+                               cli/check_cli_test.cpp cli/export_cli_test.cpp
+                               cli/layout_cli_test.cpp)
 target_link_libraries(props_cli_tests PRIVATE nlohmann_json::nlohmann_json props::png
                                               GTest::gtest_main props_warnings)
 target_compile_definitions(props_cli_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
