@@ -70,7 +70,12 @@ struct Planner {
   Vec3 axis_C;
 
   Planner(const RobotModel& r, const Workcell& c, const CellCollision* cc, const GoodPathOptions& o)
-      : robot(r), cell(c), collision(cc), options(o), ik(r.chain), data(cc ? cc->makeData() : nullptr) {
+      : robot(r),
+        cell(c),
+        collision(cc),
+        options(o),
+        ik(r.chain),
+        data(cc ? cc->makeData() : nullptr) {
     X_WB = c.robot.X_WB;
     X_BW = X_WB.inverse();
     X_FC = c.tool.X_FT * c.tool.X_TC;

@@ -47,12 +47,12 @@ struct PointRecord {
   int face = -1, pass = 0;
   Vec3 p_W = Vec3::Zero();
   PointMark mark = PointMark::kFree;
-  std::string reason;          // colliding: the pairs; unreachable: the IK status
+  std::string reason;                      // colliding: the pairs; unreachable: the IK status
   IkStatus ik_status = IkStatus::kSolved;  // unreachable: the first failing attempt's status
-  Vec3 axis_W = Vec3::Zero();  // free: the orientation chosen
-  double tilt_rad = 0.0;       // free: how far it leans from the planned axis
-  Eigen::VectorXd q;           // free: the configuration marked
-  bool polished = false;       // in the final trajectory
+  Vec3 axis_W = Vec3::Zero();              // free: the orientation chosen
+  double tilt_rad = 0.0;                   // free: how far it leans from the planned axis
+  Eigen::VectorXd q;                       // free: the configuration marked
+  bool polished = false;                   // in the final trajectory
 };
 
 struct GoodPathStats {

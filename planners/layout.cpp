@@ -105,8 +105,8 @@ std::string placementProblem(const RobotModel& robot, const Scenario& s, const D
     const double out = std::max({t.min().x() - die_W.min().x(), t.min().y() - die_W.min().y(),
                                  die_W.max().x() - t.max().x(), die_W.max().y() - t.max().y()});
     if (out > 1e-9) {
-      why << "the die's box leaves " << s.cell.parts[support.part].name << "'s top by "
-          << 1e3 * out << " mm";
+      why << "the die's box leaves " << s.cell.parts[support.part].name << "'s top by " << 1e3 * out
+          << " mm";
       return why.str();
     }
   }
@@ -193,6 +193,7 @@ void summarize(const RobotModel& robot, const std::vector<ToolPath>& paths_W,
     f.face = r.face;
     ++f.points;
     if (i >= marks.marked) continue;
+    if (r.mark != PointMark::kFree && f.why.empty()) f.why = r.reason;
     if (r.mark == PointMark::kColliding) {
       ++f.colliding;
       ++s.colliding;
@@ -224,8 +225,8 @@ void summarize(const RobotModel& robot, const std::vector<ToolPath>& paths_W,
       jacobian(chain, r.q, J);
       J.topRows<3>() /= std::max(reach, 1e-3);
       const Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(
-          JJt, Eigen::EigenvaluesOnly);
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(JJt,
+                                                                           Eigen::EigenvaluesOnly);
       const auto& ev = eig.eigenvalues();  // ascending
       dex_sum += ev(5) > 0.0 ? std::sqrt(std::max(0.0, ev(0)) / ev(5)) : 0.0;
       ++dex_n;
@@ -338,7 +339,9 @@ struct Evaluator {
     }
     // More points not free than this and the score stays below `beat` whatever the rest are.
     long max_not_free =
-        beat < kBonus ? -1 : static_cast<long>(std::floor(static_cast<double>(total) * (1.0 + kBonus - beat)));
+        beat < kBonus
+            ? -1
+            : static_cast<long>(std::floor(static_cast<double>(total) * (1.0 + kBonus - beat)));
     if (at_least > 0.0) {
       const long cap = static_cast<long>(std::floor(static_cast<double>(total) * (1.0 - at_least)));
       max_not_free = max_not_free < 0 ? cap : std::min(max_not_free, cap);
@@ -352,9 +355,9 @@ struct Evaluator {
       model = modelAt(p);
       s.model_ms = msSince(m0);
     }
-    const PolishMarks marks = markPolishPoints(
-        robot, cell, model.get(), paths_W, home, survey ? survey_marking : options.marking,
-        max_not_free);
+    const PolishMarks marks =
+        markPolishPoints(robot, cell, model.get(), paths_W, home,
+                         survey ? survey_marking : options.marking, max_not_free);
     summarize(robot, paths_W, marks, options, reach, s);
     s.eval_ms = msSince(t0);
     return s;
@@ -429,8 +432,8 @@ LayoutSample refine(Evaluator& ev, LayoutVary body, const LayoutSample& start, i
     std::sort(v.begin(), v.end(), [](const Vertex& a, const Vertex& b) { return a.f() < b.f(); });
   };
   order();
-  while (used + 2 <= evaluations && (v.back().f() - v.front().f() > 1e-6 ||
-                                     (v.back().u - v.front().u).norm() > 0.05)) {
+  while (used + 2 <= evaluations &&
+         (v.back().f() - v.front().f() > 1e-6 || (v.back().u - v.front().u).norm() > 0.05)) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (int k = 0; k < 3; ++k) c += v[k].u / 3.0;
     const Vertex r = eval(c + (c - v[3].u));
@@ -444,7 +447,8 @@ LayoutSample refine(Evaluator& ev, LayoutVary body, const LayoutSample& start, i
       if (k.f() < v[3].f()) {
         v[3] = k;
       } else {
-        for (int i = 1; i < 4 && used < evaluations; ++i) v[i] = eval(v[0].u + 0.5 * (v[i].u - v[0].u));
+        for (int i = 1; i < 4 && used < evaluations; ++i)
+          v[i] = eval(v[0].u + 0.5 * (v[i].u - v[0].u));
       }
     }
     order();
@@ -458,6 +462,7 @@ struct BodySearch {
   LayoutSample best, given;  // both marked with the collision model (LayoutOptions::collision)
   Eigen::AlignedBox2d region;
   double grid_ms = 0.0;  // sum over the grid's placements
+  double grid_wall_s = 0.0;
 };
 
 BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenario,
@@ -483,7 +488,8 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
   const Eigen::Vector2d size = out.region.sizes();
   const int nx = std::max(1, static_cast<int>(std::floor(size.x() / o.grid_m)) + 1);
   const int ny = std::max(1, static_cast<int>(std::floor(size.y() / o.grid_m)) + 1);
-  const Eigen::Vector2d first = out.region.center() - 0.5 * o.grid_m * Eigen::Vector2d(nx - 1, ny - 1);
+  const Eigen::Vector2d first =
+      out.region.center() - 0.5 * o.grid_m * Eigen::Vector2d(nx - 1, ny - 1);
   const int nyaw = std::max(1, static_cast<int>(std::lround(2.0 * M_PI / o.yaw_step_rad)));
   for (int ix = 0; ix < nx; ++ix) {
     for (int iy = 0; iy < ny; ++iy) {
@@ -507,6 +513,7 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
   });
   cand.insert(cand.begin(), given);
   out.grid.resize(cand.size());
+  const auto grid_t0 = Clock::now();
   std::mutex m;
   double best = -1.0;
   parallelFor(cand.size(), threads, [&](std::size_t i) {
@@ -520,6 +527,7 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
     if (s.feasible && s.complete) best = std::max(best, s.score);
     out.grid[i] = {cand[i], std::move(s)};
   });
+  out.grid_wall_s = msSince(grid_t0) / 1e3;
   for (const LayoutSample& g : out.grid) out.grid_ms += g.score.eval_ms;
   // The best grid placements, a grid step apart, refined on every point.
   std::vector<const LayoutSample*> ranked;
@@ -533,7 +541,8 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
   for (const LayoutSample* g : ranked) {
     if (static_cast<int>(starts.size()) >= o.refine_starts) break;
     bool near = false;
-    for (const LayoutSample& s : starts) near |= placementDistance(s.placement, g->placement) < 1.5 * o.grid_m;
+    for (const LayoutSample& s : starts)
+      near |= placementDistance(s.placement, g->placement) < 1.5 * o.grid_m;
     if (!near) starts.push_back(*g);
   }
   std::vector<LayoutSample> refined(starts.size());
@@ -563,8 +572,7 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
 
 // The nearest placement of the grid where each failing face of `s` is worked.
 void nearestForFailingFaces(Evaluator& ev, LayoutVary body, const Placement& from,
-                            PlacementScore& s, const std::vector<LayoutSample>& grid,
-                            int threads) {
+                            PlacementScore& s, const std::vector<LayoutSample>& grid, int threads) {
   const LayoutOptions& o = ev.options;
   std::vector<FaceShare*> failing;
   for (FaceShare& f : s.faces) {
@@ -584,8 +592,7 @@ void nearestForFailingFaces(Evaluator& ev, LayoutVary body, const Placement& fro
     bool near = false;
     for (const Placement* k : spread) {
       near = std::hypot(p->x - k->x, p->y - k->y) < o.nearest_spread_steps * o.grid_m - 1e-9 &&
-             std::abs(std::remainder(p->yaw - k->yaw, 2.0 * M_PI)) <
-                 2.0 * o.yaw_step_rad - 1e-9;
+             std::abs(std::remainder(p->yaw - k->yaw, 2.0 * M_PI)) < 2.0 * o.yaw_step_rad - 1e-9;
       if (near) break;
     }
     if (!near) spread.push_back(p);
@@ -597,8 +604,7 @@ void nearestForFailingFaces(Evaluator& ev, LayoutVary body, const Placement& fro
     for (const Placement* p : order) {
       if (tried++ >= o.nearest_evaluations) break;
       // Reach first; where the face is reached, with the collision model (when one is used).
-      const PlacementScore reach =
-          ev.score(*p, body, 1, false, -1.0, {f.face}, o.face_ok_share);
+      const PlacementScore reach = ev.score(*p, body, 1, false, -1.0, {f.face}, o.face_ok_share);
       if (reach.points == 0 || reach.reachable_fraction < o.face_ok_share) continue;
       if (o.collision) {
         if (checked++ >= o.nearest_collision_checks) break;
@@ -675,12 +681,14 @@ LayoutResult planLayout(const RobotModel& robot, const Scenario& scenario, const
     }
     out.support = scenario.cell.parts[ev.support.part].name;
   }
-  const LayoutVary first = options.vary == LayoutVary::kRobot ? LayoutVary::kRobot : LayoutVary::kDie;
+  const LayoutVary first =
+      options.vary == LayoutVary::kRobot ? LayoutVary::kRobot : LayoutVary::kDie;
   out.given_placement = givenPlacement(scenario, first);
   BodySearch search = searchBody(ev, first, scenario, options, out.threads);
   out.region = search.region;
   out.grid = search.grid;
   double grid_ms = search.grid_ms;
+  out.grid_s = search.grid_wall_s;
   std::size_t grid_n = search.grid.size();
   out.given = search.given.score;
   out.best_placement = search.best.placement;
@@ -691,14 +699,15 @@ LayoutResult planLayout(const RobotModel& robot, const Scenario& scenario, const
     moved.cell.die.X_WD = out.best_placement.X_WD;
     BodySearch robot_search = searchBody(ev, LayoutVary::kRobot, moved, options, out.threads);
     grid_ms += robot_search.grid_ms;
+    out.grid_s += robot_search.grid_wall_s;
     grid_n += robot_search.grid.size();
     moved.cell.robot.X_WB = robot_search.best.placement.X_WB;
     BodySearch die_again = searchBody(ev, LayoutVary::kDie, moved, options, out.threads);
     grid_ms += die_again.grid_ms;
+    out.grid_s += die_again.grid_wall_s;
     grid_n += die_again.grid.size();
-    const BodySearch& last = die_again.best.score.score >= robot_search.best.score.score
-                                 ? die_again
-                                 : robot_search;
+    const BodySearch& last =
+        die_again.best.score.score >= robot_search.best.score.score ? die_again : robot_search;
     if (last.best.score.score > out.best.score) {
       out.best_placement = last.best.placement;
       out.best = last.best.score;
@@ -716,9 +725,15 @@ LayoutResult planLayout(const RobotModel& robot, const Scenario& scenario, const
   out.works = out.best.feasible && limiting && limiting->share() >= options.face_ok_share;
   std::ostringstream v;
   v.precision(4);
+  bool given_works = out.given.feasible && !out.given.faces.empty();
+  for (const FaceShare& f : out.given.faces) given_works &= f.share() >= options.face_ok_share;
   if (out.works) {
     v << "the best placement reaches " << 100.0 * out.best.reachable_fraction
       << " % of the polish points and works every planned face";
+    if (given_works) {
+      v << " (so does the given one, at " << 100.0 * out.given.reachable_fraction
+        << " %: the best has the larger joint margin, dexterity and speed)";
+    }
   } else if (!limiting) {
     v << "no placement was evaluated";
   } else {

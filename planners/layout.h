@@ -54,12 +54,13 @@ struct LayoutOptions {
   int nearest_evaluations = 200;
   int nearest_collision_checks = 8;
   double nearest_spread_steps = 4.0;
-  GoodPathOptions marking;        // the good path's options of the scenario (goodPathOptions)
+  GoodPathOptions marking;  // the good path's options of the scenario (goodPathOptions)
   // The marking gives up sooner than the run's (marking): a pose inside the reach shell that no
   // start solves costs the run's solver 24 restarts of 30 Newton steps and 400 sweeps, at each
   // of 25 axes (a tenth of a second a point). Here: fewer restarts and steps, no deviation
-  // sweeps (IkOptions::sweep_fallback), and the planned axis with one ring of tilted ones. A point the run reaches only that way may be
-  // counted unreachable here; the applied scenario's run is the proof.
+  // sweeps (IkOptions::sweep_fallback), and the planned axis with one ring of tilted ones. A point
+  // the run reaches only that way may be counted unreachable here; the applied scenario's run is
+  // the proof.
   int ik_max_restarts = 0;  // the seed only
   int ik_max_newton_iterations = 15;
   int tilt_rings = 1;
@@ -81,6 +82,7 @@ struct Placement {
 struct FaceShare {
   int face = -1;
   long points = 0, free = 0, colliding = 0, unreachable = 0, joint_limits = 0;
+  std::string why;  // the first point not free: the colliding pairs or the IK's reason
   double share() const {
     return points ? static_cast<double>(free) / static_cast<double>(points) : 0.0;
   }
@@ -118,9 +120,10 @@ struct LayoutResult {
   std::vector<LayoutSample> grid;
   long placements_evaluated = 0;  // every placement marked (grid, refinement, final, faces)
   double eval_ms_mean = 0.0;      // of the grid's placements
+  double grid_s = 0.0;            // the grid's wall time (all threads)
   double search_s = 0.0;
   int threads = 1;
-  std::string support;  // the die's table (vary die)
+  std::string support;         // the die's table (vary die)
   Eigen::AlignedBox2d region;  // where the varied body may stand (x, y)
   bool works = false;          // the best placement works every planned face
   std::string verdict;         // what a person reads: works, or why not and the limiting face

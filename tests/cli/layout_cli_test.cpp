@@ -21,8 +21,10 @@ fs::path scratch(const std::string& name) {
 
 TEST(LayoutCli, TheCornerDieIsPlacedWhereEveryPointIsWorkedAndTheAppliedScenarioRuns) {
   const fs::path dir = scratch("corner");
-  const Result r = props("layout scenarios/layout/default_corner.yaml --grid-mm 100 "
-                         "--yaw-step-deg 45 --apply --json --out " + dir.string());
+  const Result r = props(
+      "layout scenarios/layout/default_corner.yaml --grid-mm 100 "
+      "--yaw-step-deg 45 --apply --json --out " +
+      dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["placements_evaluated"].get<long>(), j["grid_placements"].get<long>());
@@ -48,16 +50,16 @@ TEST(LayoutCli, TheCornerDieIsPlacedWhereEveryPointIsWorkedAndTheAppliedScenario
   }
   EXPECT_GT(failing, 0);
   EXPECT_GT(with_nearest, 0);
-  for (const char* name : {"layout.yaml", "layout.json", "reach_map.png", "faces.png",
-                           "default_corner.yaml"}) {
+  for (const char* name :
+       {"layout.yaml", "layout.json", "reach_map.png", "faces.png", "default_corner.yaml"}) {
     EXPECT_TRUE(fs::is_regular_file(dir / name)) << name;
   }
   EXPECT_TRUE(has(readAll(dir / "layout.yaml"), "die:\n  pose: {xyz_m: ["));
   // The applied copy, in another folder than the scenario's: its paths still resolve, and the
   // run polishes every point with nothing colliding and the physics validated.
   const fs::path run = scratch("run"), db = scratch("run.db");
-  const Result applied = props("run " + (dir / "default_corner.yaml").string() +
-                               " --quiet --db " + db.string() + " --out " + run.string());
+  const Result applied = props("run " + (dir / "default_corner.yaml").string() + " --quiet --db " +
+                               db.string() + " --out " + run.string());
   ASSERT_EQ(applied.status, 0) << applied.out;
   const nlohmann::json summary = nlohmann::json::parse(readAll(run / "summary.json"));
   for (const auto& s : summary["stages"]) {
@@ -78,8 +80,7 @@ TEST(LayoutCli, BadInputIsRefusedAndWritesNothing) {
   const Result vary = props("layout scenarios/default.yaml --vary table --out " + dir.string());
   EXPECT_EQ(vary.status, 1) << vary.out;
   EXPECT_TRUE(has(vary.out, "--vary: expected die, robot or both, got 'table'")) << vary.out;
-  const Result step =
-      props("layout scenarios/default.yaml --yaw-step-deg 0 --out " + dir.string());
+  const Result step = props("layout scenarios/default.yaml --yaw-step-deg 0 --out " + dir.string());
   EXPECT_NE(step.status, 0) << step.out;
   const Result missing = props("layout scenarios/nothing.yaml --out " + dir.string());
   EXPECT_EQ(missing.status, 1) << missing.out;

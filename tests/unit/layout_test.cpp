@@ -59,7 +59,8 @@ struct LayoutCell {
     const Eigen::AlignedBox3d b = table.shape_P.pieces[0].bounds();
     Eigen::AlignedBox2d out;
     for (int k = 0; k < 8; ++k) {
-      out.extend((table.X_WP * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k))).head<2>());
+      out.extend(
+          (table.X_WP * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k))).head<2>());
     }
     return out;
   }
@@ -87,8 +88,7 @@ TEST(Layout, TheSearchKeepsTheDieOnItsTableAndFindsAPlacementThatWorks) {
   LayoutCell c;
   // The die at the table's far corner, turned.
   c.scenario.cell.die.X_WD = placementAt(c.scenario, LayoutVary::kDie, 1.55, 0.25, 0.7).X_WD;
-  const LayoutResult r =
-      planLayout(c.robot, c.scenario, c.die, c.paths_D, c.home, c.options());
+  const LayoutResult r = planLayout(c.robot, c.scenario, c.die, c.paths_D, c.home, c.options());
   EXPECT_EQ(r.support, "working_table");
   ASSERT_FALSE(r.grid.empty());
   const Eigen::AlignedBox2d top = c.tableTop();
@@ -97,8 +97,8 @@ TEST(Layout, TheSearchKeepsTheDieOnItsTableAndFindsAPlacementThatWorks) {
     if (!g.score.feasible) continue;
     ++feasible;
     for (int k = 0; k < 8; ++k) {
-      const Vec3 p = g.placement.X_WD * c.die.bounds.corner(
-                                            static_cast<Eigen::AlignedBox3d::CornerType>(k));
+      const Vec3 p =
+          g.placement.X_WD * c.die.bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
       EXPECT_TRUE(top.contains(Eigen::Vector2d(p.x(), p.y())))
           << "grid placement x " << g.placement.x << " y " << g.placement.y;
     }

@@ -2,9 +2,9 @@
 // [--json] [--apply] [--threads N] [--coarse-points N] [--no-collision]: where the die should
 // stand on its table (or the robot on the floor) so that every planned polish point can be
 // worked (planners/layout.h). Writes layout.yaml (the best placement's pose block), layout.json,
-// reach_map.png and faces.png into DIR; with --apply also DIR/<scenario name>.yaml, the scenario
-// with the best placement. Nothing is stored in the database. Exit 0 when the best placement
-// works every planned face, 3 when no placement found does.
+// reach_map.png, faces.png and faces_given.png into DIR; with --apply also DIR/<scenario
+// name>.yaml, the scenario with the best placement. Nothing is stored in the database. Exit 0 when
+// the best placement works every planned face, 3 when no placement found does.
 
 #include <filesystem>
 #include <iostream>
@@ -52,7 +52,8 @@ nlohmann::json faceJson(const FaceShare& f, LayoutVary vary) {
                       {"colliding", f.colliding},
                       {"unreachable", f.unreachable},
                       {"joint_limits", f.joint_limits},
-                      {"share", f.share()}};
+                      {"share", f.share()},
+                      {"why", f.why}};
   if (f.nearest) {
     j["nearest"] = poseJson(vary == LayoutVary::kRobot ? f.nearest->X_WB : f.nearest->X_WD);
   } else {
@@ -138,14 +139,16 @@ void runLayout(const LayoutArgs& args) {
   files.push_back((dir / "reach_map.png").string());
   std::string render_note;
   try {
-    writePng((dir / "faces.png").string(), facesPicture(r, s, job.die));
+    writePng((dir / "faces.png").string(), facesPicture(r, s, job.die, true));
     files.push_back((dir / "faces.png").string());
+    writePng((dir / "faces_given.png").string(), facesPicture(r, s, job.die, false));
+    files.push_back((dir / "faces_given.png").string());
   } catch (const InputError& e) {
     render_note = std::string("faces.png not written: ") + e.what();
   }
   std::ostringstream yaml;
-  yaml << "# props layout " << args.scenario << " --vary " << toString(o.vary) << ": "
-       << r.verdict << "\n";
+  yaml << "# props layout " << args.scenario << " --vary " << toString(o.vary) << ": " << r.verdict
+       << "\n";
   if (o.vary != LayoutVary::kRobot) {
     yaml << "die:\n  pose: " << poseLine(r.best_placement.X_WD) << "\n";
   }
@@ -160,6 +163,8 @@ void runLayout(const LayoutArgs& args) {
   j["placements_evaluated"] = r.placements_evaluated;
   j["grid_placements"] = r.grid.size();
   j["eval_ms_mean"] = r.eval_ms_mean;
+  j["grid_s"] = r.grid_s;
+  j["grid_placements_per_s"] = r.grid_s > 0.0 ? static_cast<double>(r.grid.size()) / r.grid_s : 0.0;
   j["search_s"] = r.search_s;
   j["threads"] = r.threads;
   j["grid_mm"] = args.grid_mm;
@@ -201,10 +206,10 @@ void runLayout(const LayoutArgs& args) {
   } else {
     std::cout.setf(std::ios::fixed);
     std::cout.precision(2);
-    std::cout << "props layout: " << s.name << ", " << toString(o.vary) << " varied: "
-              << r.placements_evaluated << " placements evaluated (" << r.grid.size()
-              << " on the grid, " << r.eval_ms_mean << " ms each on " << r.threads
-              << " threads), " << r.search_s << " s\n"
+    std::cout << "props layout: " << s.name << ", " << toString(o.vary)
+              << " varied: " << r.placements_evaluated << " placements evaluated (" << r.grid.size()
+              << " on the grid, " << r.eval_ms_mean << " ms each on " << r.threads << " threads), "
+              << r.search_s << " s\n"
               << "given: " << 100.0 * r.given.reachable_fraction << " % of " << r.given.points
               << " polish points free (" << r.given.unreachable << " unreachable, "
               << r.given.colliding << " colliding)"
@@ -217,7 +222,8 @@ void runLayout(const LayoutArgs& args) {
       if (f.share() >= o.face_ok_share) continue;
       std::cout << "  face " << f.face << " at the given placement: " << f.free << " of "
                 << f.points << " free (" << f.unreachable << " unreachable, of them "
-                << f.joint_limits << " at joint limits; " << f.colliding << " colliding)";
+                << f.joint_limits << " at joint limits; " << f.colliding
+                << " colliding; first: " << f.why << ")";
       if (f.nearest) {
         std::cout << "; nearest placement that works it: "
                   << poseLine(o.vary == LayoutVary::kRobot ? f.nearest->X_WB : f.nearest->X_WD);

@@ -496,7 +496,8 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     }
     std::stable_sort(starts.begin(), starts.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
-    if (options.max_branches > 0 && starts.size() > static_cast<std::size_t>(options.max_branches)) {
+    if (options.max_branches > 0 &&
+        starts.size() > static_cast<std::size_t>(options.max_branches)) {
       starts.resize(static_cast<std::size_t>(options.max_branches));
     }
     // First Newton alone from every branch (a branch whose real solution lies outside the

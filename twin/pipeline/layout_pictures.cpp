@@ -5,11 +5,11 @@
 #include <map>
 #include <sstream>
 
+#include "twin/pipeline/render_support.h"
 #include "twin/png/bitmap_font.h"
 #include "twin/render/camera.h"
 #include "twin/render/gl_renderer.h"
 #include "twin/render/scene.h"
-#include "twin/pipeline/render_support.h"
 
 namespace props {
 namespace {
@@ -24,7 +24,8 @@ Rgb8 shareColor(double v) {
   const double a[3] = {215, 48, 39}, m[3] = {254, 224, 139}, b[3] = {26, 152, 80};
   Rgb8 c;
   for (int k = 0; k < 3; ++k) {
-    const double x = v < 0.5 ? a[k] + (m[k] - a[k]) * v / 0.5 : m[k] + (b[k] - m[k]) * (v - 0.5) / 0.5;
+    const double x =
+        v < 0.5 ? a[k] + (m[k] - a[k]) * v / 0.5 : m[k] + (b[k] - m[k]) * (v - 0.5) / 0.5;
     c[k] = static_cast<std::uint8_t>(std::lround(x));
   }
   return c;
@@ -32,7 +33,8 @@ Rgb8 shareColor(double v) {
 
 void fillRect(RgbImage& img, int x0, int y0, int x1, int y1, Rgb8 c) {
   for (int y = std::max(0, y0); y <= std::min(img.height - 1, y1); ++y) {
-    for (int x = std::max(0, x0); x <= std::min(img.width - 1, x1); ++x) img.set(x, y, c[0], c[1], c[2]);
+    for (int x = std::max(0, x0); x <= std::min(img.width - 1, x1); ++x)
+      img.set(x, y, c[0], c[1], c[2]);
   }
 }
 
@@ -69,8 +71,10 @@ std::vector<Eigen::Vector2d> footprint(const DieModel& die, const Iso3& X_WD) {
   const Eigen::AlignedBox3d& b = die.bounds;
   const double z = b.min().z();
   std::vector<Eigen::Vector2d> out;
-  for (const auto& [x, y] : {std::pair{b.min().x(), b.min().y()}, {b.max().x(), b.min().y()},
-                             {b.max().x(), b.max().y()}, {b.min().x(), b.max().y()}}) {
+  for (const auto& [x, y] : {std::pair{b.min().x(), b.min().y()},
+                             {b.max().x(), b.min().y()},
+                             {b.max().x(), b.max().y()},
+                             {b.min().x(), b.max().y()}}) {
     out.push_back((X_WD * Vec3(x, y, z)).head<2>());
   }
   return out;
@@ -140,7 +144,8 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   const double half = 0.5 * grid_m * scale;
   for (const auto& [key, cell] : cells) {
     const Eigen::Vector2d c = px(cell.first);
-    fillRect(img, static_cast<int>(std::lround(c.x() - half)), static_cast<int>(std::lround(c.y() - half)),
+    fillRect(img, static_cast<int>(std::lround(c.x() - half)),
+             static_cast<int>(std::lround(c.y() - half)),
              static_cast<int>(std::lround(c.x() + half)) - 1,
              static_cast<int>(std::lround(c.y() + half)) - 1, shareColor(cell.second));
   }
@@ -179,7 +184,8 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
     drawText(img, static_cast<int>(b.x() - 0.5 * textWidth(label, 2)),
              static_cast<int>(b.y() + radius + 6), label, 2, color);
   };
-  robotMark(layout.given_placement.X_WB, die_varied ? kInk : kGiven, die_varied ? "robot" : "robot (given)");
+  robotMark(layout.given_placement.X_WB, die_varied ? kInk : kGiven,
+            die_varied ? "robot" : "robot (given)");
   if (!die_varied) robotMark(layout.best_placement.X_WB, kInk, "robot (best)");
   // The best placement's position marked.
   const Placement& best = layout.best_placement;
@@ -192,7 +198,8 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
                std::to_string(layout.grid.size()) + " grid placements",
            2, kInk);
   drawText(img, side, 36,
-           "each square: the best share of polish points free over the yaws at that position",
+           "each square: the best share of polish points reached over the yaws at that position "
+           "(the grid's survey: reach only, collisions are checked at the final placements)",
            1, kInk);
   const int ly = top + map_h + 12;
   for (int i = 0; i <= 200; ++i) {
@@ -213,19 +220,23 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   drawText(img, side + 440, ly + 46,
            "  " + fixed(100.0 * layout.given.reachable_fraction, 2) + " % of points free", 1,
            kGiven);
-  drawText(img, side, ly + 44, "grey: parts; light grey: where the " +
-                                   std::string(die_varied ? "die" : "robot") + " may stand",
+  drawText(img, side, ly + 44,
+           "grey: parts; light grey: where the " + std::string(die_varied ? "die" : "robot") +
+               " may stand",
            1, kInk);
   drawText(img, side, ly + 62, layout.verdict.substr(0, 150), 1, kInk);
   return img;
 }
 
-RgbImage facesPicture(const LayoutResult& layout, const Scenario& scenario, const DieModel& die) {
+RgbImage facesPicture(const LayoutResult& layout, const Scenario& scenario, const DieModel& die,
+                      bool best) {
+  const PlacementScore& score = best ? layout.best : layout.given;
+  const Placement& placement = best ? layout.best_placement : layout.given_placement;
   const int view = 560, band = 110;
   std::unique_ptr<GlRenderer> renderer = makeRenderer(2 * view, view);
   Scene scene;
   std::map<int, const FaceShare*> shares;
-  for (const FaceShare& f : layout.best.faces) shares[f.face] = &f;
+  for (const FaceShare& f : score.faces) shares[f.face] = &f;
   for (const DieFace& face : die.faces) {
     TriangleMesh m;
     m.vertices = die.mesh.vertices;
@@ -236,7 +247,7 @@ RgbImage facesPicture(const LayoutResult& layout, const Scenario& scenario, cons
     sm.mesh = triangulate(m, 0.5);
     auto it = shares.find(face.index);
     sm.color = it == shares.end() ? Rgb8{200, 200, 200} : shareColor(it->second->share());
-    sm.X_WM = layout.best_placement.X_WD;
+    sm.X_WM = placement.X_WD;
     scene.meshes.push_back(std::move(sm));
   }
   scene.geometryChanged();
@@ -248,13 +259,19 @@ RgbImage facesPicture(const LayoutResult& layout, const Scenario& scenario, cons
   renderer->read(frame);
   RgbImage img(frame.width, frame.height + band, 255);
   std::copy(frame.rgb.begin(), frame.rgb.end(), img.rgb.begin());
-  drawText(img, 12, 10, scenario.name + ": the faces of the die at the best placement, from above and at an angle", 2, kInk);
+  drawText(img, 12, 10,
+           scenario.name + ": the faces of the die at the " + (best ? "best" : "given") +
+               " placement (" + fixed(100.0 * score.reachable_fraction, 2) + " % of points free)",
+           2, kInk);
   int x = 12, y = frame.height + 10;
-  drawText(img, x, y, "the share of the polish points of each planned face that are free (red 0 %, green 100 %; grey: not planned):", 1,
-           kInk);
+  drawText(img, x, y,
+           "the share of the polish points of each planned face that are free (red 0 %, green 100 "
+           "%; grey: not planned):",
+           1, kInk);
   y += 16;
-  for (const FaceShare& f : layout.best.faces) {
-    const std::string t = "face " + std::to_string(f.face) + " " + fixed(100.0 * f.share(), 1) + " %";
+  for (const FaceShare& f : score.faces) {
+    const std::string t =
+        "face " + std::to_string(f.face) + " " + fixed(100.0 * f.share(), 1) + " %";
     if (x + textWidth(t, 1) + 12 > img.width) {
       x = 12;
       y += 14;

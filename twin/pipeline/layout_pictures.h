@@ -19,9 +19,10 @@ namespace props {
 RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const DieModel& die,
                   double grid_m);
 
-// The die's faces at the best placement, from above and at an angle: each planned face coloured
-// by the share of its points free (the reach map's colours), the others grey. Throws InputError
-// when this machine cannot render.
-RgbImage facesPicture(const LayoutResult& layout, const Scenario& scenario, const DieModel& die);
+// The die's faces at the best placement (or the given one), from above and at an angle: each
+// planned face coloured by the share of its points free (the reach map's colours), the others
+// grey. Throws InputError when this machine cannot render.
+RgbImage facesPicture(const LayoutResult& layout, const Scenario& scenario, const DieModel& die,
+                      bool best);
 
 }  // namespace props
