@@ -228,7 +228,7 @@ void runLayout(const LayoutArgs& args) {
         std::cout << "; nearest placement that works it: "
                   << poseLine(o.vary == LayoutVary::kRobot ? f.nearest->X_WB : f.nearest->X_WD);
       } else {
-        std::cout << "; no placement of the grid works it";
+        std::cout << "; none of the nearest grid placements tried works it";
       }
       std::cout << "\n";
     }
