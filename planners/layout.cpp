@@ -36,6 +36,8 @@ namespace {
 
 // The bonus of the tie-breakers (margin, dexterity, speed) over the reachable fraction.
 constexpr double kBonus = 0.01;
+// A grid larger than this is refused (about an hour and a half of marking on two cores).
+constexpr double kMaxGridPlacements = 2e6;
 
 using Clock = std::chrono::steady_clock;
 
@@ -149,7 +151,6 @@ std::vector<ToolPath> placedPaths(const Scenario& s, const std::vector<ToolPath>
   const ToolPathOptions o = toolPathOptions(placed);
   std::vector<ToolPath> out = paths_D;
   for (ToolPath& path : out) {
-    setToolAxes(path, o);
     if (stride > 1) {
       std::vector<ToolPathPoint> kept;
       int k = 0;
@@ -159,6 +160,7 @@ std::vector<ToolPath> placedPaths(const Scenario& s, const std::vector<ToolPath>
       }
       path.points = std::move(kept);
     }
+    setToolAxes(path, o);
   }
   return toolPathsInWorld(std::move(out), p.X_WD);
 }
@@ -491,6 +493,14 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
   const Eigen::Vector2d first =
       out.region.center() - 0.5 * o.grid_m * Eigen::Vector2d(nx - 1, ny - 1);
   const int nyaw = std::max(1, static_cast<int>(std::lround(2.0 * M_PI / o.yaw_step_rad)));
+  const double placements = static_cast<double>(nx) * ny * nyaw;
+  if (placements > kMaxGridPlacements) {
+    std::ostringstream e;
+    e << "layout: the grid would hold " << placements << " placements (" << nx << " x " << ny
+      << " positions " << 1e3 * o.grid_m << " mm apart, " << nyaw << " yaws), more than "
+      << kMaxGridPlacements << ": use a larger --grid-mm or --yaw-step-deg";
+    throw InputError(e.str());
+  }
   for (int ix = 0; ix < nx; ++ix) {
     for (int iy = 0; iy < ny; ++iy) {
       const double x = first.x() + ix * o.grid_m, y = first.y() + iy * o.grid_m;
@@ -580,7 +590,11 @@ void nearestForFailingFaces(Evaluator& ev, LayoutVary body, const Placement& fro
   }
   std::vector<const Placement*> order;
   for (const LayoutSample& g : grid) {
-    if (g.score.feasible) order.push_back(&g.placement);
+    // Not the placement itself: marked on its own, a face may be free there from another start
+    // of the arm (the marks follow the arm from the face before), which names no move.
+    if (g.score.feasible && placementDistance(g.placement, from) > 1e-9) {
+      order.push_back(&g.placement);
+    }
   }
   std::stable_sort(order.begin(), order.end(), [&](const Placement* a, const Placement* b) {
     return placementDistance(*a, from) < placementDistance(*b, from);

@@ -142,7 +142,7 @@ PlacementScore scorePlacement(const RobotModel& robot, const Scenario& scenario,
                               LayoutVary body, const LayoutOptions& options, bool collision);
 
 // The search. paths_D: the planned tool paths in the die frame. Throws InputError when the die
-// stands on no table (vary die).
+// stands on no table (vary die) and for a grid of more than two million placements.
 LayoutResult planLayout(const RobotModel& robot, const Scenario& scenario, const DieModel& die,
                         const std::vector<ToolPath>& paths_D, const Eigen::VectorXd& home,
                         const LayoutOptions& options);
