@@ -107,6 +107,37 @@ TEST(Export, EveryLanguageReadsBackTheGoodPath) {
   }
 }
 
+// A hold at a singular wrist (q5 = 0, the mid-range home of the KR 6) in a turned work object:
+// a Cartesian target there, written to 6 decimals, reads back onto other joints (q4 and q6 are
+// not fixed by the pose); a hold is a joint move, so every language gives the joints back.
+TEST(Export, AHoldAtASingularWristIsAJointMove) {
+  const RobotModel robot = loadUrdfRobot(kKr6);
+  Eigen::VectorXd home(6);
+  home << 0.0, -1.265363707695889, 0.3141592653589793, 0.0, 0.0, 0.0;
+  std::mt19937_64 rng(5);
+  // Home, the dwell there, then an eased joint move to a walk clear of the singularity.
+  Trajectory t = walk(robot.chain, clearConfiguration(robot.chain, rng), 20, 0.01, rng);
+  for (TrajectoryKnot& k : t.knots) k.t_s += 1.0;
+  TrajectoryKnot start = t.knots.front();
+  start.q = home;
+  start.t_s = 0.0;
+  TrajectoryKnot hold = start;
+  hold.eased = false;
+  hold.t_s = 0.05;
+  t.knots.insert(t.knots.begin(), {start, hold});
+  const Iso3 X_WD = poseFromXyzRpy(Vec3(0.72, 0.06, 0.3), Vec3(0, 0, -0.0838));
+  RobotProgram p = buildRobotProgram(t, robot.chain, Iso3::Identity(), X_WD, Iso3::Identity(),
+                                     poseFromXyzRpy(Vec3(0, 0, 0.18), Vec3(0, 0, 0)), {6}, {});
+  p.name = "hold";
+  p.robot = robot.name;
+  ASSERT_GE(p.moves.size(), 4u);
+  EXPECT_TRUE(p.moves[0].joint);
+  EXPECT_TRUE(p.moves[1].joint);  // the hold
+  EXPECT_TRUE(p.moves[2].joint);  // the eased move to the walk
+  EXPECT_FALSE(p.moves[3].joint);
+  for (Language lang : allLanguages()) expectRoundTrip(lang, p, robot.chain);
+}
+
 // The rotation of a special kind: 180 degrees about a random axis (within 0.1 degree), pitch
 // at +-90 degrees (within 1e-9 rad or 0.1 degree), or roll/yaw at the +-180 wrap.
 Mat3 specialRotation(int kind, std::mt19937_64& rng) {

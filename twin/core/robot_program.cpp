@@ -70,7 +70,10 @@ RobotProgram buildRobotProgram(const Trajectory& trajectory, const KinematicChai
     m.path = kn.path;
     m.pass = kn.pass;
     m.point = kn.point;
-    m.joint = k == 0 || kn.eased;
+    // A joint move where the trajectory moves in joint space, and where it holds still (a dwell,
+    // a settle): a hold is exactly the joints it holds, where a Cartesian target at a singular
+    // wrist (a mid-range home has q5 = 0) would read back onto other joints.
+    m.joint = k == 0 || kn.eased || kn.q == knots[k - 1].q;
     if (k > 0) {
       const TrajectoryKnot& before = knots[k - 1];
       m.time_s = kn.t_s - before.t_s;

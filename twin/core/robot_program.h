@@ -72,7 +72,8 @@ struct ProgramOptions {
 };
 
 // The program of a trajectory: knot 0 as a joint move to the start, each later knot the target
-// of one move (eased knots: joint moves; the rest linear), the tool on before each path's first
+// of one move (eased knots and holds, a knot at the joints of the one before: joint moves; the
+// rest linear), the tool on before each path's first
 // approach and off after its last retract. X_WB, X_WD: the robot's base and the die in the world;
 // X_FT, X_TC the tool on the flange and its TCP; path_faces[p] the die face path p polishes (-1
 // or absent: none named). Throws std::invalid_argument for knots whose joint count is not the
