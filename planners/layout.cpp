@@ -45,15 +45,6 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// The world box of a box given in frame L, placed by X_WL.
-Eigen::AlignedBox3d placedBox(const Eigen::AlignedBox3d& b_L, const Iso3& X_WL) {
-  Eigen::AlignedBox3d out;
-  for (int k = 0; k < 8; ++k) {
-    out.extend(X_WL * b_L.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
-  }
-  return out;
-}
-
 double yawOf(const Mat3& R) {
   return std::atan2(R(1, 0), R(0, 0));
 }
@@ -643,6 +634,14 @@ LayoutOptions withLayoutIk(LayoutOptions o) {
 }
 
 }  // namespace
+
+Eigen::AlignedBox3d placedBox(const Eigen::AlignedBox3d& b_L, const Iso3& X_WL) {
+  Eigen::AlignedBox3d out;
+  for (int k = 0; k < 8; ++k) {
+    out.extend(X_WL * b_L.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+  }
+  return out;
+}
 
 Placement placementAt(const Scenario& scenario, LayoutVary body, double x, double y, double yaw) {
   Placement p;

@@ -129,6 +129,9 @@ struct LayoutResult {
   std::string verdict;         // what a person reads: works, or why not and the limiting face
 };
 
+// The world box of a box given in frame L, placed by X_WL (the box of its eight corners).
+Eigen::AlignedBox3d placedBox(const Eigen::AlignedBox3d& b_L, const Iso3& X_WL);
+
 // The scenario's cell with the varied body at (x, y, yaw) on its support: the die keeps its
 // height, roll and pitch; the robot its height.
 Placement placementAt(const Scenario& scenario, LayoutVary body, double x, double y, double yaw);

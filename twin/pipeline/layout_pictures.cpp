@@ -101,11 +101,9 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   }
   for (const CellPart& part : scenario.cell.parts) {
     for (const ConvexPolyhedron& piece : part.shape_P.pieces) {
-      const Eigen::AlignedBox3d b_P = piece.bounds();
-      for (int k = 0; k < 8; ++k) {
-        window.extend(
-            (part.X_WP * b_P.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k))).head<2>());
-      }
+      const Eigen::AlignedBox3d b = placedBox(piece.bounds(), part.X_WP);
+      window.extend(b.min().head<2>());
+      window.extend(b.max().head<2>());
     }
   }
   const Eigen::Vector2d pad(0.15, 0.15);
@@ -152,11 +150,7 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   // The parts' footprints.
   for (const CellPart& part : scenario.cell.parts) {
     for (const ConvexPolyhedron& piece : part.shape_P.pieces) {
-      Eigen::AlignedBox3d b;
-      const Eigen::AlignedBox3d b_P = piece.bounds();
-      for (int k = 0; k < 8; ++k) {
-        b.extend(part.X_WP * b_P.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
-      }
+      const Eigen::AlignedBox3d b = placedBox(piece.bounds(), part.X_WP);
       const Eigen::Vector2d a = px(b.min().head<2>()), c = px(b.max().head<2>());
       drawLine(img, a.x(), a.y(), c.x(), a.y(), kGrey, 1);
       drawLine(img, c.x(), a.y(), c.x(), c.y(), kGrey, 1);
@@ -197,9 +191,11 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
            scenario.name + ": reach map, " + toString(layout.vary) + " varied, " +
                std::to_string(layout.grid.size()) + " grid placements",
            2, kInk);
-  drawText(img, side, 36,
-           "each square: the best share of polish points reached over the yaws at that position "
-           "(the grid's survey: reach only, collisions are checked at the final placements)",
+  drawText(img, side, 34,
+           "each square: the best share of polish points reached over the yaws at that position", 1,
+           kInk);
+  drawText(img, side, 45,
+           "(the grid is a survey by reach alone; collisions are checked at the final placements)",
            1, kInk);
   const int ly = top + map_h + 12;
   for (int i = 0; i <= 200; ++i) {
