@@ -144,3 +144,10 @@ if(PROPS_FUZZERS)
     math(EXPR reader "${reader} + 1")
   endforeach()
 endif()
+
+# Calibration: the robot's kinematics and the die's registration (twin/core, twin/calibration).
+add_executable(props_calibration_tests unit/calibration_test.cpp)
+target_link_libraries(props_calibration_tests PRIVATE props::calibration props::urdf
+                                                      GTest::gtest_main props_warnings)
+target_compile_definitions(props_calibration_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+gtest_discover_tests(props_calibration_tests DISCOVERY_TIMEOUT 60)

@@ -24,8 +24,9 @@ add_library(props_app STATIC
   plot_command.cpp
   export_command.cpp
   layout_command.cpp
+  calibrate_command.cpp
 )
-target_link_libraries(props_app PUBLIC props::pipeline props::core props::urdf props::scenario props::db props::png props::cad
+target_link_libraries(props_app PUBLIC props::pipeline props::calibration props::core props::urdf props::scenario props::db props::png props::cad
                                        props::collision props::physics props::render props::bench
                                        CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE props_warnings)
 

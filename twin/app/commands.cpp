@@ -31,6 +31,7 @@ void buildApp(CLI::App& app) {
   addPlotCommand(app);
   addExportCommand(app);
   addLayoutCommand(app);
+  addCalibrateCommand(app);
 }
 
 int runMain(int argc, char** argv) {

@@ -32,6 +32,7 @@ void addReplayCommand(CLI::App& app);
 void addPlotCommand(CLI::App& app);
 void addExportCommand(CLI::App& app);
 void addLayoutCommand(CLI::App& app);
+void addCalibrateCommand(CLI::App& app);
 
 // Builds the whole `props` program: its flags and every subcommand.
 void buildApp(CLI::App& app);

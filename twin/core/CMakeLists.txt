@@ -19,6 +19,8 @@ add_library(props_core
   contact_surface.cpp
   tool_mount.cpp
   robot_program.cpp
+  calibration.cpp
+  calibration_poses.cpp
   sha256.cpp
   file_name.cpp
   input_file.cpp

@@ -35,10 +35,20 @@ struct RobotLink {
   std::vector<std::string> missing_visual_meshes;  // tolerated, reported
 };
 
+// Where a chain joint sits in its file, at q = 0 in the base frame: what calibration needs to
+// write a corrected joint origin back (X_PJ = X_BP0^-1 X_BJ0 is the URDF's <origin>).
+struct ChainJointFrames {
+  std::string parent_link, child_link;
+  Iso3 X_BP0 = Iso3::Identity();  // the parent link's frame
+  Iso3 X_BJ0 = Iso3::Identity();  // the joint's frame, which is the child link's
+  Vec3 axis_J = Vec3::UnitZ();    // the unit axis in the joint frame
+};
+
 struct RobotModel {
   std::string name;
   std::string source_file;
   KinematicChain chain;
+  std::vector<ChainJointFrames> joint_frames;  // one per chain joint, in chain order
   // The base, the chain's links and what is fixed to them, sorted by moved_by (chain order).
   std::vector<RobotLink> links;
 

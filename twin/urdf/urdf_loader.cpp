@@ -443,6 +443,7 @@ RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
     z.limits = L.limitsOf(*joint);
     robot.chain.joints.push_back(z);
   }
+  robot.joint_frames.resize(robot.chain.joints.size());
 
   // Walk the tree from the base through chain and fixed joints: every link reached moves with
   // the last chain joint above it. Home poses X_BL0 compose URDF joint origins at q = 0.
@@ -484,6 +485,8 @@ RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
         }
         z.u_B = X_BJ.linear() * axis.normalized();
         z.b_B = X_BJ.translation();
+        robot.joint_frames[it->second] = {item.link->name, joint->child_link_name, item.X_BL0, X_BJ,
+                                          axis.normalized()};
         moved_by = it->second;
       } else if (joint->type != urdf::Joint::FIXED) {
         continue;  // a branch off the chain that moves on its own is not part of this robot
