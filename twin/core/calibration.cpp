@@ -354,14 +354,13 @@ CalibrationResult calibrate(const CalibrationModel& model,
   Eigen::VectorXd r = residuals(model, x, q, p_M);
   errorStats(r, out.rms_before_m, out.max_before_m);
 
-  // What the poses identify, on columns scaled to unit norm.
+  // What the poses identify, on columns scaled to unit norm, then Levenberg-Marquardt on those.
+  // The set is found again at the solution: a parameter that had no effect at the nominal (a
+  // joint's rotation when the nominal target lies on its axis) may have one at the solution (the
+  // target found off that axis). At most three rounds.
   Eigen::MatrixXd J = model.identificationJacobian(x, q);
-  const Eigen::VectorXd scale = columnScales(J);
-  Eigen::MatrixXd J_scaled = J * scale.cwiseInverse().asDiagonal();
-  identifiableSet(J_scaled, model, options.rank_tolerance, out.identified, out.fixed,
-                  out.why_fixed);
-  const int m = static_cast<int>(out.identified.size());
-
+  Eigen::VectorXd scale;
+  int m = 0;
   auto gather = [&](const Eigen::MatrixXd& full) {
     Eigen::MatrixXd Js(full.rows(), m);
     for (int i = 0; i < m; ++i) {
@@ -370,47 +369,57 @@ CalibrationResult calibrate(const CalibrationModel& model,
     }
     return Js;
   };
-
-  // Levenberg-Marquardt on the identified parameters, scaled: y = x * scale, so that dp/dy has
-  // unit columns.
   double cost = r.squaredNorm();
-  double lambda = 1e-3;
-  for (out.iterations = 0; out.iterations < options.max_iterations; ++out.iterations) {
-    const Eigen::MatrixXd Js = gather(J);
-    const Eigen::MatrixXd A = Js.transpose() * Js;
-    const Eigen::VectorXd g = Js.transpose() * r;
-    bool accepted = false;
-    Eigen::VectorXd step;
-    double new_cost = cost;
-    Eigen::VectorXd x_try, r_try;
-    while (lambda < 1e12) {
-      Eigen::MatrixXd A_damped = A;
-      A_damped.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
-      step = -A_damped.ldlt().solve(g);
-      x_try = x;
-      for (int i = 0; i < m; ++i) x_try[out.identified[i]] += step[i] / scale[out.identified[i]];
-      r_try = residuals(model, x_try, q, p_M);
-      new_cost = r_try.squaredNorm();
-      if (new_cost < cost) {
-        accepted = true;
+  out.iterations = 0;
+  for (int round = 0; round < 3; ++round) {
+    scale = columnScales(J);
+    const Eigen::MatrixXd J_scaled = J * scale.cwiseInverse().asDiagonal();
+    const std::vector<int> before = out.identified;
+    identifiableSet(J_scaled, model, options.rank_tolerance, out.identified, out.fixed,
+                    out.why_fixed);
+    m = static_cast<int>(out.identified.size());
+    if (round > 0 && out.identified == before) break;
+    if (out.iterations >= options.max_iterations) break;
+    out.converged = false;
+    // Scaled: y = x * scale, so that dp/dy has unit columns.
+    double lambda = 1e-3;
+    for (; out.iterations < options.max_iterations; ++out.iterations) {
+      const Eigen::MatrixXd Js = gather(J);
+      const Eigen::MatrixXd A = Js.transpose() * Js;
+      const Eigen::VectorXd g = Js.transpose() * r;
+      bool accepted = false;
+      Eigen::VectorXd step;
+      double new_cost = cost;
+      Eigen::VectorXd x_try, r_try;
+      while (lambda < 1e12) {
+        Eigen::MatrixXd A_damped = A;
+        A_damped.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
+        step = -A_damped.ldlt().solve(g);
+        x_try = x;
+        for (int i = 0; i < m; ++i) x_try[out.identified[i]] += step[i] / scale[out.identified[i]];
+        r_try = residuals(model, x_try, q, p_M);
+        new_cost = r_try.squaredNorm();
+        if (new_cost < cost) {
+          accepted = true;
+          break;
+        }
+        lambda *= 10.0;
+      }
+      if (!accepted) {
+        out.converged = true;  // no step lowers the cost: a minimum to rounding
         break;
       }
-      lambda *= 10.0;
-    }
-    if (!accepted) {
-      out.converged = true;  // no step lowers the cost: a minimum to rounding
-      break;
-    }
-    const double drop = cost - new_cost;
-    x = x_try;
-    r = r_try;
-    cost = new_cost;
-    lambda = std::max(lambda / 10.0, 1e-9);
-    J = model.identificationJacobian(x, q);
-    if (step.norm() < 1e-10 || drop < 1e-16 * std::max(cost, 1e-30)) {
-      out.converged = true;
-      ++out.iterations;
-      break;
+      const double drop = cost - new_cost;
+      x = x_try;
+      r = r_try;
+      cost = new_cost;
+      lambda = std::max(lambda / 10.0, 1e-9);
+      J = model.identificationJacobian(x, q);
+      if (step.norm() < 1e-10 || drop < 1e-16 * std::max(cost, 1e-30)) {
+        out.converged = true;
+        ++out.iterations;
+        break;
+      }
     }
   }
   out.x = x;

@@ -105,8 +105,11 @@ Observability observability(const Eigen::MatrixXd& J_scaled, int poses);
 struct CalibrationOptions {
   int max_iterations = 100;
   // A parameter whose scaled column keeps less than this share of its norm once the columns
-  // kept before it are projected out is fixed (at its nominal value).
-  double rank_tolerance = 1e-6;
+  // kept before it are projected out is fixed (at its nominal value). 1 %: near the nominal,
+  // parallel axes make some parameters all but redundant (their own effect, at 0.1 deg, is
+  // below a micrometre), and fitting them only carries the noise along them (measured on the
+  // six robots in models/: at 0.1 % the fit wandered 97 mm along such a direction, cond 6e9).
+  double rank_tolerance = 1e-2;
 };
 
 struct CalibrationResult {
