@@ -6,6 +6,10 @@
 //       --noise-mm 0.02 --poses N [--select o1|o4|random] [--seed S] --out DIR
 //   props calibrate robot --urdf U --measurements M.csv [--target-xyz-mm x,y,z]
 //       [--validate V.csv] --out DIR [--json]
+//   props calibrate die --die FILE [--unit mm] --points P.csv [--guess-xyz-m x,y,z
+//       --guess-rpy-deg r,p,y] [--probe-radius-mm R] --out pose.yaml [--json]
+// The die's registration exits 3 (and writes no pose) when the points leave a direction free or
+// the fit does not converge.
 
 #include <cmath>
 #include <filesystem>
@@ -17,6 +21,7 @@
 
 #include "twin/app/commands.h"
 #include "twin/app/robot_options.h"
+#include "twin/calibration/die_registration.h"
 #include "twin/calibration/robot_calibration.h"
 #include "twin/core/error.h"
 #include "twin/pipeline/report.h"
@@ -196,6 +201,81 @@ void runRobot(const RobotArgs& a) {
             << (fs::path(a.out) / "report.json").string() << "\n";
 }
 
+struct DieArgs {
+  std::string die, unit, points, out, guess_xyz = "0,0,0", guess_rpy = "0,0,0";
+  double probe_radius_mm = 0.0;
+  bool json = false;
+};
+
+void runDie(const DieArgs& a) {
+  DieRegistrationJob job;
+  job.die = a.die;
+  if (!a.unit.empty()) {
+    LengthUnit unit;
+    if (!lengthUnitFrom(a.unit, unit)) {
+      throw InputError("--unit: expected m, mm or in, got '" + a.unit + "'");
+    }
+    job.unit = unit;
+  }
+  job.points = a.points;
+  job.guess_X_BD = poseFromXyzRpy(parseTriple(a.guess_xyz, "--guess-xyz-m"),
+                                  parseTriple(a.guess_rpy, "--guess-rpy-deg") * kDegree);
+  job.options.probe_radius_m = a.probe_radius_mm * kMm;
+  job.options.reach_m = 0.02 + job.options.probe_radius_m;
+  const fs::path out(a.out);
+  if (out.has_parent_path() && !fs::is_directory(out.parent_path())) {
+    throw InputError("--out: " + a.out + ": its folder does not exist");
+  }
+  const DieRegistrationReport r = registerDieFromFiles(job);
+  const RegistrationResult& g = r.result;
+  const Vec3 t = g.X_BD.translation();
+  const Vec3 rpy = rpyFromRotation(g.X_BD.linear()) / kDegree;
+  nlohmann::json residuals = nlohmann::json::array();
+  for (double e : g.residuals_m) {
+    residuals.push_back(std::isfinite(e) ? nlohmann::json(e / kMm) : nlohmann::json(nullptr));
+  }
+  const bool fixed = g.degenerate.empty() && g.converged;
+  nlohmann::json j = {{"xyz_m", {t.x(), t.y(), t.z()}},
+                      {"rpy_deg", {rpy.x(), rpy.y(), rpy.z()}},
+                      {"rms_mm", g.rms_m / kMm},
+                      {"max_mm", g.max_m / kMm},
+                      {"iterations", g.iterations},
+                      {"ms", r.ms},
+                      {"degenerate", g.degenerate},
+                      {"converged", g.converged},
+                      {"points", r.points},
+                      {"outliers", g.outliers},
+                      {"residuals_mm", residuals},
+                      {"min_information_ratio", g.min_information_ratio},
+                      {"written", fixed ? a.out : ""}};
+  if (fixed) {
+    writeFileAtomically(a.out, "# props calibrate die " + a.die + " --points " + a.points +
+                                   ": the die in the robot's base frame (the world's where the "
+                                   "robot stands at the origin)\n" +
+                                   scenarioPoseBlock(g.X_BD) + "\n");
+  }
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "props calibrate die: " << r.points << " points on " << r.faces << " faces, "
+              << g.iterations << " iterations, " << r.ms << " ms; rms " << g.rms_m / kMm
+              << " mm, max " << g.max_m / kMm << " mm, " << g.outliers.size() << " outliers\n"
+              << scenarioPoseBlock(g.X_BD) << "\n";
+    if (fixed) std::cout << "wrote " << a.out << "\n";
+  }
+  if (!g.converged) {
+    std::cerr << "props calibrate die: the fit did not converge in " << g.iterations
+              << " iterations; no pose written\n";
+    throw ExitStatus{3};
+  }
+  if (!g.degenerate.empty()) {
+    std::cerr << "props calibrate die: the points cannot fix the pose; free:";
+    for (const std::string& d : g.degenerate) std::cerr << " " << d << ";";
+    std::cerr << " probe faces that face other ways. No pose written\n";
+    throw ExitStatus{3};
+  }
+}
+
 }  // namespace
 
 void addCalibrateCommand(CLI::App& app) {
@@ -246,6 +326,25 @@ void addCalibrateCommand(CLI::App& app) {
   rob->add_option("--out", r->out, "Folder for calibrated.urdf and report.json")->required();
   rob->add_flag("--json", r->json, "Print the report as JSON");
   rob->callback([r] { runRobot(*r); });
+
+  auto d = std::make_shared<DieArgs>();
+  CLI::App* die = cmd->add_subcommand(
+      "die", "The die's pose in the robot's base frame from points probed on its faces");
+  die->add_option("--die", d->die, "The die's CAD file (IGES or STEP)")->required();
+  die->add_option("--unit", d->unit, "The file's unit over the one it states (m, mm or in)");
+  die->add_option("--points", d->points, "CSV x,y,z: probed points, metres, base frame")
+      ->required();
+  die->add_option("--guess-xyz-m", d->guess_xyz, "The die's modelled position, m (x,y,z)")
+      ->capture_default_str();
+  die->add_option("--guess-rpy-deg", d->guess_rpy,
+                  "The die's modelled roll, pitch, yaw (fixed axes), degrees")
+      ->capture_default_str();
+  die->add_option("--probe-radius-mm", d->probe_radius_mm,
+                  "A touch probe's ball radius: its centre was recorded")
+      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  die->add_option("--out", d->out, "The pose block to write (YAML)")->required();
+  die->add_flag("--json", d->json, "Print the result as JSON");
+  die->callback([d] { runDie(*d); });
 }
 
 }  // namespace props

@@ -21,6 +21,7 @@ add_library(props_core
   robot_program.cpp
   calibration.cpp
   calibration_poses.cpp
+  registration.cpp
   sha256.cpp
   file_name.cpp
   input_file.cpp

@@ -1,0 +1,270 @@
+#include "twin/core/registration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+namespace props {
+namespace {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+// The row of d(distance)/d(twist) for a point on the surface at p (from the points' centre)
+// with normal n, the twist [w; v] about that centre moving the die (base frame), the rotation
+// as w = angle x length (so that all six columns are of the same size).
+Vec6 row(const Vec3& p, const Vec3& n, double length) {
+  Vec6 r;
+  r << -p.cross(n) / length, -n;
+  return r;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t k = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+// "(x, y, z)" rounded to `digits` decimals, with no "-0.000".
+std::string vecText(const Vec3& v, int digits) {
+  const double k = std::pow(10.0, digits);
+  auto r = [&](double x) { return std::round(x * k) / k + 0.0; };
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "(%.*f, %.*f, %.*f)", digits, r(v.x()), digits, r(v.y()), digits,
+                r(v.z()));
+  return buf;
+}
+
+// A direction with its largest component positive: one name for u and -u.
+Vec3 canonicalDirection(const Vec3& u) {
+  int i = 0;
+  u.cwiseAbs().maxCoeff(&i);
+  return u[i] < 0.0 ? Vec3(-u) : u;
+}
+
+// The free directions in words: the null space N (scaled twists about `centre` as columns)
+// split into the
+// translations it holds (combinations with no rotation) and the rotations left, each a rotation
+// about an axis through a point.
+std::vector<std::string> describe(const Eigen::Matrix<double, 6, Eigen::Dynamic>& N,
+                                  double length, const Vec3& centre) {
+  std::vector<std::string> out;
+  const int k = static_cast<int>(N.cols());
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(N.topRows<3>()),
+                                              Eigen::ComputeFullV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  for (int j = 0; j < k; ++j) {
+    const Vec6 e = N * svd.matrixV().col(j);
+    const double sj = j < s.size() ? s[j] : 0.0;
+    if (sj < 1e-6) {
+      out.push_back("translation along " + vecText(canonicalDirection(e.tail<3>().normalized()), 3));
+      continue;
+    }
+    const Vec3 omega = e.head<3>() / length;
+    const Vec3 v = e.tail<3>();
+    const Vec3 through = centre + omega.cross(v) / omega.squaredNorm();
+    out.push_back("rotation about " + vecText(canonicalDirection(omega.normalized()), 3) + " through " +
+                  vecText(through, 4) + " m");
+  }
+  return out;
+}
+
+}  // namespace
+
+RegistrationResult registerPoints(ContactSurface& surface,
+                                  const std::vector<const SurfacePatch*>& faces,
+                                  const std::vector<Vec3>& p_B, const Iso3& guess_X_BD,
+                                  const RegistrationOptions& options) {
+  const int N = static_cast<int>(p_B.size());
+  if (N < 3) {
+    throw std::invalid_argument("registration: expected at least 3 points, got " +
+                                std::to_string(N));
+  }
+  // The points' spread: rotations are scaled by it, so that both halves of a twist are metres.
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : p_B) centre += p;
+  centre /= N;
+  double spread = 0.0;
+  for (const Vec3& p : p_B) spread += (p - centre).squaredNorm();
+  spread = std::max(std::sqrt(spread / N), 1e-6);
+
+  RegistrationResult out;
+  out.X_BD = guess_X_BD;
+  out.residuals_m.assign(static_cast<size_t>(N), std::numeric_limits<double>::quiet_NaN());
+  std::vector<Vec3> foot_B(static_cast<size_t>(N)), n_B(static_cast<size_t>(N));
+  std::vector<char> found(static_cast<size_t>(N), 0);
+  std::vector<double> weight(static_cast<size_t>(N), 1.0), frozen;
+  Mat6 H = Mat6::Zero();
+
+  // The residuals and feet at the current pose.
+  auto evaluate = [&] {
+    const Iso3 X_DB = out.X_BD.inverse();
+    for (int i = 0; i < N; ++i) {
+      const Vec3 q_D = X_DB * p_B[static_cast<size_t>(i)];
+      SurfaceFoot foot;
+      found[static_cast<size_t>(i)] = 0;
+      if (!surface.closest(q_D, options.reach_m, foot)) continue;
+      Vec3 n = foot.n_W;
+      if (options.probe_radius_m > 0.0 && foot.face >= 0 && std::isfinite(foot.u) &&
+          static_cast<size_t>(foot.face) < faces.size() && faces[static_cast<size_t>(foot.face)]) {
+        // The face's own outward side: the ball's centre is outside by its radius.
+        Vec3 p, n_out;
+        faces[static_cast<size_t>(foot.face)]->pointNormal(foot.u, foot.v, p, n_out);
+        if (n_out.dot(n) < 0.0) n = -n;
+      }
+      const double d = (q_D - foot.p_W).dot(n);
+      out.residuals_m[static_cast<size_t>(i)] = d - options.probe_radius_m;
+      foot_B[static_cast<size_t>(i)] = out.X_BD * foot.p_W;
+      n_B[static_cast<size_t>(i)] = out.X_BD.linear() * n;
+      found[static_cast<size_t>(i)] = 1;
+    }
+  };
+
+  evaluate();
+  for (out.iterations = 0; out.iterations < options.max_iterations; ++out.iterations) {
+    // Tukey's biweight on a robust scale of the residuals (the median absolute deviation).
+    std::vector<double> abs_r;
+    for (int i = 0; i < N; ++i) {
+      if (found[static_cast<size_t>(i)]) abs_r.push_back(std::abs(out.residuals_m[static_cast<size_t>(i)]));
+    }
+    if (static_cast<int>(abs_r.size()) < 3) break;
+    // The fit absorbs six degrees of freedom of the residuals: the scale is corrected for them.
+    const double n_found = static_cast<double>(abs_r.size());
+    const double dof = n_found > 7.0 ? std::sqrt(n_found / (n_found - 6.0)) : 2.0;
+    const double scale = std::max(1.4826 * dof * median(abs_r), options.noise_floor_m);
+    const double c = 4.685 * scale;
+    H.setZero();
+    Vec6 g = Vec6::Zero();
+    for (int i = 0; i < N; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      weight[k] = 0.0;
+      if (!found[k]) continue;
+      const double r = out.residuals_m[k];
+      const double t = r / c;
+      // The weights settle after 10 iterations, so that reweighting cannot cycle.
+      if (out.iterations < 10) weight[k] = std::abs(t) < 1.0 ? (1.0 - t * t) * (1.0 - t * t) : 0.0;
+      else weight[k] = frozen[k];
+      const Vec6 J = row(foot_B[k] - centre, n_B[k], spread);
+      H += weight[k] * J * J.transpose();
+      g += weight[k] * J * r;
+    }
+    // The step in the directions the points fix; none along the free ones.
+    if (out.iterations == 9) frozen = weight;
+    const Eigen::SelfAdjointEigenSolver<Mat6> eig(H);
+    const double top = std::max(eig.eigenvalues()[5], 1e-300);
+    Vec6 step = Vec6::Zero();
+    for (int j = 0; j < 6; ++j) {
+      const double l = eig.eigenvalues()[j];
+      if (l <= options.degenerate_ratio * top) continue;
+      const Vec6 e = eig.eigenvectors().col(j);
+      step -= e * (e.dot(g) / l);
+    }
+    const Vec3 w = step.head<3>() / spread;
+    const Vec3 v = step.tail<3>();
+    // The twist is about the points' centre: rotate about it, then translate.
+    Iso3 T = Iso3::Identity();
+    if (w.norm() > 0.0) T.linear() = rotationAbout(w.normalized(), w.norm());
+    T.translation() = v + centre - T.linear() * centre;
+    out.X_BD = T * out.X_BD;
+    out.X_BD.linear() = Eigen::Quaterniond(out.X_BD.linear()).normalized().toRotationMatrix();
+    evaluate();
+    if (v.norm() < 1e-9 && w.norm() < 1e-9) {  // a nanometre, a nanoradian
+      out.converged = true;
+      ++out.iterations;
+      break;
+    }
+  }
+
+  // The information of the points at the solution, all weights 1: what they can fix.
+  H.setZero();
+  Mat6 H_weighted = Mat6::Zero();
+  double wsq = 0.0, wsum = 0.0;
+  double sq = 0.0;
+  int kept = 0;
+  for (int i = 0; i < N; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    if (!found[k]) {
+      out.outliers.push_back(i);
+      continue;
+    }
+    const Vec6 J = row(foot_B[k] - centre, n_B[k], spread);
+    H += J * J.transpose();
+    H_weighted += weight[k] * J * J.transpose();
+    wsq += weight[k] * out.residuals_m[k] * out.residuals_m[k];
+    wsum += weight[k];
+    if (weight[k] < 1e-3) {
+      out.outliers.push_back(i);
+      continue;
+    }
+    sq += out.residuals_m[k] * out.residuals_m[k];
+    out.max_m = std::max(out.max_m, std::abs(out.residuals_m[k]));
+    ++kept;
+  }
+  out.rms_m = kept > 0 ? std::sqrt(sq / kept) : 0.0;
+  // The estimate's standard deviations, sigma^2 H^-1 with sigma from the weighted residuals.
+  if (wsum > 6.5) {
+    const double sigma2 = wsq / (wsum - 6.0);
+    const Mat6 cov = sigma2 * H_weighted.ldlt().solve(Mat6::Identity());
+    out.std_translation_m = std::sqrt(std::max(cov.bottomRightCorner<3, 3>().trace(), 0.0));
+    out.std_rotation_rad =
+        std::sqrt(std::max(cov.topLeftCorner<3, 3>().trace(), 0.0)) / spread;
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat6> eig(H);
+  const double top = std::max(eig.eigenvalues()[5], 1e-300);
+  out.min_information_ratio = std::max(eig.eigenvalues()[0], 0.0) / top;
+  int free = 0;
+  while (free < 6 && eig.eigenvalues()[free] <= options.degenerate_ratio * top) ++free;
+  if (free > 0) out.degenerate = describe(eig.eigenvectors().leftCols(free), spread, centre);
+  return out;
+}
+
+std::vector<int> chooseProbePoints(const std::vector<Vec3>& p_D, const std::vector<Vec3>& n_D,
+                                   int n) {
+  const int C = static_cast<int>(std::min(p_D.size(), n_D.size()));
+  Vec3 centre = Vec3::Zero();
+  for (int i = 0; i < C; ++i) centre += p_D[static_cast<size_t>(i)];
+  if (C > 0) centre /= C;
+  // Rotations weigh by the candidates' rms distance from their centre. (Weighing them by the
+  // farthest candidate's distance chose points nearer the ends, which from a guess 5 degrees off
+  // were matched to the wrong faces more often, and fixed the angle no better: measured.)
+  double spread = 0.0;
+  for (int i = 0; i < C; ++i) spread += (p_D[static_cast<size_t>(i)] - centre).squaredNorm();
+  spread = std::max(std::sqrt(spread / std::max(C, 1)), 1e-6);
+  std::vector<int> chosen;
+  std::vector<char> taken(static_cast<size_t>(C), 0);
+  Mat6 H = Mat6::Zero();
+  for (int k = 0; k < n && k < C; ++k) {
+    int best = -1;
+    double best_value = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < C; ++i) {
+      if (taken[static_cast<size_t>(i)]) continue;
+      const Vec6 J = row(p_D[static_cast<size_t>(i)] - centre, n_D[static_cast<size_t>(i)], spread);
+      const Mat6 Hi = H + J * J.transpose();
+      // Until six points: log det with a small ridge; then the smallest eigenvalue.
+      const Eigen::SelfAdjointEigenSolver<Mat6> eig(Hi, Eigen::EigenvaluesOnly);
+      double value = 0.0;
+      if (k < 6) {
+        for (int j = 0; j < 6; ++j) value += std::log(std::max(eig.eigenvalues()[j], 0.0) + 1e-9);
+      } else {
+        value = eig.eigenvalues()[0];
+      }
+      if (value > best_value) {
+        best_value = value;
+        best = i;
+      }
+    }
+    taken[static_cast<size_t>(best)] = 1;
+    const Vec6 J = row(p_D[static_cast<size_t>(best)] - centre, n_D[static_cast<size_t>(best)], spread);
+    H += J * J.transpose();
+    chosen.push_back(best);
+  }
+  return chosen;
+}
+
+}  // namespace props
