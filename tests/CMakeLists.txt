@@ -151,3 +151,8 @@ target_link_libraries(props_calibration_tests PRIVATE props::calibration props::
                                                       GTest::gtest_main props_warnings)
 target_compile_definitions(props_calibration_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_calibration_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(props_registration_bench bench/registration_bench.cpp)
+target_link_libraries(props_registration_bench PRIVATE props::calibration props_warnings)
+target_compile_definitions(props_registration_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
+set_target_properties(props_registration_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -77,10 +77,12 @@ std::vector<std::string> describe(const Eigen::Matrix<double, 6, Eigen::Dynamic>
 
 }  // namespace
 
-RegistrationResult registerPoints(ContactSurface& surface,
-                                  const std::vector<const SurfacePatch*>& faces,
-                                  const std::vector<Vec3>& p_B, const Iso3& guess_X_BD,
-                                  const RegistrationOptions& options) {
+namespace {
+
+RegistrationResult registerFrom(ContactSurface& surface,
+                                const std::vector<const SurfacePatch*>& faces,
+                                const std::vector<Vec3>& p_B, const Iso3& guess_X_BD,
+                                const RegistrationOptions& options) {
   const int N = static_cast<int>(p_B.size());
   if (N < 3) {
     throw std::invalid_argument("registration: expected at least 3 points, got " +
@@ -222,6 +224,58 @@ RegistrationResult registerPoints(ContactSurface& surface,
   while (free < 6 && eig.eigenvalues()[free] <= options.degenerate_ratio * top) ++free;
   if (free > 0) out.degenerate = describe(eig.eigenvectors().leftCols(free), spread, centre);
   return out;
+}
+
+// The fit's robust cost: squared residuals, each at most (1 mm)^2, a missing foot as 1 mm.
+double robustCost(const RegistrationResult& r) {
+  double cost = 0.0;
+  for (double e : r.residuals_m) cost += std::isfinite(e) ? std::min(e * e, 1e-6) : 1e-6;
+  return cost;
+}
+
+}  // namespace
+
+RegistrationResult registerPoints(ContactSurface& surface,
+                                  const std::vector<const SurfacePatch*>& faces,
+                                  const std::vector<Vec3>& p_B, const Iso3& guess_X_BD,
+                                  const RegistrationOptions& options) {
+  RegistrationResult best = registerFrom(surface, faces, p_B, guess_X_BD, options);
+  // A fit with outliers may have matched points to the wrong faces (a guess degrees off moves
+  // the far ends of a die by centimetres): it is tried again from the guess turned 5 degrees
+  // about each axis through the points' centre and moved 5 mm along each, and the fit with the
+  // lowest robust cost is kept. The first start without outliers ends the search.
+  if ((best.outliers.empty() && best.converged) || !best.degenerate.empty()) return best;
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : p_B) centre += p;
+  centre /= static_cast<double>(p_B.size());
+  double best_cost = robustCost(best);
+  int total = best.iterations;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double sign : {1.0, -1.0}) {
+      for (int kind = 0; kind < 2; ++kind) {
+        Iso3 T = Iso3::Identity();
+        if (kind == 0) {
+          T.linear() = rotationAbout(Vec3::Unit(axis), sign * 5.0 * 3.14159265358979323846 / 180.0);
+          T.translation() = centre - T.linear() * centre;
+        } else {
+          T.translation() = sign * 0.005 * Vec3::Unit(axis);
+        }
+        RegistrationResult r = registerFrom(surface, faces, p_B, T * guess_X_BD, options);
+        total += r.iterations;
+        const double cost = robustCost(r);
+        if (cost < best_cost) {
+          best_cost = cost;
+          best = std::move(r);
+        }
+        if (best.outliers.empty() && best.converged) {
+          best.restarts_iterations = total - best.iterations;
+          return best;
+        }
+      }
+    }
+  }
+  best.restarts_iterations = total - best.iterations;
+  return best;
 }
 
 std::vector<int> chooseProbePoints(const std::vector<Vec3>& p_D, const std::vector<Vec3>& n_D,

@@ -30,7 +30,8 @@ struct RegistrationResult {
   std::vector<double> residuals_m;  // signed, per point (NaN: no face within reach)
   std::vector<int> outliers;        // points given (almost) no weight at the end
   double rms_m = 0.0, max_m = 0.0;  // over the points that are not outliers
-  int iterations = 0;
+  int iterations = 0;           // of the fit kept
+  int restarts_iterations = 0;  // of the other starts tried (see registerPoints)
   bool converged = false;
   // The estimate's own accuracy, from its covariance: the position's and the angle's standard
   // deviations (root of the trace of each block).
@@ -41,7 +42,8 @@ struct RegistrationResult {
   double min_information_ratio = 0.0;  // smallest / largest eigenvalue of the scaled information
 };
 
-// Fits the points p_B to the surface. `surface` is the die's in its own frame (X_WD = identity);
+// Fits the points p_B to the surface. A fit left with outliers is tried again from twelve
+// starts about the guess (5 degrees, 5 mm), keeping the one of lowest robust cost. `surface` is the die's in its own frame (X_WD = identity);
 // `faces[f]` the same faces, for their oriented normals (the outward side where a probe radius
 // is compensated). Throws std::invalid_argument for fewer than 3 points.
 RegistrationResult registerPoints(ContactSurface& surface,
