@@ -152,6 +152,15 @@ target_link_libraries(props_calibration_tests PRIVATE props::calibration props::
 target_compile_definitions(props_calibration_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
 gtest_discover_tests(props_calibration_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(props_calibrate_cli_tests cli/calibrate_cli_test.cpp)
+target_include_directories(props_calibrate_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(props_calibrate_cli_tests PRIVATE props::calibration
+                                                        nlohmann_json::nlohmann_json
+                                                        GTest::gtest_main props_warnings)
+target_compile_definitions(props_calibrate_cli_tests PRIVATE ${PROPS_TEST_DEFINITIONS})
+add_dependencies(props_calibrate_cli_tests props)
+gtest_discover_tests(props_calibrate_cli_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(props_registration_bench bench/registration_bench.cpp)
 target_link_libraries(props_registration_bench PRIVATE props::calibration props_warnings)
 target_compile_definitions(props_registration_bench PRIVATE ${PROPS_TEST_DEFINITIONS})
