@@ -1,7 +1,7 @@
 // Die registration: accuracy, iterations and time of props calibrate die's fit on dies. For each
 // file and each number of probe points, trials of a random true pose, a guess 5 mm and 5 degrees
 // off it (random directions) and probe noise of 0.01 mm per coordinate. Usage:
-//   props_registration_bench [--trials N] [--points a,b,...] [FILE...]
+//   props_registration_bench [--trials N] [--points a,b,...] [--margin-mm 6] [FILE...]
 // (default: the phone cover, the rounded cube and two parts of ../shared/data/cad, 12, 24, 48
 // points, 50 trials).
 
@@ -36,8 +36,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::vector<int> counts = {12, 24, 48};
   int trials = 50;
+  double margin_m = 0.006;
+  bool verbose = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--trials") && i + 1 < argc) {
+    if (!std::strcmp(argv[i], "--verbose")) {
+      verbose = true;
+    } else if (!std::strcmp(argv[i], "--margin-mm") && i + 1 < argc) {
+      margin_m = 1e-3 * std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--trials") && i + 1 < argc) {
       trials = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--points") && i + 1 < argc) {
       counts.clear();
@@ -72,7 +78,7 @@ int main(int argc, char** argv) {
     std::string name = file.substr(file.find_last_of('/') + 1);
     for (int n : counts) {
       std::vector<Vec3> p_D, n_D;
-      probePlan(die, n, 0.006, p_D, n_D);
+      probePlan(die, n, margin_m, p_D, n_D);
       std::vector<double> t_err, a_err, its, ms;
       int in_spec = 0, degenerate = 0, converged = 0;
       std::mt19937_64 rng(42);
@@ -97,6 +103,13 @@ int main(int argc, char** argv) {
         a_err.push_back(ae / deg);
         its.push_back(r.iterations + r.restarts_iterations);
         if (te <= 0.02e-3 && ae <= 0.005 * deg) ++in_spec;
+        if (verbose && te > 1e-4) {
+          std::printf("  trial %d: %.3f mm %.3f deg, %zu outliers, rms %.4f mm, it %d+%d:", t,
+                      te * 1e3, ae / deg, r.outliers.size(), r.rms_m * 1e3, r.iterations,
+                      r.restarts_iterations);
+          for (double e : r.residuals_m) std::printf(" %.3f", e * 1e3);
+          std::printf("\n");
+        }
         if (!r.degenerate.empty()) ++degenerate;
         if (r.converged) ++converged;
       }

@@ -167,8 +167,13 @@ RegistrationResult registerFrom(ContactSurface& surface,
       const Vec6 e = eig.eigenvectors().col(j);
       step -= e * (e.dot(g) / l);
     }
-    const Vec3 w = step.head<3>() / spread;
-    const Vec3 v = step.tail<3>();
+    Vec3 w = step.head<3>() / spread;
+    Vec3 v = step.tail<3>();
+    // A step is at most half the reach and 0.1 rad: along a weakly fixed direction a full
+    // Gauss-Newton step can leave the faces altogether.
+    const double limit = std::max(std::max(v.norm() / (0.5 * options.reach_m), w.norm() / 0.1), 1.0);
+    v /= limit;
+    w /= limit;
     // The twist is about the points' centre: rotate about it, then translate.
     Iso3 T = Iso3::Identity();
     if (w.norm() > 0.0) T.linear() = rotationAbout(w.normalized(), w.norm());
@@ -240,11 +245,14 @@ RegistrationResult registerPoints(ContactSurface& surface,
                                   const std::vector<Vec3>& p_B, const Iso3& guess_X_BD,
                                   const RegistrationOptions& options) {
   RegistrationResult best = registerFrom(surface, faces, p_B, guess_X_BD, options);
-  // A fit with outliers may have matched points to the wrong faces (a guess degrees off moves
-  // the far ends of a die by centimetres): it is tried again from the guess turned 5 degrees
+  // A fit with outliers, or whose residuals are all large, may have matched points to the wrong
+  // faces (a guess degrees off moves the far ends of a die by centimetres): it is tried again from the guess turned 5 degrees
   // about each axis through the points' centre and moved 5 mm along each, and the fit with the
   // lowest robust cost is kept. The first start without outliers ends the search.
-  if ((best.outliers.empty() && best.converged) || !best.degenerate.empty()) return best;
+  auto good = [&](const RegistrationResult& r) {
+    return r.outliers.empty() && r.converged && r.rms_m <= options.suspect_rms_m;
+  };
+  if (good(best) || !best.degenerate.empty()) return best;
   Vec3 centre = Vec3::Zero();
   for (const Vec3& p : p_B) centre += p;
   centre /= static_cast<double>(p_B.size());
@@ -267,7 +275,7 @@ RegistrationResult registerPoints(ContactSurface& surface,
           best_cost = cost;
           best = std::move(r);
         }
-        if (best.outliers.empty() && best.converged) {
+        if (good(best)) {
           best.restarts_iterations = total - best.iterations;
           return best;
         }

@@ -23,6 +23,9 @@ struct RegistrationOptions {
   // points' spread) is free: the points cannot fix it.
   double degenerate_ratio = 1e-6;
   double noise_floor_m = 5e-6;  // the robust scale's lower bound (probes are rarely better)
+  // A fit whose rms residual is above this is suspect (points matched to the wrong faces): it
+  // is tried from other starts, and reported if none does better.
+  double suspect_rms_m = 1e-4;
 };
 
 struct RegistrationResult {
@@ -42,8 +45,9 @@ struct RegistrationResult {
   double min_information_ratio = 0.0;  // smallest / largest eigenvalue of the scaled information
 };
 
-// Fits the points p_B to the surface. A fit left with outliers is tried again from twelve
-// starts about the guess (5 degrees, 5 mm), keeping the one of lowest robust cost. `surface` is the die's in its own frame (X_WD = identity);
+// Fits the points p_B to the surface. A fit left with outliers or an rms above suspect_rms_m is
+// tried again from twelve starts about the guess (5 degrees, 5 mm), keeping the one of lowest
+// robust cost. `surface` is the die's in its own frame (X_WD = identity);
 // `faces[f]` the same faces, for their oriented normals (the outward side where a probe radius
 // is compensated). Throws std::invalid_argument for fewer than 3 points.
 RegistrationResult registerPoints(ContactSurface& surface,
