@@ -1,6 +1,8 @@
 // props calibrate simulate|robot|die: the interface, its files and its refusals.
 
 #include <filesystem>
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -131,6 +133,121 @@ TEST(CalibrateCli, TheDiesPoseFromProbedPoints) {
   EXPECT_TRUE(has(flat.out, "cannot fix the pose")) << flat.out;
   EXPECT_TRUE(has(flat.out, "translation along")) << flat.out;
   EXPECT_FALSE(fs::exists(d / "flat.yaml"));
+}
+
+}  // namespace
+}  // namespace props
+
+namespace props {
+namespace {
+
+// The default job's scenario text on the floor face only, with absolute paths and no images,
+// and `extra` appended (top-level keys).
+std::string floorJob(const std::string& name, const std::string& extra) {
+  std::string text = props_cli::readAll(fs::path(props_cli::kSource) / "scenarios" / "default.yaml");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  };
+  replace("name: default", "name: " + name);
+  replace("../models/robots", props_cli::kSource + "/models/robots");
+  replace("../models/dies", props_cli::kSource + "/models/dies");
+  replace("faces: [6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22]", "faces: [22]");
+  replace("images: true", "images: false");
+  replace("export: all", "export: [krl]");
+  return text + "\n" + extra;
+}
+
+std::string poseText(const Iso3& X) {
+  const Vec3 t = X.translation() * 1e3;
+  const Vec3 r = rpyFromRotation(X.linear()) * (180.0 / M_PI);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "{xyz_mm: [%.6f, %.6f, %.6f], rpy_deg: [%.8f, %.8f, %.8f]}",
+                t.x(), t.y(), t.z(), r.x(), r.y(), r.z());
+  return buf;
+}
+
+TEST(CalibrateCli, TheClosedLoopInTheTwin) {
+  // The real cell stands in as a true robot (props calibrate simulate: 1 mm / 0.1 deg origin
+  // errors, 0.1 deg zero offsets) and a die 5 mm and 2 degrees from its model. The program
+  // planned on the models fails the force gate there; planned on the calibrated robot and the
+  // registered die, it validates, and its export names the calibration.
+  const fs::path d = fresh("loop");
+  const std::string nachi = "models/robots/nachi7601/urdf/nachi7601.urdf";
+  Result r = props_cli::props("calibrate simulate --urdf " + nachi +
+                              " --poses 50 --seed 5 --target-xyz-mm 40,30,60"
+                              " --validation-poses 0 --out " + (d / "cal").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  r = props_cli::props("calibrate robot --urdf " + nachi + " --measurements " +
+                       (d / "cal" / "measurements.csv").string() +
+                       " --target-xyz-mm 40,30,60 --out " + (d / "cal" / "out").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+
+  // The die where it really is, probed at 24 planned points (0.01 mm noise).
+  const Iso3 X_WD_model = poseFromXyzRpy(Vec3(1.25, 0.0, 0.75), Vec3::Zero());
+  const Iso3 error = poseFromXyzRpy(Vec3(0.003, -0.004, 0.0), Vec3(0.0, 0.0, 2.0 * M_PI / 180.0));
+  const Iso3 X_WD_true = X_WD_model * error;
+  const DieModel die = importDie(props_cli::kSource + "/models/dies/phone_cover/phone_cover.step");
+  std::vector<Vec3> p_D, n_D;
+  probePlan(die, 24, 0.006, p_D, n_D);
+  {
+    std::ofstream f(d / "probed.csv");
+    f << "x,y,z\n";
+    f.precision(17);
+    for (const Vec3& p : simulatedProbePoints(p_D, n_D, X_WD_true, 0.0, 1e-5, 3)) {
+      f << p.x() << "," << p.y() << "," << p.z() << "\n";
+    }
+  }
+  r = props_cli::props("calibrate die --die models/dies/phone_cover/phone_cover.step --points " +
+                       (d / "probed.csv").string() + " --guess-xyz-m 1.25,0,0.75 --out " +
+                       (d / "die.yaml").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto reg = nlohmann::json::parse(props_cli::readAll(d / "die.json"));
+  const Iso3 X_WD_reg =
+      poseFromXyzRpy(Vec3(reg["xyz_m"][0], reg["xyz_m"][1], reg["xyz_m"][2]),
+                     Vec3(reg["rpy_deg"][0], reg["rpy_deg"][1], reg["rpy_deg"][2]) * (M_PI / 180));
+  EXPECT_LT((X_WD_reg.translation() - X_WD_true.translation()).norm(), 3e-5);
+
+  const std::string true_robot = (d / "cal" / "true.urdf").string();
+  // Uncorrected: planned on the nominal robot and the modelled die.
+  std::ofstream(d / "uncorrected.yaml")
+      << floorJob("uncorrected", "physics:\n  die_error: " + poseText(error) +
+                                     "\n  robot_urdf: " + true_robot + "\n");
+  const Result bad = props_cli::props("run " + (d / "uncorrected.yaml").string() + " --out " +
+                                      (d / "run_uncorrected").string() + " --db " +
+                                      (d / "runs.db").string() + " --quiet");
+  // props run exits 0 for a run that is not validated; the gate's verdict is in what it says.
+  EXPECT_EQ(bad.status, 0) << bad.out;
+  EXPECT_TRUE(props_cli::has(bad.out, "failed segments: not exportable")) << bad.out;
+  EXPECT_FALSE(fs::exists(d / "run_uncorrected" / "export"));
+
+  // Corrected: planned on the calibrated robot and the registered die; the simulated world is the
+  // same real cell (its die where it is, seen from the registered pose).
+  std::ofstream(d / "corrected.yaml")
+      << floorJob("corrected", "calibration:\n  robot: " + (d / "cal" / "out" / "report.json").string() +
+                                   "\n  die: " + (d / "die.json").string() +
+                                   "\nphysics:\n  die_error: " +
+                                   poseText(X_WD_reg.inverse() * X_WD_true) +
+                                   "\n  robot_urdf: " + true_robot + "\n");
+  const Result good = props_cli::props("run " + (d / "corrected.yaml").string() + " --out " +
+                                       (d / "run_corrected").string() + " --db " +
+                                       (d / "runs.db").string() + " --quiet");
+  ASSERT_EQ(good.status, 0) << good.out;
+  EXPECT_TRUE(props_cli::has(good.out, "the robot is the calibrated")) << good.out;
+  EXPECT_FALSE(props_cli::has(good.out, "not exportable")) << good.out;
+  EXPECT_FALSE(props_cli::has(good.out, "not validated")) << good.out;
+  const Result rows = props_cli::props("db " + (d / "runs.db").string() + " export-csv 2 calibration");
+  ASSERT_EQ(rows.status, 0) << rows.out;
+  EXPECT_TRUE(props_cli::has(rows.out, "robot calibrated.urdf (sha256 ")) << rows.out;
+  EXPECT_TRUE(props_cli::has(rows.out, "die registered from 24 points")) << rows.out;
+  const Result exports = props_cli::props("db " + (d / "runs.db").string() + " export-csv 2 export");
+  EXPECT_TRUE(props_cli::has(exports.out, "robot calibrated.urdf (sha256 ")) << exports.out;
+  const Result none = props_cli::props("db " + (d / "runs.db").string() + " export-csv 1 calibration");
+  EXPECT_EQ(std::count(none.out.begin(), none.out.end(), '\n'), 1) << none.out;  // the header
+  EXPECT_TRUE(props_cli::has(props_cli::readAll(d / "run_corrected" / "export" / "krl" /
+                                                "corrected.src"),
+                             "calibration robot calibrated.urdf"));
 }
 
 }  // namespace

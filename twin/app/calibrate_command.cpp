@@ -8,8 +8,9 @@
 //       [--validate V.csv] --out DIR [--json]
 //   props calibrate die --die FILE [--unit mm] --points P.csv [--guess-xyz-m x,y,z
 //       --guess-rpy-deg r,p,y] [--probe-radius-mm R] --out pose.yaml [--json]
-// The die's registration exits 3 (and writes no pose) when the points leave a direction free or
-// the fit does not converge.
+// The die's registration writes the pose block and, beside it (.json), the whole result, which a
+// scenario's calibration.die names; it exits 3 (and writes neither) when the points leave a
+// direction free or the fit does not converge.
 
 #include <cmath>
 #include <filesystem>
@@ -24,6 +25,7 @@
 #include "twin/calibration/die_registration.h"
 #include "twin/calibration/robot_calibration.h"
 #include "twin/core/error.h"
+#include "twin/pipeline/calibration_reports.h"
 #include "twin/pipeline/report.h"
 
 namespace props {
@@ -171,7 +173,10 @@ void runRobot(const RobotArgs& a) {
       {"zero_offsets_deg", zero},
       {"readback_max_m", r.readback_max_m},
       {"meshes_rewritten", r.rewrite.meshes_rewritten},
-      {"calibrated_urdf", (fs::path(a.out) / "calibrated.urdf").string()}};
+      // Relative to this report's folder: the scenario's calibration.robot reads it from there.
+      {"calibrated_urdf", "calibrated.urdf"},
+      {"calibrated_urdf_sha256",
+       fileSha256((fs::path(a.out) / "calibrated.urdf").string(), "calibrated URDF")}};
   if (r.validation_after.poses > 0) {
     j["validation"] = {{"poses", r.validation_after.poses},
                        {"mean_before_mm", r.validation_before.mean_m / kMm},
@@ -247,8 +252,19 @@ void runDie(const DieArgs& a) {
                       {"outliers", g.outliers},
                       {"residuals_mm", residuals},
                       {"min_information_ratio", g.min_information_ratio},
+                      {"std_translation_mm", g.std_translation_m / kMm},
+                      {"std_rotation_deg", g.std_rotation_rad / kDegree},
+                      {"restarts_iterations", g.restarts_iterations},
+                      {"die", fs::absolute(a.die).lexically_normal().string()},
+                      {"die_sha256", fileSha256(a.die, "die file")},
+                      {"probe_radius_mm", a.probe_radius_mm},
                       {"written", fixed ? a.out : ""}};
   if (fixed) {
+    // Beside the pose block, the whole result: what a scenario's calibration.die reads.
+    fs::path json_file = out;
+    json_file.replace_extension(".json");
+    if (json_file == out) json_file += ".json";
+    writeFileAtomically(json_file.string(), j.dump(2) + "\n");
     writeFileAtomically(a.out, "# props calibrate die " + a.die + " --points " + a.points +
                                    ": the die in the robot's base frame (the world's where the "
                                    "robot stands at the origin)\n" +
@@ -261,7 +277,12 @@ void runDie(const DieArgs& a) {
               << g.iterations << " iterations, " << r.ms << " ms; rms " << g.rms_m / kMm
               << " mm, max " << g.max_m / kMm << " mm, " << g.outliers.size() << " outliers\n"
               << scenarioPoseBlock(g.X_BD) << "\n";
-    if (fixed) std::cout << "wrote " << a.out << "\n";
+    if (fixed) {
+      fs::path json_file = out;
+      json_file.replace_extension(".json");
+      if (json_file == out) json_file += ".json";
+      std::cout << "wrote " << a.out << "\nwrote " << json_file.string() << "\n";
+    }
   }
   if (!g.converged) {
     std::cerr << "props calibrate die: the fit did not converge in " << g.iterations

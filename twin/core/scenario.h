@@ -70,6 +70,18 @@ struct PhysicsFaults {
   int bump_point = -1;
   double bump_height_m = 0.0;
   double bump_radius_m = 0.01;
+  // The robot in the simulated world when it is not the one planned with (physics.robot_urdf):
+  // the real cell's robot, as `props calibrate simulate` makes one. Empty: the planned robot.
+  std::string robot_urdf;
+};
+
+// A calibration the run uses (calibration: {robot: FILE, die: FILE}): `props calibrate robot`'s
+// report.json, whose calibrated URDF replaces robot.urdf, and the JSON `props calibrate die`
+// writes, whose pose (in the robot's base frame) replaces die.pose. Empty: none.
+struct CalibrationFiles {
+  std::string robot_report;
+  std::string die_report;
+  bool any() const { return !robot_report.empty() || !die_report.empty(); }
 };
 
 struct CameraEntry {
@@ -97,6 +109,7 @@ struct Scenario {
   ProcessParams process;
   PlanningParams planning;
   PhysicsFaults physics;
+  CalibrationFiles calibration;
   OutputOptions outputs;
 };
 

@@ -272,6 +272,36 @@ std::int64_t Database::storeExport(std::int64_t task, const ExportRow& r) {
   return sqlite3_last_insert_rowid(db_);
 }
 
+void Database::storeCalibration(std::int64_t task, const CalibrationRow& r) {
+  Statement s(*this,
+              "INSERT INTO calibration (task_id, robot_report, robot_urdf, robot_urdf_sha256, "
+              "robot_rms_after_mm, robot_identified, die_report, die_pose, die_rms_mm, "
+              "die_points, label) VALUES (?1, NULLIF(?2, ''), NULLIF(?3, ''), NULLIF(?4, ''), "
+              "CASE WHEN ?2 = '' THEN NULL ELSE ?5 END, CASE WHEN ?2 = '' THEN NULL ELSE ?6 END, "
+              "NULLIF(?7, ''), NULLIF(?8, ''), CASE WHEN ?7 = '' THEN NULL ELSE ?9 END, "
+              "CASE WHEN ?7 = '' THEN NULL ELSE ?10 END, ?11)");
+  s.bind(1, task).bind(2, r.robot_report).bind(3, r.robot_urdf).bind(4, r.robot_urdf_sha256);
+  s.bind(5, r.robot_rms_after_mm).bind(6, r.robot_identified).bind(7, r.die_report);
+  s.bind(8, r.die_pose_json).bind(9, r.die_rms_mm).bind(10, r.die_points).bind(11, r.label).run();
+}
+
+std::optional<CalibrationRow> Database::loadCalibration(std::int64_t task) {
+  Statement s(*this,
+              "SELECT COALESCE(robot_report, ''), COALESCE(robot_urdf, ''), "
+              "COALESCE(robot_urdf_sha256, ''), COALESCE(robot_rms_after_mm, 0), "
+              "COALESCE(robot_identified, 0), COALESCE(die_report, ''), COALESCE(die_pose, ''), "
+              "COALESCE(die_rms_mm, 0), COALESCE(die_points, 0), label FROM calibration "
+              "WHERE task_id = ?1");
+  s.bind(1, task);
+  if (!s.step()) return std::nullopt;
+  CalibrationRow r;
+  r.robot_report = s.text(0), r.robot_urdf = s.text(1), r.robot_urdf_sha256 = s.text(2);
+  r.robot_rms_after_mm = s.real(3), r.robot_identified = s.integer(4);
+  r.die_report = s.text(5), r.die_pose_json = s.text(6), r.die_rms_mm = s.real(7);
+  r.die_points = s.integer(8), r.label = s.text(9);
+  return r;
+}
+
 std::vector<ExportRow> Database::loadExports(std::int64_t task) {
   Statement s(*this,
               "SELECT id, language, file, created_utc, COALESCE(out_dir, ''), COALESCE(files, ''), "

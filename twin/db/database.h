@@ -42,6 +42,18 @@ struct ExportRow {
   double max_pos_err_m = 0.0, max_rot_err_rad = 0.0, max_joint_err_rad = 0.0;
 };
 
+// The calibration a task was planned with (schema 8): the robot's and the die's, either may be
+// absent (an empty report).
+struct CalibrationRow {
+  std::string robot_report, robot_urdf, robot_urdf_sha256;
+  double robot_rms_after_mm = 0.0;
+  std::int64_t robot_identified = 0;
+  std::string die_report, die_pose_json;
+  double die_rms_mm = 0.0;
+  std::int64_t die_points = 0;
+  std::string label;  // what the task's exports name as their calibration
+};
+
 // An input file of a task: its role (scenario, urdf, mesh, die), absolute path and sha256.
 struct InputFileRow {
   std::string role, file, sha256;
@@ -128,11 +140,14 @@ class Database {
   void storeMetrics(std::int64_t task,
                     const std::vector<std::pair<std::string, std::string>>& metrics);
   std::int64_t storeExport(std::int64_t task, const ExportRow& row);
+  void storeCalibration(std::int64_t task, const CalibrationRow& row);
 
   // --- Loads ---
   std::vector<InputFileRow> loadInputs(std::int64_t task);
   std::vector<std::pair<std::string, std::string>> loadMetrics(std::int64_t task);
   std::vector<ExportRow> loadExports(std::int64_t task);
+  // nullopt: the task was planned with no calibration.
+  std::optional<CalibrationRow> loadCalibration(std::int64_t task);
   // The task's layout pose of `object` (robot, die) named `name` (empty: the first); nullopt
   // when it has none.
   std::optional<Iso3> loadLayoutPose(std::int64_t task, const std::string& object);

@@ -323,6 +323,26 @@ ALTER TABLE export ADD COLUMN max_joint_err_rad REAL;
 ALTER TABLE export ADD COLUMN config_mismatches INTEGER;
 ALTER TABLE export ADD COLUMN trajectory_sha256 TEXT;
 )sql",
+      // Version 8: the calibration a task was planned with (scenario key calibration): the
+      // robot's (props calibrate robot's report, the calibrated URDF and its SHA-256, its rms
+      // after and parameters identified) and the die's registration (its report, the pose in
+      // the robot's base frame as JSON {"xyz_m", "rpy_deg"}, the rms, the points), and `label`,
+      // what the task's export rows name as their calibration.
+      R"sql(
+CREATE TABLE calibration (
+  task_id INTEGER PRIMARY KEY REFERENCES task(id) ON DELETE CASCADE,
+  robot_report TEXT,
+  robot_urdf TEXT,
+  robot_urdf_sha256 TEXT CHECK (robot_urdf_sha256 IS NULL OR length(robot_urdf_sha256) = 64),
+  robot_rms_after_mm REAL CHECK (robot_rms_after_mm IS NULL OR robot_rms_after_mm >= 0),
+  robot_identified INTEGER CHECK (robot_identified IS NULL OR robot_identified >= 0),
+  die_report TEXT,
+  die_pose TEXT,
+  die_rms_mm REAL CHECK (die_rms_mm IS NULL OR die_rms_mm >= 0),
+  die_points INTEGER CHECK (die_points IS NULL OR die_points >= 0),
+  label TEXT NOT NULL
+);
+)sql",
   };
   return m;
 }
@@ -337,6 +357,7 @@ const std::vector<ExportableTable>& exportableTables() {
       {"die", "id = (SELECT die_id FROM task WHERE id = ?1)"},
       {"die_face", "die_id = (SELECT die_id FROM task WHERE id = ?1)"},
       {"cell_part", "task_id = ?1"},
+      {"calibration", "task_id = ?1"},
       {"layout", "task_id = ?1"},
       {"tool_path", "task_id = ?1"},
       {"tool_path_point", "tool_path_id IN (SELECT id FROM tool_path WHERE task_id = ?1)"},

@@ -23,6 +23,7 @@ add_library(props_pipeline STATIC
   program_export.cpp
   export_stage.cpp
   layout_pictures.cpp
+  calibration_reports.cpp
 )
 add_library(props::pipeline ALIAS props_pipeline)
 target_link_libraries(props_pipeline PUBLIC props::core props::urdf props::scenario props::db

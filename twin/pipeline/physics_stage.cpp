@@ -77,7 +77,10 @@ class PhysicsStage final : public Stage {
                             {"radius_m", faults.bump_radius_m}};
     }
     PhysicsReport r;
-    r.record = simulateTrajectory(ctx.job.robot, s.cell, transformedMesh(die.mesh, X_WDsim), *traj,
+    // The simulated world's robot: the planned one, or the real cell's (physics.robot_urdf).
+    const RobotModel& robot = ctx.job.physics_robot ? *ctx.job.physics_robot : ctx.job.robot;
+    if (ctx.job.physics_robot) fault_json["robot_urdf"] = s.physics.robot_urdf;
+    r.record = simulateTrajectory(robot, s.cell, transformedMesh(die.mesh, X_WDsim), *traj,
                                   topt.press_depth_m,
                                   fastestFeed(ctx.job.paths_W, topt.default_feed_m_per_s), o);
     if (!r.record.ok) return {StageStatus::kFailed, r.record.failure};

@@ -12,6 +12,7 @@
 #include "twin/core/input_file.h"
 #include "twin/core/tool_mount.h"
 #include "twin/db/database.h"
+#include "twin/pipeline/calibration_reports.h"
 #include "twin/pipeline/csv.h"
 #include "twin/pipeline/metrics.h"
 #include "twin/pipeline/replay.h"
@@ -151,11 +152,59 @@ StageList checkStages() {
   return s;
 }
 
+namespace {
+
+// calibration: {robot, die}: the calibrated URDF takes robot.urdf's place and the registered
+// die pose (base frame, placed by the robot's pose) die.pose's; both printed.
+void applyCalibration(const std::string& scenario_file, RunJob& job) {
+  Scenario& s = job.scenario;
+  if (!s.calibration.any()) return;
+  std::optional<RobotCalibrationFile> robot;
+  std::optional<DieRegistrationFile> die;
+  if (!s.calibration.robot_report.empty()) {
+    robot = readRobotCalibrationFile(s.calibration.robot_report);
+    std::cerr << "props: " << scenario_file << ": the robot is the calibrated " << robot->urdf
+              << " (" << robot->identified << " parameters, rms " << robot->rms_after_mm
+              << " mm), not " << s.cell.robot.urdf_file << "\n";
+    s.cell.robot.urdf_file = robot->urdf;
+  }
+  if (!s.calibration.die_report.empty()) {
+    die = readDieRegistrationFile(s.calibration.die_report);
+    if (s.cell.die.cad_file.empty() ||
+        fileSha256(s.cell.die.cad_file, "die file") != die->die_sha256) {
+      throw InputError(scenario_file + ": key 'calibration.die': " + die->report +
+                       " registered another die than die.file (" + s.cell.die.cad_file + ")");
+    }
+    s.cell.die.X_WD = s.cell.robot.X_WB * die->X_BD;
+    std::cerr << "props: " << scenario_file << ": the die stands where it was registered ("
+              << die->points << " points, rms " << die->rms_mm << " mm), not at die.pose\n";
+  }
+  job.calibration = calibrationRow(robot ? &*robot : nullptr, die ? &*die : nullptr);
+}
+
+}  // namespace
+
 RunJob loadRunJob(const std::string& scenario_file) {
   RunJob job;
   job.scenario = loadScenario(scenario_file);
+  applyCalibration(scenario_file, job);
   const Scenario& s = job.scenario;
   job.robot = loadUrdfRobot(s.cell.robot.urdf_file, scenarioUrdfOptions(s));
+  if (!s.physics.robot_urdf.empty()) {
+    // The simulated world's robot must take the same joint readings as the planned one.
+    RobotModel sim = loadUrdfRobot(s.physics.robot_urdf, scenarioUrdfOptions(s));
+    bool same = sim.chain.dof() == job.robot.chain.dof();
+    for (int k = 0; same && k < sim.chain.dof(); ++k) {
+      same = sim.chain.joints[k].name == job.robot.chain.joints[k].name &&
+             sim.chain.joints[k].type == job.robot.chain.joints[k].type;
+    }
+    if (!same) {
+      throw InputError(scenario_file + ": key 'physics.robot_urdf': " + s.physics.robot_urdf +
+                       " is not the planned robot's chain (its joints " + sim.chain.base_link +
+                       " to " + sim.chain.tip_link + " differ)");
+    }
+    job.physics_robot = std::move(sim);
+  }
   // robot.home: one value per joint of the chain, inside the joint limits.
   const std::vector<double>& home = s.cell.robot.home;
   const KinematicChain& chain = job.robot.chain;

@@ -17,10 +17,10 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string header(std::int64_t task, const std::string& scenario, const std::string& robot,
-                   const std::string& sha) {
+                   const std::string& sha, const std::string& calibration) {
   return std::string("PROPS twin ") + PROPS_VERSION + ", task " + std::to_string(task) +
          ", scenario " + scenario + ", robot " + robot + "\ntrajectory sha256 " + sha +
-         "\ncalibration none";
+         "\ncalibration " + calibration;
 }
 
 // The metric's value as the database holds it (JSON text); empty when absent.
@@ -80,7 +80,9 @@ ExportSource exportSourceFromTask(Database& db, std::int64_t task, const fs::pat
                                   db.loadGoodPathFaces(task), ProgramOptions{});
   src.program.name = t.scenario_name;
   src.program.robot = src.robot;
-  src.program.header = header(task, t.scenario_name, src.robot, src.trajectory_sha256);
+  if (const auto c = db.loadCalibration(task)) src.calibration = c->label;
+  src.program.header =
+      header(task, t.scenario_name, src.robot, src.trajectory_sha256, src.calibration);
   // The gate.
   std::string why;
   const std::string colliding = metric(metrics, "collision.colliding_configurations");
@@ -126,7 +128,9 @@ ExportSource exportSourceFromRun(const RunContext& ctx) {
                                   cell.tool.X_FT, cell.tool.X_TC, faces, ProgramOptions{});
   src.program.name = job.scenario.name;
   src.program.robot = src.robot;
-  src.program.header = header(ctx.task, job.scenario.name, src.robot, src.trajectory_sha256);
+  if (job.calibration) src.calibration = job.calibration->label;
+  src.program.header =
+      header(ctx.task, job.scenario.name, src.robot, src.trajectory_sha256, src.calibration);
   std::string why;
   if (!ctx.collision) {
     why = "its trajectory was not checked for collisions";

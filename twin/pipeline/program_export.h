@@ -29,7 +29,8 @@ struct ExportSource {
   RobotProgram program;  // validated and validation set from the gate
   ExportSettings settings;
   std::string trajectory_sha256;
-  std::string calibration = "none";  // no calibration exists yet (issue 19)
+  // The task's calibration (CalibrationRow::label), "none" when it was planned without one.
+  std::string calibration = "none";
 };
 
 // From a task in the database and its trajectory file (its SHA-256 checked against the

@@ -41,6 +41,12 @@ struct RunJob {
   std::vector<int> polished;      // the faces the paths are planned on
   std::vector<double> coverage;   // per polished face
   ToolPathStats path_stats;
+  // The robot the physics twin moves, when it is not `robot` (physics.robot_urdf: the real
+  // cell's robot, the program being planned with a model of it).
+  std::optional<RobotModel> physics_robot;
+  // The calibration the run is planned with (scenario key calibration), stored with the task and
+  // named by its exports.
+  std::optional<CalibrationRow> calibration;
 };
 
 struct RunContext {

@@ -14,6 +14,7 @@ class DevicesStage final : public Stage {
   StageOutcome run(RunContext& ctx) override {
     Database::Transaction t(*ctx.db);
     ctx.db->storeRobot(ctx.task, ctx.job.robot);
+    if (ctx.job.calibration) ctx.db->storeCalibration(ctx.task, *ctx.job.calibration);
     ctx.db->storeTool(ctx.task, ctx.job.scenario.cell.tool);
     ctx.die_id = ctx.db->storeDie(ctx.task, ctx.job.scenario.cell.die);
     ctx.db->storeDieGeometry(ctx.die_id, ctx.job.die);

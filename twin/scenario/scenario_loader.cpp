@@ -517,10 +517,11 @@ PlanningParams readPlanning(const MapReader& m) {
 }
 
 // physics: {die_error: {xyz_mm|xyz_m, rpy_deg|rpy_rad}, bump: {at_mm|at_m: [x, y, z] | point: N,
-// height_mm|height_m, radius_mm|radius_m}}
+// height_mm|height_m, radius_mm|radius_m}, robot_urdf: FILE}
 PhysicsFaults readPhysics(const MapReader& m) {
-  m.allow({"die_error", "bump"});
+  m.allow({"die_error", "bump", "robot_urdf"});
   PhysicsFaults f;
+  if (m.has("robot_urdf")) f.robot_urdf = m.existingFile("robot_urdf");
   if (m.has("die_error")) {
     f.die_error = true;
     f.X_D_Dsim = readPose(m, "die_error");
@@ -622,7 +623,8 @@ Scenario readScenario(const std::string& path) {
                      ": malformed YAML: " + e.msg);
   }
   const MapReader m(path, root, "");
-  m.allow({"name", "robot", "die", "parts", "tool", "process", "planning", "physics", "outputs"});
+  m.allow({"name", "robot", "die", "parts", "tool", "process", "planning", "physics",
+           "calibration", "outputs"});
   Scenario s;
   s.file = path;
   // The name goes into the run folder's name: one safe file-name component. Given, it must be
@@ -660,6 +662,13 @@ Scenario readScenario(const std::string& path) {
   if (m.has("process")) s.process = readProcess(m.map("process"));
   if (m.has("planning")) s.planning = readPlanning(m.map("planning"));
   if (m.has("physics")) s.physics = readPhysics(m.map("physics"));
+  if (m.has("calibration")) {
+    // calibration: {robot: report.json, die: die.json}
+    const MapReader c = m.map("calibration");
+    c.allow({"robot", "die"});
+    if (c.has("robot")) s.calibration.robot_report = c.existingFile("robot");
+    if (c.has("die")) s.calibration.die_report = c.existingFile("die");
+  }
   if (m.has("outputs")) {
     const MapReader o = m.map("outputs");
     o.allow({"dir", "images", "video", "cameras", "export"});
@@ -744,6 +753,10 @@ std::string placedScenarioText(const std::string& path,
       for (YAML::Node p : root["robot"]["package_paths"]) rebase(p);
     }
     if (root["die"] && root["die"]["file"]) rebase(root["die"]["file"]);
+    if (root["physics"] && root["physics"]["robot_urdf"]) rebase(root["physics"]["robot_urdf"]);
+    for (const char* key : {"robot", "die"}) {
+      if (root["calibration"] && root["calibration"][key]) rebase(root["calibration"][key]);
+    }
     // The run folder is confined to the scenario's own folder: the copy leaves it to --out.
     if (root["outputs"] && root["outputs"]["dir"]) root["outputs"].remove("dir");
     for (const auto& [key, X] : poses) {
