@@ -136,6 +136,43 @@ TEST(Calibration, NoiseFreeMeasurementsOfAnOffAxisTargetFitExactly) {
   EXPECT_LT(r.validation_after.max_m, 1e-8);
 }
 
+TEST(Calibration, AKnownTargetPutsTheToolWhereItIs) {
+  // The flange's place along the last axis and the target's are the same to a tracker: with the
+  // target fitted, a joint origin's error along that axis goes into the target, and a tool point
+  // away from it is off by it. With the target's place known (held), the tool point is right.
+  const fs::path dir = scratch("known_target");
+  CalibrationSimulation sim;
+  sim.urdf = kRobots[0];
+  sim.noise_sigma_m = 0.0;
+  sim.target_T = Vec3(0.04, 0.03, 0.06);
+  sim.errors.target_sigma_m = 0.0;
+  sim.validation_poses = 0;
+  sim.seed = 5;
+  simulateCalibration(sim, dir.string());
+  const RobotModel truth = loadUrdfRobot((dir / "true.urdf").string());
+  const Vec3 tcp(0.0, 0.0, 0.18);
+  auto tcp_error = [&](bool fix) {
+    RobotCalibrationJob job;
+    job.urdf = sim.urdf;
+    job.measurements = (dir / "measurements.csv").string();
+    job.target_T = sim.target_T;
+    job.options.fix_target = fix;
+    const std::string out = (dir / (fix ? "fixed" : "fitted")).string();
+    calibrateRobotFromFiles(job, out);
+    const RobotModel cal = loadUrdfRobot(out + "/calibrated.urdf");
+    std::mt19937_64 rng(3);
+    double worst = 0.0;
+    for (int i = 0; i < 100; ++i) {
+      const Eigen::VectorXd q = randomConfiguration(truth.chain, rng);
+      worst = std::max(worst, (forwardKinematics(cal.chain, q) * tcp -
+                               forwardKinematics(truth.chain, q) * tcp).norm());
+    }
+    return worst;
+  };
+  EXPECT_LT(tcp_error(true), 1e-6);
+  EXPECT_GT(tcp_error(false), 1e-4);  // seed 5's joint 6 origin error along its axis
+}
+
 TEST(Calibration, WhatThePosesCannotSeeIsFixedAndNamed) {
   const RobotModel robot = loadUrdfRobot(kIrb2400);
   const CalibrationModel model(robot.chain, Vec3::Zero(), Iso3::Identity());

@@ -4,7 +4,7 @@
 //
 //   props calibrate simulate --urdf U --errors-mm 1 --errors-deg 0.1 --zero-offsets-deg 0.1
 //       --noise-mm 0.02 --poses N [--select o1|o4|random] [--seed S] --out DIR
-//   props calibrate robot --urdf U --measurements M.csv [--target-xyz-mm x,y,z]
+//   props calibrate robot --urdf U --measurements M.csv [--target-xyz-mm x,y,z] [--target-fixed]
 //       [--validate V.csv] --out DIR [--json]
 //   props calibrate die --die FILE [--unit mm] --points P.csv [--guess-xyz-m x,y,z
 //       --guess-rpy-deg r,p,y] [--probe-radius-mm R] --out pose.yaml [--json]
@@ -68,6 +68,7 @@ struct SimulateArgs {
   std::string urdf, out, select = "o4", target = "0,0,0";
   RobotFlags robot;
   double errors_mm = 1.0, errors_deg = 0.1, zero_offsets_deg = 0.1, noise_mm = 0.02;
+  double target_errors_mm = -1.0;  // negative: errors_mm
   int poses = 50, candidates = 1000, validation_poses = 500;
   std::uint64_t seed = 1;
 };
@@ -77,7 +78,7 @@ void runSimulate(const SimulateArgs& a) {
   sim.urdf = a.urdf;
   sim.urdf_options = a.robot.options();
   sim.errors.origin_sigma_m = a.errors_mm * kMm;
-  sim.errors.target_sigma_m = a.errors_mm * kMm;
+  sim.errors.target_sigma_m = (a.target_errors_mm >= 0.0 ? a.target_errors_mm : a.errors_mm) * kMm;
   sim.errors.origin_sigma_rad = a.errors_deg * kDegree;
   sim.errors.zero_offset_sigma_rad = a.zero_offsets_deg * kDegree;
   sim.noise_sigma_m = a.noise_mm * kMm;
@@ -118,6 +119,7 @@ struct RobotArgs {
   std::string urdf, measurements, validate, out, target = "0,0,0";
   RobotFlags robot;
   bool json = false;
+  bool target_fixed = false;
 };
 
 void runRobot(const RobotArgs& a) {
@@ -127,6 +129,7 @@ void runRobot(const RobotArgs& a) {
   job.measurements = a.measurements;
   job.validation = a.validate;
   job.target_T = parseTriple(a.target, "--target-xyz-mm") * kMm;
+  job.options.fix_target = a.target_fixed;
   const RobotCalibrationReport r = calibrateRobotFromFiles(job, a.out);
   const CalibrationResult& c = r.result;
 
@@ -315,6 +318,9 @@ void addCalibrateCommand(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 10.0));
   sim->add_option("--zero-offsets-deg", s->zero_offsets_deg, "Joint zero offsets, degrees (sigma)")
       ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  sim->add_option("--target-errors-mm", s->target_errors_mm,
+                  "The target's place errors, mm (sigma per axis; default --errors-mm)")
+      ->check(CLI::Range(0.0, 100.0));
   sim->add_option("--noise-mm", s->noise_mm, "Measurement noise, mm (sigma per coordinate)")
       ->capture_default_str()->check(CLI::Range(0.0, 100.0));
   sim->add_option("--poses", s->poses, "Measurement poses")->capture_default_str()
@@ -344,6 +350,9 @@ void addCalibrateCommand(CLI::App& app) {
   rob->add_option("--target-xyz-mm", r->target, "The target's nominal place on the tip link, mm")
       ->capture_default_str();
   rob->add_option("--validate", r->validate, "Held-out measurements (same CSV) to check against");
+  rob->add_flag("--target-fixed", r->target_fixed,
+                "The target's place (--target-xyz-mm) is known: hold it, and identify the tip's "
+                "place along the last axis instead");
   rob->add_option("--out", r->out, "Folder for calibrated.urdf and report.json")->required();
   rob->add_flag("--json", r->json, "Print the report as JSON");
   rob->callback([r] { runRobot(*r); });

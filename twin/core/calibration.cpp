@@ -82,6 +82,12 @@ CalibrationModel::CalibrationModel(const KinematicChain& nominal, const Vec3& ta
     if (joint.type == JointType::kRevolute) {
       parameters_.push_back({K::kAxisPoint, k, 0, joint.name + ".axis_point.e1"});
       parameters_.push_back({K::kAxisPoint, k, 1, joint.name + ".axis_point.e2"});
+      // The last link's frame moved along its own axis: the line is the same, the tip is not
+      // (the flange's place along the last axis; the target's own place along it has the same
+      // effect, so only a known target lets it be identified).
+      if (k == nominal.dof() - 1) {
+        parameters_.push_back({K::kAxisPoint, k, 2, joint.name + ".axis_point.along"});
+      }
     }
   }
 }
@@ -108,6 +114,9 @@ Iso3 CalibrationModel::correction(const Eigen::VectorXd& x, int k) const {
   const Mat3 R = rotationVector(x[a] * e1 + x[a + 1] * e2);
   Vec3 shift = Vec3::Zero();
   if (joint.type == JointType::kRevolute) shift = x[a + 2] * e1 + x[a + 3] * e2;
+  if (joint.type == JointType::kRevolute && k == nominal_.dof() - 1) {
+    shift += x[a + 4] * (R * joint.u_B);
+  }
   // C_k = translate(b + shift) R translate(-b): the line turned about b, then moved.
   Iso3 C = Iso3::Identity();
   C.linear() = R;
@@ -361,6 +370,14 @@ CalibrationResult calibrate(const CalibrationModel& model,
   Eigen::MatrixXd J = model.identificationJacobian(x, q);
   Eigen::VectorXd scale;
   int m = 0;
+  // A target whose place is known is held there: its columns are zeroed, so they are fixed.
+  auto known = [&](Eigen::MatrixXd& M) {
+    if (!options.fix_target) return;
+    for (int j = 0; j < model.size(); ++j) {
+      if (model.parameters()[j].kind == CalibrationParameterKind::kTarget) M.col(j).setZero();
+    }
+  };
+  known(J);
   auto gather = [&](const Eigen::MatrixXd& full) {
     Eigen::MatrixXd Js(full.rows(), m);
     for (int i = 0; i < m; ++i) {
@@ -377,6 +394,12 @@ CalibrationResult calibrate(const CalibrationModel& model,
     const std::vector<int> before = out.identified;
     identifiableSet(J_scaled, model, options.rank_tolerance, out.identified, out.fixed,
                     out.why_fixed);
+    for (size_t i = 0; i < out.fixed.size(); ++i) {
+      if (options.fix_target &&
+          model.parameters()[out.fixed[i]].kind == CalibrationParameterKind::kTarget) {
+        out.why_fixed[i] = "held at the given target place (the target is known)";
+      }
+    }
     m = static_cast<int>(out.identified.size());
     if (round > 0 && out.identified == before) break;
     if (out.iterations >= options.max_iterations) break;
@@ -415,6 +438,7 @@ CalibrationResult calibrate(const CalibrationModel& model,
       cost = new_cost;
       lambda = std::max(lambda / 10.0, 1e-9);
       J = model.identificationJacobian(x, q);
+      known(J);
       if (step.norm() < 1e-10 || drop < 1e-16 * std::max(cost, 1e-30)) {
         out.converged = true;
         ++out.iterations;

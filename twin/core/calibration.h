@@ -27,7 +27,8 @@ enum class CalibrationParameterKind {
   kZeroOffset,       // radians (metres for a prismatic joint)
   kTarget,           // metres, along the tip link's x, y, z
   kAxisDirection,    // radians, a tilt of u_k about e1 or e2 (both normal to u_k)
-  kAxisPoint,        // metres, a shift of the line along e1 or e2
+  kAxisPoint,        // metres, a shift of the line along e1 or e2 (and, for the last joint,
+                     // of its link along the axis: component 2)
 };
 
 struct CalibrationParameter {
@@ -110,6 +111,9 @@ struct CalibrationOptions {
   // below a micrometre), and fitting them only carries the noise along them (measured on the
   // six robots in models/: at 0.1 % the fit wandered 97 mm along such a direction, cond 6e9).
   double rank_tolerance = 1e-2;
+  // The target's place on the tip link is known (a nest on a fixture): it is not fitted, and the
+  // tip's place along the last axis, which otherwise only the target explains, is.
+  bool fix_target = false;
 };
 
 struct CalibrationResult {
