@@ -330,7 +330,7 @@ TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
   { Database db(path); }
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA journal_mode = DELETE; PRAGMA user_version = 8;", nullptr,
+  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA journal_mode = DELETE; PRAGMA user_version = 99;", nullptr,
                          nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(raw);
@@ -340,7 +340,7 @@ TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
     FAIL() << "opened";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              path + ": database schema version 8 is newer than this program's (" +
+              path + ": database schema version 99 is newer than this program's (" +
                   std::to_string(db::schemaVersion()) + "); it was left untouched");
   }
   EXPECT_EQ(readBytes(path), before);
