@@ -68,7 +68,7 @@ Scenario defaultScenario() {
 TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
   const std::string path = freshPath("schema");
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 7);
+  EXPECT_EQ(db.schemaVersion(), 8);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   for (const char* table : {"die",
@@ -92,7 +92,8 @@ TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
                             "run_sample",
                             "run_sample_block",
                             "run_failed_segment",
-                            "export"}) {
+                            "export",
+                            "calibration"}) {
     sqlite3_stmt* s = nullptr;
     sqlite3_prepare_v2(raw, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = ?1",
                        -1, &s, nullptr);
@@ -325,6 +326,31 @@ TEST(Database, NotAnSqliteFileIsLeftAlone) {
   EXPECT_EQ(readBytes(path), "robot program, not a database\n");
 }
 
+TEST(Database, ACalibrationRowRoundTripsAndATaskWithoutOneHasNone) {
+  const std::string path = freshPath("calibration");
+  Database db(path);
+  const std::int64_t a = db.createTask(Scenario{}, "2026-12-18T00:00:00Z");
+  const std::int64_t b = db.createTask(Scenario{}, "2026-12-18T00:00:01Z");
+  CalibrationRow r;
+  r.robot_report = "/cal/report.json";
+  r.robot_urdf = "/cal/calibrated.urdf";
+  r.robot_urdf_sha256 = std::string(64, 'a');
+  r.robot_rms_after_mm = 0.0293;
+  r.robot_identified = 27;
+  r.label = "robot calibrated.urdf (sha256 aaaaaaaaaaaa)";  // no die: its columns stay NULL
+  db.storeCalibration(a, r);
+  const auto back = db.loadCalibration(a);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->robot_urdf, r.robot_urdf);
+  EXPECT_EQ(back->robot_identified, 27);
+  EXPECT_DOUBLE_EQ(back->robot_rms_after_mm, 0.0293);
+  EXPECT_EQ(back->die_report, "");
+  EXPECT_EQ(back->label, r.label);
+  EXPECT_FALSE(db.loadCalibration(b));
+  r.robot_urdf_sha256 = "short";  // the schema's CHECK
+  EXPECT_ANY_THROW(db.storeCalibration(b, r));
+}
+
 TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
   const std::string path = freshPath("newer");
   { Database db(path); }
@@ -359,7 +385,7 @@ TEST(Database, VersionOneFilesMigrateWithTheirData) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 7);
+  EXPECT_EQ(db.schemaVersion(), 8);
   ASSERT_EQ(db.tasks().size(), 1u);
   EXPECT_EQ(db.tasks()[0].scenario_name, "old");
   EXPECT_EQ(db.integrityCheck(), "ok");
@@ -455,7 +481,7 @@ TEST(Database, SamplesOfVersionTwoFilesExportBesideCompactOnes) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 7);
+  EXPECT_EQ(db.schemaVersion(), 8);
   std::vector<RunSample> samples(2);
   samples[0].t_s = 0.001;
   samples[0].global_point = 4;
