@@ -85,8 +85,9 @@ int main(int argc, char** argv) {
       std::normal_distribution<double> g(0.0, 1.0);
       std::uniform_real_distribution<double> u(-1.0, 1.0);
       for (int t = 0; t < trials; ++t) {
-        const Iso3 truth = poseFromXyzRpy(Vec3(1.0 + 0.3 * u(rng), 0.3 * u(rng), 0.7 + 0.1 * u(rng)),
-                                          Vec3(0.2 * u(rng), 0.2 * u(rng), 3.0 * u(rng)));
+        const Iso3 truth =
+            poseFromXyzRpy(Vec3(1.0 + 0.3 * u(rng), 0.3 * u(rng), 0.7 + 0.1 * u(rng)),
+                           Vec3(0.2 * u(rng), 0.2 * u(rng), 3.0 * u(rng)));
         Iso3 guess = truth;
         const Vec3 axis = Vec3(g(rng), g(rng), g(rng)).normalized();
         guess.linear() = rotationAbout(axis, 5.0 * deg) * truth.linear();

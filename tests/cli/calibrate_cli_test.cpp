@@ -1,8 +1,8 @@
 // props calibrate simulate|robot|die: the interface, its files and its refusals.
 
-#include <filesystem>
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -30,11 +30,12 @@ fs::path fresh(const std::string& name) {
 TEST(CalibrateCli, SimulateThenCalibrateTheKr6) {
   // The simulator's files feed the calibration; the calibrated URDF loads as a robot.
   const fs::path d = fresh("kr6");
-  const Result sim = props_cli::props("calibrate simulate --urdf " + kKr6 +
-                           " --errors-mm 1 --errors-deg 0.1 --zero-offsets-deg 0.1 --noise-mm 0.02"
-                           " --poses 40 --select o4 --seed 3 --candidates 300"
-                           " --validation-poses 200 --target-xyz-mm 40,30,60 --out " +
-                           d.string());
+  const Result sim =
+      props_cli::props("calibrate simulate --urdf " + kKr6 +
+                       " --errors-mm 1 --errors-deg 0.1 --zero-offsets-deg 0.1 --noise-mm 0.02"
+                       " --poses 40 --select o4 --seed 3 --candidates 300"
+                       " --validation-poses 200 --target-xyz-mm 40,30,60 --out " +
+                       d.string());
   ASSERT_EQ(sim.status, 0) << sim.out;
   for (const char* f : {"true.urdf", "measurements.csv", "validation.csv", "simulation.json"}) {
     EXPECT_TRUE(fs::exists(d / f)) << f;
@@ -43,10 +44,10 @@ TEST(CalibrateCli, SimulateThenCalibrateTheKr6) {
   std::getline(std::ifstream(d / "measurements.csv") >> std::ws, header);
   EXPECT_EQ(header, "q1,q2,q3,q4,q5,q6,x,y,z");
 
-  const Result cal = props_cli::props("calibrate robot --urdf " + kKr6 + " --measurements " +
-                           (d / "measurements.csv").string() + " --validate " +
-                           (d / "validation.csv").string() +
-                           " --target-xyz-mm 40,30,60 --json --out " + (d / "out").string());
+  const Result cal = props_cli::props(
+      "calibrate robot --urdf " + kKr6 + " --measurements " + (d / "measurements.csv").string() +
+      " --validate " + (d / "validation.csv").string() + " --target-xyz-mm 40,30,60 --json --out " +
+      (d / "out").string());
   ASSERT_EQ(cal.status, 0) << cal.out;
   const auto j = nlohmann::json::parse(cal.out);
   for (const char* key : {"rms_before_mm", "rms_after_mm", "max_after_mm", "identified", "fixed",
@@ -65,27 +66,27 @@ TEST(CalibrateCli, SimulateThenCalibrateTheKr6) {
 
 TEST(CalibrateCli, BadInputIsRefusedWithItsPlace) {
   const fs::path d = fresh("bad");
-  Result r = props_cli::props("calibrate simulate --urdf " + kKr6 + " --poses 10 --select o5 --out " +
-                   (d / "s").string());
+  Result r = props_cli::props("calibrate simulate --urdf " + kKr6 +
+                              " --poses 10 --select o5 --out " + (d / "s").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(has(r.out, "--select: expected o1, o4 or random, got 'o5'")) << r.out;
   EXPECT_FALSE(fs::exists(d / "s" / "true.urdf"));
 
   std::ofstream(d / "m.csv") << "q1,q2,q3,q4,q5,q6,x,y,z\n0,0,0,0,0,0,1,2,3\n0,0,0,0,0,0,1,2\n";
-  r = props_cli::props("calibrate robot --urdf " + kKr6 + " --measurements " + (d / "m.csv").string() +
-            " --out " + (d / "o").string());
+  r = props_cli::props("calibrate robot --urdf " + kKr6 + " --measurements " +
+                       (d / "m.csv").string() + " --out " + (d / "o").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(has(r.out, (d / "m.csv").string() + ":3")) << r.out;
   EXPECT_FALSE(fs::exists(d / "o" / "calibrated.urdf"));
 
-  r = props_cli::props("calibrate robot --urdf " + kKr6 + " --measurements " + (d / "m.csv").string() +
-            " --target-xyz-mm 1,2 --out " + (d / "o").string());
+  r = props_cli::props("calibrate robot --urdf " + kKr6 + " --measurements " +
+                       (d / "m.csv").string() + " --target-xyz-mm 1,2 --out " + (d / "o").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(has(r.out, "--target-xyz-mm: expected three numbers x,y,z, got '1,2'")) << r.out;
 
   std::ofstream(d / "p.csv") << "x,y\n0,0\n";
   r = props_cli::props("calibrate die --die models/dies/phone_cover/phone_cover.step --points " +
-            (d / "p.csv").string() + " --out " + (d / "pose.yaml").string());
+                       (d / "p.csv").string() + " --out " + (d / "pose.yaml").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(has(r.out, (d / "p.csv").string())) << r.out;
   EXPECT_FALSE(fs::exists(d / "pose.yaml"));
@@ -107,10 +108,12 @@ TEST(CalibrateCli, TheDiesPoseFromProbedPoints) {
       f << p.x() << "," << p.y() << "," << p.z() << "\n";
     }
   }
-  const Result r = props_cli::props("calibrate die --die models/dies/phone_cover/phone_cover.step --points " +
-                         (d / "points.csv").string() +
-                         " --guess-xyz-m 1.25,0,0.75 --guess-rpy-deg 0,0,0 --probe-radius-mm 2"
-                         " --json --out " + (d / "pose.yaml").string());
+  const Result r =
+      props_cli::props("calibrate die --die models/dies/phone_cover/phone_cover.step --points " +
+                       (d / "points.csv").string() +
+                       " --guess-xyz-m 1.25,0,0.75 --guess-rpy-deg 0,0,0 --probe-radius-mm 2"
+                       " --json --out " +
+                       (d / "pose.yaml").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["xyz_m"][0].get<double>(), 1.254, 3e-5);
@@ -126,9 +129,10 @@ TEST(CalibrateCli, TheDiesPoseFromProbedPoints) {
     std::ofstream f(d / "flat.csv");
     f << "x,y,z\n0.0,0.0,0.0\n0.05,0.0,0.0\n0.0,0.03,0.0\n-0.04,-0.02,0.0\n0.03,0.04,0.0\n";
   }
-  const Result flat = props_cli::props("calibrate die --die models/dies/phone_cover/phone_cover.step "
-                            "--points " + (d / "flat.csv").string() + " --out " +
-                            (d / "flat.yaml").string());
+  const Result flat = props_cli::props(
+      "calibrate die --die models/dies/phone_cover/phone_cover.step "
+      "--points " +
+      (d / "flat.csv").string() + " --out " + (d / "flat.yaml").string());
   EXPECT_EQ(flat.status, 3) << flat.out;
   EXPECT_TRUE(has(flat.out, "cannot fix the pose")) << flat.out;
   EXPECT_TRUE(has(flat.out, "translation along")) << flat.out;
@@ -144,7 +148,8 @@ namespace {
 // The default job's scenario text on the floor face only, with absolute paths and no images,
 // and `extra` appended (top-level keys).
 std::string floorJob(const std::string& name, const std::string& extra) {
-  std::string text = props_cli::readAll(fs::path(props_cli::kSource) / "scenarios" / "default.yaml");
+  std::string text =
+      props_cli::readAll(fs::path(props_cli::kSource) / "scenarios" / "default.yaml");
   auto replace = [&](const std::string& from, const std::string& to) {
     const auto at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
@@ -163,8 +168,8 @@ std::string poseText(const Iso3& X) {
   const Vec3 t = X.translation() * 1e3;
   const Vec3 r = rpyFromRotation(X.linear()) * (180.0 / M_PI);
   char buf[256];
-  std::snprintf(buf, sizeof buf, "{xyz_mm: [%.6f, %.6f, %.6f], rpy_deg: [%.8f, %.8f, %.8f]}",
-                t.x(), t.y(), t.z(), r.x(), r.y(), r.z());
+  std::snprintf(buf, sizeof buf, "{xyz_mm: [%.6f, %.6f, %.6f], rpy_deg: [%.8f, %.8f, %.8f]}", t.x(),
+                t.y(), t.z(), r.x(), r.y(), r.z());
   return buf;
 }
 
@@ -177,7 +182,8 @@ TEST(CalibrateCli, TheClosedLoopInTheTwin) {
   const std::string nachi = "models/robots/nachi7601/urdf/nachi7601.urdf";
   Result r = props_cli::props("calibrate simulate --urdf " + nachi +
                               " --poses 50 --seed 5 --target-xyz-mm 40,30,60"
-                              " --validation-poses 0 --out " + (d / "cal").string());
+                              " --validation-poses 0 --out " +
+                              (d / "cal").string());
   ASSERT_EQ(r.status, 0) << r.out;
   r = props_cli::props("calibrate robot --urdf " + nachi + " --measurements " +
                        (d / "cal" / "measurements.csv").string() +
@@ -224,12 +230,11 @@ TEST(CalibrateCli, TheClosedLoopInTheTwin) {
 
   // Corrected: planned on the calibrated robot and the registered die; the simulated world is the
   // same real cell (its die where it is, seen from the registered pose).
-  std::ofstream(d / "corrected.yaml")
-      << floorJob("corrected", "calibration:\n  robot: " + (d / "cal" / "out" / "report.json").string() +
-                                   "\n  die: " + (d / "die.json").string() +
-                                   "\nphysics:\n  die_error: " +
-                                   poseText(X_WD_reg.inverse() * X_WD_true) +
-                                   "\n  robot_urdf: " + true_robot + "\n");
+  std::ofstream(d / "corrected.yaml") << floorJob(
+      "corrected", "calibration:\n  robot: " + (d / "cal" / "out" / "report.json").string() +
+                       "\n  die: " + (d / "die.json").string() +
+                       "\nphysics:\n  die_error: " + poseText(X_WD_reg.inverse() * X_WD_true) +
+                       "\n  robot_urdf: " + true_robot + "\n");
   const Result good = props_cli::props("run " + (d / "corrected.yaml").string() + " --out " +
                                        (d / "run_corrected").string() + " --db " +
                                        (d / "runs.db").string() + " --quiet");
@@ -237,17 +242,20 @@ TEST(CalibrateCli, TheClosedLoopInTheTwin) {
   EXPECT_TRUE(props_cli::has(good.out, "the robot is the calibrated")) << good.out;
   EXPECT_FALSE(props_cli::has(good.out, "not exportable")) << good.out;
   EXPECT_FALSE(props_cli::has(good.out, "not validated")) << good.out;
-  const Result rows = props_cli::props("db " + (d / "runs.db").string() + " export-csv 2 calibration");
+  const Result rows =
+      props_cli::props("db " + (d / "runs.db").string() + " export-csv 2 calibration");
   ASSERT_EQ(rows.status, 0) << rows.out;
   EXPECT_TRUE(props_cli::has(rows.out, "robot calibrated.urdf (sha256 ")) << rows.out;
   EXPECT_TRUE(props_cli::has(rows.out, "die registered from 24 points")) << rows.out;
-  const Result exports = props_cli::props("db " + (d / "runs.db").string() + " export-csv 2 export");
+  const Result exports =
+      props_cli::props("db " + (d / "runs.db").string() + " export-csv 2 export");
   EXPECT_TRUE(props_cli::has(exports.out, "robot calibrated.urdf (sha256 ")) << exports.out;
-  const Result none = props_cli::props("db " + (d / "runs.db").string() + " export-csv 1 calibration");
+  const Result none =
+      props_cli::props("db " + (d / "runs.db").string() + " export-csv 1 calibration");
   EXPECT_EQ(std::count(none.out.begin(), none.out.end(), '\n'), 1) << none.out;  // the header
-  EXPECT_TRUE(props_cli::has(props_cli::readAll(d / "run_corrected" / "export" / "krl" /
-                                                "corrected.src"),
-                             "calibration robot calibrated.urdf"));
+  EXPECT_TRUE(
+      props_cli::has(props_cli::readAll(d / "run_corrected" / "export" / "krl" / "corrected.src"),
+                     "calibration robot calibrated.urdf"));
 }
 
 }  // namespace

@@ -31,7 +31,8 @@ const std::vector<std::string> kRobots = {
     kSource + "/models/robots/nachi7601/urdf/nachi7601.urdf",
     kIrb2400,
     kSource + "/models/robots/ros-industrial_universal_robot/ur_description/urdf/ur5.urdf",
-    kSource + "/models/robots/ros-industrial_kuka_experimental/kuka_kr6_support/urdf/kr6r900sixx.urdf",
+    kSource +
+        "/models/robots/ros-industrial_kuka_experimental/kuka_kr6_support/urdf/kr6r900sixx.urdf",
     kSource + "/models/robots/ros-industrial_fanuc/fanuc_m10ia_support/urdf/m10ia.urdf",
     kSource + "/models/robots/ros-industrial_motoman/motoman_mh5_support/urdf/mh5.urdf"};
 
@@ -164,8 +165,9 @@ TEST(Calibration, AKnownTargetPutsTheToolWhereItIs) {
     double worst = 0.0;
     for (int i = 0; i < 100; ++i) {
       const Eigen::VectorXd q = randomConfiguration(truth.chain, rng);
-      worst = std::max(worst, (forwardKinematics(cal.chain, q) * tcp -
-                               forwardKinematics(truth.chain, q) * tcp).norm());
+      worst = std::max(
+          worst,
+          (forwardKinematics(cal.chain, q) * tcp - forwardKinematics(truth.chain, q) * tcp).norm());
     }
     return worst;
   };
@@ -319,7 +321,8 @@ TEST(Registration, PointsOnOneFlatFaceLeaveThreeDirectionsFree) {
     if (d.rfind("translation along", 0) == 0) ++translations;
     if (d.rfind("rotation about (0.000, 0.000, 1.000) through", 0) == 0) ++rotations;
   }
-  EXPECT_EQ(translations, 2) << r.degenerate[0] << "; " << r.degenerate[1] << "; " << r.degenerate[2];
+  EXPECT_EQ(translations, 2) << r.degenerate[0] << "; " << r.degenerate[1] << "; "
+                             << r.degenerate[2];
   EXPECT_EQ(rotations, 1) << r.degenerate[0] << "; " << r.degenerate[1] << "; " << r.degenerate[2];
 }
 

@@ -65,7 +65,7 @@ nlohmann::json observabilityJson(const Observability& o) {
 }
 
 struct SimulateArgs {
-  std::string urdf, out, select = "o4", target = "0,0,0";
+  std::string urdf, out, select = "o4", target = "0,0,0", base_xyz = "0,0,0", base_rpy = "0,0,0";
   RobotFlags robot;
   double errors_mm = 1.0, errors_deg = 0.1, zero_offsets_deg = 0.1, noise_mm = 0.02;
   double target_errors_mm = -1.0;  // negative: errors_mm
@@ -86,6 +86,8 @@ void runSimulate(const SimulateArgs& a) {
   sim.select = parseCriterion(a.select);
   sim.seed = a.seed;
   sim.target_T = parseTriple(a.target, "--target-xyz-mm") * kMm;
+  sim.errors.X_MB = poseFromXyzRpy(parseTriple(a.base_xyz, "--base-xyz-m"),
+                                   parseTriple(a.base_rpy, "--base-rpy-deg") * kDegree);
   sim.candidates = a.candidates;
   sim.validation_poses = a.validation_poses;
   if (sim.candidates < sim.poses) {
@@ -93,25 +95,26 @@ void runSimulate(const SimulateArgs& a) {
                      std::to_string(sim.poses));
   }
   const CalibrationSimulationReport r = simulateCalibration(sim, a.out);
-  nlohmann::json j = {{"urdf", a.urdf},
-                      {"poses", a.poses},
-                      {"select", a.select},
-                      {"seed", a.seed},
-                      {"candidates", r.candidates},
-                      {"identifiable", r.selection.identifiable},
-                      {"observability", observabilityJson(r.selection.observability)},
-                      {"nominal_rms_mm", r.nominal_rms_m / kMm},
-                      {"nominal_max_mm", r.nominal_max_m / kMm},
-                      {"true_target_xyz_mm",
-                       {r.truth.target_T.x() / kMm, r.truth.target_T.y() / kMm,
-                        r.truth.target_T.z() / kMm}},
-                      {"meshes_rewritten", r.rewrite.meshes_rewritten},
-                      {"files", r.files}};
+  nlohmann::json j = {
+      {"urdf", a.urdf},
+      {"poses", a.poses},
+      {"select", a.select},
+      {"seed", a.seed},
+      {"candidates", r.candidates},
+      {"identifiable", r.selection.identifiable},
+      {"observability", observabilityJson(r.selection.observability)},
+      {"nominal_rms_mm", r.nominal_rms_m / kMm},
+      {"nominal_max_mm", r.nominal_max_m / kMm},
+      {"true_target_xyz_mm",
+       {r.truth.target_T.x() / kMm, r.truth.target_T.y() / kMm, r.truth.target_T.z() / kMm}},
+      {"meshes_rewritten", r.rewrite.meshes_rewritten},
+      {"files", r.files}};
   writeFileAtomically((fs::path(a.out) / "simulation.json").string(), j.dump(2) + "\n");
   std::cout << "props calibrate simulate: " << a.poses << " poses chosen by " << a.select
-            << " from " << r.candidates << " collision-free candidates; the nominal robot is "
-            << r.nominal_rms_m / kMm << " mm rms (" << r.nominal_max_m / kMm
-            << " mm max) from the true one there; cond " << r.selection.observability.cond << "\n";
+            << " from " << r.candidates
+            << " candidates free of self-collision; the nominal robot is " << r.nominal_rms_m / kMm
+            << " mm rms (" << r.nominal_max_m / kMm << " mm max) from the true one there; cond "
+            << r.selection.observability.cond << "\n";
   for (const std::string& f : r.files) std::cout << "wrote " << f << "\n";
 }
 
@@ -169,9 +172,9 @@ void runRobot(const RobotArgs& a) {
       {"iterations", c.iterations},
       {"converged", c.converged},
       {"parameters", parameters},
-      {"base", {{"xyz_m", {r.X_MB.translation().x(), r.X_MB.translation().y(),
-                           r.X_MB.translation().z()}},
-                {"rpy_deg", {rpy.x(), rpy.y(), rpy.z()}}}},
+      {"base",
+       {{"xyz_m", {r.X_MB.translation().x(), r.X_MB.translation().y(), r.X_MB.translation().z()}},
+        {"rpy_deg", {rpy.x(), rpy.y(), rpy.z()}}}},
       {"target_xyz_mm", {r.target_T.x() / kMm, r.target_T.y() / kMm, r.target_T.z() / kMm}},
       {"zero_offsets_deg", zero},
       {"readback_max_m", r.readback_max_m},
@@ -194,11 +197,10 @@ void runRobot(const RobotArgs& a) {
     return;
   }
   std::cout << "props calibrate robot: " << r.measurements << " measurements, "
-            << c.identified.size() << " parameters identified, " << c.fixed.size()
-            << " fixed; rms " << c.rms_before_m / kMm << " mm before, " << c.rms_after_m / kMm
-            << " mm after (max " << c.max_after_m / kMm << " mm); cond "
-            << c.observability.cond << "; predicted accuracy " << c.predicted_rms_m / kMm
-            << " mm rms\n";
+            << c.identified.size() << " parameters identified, " << c.fixed.size() << " fixed; rms "
+            << c.rms_before_m / kMm << " mm before, " << c.rms_after_m / kMm << " mm after (max "
+            << c.max_after_m / kMm << " mm); cond " << c.observability.cond
+            << "; predicted accuracy " << c.predicted_rms_m / kMm << " mm rms\n";
   if (r.validation_after.poses > 0) {
     std::cout << "held out, " << r.validation_after.poses << " poses: mean "
               << r.validation_before.mean_m / kMm << " mm before, "
@@ -313,28 +315,41 @@ void addCalibrateCommand(CLI::App& app) {
   sim->add_option("--urdf", s->urdf, "The nominal robot")->required();
   s->robot.addTo(*sim);
   sim->add_option("--errors-mm", s->errors_mm, "Joint origin errors, mm (sigma per component)")
-      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   sim->add_option("--errors-deg", s->errors_deg, "Joint origin angle errors, degrees (sigma)")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   sim->add_option("--zero-offsets-deg", s->zero_offsets_deg, "Joint zero offsets, degrees (sigma)")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   sim->add_option("--target-errors-mm", s->target_errors_mm,
                   "The target's place errors, mm (sigma per axis; default --errors-mm)")
       ->check(CLI::Range(0.0, 100.0));
   sim->add_option("--noise-mm", s->noise_mm, "Measurement noise, mm (sigma per coordinate)")
-      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
-  sim->add_option("--poses", s->poses, "Measurement poses")->capture_default_str()
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  sim->add_option("--poses", s->poses, "Measurement poses")
+      ->capture_default_str()
       ->check(CLI::Range(3, 100000));
   sim->add_option("--select", s->select, "How the poses are chosen: o1, o4 or random")
       ->capture_default_str();
   sim->add_option("--seed", s->seed, "Random seed")->capture_default_str();
   sim->add_option("--target-xyz-mm", s->target, "The target on the tip link, mm (x,y,z)")
       ->capture_default_str();
+  sim->add_option("--base-xyz-m", s->base_xyz,
+                  "The robot base's place in the measuring (tracker) frame, m (x,y,z)")
+      ->capture_default_str();
+  sim->add_option("--base-rpy-deg", s->base_rpy,
+                  "The robot base's roll, pitch, yaw in the measuring frame, degrees")
+      ->capture_default_str();
   sim->add_option("--candidates", s->candidates, "Random candidate poses to choose from")
-      ->capture_default_str()->check(CLI::Range(3, 1000000));
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1000000));
   sim->add_option("--validation-poses", s->validation_poses,
                   "Other poses measured without noise into validation.csv (0: none)")
-      ->capture_default_str()->check(CLI::Range(0, 1000000));
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   sim->add_option("--out", s->out, "Folder for true.urdf, measurements.csv, validation.csv")
       ->required();
   sim->callback([s] { runSimulate(*s); });
@@ -371,7 +386,8 @@ void addCalibrateCommand(CLI::App& app) {
       ->capture_default_str();
   die->add_option("--probe-radius-mm", d->probe_radius_mm,
                   "A touch probe's ball radius: its centre was recorded")
-      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   die->add_option("--out", d->out, "The pose block to write (YAML)")->required();
   die->add_flag("--json", d->json, "Print the result as JSON");
   die->callback([d] { runDie(*d); });

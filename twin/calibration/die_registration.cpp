@@ -1,7 +1,7 @@
 #include "twin/calibration/die_registration.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <random>
 
@@ -47,8 +47,8 @@ DieRegistrationReport registerDieFromFiles(const DieRegistrationJob& job) {
   out.import_warnings = die.import_warnings;
   const auto start = std::chrono::steady_clock::now();
   out.result = registerDie(die, p_B, job.guess_X_BD, job.options);
-  out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-               .count();
+  out.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 

@@ -111,7 +111,11 @@ CalibrationSimulationReport simulateCalibration(const CalibrationSimulation& sim
   double sq = 0.0;
   for (int i : out.selection.chosen) {
     const Vec3 p = forwardKinematics(truth.chain, candidates[i]) * out.truth.target_T;
-    const double e = (nominal.position(Eigen::VectorXd::Zero(nominal.size()), candidates[i]) - p).norm();
+    // The nominal robot standing where the true base stands in the measuring frame.
+    const double e =
+        (sim.errors.X_MB * nominal.position(Eigen::VectorXd::Zero(nominal.size()), candidates[i]) -
+         p)
+            .norm();
     sq += e * e;
     out.nominal_max_m = std::max(out.nominal_max_m, e);
     Vec3 n;

@@ -27,8 +27,8 @@ struct CalibrationSimulation {
   std::uint64_t seed = 1;
   Vec3 target_T = Vec3::Zero();  // the target's nominal position on the tip link
   int candidates = 1000;
-  double margin_rad = 0.05;      // candidates keep this far inside every joint limit
-  int validation_poses = 500;    // other poses measured without noise (0: none)
+  double margin_rad = 0.05;    // candidates keep this far inside every joint limit
+  int validation_poses = 500;  // other poses measured without noise (0: none)
 };
 
 struct CalibrationSimulationReport {

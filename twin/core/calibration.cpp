@@ -51,8 +51,7 @@ const char* const kAxis[3] = {"x", "y", "z"};
 
 bool CalibrationParameter::length() const {
   return kind == CalibrationParameterKind::kBaseTranslation ||
-         kind == CalibrationParameterKind::kTarget ||
-         kind == CalibrationParameterKind::kAxisPoint;
+         kind == CalibrationParameterKind::kTarget || kind == CalibrationParameterKind::kAxisPoint;
 }
 
 CalibrationModel::CalibrationModel(const KinematicChain& nominal, const Vec3& target_T,
@@ -183,8 +182,7 @@ Eigen::MatrixXd CalibrationModel::identificationJacobian(
 std::vector<Iso3> calibratedJointOrigins(const RobotModel& robot, const CalibrationModel& model,
                                          const Eigen::VectorXd& x) {
   const KinematicChain& chain = model.nominal();
-  if (robot.joint_frames.size() != robot.chain.joints.size() ||
-      robot.chain.dof() != chain.dof()) {
+  if (robot.joint_frames.size() != robot.chain.joints.size() || robot.chain.dof() != chain.dof()) {
     throw std::invalid_argument("calibration: the robot has no joint frames of this chain");
   }
   std::vector<Iso3> origins;
@@ -454,8 +452,7 @@ CalibrationResult calibrate(const CalibrationModel& model,
   out.observability = observability(Js, P);
   const int dof_left = 3 * P - m;
   out.sigma_m = dof_left > 0 ? std::sqrt(cost / dof_left) : 0.0;
-  const Eigen::MatrixXd A_inv =
-      (Js.transpose() * Js).ldlt().solve(Eigen::MatrixXd::Identity(m, m));
+  const Eigen::MatrixXd A_inv = (Js.transpose() * Js).ldlt().solve(Eigen::MatrixXd::Identity(m, m));
   Eigen::VectorXd s_id(m);
   for (int i = 0; i < m; ++i) s_id[i] = scale[out.identified[i]];
   out.covariance = out.sigma_m * out.sigma_m * s_id.cwiseInverse().asDiagonal() * A_inv *

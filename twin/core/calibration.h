@@ -55,7 +55,7 @@ class CalibrationModel {
   // folded into the home lines and tip), so forwardKinematics() applies to it unchanged.
   KinematicChain chain(const Eigen::VectorXd& x) const;
   Vec3 target(const Eigen::VectorXd& x) const;
-  Iso3 base(const Eigen::VectorXd& x) const;          // X_MB
+  Iso3 base(const Eigen::VectorXd& x) const;               // X_MB
   Iso3 correction(const Eigen::VectorXd& x, int k) const;  // E_k = X_MB C_k
   double zeroOffset(const Eigen::VectorXd& x, int k) const;
 
@@ -117,17 +117,17 @@ struct CalibrationOptions {
 };
 
 struct CalibrationResult {
-  Eigen::VectorXd x;                 // every parameter; fixed ones are 0
-  std::vector<int> identified;       // parameter indices
-  std::vector<int> fixed;            // parameter indices, with why_fixed
+  Eigen::VectorXd x;            // every parameter; fixed ones are 0
+  std::vector<int> identified;  // parameter indices
+  std::vector<int> fixed;       // parameter indices, with why_fixed
   std::vector<std::string> why_fixed;
-  Eigen::VectorXd std_dev;           // per parameter (0 for fixed ones), from the covariance
-  Eigen::MatrixXd covariance;        // identified x identified, in parameter units
-  double sigma_m = 0.0;              // the residuals' standard deviation (rms over m - p)
+  Eigen::VectorXd std_dev;     // per parameter (0 for fixed ones), from the covariance
+  Eigen::MatrixXd covariance;  // identified x identified, in parameter units
+  double sigma_m = 0.0;        // the residuals' standard deviation (rms over m - p)
   double rms_before_m = 0.0, max_before_m = 0.0;  // nominal kinematics, base fitted
   double rms_after_m = 0.0, max_after_m = 0.0;
   double predicted_rms_m = 0.0, predicted_max_m = 0.0;  // the estimate's own position std dev
-  Observability observability;       // of the identified columns, scaled
+  Observability observability;                          // of the identified columns, scaled
   int iterations = 0;
   bool converged = false;
 };

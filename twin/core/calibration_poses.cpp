@@ -29,9 +29,12 @@ double criterionValue(const Eigen::MatrixXd& A, PoseCriterion criterion, double 
 
 const char* toString(PoseCriterion criterion) {
   switch (criterion) {
-    case PoseCriterion::kO1: return "o1";
-    case PoseCriterion::kO4: return "o4";
-    case PoseCriterion::kRandom: return "random";
+    case PoseCriterion::kO1:
+      return "o1";
+    case PoseCriterion::kO4:
+      return "o4";
+    case PoseCriterion::kRandom:
+      return "random";
   }
   return "?";
 }
@@ -127,10 +130,9 @@ PoseSelection selectPoses(const CalibrationModel& model,
   return out;
 }
 
-std::vector<Eigen::VectorXd> candidatePoses(const KinematicChain& chain, int count,
-                                            double margin_rad,
-                                            const std::function<bool(const Eigen::VectorXd&)>& valid,
-                                            std::mt19937_64& rng) {
+std::vector<Eigen::VectorXd> candidatePoses(
+    const KinematicChain& chain, int count, double margin_rad,
+    const std::function<bool(const Eigen::VectorXd&)>& valid, std::mt19937_64& rng) {
   std::vector<Eigen::VectorXd> out;
   for (long tries = 0; tries < 50L * count && static_cast<int>(out.size()) < count; ++tries) {
     Eigen::VectorXd q = randomConfiguration(chain, rng, margin_rad);

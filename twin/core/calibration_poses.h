@@ -25,7 +25,7 @@ struct PoseSelectionOptions {
 };
 
 struct PoseSelection {
-  std::vector<int> chosen;  // candidate indices, in the order chosen
+  std::vector<int> chosen;      // candidate indices, in the order chosen
   Observability observability;  // of the chosen poses, on the identifiable columns, scaled
   int identifiable = 0;         // parameters the candidates identify (structural rank)
 };
@@ -36,22 +36,23 @@ struct PoseSelection {
 // greedy step maximises log det (a regularised O1), whatever the criterion. Columns are scaled
 // and the identifiable set found on all the candidates. Throws std::invalid_argument when n
 // exceeds the candidates.
-PoseSelection selectPoses(const CalibrationModel& model, const std::vector<Eigen::VectorXd>& candidates,
-                          int n, const PoseSelectionOptions& options, std::mt19937_64& rng);
+PoseSelection selectPoses(const CalibrationModel& model,
+                          const std::vector<Eigen::VectorXd>& candidates, int n,
+                          const PoseSelectionOptions& options, std::mt19937_64& rng);
 
 // Random configurations within the joint limits (narrowed by margin_rad) that `valid` accepts
 // (collision-free, say), up to `count`; gives up after 50 x count draws.
-std::vector<Eigen::VectorXd> candidatePoses(const KinematicChain& chain, int count, double margin_rad,
-                                            const std::function<bool(const Eigen::VectorXd&)>& valid,
-                                            std::mt19937_64& rng);
+std::vector<Eigen::VectorXd> candidatePoses(
+    const KinematicChain& chain, int count, double margin_rad,
+    const std::function<bool(const Eigen::VectorXd&)>& valid, std::mt19937_64& rng);
 
 // The errors a simulated robot is built with: each component drawn from N(0, sigma).
 struct KinematicErrorOptions {
-  double origin_sigma_m = 0.001;            // each joint origin's x, y, z
-  double origin_sigma_rad = 0.1 * kDegree;        // each joint origin's roll, pitch, yaw
-  double zero_offset_sigma_rad = 0.1 * kDegree;   // each joint's zero (metres if prismatic)
-  double target_sigma_m = 0.001;            // the target's position on the tip link
-  Iso3 X_MB = Iso3::Identity();             // the base in the measuring frame
+  double origin_sigma_m = 0.001;                 // each joint origin's x, y, z
+  double origin_sigma_rad = 0.1 * kDegree;       // each joint origin's roll, pitch, yaw
+  double zero_offset_sigma_rad = 0.1 * kDegree;  // each joint's zero (metres if prismatic)
+  double target_sigma_m = 0.001;                 // the target's position on the tip link
+  Iso3 X_MB = Iso3::Identity();                  // the base in the measuring frame
 };
 
 struct TrueRobot {

@@ -52,25 +52,25 @@ Vec3 canonicalDirection(const Vec3& u) {
 // split into the
 // translations it holds (combinations with no rotation) and the rotations left, each a rotation
 // about an axis through a point.
-std::vector<std::string> describe(const Eigen::Matrix<double, 6, Eigen::Dynamic>& N,
-                                  double length, const Vec3& centre) {
+std::vector<std::string> describe(const Eigen::Matrix<double, 6, Eigen::Dynamic>& N, double length,
+                                  const Vec3& centre) {
   std::vector<std::string> out;
   const int k = static_cast<int>(N.cols());
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(N.topRows<3>()),
-                                              Eigen::ComputeFullV);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(N.topRows<3>()), Eigen::ComputeFullV);
   const Eigen::VectorXd& s = svd.singularValues();
   for (int j = 0; j < k; ++j) {
     const Vec6 e = N * svd.matrixV().col(j);
     const double sj = j < s.size() ? s[j] : 0.0;
     if (sj < 1e-6) {
-      out.push_back("translation along " + vecText(canonicalDirection(e.tail<3>().normalized()), 3));
+      out.push_back("translation along " +
+                    vecText(canonicalDirection(e.tail<3>().normalized()), 3));
       continue;
     }
     const Vec3 omega = e.head<3>() / length;
     const Vec3 v = e.tail<3>();
     const Vec3 through = centre + omega.cross(v) / omega.squaredNorm();
-    out.push_back("rotation about " + vecText(canonicalDirection(omega.normalized()), 3) + " through " +
-                  vecText(through, 4) + " m");
+    out.push_back("rotation about " + vecText(canonicalDirection(omega.normalized()), 3) +
+                  " through " + vecText(through, 4) + " m");
   }
   return out;
 }
@@ -133,7 +133,8 @@ RegistrationResult registerFrom(ContactSurface& surface,
     // Tukey's biweight on a robust scale of the residuals (the median absolute deviation).
     std::vector<double> abs_r;
     for (int i = 0; i < N; ++i) {
-      if (found[static_cast<size_t>(i)]) abs_r.push_back(std::abs(out.residuals_m[static_cast<size_t>(i)]));
+      if (found[static_cast<size_t>(i)])
+        abs_r.push_back(std::abs(out.residuals_m[static_cast<size_t>(i)]));
     }
     if (static_cast<int>(abs_r.size()) < 3) break;
     // The fit absorbs six degrees of freedom of the residuals: the scale is corrected for them.
@@ -150,8 +151,10 @@ RegistrationResult registerFrom(ContactSurface& surface,
       const double r = out.residuals_m[k];
       const double t = r / c;
       // The weights settle after 10 iterations, so that reweighting cannot cycle.
-      if (out.iterations < 10) weight[k] = std::abs(t) < 1.0 ? (1.0 - t * t) * (1.0 - t * t) : 0.0;
-      else weight[k] = frozen[k];
+      if (out.iterations < 10)
+        weight[k] = std::abs(t) < 1.0 ? (1.0 - t * t) * (1.0 - t * t) : 0.0;
+      else
+        weight[k] = frozen[k];
       const Vec6 J = row(foot_B[k] - centre, n_B[k], spread);
       H += weight[k] * J * J.transpose();
       g += weight[k] * J * r;
@@ -171,7 +174,8 @@ RegistrationResult registerFrom(ContactSurface& surface,
     Vec3 v = step.tail<3>();
     // A step is at most half the reach and 0.1 rad: along a weakly fixed direction a full
     // Gauss-Newton step can leave the faces altogether.
-    const double limit = std::max(std::max(v.norm() / (0.5 * options.reach_m), w.norm() / 0.1), 1.0);
+    const double limit =
+        std::max(std::max(v.norm() / (0.5 * options.reach_m), w.norm() / 0.1), 1.0);
     v /= limit;
     w /= limit;
     // The twist is about the points' centre: rotate about it, then translate.
@@ -219,8 +223,7 @@ RegistrationResult registerFrom(ContactSurface& surface,
     const double sigma2 = wsq / (wsum - 6.0);
     const Mat6 cov = sigma2 * H_weighted.ldlt().solve(Mat6::Identity());
     out.std_translation_m = std::sqrt(std::max(cov.bottomRightCorner<3, 3>().trace(), 0.0));
-    out.std_rotation_rad =
-        std::sqrt(std::max(cov.topLeftCorner<3, 3>().trace(), 0.0)) / spread;
+    out.std_rotation_rad = std::sqrt(std::max(cov.topLeftCorner<3, 3>().trace(), 0.0)) / spread;
   }
   const Eigen::SelfAdjointEigenSolver<Mat6> eig(H);
   const double top = std::max(eig.eigenvalues()[5], 1e-300);
@@ -246,9 +249,10 @@ RegistrationResult registerPoints(ContactSurface& surface,
                                   const RegistrationOptions& options) {
   RegistrationResult best = registerFrom(surface, faces, p_B, guess_X_BD, options);
   // A fit with outliers, or whose residuals are all large, may have matched points to the wrong
-  // faces (a guess degrees off moves the far ends of a die by centimetres): it is tried again from the guess turned 5 degrees
-  // about each axis through the points' centre and moved 5 mm along each, and the fit with the
-  // lowest robust cost is kept. The first start without outliers ends the search.
+  // faces (a guess degrees off moves the far ends of a die by centimetres): it is tried again from
+  // the guess turned 5 degrees about each axis through the points' centre and moved 5 mm along
+  // each, and the fit with the lowest robust cost is kept. The first start without outliers ends
+  // the search.
   auto good = [&](const RegistrationResult& r) {
     return r.outliers.empty() && r.converged && r.rms_m <= options.suspect_rms_m;
   };
@@ -322,7 +326,8 @@ std::vector<int> chooseProbePoints(const std::vector<Vec3>& p_D, const std::vect
       }
     }
     taken[static_cast<size_t>(best)] = 1;
-    const Vec6 J = row(p_D[static_cast<size_t>(best)] - centre, n_D[static_cast<size_t>(best)], spread);
+    const Vec6 J =
+        row(p_D[static_cast<size_t>(best)] - centre, n_D[static_cast<size_t>(best)], spread);
     H += J * J.transpose();
     chosen.push_back(best);
   }

@@ -33,8 +33,8 @@ struct RegistrationResult {
   std::vector<double> residuals_m;  // signed, per point (NaN: no face within reach)
   std::vector<int> outliers;        // points given (almost) no weight at the end
   double rms_m = 0.0, max_m = 0.0;  // over the points that are not outliers
-  int iterations = 0;           // of the fit kept
-  int restarts_iterations = 0;  // of the other starts tried (see registerPoints)
+  int iterations = 0;               // of the fit kept
+  int restarts_iterations = 0;      // of the other starts tried (see registerPoints)
   bool converged = false;
   // The estimate's own accuracy, from its covariance: the position's and the angle's standard
   // deviations (root of the trace of each block).

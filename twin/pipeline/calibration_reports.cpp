@@ -96,8 +96,9 @@ DieRegistrationFile readDieRegistrationFile(const std::string& path) {
   const json& converged = field(j, path, "converged", what);
   if (!degenerate.is_array() || !degenerate.empty() || !converged.is_boolean() ||
       !converged.get<bool>()) {
-    throw InputError(path + ": the registration did not fix the die's pose (degenerate or not "
-                            "converged): it cannot place the die");
+    throw InputError(path +
+                     ": the registration did not fix the die's pose (degenerate or not "
+                     "converged): it cannot place the die");
   }
   out.X_BD = poseFromXyzRpy(triple(j, path, "xyz_m", what),
                             triple(j, path, "rpy_deg", what) * (M_PI / 180.0));
@@ -126,8 +127,9 @@ CalibrationRow calibrationRow(const RobotCalibrationFile* robot, const DieRegist
     const Vec3 t = die->X_BD.translation();
     const Vec3 a = rpyFromRotation(die->X_BD.linear()) * (180.0 / M_PI);
     char buf[256];
-    std::snprintf(buf, sizeof buf, "{\"xyz_m\": [%.9f, %.9f, %.9f], \"rpy_deg\": [%.7f, %.7f, %.7f]}",
-                  t.x(), t.y(), t.z(), a.x(), a.y(), a.z());
+    std::snprintf(buf, sizeof buf,
+                  "{\"xyz_m\": [%.9f, %.9f, %.9f], \"rpy_deg\": [%.7f, %.7f, %.7f]}", t.x(), t.y(),
+                  t.z(), a.x(), a.y(), a.z());
     r.die_pose_json = buf;
     r.die_rms_mm = die->rms_mm;
     r.die_points = die->points;

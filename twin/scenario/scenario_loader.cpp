@@ -623,8 +623,8 @@ Scenario readScenario(const std::string& path) {
                      ": malformed YAML: " + e.msg);
   }
   const MapReader m(path, root, "");
-  m.allow({"name", "robot", "die", "parts", "tool", "process", "planning", "physics",
-           "calibration", "outputs"});
+  m.allow({"name", "robot", "die", "parts", "tool", "process", "planning", "physics", "calibration",
+           "outputs"});
   Scenario s;
   s.file = path;
   // The name goes into the run folder's name: one safe file-name component. Given, it must be

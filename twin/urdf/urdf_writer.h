@@ -13,7 +13,7 @@
 namespace props {
 
 struct UrdfRewrite {
-  int origins = 0;         // joint origins replaced
+  int origins = 0;           // joint origins replaced
   int meshes_rewritten = 0;  // mesh file names rewritten relative to the copy
 };
 
