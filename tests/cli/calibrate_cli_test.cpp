@@ -64,6 +64,27 @@ TEST(CalibrateCli, SimulateThenCalibrateTheKr6) {
   EXPECT_EQ(info.status, 0) << info.out;
 }
 
+TEST(CalibrateCli, PosesInACellAvoidItsParts) {
+  // With --scenario the candidates are checked against the cell (table, stand, die, tool): some
+  // of the draws are refused, which the robot alone would not refuse.
+  const fs::path d = fresh("cell");
+  Result r = props_cli::props(
+      "calibrate simulate --scenario scenarios/kr6.yaml --poses 20"
+      " --candidates 100 --validation-poses 0 --seed 4 --out " +
+      (d / "cell").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(props_cli::has(r.out, "collision-free in the cell")) << r.out;
+  const auto cell = nlohmann::json::parse(props_cli::readAll(d / "cell" / "simulation.json"));
+  r = props_cli::props("calibrate simulate --urdf " + kKr6 +
+                       " --poses 20 --candidates 100 --validation-poses 0 --seed 4 --out " +
+                       (d / "alone").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto alone = nlohmann::json::parse(props_cli::readAll(d / "alone" / "simulation.json"));
+  EXPECT_TRUE(cell["in_cell"].get<bool>());
+  EXPECT_FALSE(alone["in_cell"].get<bool>());
+  EXPECT_GT(cell["draws"].get<long>(), alone["draws"].get<long>());
+}
+
 TEST(CalibrateCli, BadInputIsRefusedWithItsPlace) {
   const fs::path d = fresh("bad");
   Result r = props_cli::props("calibrate simulate --urdf " + kKr6 +

@@ -22,11 +22,14 @@
 
 #include "twin/app/commands.h"
 #include "twin/app/robot_options.h"
+#include "twin/cad/die_model.h"
 #include "twin/calibration/die_registration.h"
 #include "twin/calibration/robot_calibration.h"
 #include "twin/core/error.h"
+#include "twin/core/mesh.h"
 #include "twin/pipeline/calibration_reports.h"
 #include "twin/pipeline/report.h"
+#include "twin/scenario/scenario_loader.h"
 
 namespace props {
 namespace {
@@ -65,7 +68,8 @@ nlohmann::json observabilityJson(const Observability& o) {
 }
 
 struct SimulateArgs {
-  std::string urdf, out, select = "o4", target = "0,0,0", base_xyz = "0,0,0", base_rpy = "0,0,0";
+  std::string urdf, scenario, out, select = "o4", target = "0,0,0", base_xyz = "0,0,0",
+                                   base_rpy = "0,0,0";
   RobotFlags robot;
   double errors_mm = 1.0, errors_deg = 0.1, zero_offsets_deg = 0.1, noise_mm = 0.02;
   double target_errors_mm = -1.0;  // negative: errors_mm
@@ -77,6 +81,21 @@ void runSimulate(const SimulateArgs& a) {
   CalibrationSimulation sim;
   sim.urdf = a.urdf;
   sim.urdf_options = a.robot.options();
+  // With a scenario, the poses are collision-free in its cell (its parts, its die, the tool on
+  // the flange) and the robot is the scenario's unless --urdf names another.
+  Scenario scenario;
+  TriangleMesh die_W;
+  if (!a.scenario.empty()) {
+    scenario = loadScenario(a.scenario);
+    if (sim.urdf.empty()) sim.urdf = scenario.cell.robot.urdf_file;
+    sim.urdf_options = scenarioRobotOptions(scenario, a.robot);
+    if (!scenario.cell.die.cad_file.empty()) {
+      die_W = transformedMesh(importScenarioDie(scenario).mesh, scenario.cell.die.X_WD);
+    }
+    sim.cell = &scenario.cell;
+    sim.die_W = &die_W;
+  }
+  if (sim.urdf.empty()) throw InputError("calibrate simulate: expected --urdf or --scenario");
   sim.errors.origin_sigma_m = a.errors_mm * kMm;
   sim.errors.target_sigma_m = (a.target_errors_mm >= 0.0 ? a.target_errors_mm : a.errors_mm) * kMm;
   sim.errors.origin_sigma_rad = a.errors_deg * kDegree;
@@ -96,11 +115,14 @@ void runSimulate(const SimulateArgs& a) {
   }
   const CalibrationSimulationReport r = simulateCalibration(sim, a.out);
   nlohmann::json j = {
-      {"urdf", a.urdf},
+      {"urdf", sim.urdf},
+      {"scenario", a.scenario},
       {"poses", a.poses},
       {"select", a.select},
       {"seed", a.seed},
       {"candidates", r.candidates},
+      {"draws", r.draws},
+      {"in_cell", r.in_cell},
       {"identifiable", r.selection.identifiable},
       {"observability", observabilityJson(r.selection.observability)},
       {"nominal_rms_mm", r.nominal_rms_m / kMm},
@@ -111,9 +133,10 @@ void runSimulate(const SimulateArgs& a) {
       {"files", r.files}};
   writeFileAtomically((fs::path(a.out) / "simulation.json").string(), j.dump(2) + "\n");
   std::cout << "props calibrate simulate: " << a.poses << " poses chosen by " << a.select
-            << " from " << r.candidates
-            << " candidates free of self-collision; the nominal robot is " << r.nominal_rms_m / kMm
-            << " mm rms (" << r.nominal_max_m / kMm << " mm max) from the true one there; cond "
+            << " from " << r.candidates << " candidates (of " << r.draws << " drawn) "
+            << (r.in_cell ? "collision-free in the cell" : "free of self-collision")
+            << "; the nominal robot is " << r.nominal_rms_m / kMm << " mm rms ("
+            << r.nominal_max_m / kMm << " mm max) from the true one there; cond "
             << r.selection.observability.cond << "\n";
   for (const std::string& f : r.files) std::cout << "wrote " << f << "\n";
 }
@@ -312,7 +335,9 @@ void addCalibrateCommand(CLI::App& app) {
   auto s = std::make_shared<SimulateArgs>();
   CLI::App* sim = cmd->add_subcommand(
       "simulate", "Make a true robot with random errors and measure it at chosen poses");
-  sim->add_option("--urdf", s->urdf, "The nominal robot")->required();
+  sim->add_option("--urdf", s->urdf, "The nominal robot (default: the scenario's)");
+  sim->add_option("--scenario", s->scenario,
+                  "A cell the poses must be collision-free in (its robot unless --urdf)");
   s->robot.addTo(*sim);
   sim->add_option("--errors-mm", s->errors_mm, "Joint origin errors, mm (sigma per component)")
       ->capture_default_str()

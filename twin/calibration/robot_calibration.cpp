@@ -85,8 +85,9 @@ CalibrationSimulationReport simulateCalibration(const CalibrationSimulation& sim
   auto data = collision.makeData();
   const auto free = [&](const Eigen::VectorXd& q) { return !collision.inCollision(q, *data); };
   const std::vector<Eigen::VectorXd> candidates =
-      candidatePoses(robot.chain, sim.candidates, sim.margin_rad, free, rng);
+      candidatePoses(robot.chain, sim.candidates, sim.margin_rad, free, rng, &out.draws);
   out.candidates = static_cast<int>(candidates.size());
+  out.in_cell = sim.cell != nullptr;
   if (out.candidates < sim.poses) {
     throw InputError(sim.urdf + ": only " + std::to_string(out.candidates) +
                      " collision-free poses found within the joint limits, " +

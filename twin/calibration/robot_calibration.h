@@ -32,7 +32,9 @@ struct CalibrationSimulation {
 };
 
 struct CalibrationSimulationReport {
-  int candidates = 0;  // collision-free candidates found
+  int candidates = 0;    // collision-free candidates found
+  long draws = 0;        // random configurations drawn for them
+  bool in_cell = false;  // checked against a cell (else the robot's own links only)
   PoseSelection selection;
   TrueRobot truth;
   UrdfRewrite rewrite;

@@ -132,12 +132,14 @@ PoseSelection selectPoses(const CalibrationModel& model,
 
 std::vector<Eigen::VectorXd> candidatePoses(
     const KinematicChain& chain, int count, double margin_rad,
-    const std::function<bool(const Eigen::VectorXd&)>& valid, std::mt19937_64& rng) {
+    const std::function<bool(const Eigen::VectorXd&)>& valid, std::mt19937_64& rng, long* draws) {
   std::vector<Eigen::VectorXd> out;
-  for (long tries = 0; tries < 50L * count && static_cast<int>(out.size()) < count; ++tries) {
+  long tries = 0;
+  for (; tries < 50L * count && static_cast<int>(out.size()) < count; ++tries) {
     Eigen::VectorXd q = randomConfiguration(chain, rng, margin_rad);
     if (!valid || valid(q)) out.push_back(std::move(q));
   }
+  if (draws) *draws = tries;
   return out;
 }
 

@@ -41,10 +41,11 @@ PoseSelection selectPoses(const CalibrationModel& model,
                           const PoseSelectionOptions& options, std::mt19937_64& rng);
 
 // Random configurations within the joint limits (narrowed by margin_rad) that `valid` accepts
-// (collision-free, say), up to `count`; gives up after 50 x count draws.
+// (collision-free, say), up to `count`; gives up after 50 x count draws (`draws`: how many).
 std::vector<Eigen::VectorXd> candidatePoses(
     const KinematicChain& chain, int count, double margin_rad,
-    const std::function<bool(const Eigen::VectorXd&)>& valid, std::mt19937_64& rng);
+    const std::function<bool(const Eigen::VectorXd&)>& valid, std::mt19937_64& rng,
+    long* draws = nullptr);
 
 // The errors a simulated robot is built with: each component drawn from N(0, sigma).
 struct KinematicErrorOptions {
