@@ -279,5 +279,38 @@ TEST(CalibrateCli, TheClosedLoopInTheTwin) {
                      "calibration robot calibrated.urdf"));
 }
 
+TEST(CalibrateCli, CalibrationFilesThatCannotBeTrustedAreRefused) {
+  // A report naming a path instead of a file beside it, a calibrated URDF changed since, a
+  // registration that left the pose free: each refused with its file, and no run folder made.
+  const fs::path d = fresh("untrusted");
+  std::ofstream(d / "calibrated.urdf") << props_cli::readAll(
+      fs::path(props_cli::kSource) / "models/robots/nachi7601/urdf/nachi7601.urdf");
+  auto report = [&](const std::string& urdf, const std::string& sha) {
+    std::ofstream(d / "report.json")
+        << "{\"calibrated_urdf\": \"" << urdf << "\", \"calibrated_urdf_sha256\": \"" << sha
+        << "\", \"rms_after_mm\": 0.03, \"identified\": []}\n";
+  };
+  std::ofstream(d / "s.yaml") << floorJob("untrusted", "calibration:\n  robot: report.json\n");
+  auto run = [&] {
+    return props_cli::props("run " + (d / "s.yaml").string() + " --out " + (d / "run").string() +
+                            " --db " + (d / "runs.db").string() + " --quiet");
+  };
+  report("../calibrated.urdf", std::string(64, '0'));
+  Result r = run();
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_TRUE(props_cli::has(r.out, "report.json: key 'calibrated_urdf'")) << r.out;
+  report("calibrated.urdf", std::string(64, '0'));
+  r = run();
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_TRUE(props_cli::has(r.out, "has changed since the calibration")) << r.out;
+  std::ofstream(d / "die.json") << "{\"degenerate\": [\"translation along (1, 0, 0)\"], "
+                                   "\"converged\": true}\n";
+  std::ofstream(d / "s.yaml") << floorJob("untrusted", "calibration:\n  die: die.json\n");
+  r = run();
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_TRUE(props_cli::has(r.out, "did not fix the die's pose")) << r.out;
+  EXPECT_FALSE(fs::exists(d / "run"));
+}
+
 }  // namespace
 }  // namespace props

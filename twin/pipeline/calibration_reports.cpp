@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/core/error.h"
+#include "twin/core/file_name.h"
 #include "twin/core/input_file.h"
 #include "twin/core/sha256.h"
 
@@ -71,9 +72,13 @@ RobotCalibrationFile readRobotCalibrationFile(const std::string& path) {
   if (!urdf.is_string() || !sha.is_string()) {
     throw InputError(path + ": keys 'calibrated_urdf', 'calibrated_urdf_sha256': expected text");
   }
-  fs::path file(urdf.get<std::string>());
-  if (file.is_relative()) file = fs::path(path).parent_path() / file;
-  out.urdf = file.lexically_normal().string();
+  // A file beside the report, as props calibrate robot writes it: a name from a file is no path.
+  const std::string name = urdf.get<std::string>();
+  if (!isSafeFileName(name)) {
+    throw InputError(path + ": key 'calibrated_urdf': " + safeFileNameRule() +
+                     " (a file beside the report), got '" + safeFileNameFrom(name) + "'");
+  }
+  out.urdf = (fs::path(path).parent_path() / name).lexically_normal().string();
   out.urdf_sha256 = sha.get<std::string>();
   const std::string now = fileSha256(out.urdf, "calibrated URDF");
   if (now != out.urdf_sha256) {
