@@ -287,11 +287,11 @@ void runDie(const DieArgs& a) {
                       {"die_sha256", fileSha256(a.die, "die file")},
                       {"probe_radius_mm", a.probe_radius_mm},
                       {"written", fixed ? a.out : ""}};
+  // Beside the pose block, the whole result: what a scenario's calibration.die reads.
+  fs::path json_file = out;
+  json_file.replace_extension(".json");
+  if (json_file == out) json_file += ".json";
   if (fixed) {
-    // Beside the pose block, the whole result: what a scenario's calibration.die reads.
-    fs::path json_file = out;
-    json_file.replace_extension(".json");
-    if (json_file == out) json_file += ".json";
     writeFileAtomically(json_file.string(), j.dump(2) + "\n");
     writeFileAtomically(a.out, "# props calibrate die " + a.die + " --points " + a.points +
                                    ": the die in the robot's base frame (the world's where the "
@@ -305,12 +305,7 @@ void runDie(const DieArgs& a) {
               << g.iterations << " iterations, " << r.ms << " ms; rms " << g.rms_m / kMm
               << " mm, max " << g.max_m / kMm << " mm, " << g.outliers.size() << " outliers\n"
               << scenarioPoseBlock(g.X_BD) << "\n";
-    if (fixed) {
-      fs::path json_file = out;
-      json_file.replace_extension(".json");
-      if (json_file == out) json_file += ".json";
-      std::cout << "wrote " << a.out << "\nwrote " << json_file.string() << "\n";
-    }
+    if (fixed) std::cout << "wrote " << a.out << "\nwrote " << json_file.string() << "\n";
   }
   if (!g.converged) {
     std::cerr << "props calibrate die: the fit did not converge in " << g.iterations
@@ -370,11 +365,11 @@ void addCalibrateCommand(CLI::App& app) {
       ->capture_default_str();
   sim->add_option("--candidates", s->candidates, "Random candidate poses to choose from")
       ->capture_default_str()
-      ->check(CLI::Range(3, 1000000));
+      ->check(CLI::Range(3, 20000));  // each holds an information matrix while choosing
   sim->add_option("--validation-poses", s->validation_poses,
                   "Other poses measured without noise into validation.csv (0: none)")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1000000));
+      ->check(CLI::Range(0, 100000));
   sim->add_option("--out", s->out, "Folder for true.urdf, measurements.csv, validation.csv")
       ->required();
   sim->callback([s] { runSimulate(*s); });

@@ -29,6 +29,10 @@ DieRegistrationReport registerDieFromFiles(const DieRegistrationJob& job) {
   for (const Eigen::VectorXd& row : readNumericCsv(job.points, {"x", "y", "z"})) {
     p_B.push_back(row.head<3>());
   }
+  if (p_B.size() > 100000) {
+    throw InputError(job.points + ": " + std::to_string(p_B.size()) +
+                     " points; at most 100000 are taken");
+  }
   if (p_B.size() < 3) {
     throw InputError(job.points + ": " + std::to_string(p_B.size()) +
                      " points; registration needs at least 3 (and 6 or more that face several "

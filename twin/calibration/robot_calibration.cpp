@@ -64,9 +64,13 @@ std::map<std::string, Iso3> namedOrigins(const RobotModel& robot, const std::vec
 
 std::vector<PositionMeasurement> readMeasurements(const std::string& path, int dof) {
   std::vector<PositionMeasurement> out;
-  for (const Eigen::VectorXd& row : readNumericCsv(path, measurementHeader(dof))) {
-    out.push_back({row.head(dof), row.tail<3>()});
+  const std::vector<Eigen::VectorXd> rows = readNumericCsv(path, measurementHeader(dof));
+  // The identification Jacobian is 3 rows a measurement by ~40 columns, held whole.
+  if (rows.size() > kMaxMeasurements) {
+    throw InputError(path + ": " + std::to_string(rows.size()) + " measurements; at most " +
+                     std::to_string(kMaxMeasurements) + " are taken");
   }
+  for (const Eigen::VectorXd& row : rows) out.push_back({row.head(dof), row.tail<3>()});
   return out;
 }
 

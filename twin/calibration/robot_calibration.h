@@ -3,6 +3,7 @@
 // the chosen poses measured with noise) and the identification (measurements in, the calibrated
 // URDF out, checked by reading it back). The mathematics is the core's (twin/core/calibration.h).
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -80,7 +81,10 @@ struct RobotCalibrationReport {
 RobotCalibrationReport calibrateRobotFromFiles(const RobotCalibrationJob& job,
                                                const std::string& out_dir);
 
-// Reads a measurement CSV for a chain of `dof` joints.
+constexpr std::size_t kMaxMeasurements = 100000;
+
+// Reads a measurement CSV for a chain of `dof` joints (at most kMaxMeasurements rows, else an
+// InputError).
 std::vector<PositionMeasurement> readMeasurements(const std::string& path, int dof);
 
 }  // namespace props
