@@ -134,12 +134,13 @@ std::string placementProblem(const RobotModel& robot, const Scenario& s, const D
 
 // The paths at the placement, in the world: the tool axes set by the cone the placement gives
 // (setToolAxes), every `stride`-th polish point of each path kept.
-std::vector<ToolPath> placedPaths(const Scenario& s, const std::vector<ToolPath>& paths_D,
-                                  const Placement& p, int stride) {
+std::vector<ToolPath> placedPaths(const Scenario& s, const DieModel& die,
+                                  const std::vector<ToolPath>& paths_D, const Placement& p,
+                                  int stride) {
   Scenario placed = s;
   placed.cell.die.X_WD = p.X_WD;
   placed.cell.robot.X_WB = p.X_WB;
-  const ToolPathOptions o = toolPathOptions(placed);
+  const ToolPathOptions o = toolPathOptions(placed, die);
   std::vector<ToolPath> out = paths_D;
   for (ToolPath& path : out) {
     if (stride > 1) {
@@ -317,7 +318,7 @@ struct Evaluator {
       s.eval_ms = msSince(t0);
       return s;
     }
-    std::vector<ToolPath> paths_W = placedPaths(scenario, paths_D, p, stride);
+    std::vector<ToolPath> paths_W = placedPaths(scenario, die, paths_D, p, stride);
     if (!only_faces.empty()) {
       std::vector<ToolPath> kept;
       for (ToolPath& path : paths_W) {

@@ -48,7 +48,7 @@ void scales(RunJob& job, const Models& m) {
     s.process.spacing_m = st[0] * 1e-3;
     s.process.step_over_m = st[1] * 1e-3;
     const std::vector<ToolPath> paths_W =
-        toolPathsInWorld(planToolPaths(job.die, toolPathOptions(s)), s.cell.die.X_WD);
+        toolPathsInWorld(planToolPaths(job.die, toolPathOptions(s, job.die)), s.cell.die.X_WD);
     GoodPathOptions o = goodPathOptions(s);
     o.baseline = false;
     if (const char* t = std::getenv("PLAN_BENCH_TIME_LIMIT_S"))

@@ -503,6 +503,39 @@ TEST(Cli, RunWithATruncatedDieWritesNothing) {
   EXPECT_FALSE(fs::exists(work / "x.db"));
 }
 
+// A die 3 m beyond reach: the trajectory stage fails fast with the first point and its reason,
+// the run goes on to its end (the gate is in the data: exit 0, the task complete, the stage
+// failed in summary.json), and nothing follows a trajectory that is not there.
+TEST(Cli, ADieOutOfReachFailsItsTrajectoryStageFast) {
+  const fs::path work = scratch("far_die");
+  fs::create_directories(work);
+  std::string scenario = readAll(kSource + "/scenarios/default.yaml");
+  for (const std::string from : {"../models/dies", "../models/robots"}) {
+    scenario.replace(scenario.find(from), from.size(), kSource + from.substr(2));
+  }
+  const std::string at = "pose: {xyz_m: [1.25, 0.0, 0.75]";
+  ASSERT_NE(scenario.find(at), std::string::npos);
+  scenario.replace(scenario.find(at), at.size(), "pose: {xyz_m: [4.25, 0.0, 0.75]");
+  std::ofstream(work / "far.yaml") << scenario;
+  const std::string db = (work / "x.db").string();
+  const fs::path run = work / "run";
+  const Result r =
+      props("run " + (work / "far.yaml").string() + " --db " + db + " --out " + run.string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "trajectory: none of the 3735 polish points can be worked")) << r.out;
+  EXPECT_TRUE(has(r.out, "(first: face 11 pass 0 point 1, out of reach by 2.15 m")) << r.out;
+  const nlohmann::json summary = nlohmann::json::parse(readAll(run / "summary.json"));
+  std::map<std::string, std::string> status;
+  for (const auto& stage : summary["stages"]) status[stage["name"]] = stage["status"];
+  EXPECT_EQ(status["trajectory"], "failed");
+  EXPECT_EQ(status["physics"], "skipped");
+  EXPECT_EQ(status["export"], "skipped");
+  const nlohmann::json tasks = nlohmann::json::parse(props("db " + db + " tasks --json").out);
+  ASSERT_EQ(tasks.size(), 1u);
+  EXPECT_EQ(tasks[0]["status"], "complete");
+  EXPECT_EQ(tasks[0]["error"], "");
+}
+
 }  // namespace
 
 TEST(Cli, SimulateRefusesBadInputWritingNothing) {

@@ -538,38 +538,122 @@ namespace {
 // it stays there (a part placed on its side is still worked from above); the lean towards the
 // robot is measured in the world.
 TEST(ToolAxisCone, FollowsTheFrameItIsGivenIn) {
+  const DieModel none;  // no faces: the default axis is the die's -z
   Scenario s;
   s.cell.robot.X_WB = Iso3::Identity();
   s.cell.die.X_WD = poseFromXyzRpy(Vec3(1.25, 0, 0.75), Vec3::Zero());
   s.process.max_tool_tilt_rad = 0.5;
   s.process.tool_lean_rad = 15.0 * M_PI / 180.0;
-  const Vec3 legacy = toolPathOptions(s).tilt_axis;  // die -z leaned towards the robot
+  const Vec3 legacy = toolPathOptions(s, none).tilt_axis;  // die -z leaned towards the robot
   s.process.approach_axis_given = true;
   s.process.approach_axis = -Vec3::UnitZ();
-  EXPECT_LT((toolPathOptions(s).tilt_axis - legacy).norm(), 1e-12);
+  EXPECT_LT((toolPathOptions(s, none).tilt_axis - legacy).norm(), 1e-12);
   s.process.approach_axis_in_world = true;
-  EXPECT_LT((toolPathOptions(s).tilt_axis - legacy).norm(), 1e-12);
+  EXPECT_LT((toolPathOptions(s, none).tilt_axis - legacy).norm(), 1e-12);
   // Turned about x, about y and about z: in the die's frame the axis is the same, unleaned.
   s.process.tool_lean_rad = 0.0;
   for (const Vec3& rpy : {Vec3(M_PI / 2, 0, 0), Vec3(0, M_PI / 2, 0), Vec3(0, 0, M_PI / 6)}) {
     s.cell.die.X_WD = poseFromXyzRpy(Vec3(1.25, 0, 0.75), rpy);
     s.process.approach_axis_in_world = false;
-    EXPECT_LT((toolPathOptions(s).tilt_axis - -Vec3::UnitZ()).norm(), 1e-12) << rpy.transpose();
+    EXPECT_LT((toolPathOptions(s, none).tilt_axis - -Vec3::UnitZ()).norm(), 1e-12) << rpy.transpose();
     // In the world: the world's -z seen from the turned die.
     s.process.approach_axis_in_world = true;
     const Vec3 expected = s.cell.die.X_WD.linear().transpose() * -Vec3::UnitZ();
-    EXPECT_LT((toolPathOptions(s).tilt_axis - expected).norm(), 1e-12) << rpy.transpose();
+    EXPECT_LT((toolPathOptions(s, none).tilt_axis - expected).norm(), 1e-12) << rpy.transpose();
   }
   // The lean in the world: towards the robot, whichever way the die is turned about z.
   s.process.tool_lean_rad = 15.0 * M_PI / 180.0;
   s.process.approach_axis_in_world = true;
   s.cell.die.X_WD = poseFromXyzRpy(Vec3(1.25, 0, 0.75), Vec3(0, 0, M_PI / 6));
-  const Vec3 axis_W = s.cell.die.X_WD.linear() * toolPathOptions(s).tilt_axis;
+  const Vec3 axis_W = s.cell.die.X_WD.linear() * toolPathOptions(s, none).tilt_axis;
   EXPECT_LT(
       (axis_W - Vec3(-std::sin(s.process.tool_lean_rad), 0, -std::cos(s.process.tool_lean_rad)))
           .norm(),
       1e-12)
       << axis_W.transpose();
+}
+
+// The default cone's axis is against what the polished faces open towards, found from the die:
+// a part modelled with its opening along y gets the die's -y; a closed solid (its normals
+// cancel) the die's -z; the phone cover's pocket its -z.
+TEST(ToolAxisCone, TheDefaultAxisIsThePolishedFacesOpening) {
+  DieModel side;  // one face, two triangles, outward normal +y
+  side.mesh.vertices = {Vec3(0, 0, 0), Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(1, 0, 1)};
+  side.mesh.triangles = {Eigen::Vector3i(0, 1, 2), Eigen::Vector3i(2, 1, 3)};
+  side.faces.resize(1);
+  side.faces[0].triangle_count = 2;
+  const OpeningDirection open = openingDirection(side, {});
+  EXPECT_LT((open.n_D - Vec3::UnitY()).norm(), 1e-12);
+  EXPECT_NEAR(open.strength, 1.0, 1e-12);
+  Scenario s;
+  s.cell.die.X_WD = poseFromXyzRpy(Vec3(1.25, 0, 0.75), Vec3(M_PI / 2, 0, 0));
+  s.process.max_tool_tilt_rad = 0.5;
+  const ToolPathOptions o = toolPathOptions(s, side);
+  EXPECT_LT((o.tilt_axis + Vec3::UnitY()).norm(), 1e-12);
+  // Placed with that opening up (90 degrees about x), the cone stands plumb in the world.
+  EXPECT_LT((s.cell.die.X_WD.linear() * o.tilt_axis + Vec3::UnitZ()).norm(), 1e-12);
+  EXPECT_NE(o.tilt_axis_from.find("opening"), std::string::npos) << o.tilt_axis_from;
+
+  const DieModel cube = importDie(kCube);
+  EXPECT_LT(openingDirection(cube, {}).strength, kMinOpeningStrength);
+  EXPECT_LT((toolPathOptions(s, cube).tilt_axis + Vec3::UnitZ()).norm(), 1e-12);
+  EXPECT_NE(toolPathOptions(s, cube).tilt_axis_from.find("die's -z"), std::string::npos);
+
+  const DieModel phone = importDie(kPhoneStep);
+  const OpeningDirection pocket = openingDirection(phone, kPocket);
+  EXPECT_GT(pocket.strength, 0.5);
+  EXPECT_GT(pocket.n_D.z(), std::cos(2.0 * M_PI / 180.0)) << pocket.n_D.transpose();
+}
+
+// The phone cover's pocket on a die turned 90 degrees about x, about y and 30 degrees about z:
+// the paths relative to the die and the coverage are those of the unturned die. Unleaned, the
+// axes too; leaned 15 degrees towards the robot (in the world), every axis within the tilt limit
+// of the cone and the cone at most 15 degrees from the opening.
+TEST(ToolAxisCone, ARotatedDieGetsTheSamePathsRelativeToIt) {
+  const DieModel die = importDie(kPhoneStep);
+  Scenario s;
+  s.cell.robot.X_WB = Iso3::Identity();
+  s.cell.tool.tip_radius_m = 0.005;
+  s.process.faces = kPocket;
+  s.process.step_over_m = 0.008;
+  s.process.spacing_m = 0.004;
+  s.process.max_tool_tilt_rad = 30.0 * M_PI / 180.0;
+  const Vec3 at(1.25, 0, 0.75);
+  for (double lean_deg : {0.0, 15.0}) {
+    s.process.tool_lean_rad = lean_deg * M_PI / 180.0;
+    s.cell.die.X_WD = poseFromXyzRpy(at, Vec3::Zero());
+    const std::vector<ToolPath> ref = planToolPaths(die, toolPathOptions(s, die));
+    const std::vector<double> ref_cover =
+        faceCoverage(die, ref, kPocket, s.cell.tool.tip_radius_m);
+    for (const Vec3& rpy : {Vec3(M_PI / 2, 0, 0), Vec3(0, M_PI / 2, 0), Vec3(0, 0, M_PI / 6)}) {
+      s.cell.die.X_WD = poseFromXyzRpy(at, rpy);
+      const ToolPathOptions o = toolPathOptions(s, die);
+      // No lean where the robot stands on the cone's axis (the die turned about y opens away
+      // from it); else the lean, to the opening's 1 degree off the die's z.
+      EXPECT_LE(std::acos(std::clamp(o.tilt_axis.dot(-Vec3::UnitZ()), -1.0, 1.0)),
+                s.process.tool_lean_rad + 0.035)
+          << rpy.transpose();
+      // The program the run gets (in the world), taken back into the die frame.
+      std::vector<ToolPath> got = planScenarioToolPaths(s, die);
+      transformToolPaths(got, s.cell.die.X_WD.inverse(), PathFrame::kDie);
+      ASSERT_EQ(got.size(), ref.size()) << rpy.transpose();
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        ASSERT_EQ(got[i].points.size(), ref[i].points.size()) << rpy.transpose() << " path " << i;
+        for (std::size_t k = 0; k < got[i].points.size(); ++k) {
+          const ToolPathPoint &a = got[i].points[k], &b = ref[i].points[k];
+          ASSERT_LT((a.p_P - b.p_P).norm(), 1e-9) << rpy.transpose() << " path " << i;
+          if (lean_deg == 0.0) {
+            ASSERT_LT((a.axis_P - b.axis_P).norm(), 1e-9) << rpy.transpose() << " path " << i;
+          } else {
+            ASSERT_LE(std::acos(std::clamp(a.axis_P.dot(o.tilt_axis), -1.0, 1.0)),
+                      s.process.max_tool_tilt_rad + 1e-9);
+          }
+        }
+      }
+      const std::vector<double> cover = faceCoverage(die, got, kPocket, s.cell.tool.tip_radius_m);
+      for (std::size_t f = 0; f < cover.size(); ++f) EXPECT_NEAR(cover[f], ref_cover[f], 1e-12);
+    }
+  }
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ Scenario defaultScenario() {
 TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
   const std::string path = freshPath("schema");
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 8);
+  EXPECT_EQ(db.schemaVersion(), 9);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   for (const char* table : {"die",
@@ -385,7 +385,7 @@ TEST(Database, VersionOneFilesMigrateWithTheirData) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 8);
+  EXPECT_EQ(db.schemaVersion(), 9);
   ASSERT_EQ(db.tasks().size(), 1u);
   EXPECT_EQ(db.tasks()[0].scenario_name, "old");
   EXPECT_EQ(db.integrityCheck(), "ok");
@@ -481,7 +481,7 @@ TEST(Database, SamplesOfVersionTwoFilesExportBesideCompactOnes) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 8);
+  EXPECT_EQ(db.schemaVersion(), 9);
   std::vector<RunSample> samples(2);
   samples[0].t_s = 0.001;
   samples[0].global_point = 4;

@@ -17,6 +17,7 @@
 #include "twin/core/error.h"
 #include "twin/db/database.h"
 #include "twin/db/sample_codec.h"
+#include "twin/pipeline/stages.h"
 #include "twin/pipeline/summary.h"
 #include "twin/scenario/scenario_loader.h"
 #include "twin/urdf/urdf_loader.h"
@@ -72,6 +73,32 @@ std::string text(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// A stage that throws (bad input found late, a renderer or ffmpeg gone, the disk full): the run
+// stops, no run folder is published, and the task stays in the database as failed with the
+// stage and the error; what the stages before it stored is kept, the record of the attempt.
+class ThrowingStage : public props::Stage {
+ public:
+  const char* name() const override { return "boom"; }
+  StageOutcome run(RunContext&) override { throw InputError("video.mp4: ffmpeg is gone"); }
+};
+
+TEST(SimulateStage, AStageThatThrowsLeavesAFailedTaskThatSaysWhy) {
+  const Stage st;
+  const RunOptions o = st.options("throws");
+  StageList stages;
+  stages.push_back(makeDevicesStage());
+  stages.push_back(std::make_unique<ThrowingStage>());
+  EXPECT_THROW(runPipeline(st.job({raster(st.plate_D, 2, {0, 0})}), o, stages), InputError);
+  EXPECT_FALSE(fs::exists(o.out));
+  Database db(o.db, false);
+  const std::vector<TaskRow> tasks = db.tasks();
+  ASSERT_EQ(tasks.size(), 1u);
+  EXPECT_EQ(tasks[0].status, "failed");
+  EXPECT_EQ(tasks[0].error, "stage boom: video.mp4: ffmpeg is gone");
+  EXPECT_EQ(tasks[0].run_dir, "");
+  EXPECT_NE(tasks[0].robot_id, 0);  // the devices stage's rows
 }
 
 TEST(SimulateStage, WritesTheRunFolderAndTheDatabase) {

@@ -35,7 +35,7 @@ nlohmann::json taskJson(const TaskRow& t) {
       {"id", t.id},           {"scenario", t.scenario_name},  {"scenario_file", t.scenario_file},
       {"status", t.status},   {"started_utc", t.started_utc}, {"finished_utc", t.finished_utc},
       {"run_dir", t.run_dir}, {"robot_id", t.robot_id},       {"die_id", t.die_id},
-      {"tool_id", t.tool_id}};
+      {"tool_id", t.tool_id}, {"error", t.error}};
 }
 
 void runDb(const DbArgs& args) {
@@ -55,7 +55,7 @@ void runDb(const DbArgs& args) {
     }
     for (const auto& t : tasks) {
       std::cout << t.id << "  " << t.status << "  " << t.scenario_name << "  " << t.started_utc
-                << "  " << t.run_dir << "\n";
+                << "  " << (t.status == "failed" ? t.error : t.run_dir) << "\n";
     }
   } else if (action == "show" && w.size() == 3) {
     const TaskDetail d = db.taskDetail(taskId(w[2]));
@@ -68,6 +68,7 @@ void runDb(const DbArgs& args) {
     std::cout << "task " << d.task.id << " (" << d.task.status << "): " << d.task.scenario_name
               << " from " << d.task.scenario_file << "\n  started " << d.task.started_utc
               << ", finished " << d.task.finished_utc << ", run folder " << d.task.run_dir << "\n";
+    if (!d.task.error.empty()) std::cout << "  error: " << d.task.error << "\n";
     for (const auto& [table, n] : d.row_counts)
       std::cout << "  " << table << ": " << n << " rows\n";
   } else if (action == "export-csv" && w.size() == 4) {

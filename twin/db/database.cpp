@@ -383,9 +383,12 @@ std::vector<InputFileRow> Database::loadInputs(std::int64_t task) {
 }
 
 void Database::finishTask(std::int64_t task, const std::string& status,
-                          const std::string& finished_utc, const std::string& run_dir) {
-  Statement s(*this, "UPDATE task SET status = ?2, finished_utc = ?3, run_dir = ?4 WHERE id = ?1");
-  s.bind(1, task).bind(2, status).bind(3, finished_utc).bind(4, run_dir).run();
+                          const std::string& finished_utc, const std::string& run_dir,
+                          const std::string& error) {
+  Statement s(*this,
+              "UPDATE task SET status = ?2, finished_utc = ?3, run_dir = ?4, error = "
+              "NULLIF(?5, '') WHERE id = ?1");
+  s.bind(1, task).bind(2, status).bind(3, finished_utc).bind(4, run_dir).bind(5, error).run();
 }
 
 std::int64_t Database::storeRobot(std::int64_t task, const RobotModel& robot) {
@@ -868,11 +871,12 @@ std::vector<TaskRow> Database::tasks() {
   Statement s(*this,
               "SELECT id, scenario_name, scenario_file, status, started_utc, "
               "COALESCE(finished_utc, ''), COALESCE(run_dir, ''), COALESCE(robot_id, 0), "
-              "COALESCE(die_id, 0), COALESCE(tool_id, 0), COALESCE(pid, 0) FROM task ORDER BY id");
+              "COALESCE(die_id, 0), COALESCE(tool_id, 0), COALESCE(pid, 0), COALESCE(error, '') FROM "
+              "task ORDER BY id");
   std::vector<TaskRow> out;
   while (s.step()) {
     out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6),
-                   s.integer(7), s.integer(8), s.integer(9)});
+                   s.integer(7), s.integer(8), s.integer(9), s.text(11)});
     // Running, but its process (on this machine) is gone: killed before it could say so.
     const auto pid = static_cast<pid_t>(s.integer(10));
     if (out.back().status == "running" && pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {

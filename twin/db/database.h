@@ -65,6 +65,7 @@ struct TaskRow {
   // ran it is gone (killed).
   std::string scenario_name, scenario_file, status, started_utc, finished_utc, run_dir;
   std::int64_t robot_id = 0, die_id = 0, tool_id = 0;  // 0: none
+  std::string error;  // a failed task: why (empty otherwise)
 };
 
 // How many rows of each table belong to a task.
@@ -103,7 +104,7 @@ class Database {
   // --- Stores (call inside a Transaction) ---
   std::int64_t createTask(const Scenario& scenario, const std::string& started_utc);
   void finishTask(std::int64_t task, const std::string& status, const std::string& finished_utc,
-                  const std::string& run_dir);
+                  const std::string& run_dir, const std::string& error = "");
   std::int64_t storeRobot(std::int64_t task, const RobotModel& robot);
   std::int64_t storeTool(std::int64_t task, const Tool& tool);
   std::int64_t storeDie(std::int64_t task, const DieEntry& die);

@@ -343,6 +343,10 @@ CREATE TABLE calibration (
   label TEXT NOT NULL
 );
 )sql",
+      // Version 9: why a failed task failed (the error as printed, its stage named).
+      R"sql(
+ALTER TABLE task ADD COLUMN error TEXT;
+)sql",
   };
   return m;
 }

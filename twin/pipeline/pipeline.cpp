@@ -1,6 +1,7 @@
 #include "twin/pipeline/pipeline.h"
 
 #include <chrono>
+#include <iomanip>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -115,9 +116,10 @@ void createTask(RunContext& ctx) {
   t.commit();
 }
 
-void finishTask(RunContext& ctx, const char* status, const std::string& dir) {
+void finishTask(RunContext& ctx, const char* status, const std::string& dir,
+                const std::string& error = "") {
   Database::Transaction t(*ctx.db);
-  ctx.db->finishTask(ctx.task, status, utcStamp(), dir);
+  ctx.db->finishTask(ctx.task, status, utcStamp(), dir, error);
   t.commit();
 }
 
@@ -240,7 +242,13 @@ RunJob loadRunJob(const std::string& scenario_file) {
   for (const std::string& w : job.die.import_warnings) {
     std::cerr << "props: warning: " << job.die.file << ": " << w << "\n";
   }
-  const std::vector<ToolPath> paths_D = planToolPaths(job.die, toolPathOptions(s));
+  const ToolPathOptions path_options = toolPathOptions(s, job.die);
+  if (path_options.max_tilt_rad > 0.0) {
+    std::cerr << "props: tool axes within " << std::setprecision(3)
+              << path_options.max_tilt_rad * 180.0 / M_PI << " deg of an axis "
+              << path_options.tilt_axis_from << "\n";
+  }
+  const std::vector<ToolPath> paths_D = planToolPaths(job.die, path_options);
   job.polished = s.process.faces;
   if (job.polished.empty()) {
     for (const DieFace& f : job.die.faces) job.polished.push_back(f.index);
@@ -303,22 +311,33 @@ std::unique_ptr<RunContext> runPipeline(RunJob job, const RunOptions& options,
   Progress progress(options.progress);
   ctx->progress = &progress;
   createTask(*ctx);
+  std::string at = "the run folder";  // where it failed, for the task's error
   try {
     ctx->staging = makeStagingFolder(ctx->dir);
     removeStaleStaging(ctx->dir);
     try {
-      for (const auto& stage : stages) runStage(*stage, *ctx);
+      for (const auto& stage : stages) {
+        at = std::string("stage ") + stage->name();
+        runStage(*stage, *ctx);
+      }
+      at = "the run folder";
       finishFolder(*ctx, secondsSince(started));
     } catch (...) {
       fs::remove_all(ctx->staging, ec);
       throw;
     }
     finishTask(*ctx, "complete", ctx->dir.string());
-  } catch (...) {
+  } catch (const std::exception& e) {
     try {
-      finishTask(*ctx, "failed", "");
+      finishTask(*ctx, "failed", "", at + ": " + e.what());
     } catch (...) {
       // The task stays 'running': not complete either way.
+    }
+    throw;
+  } catch (...) {
+    try {
+      finishTask(*ctx, "failed", "", at + ": an unknown error");
+    } catch (...) {
     }
     throw;
   }

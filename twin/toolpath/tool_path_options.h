@@ -4,6 +4,9 @@
 
 #include <vector>
 
+#include <string>
+
+#include "twin/core/die.h"
 #include "twin/core/geometry.h"
 #include "twin/core/scenario.h"
 
@@ -24,6 +27,7 @@ struct ToolPathOptions {
   // centre stands r along the normal (ToolPathPoint::n_W); see buildTrajectory.
   double max_tilt_rad = 0.0;
   Vec3 tilt_axis = -Vec3::UnitZ();  // the axis of that cone, in the die frame (unit)
+  std::string tilt_axis_from;       // where toolPathOptions took it from, in words (for the log)
   bool order_faces = true;  // false: the faces in the order given, each as planned (for comparison)
 };
 
@@ -32,7 +36,23 @@ inline double stepOverFor(double radius, double overlap) {
   return 2.0 * radius * (1.0 - overlap);
 }
 
-// The tool-path options a scenario asks for: its process and its tool's tip radius.
-ToolPathOptions toolPathOptions(const Scenario& scenario);
+// What the polished faces open towards: the area-weighted mean of their outward normals (die
+// frame, from the die's outward-wound mesh), and its length over their area (1: one flat face; 0:
+// a closed solid, whose normals cancel). `faces` empty: every face.
+struct OpeningDirection {
+  Vec3 n_D = Vec3::UnitZ();  // unit
+  double strength = 0.0;
+};
+OpeningDirection openingDirection(const DieModel& die, const std::vector<int>& faces);
+
+// Below this strength the faces open towards no one side (a closed solid, a tube) and the tilt
+// cone's default axis is the die's -z.
+constexpr double kMinOpeningStrength = 0.2;
+
+// The tool-path options a scenario asks for: its process and its tool's tip radius. The tilt
+// cone's axis is process.approach_axis when given; else it is against the polished faces'
+// opening direction (so it follows the part, however the part was modelled or placed); either is
+// then leaned tool_lean towards the robot's base, measured in the world.
+ToolPathOptions toolPathOptions(const Scenario& scenario, const DieModel& die);
 
 }  // namespace props
