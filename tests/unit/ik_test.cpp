@@ -337,6 +337,54 @@ TEST(Ik, PathModeFollowsAPathWithoutJumps) {
   }
 }
 
+// Path mode on offset-wrist arms without a closed form (the UR5, and two test arms in its layout
+// with 120 and 150 mm wrist offsets), the protocol of scripts/path-mode-segments.py: 20 straight
+// joint-space segments of 200 steps (each joint within 0.9 of its range, clipped to +-pi, moving up
+// to 0.5 rad), started from the segment's first joints. Every step solved, on the segment's own
+// solution, no step over twice the segment's. Started by the single-pose solve instead (IkPath's
+// last argument false), segments of each of the three arms land on another of the arm's solutions
+// (up to pi away) and this test fails.
+TEST(Ik, PathModeOnOffsetWristArms) {
+  for (const std::string& file : {kUr5, std::string(PROPS_TEST_DATA) + "/offset_wrist_120.urdf",
+                                  std::string(PROPS_TEST_DATA) + "/offset_wrist_150.urdf"}) {
+    const RobotModel robot = loadUrdfRobot(file);
+    const KinematicChain& c = robot.chain;
+    IkSolver solver(c);
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    double worst_ratio = 0.0, worst_off = 0.0;
+    int failures = 0;
+    for (int seg = 0; seg < 20; ++seg) {
+      Eigen::VectorXd a(6), b(6);
+      for (int k = 0; k < 6; ++k) {
+        const double lo = std::max(c.joints[k].limits.lower, -M_PI);
+        const double hi = std::min(c.joints[k].limits.upper, M_PI);
+        a[k] = 0.9 * (lo + (hi - lo) * unit(rng));
+        b[k] = std::clamp(a[k] + (unit(rng) - 0.5), 0.95 * lo, 0.95 * hi);
+      }
+      const double step = (b - a).cwiseAbs().maxCoeff() / 199.0;
+      IkPath path(solver, a, IkOptions{}, true);
+      Eigen::VectorXd previous;
+      for (int i = 0; i < 200; ++i) {
+        const Eigen::VectorXd truth = a + (b - a) * (i / 199.0);
+        const IkResult r = path.next(forwardKinematics(c, truth));
+        if (!r.ok) {
+          ++failures;
+          continue;
+        }
+        worst_off = std::max(worst_off, (r.q - truth).cwiseAbs().maxCoeff());
+        if (previous.size()) {
+          worst_ratio = std::max(worst_ratio, (r.q - previous).cwiseAbs().maxCoeff() / step);
+        }
+        previous = r.q;
+      }
+    }
+    EXPECT_EQ(failures, 0) << file;
+    EXPECT_LE(worst_ratio, 2.0) << file;
+    EXPECT_LT(worst_off, 1e-4) << file;  // the segment's own solution, not another
+  }
+}
+
 TEST(Ik, PathModeRefusesToSwitchBranches) {
   // A pose reachable only on another branch than the previous solution's: path mode reports it
   // (branch_change) and does not return the other branch's solution.

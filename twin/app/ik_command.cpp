@@ -81,29 +81,18 @@ void runIk(const IkArgs& args) {
   for (std::size_t i = 0; i < header.size(); ++i) text += (i ? "," : "") + header[i];
   text += "\n";
 
-  // Without seeds: the middle of the joint ranges. In path mode only the first pose uses a seed.
+  // Without seeds: the middle of the joint ranges. In path mode only the first pose uses a seed,
+  // and a given seed is where the path starts (IkPath).
   const Eigen::VectorXd base_seed = seeds.empty() ? midRange(chain) : seeds.front();
-  Eigen::VectorXd previous = base_seed;
-  Eigen::VectorXd before;
-  bool have_before = false;
+  IkPath path(solver, base_seed, options, !seeds.empty());
   int failures = 0;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
-    IkResult r;
-    if (args.path && i > 0) {
-      r = solver.solveStep(targets[i], previous, options, have_before ? &before : nullptr);
-    } else {
-      r = solver.solve(targets[i], seeds.size() > 1 ? seeds[i] : base_seed, options);
-    }
+    const IkResult r = args.path ? path.next(targets[i])
+                                 : solver.solve(targets[i], seeds.size() > 1 ? seeds[i] : base_seed,
+                                                options);
     const double us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-    if (args.path && r.ok) {
-      have_before = i > 0;
-      before = previous;
-      previous = r.q;
-    } else if (args.path) {
-      have_before = false;  // a failed step breaks the extrapolation
-    }
     text += (r.ok ? "1," : "0,") + csvRow(r.q.data(), chain.dof()) + "," +
             std::to_string(r.iterations) + "," + csvRow(&us, 1) + "\n";
     // Why a pose is not solved, on the terminal (the CSV keeps its columns): the first ten.

@@ -765,4 +765,25 @@ IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,
   return r;
 }
 
+IkResult IkPath::next(const Iso3& X_BT) {
+  IkResult r;
+  if (first_) {
+    if (near_) r = solver_.solveStep(X_BT, previous_, options_);
+    if (!r.ok) r = solver_.solve(X_BT, previous_, options_);
+    first_ = false;
+  } else {
+    r = solver_.solveStep(X_BT, previous_, options_, have_before_ ? &before_ : nullptr);
+  }
+  if (r.ok) {
+    // The extrapolation needs two solutions of the path: not the start, which may be no pose of it.
+    have_before_ = solved_ > 0;
+    before_ = previous_;
+    previous_ = r.q;
+    ++solved_;
+  } else {
+    have_before_ = false;
+  }
+  return r;
+}
+
 }  // namespace props

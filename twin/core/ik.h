@@ -160,4 +160,27 @@ class IkSolver {
   Eigen::Matrix<double, 6, Eigen::Dynamic> J_, J_trial_;
 };
 
+// Path mode as one object (props ik --path): each pose a step from the last solution
+// (solveStep, extrapolated from the two before it); a failed step keeps the previous joints and
+// breaks the extrapolation. The first pose: with `start_is_a_solution_near` (the caller's own
+// joints, e.g. the pose before the path) a step from `start` first, so the path begins on the
+// solution nearest its start and not on another of the arm's solutions that the single-pose
+// solve may find first (on offset-wrist arms its nearest branch of the virtual robot converges
+// to a solution up to pi away); else, or when that step fails, solve() seeded by `start`.
+class IkPath {
+ public:
+  IkPath(IkSolver& solver, const Eigen::VectorXd& start, const IkOptions& options,
+         bool start_is_a_solution_near)
+      : solver_(solver), options_(options), previous_(start), near_(start_is_a_solution_near) {}
+
+  IkResult next(const Iso3& X_BT);
+
+ private:
+  IkSolver& solver_;
+  IkOptions options_;
+  Eigen::VectorXd previous_, before_;
+  bool near_, first_ = true, have_before_ = false;
+  int solved_ = 0;
+};
+
 }  // namespace props
