@@ -555,7 +555,8 @@ TEST(ToolAxisCone, FollowsTheFrameItIsGivenIn) {
   for (const Vec3& rpy : {Vec3(M_PI / 2, 0, 0), Vec3(0, M_PI / 2, 0), Vec3(0, 0, M_PI / 6)}) {
     s.cell.die.X_WD = poseFromXyzRpy(Vec3(1.25, 0, 0.75), rpy);
     s.process.approach_axis_in_world = false;
-    EXPECT_LT((toolPathOptions(s, none).tilt_axis - -Vec3::UnitZ()).norm(), 1e-12) << rpy.transpose();
+    EXPECT_LT((toolPathOptions(s, none).tilt_axis - -Vec3::UnitZ()).norm(), 1e-12)
+        << rpy.transpose();
     // In the world: the world's -z seen from the turned die.
     s.process.approach_axis_in_world = true;
     const Vec3 expected = s.cell.die.X_WD.linear().transpose() * -Vec3::UnitZ();
@@ -623,8 +624,7 @@ TEST(ToolAxisCone, ARotatedDieGetsTheSamePathsRelativeToIt) {
     s.process.tool_lean_rad = lean_deg * M_PI / 180.0;
     s.cell.die.X_WD = poseFromXyzRpy(at, Vec3::Zero());
     const std::vector<ToolPath> ref = planToolPaths(die, toolPathOptions(s, die));
-    const std::vector<double> ref_cover =
-        faceCoverage(die, ref, kPocket, s.cell.tool.tip_radius_m);
+    const std::vector<double> ref_cover = faceCoverage(die, ref, kPocket, s.cell.tool.tip_radius_m);
     for (const Vec3& rpy : {Vec3(M_PI / 2, 0, 0), Vec3(0, M_PI / 2, 0), Vec3(0, 0, M_PI / 6)}) {
       s.cell.die.X_WD = poseFromXyzRpy(at, rpy);
       const ToolPathOptions o = toolPathOptions(s, die);

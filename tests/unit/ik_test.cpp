@@ -189,6 +189,66 @@ TEST(Ik, APoseMetOnlyOutsideTheLimitsNamesTheJoint) {
   EXPECT_NE(why.find("outside its limits"), std::string::npos) << why;
 }
 
+// A pose 5 mm beyond the Nachi stretched out (inside the reach shell, whose test allows for the
+// wrist shifts): every start ends with the arm stretched, where joints 2 and 3 (and the wrist
+// about them) move the tool nowhere to first order: kSingular, the joints named.
+TEST(Ik, APoseJustBeyondTheStretchedArmIsSingular) {
+  const RobotModel robot = loadUrdfRobot(kNachi);
+  IkSolver solver(robot.chain);
+  Eigen::VectorXd q(6);
+  q << 0.0, 0.3, 0.0, 0.0, 0.5, 0.0;
+  const Vec3 centre(0.0, 0.0, 0.5);
+  double farthest = 0.0, q3 = 0.0;
+  for (double a = -3.0; a <= 3.0; a += 0.001) {
+    q[2] = a;
+    const double d = (forwardKinematics(robot.chain, q).translation() - centre).norm();
+    if (d > farthest) farthest = d, q3 = a;
+  }
+  q[2] = q3;
+  Iso3 X = forwardKinematics(robot.chain, q);
+  X.translation() += 0.005 * (X.translation() - centre).normalized();
+  ASSERT_EQ(solver.reachGap(X), 0.0);  // not caught by the shell
+  IkOptions options;
+  options.max_restarts = 4;
+  const IkResult r = solver.solve(X, midRange(robot.chain), options);
+  EXPECT_FALSE(r.ok);
+  ASSERT_EQ(r.status, IkStatus::kSingular) << describeIkFailure(r, robot.chain, 1e-5);
+  EXPECT_LT(r.singular_ratio, 1e-4);
+  EXPECT_NE(std::find(r.singular_joints.begin(), r.singular_joints.end(), 1),
+            r.singular_joints.end());
+  EXPECT_NE(std::find(r.singular_joints.begin(), r.singular_joints.end(), 2),
+            r.singular_joints.end());
+  EXPECT_GT(r.position_error_m, 1e-3);
+  const std::string why = describeIkFailure(r, robot.chain, options.tolerance);
+  EXPECT_NE(why.find("is singular: joint_2, joint_3"), std::string::npos) << why;
+  // In path mode, from the stretched arm: the same reason, the previous joints kept.
+  const IkResult step = solver.solveStep(X, q, options);
+  EXPECT_EQ(step.status, IkStatus::kSingular);
+  EXPECT_TRUE(step.q.isApprox(q));
+}
+
+// The UR5 cut at its fifth joint cannot roll about the axis it lacks: the pose of its tip turned
+// 0.3 rad is met by no start, at an attempt that is not singular: kNotConverged, its errors named.
+TEST(Ik, AFiveJointArmAskedForTheRollItLacksDoesNotConverge) {
+  UrdfOptions cut;
+  cut.tip_link = "wrist_2_link";
+  const RobotModel robot = loadUrdfRobot(kUr5, cut);
+  ASSERT_EQ(robot.chain.dof(), 5);
+  IkSolver solver(robot.chain);
+  Eigen::VectorXd q(5);
+  q << 0.3, -1.2, 1.4, -0.9, 0.7;
+  Iso3 X = forwardKinematics(robot.chain, q);
+  X.linear() = X.linear() * Eigen::AngleAxisd(0.3, Vec3(1, 1, 1).normalized()).toRotationMatrix();
+  IkOptions options;
+  options.max_restarts = 4;
+  const IkResult r = solver.solve(X, q, options);
+  EXPECT_FALSE(r.ok);
+  ASSERT_EQ(r.status, IkStatus::kNotConverged) << describeIkFailure(r, robot.chain, 1e-5);
+  EXPECT_GT(std::max(r.position_error_m, r.rotation_error_rad), 10.0 * options.tolerance);
+  const std::string why = describeIkFailure(r, robot.chain, options.tolerance);
+  EXPECT_EQ(why.rfind("no start met the tolerance: position error ", 0), 0u) << why;
+}
+
 TEST(Ik, ANotConvergedResultSaysItsErrorAndTheTolerance) {
   IkResult r;
   r.status = IkStatus::kNotConverged;

@@ -31,11 +31,17 @@ std::int64_t taskId(const std::string& word) {
 }
 
 nlohmann::json taskJson(const TaskRow& t) {
-  return {
-      {"id", t.id},           {"scenario", t.scenario_name},  {"scenario_file", t.scenario_file},
-      {"status", t.status},   {"started_utc", t.started_utc}, {"finished_utc", t.finished_utc},
-      {"run_dir", t.run_dir}, {"robot_id", t.robot_id},       {"die_id", t.die_id},
-      {"tool_id", t.tool_id}, {"error", t.error}};
+  return {{"id", t.id},
+          {"scenario", t.scenario_name},
+          {"scenario_file", t.scenario_file},
+          {"status", t.status},
+          {"started_utc", t.started_utc},
+          {"finished_utc", t.finished_utc},
+          {"run_dir", t.run_dir},
+          {"robot_id", t.robot_id},
+          {"die_id", t.die_id},
+          {"tool_id", t.tool_id},
+          {"error", t.error}};
 }
 
 void runDb(const DbArgs& args) {

@@ -88,9 +88,9 @@ void runIk(const IkArgs& args) {
   int failures = 0;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
-    const IkResult r = args.path ? path.next(targets[i])
-                                 : solver.solve(targets[i], seeds.size() > 1 ? seeds[i] : base_seed,
-                                                options);
+    const IkResult r =
+        args.path ? path.next(targets[i])
+                  : solver.solve(targets[i], seeds.size() > 1 ? seeds[i] : base_seed, options);
     const double us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     text += (r.ok ? "1," : "0,") + csvRow(r.q.data(), chain.dof()) + "," +

@@ -89,7 +89,8 @@ DieModel importScenarioDie(const Scenario& scenario, const CadImportOptions& opt
 }
 
 std::vector<ToolPath> planScenarioToolPaths(const Scenario& scenario, const DieModel& die) {
-  return toolPathsInWorld(planToolPaths(die, toolPathOptions(scenario, die)), scenario.cell.die.X_WD);
+  return toolPathsInWorld(planToolPaths(die, toolPathOptions(scenario, die)),
+                          scenario.cell.die.X_WD);
 }
 
 }  // namespace props

@@ -70,6 +70,8 @@ const char* toString(IkStatus status) {
       return "out_of_reach";
     case IkStatus::kJointLimits:
       return "joint_limits";
+    case IkStatus::kSingular:
+      return "singular";
   }
   return "?";
 }
@@ -98,6 +100,17 @@ std::string describeIkFailure(const IkResult& r, const KinematicChain& chain, do
       m << "no start met the tolerance: position error " << r.position_error_m << " m, rotation "
         << r.rotation_error_rad << " rad (tolerance " << tolerance << ")";
       break;
+    case IkStatus::kSingular: {
+      m << "the nearest attempt (" << r.position_error_m * 1e3 << " mm, " << r.rotation_error_rad
+        << " rad off) is singular: ";
+      for (std::size_t i = 0; i < r.singular_joints.size(); ++i) {
+        m << (i ? ", " : "")
+          << chain.joints.at(static_cast<std::size_t>(r.singular_joints[i])).name;
+      }
+      m << (r.singular_joints.size() == 1 ? " moves" : " move")
+        << " the tool nowhere (the edge of the workspace, or a singular wrist or shoulder)";
+      break;
+    }
   }
   return m.str();
 }
@@ -430,6 +443,36 @@ IkResult IkSolver::finish(const Iso3& X_BT, const Eigen::VectorXd& q, int iterat
   return r;
 }
 
+void IkSolver::markSingular(IkResult& r) const {
+  if (r.ok || r.status != IkStatus::kNotConverged || !r.q.allFinite()) return;
+  // Below this smallest-over-largest singular value the configuration counts as singular: a
+  // stretched arm or aligned wrist axes give 1e-8 and less; the arms in models/ away from their
+  // singularities, 0.02 and more.
+  constexpr double kSingularRatio = 1e-4;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, chain_.dof());
+  jacobian(chain_, r.q, J);
+  double reach = 0.0;
+  for (const ZrpJoint& j : chain_.joints)
+    reach = std::max(reach, (j.b_B - chain_.joints[0].b_B).norm());
+  reach = std::max({reach, (chain_.X_BT0.translation() - chain_.joints[0].b_B).norm(), 0.1});
+  J.topRows(3) /= reach;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(J), Eigen::ComputeFullV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  if (s.size() == 0 || !(s[0] > 0.0)) return;
+  const Eigen::Index last = std::min<Eigen::Index>(s.size(), J.cols()) - 1;
+  // A chain of fewer than 6 joints is rank-deficient in the task, not singular: only its own
+  // columns count.
+  const double ratio = s[last] / s[0];
+  if (!(ratio < kSingularRatio)) return;
+  const Eigen::VectorXd v = svd.matrixV().col(last);
+  r.singular_joints.clear();
+  for (int k = 0; k < chain_.dof(); ++k) {
+    if (std::abs(v[k]) >= 0.3) r.singular_joints.push_back(k);
+  }
+  r.singular_ratio = ratio;
+  r.status = IkStatus::kSingular;
+}
+
 std::optional<IkResult> IkSolver::outOfReach(const Iso3& X_BT, const Eigen::VectorXd& q) const {
   const double gap = reachGap(X_BT);
   if (!(gap > 0.0)) return std::nullopt;
@@ -597,6 +640,7 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
     best.limit_joint = limit_joint;
     best.limit_value = limit_value;
   }
+  markSingular(best);
   return best;
 }
 
@@ -757,10 +801,18 @@ IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,
     }
   }
   // Not reachable on this branch: say whether it is reachable at all, and do not switch.
+  // Not reachable on this branch: say whether it is reachable at all (and if not, why: the
+  // single-pose solve's status), and do not switch: the result keeps the previous joints.
   IkResult r = finish(X_BT, previous, iterations, local);
   r.ok = false;
   const IkResult elsewhere = solve(X_BT, previous, local);
-  r.status = elsewhere.ok ? IkStatus::kBranchChange : IkStatus::kNotConverged;
+  if (elsewhere.ok) {
+    r.status = IkStatus::kBranchChange;
+  } else {
+    const Eigen::VectorXd kept = r.q;
+    r = elsewhere;
+    r.q = kept;
+  }
   r.iterations = iterations + elsewhere.iterations;
   return r;
 }

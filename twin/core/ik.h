@@ -41,6 +41,8 @@ enum class IkStatus {
   kBranchChange,  // path mode: the pose is reachable only on another branch
   kOutOfReach,    // the wrist centre lies beyond the arm's reach (or inside its inner shell)
   kJointLimits,   // the pose is met, but only with a joint outside its limits
+  kSingular,      // no start met it, and the nearest attempt is a singular configuration (the arm
+                  // stretched at the edge of its workspace, a wrist or shoulder singularity)
 };
 const char* toString(IkStatus status);
 
@@ -54,12 +56,19 @@ struct IkResult {
   double reach_gap_m = 0.0;  // kOutOfReach: how far the wrist centre is beyond reach
   int limit_joint = -1;      // kJointLimits: the joint out of its limits, and its value
   double limit_value = 0.0;
+  // kSingular: the joints that move together without moving the tool at the nearest attempt
+  // (the large entries of the Jacobian's last right singular vector, its position rows over the
+  // arm's reach) and its smallest singular value over its largest.
+  std::vector<int> singular_joints;
+  double singular_ratio = 0.0;
 };
 
 // Why an IK result is not a solution, for a person: "out of reach by 0.31 m (the wrist centre
 // beyond the arm's reach)", "joint_4 would be at 200.0 deg, outside its limits [-190, 190] deg",
 // "no start met the tolerance: position error 1.17e-05 m, rotation 3e-07 rad (tolerance
-// 1e-05)", "reachable only on another branch".
+// 1e-05)", "reachable only on another branch", "the nearest attempt (0.614 mm, 4.4e-05 rad off)
+// is singular: joint_2, joint_3 move the tool nowhere (the edge of the workspace, or a
+// singular wrist or shoulder)".
 std::string describeIkFailure(const IkResult& r, const KinematicChain& chain, double tolerance);
 
 // The solver: a constant chain and its virtual robot, with a workspace. One per thread.
@@ -131,6 +140,8 @@ class IkSolver {
  private:
   // The kOutOfReach result (at q) when reachGap(X_BT) is positive.
   std::optional<IkResult> outOfReach(const Iso3& X_BT, const Eigen::VectorXd& q) const;
+  // A not-converged result whose joints are a singular configuration becomes kSingular.
+  void markSingular(IkResult& r) const;
   bool attempt(const Iso3& X_BT, Eigen::VectorXd& q, const IkOptions& options, int& iterations,
                bool tracking = false);
   // Levenberg-Marquardt: (J^T J + lambda (1 + diag J^T J)) dq = J^T e, lambda >= lambda_min,

@@ -868,11 +868,12 @@ std::vector<CellPart> Database::loadCellParts(std::int64_t task) {
 }
 
 std::vector<TaskRow> Database::tasks() {
-  Statement s(*this,
-              "SELECT id, scenario_name, scenario_file, status, started_utc, "
-              "COALESCE(finished_utc, ''), COALESCE(run_dir, ''), COALESCE(robot_id, 0), "
-              "COALESCE(die_id, 0), COALESCE(tool_id, 0), COALESCE(pid, 0), COALESCE(error, '') FROM "
-              "task ORDER BY id");
+  Statement s(
+      *this,
+      "SELECT id, scenario_name, scenario_file, status, started_utc, "
+      "COALESCE(finished_utc, ''), COALESCE(run_dir, ''), COALESCE(robot_id, 0), "
+      "COALESCE(die_id, 0), COALESCE(tool_id, 0), COALESCE(pid, 0), COALESCE(error, '') FROM "
+      "task ORDER BY id");
   std::vector<TaskRow> out;
   while (s.step()) {
     out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6),

@@ -65,7 +65,7 @@ struct TaskRow {
   // ran it is gone (killed).
   std::string scenario_name, scenario_file, status, started_utc, finished_utc, run_dir;
   std::int64_t robot_id = 0, die_id = 0, tool_id = 0;  // 0: none
-  std::string error;  // a failed task: why (empty otherwise)
+  std::string error;                                   // a failed task: why (empty otherwise)
 };
 
 // How many rows of each table belong to a task.

@@ -1,7 +1,6 @@
 #include "twin/pipeline/pipeline.h"
 
 #include <chrono>
-#include <iomanip>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -243,10 +242,15 @@ RunJob loadRunJob(const std::string& scenario_file) {
     std::cerr << "props: warning: " << job.die.file << ": " << w << "\n";
   }
   const ToolPathOptions path_options = toolPathOptions(s, job.die);
-  if (path_options.max_tilt_rad > 0.0) {
-    std::cerr << "props: tool axes within " << std::setprecision(3)
-              << path_options.max_tilt_rad * 180.0 / M_PI << " deg of an axis "
-              << path_options.tilt_axis_from << "\n";
+  job.max_tilt_rad = path_options.max_tilt_rad;
+  job.tilt_axis_D = path_options.tilt_axis;
+  job.tilt_axis_from = path_options.tilt_axis_from;
+  // The cone about the die's -z because the faces point every way: worth a word (a closed solid
+  // polished whole; give process.approach_axis).
+  if (path_options.max_tilt_rad > 0.0 && !s.process.approach_axis_given &&
+      path_options.tilt_axis_from.find("no one side") != std::string::npos) {
+    std::cerr << "props: warning: " << scenario_file << ": the tilt cone's axis is "
+              << path_options.tilt_axis_from << "; process.approach_axis sets it\n";
   }
   const std::vector<ToolPath> paths_D = planToolPaths(job.die, path_options);
   job.polished = s.process.faces;

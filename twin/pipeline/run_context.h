@@ -41,6 +41,11 @@ struct RunJob {
   std::vector<int> polished;      // the faces the paths are planned on
   std::vector<double> coverage;   // per polished face
   ToolPathStats path_stats;
+  // The tilt cone (process.max_tool_tilt): its axis in the die frame and where it came from
+  // (ToolPathOptions::tilt_axis_from); max_tilt_rad 0: no cone.
+  double max_tilt_rad = 0.0;
+  Vec3 tilt_axis_D = -Vec3::UnitZ();
+  std::string tilt_axis_from;
   // The robot the physics twin moves, when it is not `robot` (physics.robot_urdf: the real
   // cell's robot, the program being planned with a model of it).
   std::optional<RobotModel> physics_robot;

@@ -389,6 +389,12 @@ nlohmann::json summaryJson(const RunContext& ctx, double elapsed_s) {
                     {"path_length_m", st.length_m},
                     {"air_move_length_m", st.air_length_m},
                     {"coverage_min_face", min_cov}};
+  if (job.max_tilt_rad > 0.0) {
+    j["toolpaths"]["tilt_cone"] = {
+        {"max_tilt_deg", job.max_tilt_rad * 180.0 / M_PI},
+        {"axis_die", {job.tilt_axis_D.x(), job.tilt_axis_D.y(), job.tilt_axis_D.z()}},
+        {"from", job.tilt_axis_from}};
+  }
   if (ctx.physics) {
     nlohmann::json physics = runMetricsJson(ctx.physics->record);
     physics.erase("passes");  // in run.json
