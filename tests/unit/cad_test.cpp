@@ -4,7 +4,9 @@
 // paths use).
 
 #include <gtest/gtest.h>
+#include <BRepBuilderAPI_MakeVertex.hxx>
 #include <BRepClass_FaceClassifier.hxx>
+#include <BRepExtrema_DistShapeShape.hxx>
 #include <BRepGProp.hxx>
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
@@ -146,6 +148,39 @@ TEST(CadImport, FacesOrientedIntoAClosedPartAreTurnedOutward) {
                                   std::string(PROPS_TEST_DATA) + "/cad/128-000.igs"}) {
     for (const std::string& w : importDie(file).import_warnings)
       EXPECT_EQ(w.find("oriented into the part"), std::string::npos) << file << ": " << w;
+  }
+}
+
+// Every face's mesh within the chordal tolerance, on every part in models/dies and tests/data/cad
+// but the 38 m hammer: by the import's own measure, and at triangle centroids against the file
+// read again by OpenCASCADE (BRepExtrema to the trimmed face). surf128.igs was measured 1.4 mm off
+// before the import checked its local projections exactly (they stopped at extrema that are not
+// the nearest: 3 um exactly), and its face 0 strays 0.66 mm from BRepMesh's own mesh: meshed
+// again alone, finer, it is within 0.1 mm.
+TEST(CadImport, EveryMeshMeetsItsChordalTolerance) {
+  for (const std::string& file :
+       {kPhoneStep, kPhoneIges, kCube, std::string(PROPS_TEST_DATA) + "/cad/128-000.igs",
+        std::string(PROPS_TEST_DATA) + "/cad/surf128.igs"}) {
+    const DieModel die = importDie(file);
+    EXPECT_LE(die.mesh_max_dev_m, die.chordal_tol_m) << file;
+    const std::vector<TopoDS_Face> reference = referenceFaces(file);
+    ASSERT_EQ(reference.size(), die.faces.size()) << file;
+    double worst = 0.0;
+    for (const DieFace& f : die.faces) {
+      EXPECT_LE(f.mesh_max_dev_m, die.chordal_tol_m) << file << " face " << f.index;
+      ShapeAnalysis_Surface analysis(
+          BRep_Tool::Surface(reference[static_cast<std::size_t>(f.index)]));
+      const int stride = std::max(1, f.triangle_count / 100);
+      for (int t = f.first_triangle; t < f.first_triangle + f.triangle_count; t += stride) {
+        const Eigen::Vector3i& tri = die.mesh.triangles[static_cast<std::size_t>(t)];
+        const Vec3 c =
+            (die.mesh.vertices[tri[0]] + die.mesh.vertices[tri[1]] + die.mesh.vertices[tri[2]]) /
+            3.0;
+        analysis.ValueOfUV(gp_Pnt(c.x(), c.y(), c.z()), 1e-9);
+        worst = std::max(worst, analysis.Gap());
+      }
+    }
+    EXPECT_LE(worst, die.chordal_tol_m) << file;
   }
 }
 
@@ -293,7 +328,11 @@ TEST(CadImport, UnitOverTheFilesOwnAndScale) {
   EXPECT_EQ(inch.unit, "in");
   EXPECT_NEAR(inch.area_m2, mm.area_m2 * 25.4 * 25.4, 1e-9 * inch.area_m2);
   EXPECT_NEAR(inch.bounds.max().x(), mm.bounds.max().x() * 25.4, 1e-6);
-  ASSERT_EQ(inch.import_warnings.size(), 1u);
+  // The unit named first; at 25.4 times its size one fillet's mesh stays 0.19 mm from it, which
+  // meshing it again finer does not mend: said too.
+  ASSERT_EQ(inch.import_warnings.size(), 2u);
+  EXPECT_NE(inch.import_warnings[1].find("face 15: its mesh stays"), std::string::npos)
+      << inch.import_warnings[1];
   EXPECT_NE(inch.import_warnings[0].find(
                 "the file states its unit as mm; its coordinates are read in in as asked"),
             std::string::npos)

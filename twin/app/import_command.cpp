@@ -82,7 +82,8 @@ void runImport(const ImportArgs& args) {
                          {"trimmed", f.trimmed},
                          {"area_m2", f.area_m2},
                          {"triangles", f.triangle_count},
-                         {"mesh_max_dev_m", f.mesh_max_dev_m}});
+                         {"mesh_max_dev_m", f.mesh_max_dev_m},
+                         {"mesh_refinements", f.mesh_refinements}});
       }
       j["face_list"] = faces;
     }

@@ -1,7 +1,9 @@
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
+#include <BRepBuilderAPI_MakeVertex.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Analyzer.hxx>
+#include <BRepExtrema_DistShapeShape.hxx>
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
@@ -49,6 +51,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -681,8 +684,17 @@ bool isTrimmed(const TopoDS_Face& face) {
 // Appends the face's triangulation to `mesh` (wound by the face's orientation) and, with
 // `measure`, measures its deviation from the surface: at each triangle's centroid and edge
 // midpoints, the distance to the surface (local projection from the interpolated parameters).
+// Sample points whose local projection says they stand farther than the tolerance from their
+// face are measured again exactly (the distance to the trimmed face, BRepExtrema), up to this many
+// a face: the local projection from the points' (u, v) can stop at an extremum that is not the
+// nearest on a skewed B-spline (surf128.igs: 1.4 mm locally, 3 um exactly).
+constexpr int kExactChecksPerFace = 2048;
+
+// The face's triangulation appended to `mesh`; returns its largest measured deviation from the
+// surface (at each triangle's centroid and edge midpoints), or 0 without measuring. Points found
+// beyond `tolerance` locally are checked exactly (kExactChecksPerFace).
 double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangles,
-                      bool measure = true) {
+                      bool measure = true, double tolerance = 0.0) {
   TopLoc_Location loc;
   const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
   triangles = 0;
@@ -698,6 +710,7 @@ double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangle
   const bool has_uv = tri->HasUVNodes();
   Extrema_GenLocateExtPS locate(surface, 1e-10, 1e-10);
   double worst = 0.0;
+  int exact_checks = 0;
   for (int t = 1; t <= tri->NbTriangles(); ++t) {
     int a, b, c;
     tri->Triangle(t).Get(a, b, c);
@@ -720,6 +733,10 @@ double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangle
       try {
         locate.Perform(P, uv.X(), uv.Y());
         if (locate.IsDone()) d = std::min(d, std::sqrt(locate.SquareDistance()));
+        if (tolerance > 0.0 && d > tolerance && d > worst && exact_checks++ < kExactChecksPerFace) {
+          BRepExtrema_DistShapeShape exact(BRepBuilderAPI_MakeVertex(P).Vertex(), face);
+          if (exact.IsDone() && exact.NbSolution() > 0) d = std::min(d, exact.Value());
+        }
       } catch (const Standard_Failure&) {
       }
       worst = std::max(worst, d);
@@ -727,6 +744,9 @@ double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangle
   }
   return worst;
 }
+
+// Refinement of a face's mesh stops before the die's mesh would pass this many triangles.
+constexpr std::size_t kMaxRefinedTriangles = 1000000;
 
 // Whether a ray from o along d (unit) crosses the triangle a b c beyond t_min (Moller-Trumbore).
 bool rayCrosses(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c,
@@ -1020,7 +1040,61 @@ DieModel importOcct(const std::string& path, const std::string& ext,
     BRepGProp::SurfaceProperties(face, props);
     f.area_m2 = props.Mass();
     f.first_triangle = static_cast<int>(die.mesh.triangles.size());
-    f.mesh_max_dev_m = appendFaceMesh(face, die.mesh, f.triangle_count);
+    const std::size_t vertices_before = die.mesh.vertices.size();
+    f.mesh_max_dev_m =
+        appendFaceMesh(face, die.mesh, f.triangle_count, true, options.chordal_tol_m);
+    // A face whose mesh strays beyond the chordal tolerance (BRepMesh's deflection is a target
+    // it does not always meet on B-splines) is meshed again alone, finer, up to four times, as
+    // long as the die stays within kMaxRefinedTriangles.
+    // The edges bound the mesh: a face whose edges lie off its surface by more than the tolerance
+    // (a file healed with a coarse precision) cannot be meshed closer than they are.
+    double edge_tol = 0.0;
+    for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+      edge_tol = std::max(edge_tol, BRep_Tool::Tolerance(TopoDS::Edge(e.Current())));
+    }
+    double deflection = options.chordal_tol_m;
+    for (int round = 0;
+         round < 4 && f.mesh_max_dev_m > options.chordal_tol_m && f.mesh_max_dev_m > edge_tol;
+         ++round) {
+      const double shrink = std::clamp(0.8 * options.chordal_tol_m / f.mesh_max_dev_m, 0.125, 0.5);
+      const std::size_t expected = die.mesh.triangles.size() +
+                                   static_cast<std::size_t>(f.triangle_count / (shrink * shrink));
+      if (expected > kMaxRefinedTriangles) break;
+      deflection *= shrink;
+      BRepTools::Clean(face);
+      try {
+        BRepMesh_IncrementalMesh again(face, deflection, Standard_False, options.angular_tol_rad,
+                                       Standard_False);
+        (void)again;
+      } catch (const Standard_Failure& e) {
+        throw InputError(path + ": meshing face " + std::to_string(i) +
+                         " again failed: " + std::string(e.GetMessageString()));
+      }
+      die.mesh.vertices.resize(vertices_before);
+      die.mesh.triangles.resize(static_cast<std::size_t>(f.first_triangle));
+      const double before = f.mesh_max_dev_m;
+      f.mesh_max_dev_m =
+          appendFaceMesh(face, die.mesh, f.triangle_count, true, options.chordal_tol_m);
+      ++f.mesh_refinements;
+      if (f.mesh_max_dev_m >= before) break;  // finer does not help: the surface or the edges
+    }
+    if (f.mesh_max_dev_m > options.chordal_tol_m) {
+      std::ostringstream w;
+      w << std::setprecision(3) << "face " << i << ": its mesh stays " << f.mesh_max_dev_m * 1e3
+        << " mm from its surface, beyond the " << options.chordal_tol_m * 1e3 << " mm asked ("
+        << (f.mesh_refinements == 0 ? std::string("not meshed again")
+            : f.mesh_refinements == 1
+                ? std::string("meshed again once, finer")
+                : "meshed again " + std::to_string(f.mesh_refinements) + " times, finer")
+        << (edge_tol >= f.mesh_max_dev_m ? "; its edges lie up to " : "; its edges within ")
+        << edge_tol * 1e3 << (edge_tol >= f.mesh_max_dev_m ? " mm off it" : " mm of it")
+        << (die.mesh.triangles.size() + 4u * static_cast<std::size_t>(f.triangle_count) >
+                    kMaxRefinedTriangles
+                ? "; the die's mesh is at its size limit"
+                : "")
+        << ")";
+      die.import_warnings.push_back(w.str());
+    }
     if (f.triangle_count == 0) {
       throw InputError(path + ": face " + std::to_string(i) + " (" + f.surface_type +
                        ") could not be meshed");
@@ -1117,6 +1191,7 @@ std::string encodeDie(const DieModel& die) {
     b.put(f.first_triangle);
     b.put(f.triangle_count);
     b.put(f.mesh_max_dev_m);
+    b.put(f.mesh_refinements);
   }
   b.put(static_cast<std::uint64_t>(die.mesh.vertices.size()));
   for (const Vec3& v : die.mesh.vertices) b.put(v);
@@ -1156,6 +1231,7 @@ DieModel decodeDie(const std::string& path, const std::string& bytes) {
     f.first_triangle = r.get<int>();
     f.triangle_count = r.get<int>();
     f.mesh_max_dev_m = r.get<double>();
+    f.mesh_refinements = r.get<int>();
   }
   die.mesh.vertices.resize(r.get<std::uint64_t>());
   for (Vec3& v : die.mesh.vertices) v = r.get<Vec3>();

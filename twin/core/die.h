@@ -21,6 +21,7 @@ struct DieFace {
   int first_triangle = 0;            // this face's triangles in DieModel::mesh
   int triangle_count = 0;
   double mesh_max_dev_m = 0.0;  // largest measured distance of the face's mesh from its surface
+  int mesh_refinements = 0;     // times the face was meshed again, finer, to meet the tolerance
 };
 
 class CadShape;  // the exact B-rep, defined and used only by the CAD adapter
