@@ -126,6 +126,7 @@ IkSolver::IkSolver(const KinematicChain& chain) : chain_(chain) {
   for (const ZrpJoint& j : chain_.joints)
     reach = std::max(reach, (j.b_B - chain_.joints[0].b_B).norm());
   reach = std::max({reach, (chain_.X_BT0.translation() - chain_.joints[0].b_B).norm(), 0.1});
+  reach_m_ = reach;
   w_position_ = 64.0 / (reach * reach);
   w_rotation_ = 1.0;
   suffix_.resize(chain_.dof());
@@ -445,23 +446,18 @@ IkResult IkSolver::finish(const Iso3& X_BT, const Eigen::VectorXd& q, int iterat
 
 void IkSolver::markSingular(IkResult& r) const {
   if (r.ok || r.status != IkStatus::kNotConverged || !r.q.allFinite()) return;
-  // Below this smallest-over-largest singular value the configuration counts as singular: a
-  // stretched arm or aligned wrist axes give 1e-8 and less; the arms in models/ away from their
-  // singularities, 0.02 and more.
+  // Below this smallest-over-largest singular value of the Jacobian (its position rows over
+  // the arm's size, so that a metre and a radian weigh alike) the configuration is singular.
   constexpr double kSingularRatio = 1e-4;
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, chain_.dof());
   jacobian(chain_, r.q, J);
-  double reach = 0.0;
-  for (const ZrpJoint& j : chain_.joints)
-    reach = std::max(reach, (j.b_B - chain_.joints[0].b_B).norm());
-  reach = std::max({reach, (chain_.X_BT0.translation() - chain_.joints[0].b_B).norm(), 0.1});
-  J.topRows(3) /= reach;
+  J.topRows(3) /= reach_m_;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(J), Eigen::ComputeFullV);
   const Eigen::VectorXd& s = svd.singularValues();
   if (s.size() == 0 || !(s[0] > 0.0)) return;
+  // The smallest of min(6, dof) values: a chain of fewer than 6 joints cannot span the task and
+  // is singular only when its own columns are dependent.
   const Eigen::Index last = std::min<Eigen::Index>(s.size(), J.cols()) - 1;
-  // A chain of fewer than 6 joints is rank-deficient in the task, not singular: only its own
-  // columns count.
   const double ratio = s[last] / s[0];
   if (!(ratio < kSingularRatio)) return;
   const Eigen::VectorXd v = svd.matrixV().col(last);
@@ -800,7 +796,6 @@ IkResult IkSolver::solveStep(const Iso3& X_BT, const Eigen::VectorXd& previous,
       }
     }
   }
-  // Not reachable on this branch: say whether it is reachable at all, and do not switch.
   // Not reachable on this branch: say whether it is reachable at all (and if not, why: the
   // single-pose solve's status), and do not switch: the result keeps the previous joints.
   IkResult r = finish(X_BT, previous, iterations, local);

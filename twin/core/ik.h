@@ -162,6 +162,7 @@ class IkSolver {
   // [reach_min_, reach_max_] over joint 3's range; S turns on a circle (radius s_rho_, height
   // s_z_) about axis 1.
   double reach_min_ = 0.0, reach_max_ = 0.0, s_rho_ = 0.0, s_z_ = 0.0, reach_slack_ = 0.0;
+  double reach_m_ = 1.0;     // the arm's size: its joints' and tip's distance from joint 1
   double w_position_ = 1.0;  // deviation weights: 1/m^2 and 1/rad^2
   double w_rotation_ = 1.0;
   // Workspace (no allocation per pose).

@@ -55,7 +55,7 @@ ToolPathOptions toolPathOptions(const Scenario& scenario, const DieModel& die) {
   if (p.approach_axis_given) {
     a_W = p.approach_axis_in_world ? p.approach_axis : Vec3(X_WD.linear() * p.approach_axis);
     from << "process.approach_axis";
-  } else {
+  } else if (p.max_tool_tilt_rad > 0.0) {  // the faces' opening: only where a cone is asked for
     const OpeningDirection open = openingDirection(die, p.faces);
     if (open.strength >= kMinOpeningStrength) {
       a_W = X_WD.linear() * -open.n_D;
@@ -67,6 +67,9 @@ ToolPathOptions toolPathOptions(const Scenario& scenario, const DieModel& die) {
       from << "the die's -z: the polished faces open towards no one side (mean normal "
            << open.strength << " of their area)";
     }
+  } else {
+    a_W = X_WD.linear() * -Vec3::UnitZ();  // no cone: the axis is not used
+    from << "the die's -z (no tilt limit)";
   }
   // The lean towards the robot's base, measured in the world: the axis turned by the lean in the
   // plane of the axis and the base's horizontal direction from the die.
