@@ -633,11 +633,13 @@ TEST(ToolAxisCone, TheDefaultAxisIsThePolishedFacesOpening) {
   // Placed with that opening up (90 degrees about x), the cone stands plumb in the world.
   EXPECT_LT((s.cell.die.X_WD.linear() * o.tilt_axis + Vec3::UnitZ()).norm(), 1e-12);
   EXPECT_NE(o.tilt_axis_from.find("opening"), std::string::npos) << o.tilt_axis_from;
+  EXPECT_FALSE(o.tilt_axis_fallback);
 
   const DieModel cube = importDie(kCube);
   EXPECT_LT(openingDirection(cube, {}).strength, kMinOpeningStrength);
   EXPECT_LT((toolPathOptions(s, cube).tilt_axis + Vec3::UnitZ()).norm(), 1e-12);
   EXPECT_NE(toolPathOptions(s, cube).tilt_axis_from.find("die's -z"), std::string::npos);
+  EXPECT_TRUE(toolPathOptions(s, cube).tilt_axis_fallback);
 
   const DieModel phone = importDie(kPhoneStep);
   const OpeningDirection pocket = openingDirection(phone, kPocket);

@@ -681,18 +681,16 @@ bool isTrimmed(const TopoDS_Face& face) {
   return false;
 }
 
-// Appends the face's triangulation to `mesh` (wound by the face's orientation) and, with
-// `measure`, measures its deviation from the surface: at each triangle's centroid and edge
-// midpoints, the distance to the surface (local projection from the interpolated parameters).
-// Sample points whose local projection says they stand farther than the tolerance from their
-// face are measured again exactly (the distance to the trimmed face, BRepExtrema), up to this many
-// a face: the local projection from the points' (u, v) can stop at an extremum that is not the
-// nearest on a skewed B-spline (surf128.igs: 1.4 mm locally, 3 um exactly).
+// Sample points that the local projection puts beyond the tolerance are measured again exactly
+// (the distance to the trimmed face, BRepExtrema), up to this many a face: the local projection
+// from the points' (u, v) can stop at an extremum that is not the nearest on a skewed B-spline
+// (surf128.igs: 1.4 mm locally, 3 um exactly).
 constexpr int kExactChecksPerFace = 2048;
 
-// The face's triangulation appended to `mesh`; returns its largest measured deviation from the
-// surface (at each triangle's centroid and edge midpoints), or 0 without measuring. Points found
-// beyond `tolerance` locally are checked exactly (kExactChecksPerFace).
+// Appends the face's triangulation to `mesh` (wound by the face's orientation) and, with
+// `measure`, returns its deviation from the surface: at each triangle's centroid and edge
+// midpoints, the distance to the surface (local projection from the interpolated parameters;
+// beyond `tolerance`, checked exactly as above). 0 without measuring.
 double appendFaceMesh(const TopoDS_Face& face, TriangleMesh& mesh, int& triangles,
                       bool measure = true, double tolerance = 0.0) {
   TopLoc_Location loc;

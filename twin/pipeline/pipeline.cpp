@@ -247,8 +247,7 @@ RunJob loadRunJob(const std::string& scenario_file) {
   job.tilt_axis_from = path_options.tilt_axis_from;
   // The cone about the die's -z because the faces point every way: worth a word (a closed solid
   // polished whole; give process.approach_axis).
-  if (path_options.max_tilt_rad > 0.0 && !s.process.approach_axis_given &&
-      path_options.tilt_axis_from.find("no one side") != std::string::npos) {
+  if (path_options.tilt_axis_fallback) {
     std::cerr << "props: warning: " << scenario_file << ": the tilt cone's axis is "
               << path_options.tilt_axis_from << "; process.approach_axis sets it\n";
   }

@@ -64,6 +64,7 @@ ToolPathOptions toolPathOptions(const Scenario& scenario, const DieModel& die) {
            << a_D.z() << ") in the die frame";
     } else {
       a_W = X_WD.linear() * -Vec3::UnitZ();
+      o.tilt_axis_fallback = true;
       from << "the die's -z: the polished faces open towards no one side (mean normal "
            << open.strength << " of their area)";
     }

@@ -28,6 +28,8 @@ struct ToolPathOptions {
   double max_tilt_rad = 0.0;
   Vec3 tilt_axis = -Vec3::UnitZ();  // the axis of that cone, in the die frame (unit)
   std::string tilt_axis_from;       // where toolPathOptions took it from, in words (for the log)
+  // The axis is the die's -z only because the polished faces open towards no one side.
+  bool tilt_axis_fallback = false;
   bool order_faces = true;  // false: the faces in the order given, each as planned (for comparison)
 };
 
