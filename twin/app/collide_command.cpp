@@ -32,8 +32,8 @@ struct CollideArgs {
 // The pierce-point method's eps_d for a pair without --eps-d: this fraction of the smaller
 // part's bounding radius. Calibrated by `props collide-bench` on random polytope pairs of aspect
 // 1-5 near contact: 1.5 x the largest margin a colliding pair needed was 1.25 x the radius (see
-// README). So large a margin makes pierce alone report nearly every near pair: it is the price
-// of never missing a collision with elongated parts.
+// docs/benchmarks.md, 'Collision checking'). So large a margin makes pierce alone report nearly
+// every near pair: it is the price of never missing a collision with elongated parts.
 constexpr double kPierceEpsFraction = 1.25;
 
 using nlohmann::json;

@@ -44,8 +44,8 @@ struct CellCollisionOptions {
   double always_colliding_share = 0.95;
   // Pieces are split into members no longer than this times their thickness (splitToAspect),
   // which keeps the pierce points honest (the paper's method wants near-spherical objects) and
-  // the broad phase tight. 0: pieces as given. 3 measured best on the default cell (see README:
-  // 1.5 and 2 make many more pairs for little gain).
+  // the broad phase tight. 0: pieces as given. 3 measured best on the default cell (see
+  // docs/benchmarks.md, 'Collision checking': 1.5 and 2 make many more pairs for little gain).
   double split_aspect = 3.0;
   // Die triangles are halved across their longest edge until no edge is longer than this (CAD
   // meshes of flat faces are long slivers, useless to the pierce points and loose in the broad

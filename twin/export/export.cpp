@@ -22,8 +22,9 @@ struct LanguageEntry {
 
 constexpr std::size_t kMiB = 1024 * 1024;
 
-// The limits each writer keeps (README, "Robot programs"): what the controllers' manuals and
-// the issue state, and where they state none, a bound of ours that a controller loads easily.
+// The limits each writer keeps (docs/manual.md, "Robot programs"): what the controllers'
+// manuals and the issue state, and where they state none, a bound of ours that a controller
+// loads easily.
 const std::vector<LanguageEntry>& entries() {
   static const std::vector<LanguageEntry> e = {
       // Nachi AX/FD: program numbers 1-9999 (file ROBOT-A.NNN), at most 9,999 steps a program.

@@ -29,7 +29,7 @@ const char* toString(Language language);
 // "nachi", "krl", "rapid", "fanuc", "inform", "urscript"; false for any other name.
 bool languageFrom(const std::string& name, Language& language);
 
-// What one controller holds, as each writer states it (README, "Robot programs").
+// What one controller holds, as each writer states it (docs/manual.md, "Robot programs").
 struct LanguageLimits {
   std::size_t max_name_chars = 0;   // program and part names
   std::size_t max_lines = 0;        // per file
