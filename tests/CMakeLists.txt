@@ -21,9 +21,10 @@ add_executable(props_unit_tests
   unit/db_test.cpp
   unit/collision_test.cpp
   unit/isolated_call_test.cpp
+  unit/export_gate_test.cpp
 )
 pkg_check_modules(PROPS_TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
-target_link_libraries(props_unit_tests PRIVATE props::core props::hull props::urdf props::scenario props::db props::collision
+target_link_libraries(props_unit_tests PRIVATE props::core props::process props::hull props::urdf props::scenario props::db props::collision
                                                PkgConfig::PROPS_TEST_SQLITE3
                                                GTest::gtest_main props_warnings)
 target_compile_definitions(props_unit_tests PRIVATE ${PROPS_TEST_DEFINITIONS})

@@ -1,6 +1,8 @@
 # One target per layer. The core links Eigen only; every adapter depends on the core, never the
 # reverse (../shared/STYLE.md).
 add_subdirectory(core)
+add_subdirectory(files)
+add_subdirectory(process)
 add_subdirectory(hull)
 add_subdirectory(collision)
 add_subdirectory(urdf)

@@ -20,7 +20,7 @@
 #if PROPS_FUZZ_READER == 6
 #include "twin/export/export.h"
 #endif
-#include "twin/pipeline/csv.h"
+#include "twin/files/csv.h"
 #include "twin/scenario/scenario_loader.h"
 #include "twin/urdf/urdf_loader.h"
 

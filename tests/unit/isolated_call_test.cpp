@@ -1,7 +1,7 @@
 // Work in a child process: each way it can end comes back as its outcome, and this process goes
 // on.
 
-#include "twin/core/isolated_call.h"
+#include "twin/process/isolated_call.h"
 
 #include <gtest/gtest.h>
 

@@ -81,7 +81,7 @@ std::string text(const fs::path& p) {
 class ThrowingStage : public props::Stage {
  public:
   const char* name() const override { return "boom"; }
-  StageOutcome run(RunContext&) override { throw InputError("video.mp4: ffmpeg is gone"); }
+  StageResult run(const RunContext&) override { throw InputError("video.mp4: ffmpeg is gone"); }
 };
 
 TEST(SimulateStage, AStageThatThrowsLeavesAFailedTaskThatSaysWhy) {
@@ -101,12 +101,40 @@ TEST(SimulateStage, AStageThatThrowsLeavesAFailedTaskThatSaysWhy) {
   EXPECT_NE(tasks[0].robot_id, 0);  // the devices stage's rows
 }
 
+// A stage list whose order cannot work (the physics stage before the trajectory it follows, an
+// export with no collision check before it) is refused before anything is written, naming the
+// stage and what it lacks.
+TEST(SimulateStage, AnOrderThatCannotWorkIsRefusedBeforeAnythingIsWritten) {
+  const Stage st;
+  const RunOptions o = st.options("order");
+  StageList stages;
+  stages.push_back(makeDevicesStage());
+  stages.push_back(makeToolPathsStage());
+  stages.push_back(makePhysicsStage());
+  stages.push_back(makeTrajectoryStage());
+  try {
+    runPipeline(st.job({raster(st.plate_D, 2, {0, 0})}), o, stages);
+    ADD_FAILURE() << "expected std::logic_error";
+  } catch (const std::logic_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "the stage physics needs the trajectory, which no stage before it gives");
+  }
+  EXPECT_FALSE(fs::exists(o.out));
+  EXPECT_FALSE(fs::exists(o.db));
+  StageList no_check = simulateStages();
+  no_check.push_back(makeExportStage());
+  EXPECT_THROW(checkStageOrder(no_check), std::logic_error);
+  EXPECT_NO_THROW(checkStageOrder(runStages()));
+  EXPECT_NO_THROW(checkStageOrder(checkStages()));
+}
+
 TEST(SimulateStage, WritesTheRunFolderAndTheDatabase) {
   const Stage st;
   const RunOptions o = st.options("ok");
   const auto ctx = st.simulate({raster(st.plate_D, 2, {0, 0})}, o);
-  ASSERT_TRUE(ctx->physics);
-  const RunRecord& record = ctx->physics->record;
+  const PhysicsReport* physics = ctx->report<PhysicsReport>();
+  ASSERT_TRUE(physics);
+  const RunRecord& record = physics->record;
   const nlohmann::json metrics = runMetricsJson(record);
   EXPECT_TRUE(record.validation.validated);
   for (const char* key :
@@ -147,8 +175,9 @@ TEST(SimulateStage, ADigInFailsWithItsPassNamed) {
   const Stage st;
   const RunOptions o = st.options("dig");
   const auto ctx = st.simulate({raster(st.plate_D, 2, {0, -0.010})}, o);
-  ASSERT_TRUE(ctx->physics);
-  const nlohmann::json metrics = runMetricsJson(ctx->physics->record);
+  const PhysicsReport* physics = ctx->report<PhysicsReport>();
+  ASSERT_TRUE(physics);
+  const nlohmann::json metrics = runMetricsJson(physics->record);
   EXPECT_EQ(metrics["validated"], false);
   EXPECT_EQ(ctx->records.back().name, "physics");
   EXPECT_EQ(ctx->records.back().outcome.status, StageStatus::kNotValidated);

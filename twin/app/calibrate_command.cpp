@@ -27,6 +27,7 @@
 #include "twin/calibration/robot_calibration.h"
 #include "twin/core/error.h"
 #include "twin/core/mesh.h"
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/calibration_reports.h"
 #include "twin/pipeline/report.h"
 #include "twin/scenario/scenario_loader.h"

@@ -13,6 +13,7 @@
 
 #include "twin/app/commands.h"
 #include "twin/core/error.h"
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/metrics.h"
 #include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/replay.h"

@@ -19,6 +19,7 @@
 #include "twin/collision/pair_check.h"
 #include "twin/core/error.h"
 #include "twin/core/input_file.h"
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/report.h"
 
 namespace props {

@@ -10,7 +10,8 @@
 #include "twin/app/commands.h"
 #include "twin/app/robot_options.h"
 #include "twin/core/error.h"
-#include "twin/pipeline/csv.h"
+#include "twin/files/atomic_file.h"
+#include "twin/files/csv.h"
 #include "twin/pipeline/report.h"
 
 namespace props {

@@ -16,6 +16,7 @@
 #include "planners/layout.h"
 #include "twin/app/commands.h"
 #include "twin/core/error.h"
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/layout_pictures.h"
 #include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/report.h"

@@ -12,6 +12,7 @@
 
 #include "twin/app/commands.h"
 #include "twin/core/error.h"
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/stages.h"

@@ -7,6 +7,7 @@
 
 #include "twin/app/commands.h"
 #include "twin/pipeline/pipeline.h"
+#include "twin/pipeline/reports.h"
 
 namespace props {
 namespace {
@@ -18,17 +19,11 @@ struct RunArgs {
 };
 
 // What the terminal is told of the stages: every note (paths left out, collisions, a run that
-// fails validation, an export refused), but not the stages the scenario leaves out (images,
+// fails validation, an export refused), but not of the stages the scenario leaves out (images,
 // video, an export of no language).
 void reportStages(const RunContext& ctx) {
   for (const StageRecord& r : ctx.records) {
-    if (r.outcome.note.empty()) continue;
-    // An export the scenario asked for and did not get is said; one it did not ask for is not.
-    const bool asked = r.name == "export" && !ctx.job.scenario.outputs.export_languages.empty();
-    if (r.outcome.status == StageStatus::kSkipped && r.name != "collision" && r.name != "physics" &&
-        !asked) {
-      continue;
-    }
+    if (r.outcome.note.empty() || !r.outcome.asked) continue;
     std::cerr << "props run: " << r.name << ": " << r.outcome.note << "\n";
   }
 }
@@ -42,8 +37,8 @@ void runRun(const RunArgs& args) {
   std::cout << "props run: " << job.scenario.name << ": " << job.robot.name << " ("
             << job.robot.chain.dof() << " joints), " << job.scenario.cell.parts.size()
             << " parts, tool " << job.scenario.cell.tool.name << "\n";
-  if (ctx->exports) {
-    for (const ExportedLanguage& e : ctx->exports->languages) {
+  if (const ExportReport* exports = ctx->report<ExportReport>()) {
+    for (const ExportedLanguage& e : exports->languages) {
       std::cout << "props run: exported " << e.language << " (" << e.points << " points, "
                 << e.files.size() << " files) into " << (ctx->dir / e.dir).string() << "\n";
     }

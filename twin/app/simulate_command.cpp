@@ -27,7 +27,8 @@ void runSimulate(const SimulateArgs& args) {
   o.folder_tag = "sim";
   o.progress = !args.quiet && !args.json;
   const auto ctx = runPipeline(loadRunJob(args.scenario), o, simulateStages());
-  if (!ctx->physics) {
+  const PhysicsReport* physics = ctx->report<PhysicsReport>();
+  if (!physics) {
     // No trajectory to follow: the trajectory stage says why.
     for (const StageRecord& r : ctx->records) {
       if (r.outcome.status == StageStatus::kFailed) {
@@ -37,16 +38,16 @@ void runSimulate(const SimulateArgs& args) {
     throw ExitStatus{3};
   }
   if (args.json) {
-    nlohmann::json metrics = runMetricsJson(ctx->physics->record);
+    nlohmann::json metrics = runMetricsJson(physics->record);
     metrics["task_id"] = ctx->task;
-    metrics["run_id"] = ctx->physics->run_id;
+    metrics["run_id"] = physics->run_id;
     metrics["run_dir"] = ctx->dir.string();
     metrics["trajectory_sha256"] = ctx->trajectory_sha256;
     std::cout << metrics.dump(2) << "\n";
   } else {
-    std::cout << physicsText(*ctx);
+    std::cout << physicsText(*physics, ctx->task, ctx->dir);
   }
-  if (!ctx->physics->record.validation.validated) throw ExitStatus{3};
+  if (!physics->record.validation.validated) throw ExitStatus{3};
 }
 
 }  // namespace

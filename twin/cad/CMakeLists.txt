@@ -15,7 +15,7 @@ target_link_libraries(props_occt INTERFACE ${PROPS_OCCT_LIBRARIES})
 
 add_library(props_cad die_import.cpp face_geometry.cpp face_patch.cpp tool_paths.cpp)
 add_library(props::cad ALIAS props_cad)
-target_link_libraries(props_cad PUBLIC props::core props::toolpath PRIVATE props_occt props_warnings)
+target_link_libraries(props_cad PUBLIC props::core props::toolpath PRIVATE props::process props_occt props_warnings)
 
 # The phone-cover die of models/dies/phone_cover, modelled with OpenCASCADE.
 

@@ -60,7 +60,7 @@
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
 #include "twin/core/input_file.h"
-#include "twin/core/isolated_call.h"
+#include "twin/process/isolated_call.h"
 
 namespace props {
 namespace {

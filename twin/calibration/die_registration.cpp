@@ -8,7 +8,7 @@
 #include "twin/cad/die_model.h"
 #include "twin/core/contact_surface.h"
 #include "twin/core/error.h"
-#include "twin/pipeline/csv.h"
+#include "twin/files/csv.h"
 
 namespace props {
 

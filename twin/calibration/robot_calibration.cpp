@@ -8,8 +8,8 @@
 
 #include "twin/collision/cell_collision.h"
 #include "twin/core/error.h"
-#include "twin/pipeline/csv.h"
-#include "twin/pipeline/report.h"
+#include "twin/files/atomic_file.h"
+#include "twin/files/csv.h"
 
 namespace props {
 namespace {

@@ -19,13 +19,13 @@ add_library(props_core
   contact_surface.cpp
   tool_mount.cpp
   robot_program.cpp
+  export_gate.cpp
   calibration.cpp
   calibration_poses.cpp
   registration.cpp
   sha256.cpp
   file_name.cpp
   input_file.cpp
-  isolated_call.cpp
 )
 add_library(props::core ALIAS props_core)
 target_include_directories(props_core PUBLIC ${PROJECT_SOURCE_DIR})

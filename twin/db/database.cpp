@@ -354,6 +354,15 @@ std::vector<int> Database::loadGoodPathFaces(std::int64_t task) {
   return faces;
 }
 
+std::vector<int> Database::loadToolPathFaces(std::int64_t task) {
+  Statement s(*this,
+              "SELECT COALESCE(face_index, -1) FROM tool_path WHERE task_id = ?1 ORDER BY seq");
+  s.bind(1, task);
+  std::vector<int> faces;
+  while (s.step()) faces.push_back(static_cast<int>(s.integer(0)));
+  return faces;
+}
+
 std::vector<std::string> Database::loadFailedSegments(std::int64_t task) {
   Statement s(*this,
               "SELECT path, pass, first_point, last_point, reason FROM run_failed_segment WHERE "

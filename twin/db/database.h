@@ -154,6 +154,8 @@ class Database {
   std::optional<Iso3> loadLayoutPose(std::int64_t task, const std::string& object);
   // The die face of each good-path run, in run order (-1: none).
   std::vector<int> loadGoodPathFaces(std::int64_t task);
+  // The face of each tool path, in tooling-sequence order (-1: none).
+  std::vector<int> loadToolPathFaces(std::int64_t task);
   // The failed segments of the task's last physics run: "path P pass K points A-B: reason".
   std::vector<std::string> loadFailedSegments(std::int64_t task);
   std::string robotName(std::int64_t robot_id);

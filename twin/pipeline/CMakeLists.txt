@@ -16,7 +16,6 @@ add_library(props_pipeline STATIC
   render_support.cpp
   summary.cpp
   report.cpp
-  csv.cpp
   metrics.cpp
   replay.cpp
   run_report.cpp
@@ -26,7 +25,7 @@ add_library(props_pipeline STATIC
   calibration_reports.cpp
 )
 add_library(props::pipeline ALIAS props_pipeline)
-target_link_libraries(props_pipeline PUBLIC props::core props::urdf props::scenario props::db
+target_link_libraries(props_pipeline PUBLIC props::core props::files props::urdf props::scenario props::db
                                             props::png props::cad props::collision props::physics
                                             props::render props::planners props::export
                                             nlohmann_json::nlohmann_json

@@ -8,10 +8,30 @@
 
 #include "twin/collision/cell_collision.h"
 #include "twin/core/kinematics.h"
+#include "twin/files/atomic_file.h"
+#include "twin/pipeline/report.h"
+#include "twin/pipeline/reports.h"
 #include "twin/pipeline/run_context.h"
+#include "twin/pipeline/summary.h"
 #include "twin/pipeline/stages.h"
 
 namespace props {
+
+nlohmann::json CollisionReport::json() const {
+  return {{"file", file},
+          {"configurations", configurations},
+          {"colliding_configurations", colliding_configurations},
+          {"moves", moves},
+          {"colliding_moves", colliding_moves}};
+}
+
+std::vector<Metric> CollisionReport::metrics() const {
+  return {exactMetric("collision.colliding_configurations", colliding_configurations),
+          exactMetric("collision.colliding_moves", colliding_moves),
+          exactMetric("collision.configurations", configurations),
+          exactMetric("collision.smallest_clearance_m", smallest_clearance_m)};
+}
+
 namespace {
 
 // Colliding configurations listed one by one in collisions.json; beyond them, only counted
@@ -91,9 +111,11 @@ void checkMoves(const CellCollision& cell, const Trajectory& traj, CellCollision
 class CollisionStage final : public Stage {
  public:
   const char* name() const override { return "collision"; }
+  std::vector<Port> needs() const override { return {Port::kTrajectory}; }
+  std::vector<Port> gives() const override { return {Port::kCollisionCheck}; }
   bool usesTrajectory() const override { return true; }
 
-  StageOutcome run(RunContext& ctx) override {
+  StageResult run(const RunContext& ctx) override {
     const Trajectory* traj = ctx.followable();
     if (!traj) return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
     const auto started = std::chrono::steady_clock::now();
@@ -101,7 +123,8 @@ class CollisionStage final : public Stage {
     const CellCollision cell(ctx.job.robot, s.cell,
                              transformedMesh(ctx.job.die.mesh, s.cell.die.X_WD));
     auto data = cell.makeData();
-    CollisionReport r;
+    auto report = std::make_shared<CollisionReport>();
+    CollisionReport& r = *report;
     r.method = toString(cell.options().method);
     std::map<std::string, long> by_pair;
     checkKnots(cell, *traj, *data, r, by_pair, ctx.progress);
@@ -115,17 +138,17 @@ class CollisionStage final : public Stage {
     r.skipped_paths = traj->skipped.size();
     r.die_solid = cell.dieIsSolid();
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    const bool collides = r.colliding_configurations + r.colliding_moves > 0;
-    StageOutcome out;
-    if (collides) {
-      out = {StageStatus::kFailed, std::to_string(r.colliding_configurations) + " of " +
-                                       std::to_string(r.configurations) + " configurations and " +
-                                       std::to_string(r.colliding_moves) + " of " +
-                                       std::to_string(r.moves) +
-                                       " moves between paths collide (see collisions.json)"};
+    writeFileAtomically((ctx.staging / r.file).string(), collisionsJson(r).dump(2) + "\n");
+    StageResult result;
+    if (r.collides()) {
+      result.outcome = {StageStatus::kFailed,
+                        std::to_string(r.colliding_configurations) + " of " +
+                            std::to_string(r.configurations) + " configurations and " +
+                            std::to_string(r.colliding_moves) + " of " + std::to_string(r.moves) +
+                            " moves between paths collide (see collisions.json)"};
     }
-    ctx.collision = std::move(r);
-    return out;
+    result.report = std::move(report);
+    return result;
   }
 };
 

@@ -35,38 +35,6 @@ const char* toString(MetricStatus s) {
 
 namespace {
 
-// Deterministic figures: the same inputs and program give the same value, compared exactly.
-Metric exact(const std::string& name, nlohmann::json value) {
-  Metric m;
-  m.name = name;
-  m.value = std::move(value);
-  m.exact = true;
-  return m;
-}
-
-// Figures of the simulation: compared within a tolerance, better one way.
-Metric within(const std::string& name, double value, double abs_tol, double rel_tol,
-              Better better) {
-  Metric m;
-  m.name = name;
-  m.value = value;
-  m.abs_tol = abs_tol;
-  m.rel_tol = rel_tol;
-  m.better = better;
-  return m;
-}
-
-// The largest joint step (infinity norm) between consecutive knots along the paths (approach,
-// polish, retract): where the IK follows the surface.
-double largestPathStep(const Trajectory& t) {
-  double worst = 0.0;
-  for (std::size_t k = 1; k < t.knots.size(); ++k) {
-    if (t.knots[k].kind == MoveKind::kLink) continue;
-    worst = std::max(worst, (t.knots[k].q - t.knots[k - 1].q).cwiseAbs().maxCoeff());
-  }
-  return worst;
-}
-
 std::string valueText(const nlohmann::json& v) {
   if (v.is_null()) return "-";
   if (v.is_number_float()) {
@@ -83,63 +51,31 @@ std::string valueText(const nlohmann::json& v) {
 
 }  // namespace
 
+Metric exactMetric(const std::string& name, nlohmann::json value) {
+  Metric m;
+  m.name = name;
+  m.value = std::move(value);
+  m.exact = true;
+  return m;
+}
+
+Metric toleranceMetric(const std::string& name, double value, double abs_tol, double rel_tol,
+                       Better better) {
+  Metric m;
+  m.name = name;
+  m.value = value;
+  m.abs_tol = abs_tol;
+  m.rel_tol = rel_tol;
+  m.better = better;
+  return m;
+}
+
 std::vector<Metric> runMetrics(const RunContext& ctx) {
   std::vector<Metric> m;
-  const RunJob& job = ctx.job;
-  const ToolPathStats& st = job.path_stats;
-  double min_cov = 1.0;
-  for (double c : job.coverage) min_cov = std::min(min_cov, c);
-  m.push_back(exact("path.points", st.points));
-  m.push_back(exact("path.polish_points", st.polish_points));
-  m.push_back(exact("path.passes", st.passes));
-  m.push_back(exact("path.coverage_min_face", min_cov));
-  m.push_back(exact("path.length_m", st.length_m));
-  if (ctx.trajectory_report) {
-    const TrajectoryReport& r = *ctx.trajectory_report;
-    m.push_back(exact("trajectory.sha256", ctx.trajectory_sha256));
-    m.push_back(exact("trajectory.knots", r.knots));
-    m.push_back(exact("trajectory.duration_s", r.duration_s));
-    m.push_back(exact("path.unreachable_paths", r.skipped.size()));
-    if (r.plan) {
-      const GoodPathStats& g = *r.plan;
-      m.push_back(exact("good_path.free_points", g.free));
-      m.push_back(exact("good_path.colliding_points", g.colliding));
-      m.push_back(exact("good_path.unreachable_points", g.unreachable));
-      m.push_back(exact("good_path.polished_points", g.polished));
-      m.push_back(exact("good_path.runs", g.runs));
-      m.push_back(exact("good_path.failed_repairs", r.failed_repairs.size()));
-      m.push_back(exact("path.air_time_s", g.air_time_s));
-      m.push_back(exact("path.cycle_time_s", g.cycle_time_s));
-    }
-    if (ctx.trajectory)
-      m.push_back(exact("ik.largest_path_step_rad", largestPathStep(*ctx.trajectory)));
-  }
-  if (ctx.collision) {
-    m.push_back(
-        exact("collision.colliding_configurations", ctx.collision->colliding_configurations));
-    m.push_back(exact("collision.colliding_moves", ctx.collision->colliding_moves));
-    m.push_back(exact("collision.configurations", ctx.collision->configurations));
-    m.push_back(exact("collision.smallest_clearance_m", ctx.collision->smallest_clearance_m));
-  }
-  if (ctx.physics) {
-    const RunValidation& v = ctx.physics->record.validation;
-    m.push_back(exact("contact.validated", v.validated));
-    m.push_back(exact("contact.polish_samples", v.stats.samples));
-    m.push_back(within("contact.force_mean_n", v.stats.mean_n, 0.05, 0.0, Better::kNone));
-    m.push_back(within("contact.force_rms_err_n", v.stats.rms_err_n, 0.05, 0.02, Better::kLower));
-    m.push_back(within("contact.force_max_err_n", v.stats.max_err_n, 0.5, 0.05, Better::kLower));
-    m.push_back(
-        within("contact.in_band_fraction", v.stats.in_band_fraction(), 1e-3, 0.0, Better::kHigher));
-    m.push_back(
-        within("contact.contact_loss_samples", v.stats.contact_loss, 2.0, 0.0, Better::kLower));
-    m.push_back(within("contact.failed_segments", static_cast<double>(v.failed.size()), 0.0, 0.0,
-                       Better::kLower));
-    m.push_back(within("contact.spring_model_rms_err_n", v.stats.spring_rms_err_n, 0.05, 0.02,
-                       Better::kLower));
-    m.push_back(within("contact.max_joint_tracking_err_rad", v.max_joint_error_rad, 1e-5, 0.1,
-                       Better::kLower));
-    m.push_back(
-        within("contact.max_tcp_tracking_err_m", v.max_tcp_error_m, 1e-5, 0.1, Better::kLower));
+  for (const StageRecord& r : ctx.records) {
+    if (!r.report) continue;
+    const std::vector<Metric> own = r.report->metrics();
+    m.insert(m.end(), own.begin(), own.end());
   }
   return m;
 }

@@ -12,22 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "twin/pipeline/metric.h"
 #include "twin/pipeline/run_context.h"
 
 namespace props {
 
-enum class Better { kLower, kHigher, kNone };
-
-struct Metric {
-  std::string name;      // "contact.force_rms_err_n", ...
-  nlohmann::json value;  // a number, a bool or a string
-  bool exact = false;    // deterministic: compared for equality
-  double abs_tol = 0.0, rel_tol = 0.0;
-  Better better = Better::kNone;  // which way a change is an improvement
-};
-
-// contact (physics), collision, path and good path, IK and the trajectory's identity. Metrics of
-// a stage that did not run are absent.
+// Every stage's metrics (StageReport::metrics), in the order the stages ran: path, trajectory
+// and good path, IK, collision, contact (physics). Metrics of a stage that did not run are
+// absent.
 std::vector<Metric> runMetrics(const RunContext& ctx);
 
 nlohmann::json metricsFileJson(const std::string& scenario, const std::vector<Metric>& metrics);

@@ -3,25 +3,120 @@
 // with the task; run.samples (and run.csv on request) and run.json go into the folder. A run that
 // fails validation is a result (not_validated: the export gate), not an error.
 
+#include <set>
+#include <sstream>
+
 #include "twin/cad/die_model.h"
 #include "twin/core/contact_surface.h"
 #include "twin/core/error.h"
 #include "twin/db/database.h"
 #include "twin/db/sample_codec.h"
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/run_context.h"
+#include "twin/pipeline/run_report.h"
 #include "twin/pipeline/stages.h"
 #include "twin/pipeline/summary.h"
 
 namespace props {
+
+std::vector<std::string> PhysicsReport::files() const {
+  std::vector<std::string> out = {samples_file, "run.json"};
+  if (wrote_csv) out.push_back("run.csv");
+  return out;
+}
+
+nlohmann::json PhysicsReport::json() const {
+  return {{"run_id", run_id},
+          {"samples", record.samples.size()},
+          {"validated", record.validation.validated},
+          {"failed_segments", record.validation.failed.size()},
+          {"files", files()}};
+}
+
+void PhysicsReport::addToSummary(nlohmann::json& summary) const {
+  nlohmann::json physics = runMetricsJson(record);
+  physics.erase("passes");  // in run.json
+  physics["run_id"] = run_id;
+  physics["files"] = files();
+  summary["physics"] = physics;
+}
+
+std::vector<Metric> PhysicsReport::metrics() const {
+  const RunValidation& v = record.validation;
+  return {
+      exactMetric("contact.validated", v.validated),
+      exactMetric("contact.polish_samples", v.stats.samples),
+      toleranceMetric("contact.force_mean_n", v.stats.mean_n, 0.05, 0.0, Better::kNone),
+      toleranceMetric("contact.force_rms_err_n", v.stats.rms_err_n, 0.05, 0.02, Better::kLower),
+      toleranceMetric("contact.force_max_err_n", v.stats.max_err_n, 0.5, 0.05, Better::kLower),
+      toleranceMetric("contact.in_band_fraction", v.stats.in_band_fraction(), 1e-3, 0.0,
+                      Better::kHigher),
+      toleranceMetric("contact.contact_loss_samples", v.stats.contact_loss, 2.0, 0.0,
+                      Better::kLower),
+      toleranceMetric("contact.failed_segments", static_cast<double>(v.failed.size()), 0.0, 0.0,
+                      Better::kLower),
+      toleranceMetric("contact.spring_model_rms_err_n", v.stats.spring_rms_err_n, 0.05, 0.02,
+                      Better::kLower),
+      toleranceMetric("contact.max_joint_tracking_err_rad", v.max_joint_error_rad, 1e-5, 0.1,
+                      Better::kLower),
+      toleranceMetric("contact.max_tcp_tracking_err_m", v.max_tcp_error_m, 1e-5, 0.1,
+                      Better::kLower)};
+}
+
+// The force and the tracking: the band, each polished path's force chart, the failed segments in
+// words, the tracking errors.
+void PhysicsReport::addToPage(ReportPage& page) const {
+  const RunRecord& rec = record;
+  const RunValidation& v = rec.validation;
+  std::ostringstream& body = page.body;
+  body << "<h2>Contact force</h2>\n<p>Band " << reportNumber(v.band.low()) << " to "
+       << reportNumber(v.band.high()) << " N; " << v.failed.size() << " failed segments; "
+       << (v.validated ? "validated" : "not validated") << ". Contact: " << html(rec.contact_model)
+       << ".";
+  if (const PassResult* worst = largestPassShift(v)) {
+    body << " The force moved by up to " << reportNumber(worst->stats.mean_n - v.band.target_n)
+         << " N from its target over a pass (path " << worst->path << " pass " << worst->pass
+         << ")";
+  }
+  body << "; " << v.blips.size() << " blips shorter than the tool's time constant ("
+       << reportNumber(1e3 * v.band.min_excursion_s) << " ms) and within twice the tolerance.</p>\n";
+  std::set<int> paths;
+  for (const RunSample& s : rec.samples) {
+    if (s.kind == MoveKind::kPolish) paths.insert(s.path);
+  }
+  body << "<div class=\"plots\">\n";
+  for (const int p : paths) {
+    const std::string f = page.png("force_path" + std::to_string(p) + ".png",
+                                   forcePlot(rec.samples, v.band, v.failed, p, 720, 300));
+    body << "<img src=\"" << f << "\" alt=\"contact force, path " << p << "\">\n";
+  }
+  body << "</div>\n";
+  if (!v.failed.empty()) {
+    body << "<table><tr><th>path</th><th>pass</th><th>t (s)</th><th>samples</th><th>reason</th>"
+            "<th>worst (N)</th><th>what it means</th></tr>\n";
+    for (const FailedSegment& f : v.failed) {
+      body << "<tr><td>" << f.path << "</td><td>" << f.pass << "</td><td>"
+           << reportNumber(f.t_begin_s, 6) << "</td><td>" << f.samples << "</td><td>"
+           << html(f.reason) << "</td><td>" << reportNumber(f.worst_force_n) << "</td><td>"
+           << html(explain(f, v.band)) << "</td></tr>\n";
+    }
+    body << "</table>\n";
+  }
+  const std::string f = page.png("tracking.png", trackingPlot(rec.samples));
+  body << "<h2>Tracking</h2>\n<img src=\"" << f << "\" alt=\"tracking errors\">\n";
+}
+
 namespace {
 
 class PhysicsStage final : public Stage {
  public:
   const char* name() const override { return "physics"; }
+  std::vector<Port> needs() const override { return {Port::kTrajectory}; }
+  std::vector<Port> gives() const override { return {Port::kPhysicsRun}; }
   bool usesTrajectory() const override { return true; }
 
-  StageOutcome run(RunContext& ctx) override {
+  StageResult run(const RunContext& ctx) override {
     const Trajectory* traj = ctx.followable();
     if (!traj) return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
     const Scenario& s = ctx.job.scenario;
@@ -76,7 +171,8 @@ class PhysicsStage final : public Stage {
                             {"height_m", faults.bump_height_m},
                             {"radius_m", faults.bump_radius_m}};
     }
-    PhysicsReport r;
+    auto report = std::make_shared<PhysicsReport>();
+    PhysicsReport& r = *report;
     // The simulated world's robot: the planned one, or the real cell's (physics.robot_urdf).
     const RobotModel& robot = ctx.job.physics_robot ? *ctx.job.physics_robot : ctx.job.robot;
     if (ctx.job.physics_robot) fault_json["robot_urdf"] = s.physics.robot_urdf;
@@ -105,10 +201,13 @@ class PhysicsStage final : public Stage {
     }
     const bool validated = r.record.validation.validated;
     const std::size_t failed = r.record.validation.failed.size();
-    ctx.physics = std::move(r);
-    if (validated) return {};
-    return {StageStatus::kNotValidated,
-            std::to_string(failed) + " failed segments: not exportable"};
+    StageResult result;
+    result.report = std::move(report);
+    if (!validated) {
+      result.outcome = {StageStatus::kNotValidated,
+                        std::to_string(failed) + " failed segments: not exportable"};
+    }
+    return result;
   }
 };
 

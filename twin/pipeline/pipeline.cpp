@@ -1,5 +1,6 @@
 #include "twin/pipeline/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -12,8 +13,9 @@
 #include "twin/core/input_file.h"
 #include "twin/core/tool_mount.h"
 #include "twin/db/database.h"
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/calibration_reports.h"
-#include "twin/pipeline/csv.h"
+#include "twin/files/csv.h"
 #include "twin/pipeline/metrics.h"
 #include "twin/pipeline/replay.h"
 #include "twin/pipeline/report.h"
@@ -33,14 +35,26 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Runs one stage and records it: its outcome, its time and the trajectory it followed.
+// The stage's metrics stored with the task in one transaction, as soon as it ends: the export
+// stage (and a later `props export`) reads the gate's evidence from them.
+void storeStageMetrics(const StageRecord& rec, RunContext& ctx) {
+  if (!rec.report) return;
+  std::vector<std::pair<std::string, std::string>> rows;
+  for (const Metric& m : rec.report->metrics()) rows.emplace_back(m.name, m.value.dump());
+  if (rows.empty()) return;
+  Database::Transaction t(*ctx.db);
+  ctx.db->storeMetrics(ctx.task, rows);
+  t.commit();
+}
+
+// Runs one stage and records it: its outcome, its report, its time and the trajectory it
+// followed; the trajectory stage's trajectory becomes the run's.
 void runStage(Stage& stage, RunContext& ctx) {
   const auto started = Clock::now();
   if (ctx.progress) ctx.progress->update(stage.name(), 0.0);
-  StageRecord rec;
-  rec.name = stage.name();
+  StageResult result;
   try {
-    rec.outcome = stage.run(ctx);
+    result = stage.run(ctx);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -48,22 +62,28 @@ void runStage(Stage& stage, RunContext& ctx) {
     throw std::runtime_error(std::string("stage ") + stage.name() + " of " + ctx.job.scenario.file +
                              ": " + e.what());
   }
+  if (result.trajectory) {
+    ctx.trajectory = std::move(result.trajectory);
+    ctx.trajectory_sha256 = result.trajectory_sha256;
+  }
+  StageRecord rec;
+  rec.name = stage.name();
+  rec.outcome = std::move(result.outcome);
+  rec.report = std::move(result.report);
   rec.wall_s = secondsSince(started);
   const bool ran = rec.outcome.status != StageStatus::kSkipped;
   if (stage.usesTrajectory() && ran && ctx.followable()) {
     rec.trajectory_sha256 = ctx.trajectory_sha256;
   }
-  ctx.records.push_back(rec);
-  if (rec.outcome.status == StageStatus::kFailed && ctx.progress) ctx.progress->clear();
+  storeStageMetrics(rec, ctx);
+  ctx.records.push_back(std::move(rec));
+  if (ctx.records.back().outcome.status == StageStatus::kFailed && ctx.progress)
+    ctx.progress->clear();
 }
 
 // The files every run folder has, and the folder published.
 void finishFolder(RunContext& ctx, double elapsed_s) {
   writeFileAtomically((ctx.staging / "toolpath.csv").string(), toolPathCsv(ctx.job.paths_W));
-  if (ctx.collision) {
-    writeFileAtomically((ctx.staging / ctx.collision->file).string(),
-                        collisionsJson(*ctx.collision).dump(2) + "\n");
-  }
   writeFileAtomically((ctx.staging / "summary.json").string(),
                       summaryJson(ctx, elapsed_s).dump(2) + "\n");
   // What props replay and props check read back (replay.h, metrics.h).
@@ -74,13 +94,6 @@ void finishFolder(RunContext& ctx, double elapsed_s) {
                       inputsJson(ctx.job.scenario.file, ctx.inputs).dump(2) + "\n");
   writeFileAtomically((ctx.staging / "scenario.yaml").string(), ctx.scenario_text);
   writeRunReport(ctx, metrics);
-  {
-    std::vector<std::pair<std::string, std::string>> rows;
-    for (const Metric& m : metrics) rows.emplace_back(m.name, m.value.dump());
-    Database::Transaction t(*ctx.db);
-    ctx.db->storeMetrics(ctx.task, rows);
-    t.commit();
-  }
   // A folder named by the program (no --out, no outputs.dir) that another run took meanwhile:
   // the next free name, -2, -3, ...
   const bool named_here = ctx.options.out.empty() && ctx.job.scenario.outputs.dir.empty();
@@ -123,6 +136,19 @@ void finishTask(RunContext& ctx, const char* status, const std::string& dir,
 }
 
 }  // namespace
+
+void checkStageOrder(const StageList& stages) {
+  std::vector<Port> given;
+  for (const auto& stage : stages) {
+    for (const Port need : stage->needs()) {
+      if (std::find(given.begin(), given.end(), need) == given.end()) {
+        throw std::logic_error(std::string("the stage ") + stage->name() + " needs " +
+                               toString(need) + ", which no stage before it gives");
+      }
+    }
+    for (const Port give : stage->gives()) given.push_back(give);
+  }
+}
 
 StageList runStages() {
   StageList s = checkStages();
@@ -295,6 +321,7 @@ fs::path runFolder(const Scenario& s, const RunOptions& o) {
 std::unique_ptr<RunContext> runPipeline(RunJob job, const RunOptions& options,
                                         const StageList& stages) {
   const auto started = Clock::now();
+  checkStageOrder(stages);
   auto ctx = std::make_unique<RunContext>();
   ctx->job = std::move(job);
   ctx->options = options;

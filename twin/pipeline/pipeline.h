@@ -18,13 +18,17 @@ namespace props {
 
 using StageList = std::vector<std::unique_ptr<Stage>>;
 
-// devices, cell, toolpaths, trajectory, collision, physics, images, video.
+// devices, cell, toolpaths, trajectory, collision, physics, export, images, video.
 StageList runStages();
 // devices, cell, toolpaths, trajectory, physics.
 StageList simulateStages();
 // devices, cell, toolpaths, trajectory, collision, physics: every stage a metric comes from
 // (props check, props replay), without the pictures.
 StageList checkStages();
+
+// Throws std::logic_error naming the first stage that needs a port (Stage::needs) no stage
+// before it gives: an order that cannot work (runPipeline checks it before anything is written).
+void checkStageOrder(const StageList& stages);
 
 // The scenario, its robot, its die (twin/cad) and its tool paths in the world frame. Throws
 // InputError for bad input (naming the file) and for a scenario without a die.

@@ -4,10 +4,11 @@
 #include <sstream>
 
 #include "twin/core/error.h"
+#include "twin/core/export_gate.h"
 #include "twin/core/input_file.h"
 #include "twin/core/sha256.h"
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/report.h"
-#include "twin/pipeline/run_context.h"
 #include "twin/pipeline/trajectory_file.h"
 
 namespace props {
@@ -23,13 +24,33 @@ std::string header(std::int64_t task, const std::string& scenario, const std::st
          "\ncalibration " + calibration;
 }
 
-// The metric's value as the database holds it (JSON text); empty when absent.
-std::string metric(const std::vector<std::pair<std::string, std::string>>& metrics,
-                   const std::string& name) {
+// The metric's value as the database holds it (JSON text, parsed); null when absent or not JSON.
+nlohmann::json metric(const std::vector<std::pair<std::string, std::string>>& metrics,
+                      const std::string& name) {
   for (const auto& [n, v] : metrics) {
-    if (n == name) return v;
+    if (n == name) return nlohmann::json::parse(v, nullptr, false);
   }
-  return "";
+  return nullptr;
+}
+
+// What the task's stages stored that the gate decides on: the collision stage's and the physics
+// stage's metrics, the physics run's failed segments.
+GateEvidence taskEvidence(Database& db, std::int64_t task,
+                          const std::vector<std::pair<std::string, std::string>>& metrics) {
+  GateEvidence e;
+  e.trajectory = metric(metrics, "trajectory.sha256").is_string();
+  const nlohmann::json configurations = metric(metrics, "collision.colliding_configurations");
+  const nlohmann::json moves = metric(metrics, "collision.colliding_moves");
+  if (configurations.is_number_integer() && moves.is_number_integer()) {
+    e.collision = CollisionEvidence{configurations.get<long>(), moves.get<long>()};
+  }
+  const nlohmann::json validated = metric(metrics, "contact.validated");
+  if (validated.is_boolean()) {
+    const std::vector<std::string> failed = db.loadFailedSegments(task);
+    e.physics = PhysicsEvidence{validated.get<bool>(), failed.size(),
+                                failed.empty() ? std::string() : failed.front()};
+  }
+  return e;
 }
 
 }  // namespace
@@ -67,80 +88,28 @@ ExportSource exportSourceFromTask(Database& db, std::int64_t task, const fs::pat
   }
   const std::string text = readInputFile(trajectory_file.string(), "trajectory file");
   src.trajectory_sha256 = sha256Hex(text);
-  const std::string recorded = metric(metrics, "trajectory.sha256");
-  if (recorded.empty())
+  const nlohmann::json recorded = metric(metrics, "trajectory.sha256");
+  if (!recorded.is_string() || recorded.get<std::string>().empty())
     throw InputError(where + " has no trajectory (its trajectory stage failed)");
-  if (nlohmann::json::parse(recorded, nullptr, false) != src.trajectory_sha256) {
+  if (recorded.get<std::string>() != src.trajectory_sha256) {
     throw InputError(trajectory_file.string() + ": not the trajectory of " + where +
-                     " (its SHA-256 is " + src.trajectory_sha256 + ", the task's is " + recorded +
-                     ")");
+                     " (its SHA-256 is " + src.trajectory_sha256 + ", the task's is " +
+                     recorded.get<std::string>() + ")");
   }
   const Trajectory trajectory = readTrajectoryCsv(trajectory_file.string(), src.chain.dof());
+  // The faces the paths polish: the good path's runs, else the planned tool paths.
+  std::vector<int> faces = db.loadGoodPathFaces(task);
+  if (faces.empty()) faces = db.loadToolPathFaces(task);
   src.program = buildRobotProgram(trajectory, src.chain, *X_WB, *X_WD, tool.X_FT, tool.X_TC,
-                                  db.loadGoodPathFaces(task), ProgramOptions{});
+                                  faces, ProgramOptions{});
   src.program.name = t.scenario_name;
   src.program.robot = src.robot;
   if (const auto c = db.loadCalibration(task)) src.calibration = c->label;
   src.program.header =
       header(task, t.scenario_name, src.robot, src.trajectory_sha256, src.calibration);
-  // The gate.
-  std::string why;
-  const std::string colliding = metric(metrics, "collision.colliding_configurations");
-  const std::string colliding_moves = metric(metrics, "collision.colliding_moves");
-  const std::string validated = metric(metrics, "contact.validated");
-  if (colliding.empty()) {
-    why =
-        "its trajectory was not checked for collisions (props simulate runs no collision "
-        "stage; props run does)";
-  } else if (colliding != "0" || colliding_moves != "0") {
-    why = "the collision check failed (" + colliding + " colliding configurations, " +
-          colliding_moves + " colliding moves; collisions.json)";
-  } else if (validated != "true") {
-    const auto failed = db.loadFailedSegments(task);
-    why = validated.empty()
-              ? std::string("it has no physics run")
-              : "the physics gate failed (" + std::to_string(failed.size()) + " failed segments" +
-                    (failed.empty() ? "" : ", first: " + failed.front()) + ")";
-  }
-  src.program.validated = why.empty();
-  src.program.validation = why.empty() ? "validated" : why;
-  return src;
-}
-
-ExportSource exportSourceFromRun(const RunContext& ctx) {
-  const RunJob& job = ctx.job;
-  ExportSource src;
-  src.task = ctx.task;
-  src.scenario = job.scenario.name;
-  src.robot = job.robot.name;
-  src.chain = job.robot.chain;
-  src.settings.inform_pulses_per_deg = job.scenario.cell.robot.inform_pulses_per_deg;
-  src.trajectory_sha256 = ctx.trajectory_sha256;
-  PROPS_DEMAND(ctx.followable() != nullptr);
-  std::vector<int> faces;  // of the good path's runs, else of the planned tool paths
-  if (ctx.trajectory_report && ctx.trajectory_report->plan && ctx.db) {
-    faces = ctx.db->loadGoodPathFaces(ctx.task);
-  } else {
-    for (const ToolPath& p : job.paths_W) faces.push_back(p.face_index);
-  }
-  const Workcell& cell = job.scenario.cell;
-  src.program = buildRobotProgram(*ctx.followable(), src.chain, cell.robot.X_WB, cell.die.X_WD,
-                                  cell.tool.X_FT, cell.tool.X_TC, faces, ProgramOptions{});
-  src.program.name = job.scenario.name;
-  src.program.robot = src.robot;
-  if (job.calibration) src.calibration = job.calibration->label;
-  src.program.header =
-      header(ctx.task, job.scenario.name, src.robot, src.trajectory_sha256, src.calibration);
-  std::string why;
-  if (!ctx.collision) {
-    why = "its trajectory was not checked for collisions";
-  } else if (ctx.collision->colliding_configurations != 0 || ctx.collision->colliding_moves != 0) {
-    why = "the collision check failed";
-  } else if (!ctx.physics || !ctx.physics->record.validation.validated) {
-    why = "the physics gate failed";
-  }
-  src.program.validated = why.empty();
-  src.program.validation = why.empty() ? "validated" : why;
+  const Verdict verdict = exportGate(taskEvidence(db, task, metrics));
+  src.program.validated = verdict.validated;
+  src.program.validation = verdict.text();
   return src;
 }
 

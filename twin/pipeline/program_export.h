@@ -4,9 +4,10 @@
 // run's validation, written in each language into OUT/<language>/, read back from the files as
 // written and proved against the good path, and recorded as an `export` row.
 //
-// The gate: a run is validated when its trajectory was followed, nothing collides (collision
-// stage) and the physics gate passed (contact.validated). Anything else is refused unless forced;
-// a forced export says NOT VALIDATED in every file's header and in its row.
+// The gate (twin/core/export_gate.h) decides from what the task's stages stored; anything not
+// validated is refused unless forced; a forced export says NOT VALIDATED in every file's header
+// and in its row. `props run`'s export stage and `props export` read the same: the task in the
+// database and its trajectory.csv.
 
 #include <cstdint>
 #include <filesystem>
@@ -20,8 +21,6 @@
 
 namespace props {
 
-struct RunContext;
-
 struct ExportSource {
   std::int64_t task = 0;
   std::string scenario, robot;
@@ -34,13 +33,11 @@ struct ExportSource {
 };
 
 // From a task in the database and its trajectory file (its SHA-256 checked against the
-// task's trajectory.sha256 metric). Throws InputError naming the task or the file.
+// task's trajectory.sha256 metric), validated or not by the gate. Throws InputError naming the
+// task or the file.
 ExportSource exportSourceFromTask(Database& db, std::int64_t task,
                                   const std::filesystem::path& trajectory_file,
                                   const std::vector<double>& inform_pulses_per_deg);
-
-// From a run in progress (the export stage): its job, trajectory and stage results.
-ExportSource exportSourceFromRun(const RunContext& ctx);
 
 struct LanguageExport {
   Language language = Language::kRapid;

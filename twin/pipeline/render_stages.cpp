@@ -7,12 +7,49 @@
 #include <filesystem>
 
 #include "twin/pipeline/render_support.h"
+#include "twin/pipeline/reports.h"
 #include "twin/pipeline/run_context.h"
+#include "twin/pipeline/run_report.h"
 #include "twin/pipeline/stages.h"
 #include "twin/png/bitmap_font.h"
 
 namespace props {
 namespace fs = std::filesystem;
+
+nlohmann::json ImagesReport::json() const {
+  nlohmann::json views = nlohmann::json::array(), images = nlohmann::json::array();
+  for (const ImageShot& s : shots) {
+    if (s.home) views.push_back(s.view);
+    nlohmann::json shot = {{"view", s.view}, {"file", s.file}, {"at", s.home ? "home" : "t"}};
+    if (!s.home) {
+      shot.update({{"t_s", s.t_s}, {"path", s.path}, {"pass", s.pass}, {"moment", s.note}});
+    }
+    images.push_back(shot);
+  }
+  return {{"views", views}, {"images", images}, {"ms_per_frame", ms_per_frame}};
+}
+
+// The cell's images with their captions.
+void ImagesReport::addToPage(ReportPage& page) const {
+  if (shots.empty()) return;
+  page.body << "<h2>The cell</h2>\n<div class=\"images\">\n";
+  for (const ImageShot& s : shots) {
+    const std::string caption = s.home ? s.view + " at home" : s.view + ", " + s.note;
+    page.body << "<figure><img src=\"" << html(s.file) << "\" alt=\"" << html(caption)
+              << "\"><figcaption>" << html(caption) << "</figcaption></figure>\n";
+  }
+  page.body << "</div>\n";
+}
+
+nlohmann::json VideoReport::json() const {
+  return {{"file", file},
+          {"frames", frames},
+          {"duration_s", duration_s},
+          {"wall_s", wall_s},
+          {"ik_failures", 0},
+          {"branch_changes", 0}};
+}
+
 namespace {
 
 // The moments the images show: the start of each path's first polish pass (the first polish knot
@@ -61,11 +98,12 @@ std::string momentFile(const ImageShot& s, const std::string& view) {
 class ImagesStage final : public Stage {
  public:
   const char* name() const override { return "images"; }
+  std::vector<Port> needs() const override { return {Port::kTrajectory}; }
   bool usesTrajectory() const override { return true; }
 
-  StageOutcome run(RunContext& ctx) override {
+  StageResult run(const RunContext& ctx) override {
     const Scenario& s = ctx.job.scenario;
-    if (!s.outputs.images) return {StageStatus::kSkipped, "outputs.images is false"};
+    if (!s.outputs.images) return {StageStatus::kSkipped, "outputs.images is false", false};
     const CellForRender drawn =
         prepareCellForRender(s, ctx.job.robot, ctx.job.die.mesh, ctx.job.paths_W);
     auto renderer = makeRenderer(1280, 720);
@@ -74,7 +112,8 @@ class ImagesStage final : public Stage {
     std::vector<std::string> names = presetViews();
     for (const CameraEntry& c : s.outputs.cameras) names.push_back(c.name);
 
-    ImagesReport r;
+    auto report = std::make_shared<ImagesReport>();
+    ImagesReport& r = *report;
     r.note = drawn.die_note;
     const RenderedViews home = renderViews(*renderer, cell, names, coloring, s.outputs.cameras);
     r.ms_per_frame = home.ms_per_frame;
@@ -104,19 +143,21 @@ class ImagesStage final : public Stage {
         }
       }
     }
-    ctx.images = std::move(r);
-    return {};
+    StageResult result;
+    result.report = std::move(report);
+    return result;
   }
 };
 
 class VideoStage final : public Stage {
  public:
   const char* name() const override { return "video"; }
+  std::vector<Port> needs() const override { return {Port::kTrajectory}; }
   bool usesTrajectory() const override { return true; }
 
-  StageOutcome run(RunContext& ctx) override {
+  StageResult run(const RunContext& ctx) override {
     const Scenario& s = ctx.job.scenario;
-    if (!s.outputs.video) return {StageStatus::kSkipped, "outputs.video is false"};
+    if (!s.outputs.video) return {StageStatus::kSkipped, "outputs.video is false", false};
     const Trajectory* t = ctx.followable();
     if (!t) return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
     constexpr double kFps = 30.0;
@@ -124,17 +165,21 @@ class VideoStage final : public Stage {
         prepareCellForRender(s, ctx.job.robot, ctx.job.die.mesh, ctx.job.paths_W);
     auto renderer = makeRenderer(1280, 720);
     CellScene cell = makeCellScene(drawn, ColorBy::kKind);
+    // Coloured by the recorded force where the physics stage ran before.
+    const PhysicsReport* physics = ctx.report<PhysicsReport>();
     const Motion motion =
         trajectoryMotion(*t, static_cast<int>(ctx.job.path_stats.points), kFps,
-                         ctx.physics ? ctx.physics->record.samples : std::vector<RunSample>{});
-    VideoReport r;
+                         physics ? physics->record.samples : std::vector<RunSample>{});
+    auto report = std::make_shared<VideoReport>();
+    VideoReport& r = *report;
     const VideoStats v = writeVideo(*renderer, cell, motion, "iso", pathColoring(s, ColorBy::kKind),
                                     kFps, (ctx.staging / r.file).string());
     r.frames = v.frames;
     r.duration_s = v.duration_s;
     r.wall_s = v.wall_s;
-    ctx.video = r;
-    return {};
+    StageResult result;
+    result.report = std::move(report);
+    return result;
   }
 };
 

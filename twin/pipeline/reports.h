@@ -1,6 +1,7 @@
 #pragma once
-// The typed result of each stage, as the run context holds it. JSON is made from these in one
-// place (summary.h).
+// The report each stage owns (StageReport): its typed result, which later stages and the
+// commands read (RunContext::report<R>()), and its summary.json fields, metrics and section of
+// report.html, defined beside the stage that makes it.
 
 #include <cstdint>
 #include <optional>
@@ -8,12 +9,24 @@
 #include <vector>
 
 #include "planners/good_path.h"
+#include "twin/core/tool_path.h"
 #include "twin/physics/simulate.h"
+#include "twin/pipeline/stage.h"
 
 namespace props {
 
-struct TrajectoryReport {
+// The tool paths the job planned (the toolpaths stage): the path metrics.
+struct ToolPathsReport final : StageReport {
+  ToolPathStats stats;
+  double coverage_min_face = 1.0;
+  std::vector<Metric> metrics() const override;
+};
+
+struct TrajectoryReport final : StageReport {
   std::string file = "trajectory.csv";
+  bool written = false;     // trajectory.csv written (the trajectory can be followed)
+  std::string sha256;       // of trajectory.csv; empty when it was not written
+  double largest_path_step_rad = 0.0;  // ik.largest_path_step_rad
   std::size_t knots = 0;
   double duration_s = 0.0;
   double press_depth_m = 0.0;
@@ -23,6 +36,10 @@ struct TrajectoryReport {
   std::optional<GoodPathStats> plan;
   std::vector<std::string> failed_repairs;
   std::string marks_file = "marks.csv";
+
+  nlohmann::json json() const override;
+  std::vector<Metric> metrics() const override;
+  void addToPage(ReportPage& page) const override;
 };
 
 struct CollidingKnot {
@@ -40,7 +57,7 @@ struct CollidingMove {
   double first_colliding_fraction = 0.0;
 };
 
-struct CollisionReport {
+struct CollisionReport final : StageReport {
   std::string file = "collisions.json";
   std::string method;
   long configurations = 0, colliding_configurations = 0;
@@ -59,15 +76,26 @@ struct CollisionReport {
   long clearance_knot = -1;
   std::string clearance_pair;
   double wall_s = 0.0;
+
+  bool collides() const { return colliding_configurations + colliding_moves > 0; }
+  nlohmann::json json() const override;
+  std::vector<Metric> metrics() const override;
 };
 
 constexpr double kClearanceCeilingM = 0.05, kClearanceResolutionM = 1e-4;
 
-struct PhysicsReport {
+struct PhysicsReport final : StageReport {
   RunRecord record;
   std::int64_t run_id = 0;
   std::string samples_file = "run.samples";
   bool wrote_csv = false;  // run.csv too (--csv)
+
+  // The files it wrote into the run folder.
+  std::vector<std::string> files() const;
+  nlohmann::json json() const override;
+  void addToSummary(nlohmann::json& summary) const override;
+  std::vector<Metric> metrics() const override;
+  void addToPage(ReportPage& page) const override;
 };
 
 // One image of the run: a view at a moment of the trajectory (or at home).
@@ -79,10 +107,13 @@ struct ImageShot {
   std::string note;  // what the moment is ("start of face 22, pass 1")
 };
 
-struct ImagesReport {
+struct ImagesReport final : StageReport {
   std::vector<ImageShot> shots;
   double ms_per_frame = 0.0;
   std::string note;
+
+  nlohmann::json json() const override;
+  void addToPage(ReportPage& page) const override;
 };
 
 // One language the export stage wrote (outputs.export), as read back.
@@ -94,14 +125,18 @@ struct ExportedLanguage {
   std::int64_t export_id = 0;
 };
 
-struct ExportReport {
+struct ExportReport final : StageReport {
   std::vector<ExportedLanguage> languages;
+
+  nlohmann::json json() const override;
 };
 
-struct VideoReport {
+struct VideoReport final : StageReport {
   std::string file = "video.mp4";
   int frames = 0;
   double duration_s = 0.0, wall_s = 0.0;
+
+  nlohmann::json json() const override;
 };
 
 }  // namespace props

@@ -1,7 +1,7 @@
 #pragma once
 // What the stages of one run share: the job (scenario, robot, die, tool paths), where it is
 // written (the staging folder, the database and its task), the one trajectory every stage after
-// it follows, and each stage's typed result.
+// it follows, and each stage's record with the report it owns.
 
 #include <cstdint>
 #include <filesystem>
@@ -16,7 +16,6 @@
 #include "twin/core/trajectory.h"
 #include "twin/db/database.h"
 #include "twin/pipeline/progress.h"
-#include "twin/pipeline/reports.h"
 #include "twin/pipeline/stage.h"
 
 namespace props {
@@ -61,7 +60,6 @@ struct RunContext {
   std::filesystem::path staging;  // filled here, renamed to `dir` when the run is complete
   Database* db = nullptr;
   std::int64_t task = 0;
-  std::int64_t die_id = 0;
   Progress* progress = nullptr;
 
   // What the run can be replayed from (replay.h): the input files with their sha256 and the
@@ -73,17 +71,21 @@ struct RunContext {
   std::optional<Trajectory> trajectory;
   std::string trajectory_sha256;  // of trajectory.csv, byte for byte
 
-  std::optional<TrajectoryReport> trajectory_report;
-  std::optional<CollisionReport> collision;
-  std::optional<PhysicsReport> physics;
-  std::optional<ImagesReport> images;
-  std::optional<VideoReport> video;
-  std::optional<ExportReport> exports;
+  // The stages as they ran, each with the report it owns.
   std::vector<StageRecord> records;
 
   // The trajectory when it was built and can be followed; null otherwise.
   const Trajectory* followable() const {
     return trajectory && trajectory->ok ? &*trajectory : nullptr;
+  }
+
+  // The last report of type R a stage gave (null: no stage that ran gave one).
+  template <class R>
+  const R* report() const {
+    for (auto it = records.rbegin(); it != records.rend(); ++it) {
+      if (const auto* r = dynamic_cast<const R*>(it->report.get())) return r;
+    }
+    return nullptr;
   }
 };
 

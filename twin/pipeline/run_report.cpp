@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/metrics.h"
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/summary.h"
@@ -48,6 +49,8 @@ void thin(ChartSeries& s) {
   s = std::move(t);
 }
 
+}  // namespace
+
 std::string html(const std::string& text) {
   std::string out;
   for (const char c : text) {
@@ -71,13 +74,17 @@ std::string html(const std::string& text) {
   return out;
 }
 
-std::string number(double v, int precision = 4) {
+std::string reportNumber(double v, int precision) {
   std::ostringstream s;
   s << std::setprecision(precision) << v;
   return s.str();
 }
 
-}  // namespace
+std::string ReportPage::png(const std::string& name, const RgbImage& image) {
+  writePng((dir / "report" / name).string(), image);
+  files.push_back("report/" + name);
+  return files.back();
+}
 
 RgbImage forcePlot(const std::vector<RunSample>& samples, const ForceBand& band,
                    const std::vector<FailedSegment>& failed, int path, int width, int height) {
@@ -196,15 +203,10 @@ RgbImage marksPlot(const std::vector<PointRecord>& marks, int width, int height)
 }
 
 std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector<Metric>& metrics) {
-  std::vector<std::string> files;
-  const fs::path dir = ctx.staging;
-  fs::create_directories(dir / "report");
-  auto png = [&](const std::string& name, const RgbImage& img) {
-    writePng((dir / "report" / name).string(), img);
-    files.push_back("report/" + name);
-    return "report/" + name;
-  };
-  std::ostringstream body;
+  ReportPage page;
+  page.dir = ctx.staging;
+  fs::create_directories(page.dir / "report");
+  std::ostringstream& body = page.body;
   const RunJob& job = ctx.job;
   body << "<h1>" << html(job.scenario.name) << "</h1>\n<p>" << html(job.robot.name) << " ("
        << job.robot.chain.dof() << " joints), die "
@@ -217,7 +219,7 @@ std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector
   for (const StageRecord& r : ctx.records) {
     const std::string status = toString(r.outcome.status);
     body << "<tr class=\"" << status << "\"><td>" << html(r.name) << "</td><td>" << status
-         << "</td><td>" << number(r.wall_s, 3) << "</td><td>" << html(r.outcome.note)
+         << "</td><td>" << reportNumber(r.wall_s, 3) << "</td><td>" << html(r.outcome.note)
          << "</td></tr>\n";
   }
   body << "</table>\n";
@@ -225,75 +227,22 @@ std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector
   // The program.
   body << "<h2>Program</h2>\n<table>\n";
   for (const Metric& m : metrics) {
-    const std::string v = m.value.is_number_float() ? number(m.value.get<double>(), 6)
+    const std::string v = m.value.is_number_float() ? reportNumber(m.value.get<double>(), 6)
                           : m.value.is_string()     ? m.value.get<std::string>()
                                                     : m.value.dump();
     body << "<tr><td>" << html(m.name) << "</td><td>" << html(v) << "</td></tr>\n";
   }
   body << "</table>\n";
 
-  // The polish points marked.
-  const fs::path marks_file = dir / "marks.csv";
-  if (fs::exists(marks_file)) {
-    const std::string f = png("marks.png", marksPlot(readMarksCsv(marks_file.string())));
-    body << "<h2>Polish points</h2>\n<img src=\"" << f << "\" alt=\"polish points marked\">\n";
-  }
-
-  // The force and the tracking.
-  if (ctx.physics) {
-    const RunRecord& rec = ctx.physics->record;
-    const RunValidation& v = rec.validation;
-    body << "<h2>Contact force</h2>\n<p>Band " << number(v.band.low()) << " to "
-         << number(v.band.high()) << " N; " << v.failed.size() << " failed segments; "
-         << (v.validated ? "validated" : "not validated")
-         << ". Contact: " << html(rec.contact_model) << ".";
-    if (const PassResult* worst = largestPassShift(v)) {
-      body << " The force moved by up to " << number(worst->stats.mean_n - v.band.target_n)
-           << " N from its target over a pass (path " << worst->path << " pass " << worst->pass
-           << ")";
-    }
-    body << "; " << v.blips.size() << " blips shorter than the tool's time constant ("
-         << number(1e3 * v.band.min_excursion_s) << " ms) and within twice the tolerance.</p>\n";
-    std::set<int> paths;
-    for (const RunSample& s : rec.samples) {
-      if (s.kind == MoveKind::kPolish) paths.insert(s.path);
-    }
-    body << "<div class=\"plots\">\n";
-    for (const int p : paths) {
-      const std::string f = png("force_path" + std::to_string(p) + ".png",
-                                forcePlot(rec.samples, v.band, v.failed, p, 720, 300));
-      body << "<img src=\"" << f << "\" alt=\"contact force, path " << p << "\">\n";
-    }
-    body << "</div>\n";
-    if (!v.failed.empty()) {
-      body << "<table><tr><th>path</th><th>pass</th><th>t (s)</th><th>samples</th><th>reason</th>"
-              "<th>worst (N)</th><th>what it means</th></tr>\n";
-      for (const FailedSegment& f : v.failed) {
-        body << "<tr><td>" << f.path << "</td><td>" << f.pass << "</td><td>"
-             << number(f.t_begin_s, 6) << "</td><td>" << f.samples << "</td><td>" << html(f.reason)
-             << "</td><td>" << number(f.worst_force_n) << "</td><td>" << html(explain(f, v.band))
-             << "</td></tr>\n";
-      }
-      body << "</table>\n";
-    }
-    const std::string f = png("tracking.png", trackingPlot(rec.samples));
-    body << "<h2>Tracking</h2>\n<img src=\"" << f << "\" alt=\"tracking errors\">\n";
-  }
-
-  // The cell's images, last: the figures a person looks at first come before them.
-  if (ctx.images && !ctx.images->shots.empty()) {
-    body << "<h2>The cell</h2>\n<div class=\"images\">\n";
-    for (const ImageShot& s : ctx.images->shots) {
-      const std::string caption = s.home ? s.view + " at home" : s.view + ", " + s.note;
-      body << "<figure><img src=\"" << html(s.file) << "\" alt=\"" << html(caption)
-           << "\"><figcaption>" << html(caption) << "</figcaption></figure>\n";
-    }
-    body << "</div>\n";
+  // Each stage's section, in the order they ran (the polish points, the force and the tracking,
+  // the cell's images last: the figures a person looks at first come before them).
+  for (const StageRecord& r : ctx.records) {
+    if (r.report) r.report->addToPage(page);
   }
 
   // Self-contained: the style is in the page, the images beside it; no script, no network.
-  std::ostringstream page;
-  page << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+  std::ostringstream out;
+  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
        << html(job.scenario.name) << ": PROPS twin run</title>\n<style>\n"
        << "body{font-family:sans-serif;margin:2em;max-width:1500px;color:#222}\n"
        << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
@@ -305,9 +254,9 @@ std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector
        << "@media print{.plots img{width:48%;page-break-inside:avoid}figure{width:45%}}\n"
        << "</style>\n</head>\n<body>\n"
        << body.str() << "</body>\n</html>\n";
-  writeFileAtomically((dir / "report.html").string(), page.str());
-  files.push_back("report.html");
-  return files;
+  writeFileAtomically((page.dir / "report.html").string(), out.str());
+  page.files.push_back("report.html");
+  return page.files;
 }
 
 }  // namespace props

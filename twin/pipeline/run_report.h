@@ -4,6 +4,8 @@
 // points marked on a top view of the die, the stage table, the program's figures), and the
 // single plots of `props plot`, drawn by the same functions from the same data.
 
+#include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,21 @@
 #include "twin/png/png_writer.h"
 
 namespace props {
+
+// report.html as the stages fill it: each report adds its section (StageReport::addToPage) to
+// the body, and its pictures into report/ beside the page.
+struct ReportPage {
+  std::filesystem::path dir;  // the run's staging folder
+  std::ostringstream body;
+  std::vector<std::string> files;  // written, relative to dir
+  // Writes report/NAME and returns its path relative to the page.
+  std::string png(const std::string& name, const RgbImage& image);
+};
+
+// `text` with HTML's special characters escaped.
+std::string html(const std::string& text);
+// `v` to `precision` significant digits.
+std::string reportNumber(double v, int precision = 4);
 
 // The contact force of the polish samples of `path` (-1: every path) against time, with the
 // band's edges and each failed segment of that path in red.
@@ -29,9 +46,9 @@ RgbImage trackingPlot(const std::vector<RunSample>& samples, int width = 960, in
 // unreachable, with a legend.
 RgbImage marksPlot(const std::vector<PointRecord>& marks, int width = 720, int height = 560);
 
-// Writes report.html and report/*.png into the run's staging folder: what the run's stages left
-// there (images, marks.csv), its typed results and its metrics (runMetrics, computed once by the
-// caller). Returns the files written, relative.
+// Writes report.html and report/*.png into the run's staging folder: the stage table, the
+// metrics (runMetrics, computed once by the caller) and each stage report's section, in the order
+// the stages ran. Returns the files written, relative.
 std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector<Metric>& metrics);
 
 }  // namespace props

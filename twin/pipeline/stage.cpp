@@ -16,4 +16,20 @@ const char* toString(StageStatus status) {
   return enumName(status);
 }
 
+template <>
+const std::vector<std::pair<Port, const char*>>& enumNames<Port>() {
+  static const std::vector<std::pair<Port, const char*>> t = {
+      {Port::kDevices, "the devices"},
+      {Port::kCell, "the cell"},
+      {Port::kToolPaths, "the tool paths"},
+      {Port::kTrajectory, "the trajectory"},
+      {Port::kCollisionCheck, "the collision check"},
+      {Port::kPhysicsRun, "the physics run"}};
+  return t;
+}
+
+const char* toString(Port port) {
+  return enumName(port);
+}
+
 }  // namespace props

@@ -1,6 +1,6 @@
 #pragma once
-// The stages of a run, in the order the pipeline (pipeline.h) runs them. Each reads the run
-// context and adds its typed result (reports.h).
+// The stages of a run, in the order the pipeline (pipeline.h) runs them. Each reads the run so
+// far and returns its result with the report it owns (stage.h, reports.h).
 
 #include <memory>
 

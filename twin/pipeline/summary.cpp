@@ -7,7 +7,8 @@
 #include "twin/core/error.h"
 #include "twin/core/input_file.h"
 #include "twin/core/kinematics.h"
-#include "twin/pipeline/csv.h"
+#include "twin/files/atomic_file.h"
+#include "twin/files/csv.h"
 #include "twin/pipeline/report.h"
 
 namespace props {
@@ -75,13 +76,6 @@ nlohmann::json cellJson(const Scenario& s, const RobotModel& robot) {
           {"tcp_at_home_in_world", poseJson(X_WF * s.cell.tool.X_FT * s.cell.tool.X_TC)}};
 }
 
-// The files the physics stage wrote into the run folder.
-std::vector<std::string> physicsFiles(const PhysicsReport& r) {
-  std::vector<std::string> files = {r.samples_file, "run.json"};
-  if (r.wrote_csv) files.push_back("run.csv");
-  return files;
-}
-
 }  // namespace
 
 nlohmann::json planJson(const GoodPathStats& st, const std::vector<std::string>& failed_repairs) {
@@ -123,81 +117,6 @@ nlohmann::json planJson(const GoodPathStats& st, const std::vector<std::string>&
           {"plan_time_s", st.plan_time_s},
           {"rounds", st.rounds}};
 }
-
-namespace {
-
-// The fields of each stage's typed report in its summary.json entry.
-void addReport(nlohmann::json& j, const std::string& name, const RunContext& ctx) {
-  if (name == "trajectory" && ctx.trajectory_report) {
-    const TrajectoryReport& r = *ctx.trajectory_report;
-    nlohmann::json skipped = nlohmann::json::array();
-    for (const SkippedPath& p : r.skipped) {
-      skipped.push_back({{"path", p.path}, {"point", p.global_point}, {"reason", p.reason}});
-    }
-    if (ctx.followable()) j["file"] = r.file;
-    j.update({{"knots", r.knots},
-              {"duration_s", r.duration_s},
-              {"press_depth_m", r.press_depth_m},
-              {"skipped_paths", skipped}});
-    if (r.plan) {
-      j["good_path"] = planJson(*r.plan, r.failed_repairs);
-      j["marks_file"] = r.marks_file;
-    }
-  } else if (name == "collision" && ctx.collision) {
-    const CollisionReport& r = *ctx.collision;
-    j.update({{"file", r.file},
-              {"configurations", r.configurations},
-              {"colliding_configurations", r.colliding_configurations},
-              {"moves", r.moves},
-              {"colliding_moves", r.colliding_moves}});
-  } else if (name == "physics" && ctx.physics) {
-    const PhysicsReport& r = *ctx.physics;
-    j.update({{"run_id", r.run_id},
-              {"samples", r.record.samples.size()},
-              {"validated", r.record.validation.validated},
-              {"failed_segments", r.record.validation.failed.size()},
-              {"files", physicsFiles(r)}});
-  } else if (name == "images" && ctx.images) {
-    const ImagesReport& r = *ctx.images;
-    nlohmann::json views = nlohmann::json::array(), shots = nlohmann::json::array();
-    for (const ImageShot& s : r.shots) {
-      if (s.home) views.push_back(s.view);
-      nlohmann::json shot = {{"view", s.view}, {"file", s.file}, {"at", s.home ? "home" : "t"}};
-      if (!s.home) {
-        shot.update({{"t_s", s.t_s}, {"path", s.path}, {"pass", s.pass}, {"moment", s.note}});
-      }
-      shots.push_back(shot);
-    }
-    j.update({{"views", views}, {"images", shots}, {"ms_per_frame", r.ms_per_frame}});
-  } else if (name == "export" && ctx.exports) {
-    nlohmann::json langs = nlohmann::json::array();
-    for (const ExportedLanguage& e : ctx.exports->languages) {
-      langs.push_back({{"language", e.language},
-                       {"program", e.program},
-                       {"dir", e.dir},
-                       {"files", e.files},
-                       {"points", e.points},
-                       {"lines", e.lines},
-                       {"parts", e.parts},
-                       {"max_pos_err_m", e.max_pos_err_m},
-                       {"max_rot_err_rad", e.max_rot_err_rad},
-                       {"max_joint_err_rad", e.max_joint_err_rad},
-                       {"config_mismatches", e.config_mismatches},
-                       {"export_id", e.export_id}});
-    }
-    j["languages"] = langs;
-  } else if (name == "video" && ctx.video) {
-    const VideoReport& r = *ctx.video;
-    j.update({{"file", r.file},
-              {"frames", r.frames},
-              {"duration_s", r.duration_s},
-              {"wall_s", r.wall_s},
-              {"ik_failures", 0},
-              {"branch_changes", 0}});
-  }
-}
-
-}  // namespace
 
 const PassResult* largestPassShift(const RunValidation& v) {
   const PassResult* worst = nullptr;
@@ -345,12 +264,12 @@ nlohmann::json collisionsJson(const CollisionReport& r) {
           {"wall_s", r.wall_s}};
 }
 
-nlohmann::json stageJson(const StageRecord& rec, const RunContext& ctx) {
+nlohmann::json stageJson(const StageRecord& rec) {
   nlohmann::json j = {{"name", rec.name}, {"status", toString(rec.outcome.status)}};
   if (!rec.trajectory_sha256.empty()) j["trajectory_sha256"] = rec.trajectory_sha256;
   if (!rec.outcome.note.empty()) j["note"] = rec.outcome.note;
   j["wall_s"] = rec.wall_s;
-  addReport(j, rec.name, ctx);
+  if (rec.report) j.update(rec.report->json());
   return j;
 }
 
@@ -364,7 +283,7 @@ nlohmann::json summaryJson(const RunContext& ctx, double elapsed_s) {
   j["scenario"] = scenarioJson(s, job.robot);
   j["cell"] = cellJson(s, job.robot);
   nlohmann::json stages = nlohmann::json::array();
-  for (const StageRecord& r : ctx.records) stages.push_back(stageJson(r, ctx));
+  for (const StageRecord& r : ctx.records) stages.push_back(stageJson(r));
   j["stages"] = stages;
   j["trajectory_sha256"] = ctx.trajectory_sha256;
   double min_cov = 1.0;
@@ -395,22 +314,18 @@ nlohmann::json summaryJson(const RunContext& ctx, double elapsed_s) {
         {"axis_die", {job.tilt_axis_D.x(), job.tilt_axis_D.y(), job.tilt_axis_D.z()}},
         {"from", job.tilt_axis_from}};
   }
-  if (ctx.physics) {
-    nlohmann::json physics = runMetricsJson(ctx.physics->record);
-    physics.erase("passes");  // in run.json
-    physics["run_id"] = ctx.physics->run_id;
-    physics["files"] = physicsFiles(*ctx.physics);
-    j["physics"] = physics;
+  for (const StageRecord& r : ctx.records) {
+    if (r.report) r.report->addToSummary(j);
   }
   j["utc"] = utcStamp();
   j["elapsed_s"] = elapsed_s;
   return j;
 }
 
-std::string physicsText(const RunContext& ctx) {
+std::string physicsText(const PhysicsReport& physics, std::int64_t task,
+                        const std::filesystem::path& dir) {
   std::ostringstream out;
-  if (!ctx.physics) return out.str();
-  const RunRecord& rec = ctx.physics->record;
+  const RunRecord& rec = physics.record;
   const RunValidation& v = rec.validation;
   out << "props simulate: " << rec.samples.size() << " samples at " << 1.0 / rec.substep_s
       << " Hz, " << rec.sim_time_s << " s simulated in " << rec.wall_time_s << " s (x"
@@ -433,7 +348,7 @@ std::string physicsText(const RunContext& ctx) {
   if (v.failed.size() > shown)
     out << "  ... and " << v.failed.size() - shown << " more (run.json: failed_segments)\n";
   out << (v.validated ? "validated: exportable" : "NOT validated: not exportable") << "; task "
-      << ctx.task << ", run " << ctx.physics->run_id << "; wrote " << ctx.dir.string() << "\n";
+      << task << ", run " << physics.run_id << "; wrote " << dir.string() << "\n";
   return out.str();
 }
 

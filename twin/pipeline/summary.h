@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "twin/pipeline/reports.h"
 #include "twin/pipeline/run_context.h"
 
 namespace props {
@@ -35,13 +36,14 @@ nlohmann::json collisionsJson(const CollisionReport& report);
 nlohmann::json planJson(const GoodPathStats& stats, const std::vector<std::string>& failed_repairs);
 
 // A stage in summary.json: name, status, trajectory_sha256 where it used the trajectory, note,
-// wall_s and the fields of its typed report.
-nlohmann::json stageJson(const StageRecord& record, const RunContext& context);
+// wall_s and the fields of its report (StageReport::json).
+nlohmann::json stageJson(const StageRecord& record);
 
-// summary.json.
+// summary.json: the job, the cell, the stages and what each report adds (StageReport::addToSummary).
 nlohmann::json summaryJson(const RunContext& context, double elapsed_s);
 
-// A few lines for the terminal about the physics stage.
-std::string physicsText(const RunContext& context);
+// A few lines for the terminal about the physics stage's run (task `task`, folder `dir`).
+std::string physicsText(const PhysicsReport& physics, std::int64_t task,
+                        const std::filesystem::path& dir);
 
 }  // namespace props

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "twin/core/error.h"
-#include "twin/pipeline/csv.h"
+#include "twin/files/csv.h"
 
 namespace props {
 

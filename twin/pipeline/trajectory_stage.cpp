@@ -8,8 +8,11 @@
 #include "twin/core/mesh.h"
 #include "twin/core/sha256.h"
 #include "twin/db/database.h"
+#include "twin/files/atomic_file.h"
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/run_context.h"
+#include "twin/pipeline/run_report.h"
+#include "twin/pipeline/summary.h"
 #include "twin/pipeline/stages.h"
 #include "twin/pipeline/trajectory_file.h"
 
@@ -69,10 +72,55 @@ Trajectory jobTrajectory(const RunJob& job) {
                          trajectoryOptions(job.scenario));
 }
 
+nlohmann::json TrajectoryReport::json() const {
+  nlohmann::json skipped_json = nlohmann::json::array();
+  for (const SkippedPath& p : skipped) {
+    skipped_json.push_back({{"path", p.path}, {"point", p.global_point}, {"reason", p.reason}});
+  }
+  nlohmann::json j = {{"knots", knots},
+                      {"duration_s", duration_s},
+                      {"press_depth_m", press_depth_m},
+                      {"skipped_paths", skipped_json}};
+  if (written) j["file"] = file;
+  if (plan) {
+    j["good_path"] = planJson(*plan, failed_repairs);
+    j["marks_file"] = marks_file;
+  }
+  return j;
+}
+
+std::vector<Metric> TrajectoryReport::metrics() const {
+  std::vector<Metric> m = {exactMetric("trajectory.sha256", sha256),
+                           exactMetric("trajectory.knots", knots),
+                           exactMetric("trajectory.duration_s", duration_s),
+                           exactMetric("path.unreachable_paths", skipped.size())};
+  if (plan) {
+    const GoodPathStats& g = *plan;
+    m.push_back(exactMetric("good_path.free_points", g.free));
+    m.push_back(exactMetric("good_path.colliding_points", g.colliding));
+    m.push_back(exactMetric("good_path.unreachable_points", g.unreachable));
+    m.push_back(exactMetric("good_path.polished_points", g.polished));
+    m.push_back(exactMetric("good_path.runs", g.runs));
+    m.push_back(exactMetric("good_path.failed_repairs", failed_repairs.size()));
+    m.push_back(exactMetric("path.air_time_s", g.air_time_s));
+    m.push_back(exactMetric("path.cycle_time_s", g.cycle_time_s));
+  }
+  m.push_back(exactMetric("ik.largest_path_step_rad", largest_path_step_rad));
+  return m;
+}
+
+void TrajectoryReport::addToPage(ReportPage& page) const {
+  // The polish points marked.
+  if (!plan) return;
+  const std::string f =
+      page.png("marks.png", marksPlot(readMarksCsv((page.dir / marks_file).string())));
+  page.body << "<h2>Polish points</h2>\n<img src=\"" << f << "\" alt=\"polish points marked\">\n";
+}
+
 namespace {
 
 // The good path's marks and runs, in one transaction.
-void storeGoodPath(RunContext& ctx, const GoodPath& g) {
+void storeGoodPath(const RunContext& ctx, const GoodPath& g) {
   std::vector<CollisionMarkRow> marks;
   for (const PointRecord& p : g.points) {
     marks.push_back(
@@ -85,10 +133,6 @@ void storeGoodPath(RunContext& ctx, const GoodPath& g) {
   ctx.db->storeGoodPath(ctx.task, g.runs_W, g.run_source, g.trajectory, axis_C);
   t.commit();
 }
-
-}  // namespace
-
-namespace {
 
 // "none of the 1711 polish points can be worked: 1711 unreachable (first: face 6 pass 0 point 0,
 // out of reach by 2.07 m ...), 0 colliding".
@@ -116,47 +160,66 @@ std::string noPointMessage(const std::vector<PointRecord>& points) {
   return m;
 }
 
+// The largest joint step (infinity norm) between consecutive knots along the paths (approach,
+// polish, retract): where the IK follows the surface.
+double largestPathStep(const Trajectory& t) {
+  double worst = 0.0;
+  for (std::size_t k = 1; k < t.knots.size(); ++k) {
+    if (t.knots[k].kind == MoveKind::kLink) continue;
+    worst = std::max(worst, (t.knots[k].q - t.knots[k - 1].q).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
 class TrajectoryStage final : public Stage {
  public:
   const char* name() const override { return "trajectory"; }
+  std::vector<Port> needs() const override { return {Port::kToolPaths}; }
+  std::vector<Port> gives() const override { return {Port::kTrajectory}; }
   bool usesTrajectory() const override { return true; }
 
-  StageOutcome run(RunContext& ctx) override {
+  StageResult run(const RunContext& ctx) override {
     const RunJob& job = ctx.job;
     if (ctx.progress) ctx.progress->update("trajectory", 0.0);
-    TrajectoryReport r;
+    auto r = std::make_shared<TrajectoryReport>();
+    StageResult result;
     if (job.scenario.planning.good_path) {
       GoodPath g = jobGoodPath(job);
-      writeFileAtomically((ctx.staging / r.marks_file).string(), marksCsv(g.points));
+      writeFileAtomically((ctx.staging / r->marks_file).string(), marksCsv(g.points));
       storeGoodPath(ctx, g);
-      r.plan = g.stats;
-      r.failed_repairs = g.failed_repairs;
+      r->plan = g.stats;
+      r->failed_repairs = g.failed_repairs;
       // No run at all: say why from the marks (out of reach, at a limit, colliding), first
       // point first, instead of "no tool path points".
       if (!g.trajectory.ok && g.stats.free == 0 && !g.points.empty()) {
         g.trajectory.failure = noPointMessage(g.points);
       }
-      ctx.trajectory = std::move(g.trajectory);
+      result.trajectory = std::move(g.trajectory);
     } else {
-      ctx.trajectory = jobTrajectory(job);
+      result.trajectory = jobTrajectory(job);
     }
-    const Trajectory& t = *ctx.trajectory;
-    r.knots = t.knots.size();
-    r.duration_s = t.duration_s();
-    r.press_depth_m = trajectoryOptions(job.scenario).press_depth_m;
-    r.skipped = t.skipped;
-    r.failure = t.failure;
-    ctx.trajectory_report = r;
-    if (!t.ok) return {StageStatus::kFailed, t.failure};
+    const Trajectory& t = *result.trajectory;
+    r->knots = t.knots.size();
+    r->duration_s = t.duration_s();
+    r->press_depth_m = trajectoryOptions(job.scenario).press_depth_m;
+    r->skipped = t.skipped;
+    r->failure = t.failure;
+    r->largest_path_step_rad = largestPathStep(t);
+    result.report = r;
+    if (!t.ok) {
+      result.outcome = {StageStatus::kFailed, t.failure};
+      return result;
+    }
     const std::string csv = trajectoryCsv(t, job.robot.chain.dof());
-    ctx.trajectory_sha256 = sha256Hex(csv);
-    writeFileAtomically((ctx.staging / r.file).string(), csv);
-    StageOutcome out;
+    r->sha256 = result.trajectory_sha256 = sha256Hex(csv);
+    writeFileAtomically((ctx.staging / r->file).string(), csv);
+    r->written = true;
     if (!t.skipped.empty()) {
-      out.note = std::to_string(t.skipped.size()) + " of " + std::to_string(job.paths_W.size()) +
-                 " paths cannot be followed and are left out";
+      result.outcome.note = std::to_string(t.skipped.size()) + " of " +
+                            std::to_string(job.paths_W.size()) +
+                            " paths cannot be followed and are left out";
     }
-    return out;
+    return result;
   }
 };
 

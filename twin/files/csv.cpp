@@ -1,4 +1,4 @@
-#include "twin/pipeline/csv.h"
+#include "twin/files/csv.h"
 
 #include <cmath>
 #include <cstdio>

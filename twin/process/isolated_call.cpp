@@ -1,4 +1,4 @@
-#include "twin/core/isolated_call.h"
+#include "twin/process/isolated_call.h"
 
 #include <sys/resource.h>
 #include <sys/wait.h>
