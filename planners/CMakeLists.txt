@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)
 
 add_library(props_planners
   joint_planner.cpp
+  air_moves.cpp
   good_path.cpp
   layout.cpp
 )

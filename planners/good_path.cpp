@@ -11,6 +11,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "planners/air_moves.h"
 #include "twin/core/error.h"
 #include "twin/core/ik.h"
 #include "twin/core/input_file.h"
@@ -36,12 +37,8 @@ double airTime(const Trajectory& t) {
 
 namespace {
 
-// A joint step larger than this between neighbouring polish points is not a continuation (the
-// trajectory builder's own bound).
-constexpr double kLargeJointStep = 0.2;
-
 // Why a run starts at a point: a stretch of free points begins there, no orientation of it
-// follows from one of the point before within kLargeJointStep, or the step to it collides.
+// follows from one of the point before within kLargeJointStepRad, or the step to it collides.
 constexpr char kCutStretch = 1, kCutJump = 2, kCutMotion = 3;
 constexpr int kLadderRounds = 20;
 
@@ -58,7 +55,7 @@ struct Previous {
   Vec3 p_WC, axis;
 };
 
-struct Planner {
+struct PointMarker {
   const RobotModel& robot;
   const Workcell& cell;
   const CellCollision* collision;  // null: reach only (nothing is marked colliding)
@@ -69,7 +66,8 @@ struct Planner {
   Iso3 X_WB, X_BW, X_FC, X_CF;
   Vec3 axis_C;
 
-  Planner(const RobotModel& r, const Workcell& c, const CellCollision* cc, const GoodPathOptions& o)
+  PointMarker(const RobotModel& r, const Workcell& c, const CellCollision* cc,
+              const GoodPathOptions& o)
       : robot(r),
         cell(c),
         collision(cc),
@@ -78,9 +76,9 @@ struct Planner {
         data(cc ? cc->makeData() : nullptr) {
     X_WB = c.robot.X_WB;
     X_BW = X_WB.inverse();
-    X_FC = c.tool.X_FT * c.tool.X_TC;
+    X_FC = c.tool.X_FC();
     X_CF = X_FC.inverse();
-    axis_C = (c.tool.X_TC.linear().transpose() * c.tool.compliance.axis_T).normalized();
+    axis_C = c.tool.complianceAxis_C();
   }
 
   std::string pairs(const Eigen::VectorXd& q) {
@@ -120,13 +118,13 @@ struct Planner {
   }
 
   // From q at the commanded (p0, a0) to (p1, a1) by free-roll continuation, each IK step within
-  // kLargeJointStep: the stretch halved up to `depth` times where one step would jump (near the
+  // kLargeJointStepRad: the stretch halved up to `depth` times where one step would jump (near the
   // wrist singularity), as the trajectory builder follows it.
   bool follow(const Vec3& p0, const Vec3& a0, const Vec3& p1, const Vec3& a1,
               const Eigen::VectorXd& q, int depth, Eigen::VectorXd& out) {
     const IkResult r =
         ik.solveAxisStep(X_BW * p1, X_BW.linear() * a1, X_FC, axis_C, q, options.trajectory.ik);
-    if (r.ok && (r.q - q).cwiseAbs().maxCoeff() <= kLargeJointStep) {
+    if (r.ok && (r.q - q).cwiseAbs().maxCoeff() <= kLargeJointStepRad) {
       out = r.q;
       return true;
     }
@@ -232,7 +230,7 @@ void ladder(const std::vector<std::vector<Node>>& nodes, std::size_t b, std::siz
       }
       for (std::size_t p = 0; p < nodes[i - 1].size(); ++p) {
         const double step = (nodes[i][a].q - nodes[i - 1][p].q).cwiseAbs().maxCoeff();
-        const bool follows = step <= kLargeJointStep || (p == 0 && nodes[i][a].continuous);
+        const bool follows = step <= kLargeJointStepRad || (p == 0 && nodes[i][a].continuous);
         if (!follows || !(cost[li - 1][p] < inf) || forbidden.count({i, int(p), int(a)})) continue;
         const double c = cost[li - 1][p] + step + own;
         if (c < cost[li][a]) {
@@ -357,9 +355,9 @@ namespace {
 // Marks every polish point and chooses its orientation; fills `chosen` (per record: the node,
 // -1 when not free) and `cut_before` (per record: a run starts here). Stops once more than
 // max_not_free points are not free (-1: never), the rest left unmarked; returns the points marked.
-std::size_t markAll(Planner& pl, const std::vector<ToolPath>& paths_W, const Eigen::VectorXd& home,
-                    std::vector<PointRecord>& recs, std::vector<std::vector<Node>>& nodes,
-                    long max_not_free = -1) {
+std::size_t markAll(PointMarker& pl, const std::vector<ToolPath>& paths_W,
+                    const Eigen::VectorXd& home, std::vector<PointRecord>& recs,
+                    std::vector<std::vector<Node>>& nodes, long max_not_free = -1) {
   nodes.assign(recs.size(), {});
   Eigen::VectorXd q_last = home;
   std::size_t r = 0;
@@ -419,7 +417,7 @@ ToolPathPoint airPoint(ToolPathPoint p, MoveKind kind, const GoodPathOptions& op
 // True when the arm reaches the air point of rec (on node n's axis) from n by continuation and
 // is free there with air_clearance_m to spare (the tip included); q: that configuration. Else
 // `why` says which.
-bool airEnd(Planner& pl, const CellCollision& air, CellCollisionData& data,
+bool airEnd(PointMarker& pl, const CellCollision& air, CellCollisionData& data,
             const std::vector<ToolPath>& paths_W, const PointRecord& rec, const Node& n,
             Eigen::VectorXd& q, std::string& why) {
   ToolPathPoint p = paths_W[rec.path].points[rec.point];
@@ -454,7 +452,7 @@ PolishMarks markPolishPoints(const RobotModel& robot, const Workcell& cell,
                              const CellCollision* polish, const std::vector<ToolPath>& paths_W,
                              const Eigen::VectorXd& home, const GoodPathOptions& options,
                              long max_not_free) {
-  Planner pl(robot, cell, polish, options);
+  PointMarker pl(robot, cell, polish, options);
   PolishMarks out;
   out.points = polishRecords(paths_W);
   std::vector<std::vector<Node>> nodes;
@@ -473,7 +471,7 @@ std::vector<PointRecord> markGrid(const RobotModel& robot, const Workcell& cell,
                                   const CellCollision& polish,
                                   const std::vector<SurfaceGridPoint>& grid_W,
                                   const Eigen::VectorXd& home, const GoodPathOptions& options) {
-  Planner pl(robot, cell, &polish, options);
+  PointMarker pl(robot, cell, &polish, options);
   std::vector<PointRecord> out;
   Eigen::VectorXd seed = home;
   for (std::size_t i = 0; i < grid_W.size(); ++i) {
@@ -532,270 +530,257 @@ DenseCheck denseCheck(const Trajectory& t, const CellCollision& polish, const Ce
   return out;
 }
 
-GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellCollision& collision,
-                      const CellCollision& air, const std::vector<ToolPath>& paths_W,
-                      const Eigen::VectorXd& home, const GoodPathOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
+namespace {
+
+// What planGoodPath works on, round after round: the marked points with their orientations
+// (nodes), the points the dense re-check forced out, and this round's choice of orientation and
+// cuts.
+struct PlanState {
+  const RobotModel& robot;
+  const Workcell& cell;
+  const CellCollision& polish;
+  const CellCollision& air;
+  const std::vector<ToolPath>& paths_W;
+  const Eigen::VectorXd& home;
+  const GoodPathOptions& options;
+  PointMarker marker;
+  std::unique_ptr<CellCollisionData> air_data;
+  JointPlanner joint_planner;
   GoodPath out;
-  Planner pl(robot, cell, &collision, options);
-  auto air_data = air.makeData();
-  // The arm's home must be free: every move starts there.
-  {
-    std::vector<CellContact> contacts;
-    if (air.collides(home, *air_data, contacts)) {
-      std::string pairs;
-      for (std::size_t i = 0; i < contacts.size() && i < 3; ++i) {
-        pairs += (i ? ", " : "") + air.describe(contacts[i]);
-      }
-      out.trajectory.failure = "the arm's home configuration collides: " + pairs;
-      out.failed_repairs.push_back(out.trajectory.failure);
+  std::vector<std::vector<Node>> nodes;  // per point, its free orientations
+  std::vector<char> forced;              // left out by an earlier round's dense re-check
+  std::vector<int> choice;               // per point, the orientation chosen (-1: none)
+  std::vector<char> cut_before;          // per point, why a run starts there (0: it does not)
+  std::vector<Run> runs;
+  std::vector<Eigen::VectorXd> hints;  // per run, the configuration of its approach
+
+  PlanState(const RobotModel& r, const Workcell& c, const CellCollision& p, const CellCollision& a,
+            const std::vector<ToolPath>& paths, const Eigen::VectorXd& h, const GoodPathOptions& o)
+      : robot(r),
+        cell(c),
+        polish(p),
+        air(a),
+        paths_W(paths),
+        home(h),
+        options(o),
+        marker(r, c, &p, o),
+        air_data(a.makeData()),
+        joint_planner(r, a, o.repair) {}
+};
+
+// The arm's home must be free: every move starts there. Empty when it is, else the failure.
+std::string homeCollision(PlanState& s) {
+  std::vector<CellContact> contacts;
+  if (!s.air.collides(s.home, *s.air_data, contacts)) return {};
+  std::string pairs;
+  for (std::size_t i = 0; i < contacts.size() && i < 3; ++i) {
+    pairs += (i ? ", " : "") + s.air.describe(contacts[i]);
+  }
+  return "the arm's home configuration collides: " + pairs;
+}
+
+// A round starts: points the re-check of the round before found colliding are marked 1 and left
+// out, the others free until this round's runs leave them out.
+void startRound(PlanState& s, int round) {
+  s.out.stats = GoodPathStats{};
+  s.out.stats.rounds = round;
+  s.out.failed_repairs.clear();
+  std::vector<PointRecord>& recs = s.out.points;
+  for (std::size_t i = 0; i < recs.size(); ++i) {
+    if (s.forced[i] && !s.nodes[i].empty()) {
+      s.nodes[i].clear();
+      recs[i].mark = PointMark::kColliding;
+      recs[i].reason = "collides in the dense re-check of the path followed";
+    } else if (!s.nodes[i].empty()) {
+      recs[i].mark = PointMark::kFree;
+      recs[i].reason.clear();
     }
   }
-  // The records, one per polish point, in the paths' order.
-  std::vector<PointRecord>& recs = out.points;
-  recs = polishRecords(paths_W);
-  std::vector<char> forced(recs.size(), 0);
-  JointPlanner joint_planner(robot, air, options.repair);
+}
+
+// The ladder over one stretch [b, e): its chosen steps, each checked as a joint-space motion; a
+// colliding one is taken out of the ladder and the ladder solved again, until the chosen steps
+// are free (or, after kLadderRounds, the stretch is cut where they are not).
+void solveStretch(PlanState& s, std::size_t b, std::size_t e) {
+  s.cut_before[b] = kCutStretch;
+  std::set<Edge> forbidden;
+  for (int again = 0; again < kLadderRounds; ++again) {
+    ladder(s.nodes, b, e, s.options.tilt_cost_per_rad, forbidden, s.choice, s.cut_before);
+    bool changed = false;
+    for (std::size_t i = b + 1; i < e; ++i) {
+      if (s.cut_before[i]) continue;
+      const Edge edge{i, s.choice[i - 1], s.choice[i]};
+      if (forbidden.count(edge)) continue;
+      if (s.polish
+              .checkMotion(s.nodes[i - 1][s.choice[i - 1]].q, s.nodes[i][s.choice[i]].q,
+                           *s.marker.data)
+              .collides) {
+        forbidden.insert(edge);
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  for (std::size_t i = b + 1; i < e; ++i) {
+    if (!s.cut_before[i] && forbidden.count({i, s.choice[i - 1], s.choice[i]}))
+      s.cut_before[i] = kCutMotion;
+  }
+}
+
+// The ladder over each stretch of free points that follow one another in a path (an air move of
+// the planned path between two polish points ends a stretch).
+void solveLadders(PlanState& s) {
+  const std::vector<PointRecord>& recs = s.out.points;
+  s.choice.assign(recs.size(), -1);
+  s.cut_before.assign(recs.size(), 0);
+  for (std::size_t b = 0; b < recs.size();) {
+    std::size_t e = b;
+    while (e < recs.size() && recs[e].path == recs[b].path && !s.nodes[e].empty() &&
+           (e == b || recs[e].point == recs[e - 1].point + 1)) {
+      ++e;
+    }
+    if (e == b) {
+      ++b;
+      continue;
+    }
+    solveStretch(s, b, e);
+    b = e;
+  }
+  for (char c : s.cut_before) {
+    s.out.stats.cuts_jump += c == kCutJump;
+    s.out.stats.cuts_motion += c == kCutMotion;
+  }
+}
+
+// The runs: stretches of chosen points between cuts, [begin, end) each.
+std::vector<std::pair<std::size_t, std::size_t>> runSpans(const PlanState& s) {
+  const std::vector<PointRecord>& recs = s.out.points;
+  std::vector<std::pair<std::size_t, std::size_t>> spans;
+  for (std::size_t i = 0; i < recs.size(); ++i) {
+    if (s.choice[i] < 0) continue;
+    if (s.cut_before[i] || i == 0 || s.choice[i - 1] < 0 || recs[i - 1].path != recs[i].path) {
+      spans.emplace_back(i, i);
+    }
+    spans.back().second = i + 1;
+  }
+  return spans;
+}
+
+// The run of points [b, e) of one planned path: its approach, the points at their chosen
+// orientations, its retract; the records told what was chosen.
+Run makeRun(PlanState& s, std::size_t b, std::size_t e) {
+  std::vector<PointRecord>& recs = s.out.points;
+  const ToolPath& src = s.paths_W[recs[b].path];
+  Run run;
+  run.path.face_index = src.face_index;
+  run.path.pattern = src.pattern;
+  run.path.frame = src.frame;
+  run.source = recs[b].path;
+  for (std::size_t i = b; i < e; ++i) {
+    const Node& n = s.nodes[i][s.choice[i]];
+    ToolPathPoint p = src.points[recs[i].point];
+    p.axis_P = n.axis_W;
+    if (i == b) run.path.points.push_back(airPoint(p, MoveKind::kApproach, s.options));
+    run.path.points.push_back(p);
+    if (i == b) run.record_of.push_back(int(i));
+    run.record_of.push_back(int(i));
+    if (i + 1 == e) {
+      run.path.points.push_back(airPoint(p, MoveKind::kRetract, s.options));
+      run.record_of.push_back(int(i));
+    }
+    recs[i].axis_W = n.axis_W;
+    recs[i].tilt_rad = n.tilt;
+    recs[i].q = n.q;
+  }
+  return run;
+}
+
+// Each run's ends in the air: the approach to its first point and the retract from its last,
+// approach_height_m back along the axis, must be free of everything (the tip included); a point
+// whose approach or retract collides is left out and the run starts (ends) after it.
+void makeRuns(PlanState& s) {
+  std::vector<PointRecord>& recs = s.out.points;
+  s.runs.clear();
+  s.hints.clear();
+  for (auto [b, e] : runSpans(s)) {
+    Eigen::VectorXd q_in, q_out;
+    std::string why;
+    const auto leaveOut = [&](std::size_t i, const char* what) {
+      recs[i].mark = PointMark::kColliding;
+      recs[i].reason = std::string("its ") + what + " in the air " + why;
+      s.choice[i] = -1;
+    };
+    while (b < e && !airEnd(s.marker, s.air, *s.air_data, s.paths_W, recs[b],
+                            s.nodes[b][s.choice[b]], q_in, why)) {
+      leaveOut(b++, "approach");
+    }
+    while (e > b && !airEnd(s.marker, s.air, *s.air_data, s.paths_W, recs[e - 1],
+                            s.nodes[e - 1][s.choice[e - 1]], q_out, why)) {
+      leaveOut(--e, "retract");
+    }
+    if (b == e) continue;
+    s.runs.push_back(makeRun(s, b, e));
+    s.hints.push_back(q_in);
+  }
+}
+
+// The trajectory through the runs from home and back, every move between them planned
+// (RepairedAirMoves), with what the moves cost and the ones not found.
+void linkRuns(PlanState& s) {
+  GoodPath& out = s.out;
+  RepairedAirMoves moves(s.joint_planner, s.air, *s.air_data, s.home);
+  TrajectoryOptions topt = s.options.trajectory;
+  topt.link_lift_m = s.options.lift_m;
+  topt.air_moves = &moves;
+  topt.start_hints = s.hints;
+  out.runs_W.clear();
+  out.run_source.clear();
+  for (const Run& run : s.runs) {
+    out.runs_W.push_back(run.path);
+    out.run_source.push_back(run.source);
+  }
+  out.trajectory = buildTrajectory(s.robot, s.cell, out.runs_W, s.home, topt);
+  static_cast<AirMoveStats&>(out.stats) = moves.stats();
+  for (const SkippedPath& k : out.trajectory.skipped) {
+    out.failed_repairs.push_back("run " + std::to_string(k.path) + " (face " +
+                                 std::to_string(out.runs_W[k.path].face_index) + "): " + k.reason);
+  }
+  if (!out.trajectory.end_note.empty()) {
+    out.failed_repairs.push_back("back home: " + out.trajectory.end_note);
+  }
+}
+
+// The dense re-check of what the arm will do. True when it forced new points out and a round is
+// left to plan again; otherwise the points of the runs followed are marked polished.
+bool recheck(PlanState& s, bool last_round) {
+  GoodPath& out = s.out;
+  const auto& knots = out.trajectory.knots;
+  const DenseCheck dc = denseCheck(out.trajectory, s.polish, s.air, s.options);
+  out.stats.final_checked_configurations = dc.checked;
+  out.stats.final_colliding_configurations = dc.colliding;
+  bool again = false;
+  for (std::size_t k : dc.knots) {
+    if (knots[k].path < 0 || knots[k].point < 0) continue;
+    const int rec = s.runs[knots[k].path].record_of[knots[k].point];
+    if (!s.forced[rec]) {
+      s.forced[rec] = 1;
+      again = true;
+    }
+  }
+  if (again && !last_round) return true;
+  std::vector<char> run_followed(s.runs.size(), 1);
+  for (const SkippedPath& k : out.trajectory.skipped) run_followed[k.path] = 0;
+  for (std::size_t ri = 0; ri < s.runs.size(); ++ri) {
+    if (!run_followed[ri]) continue;
+    for (int rec : s.runs[ri].record_of) out.points[rec].polished = true;
+  }
+  return false;
+}
+
+// The figures of the points as they end, and of the trajectory.
+void countPoints(GoodPath& out) {
   GoodPathStats& st = out.stats;
-  std::vector<std::vector<Node>> nodes;
-  markAll(pl, paths_W, home, recs, nodes);
-  const int rounds = out.trajectory.failure.empty() ? std::max(1, options.max_rounds) : 0;
-  for (int round = 1; round <= rounds; ++round) {
-    st = GoodPathStats{};
-    st.rounds = round;
-    out.failed_repairs.clear();
-    // Points the re-check of the round before found colliding: marked 1, left out.
-    for (std::size_t i = 0; i < recs.size(); ++i) {
-      if (forced[i] && !nodes[i].empty()) {
-        nodes[i].clear();
-        recs[i].mark = PointMark::kColliding;
-        recs[i].reason = "collides in the dense re-check of the path followed";
-      } else if (!nodes[i].empty()) {
-        recs[i].mark = PointMark::kFree;  // until this round's runs leave it out
-        recs[i].reason.clear();
-      }
-    }
-    // The ladder over each stretch of free points that follow one another in a path (an air
-    // move of the planned path between two polish points ends a stretch).
-    std::vector<int> choice(recs.size(), -1);
-    std::vector<char> cut_before(recs.size(), 0);
-    for (std::size_t b = 0; b < recs.size();) {
-      std::size_t e = b;
-      while (e < recs.size() && recs[e].path == recs[b].path && !nodes[e].empty() &&
-             (e == b || recs[e].point == recs[e - 1].point + 1)) {
-        ++e;
-      }
-      if (e == b) {
-        ++b;
-        continue;
-      }
-      cut_before[b] = kCutStretch;
-      // The chosen steps, each checked as a joint-space motion: a colliding one is taken out of
-      // the ladder and the ladder solved again, until the chosen steps are free (or, after
-      // kLadderRounds, the stretch is cut where they are not).
-      std::set<Edge> forbidden;
-      for (int again = 0; again < kLadderRounds; ++again) {
-        ladder(nodes, b, e, options.tilt_cost_per_rad, forbidden, choice, cut_before);
-        bool changed = false;
-        for (std::size_t i = b + 1; i < e; ++i) {
-          if (cut_before[i]) continue;
-          const Edge edge{i, choice[i - 1], choice[i]};
-          if (forbidden.count(edge)) continue;
-          if (collision.checkMotion(nodes[i - 1][choice[i - 1]].q, nodes[i][choice[i]].q, *pl.data)
-                  .collides) {
-            forbidden.insert(edge);
-            changed = true;
-          }
-        }
-        if (!changed) break;
-      }
-      for (std::size_t i = b + 1; i < e; ++i) {
-        if (!cut_before[i] && forbidden.count({i, choice[i - 1], choice[i]}))
-          cut_before[i] = kCutMotion;
-      }
-      b = e;
-    }
-    for (char c : cut_before) {
-      st.cuts_jump += c == kCutJump;
-      st.cuts_motion += c == kCutMotion;
-    }
-    // The runs: stretches of chosen points between cuts.
-    std::vector<std::pair<std::size_t, std::size_t>> spans;
-    for (std::size_t i = 0; i < recs.size(); ++i) {
-      if (choice[i] < 0) continue;
-      if (cut_before[i] || i == 0 || choice[i - 1] < 0 || recs[i - 1].path != recs[i].path) {
-        spans.emplace_back(i, i);
-      }
-      spans.back().second = i + 1;
-    }
-    // Each run's ends in the air: the approach to its first point and the retract from its last,
-    // approach_height_m back along the axis, must be free of everything (the tip included); a
-    // point whose approach or retract collides is left out and the run starts (ends) after it.
-    std::vector<Run> runs;
-    std::vector<Eigen::VectorXd> hints;
-    for (auto [b, e] : spans) {
-      Eigen::VectorXd q_in, q_out;
-      std::string why;
-      auto leaveOut = [&](std::size_t i, const char* what) {
-        recs[i].mark = PointMark::kColliding;
-        recs[i].reason = std::string("its ") + what + " in the air " + why;
-        choice[i] = -1;
-      };
-      while (b < e &&
-             !airEnd(pl, air, *air_data, paths_W, recs[b], nodes[b][choice[b]], q_in, why)) {
-        leaveOut(b++, "approach");
-      }
-      while (e > b && !airEnd(pl, air, *air_data, paths_W, recs[e - 1], nodes[e - 1][choice[e - 1]],
-                              q_out, why)) {
-        leaveOut(--e, "retract");
-      }
-      if (b == e) continue;
-      const ToolPath& src = paths_W[recs[b].path];
-      Run run;
-      run.path.face_index = src.face_index;
-      run.path.pattern = src.pattern;
-      run.path.frame = src.frame;
-      run.source = recs[b].path;
-      for (std::size_t i = b; i < e; ++i) {
-        const Node& n = nodes[i][choice[i]];
-        ToolPathPoint p = src.points[recs[i].point];
-        p.axis_P = n.axis_W;
-        if (i == b) run.path.points.push_back(airPoint(p, MoveKind::kApproach, options));
-        run.path.points.push_back(p);
-        if (i == b) run.record_of.push_back(int(i));
-        run.record_of.push_back(int(i));
-        if (i + 1 == e) {
-          run.path.points.push_back(airPoint(p, MoveKind::kRetract, options));
-          run.record_of.push_back(int(i));
-        }
-        recs[i].axis_W = n.axis_W;
-        recs[i].tilt_rad = n.tilt;
-        recs[i].q = n.q;
-      }
-      runs.push_back(std::move(run));
-      hints.push_back(q_in);
-    }
-    // The trajectory through the runs, every move between them planned.
-    TrajectoryOptions topt = options.trajectory;
-    using Attempt = TrajectoryOptions::LinkAttempt;
-    topt.link_lift_m = options.lift_m;
-    // A query OMPL cannot solve: each end is asked whether it connects to home (once per
-    // configuration). Both do: the move goes by way of home. One does not: the arm is trapped at
-    // the start (later queries from it fail at once), or the goal is cut off (its run is left
-    // out); either is named.
-    std::map<std::vector<double>, std::optional<std::vector<Eigen::VectorXd>>> to_home;
-    auto key = [](const Eigen::VectorXd& q) {
-      return std::vector<double>(q.data(), q.data() + q.size());
-    };
-    auto pathHome =
-        [&](const Eigen::VectorXd& q) -> const std::optional<std::vector<Eigen::VectorXd>>& {
-      auto found = to_home.find(key(q));
-      if (found != to_home.end()) return found->second;
-      std::optional<std::vector<Eigen::VectorXd>> p;
-      if (q == home) {
-        p = std::vector<Eigen::VectorXd>{home};
-      } else {
-        const RepairResult r = joint_planner.plan(q, home);
-        if (r.planned) {
-          ++st.repairs;
-          st.repair_ms.push_back(r.plan_ms);
-          st.repairs_solved += r.solved;
-        }
-        if (r.solved) p = r.path;
-      }
-      return to_home.emplace(key(q), std::move(p)).first->second;
-    };
-    topt.link_planner = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to, Attempt attempt,
-                            std::vector<Eigen::VectorXd>& via, std::string& why) {
-      const bool direct_only = attempt == Attempt::kStraight || attempt == Attempt::kLiftStraight;
-      if (attempt == Attempt::kStraight) ++st.links;
-      const auto known = to_home.find(key(from));
-      if (!direct_only && known != to_home.end() && !known->second) {
-        why = "the arm is trapped where it is: no path from there to home either";
-        return false;
-      }
-      const RepairResult r = joint_planner.plan(from, to, direct_only);
-      if (r.solved && attempt == Attempt::kStraight) ++st.direct_links;
-      if (r.solved && attempt == Attempt::kLiftStraight) ++st.lift_links;
-      if (r.planned) {
-        ++st.repairs;
-        st.repair_ms.push_back(r.plan_ms);
-        if (r.solved) {
-          ++st.repairs_solved;
-          st.length_before_rad += r.length_before_rad;
-          st.length_after_rad += r.length_after_rad;
-        }
-      }
-      if (r.solved) {
-        via.assign(r.path.begin() + 1, r.path.end());
-        return true;
-      }
-      why = r.failure;
-      if (attempt != Attempt::kPlanned || !r.planned) return false;
-      const auto& out_home = pathHome(from);
-      if (!out_home) {
-        why += "; the arm is trapped where it is: no path from there to home either";
-        return false;
-      }
-      const auto& in_home = pathHome(to);
-      if (!in_home) {
-        // Said once per path; when every path says it, the home may be what is boxed in.
-        std::ostringstream at;
-        at.precision(4);
-        for (Eigen::Index j = 0; j < home.size(); ++j)
-          at << (j ? ", " : "") << home[j] * 180.0 / M_PI;
-        why += "; the goal is cut off: no path from it to home either (home: q = [" + at.str() +
-               "] deg; if the arm is boxed in there, under a table or behind a part, give it "
-               "another: robot.home_deg)";
-        return false;
-      }
-      via.assign(out_home->begin() + 1, out_home->end());
-      via.insert(via.end(), in_home->rbegin() + 1, in_home->rend());
-      ++st.via_home_links;
-      return true;
-    };
-    topt.air_free = [&](const Eigen::VectorXd& q) { return !air.inCollision(q, *air_data); };
-    out.runs_W.clear();
-    out.run_source.clear();
-    for (const Run& run : runs) {
-      out.runs_W.push_back(run.path);
-      out.run_source.push_back(run.source);
-    }
-    topt.start_hints = hints;
-    out.trajectory = buildTrajectory(robot, cell, out.runs_W, home, topt);
-    for (const SkippedPath& s : out.trajectory.skipped) {
-      out.failed_repairs.push_back("run " + std::to_string(s.path) + " (face " +
-                                   std::to_string(out.runs_W[s.path].face_index) +
-                                   "): " + s.reason);
-    }
-    if (!out.trajectory.end_note.empty()) {
-      out.failed_repairs.push_back("back home: " + out.trajectory.end_note);
-    }
-    // The dense re-check of what the arm will do.
-    std::vector<char> run_followed(runs.size(), 1);
-    for (const SkippedPath& s : out.trajectory.skipped) run_followed[s.path] = 0;
-    bool again = false;
-    const auto& knots = out.trajectory.knots;
-    const DenseCheck dc = denseCheck(out.trajectory, collision, air, options);
-    st.final_checked_configurations = dc.checked;
-    st.final_colliding_configurations = dc.colliding;
-    for (std::size_t k : dc.knots) {
-      if (knots[k].path < 0 || knots[k].point < 0) continue;
-      const int rec = runs[knots[k].path].record_of[knots[k].point];
-      if (!forced[rec]) {
-        forced[rec] = 1;
-        again = true;
-      }
-    }
-    if (!again || round == rounds) {
-      for (std::size_t ri = 0; ri < runs.size(); ++ri) {
-        if (!run_followed[ri]) continue;
-        for (int rec : runs[ri].record_of) recs[rec].polished = true;
-      }
-      break;
-    }
-  }
-  for (const PointRecord& r : recs) {
+  for (const PointRecord& r : out.points) {
     ++st.points;
     st.free += r.mark == PointMark::kFree;
     st.colliding += r.mark == PointMark::kColliding;
@@ -806,18 +791,49 @@ GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellC
   st.runs = int(out.runs_W.size());
   st.cycle_time_s = out.trajectory.duration_s();
   st.air_time_s = airTime(out.trajectory);
-  st.plan_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (options.baseline) {
-    const Trajectory base = buildTrajectory(robot, cell, paths_W, home, options.trajectory);
-    st.baseline_ok = base.ok;
-    st.baseline_cycle_time_s = base.duration_s();
-    st.baseline_air_time_s = airTime(base);
-    const DenseCheck dc = denseCheck(base, collision, air, options);
-    st.baseline_checked_configurations = dc.checked;
-    st.baseline_colliding_configurations = dc.colliding;
+}
+
+// The same tool paths joined by the fixed lift-and-move links, re-checked as densely: what the
+// good path is compared with (GoodPathOptions::baseline).
+void addBaseline(const PlanState& s, GoodPathStats& st) {
+  const Trajectory base = buildTrajectory(s.robot, s.cell, s.paths_W, s.home, s.options.trajectory);
+  st.baseline_planned = true;
+  st.baseline_ok = base.ok;
+  st.baseline_cycle_time_s = base.duration_s();
+  st.baseline_air_time_s = airTime(base);
+  const DenseCheck dc = denseCheck(base, s.polish, s.air, s.options);
+  st.baseline_checked_configurations = dc.checked;
+  st.baseline_colliding_configurations = dc.colliding;
+}
+
+}  // namespace
+
+// Phases over one state: mark every point, then in rounds: the ladders, the runs cut from them,
+// the moves linking them, the dense re-check (which may force points out for the next round).
+GoodPath planGoodPath(const RobotModel& robot, const Workcell& cell, const CellCollision& polish,
+                      const CellCollision& air, const std::vector<ToolPath>& paths_W,
+                      const Eigen::VectorXd& home, const GoodPathOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  PlanState s(robot, cell, polish, air, paths_W, home, options);
+  s.out.trajectory.failure = homeCollision(s);
+  if (!s.out.trajectory.failure.empty()) s.out.failed_repairs.push_back(s.out.trajectory.failure);
+  // The records, one per polish point, in the paths' order.
+  s.out.points = polishRecords(paths_W);
+  s.forced.assign(s.out.points.size(), 0);
+  markAll(s.marker, paths_W, home, s.out.points, s.nodes);
+  const int rounds = s.out.trajectory.failure.empty() ? std::max(1, options.max_rounds) : 0;
+  for (int round = 1; round <= rounds; ++round) {
+    startRound(s, round);
+    solveLadders(s);
+    makeRuns(s);
+    linkRuns(s);
+    if (!recheck(s, round == rounds)) break;
   }
-  return out;
+  countPoints(s.out);
+  s.out.stats.plan_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (options.baseline) addBaseline(s, s.out.stats);
+  return std::move(s.out);
 }
 
 }  // namespace props

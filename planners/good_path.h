@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "planners/air_moves.h"
 #include "planners/joint_planner.h"
 #include "twin/collision/cell_collision.h"
 #include "twin/core/die.h"
@@ -38,7 +39,7 @@ struct GoodPathOptions {
   double approach_height_m = 0.02;  // a run starts and ends this far back along its axis
   double lift_m = 0.1;              // the short lift between runs, above the higher end
   double air_clearance_m = 0.002;   // the least room around the arm at a run's approach and retract
-  bool baseline = true;             // also build the fixed lift-and-move trajectory, for comparison
+  bool baseline = false;            // also build the fixed lift-and-move trajectory, for comparison
 };
 
 // One polish point of the planned paths.
@@ -55,7 +56,8 @@ struct PointRecord {
   bool polished = false;                   // in the final trajectory
 };
 
-struct GoodPathStats {
+// The good path's figures; its moves in the air's (links, repairs...) are AirMoveStats'.
+struct GoodPathStats : AirMoveStats {
   long points = 0, free = 0, colliding = 0, unreachable = 0;
   long tilted = 0;  // free points worked off their planned axis
   long polished = 0;
@@ -63,17 +65,12 @@ struct GoodPathStats {
   // Runs cut inside a stretch of free points: no orientation follows within the largest joint
   // step, or the joint-space step between the chosen ones collides.
   long cuts_jump = 0, cuts_motion = 0;
-  long links = 0, direct_links = 0;  // moves that are not polishing, and those kept straight
-  long lift_links = 0;               // made as the short lift with a straight move above
-  long via_home_links = 0;           // that OMPL found only by way of home
-  long repairs = 0, repairs_solved = 0;
-  std::vector<double> repair_ms;  // each OMPL query (planning and simplification)
-  double length_before_rad = 0.0, length_after_rad = 0.0;  // over the solved repairs
   long final_checked_configurations = 0, final_colliding_configurations = 0;
   double cycle_time_s = 0.0, air_time_s = 0.0;
   double baseline_cycle_time_s = 0.0, baseline_air_time_s = 0.0;  // the fixed lift-and-move links
   long baseline_checked_configurations = 0, baseline_colliding_configurations = 0;  // re-checked
   bool baseline_ok = false;
+  bool baseline_planned = false;  // the baseline was built (GoodPathOptions::baseline)
   double plan_time_s = 0.0;
   int rounds = 0;
 };

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <ompl/base/MotionValidator.h>
@@ -138,6 +139,23 @@ std::uint32_t mixSeed(std::uint32_t a, std::uint32_t b) {
   return static_cast<std::uint32_t>(x) | 1u;
 }
 
+// Milliseconds since `started`, for RepairResult::plan_ms.
+double msSince(std::chrono::steady_clock::time_point started) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+      .count();
+}
+
+// The path's states as joint vectors, its ends exactly those asked for.
+std::vector<Eigen::VectorXd> jointPath(const og::PathGeometric& p, int n,
+                                       const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to) {
+  std::vector<Eigen::VectorXd> out;
+  for (std::size_t i = 0; i < p.getStateCount(); ++i)
+    out.push_back(toVector(p.getState(static_cast<unsigned>(i)), n));
+  out.front() = q_from;  // exactly the ends asked for
+  out.back() = q_to;
+  return out;
+}
+
 }  // namespace
 
 struct JointPlanner::Impl {
@@ -198,6 +216,83 @@ struct JointPlanner::Impl {
     if (contacts.size() > 3) out += " and " + std::to_string(contacts.size() - 3) + " more";
     return out;
   }
+
+  // Why a query between the ends cannot be planned (empty: it can): an end outside the joint
+  // limits or in collision.
+  std::string endsProblem(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to) {
+    for (const auto& [q, what] : {std::pair(&q_from, "start"), std::pair(&q_to, "goal")}) {
+      if (!withinLimits(robot.chain, *q)) {
+        return std::string("the ") + what + " is outside the joint limits";
+      }
+      const std::string pairs = collidingPairs(*q);
+      if (!pairs.empty()) {
+        return std::string("the ") + what + " collides: " + pairs;
+      }
+    }
+    return {};
+  }
+
+  // The planned path simplified by OMPL's simplifier (seeded by the query), kept only when
+  // every segment passes the motion check once more; nullopt when one does not.
+  std::optional<std::vector<Eigen::VectorXd>> simplified(
+      og::PathGeometric& path, const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to,
+      CellCollisionData& data, const RepairOptions& o, std::uint32_t this_query) const {
+    SeededSimplifier simplifier(si, mixSeed(o.seed ^ 0x5eedu, this_query));
+    simplifier.reduceVertices(path);
+    simplifier.shortcutPath(path);
+    simplifier.smoothBSpline(path, 3);
+    simplifier.reduceVertices(path);
+    std::vector<Eigen::VectorXd> simple = jointPath(path, n, q_from, q_to);
+    // Kept only when every segment passes the motion check once more.
+    bool free = true;
+    for (std::size_t i = 1; i < simple.size() && free; ++i) {
+      free = !collision.checkMotion(simple[i - 1], simple[i], data, o.motion).collides;
+    }
+    if (!free) return std::nullopt;
+    return simple;
+  }
+
+  // The query asked of OMPL (the ends free, the straight move between them not): the planner's
+  // path, simplified where the options say so.
+  RepairResult search(RepairResult r, const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to,
+                      CellCollisionData& data, const RepairOptions& o) {
+    // Counted only for the queries OMPL is asked: the straight moves do not shift the seeds.
+    const std::uint32_t this_query = query++;
+    r.planned = true;
+    const auto started = std::chrono::steady_clock::now();
+    draws = 0;
+    ob::ScopedState<> start(space), goal(space);
+    for (int i = 0; i < n; ++i) {
+      start[i] = q_from[i];
+      goal[i] = q_to[i];
+    }
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    pdef->setStartAndGoalStates(start, goal);
+    ob::PlannerPtr planner = makePlanner(o, mixSeed(o.seed, this_query));
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const ob::PlannerStatus status =
+        planner->solve(ob::timedPlannerTerminationCondition(o.time_limit_s));
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      r.plan_ms = msSince(started);
+      r.failure = std::string(toString(o.planner)) + " found no path within " +
+                  std::to_string(o.time_limit_s) + " s (" + status.asString() + ")";
+      return r;
+    }
+    auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+    const std::vector<Eigen::VectorXd> planned = jointPath(*path, n, q_from, q_to);
+    r.length_before_rad = jointPathLength(planned);
+    r.path = planned;
+    if (o.simplify) {
+      if (auto simple = simplified(*path, q_from, q_to, data, o, this_query)) {
+        r.path = std::move(*simple);
+      }
+    }
+    r.length_after_rad = jointPathLength(r.path);
+    r.plan_ms = msSince(started);
+    r.solved = true;
+    return r;
+  }
 };
 
 JointPlanner::JointPlanner(const RobotModel& robot, const CellCollision& collision,
@@ -211,16 +306,9 @@ RepairResult JointPlanner::plan(const Eigen::VectorXd& q_from, const Eigen::Vect
   Impl& m = *impl_;
   RepairResult r;
   // The straight joint move first: kept when it is free.
-  for (const auto& [q, what] : {std::pair(&q_from, "start"), std::pair(&q_to, "goal")}) {
-    if (!withinLimits(m.robot.chain, *q)) {
-      r.failure = std::string("the ") + what + " is outside the joint limits";
-      return r;
-    }
-    const std::string pairs = m.collidingPairs(*q);
-    if (!pairs.empty()) {
-      r.failure = std::string("the ") + what + " collides: " + pairs;
-      return r;
-    }
+  if (std::string why = m.endsProblem(q_from, q_to); !why.empty()) {
+    r.failure = std::move(why);
+    return r;
   }
   CellCollisionData& data = m.pool.get();
   if (!m.collision.checkMotion(q_from, q_to, data, options_.motion).collides) {
@@ -233,63 +321,7 @@ RepairResult JointPlanner::plan(const Eigen::VectorXd& q_from, const Eigen::Vect
     r.failure = "the straight joint move collides";
     return r;
   }
-  // Counted only for the queries OMPL is asked: the straight moves do not shift the seeds.
-  const std::uint32_t query = m.query++;
-  r.planned = true;
-  const auto started = std::chrono::steady_clock::now();
-  m.draws = 0;
-  ob::ScopedState<> start(m.space), goal(m.space);
-  for (int i = 0; i < m.n; ++i) {
-    start[i] = q_from[i];
-    goal[i] = q_to[i];
-  }
-  auto pdef = std::make_shared<ob::ProblemDefinition>(m.si);
-  pdef->setStartAndGoalStates(start, goal);
-  ob::PlannerPtr planner = m.makePlanner(options_, mixSeed(options_.seed, query));
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-  const ob::PlannerStatus status =
-      planner->solve(ob::timedPlannerTerminationCondition(options_.time_limit_s));
-  auto elapsed = [&] {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
-        .count();
-  };
-  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    r.plan_ms = elapsed();
-    r.failure = std::string(toString(options_.planner)) + " found no path within " +
-                std::to_string(options_.time_limit_s) + " s (" + status.asString() + ")";
-    return r;
-  }
-  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-  auto collect = [&](const og::PathGeometric& p) {
-    std::vector<Eigen::VectorXd> out;
-    for (std::size_t i = 0; i < p.getStateCount(); ++i)
-      out.push_back(toVector(p.getState(static_cast<unsigned>(i)), m.n));
-    out.front() = q_from;  // exactly the ends asked for
-    out.back() = q_to;
-    return out;
-  };
-  const std::vector<Eigen::VectorXd> planned = collect(*path);
-  r.length_before_rad = jointPathLength(planned);
-  r.path = planned;
-  if (options_.simplify) {
-    SeededSimplifier simplifier(m.si, mixSeed(options_.seed ^ 0x5eedu, query));
-    simplifier.reduceVertices(*path);
-    simplifier.shortcutPath(*path);
-    simplifier.smoothBSpline(*path, 3);
-    simplifier.reduceVertices(*path);
-    std::vector<Eigen::VectorXd> simple = collect(*path);
-    // Kept only when every segment passes the motion check once more.
-    bool free = true;
-    for (std::size_t i = 1; i < simple.size() && free; ++i) {
-      free = !m.collision.checkMotion(simple[i - 1], simple[i], data, options_.motion).collides;
-    }
-    if (free) r.path = std::move(simple);
-  }
-  r.length_after_rad = jointPathLength(r.path);
-  r.plan_ms = elapsed();
-  r.solved = true;
-  return r;
+  return m.search(std::move(r), q_from, q_to, data, options_);
 }
 
 }  // namespace props

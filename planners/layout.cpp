@@ -166,6 +166,84 @@ double chainReach(const KinematicChain& chain, const Tool& tool) {
   return r + (tcp - chain.joints[chain.dof() - 1].b_B).norm();
 }
 
+// The least joint margin at q, as a share of each bounded joint's half range (1: mid-range).
+double jointMargin(const KinematicChain& chain, const Eigen::VectorXd& q) {
+  double least = 1.0;
+  for (int j = 0; j < chain.dof(); ++j) {
+    const JointLimits& lim = chain.joints[j].limits;
+    if (!lim.bounded || !(lim.upper > lim.lower)) continue;
+    const double half = 0.5 * (lim.upper - lim.lower);
+    least = std::min(least, std::min(q[j] - lim.lower, lim.upper - q[j]) / half);
+  }
+  return least;
+}
+
+// The dexterity at q (the eigenvalues of J J^T, 6 x 6, the linear rows over the reach); J is
+// the caller's workspace.
+double dexterityAt(const KinematicChain& chain, const Eigen::VectorXd& q, double reach,
+                   Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+  jacobian(chain, q, J);
+  J.topRows<3>() /= std::max(reach, 1e-3);
+  const Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(JJt, Eigen::EigenvaluesOnly);
+  const auto& ev = eig.eigenvalues();  // ascending
+  return ev(5) > 0.0 ? std::sqrt(std::max(0.0, ev(0)) / ev(5)) : 0.0;
+}
+
+// A polishing step between two free points of a path: the feed's time, and the step's (the
+// longer of that and the slowest joint's).
+struct PolishStep {
+  double feed_s = 0.0, step_s = 0.0;
+};
+
+PolishStep polishStep(const KinematicChain& chain, const TrajectoryOptions& topt,
+                      const ToolPathPoint& pt, const PointRecord& prev, const PointRecord& r) {
+  const double feed = pt.feed_m_per_s > 0.0 ? pt.feed_m_per_s : topt.default_feed_m_per_s;
+  const double t_feed = (r.p_W - prev.p_W).norm() / feed;
+  double t = t_feed;
+  for (int j = 0; j < chain.dof(); ++j) {
+    const double v = chain.joints[j].limits.velocity * topt.joint_speed_fraction;
+    if (v > 0.0) t = std::max(t, std::abs(r.q[j] - prev.q[j]) / v);
+  }
+  return {t_feed, t};
+}
+
+// Counts a point that is not free on its face and in the score; false when it is free.
+bool countNotFree(const PointRecord& r, FaceShare& f, PlacementScore& s) {
+  if (r.mark == PointMark::kColliding) {
+    ++f.colliding;
+    ++s.colliding;
+    return true;
+  }
+  if (r.mark == PointMark::kUnreachable) {
+    ++f.unreachable;
+    ++s.unreachable;
+    if (r.ik_status == IkStatus::kJointLimits) {
+      ++f.joint_limits;
+      ++s.joint_limits;
+    }
+    return true;
+  }
+  return false;
+}
+
+// The sums over the free points that the tie-breakers are made of.
+struct FreeSums {
+  double margin = 0.0, dexterity = 0.0, polish_time = 0.0, cycle = 0.0;
+  long dexterity_n = 0;
+};
+
+// The score's shares and tie-breakers from the counts and the sums.
+void finishScore(const FreeSums& sums, PlacementScore& s) {
+  s.reachable_fraction =
+      s.points ? static_cast<double>(s.free) / static_cast<double>(s.points) : 0.0;
+  s.margin = s.free ? sums.margin / static_cast<double>(s.free) : 0.0;
+  s.dexterity = sums.dexterity_n ? sums.dexterity / static_cast<double>(sums.dexterity_n) : 0.0;
+  s.cycle_time_s = sums.cycle;
+  s.speed = sums.cycle > 0.0 ? sums.polish_time / sums.cycle : 0.0;
+  s.score = s.reachable_fraction + kBonus * (s.margin + s.dexterity + s.speed) / 3.0;
+}
+
 // The score of marked points: counts, per face, and the tie-breakers over the free points.
 void summarize(const RobotModel& robot, const std::vector<ToolPath>& paths_W,
                const PolishMarks& marks, const LayoutOptions& options, double reach,
@@ -176,8 +254,7 @@ void summarize(const RobotModel& robot, const std::vector<ToolPath>& paths_W,
   s.marked = static_cast<long>(marks.marked);
   s.complete = marks.marked == marks.points.size();
   std::map<int, FaceShare> faces;
-  double margin_sum = 0.0, dex_sum = 0.0, polish_time = 0.0, cycle = 0.0;
-  long dex_n = 0;
+  FreeSums sums;
   const long dex_stride = std::max<long>(1, static_cast<long>(marks.points.size()) / 200);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, chain.dof());
   const PointRecord* prev = nullptr;
@@ -188,69 +265,31 @@ void summarize(const RobotModel& robot, const std::vector<ToolPath>& paths_W,
     ++f.points;
     if (i >= marks.marked) continue;
     if (r.mark != PointMark::kFree && f.why.empty()) f.why = r.reason;
-    if (r.mark == PointMark::kColliding) {
-      ++f.colliding;
-      ++s.colliding;
-      prev = nullptr;
-      continue;
-    }
-    if (r.mark == PointMark::kUnreachable) {
-      ++f.unreachable;
-      ++s.unreachable;
-      if (r.ik_status == IkStatus::kJointLimits) {
-        ++f.joint_limits;
-        ++s.joint_limits;
-      }
+    if (countNotFree(r, f, s)) {
       prev = nullptr;
       continue;
     }
     ++f.free;
     ++s.free;
-    double least = 1.0;
-    for (int j = 0; j < chain.dof(); ++j) {
-      const JointLimits& lim = chain.joints[j].limits;
-      if (!lim.bounded || !(lim.upper > lim.lower)) continue;
-      const double half = 0.5 * (lim.upper - lim.lower);
-      least = std::min(least, std::min(r.q[j] - lim.lower, lim.upper - r.q[j]) / half);
-    }
-    margin_sum += std::max(0.0, least);
+    sums.margin += std::max(0.0, jointMargin(chain, r.q));
     // Dexterity on every dex_stride-th free point (the eigenvalues of J J^T, 6 x 6).
     if (s.free % dex_stride == 1 || dex_stride == 1) {
-      jacobian(chain, r.q, J);
-      J.topRows<3>() /= std::max(reach, 1e-3);
-      const Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(JJt,
-                                                                           Eigen::EigenvaluesOnly);
-      const auto& ev = eig.eigenvalues();  // ascending
-      dex_sum += ev(5) > 0.0 ? std::sqrt(std::max(0.0, ev(0)) / ev(5)) : 0.0;
-      ++dex_n;
+      sums.dexterity += dexterityAt(chain, r.q, reach, J);
+      ++sums.dexterity_n;
     }
     // The step from the free point before: polishing along the path at the longer of the feed
     // time and the slowest joint's, or a joint-space move from rest to rest.
     if (prev && prev->path == r.path) {
-      const ToolPathPoint& pt = paths_W[r.path].points[r.point];
-      const double feed = pt.feed_m_per_s > 0.0 ? pt.feed_m_per_s : topt.default_feed_m_per_s;
-      const double t_feed = (r.p_W - prev->p_W).norm() / feed;
-      double t = t_feed;
-      for (int j = 0; j < chain.dof(); ++j) {
-        const double v = chain.joints[j].limits.velocity * topt.joint_speed_fraction;
-        if (v > 0.0) t = std::max(t, std::abs(r.q[j] - prev->q[j]) / v);
-      }
-      polish_time += t_feed;
-      cycle += t;
+      const PolishStep step = polishStep(chain, topt, paths_W[r.path].points[r.point], *prev, r);
+      sums.polish_time += step.feed_s;
+      sums.cycle += step.step_s;
     } else if (prev) {
-      cycle += easedMoveTime(chain, topt, r.q - prev->q);
+      sums.cycle += easedMoveTime(chain, topt, r.q - prev->q);
     }
     prev = &r;
   }
   for (auto& [face, share] : faces) s.faces.push_back(share);
-  s.reachable_fraction =
-      s.points ? static_cast<double>(s.free) / static_cast<double>(s.points) : 0.0;
-  s.margin = s.free ? margin_sum / static_cast<double>(s.free) : 0.0;
-  s.dexterity = dex_n ? dex_sum / static_cast<double>(dex_n) : 0.0;
-  s.cycle_time_s = cycle;
-  s.speed = cycle > 0.0 ? polish_time / cycle : 0.0;
-  s.score = s.reachable_fraction + kBonus * (s.margin + s.dexterity + s.speed) / 3.0;
+  finishScore(sums, s);
 }
 
 // Everything one evaluation needs, shared by the threads (constant).
@@ -459,31 +498,37 @@ struct BodySearch {
   double grid_wall_s = 0.0;
 };
 
-BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenario,
-                      const LayoutOptions& o, int threads) {
-  BodySearch out;
-  const Placement given = givenPlacement(at_scenario, body);
-  if (body == LayoutVary::kDie) {
-    out.region = ev.support.top;
-  } else {
-    const Eigen::Vector2d c = at_scenario.cell.die.X_WD.translation().head<2>();
-    const Eigen::Vector2d r(ev.reach, ev.reach);
-    out.region = Eigen::AlignedBox2d(c - r, c + r);
-  }
+// The region the body's placements are drawn from: the die's table for the die, the square
+// of the arm's reach around the die's centre for the robot.
+Eigen::AlignedBox2d searchRegion(const Evaluator& ev, LayoutVary body,
+                                 const Scenario& at_scenario) {
+  if (body == LayoutVary::kDie) return ev.support.top;
+  const Eigen::Vector2d c = at_scenario.cell.die.X_WD.translation().head<2>();
+  const Eigen::Vector2d r(ev.reach, ev.reach);
+  return Eigen::AlignedBox2d(c - r, c + r);
+}
+
+// The stride of the grid's subsample, so that it marks about LayoutOptions::coarse_points.
+int gridStride(const std::vector<ToolPath>& paths_D, const LayoutOptions& o) {
   // An even subsample of the points for the grid.
   long total = 0;
-  for (const ToolPath& path : ev.paths_D) {
+  for (const ToolPath& path : paths_D) {
     for (const ToolPathPoint& pt : path.points) total += pt.kind == MoveKind::kPolish;
   }
-  const int stride =
-      o.coarse_points > 0 ? std::max<int>(1, static_cast<int>(total / o.coarse_points)) : 1;
+  return o.coarse_points > 0 ? std::max<int>(1, static_cast<int>(total / o.coarse_points)) : 1;
+}
+
+// The grid's allowed placements, the given one first and then nearest it first: good
+// placements early give up the bad ones sooner. Throws when the grid would be too large.
+std::vector<Placement> gridCandidates(const Evaluator& ev, LayoutVary body,
+                                      const Scenario& at_scenario, const LayoutOptions& o,
+                                      const Eigen::AlignedBox2d& region, const Placement& given) {
   // The placements: positions every grid_m across the region (centred), yaws every step.
   std::vector<Placement> cand;
-  const Eigen::Vector2d size = out.region.sizes();
+  const Eigen::Vector2d size = region.sizes();
   const int nx = std::max(1, static_cast<int>(std::floor(size.x() / o.grid_m)) + 1);
   const int ny = std::max(1, static_cast<int>(std::floor(size.y() / o.grid_m)) + 1);
-  const Eigen::Vector2d first =
-      out.region.center() - 0.5 * o.grid_m * Eigen::Vector2d(nx - 1, ny - 1);
+  const Eigen::Vector2d first = region.center() - 0.5 * o.grid_m * Eigen::Vector2d(nx - 1, ny - 1);
   const int nyaw = std::max(1, static_cast<int>(std::lround(2.0 * M_PI / o.yaw_step_rad)));
   const double placements = static_cast<double>(nx) * ny * nyaw;
   if (placements > kMaxGridPlacements) {
@@ -497,7 +542,7 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
     for (int iy = 0; iy < ny; ++iy) {
       const double x = first.x() + ix * o.grid_m, y = first.y() + iy * o.grid_m;
       if (body != LayoutVary::kDie &&
-          std::hypot(x - out.region.center().x(), y - out.region.center().y()) > ev.reach) {
+          std::hypot(x - region.center().x(), y - region.center().y()) > ev.reach) {
         continue;  // beyond the arm's reach of the die's centre
       }
       for (int k = 0; k < nyaw; ++k) {
@@ -514,6 +559,13 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
     return placementDistance(a, given) < placementDistance(b, given);
   });
   cand.insert(cand.begin(), given);
+  return cand;
+}
+
+// The grid's placements scored on the subsample, on `threads` threads, each given up once it
+// cannot beat the best complete one so far; sets the search's grid and its times.
+void scoreGrid(Evaluator& ev, LayoutVary body, const std::vector<Placement>& cand, int stride,
+               int threads, BodySearch& out) {
   out.grid.resize(cand.size());
   const auto grid_t0 = Clock::now();
   std::mutex m;
@@ -531,14 +583,23 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
   });
   out.grid_wall_s = msSince(grid_t0) / 1e3;
   for (const LayoutSample& g : out.grid) out.grid_ms += g.score.eval_ms;
-  // The best grid placements, a grid step apart, refined on every point.
+}
+
+// The grid's feasible, complete placements, best first (ties in grid order).
+std::vector<const LayoutSample*> rankedGrid(const std::vector<LayoutSample>& grid) {
   std::vector<const LayoutSample*> ranked;
-  for (const LayoutSample& g : out.grid) {
+  for (const LayoutSample& g : grid) {
     if (g.score.feasible && g.score.complete) ranked.push_back(&g);
   }
   std::stable_sort(ranked.begin(), ranked.end(), [](const LayoutSample* a, const LayoutSample* b) {
     return a->score.score > b->score.score;
   });
+  return ranked;
+}
+
+// The starts of the refinement: the best ranked placements, a grid step and a half apart.
+std::vector<LayoutSample> refineStarts(const std::vector<const LayoutSample*>& ranked,
+                                       const LayoutOptions& o) {
   std::vector<LayoutSample> starts;
   for (const LayoutSample* g : ranked) {
     if (static_cast<int>(starts.size()) >= o.refine_starts) break;
@@ -547,11 +608,14 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
       near |= placementDistance(s.placement, g->placement) < 1.5 * o.grid_m;
     if (!near) starts.push_back(*g);
   }
-  std::vector<LayoutSample> refined(starts.size());
-  parallelFor(starts.size(), threads, [&](std::size_t i) {
-    refined[i] = refine(ev, body, starts[i], o.refine_evaluations);
-  });
-  // The refined ones and the given placement with the collision model, the best kept.
+  return starts;
+}
+
+// The placements scored last, with the collision model: the refined ones, the next best of the
+// grid, and the given placement last.
+std::vector<Placement> finalPlacements(const std::vector<LayoutSample>& refined,
+                                       const std::vector<const LayoutSample*>& ranked,
+                                       const Placement& given, const LayoutOptions& o) {
   std::vector<Placement> finals;
   for (const LayoutSample& r : refined) finals.push_back(r.placement);
   for (const LayoutSample* g : ranked) {
@@ -559,6 +623,26 @@ BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenari
     finals.push_back(g->placement);
   }
   finals.push_back(given);
+  return finals;
+}
+
+BodySearch searchBody(Evaluator& ev, LayoutVary body, const Scenario& at_scenario,
+                      const LayoutOptions& o, int threads) {
+  BodySearch out;
+  const Placement given = givenPlacement(at_scenario, body);
+  out.region = searchRegion(ev, body, at_scenario);
+  const int stride = gridStride(ev.paths_D, o);
+  const std::vector<Placement> cand = gridCandidates(ev, body, at_scenario, o, out.region, given);
+  scoreGrid(ev, body, cand, stride, threads, out);
+  // The best grid placements, a grid step apart, refined on every point.
+  const std::vector<const LayoutSample*> ranked = rankedGrid(out.grid);
+  const std::vector<LayoutSample> starts = refineStarts(ranked, o);
+  std::vector<LayoutSample> refined(starts.size());
+  parallelFor(starts.size(), threads, [&](std::size_t i) {
+    refined[i] = refine(ev, body, starts[i], o.refine_evaluations);
+  });
+  // The refined ones and the given placement with the collision model, the best kept.
+  const std::vector<Placement> finals = finalPlacements(refined, ranked, given, o);
   std::vector<LayoutSample> scored(finals.size());
   parallelFor(finals.size(), threads, [&](std::size_t i) {
     scored[i] = {finals[i], ev.score(finals[i], body, 1, o.collision)};
@@ -621,6 +705,72 @@ void nearestForFailingFaces(Evaluator& ev, LayoutVary body, const Placement& fro
       break;
     }
   });
+}
+
+// The name of the die's table; an InputError when the die stands on none (so it cannot be
+// varied).
+std::string supportName(const Evaluator& ev, const Scenario& scenario) {
+  if (!ev.support.found) {
+    throw InputError(scenario.file + ": die.pose: the die stands on no table (no part of kind " +
+                     "table has its top under the die's box), so there is no table to place " +
+                     "it on; move it onto one, or vary the robot (--vary robot)");
+  }
+  return scenario.cell.parts[ev.support.part].name;
+}
+
+// The searches of --vary both after the die's: the robot, with the die at X_WD (where it was
+// found best), then the die again, with the robot where that search found it best.
+struct RobotThenDie {
+  BodySearch robot, die;
+};
+
+RobotThenDie searchRobotThenDie(Evaluator& ev, const Scenario& scenario, const Iso3& X_WD,
+                                const LayoutOptions& options, int threads) {
+  RobotThenDie out;
+  Scenario moved = scenario;
+  moved.cell.die.X_WD = X_WD;
+  out.robot = searchBody(ev, LayoutVary::kRobot, moved, options, threads);
+  moved.cell.robot.X_WB = out.robot.best.placement.X_WB;
+  out.die = searchBody(ev, LayoutVary::kDie, moved, options, threads);
+  return out;
+}
+
+// What a person reads of the result: whether the best placement works every planned face, or
+// the face that limits it.
+struct Verdict {
+  bool works = false;
+  std::string text;
+};
+
+Verdict verdictOf(const LayoutResult& out, const LayoutOptions& options) {
+  Verdict verdict;
+  // The verdict: works, or the face that limits the best placement.
+  const FaceShare* limiting = nullptr;
+  for (const FaceShare& f : out.best.faces) {
+    if (!limiting || f.share() < limiting->share()) limiting = &f;
+  }
+  verdict.works = out.best.feasible && limiting && limiting->share() >= options.face_ok_share;
+  std::ostringstream v;
+  v.precision(4);
+  bool given_works = out.given.feasible && !out.given.faces.empty();
+  for (const FaceShare& f : out.given.faces) given_works &= f.share() >= options.face_ok_share;
+  if (verdict.works) {
+    v << "the best placement reaches " << 100.0 * out.best.reachable_fraction
+      << " % of the polish points and works every planned face";
+    if (given_works) {
+      v << " (so does the given one, at " << 100.0 * out.given.reachable_fraction
+        << " %: the best has the larger joint margin, dexterity and speed)";
+    }
+  } else if (!limiting) {
+    v << "no placement was evaluated";
+  } else {
+    v << "no placement works every planned face: the best reaches "
+      << 100.0 * out.best.reachable_fraction << " % of the polish points; the limiting face is "
+      << limiting->face << " (" << limiting->free << " of " << limiting->points << " points free, "
+      << limiting->unreachable << " unreachable, " << limiting->colliding << " colliding)";
+  }
+  verdict.text = v.str();
+  return verdict;
 }
 
 // The options with the layout's IK limits in the marking's IK options.
@@ -687,14 +837,7 @@ LayoutResult planLayout(const RobotModel& robot, const Scenario& scenario, const
     throw InputError("layout: the grid and the yaw step must be positive");
   }
   Evaluator ev(robot, scenario, die, paths_D, home, options);
-  if (options.vary != LayoutVary::kRobot) {
-    if (!ev.support.found) {
-      throw InputError(scenario.file + ": die.pose: the die stands on no table (no part of kind " +
-                       "table has its top under the die's box), so there is no table to place " +
-                       "it on; move it onto one, or vary the robot (--vary robot)");
-    }
-    out.support = scenario.cell.parts[ev.support.part].name;
-  }
+  if (options.vary != LayoutVary::kRobot) out.support = supportName(ev, scenario);
   const LayoutVary first =
       options.vary == LayoutVary::kRobot ? LayoutVary::kRobot : LayoutVary::kDie;
   out.given_placement = givenPlacement(scenario, first);
@@ -709,19 +852,16 @@ LayoutResult planLayout(const RobotModel& robot, const Scenario& scenario, const
   out.best = search.best.score;
   if (options.vary == LayoutVary::kBoth) {
     // Then the robot, with the die where it was found best, and the die again.
-    Scenario moved = scenario;
-    moved.cell.die.X_WD = out.best_placement.X_WD;
-    BodySearch robot_search = searchBody(ev, LayoutVary::kRobot, moved, options, out.threads);
-    grid_ms += robot_search.grid_ms;
-    out.grid_s += robot_search.grid_wall_s;
-    grid_n += robot_search.grid.size();
-    moved.cell.robot.X_WB = robot_search.best.placement.X_WB;
-    BodySearch die_again = searchBody(ev, LayoutVary::kDie, moved, options, out.threads);
-    grid_ms += die_again.grid_ms;
-    out.grid_s += die_again.grid_wall_s;
-    grid_n += die_again.grid.size();
+    const RobotThenDie both =
+        searchRobotThenDie(ev, scenario, out.best_placement.X_WD, options, out.threads);
+    grid_ms += both.robot.grid_ms;
+    out.grid_s += both.robot.grid_wall_s;
+    grid_n += both.robot.grid.size();
+    grid_ms += both.die.grid_ms;
+    out.grid_s += both.die.grid_wall_s;
+    grid_n += both.die.grid.size();
     const BodySearch& last =
-        die_again.best.score.score >= robot_search.best.score.score ? die_again : robot_search;
+        both.die.best.score.score >= both.robot.best.score.score ? both.die : both.robot;
     if (last.best.score.score > out.best.score) {
       out.best_placement = last.best.placement;
       out.best = last.best.score;
@@ -731,32 +871,9 @@ LayoutResult planLayout(const RobotModel& robot, const Scenario& scenario, const
   nearestForFailingFaces(ev, first, out.best_placement, out.best, out.grid, out.threads);
   out.placements_evaluated = ev.evaluations;
   out.eval_ms_mean = grid_n ? grid_ms / static_cast<double>(grid_n) : 0.0;
-  // The verdict: works, or the face that limits the best placement.
-  const FaceShare* limiting = nullptr;
-  for (const FaceShare& f : out.best.faces) {
-    if (!limiting || f.share() < limiting->share()) limiting = &f;
-  }
-  out.works = out.best.feasible && limiting && limiting->share() >= options.face_ok_share;
-  std::ostringstream v;
-  v.precision(4);
-  bool given_works = out.given.feasible && !out.given.faces.empty();
-  for (const FaceShare& f : out.given.faces) given_works &= f.share() >= options.face_ok_share;
-  if (out.works) {
-    v << "the best placement reaches " << 100.0 * out.best.reachable_fraction
-      << " % of the polish points and works every planned face";
-    if (given_works) {
-      v << " (so does the given one, at " << 100.0 * out.given.reachable_fraction
-        << " %: the best has the larger joint margin, dexterity and speed)";
-    }
-  } else if (!limiting) {
-    v << "no placement was evaluated";
-  } else {
-    v << "no placement works every planned face: the best reaches "
-      << 100.0 * out.best.reachable_fraction << " % of the polish points; the limiting face is "
-      << limiting->face << " (" << limiting->free << " of " << limiting->points << " points free, "
-      << limiting->unreachable << " unreachable, " << limiting->colliding << " colliding)";
-  }
-  out.verdict = v.str();
+  const Verdict verdict = verdictOf(out, options);
+  out.works = verdict.works;
+  out.verdict = verdict.text;
   out.search_s = msSince(t0) / 1e3;
   return out;
 }

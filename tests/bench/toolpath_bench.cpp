@@ -45,8 +45,7 @@ int main(int argc, char** argv) {
               o.faces.empty() ? die.faces.size() : o.faces.size(), stepover, spacing);
   std::printf("%-8s %10s %8s %12s %16s %10s %10s\n", "pattern", "polish", "passes", "best_s",
               "points_per_s", "air_m", "air_index_m");
-  for (PathPattern p :
-       {PathPattern::kZigzag, PathPattern::kOneway, PathPattern::kContour, PathPattern::kSpiral}) {
+  for (const std::string p : {"zigzag", "oneway", "contour", "spiral"}) {
     o.pattern = p;
     double best = 1e30;
     ToolPathStats stats;
@@ -61,7 +60,7 @@ int main(int argc, char** argv) {
     ToolPathOptions unordered = o;
     unordered.order_faces = false;
     const double air_unordered = toolPathStats(planToolPaths(die, unordered)).air_length_m;
-    std::printf("%-8s %10zu %8d %12.4f %16.0f %10.3f %10.3f\n", toString(p), stats.polish_points,
+    std::printf("%-8s %10zu %8d %12.4f %16.0f %10.3f %10.3f\n", p.c_str(), stats.polish_points,
                 stats.passes, best, static_cast<double>(stats.polish_points) / best,
                 stats.air_length_m, air_unordered);
   }

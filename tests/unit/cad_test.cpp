@@ -429,9 +429,8 @@ void expectOnTheExactFaces(const std::string& file, const DieModel& die,
 
 TEST(CadToolPaths, EveryPatternOnThePhoneCoverPocket) {
   const DieModel die = importDie(kPhoneStep);
-  for (PathPattern pattern :
-       {PathPattern::kZigzag, PathPattern::kOneway, PathPattern::kContour, PathPattern::kSpiral}) {
-    SCOPED_TRACE(toString(pattern));
+  for (const std::string pattern : {"zigzag", "oneway", "contour", "spiral"}) {
+    SCOPED_TRACE(pattern);
     ToolPathOptions o;
     o.pattern = pattern;
     o.faces = kPocket;
@@ -462,7 +461,7 @@ TEST(CadToolPaths, EveryPatternOnThePhoneCoverPocket) {
 
 TEST(CadToolPaths, TrimmedFacesOfTheRoundedCube) {
   const DieModel die = importDie(kCube);
-  for (PathPattern pattern : {PathPattern::kZigzag, PathPattern::kContour}) {
+  for (const std::string pattern : {"zigzag", "contour"}) {
     ToolPathOptions o;
     o.pattern = pattern;
     o.tip_radius_m = 0.003;
@@ -483,7 +482,7 @@ TEST(CadToolPaths, HammerPointsStayInsideTheTrims) {
   const DieModel die = importDie(hammer, io);
   ASSERT_EQ(die.faces.size(), 45u);
   for (const DieFace& f : die.faces) EXPECT_TRUE(f.trimmed);
-  for (PathPattern pattern : {PathPattern::kZigzag, PathPattern::kContour}) {
+  for (const std::string pattern : {"zigzag", "contour"}) {
     ToolPathOptions o;
     o.pattern = pattern;
     o.tip_radius_m = 0.3;
@@ -542,7 +541,7 @@ TEST(CadToolPaths, TheAxisLeansNoFartherThanTheTiltLimit) {
 TEST(CadToolPaths, Deterministic) {
   const DieModel die = importDie(kPhoneStep);
   ToolPathOptions o;
-  o.pattern = PathPattern::kSpiral;
+  o.pattern = "spiral";
   o.faces = kPocket;
   const auto a = planToolPaths(die, o), b = planToolPaths(die, o);
   ASSERT_EQ(a.size(), b.size());

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/default_cell.h"
 #include "twin/collision/cell_collision.h"
 #include "twin/collision/die_solid.h"
 #include "twin/collision/pair_check.h"
@@ -275,11 +276,6 @@ TriangleMesh boxMesh(const Vec3& low, const Vec3& high) {
   for (const auto& t : f) m.triangles.emplace_back(t[0], t[1], t[2]);
   return m;
 }
-
-struct DefaultCell {
-  Scenario scenario = loadScenario(kSource + "/scenarios/default.yaml");
-  RobotModel robot = loadUrdfRobot(kSource + "/models/robots/nachi7601/urdf/nachi7601.urdf");
-};
 
 // The tool tip's centre in the world at q.
 Vec3 tipAt(const DefaultCell& c, const Eigen::VectorXd& q) {

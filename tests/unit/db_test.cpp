@@ -68,7 +68,7 @@ Scenario defaultScenario() {
 TEST(Database, SchemaHasThePapersThreeGroupsOfTables) {
   const std::string path = freshPath("schema");
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 9);
+  EXPECT_EQ(db.schemaVersion(), 10);
   sqlite3* raw = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   for (const char* table : {"die",
@@ -351,6 +351,23 @@ TEST(Database, ACalibrationRowRoundTripsAndATaskWithoutOneHasNone) {
   EXPECT_ANY_THROW(db.storeCalibration(b, r));
 }
 
+// The robot's export settings (robot.export) go with the task, bit for bit: props export reads
+// them from the database as the run's export stage does; a task stored without them says so.
+TEST(Database, ExportSettingsRoundTripWithTheTask) {
+  const std::string path = freshPath("export_settings");
+  Database db(path);
+  const std::int64_t a = db.createTask(Scenario{}, "2026-12-24T00:00:00Z");
+  const std::int64_t b = db.createTask(Scenario{}, "2026-12-24T00:00:01Z");
+  const std::int64_t c = db.createTask(Scenario{}, "2026-12-24T00:00:02Z");
+  const std::vector<double> ppd = {1234.56789, 0.1 + 0.2, 1e-3, 2000, 987.654321, 1.0 / 3.0};
+  db.storeExportSettings(a, ppd);
+  db.storeExportSettings(b, {});
+  EXPECT_EQ(db.loadExportSettings(a), ppd);
+  EXPECT_EQ(db.loadExportSettings(b), std::vector<double>{});
+  EXPECT_FALSE(db.loadExportSettings(c));  // stored before schema 10, or by no devices stage
+  EXPECT_THROW(db.loadExportSettings(c + 1), InputError);
+}
+
 TEST(Database, NewerSchemaIsRefusedAndLeftUntouched) {
   const std::string path = freshPath("newer");
   { Database db(path); }
@@ -385,7 +402,7 @@ TEST(Database, VersionOneFilesMigrateWithTheirData) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 9);
+  EXPECT_EQ(db.schemaVersion(), 10);
   ASSERT_EQ(db.tasks().size(), 1u);
   EXPECT_EQ(db.tasks()[0].scenario_name, "old");
   EXPECT_EQ(db.integrityCheck(), "ok");
@@ -481,7 +498,7 @@ TEST(Database, SamplesOfVersionTwoFilesExportBesideCompactOnes) {
             SQLITE_OK);
   sqlite3_close(raw);
   Database db(path);
-  EXPECT_EQ(db.schemaVersion(), 9);
+  EXPECT_EQ(db.schemaVersion(), 10);
   std::vector<RunSample> samples(2);
   samples[0].t_s = 0.001;
   samples[0].global_point = 4;

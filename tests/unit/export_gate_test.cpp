@@ -42,8 +42,9 @@ TEST(ExportGate, EachMissingOrFailedCheckIsAReason) {
   e = good();
   e.physics = PhysicsEvidence{false, 3, "path 1 pass 0 points 4-9: over"};
   v = exportGate(e);
-  EXPECT_EQ(v.text(), "the physics gate failed (3 failed segments, first: path 1 pass 0 points "
-                      "4-9: over)");
+  EXPECT_EQ(v.text(),
+            "the physics gate failed (3 failed segments, first: path 1 pass 0 points "
+            "4-9: over)");
 
   e = good();
   e.physics.reset();

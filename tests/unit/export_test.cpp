@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -27,6 +28,17 @@ namespace fs = std::filesystem;
 
 const std::string kRobots = std::string(PROPS_SOURCE_DIR) + "/models/robots/";
 const std::string kNachi = kRobots + "nachi7601/urdf/nachi7601.urdf";
+
+// The language of that name in the table (the test fails for a name it lacks).
+Language language(const std::string& name) {
+  Language l = nullptr;
+  EXPECT_TRUE(languageFrom(name, l)) << name;
+  return l;
+}
+
+bool named(Language l, const char* name) {
+  return std::string(toString(l)) == name;
+}
 const std::string kIrb = kRobots + "ros-industrial_abb/abb_irb2400_support/urdf/irb2400.urdf";
 const std::string kKr6 =
     kRobots + "ros-industrial_kuka_experimental/kuka_kr6_support/urdf/kr6r900sixx.urdf";
@@ -193,7 +205,7 @@ TEST(Export, TenThousandPosesAtTheAwkwardRotations) {
         // URScript has no flags: the nearest solution only. On the Nachi's offset wrist a
         // pose has up to 16 solutions, two of them on one branch of the eight the flags name:
         // there too the decoding goes on from the joints before.
-        if (lang == Language::kUrscript || !half_turn || file == kNachi) continue;
+        if (named(lang, "urscript") || !half_turn || file == kNachi) continue;
         // And from each pose and its flags alone, as a controller decodes a target it jumps to.
         const ExportedProgram out = writeProgram(lang, p);
         const ExportCheck c =
@@ -244,7 +256,7 @@ TEST(Export, LongProgramsSplitWithinEachLimitAndCallEveryPartInOrder) {
       const std::string& c = read.calls[k];
       const std::size_t digits = c.find_last_not_of("0123456789") + 1;
       ASSERT_LT(digits, c.size()) << c;
-      EXPECT_EQ(std::stoul(c.substr(digits)), k + (lang == Language::kNachi ? 2 : 1)) << c;
+      EXPECT_EQ(std::stoul(c.substr(digits)), k + (named(lang, "nachi") ? 2 : 1)) << c;
     }
     ASSERT_EQ(read.moves.size(), p.moves.size());
     // In order: every 997th move's joints (joint targets) or position (Cartesian ones).
@@ -260,7 +272,7 @@ TEST(Export, LongProgramsSplitWithinEachLimitAndCallEveryPartInOrder) {
     // Positions per part within the limit.
     std::map<std::string, std::size_t> moves_in;
     for (const ReadMove& m : read.moves) ++moves_in[m.file];
-    if (lang != Language::kUrscript) {
+    if (!named(lang, "urscript")) {
       for (const auto& [file, n] : moves_in) EXPECT_LE(n, lim.max_positions) << file;
     } else {  // one file, a function a part
       std::istringstream text(out.files.front().text);
@@ -320,11 +332,11 @@ TEST(Export, ReservedWordsAreNotProgramNames) {
 
 TEST(Export, ReadersTakeProgramsWrittenByOthers) {
   const fs::path root = fs::path(PROPS_TEST_DATA) / "programs";
-  const std::vector<std::pair<Language, std::string>> dirs = {{Language::kRapid, "abb_rapid"},
-                                                              {Language::kFanuc, "fanuc_ls"},
-                                                              {Language::kKrl, "kuka_krl"},
-                                                              {Language::kUrscript, "urscript"},
-                                                              {Language::kInform, "yaskawa_jbi"}};
+  const std::vector<std::pair<Language, std::string>> dirs = {{language("rapid"), "abb_rapid"},
+                                                              {language("fanuc"), "fanuc_ls"},
+                                                              {language("krl"), "kuka_krl"},
+                                                              {language("urscript"), "urscript"},
+                                                              {language("inform"), "yaskawa_jbi"}};
   std::size_t files = 0, moves = 0;
   for (const auto& [lang, dir] : dirs) {
     for (const auto& e : fs::recursive_directory_iterator(root / dir)) {
@@ -397,18 +409,38 @@ TEST(Export, GoldenFiles) {
 TEST(Export, ReadersNameTheFileAndLineOfAMalformedLine) {
   try {
     readProgram(
-        Language::kRapid,
+        language("rapid"),
         {{"bad.mod", "MODULE m\n  CONST robtarget p1 := [[1,2,x],[1,0,0,0]];\nENDMODULE\n"}});
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.mod:2"), std::string::npos) << e.what();
   }
   try {
-    readProgram(Language::kInform, {{"BAD.JBI", "/JOB\n//NAME BAD\n//POS\nC00000=1,2,3\n"}});
+    readProgram(language("inform"), {{"BAD.JBI", "/JOB\n//NAME BAD\n//POS\nC00000=1,2,3\n"}});
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("BAD.JBI:4"), std::string::npos) << e.what();
   }
+}
+
+// The table of languages (twin/export/languages.cpp): each language once, by a name a folder can
+// have, with its writer, reader, flags and branch; found by its name, and no other name is.
+TEST(Languages, TheTableHoldsEachLanguageOnceWithItsFunctions) {
+  std::set<std::string> names;
+  for (const Language l : allLanguages()) {
+    ASSERT_NE(l, nullptr);
+    EXPECT_TRUE(names.insert(toString(l)).second) << toString(l);
+    EXPECT_TRUE(l->write && l->read && l->flags && l->branch) << toString(l);
+    EXPECT_GT(l->limits.max_lines, 0u) << toString(l);
+    Language found = nullptr;
+    EXPECT_TRUE(languageFrom(toString(l), found));
+    EXPECT_EQ(found, l);
+  }
+  EXPECT_EQ(names.size(), 6u);
+  Language untouched = allLanguages().front();
+  EXPECT_FALSE(languageFrom("KRL", untouched));
+  EXPECT_EQ(untouched, allLanguages().front());
+  EXPECT_EQ(languageNameList(" or "), "nachi, krl, rapid, fanuc, inform or urscript");
 }
 
 }  // namespace

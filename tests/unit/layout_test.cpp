@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/default_cell.h"
 #include "twin/core/error.h"
 #include "twin/scenario/scenario_loader.h"
 #include "twin/urdf/urdf_loader.h"
@@ -12,11 +13,7 @@
 namespace props {
 namespace {
 
-const std::string kSource = PROPS_SOURCE_DIR;
-
-struct LayoutCell {
-  Scenario scenario = loadScenario(kSource + "/scenarios/default.yaml");
-  RobotModel robot = loadUrdfRobot(kSource + "/models/robots/nachi7601/urdf/nachi7601.urdf");
+struct LayoutCell : DefaultCell {
   DieModel die;
   std::vector<ToolPath> paths_D;
   Eigen::VectorXd home;

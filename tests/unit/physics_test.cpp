@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/default_cell.h"
 #include "tests/unit/physics_fixtures.h"
 #include "twin/core/error.h"
 #include "twin/scenario/scenario_loader.h"
@@ -19,17 +20,7 @@
 namespace props {
 namespace {
 
-const std::string kSource = PROPS_SOURCE_DIR;
-
-struct Cell {
-  Scenario s = loadScenario(kSource + "/scenarios/default.yaml");
-  RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file, [this] {
-    UrdfOptions o;
-    o.base_link = s.cell.robot.base_link;
-    o.tip_link = s.cell.robot.tip_link;
-    return o;
-  }());
-};
+using Cell = DefaultCell;
 
 const Cell& cell() {
   static const Cell c;
@@ -39,7 +30,7 @@ const Cell& cell() {
 TEST(Physics, MultibodyFollowsTheRobotModel) {
   // Bullet's link poses equal RobotModel::linkPoses in the world at several q (float precision).
   const Cell& c = cell();
-  PhysicsCell world(c.robot, c.s.cell, TriangleMesh{});
+  PhysicsCell world(c.robot, c.scenario.cell, TriangleMesh{});
   std::vector<Iso3> X_BL, X_WL;
   for (int trial = 0; trial < 4; ++trial) {
     Eigen::VectorXd q(6);
@@ -50,15 +41,15 @@ TEST(Physics, MultibodyFollowsTheRobotModel) {
     world.linkPoses(X_WL);
     ASSERT_EQ(X_WL.size(), X_BL.size());
     for (std::size_t l = 0; l < X_BL.size(); ++l) {
-      const Iso3 expected = c.s.cell.robot.X_WB * X_BL[l];
+      const Iso3 expected = c.scenario.cell.robot.X_WB * X_BL[l];
       EXPECT_LT((X_WL[l].translation() - expected.translation()).norm(), 2e-6) << l;
       EXPECT_LT(rotationDistance(X_WL[l].linear(), expected.linear()), 2e-6) << l;
     }
     // The tip's centre sits one radius behind the TCP on the axis, plus the compression.
-    const Iso3 X_WC = c.s.cell.robot.X_WB * forwardKinematics(c.robot.chain, q) *
-                      c.s.cell.tool.X_FT * c.s.cell.tool.X_TC;
-    const Vec3 axis_W = X_WC.linear() * c.s.cell.tool.compliance.axis_T;
-    const double r = c.s.cell.tool.tip_radius_m;
+    const Iso3 X_WC = c.scenario.cell.robot.X_WB * forwardKinematics(c.robot.chain, q) *
+                      c.scenario.cell.tool.X_FT * c.scenario.cell.tool.X_TC;
+    const Vec3 axis_W = X_WC.linear() * c.scenario.cell.tool.compliance.axis_T;
+    const double r = c.scenario.cell.tool.tip_radius_m;
     EXPECT_LT((world.tipCentre() - (X_WC.translation() - r * axis_W)).norm(), 2e-6);
     world.setCompression(0.004);
     EXPECT_LT((world.tipCentre() - (X_WC.translation() - (r + 0.004) * axis_W)).norm(), 2e-6);
@@ -71,8 +62,9 @@ TEST(Physics, StaticPressOnAFlatPlateMatchesTheSpringModel) {
   const Cell& c = cell();
   const Plate plate = flatPlate();
   for (const double depth : {0.002, 0.005, 0.008}) {
-    PhysicsCell world(c.robot, c.s.cell, plate.mesh_W);
-    const Eigen::VectorXd q = pressPose(c.robot, c.s.cell, plate.centre_W - depth * Vec3::UnitZ());
+    PhysicsCell world(c.robot, c.scenario.cell, plate.mesh_W);
+    const Eigen::VectorXd q =
+        pressPose(c.robot, c.scenario.cell, plate.centre_W - depth * Vec3::UnitZ());
     world.reset(q);
     // The slide starts at the press's compression: a triangle mesh has no inside, so a tip whose
     // centre starts below the surface (depth > radius) would be pushed through it.
@@ -81,7 +73,7 @@ TEST(Physics, StaticPressOnAFlatPlateMatchesTheSpringModel) {
     PhysicsState state;
     for (int i = 0; i < 1500; ++i) world.step(q, zero);
     world.read(state);
-    const Compliance& k = c.s.cell.tool.compliance;
+    const Compliance& k = c.scenario.cell.tool.compliance;
     const double force = state.f_W_die.dot(state.axis_W);
     const double model = k.stiffness_n_per_m * state.compression_m + k.preload_n;
     const double nominal = k.stiffness_n_per_m * depth + k.preload_n;
@@ -100,7 +92,7 @@ TEST(Physics, SlidingPassesStayInTheirBand) {
   SimulationOptions o;
   o.band = {20.0, 5.0};
   const RunRecord rec =
-      simulateRun(c.robot, c.s.cell, plate.mesh_W, {raster(plate, 3, {0, 0, 0})}, o);
+      simulateRun(c.robot, c.scenario.cell, plate.mesh_W, {raster(plate, 3, {0, 0, 0})}, o);
   ASSERT_TRUE(rec.ok) << rec.failure;
   const RunValidation& v = rec.validation;
   EXPECT_TRUE(v.validated);
@@ -119,8 +111,8 @@ TEST(Physics, DigInAndLiftOffFailTheirPasses) {
   const Cell& c = cell();
   const Plate plate = flatPlate();
   SimulationOptions o;
-  const RunRecord rec =
-      simulateRun(c.robot, c.s.cell, plate.mesh_W, {raster(plate, 3, {0, -0.010, 0.010})}, o);
+  const RunRecord rec = simulateRun(c.robot, c.scenario.cell, plate.mesh_W,
+                                    {raster(plate, 3, {0, -0.010, 0.010})}, o);
   ASSERT_TRUE(rec.ok) << rec.failure;
   const RunValidation& v = rec.validation;
   EXPECT_FALSE(v.validated);
@@ -204,7 +196,7 @@ TEST(Physics, TheBallMeetsTheExactSurfaceNotTheFacets) {
     p.p_P.z() += 0.02 * (1 - (v / 0.15) * (v / 0.15)) - 0.02;
   }
   o.exact_surface = surface.get();
-  const RunRecord exact = simulateRun(c.robot, c.s.cell, plate.mesh_W, {path}, o);
+  const RunRecord exact = simulateRun(c.robot, c.scenario.cell, plate.mesh_W, {path}, o);
   ASSERT_TRUE(exact.ok) << exact.failure;
   EXPECT_EQ(exact.contact_model, "exact surface");
   EXPECT_TRUE(exact.validation.validated);
@@ -213,7 +205,7 @@ TEST(Physics, TheBallMeetsTheExactSurfaceNotTheFacets) {
   EXPECT_LE(exact.validation.stats.spring_rms_err_n, 0.005 * 20.0);
   EXPECT_EQ(exact.validation.stats.contact_loss, 0);
   o.exact_surface = nullptr;
-  const RunRecord mesh = simulateRun(c.robot, c.s.cell, plate.mesh_W, {path}, o);
+  const RunRecord mesh = simulateRun(c.robot, c.scenario.cell, plate.mesh_W, {path}, o);
   ASSERT_TRUE(mesh.ok) << mesh.failure;
   EXPECT_EQ(mesh.contact_model, "mesh");
   EXPECT_GT(mesh.validation.stats.max_err_n, exact.validation.stats.max_err_n);
@@ -236,7 +228,7 @@ TEST(Physics, FaultsInTheSimulatedWorldFailExactlyWhenTheForceLeavesItsBand) {
     SimulationOptions so = o;
     so.exact_surface = surface.get();
     const Plate moved = flatPlate(plate.centre_W + Vec3(0, 0, raise_m));
-    return simulateRun(c.robot, c.s.cell, moved.mesh_W, {path}, so);
+    return simulateRun(c.robot, c.scenario.cell, moved.mesh_W, {path}, so);
   };
   const RunRecord none = run(0.0, 0.0);
   EXPECT_TRUE(none.validation.validated);
@@ -275,8 +267,8 @@ TEST(Physics, FeedforwardCarriesTheArmSoTheServosDoNot) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
   PhysicsOptions on, off;
   off.feedforward = false;
-  PhysicsCell held(c.robot, c.s.cell, TriangleMesh{}, on),
-      bare(c.robot, c.s.cell, TriangleMesh{}, off);
+  PhysicsCell held(c.robot, c.scenario.cell, TriangleMesh{}, on),
+      bare(c.robot, c.scenario.cell, TriangleMesh{}, off);
   const Eigen::VectorXd g = held.inverseDynamics(q, zero, zero);
   // The torque of gravity on the shoulder and elbow is large, on the wrist's roll small.
   EXPECT_GT(std::abs(g[1]), 50.0);
@@ -309,7 +301,8 @@ TEST(Physics, AnArmThatDoesNotFollowItsCommandFailsOnTracking) {
   for (ZrpJoint& j : weak.chain.joints) j.limits.effort *= 0.01;
   SimulationOptions o;
   o.band = {20.0, 5.0, 0.02};
-  const RunRecord rec = simulateRun(weak, c.s.cell, plate.mesh_W, {raster(plate, 1, {0})}, o);
+  const RunRecord rec =
+      simulateRun(weak, c.scenario.cell, plate.mesh_W, {raster(plate, 1, {0})}, o);
   ASSERT_TRUE(rec.ok) << rec.failure;
   EXPECT_FALSE(rec.validation.validated);
   ASSERT_FALSE(rec.validation.failed.empty());
@@ -318,7 +311,8 @@ TEST(Physics, AnArmThatDoesNotFollowItsCommandFailsOnTracking) {
   EXPECT_GT(rec.validation.max_tcp_error_m, 1e-3);
   ASSERT_EQ(rec.joint_tracking_max_rad.size(), 6u);
   // And the strong arm tracks: every joint within 1e-3 rad.
-  const RunRecord ok = simulateRun(c.robot, c.s.cell, plate.mesh_W, {raster(plate, 1, {0})}, o);
+  const RunRecord ok =
+      simulateRun(c.robot, c.scenario.cell, plate.mesh_W, {raster(plate, 1, {0})}, o);
   for (double e : ok.joint_tracking_max_rad) EXPECT_LT(e, 1e-3);
 }
 
@@ -330,7 +324,7 @@ TEST(Physics, APathOutOfReachIsLeftOutAndFailsTheGate) {
   ToolPath far = raster(plate, 1, {0});
   for (ToolPathPoint& p : far.points) p.p_P += Vec3(3.0, 0, 0);
   SimulationOptions o;
-  const RunRecord rec = simulateRun(c.robot, c.s.cell, plate.mesh_W,
+  const RunRecord rec = simulateRun(c.robot, c.scenario.cell, plate.mesh_W,
                                     {raster(plate, 1, {0}), far, raster(plate, 1, {0})}, o);
   ASSERT_TRUE(rec.ok) << rec.failure;
   EXPECT_EQ(rec.skipped_paths, 1);
@@ -355,7 +349,7 @@ TEST(Trajectory, BetweenPathsTheToolRisesAndJointAccelerationsStayLimited) {
   for (ToolPathPoint& p : second.points) p.p_P += Vec3(0, 0.08, 0);
   TrajectoryOptions o;
   o.press_depth_m = 0.005;
-  const Trajectory t = buildTrajectory(c.robot, c.s.cell, {raster(plate, 1, {0}), second},
+  const Trajectory t = buildTrajectory(c.robot, c.scenario.cell, {raster(plate, 1, {0}), second},
                                        midRange(c.robot.chain), o);
   ASSERT_TRUE(t.ok) << t.failure;
   ASSERT_TRUE(t.skipped.empty());
@@ -396,9 +390,10 @@ TEST(Trajectory, ALeaningBallTouchesWhereItsCentreStandsAlongTheNormal) {
   for (ToolPathPoint& p : path.points) p.axis_P = axis;
   TrajectoryOptions o;
   o.press_depth_m = 0.005;
-  const Trajectory t = buildTrajectory(c.robot, c.s.cell, {path}, midRange(c.robot.chain), o);
+  const Trajectory t =
+      buildTrajectory(c.robot, c.scenario.cell, {path}, midRange(c.robot.chain), o);
   ASSERT_TRUE(t.ok) << t.failure;
-  const double r = c.s.cell.tool.tip_radius_m;
+  const double r = c.scenario.cell.tool.tip_radius_m;
   int checked = 0;
   for (const TrajectoryKnot& k : t.knots) {
     if (k.kind != MoveKind::kPolish || k.point < 2) continue;
@@ -427,7 +422,7 @@ TEST(Physics, TwoRunsRecordBitIdenticalSamples) {
       SimulationOptions o;
       auto surface = plateSurface(plate);
       if (exact) o.exact_surface = surface.get();
-      return simulateRun(c.robot, c.s.cell, plate.mesh_W, paths, o);
+      return simulateRun(c.robot, c.scenario.cell, plate.mesh_W, paths, o);
     };
     const RunRecord a = run(), b = run();
     ASSERT_TRUE(a.ok && b.ok);
@@ -448,7 +443,7 @@ TEST(Physics, TwoRunsRecordBitIdenticalSamples) {
 
 TEST(Physics, BadComplianceIsAnInputError) {
   const Cell& c = cell();
-  Workcell w = c.s.cell;
+  Workcell w = c.scenario.cell;
   w.tool.compliance.stiffness_n_per_m = 0.0;
   try {
     PhysicsCell world(c.robot, w, TriangleMesh{});

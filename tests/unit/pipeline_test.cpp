@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/default_cell.h"
 #include "twin/core/error.h"
 #include "twin/core/kinematics.h"
 #include "twin/core/sha256.h"
@@ -99,14 +100,11 @@ Trajectory lineTrajectory(const Scenario& s, const RobotModel& robot) {
   return buildTrajectory(robot, s.cell, {path}, q0, trajectoryOptions(s));
 }
 
-struct Default {
-  Scenario s = loadScenario(std::string(PROPS_SOURCE_DIR) + "/scenarios/default.yaml");
-  RobotModel robot = loadUrdfRobot(s.cell.robot.urdf_file);
-};
+using Default = DefaultCell;
 
 TEST(TrajectoryFile, ReadBackIsTheTrajectoryBitForBit) {
   const Default d;
-  const Trajectory t = lineTrajectory(d.s, d.robot);
+  const Trajectory t = lineTrajectory(d.scenario, d.robot);
   ASSERT_TRUE(t.ok) << t.failure;
   const fs::path file = fs::temp_directory_path() / "props_trajectory_test.csv";
   const std::string csv = trajectoryCsv(t, 6);
@@ -143,7 +141,7 @@ TEST(TrajectoryFile, ReadBackIsTheTrajectoryBitForBit) {
 
 TEST(TrajectoryMotion, FramesAreTheTrajectorySampledAtTheFrameRate) {
   const Default d;
-  const Trajectory t = lineTrajectory(d.s, d.robot);
+  const Trajectory t = lineTrajectory(d.scenario, d.robot);
   ASSERT_TRUE(t.ok);
   const double fps = 30.0;
   const Motion m = trajectoryMotion(t, 11, fps);

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "planners/joint_planner.h"
+#include "tests/unit/default_cell.h"
 #include "twin/collision/cell_collision.h"
 #include "twin/core/error.h"
 #include "twin/core/kinematics.h"
@@ -18,12 +19,7 @@
 namespace props {
 namespace {
 
-const std::string kSource = PROPS_SOURCE_DIR;
-
-struct Cell {
-  Scenario scenario = loadScenario(kSource + "/scenarios/default.yaml");
-  RobotModel robot = loadUrdfRobot(kSource + "/models/robots/nachi7601/urdf/nachi7601.urdf");
-};
+using Cell = DefaultCell;
 
 // The default arm reaching forward with its tool pointing down, turned by q1.
 Eigen::VectorXd reach(double q1) {

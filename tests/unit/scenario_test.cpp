@@ -45,7 +45,7 @@ TEST(Scenario, DefaultLoadsInSiUnits) {
   EXPECT_DOUBLE_EQ(s.process.feed_rate_m_per_s, 0.03);
   EXPECT_DOUBLE_EQ(s.process.step_over_m, 0.005);
   EXPECT_DOUBLE_EQ(s.process.approach_height_m, 0.02);
-  EXPECT_EQ(s.process.pattern, PathPattern::kZigzag);
+  EXPECT_EQ(s.process.pattern, "zigzag");
   EXPECT_DOUBLE_EQ(s.cell.tool.tip_radius_m, 0.005);
   EXPECT_EQ(s.process.faces.size(), 17u);
   EXPECT_DOUBLE_EQ(s.process.spacing_m, 0.002);

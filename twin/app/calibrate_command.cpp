@@ -149,17 +149,10 @@ struct RobotArgs {
   bool target_fixed = false;
 };
 
-void runRobot(const RobotArgs& a) {
-  RobotCalibrationJob job;
-  job.urdf = a.urdf;
-  job.urdf_options = a.robot.options();
-  job.measurements = a.measurements;
-  job.validation = a.validate;
-  job.target_T = parseTriple(a.target, "--target-xyz-mm") * kMm;
-  job.options.fix_target = a.target_fixed;
-  const RobotCalibrationReport r = calibrateRobotFromFiles(job, a.out);
+// report.json: the fit, the parameters identified and fixed, the base, the target and the
+// zero offsets, and the held-out check when there is one.
+nlohmann::json robotReportJson(const RobotArgs& a, const RobotCalibrationReport& r) {
   const CalibrationResult& c = r.result;
-
   nlohmann::json identified = nlohmann::json::array(), fixed = nlohmann::json::array(),
                  parameters = nlohmann::json::array();
   for (int i : c.identified) identified.push_back(r.parameters[i].name);
@@ -215,11 +208,12 @@ void runRobot(const RobotArgs& a) {
                        {"rms_after_mm", r.validation_after.rms_m / kMm},
                        {"max_after_mm", r.validation_after.max_m / kMm}};
   }
-  writeFileAtomically((fs::path(a.out) / "report.json").string(), j.dump(2) + "\n");
-  if (a.json) {
-    std::cout << j.dump(2) << "\n";
-    return;
-  }
+  return j;
+}
+
+// The fit in a line, the held-out check, and the files written.
+void printRobotReport(const RobotArgs& a, const RobotCalibrationReport& r) {
+  const CalibrationResult& c = r.result;
   std::cout << "props calibrate robot: " << r.measurements << " measurements, "
             << c.identified.size() << " parameters identified, " << c.fixed.size() << " fixed; rms "
             << c.rms_before_m / kMm << " mm before, " << c.rms_after_m / kMm << " mm after (max "
@@ -233,6 +227,24 @@ void runRobot(const RobotArgs& a) {
   }
   std::cout << "wrote " << (fs::path(a.out) / "calibrated.urdf").string() << "\nwrote "
             << (fs::path(a.out) / "report.json").string() << "\n";
+}
+
+void runRobot(const RobotArgs& a) {
+  RobotCalibrationJob job;
+  job.urdf = a.urdf;
+  job.urdf_options = a.robot.options();
+  job.measurements = a.measurements;
+  job.validation = a.validate;
+  job.target_T = parseTriple(a.target, "--target-xyz-mm") * kMm;
+  job.options.fix_target = a.target_fixed;
+  const RobotCalibrationReport r = calibrateRobotFromFiles(job, a.out);
+  const nlohmann::json j = robotReportJson(a, r);
+  writeFileAtomically((fs::path(a.out) / "report.json").string(), j.dump(2) + "\n");
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  printRobotReport(a, r);
 }
 
 struct DieArgs {
@@ -321,13 +333,8 @@ void runDie(const DieArgs& a) {
   }
 }
 
-}  // namespace
-
-void addCalibrateCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand(
-      "calibrate", "Calibrate the robot's kinematics from measurements, or register the die");
-  cmd->require_subcommand(1);
-
+// calibrate simulate: a true robot made and measured, for users without a laser tracker.
+void addCalibrateSimulate(CLI::App* cmd) {
   auto s = std::make_shared<SimulateArgs>();
   CLI::App* sim = cmd->add_subcommand(
       "simulate", "Make a true robot with random errors and measure it at chosen poses");
@@ -374,7 +381,10 @@ void addCalibrateCommand(CLI::App& app) {
   sim->add_option("--out", s->out, "Folder for true.urdf, measurements.csv, validation.csv")
       ->required();
   sim->callback([s] { runSimulate(*s); });
+}
 
+// calibrate robot: the kinematics identified from measured target positions.
+void addCalibrateRobot(CLI::App* cmd) {
   auto r = std::make_shared<RobotArgs>();
   CLI::App* rob = cmd->add_subcommand(
       "robot", "Identify the robot's kinematics from measured target positions");
@@ -392,7 +402,10 @@ void addCalibrateCommand(CLI::App& app) {
   rob->add_option("--out", r->out, "Folder for calibrated.urdf and report.json")->required();
   rob->add_flag("--json", r->json, "Print the report as JSON");
   rob->callback([r] { runRobot(*r); });
+}
 
+// calibrate die: the die's registration from points probed on its faces.
+void addCalibrateDie(CLI::App* cmd) {
   auto d = std::make_shared<DieArgs>();
   CLI::App* die = cmd->add_subcommand(
       "die", "The die's pose in the robot's base frame from points probed on its faces");
@@ -412,6 +425,17 @@ void addCalibrateCommand(CLI::App& app) {
   die->add_option("--out", d->out, "The pose block to write (YAML)")->required();
   die->add_flag("--json", d->json, "Print the result as JSON");
   die->callback([d] { runDie(*d); });
+}
+
+}  // namespace
+
+void addCalibrateCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate", "Calibrate the robot's kinematics from measurements, or register the die");
+  cmd->require_subcommand(1);
+  addCalibrateSimulate(cmd);
+  addCalibrateRobot(cmd);
+  addCalibrateDie(cmd);
 }
 
 }  // namespace props

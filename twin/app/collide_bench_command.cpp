@@ -45,12 +45,8 @@ void printMethod(const char* name, const json& m, double exact_ns) {
       m["ns_per_pair"].get<double>(), exact_ns / m["ns_per_pair"].get<double>());
 }
 
-void runBench(const BenchArgs& args) {
-  const json out = bench::runCollideBench(args.bench);
-  if (args.json) {
-    std::cout << out.dump(2) << "\n";
-    return;
-  }
+// Each workload's confusion and cost by method, and its near-miss error.
+void printWorkloads(const json& out) {
   for (const char* w : {"random_pairs", "cell"}) {
     if (!out.contains(w)) continue;
     const json& j = out[w];
@@ -65,11 +61,11 @@ void runBench(const BenchArgs& args) {
           e["max"].get<double>(), e["count"].get<long>());
     }
   }
-  if (!args.bench.cell_only) {
-    std::printf("random eps_d = %.3f x smaller radius\n",
-                out["random_pairs"]["eps_d"]["kappa"].get<double>());
-  }
-  const json& c = out["cell"];
+}
+
+// The cell workload: its geometry, the configurations that collide, collides(q) by method, and
+// the distances and margins eps_d is calibrated from.
+void printCell(const json& c) {
   const json& g = c["geometry"];
   std::printf("cell geometry: split aspect %g, die edges <= %g m, die %s, shell depth %g m\n",
               g["split_aspect"].get<double>(), g["die_max_edge_m"].get<double>(),
@@ -118,6 +114,11 @@ void runBench(const BenchArgs& args) {
       nm["p999"].get<double>(), nm["max"].get<double>());
   std::printf("  colliding pairs that need more margin than the 2 %% distance: %ld of %ld\n",
               c["colliding_needing_more_than_p02_distance"].get<long>(), nm["count"].get<long>());
+}
+
+// Where pierce errs on the cell: the pair classes of its false configurations, its confusion per
+// pair of parts, and the pair classes it errs on most.
+void printPierceErrors(const json& c) {
   std::printf("  pierce's false configurations: the pair classes it reports there (contacts):\n");
   int listed = 0;
   for (const json& k : c["collides_q"]["pierce"]["false_configurations_by_pair_class"]) {
@@ -159,6 +160,22 @@ void runBench(const BenchArgs& args) {
                 k["false_alarms"].get<long>() + k["free_and_clear"].get<long>(),
                 100.0 * k["false_alarm_rate_of_free"].get<double>());
   }
+}
+
+void runBench(const BenchArgs& args) {
+  const json out = bench::runCollideBench(args.bench);
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  printWorkloads(out);
+  if (!args.bench.cell_only) {
+    std::printf("random eps_d = %.3f x smaller radius\n",
+                out["random_pairs"]["eps_d"]["kappa"].get<double>());
+  }
+  const json& c = out["cell"];
+  printCell(c);
+  printPierceErrors(c);
 }
 
 }  // namespace

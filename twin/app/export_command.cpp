@@ -45,9 +45,8 @@ std::vector<Language> languages(const std::string& list) {
     i = j + 1;
     Language l;
     if (!languageFrom(name, l)) {
-      throw InputError("--lang '" + name +
-                       "': expected nachi, krl, rapid, fanuc, inform, urscript or all (or a "
-                       "comma-separated list)");
+      throw InputError("--lang '" + name + "': expected " + languageNameList(" or ") +
+                       " or all (or a comma-separated list)");
     }
     if (std::find(out.begin(), out.end(), l) == out.end()) out.push_back(l);
   }
@@ -85,9 +84,11 @@ void runExport(const ExportArgs& args) {
     }
     run_dir = d.task.run_dir;
   }
-  // Pulses per degree: the flag's, else the scenario's (robot.export) as the run recorded it.
+  // Pulses per degree: the flag's, else the task's (robot.export, stored by its devices stage);
+  // a task stored before the database held them (schema 10): as its summary.json recorded them.
   std::vector<double> ppd = args.pulses_per_deg;
-  if (ppd.empty() && fs::is_regular_file(run_dir / "summary.json")) {
+  if (ppd.empty() && !db.loadExportSettings(task) &&
+      fs::is_regular_file(run_dir / "summary.json")) {
     const nlohmann::json s = readJson(run_dir / "summary.json");
     const auto* p = s.contains("scenario") ? &s["scenario"] : nullptr;
     if (p && p->contains("robot") && (*p)["robot"].contains("export")) {
@@ -136,8 +137,7 @@ void addExportCommand(CLI::App& app) {
   cmd->add_option("RUN_DIR", args->run_dir, "The run folder (or --task)");
   cmd->add_option("--task", args->task, "The task in the database (its run folder's trajectory)");
   cmd->add_option("--db", args->db, "The database (default: the run's, else results/props.db)");
-  cmd->add_option("--lang", args->lang,
-                  "nachi, krl, rapid, fanuc, inform, urscript, all, or a comma-separated list")
+  cmd->add_option("--lang", args->lang, languageNameList() + ", all, or a comma-separated list")
       ->required();
   cmd->add_option("--out", args->out, "The folder to write into (a folder per language)")
       ->required();

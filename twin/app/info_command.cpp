@@ -43,9 +43,9 @@ void runInfo(const InfoArgs& args) {
     std::cout << "tool " << s.cell.tool.name << ": " << toString(s.cell.tool.tip_shape)
               << " tip r = " << s.cell.tool.tip_radius_m << " m, spring "
               << s.cell.tool.compliance.stiffness_n_per_m << " N/m\n";
-    std::cout << "process: " << toString(s.process.pattern) << ", feed "
-              << s.process.feed_rate_m_per_s << " m/s, force " << s.process.force_target_n << " +- "
-              << s.process.force_tolerance_n << " N\n\n";
+    std::cout << "process: " << s.process.pattern << ", feed " << s.process.feed_rate_m_per_s
+              << " m/s, force " << s.process.force_target_n << " +- " << s.process.force_tolerance_n
+              << " N\n\n";
     std::cout << robotText(robot);
     return;
   }

@@ -100,64 +100,54 @@ std::string poseLine(const Iso3& X) {
   return s.str();
 }
 
-void runLayout(const LayoutArgs& args) {
-  LayoutOptions o;
-  if (!enumFrom(args.vary, o.vary)) {
-    throw InputError("--vary: expected " + enumNameList<LayoutVary>(" or ") + ", got '" +
-                     args.vary + "'");
-  }
-  RunJob job = loadRunJob(args.scenario);
-  const Scenario& s = job.scenario;
-  o.grid_m = args.grid_mm * 1e-3;
-  o.yaw_step_rad = args.yaw_step_deg * M_PI / 180.0;
-  o.threads = args.threads;
-  o.coarse_points = args.coarse_points;
-  o.collision = !args.no_collision;
-  o.marking = goodPathOptions(s);
-  RunOptions ro;
-  ro.out = args.out;
-  ro.folder_tag = "layout";
-  Scenario named = s;
-  named.outputs.dir.clear();  // the scenario's run folder is a run's, not this search's
-  const fs::path dir = runFolder(named, ro);
-  if (fs::exists(dir) && !fs::is_empty(dir)) {
-    throw InputError("--out " + dir.string() + ": the folder exists and is not empty");
-  }
-  // The planned paths back in the die frame: the search places them itself.
-  std::vector<ToolPath> paths_D = job.paths_W;
-  transformToolPaths(paths_D, s.cell.die.X_WD.inverse(), PathFrame::kDie);
-  const LayoutResult r = planLayout(job.robot, s, job.die, paths_D, jobHome(job), o);
-
-  // Everything is written once the search is done: the pictures first (a machine that cannot
-  // render says so, and the rest is still written).
-  fs::create_directories(dir);
-  std::vector<std::string> files;
-  const auto put = [&](const std::string& name, const std::string& text) {
+// The search's folder and the files written into it so far, in the order written (layout.json
+// and the terminal list them).
+struct LayoutFolder {
+  fs::path dir;
+  std::vector<std::string> files{};
+  // `text` as the folder's file `name` (whole or not at all), listed.
+  void put(const std::string& name, const std::string& text) {
     writeFileAtomically((dir / name).string(), text);
     files.push_back((dir / name).string());
-  };
-  writePng((dir / "reach_map.png").string(), reachMap(r, s, job.die, o.grid_m));
-  files.push_back((dir / "reach_map.png").string());
+  }
+};
+
+// reach_map.png, faces.png and faces_given.png into the folder: the note of the pictures a
+// machine that cannot render did not write, empty when all were written.
+std::string writePictures(LayoutFolder& folder, const LayoutResult& r, const Scenario& s,
+                          const DieModel& die, double grid_m) {
+  const fs::path& dir = folder.dir;
+  writePng((dir / "reach_map.png").string(), reachMap(r, s, die, grid_m));
+  folder.files.push_back((dir / "reach_map.png").string());
   std::string render_note;
   try {
-    writePng((dir / "faces.png").string(), facesPicture(r, s, job.die, true));
-    files.push_back((dir / "faces.png").string());
-    writePng((dir / "faces_given.png").string(), facesPicture(r, s, job.die, false));
-    files.push_back((dir / "faces_given.png").string());
+    writePng((dir / "faces.png").string(), facesPicture(r, s, die, true));
+    folder.files.push_back((dir / "faces.png").string());
+    writePng((dir / "faces_given.png").string(), facesPicture(r, s, die, false));
+    folder.files.push_back((dir / "faces_given.png").string());
   } catch (const InputError& e) {
     render_note = std::string("faces.png not written: ") + e.what();
   }
+  return render_note;
+}
+
+// layout.yaml: the best placement's pose blocks, to paste into the scenario.
+std::string layoutYaml(const LayoutArgs& args, LayoutVary vary, const LayoutResult& r) {
   std::ostringstream yaml;
-  yaml << "# props layout " << args.scenario << " --vary " << toString(o.vary) << ": " << r.verdict
+  yaml << "# props layout " << args.scenario << " --vary " << toString(vary) << ": " << r.verdict
        << "\n";
-  if (o.vary != LayoutVary::kRobot) {
+  if (vary != LayoutVary::kRobot) {
     yaml << "die:\n  pose: " << poseLine(r.best_placement.X_WD) << "\n";
   }
-  if (o.vary != LayoutVary::kDie) {
+  if (vary != LayoutVary::kDie) {
     yaml << "robot:\n  pose: " << poseLine(r.best_placement.X_WB) << "\n";
   }
-  put("layout.yaml", yaml.str());
+  return yaml.str();
+}
 
+// The search's figures for layout.json and --json (the files and the folder added last).
+nlohmann::json layoutJson(const LayoutArgs& args, const LayoutOptions& o, const LayoutResult& r,
+                          const Scenario& s) {
   nlohmann::json j;
   j["scenario"] = s.name;
   j["vary"] = toString(o.vary);
@@ -185,57 +175,106 @@ void runLayout(const LayoutArgs& args) {
   j["faces"] = faces;
   j["works"] = r.works;
   j["verdict"] = r.verdict;
-  if (args.apply) {
-    std::vector<std::pair<std::string, Iso3>> poses;
-    if (o.vary != LayoutVary::kRobot) poses.emplace_back("die", r.best_placement.X_WD);
-    if (o.vary != LayoutVary::kDie) poses.emplace_back("robot", r.best_placement.X_WB);
-    const std::string header = "# " + s.name + " with the placement props layout found (" +
-                               r.verdict + "); written from " + args.scenario + "\n";
-    const fs::path applied = dir / (s.name + ".yaml");
-    put(applied.filename().string(), placedScenarioText(s.file, poses, dir.string(), header));
-    loadScenario(applied.string());  // it must load as the scenario it is a copy of
-    j["applied"] = applied.string();
+  return j;
+}
+
+// --apply: the scenario with the best placement written into the folder and loaded back; its
+// path.
+std::string applyPlacement(LayoutFolder& folder, const LayoutArgs& args, LayoutVary vary,
+                           const LayoutResult& r, const Scenario& s) {
+  std::vector<std::pair<std::string, Iso3>> poses;
+  if (vary != LayoutVary::kRobot) poses.emplace_back("die", r.best_placement.X_WD);
+  if (vary != LayoutVary::kDie) poses.emplace_back("robot", r.best_placement.X_WB);
+  const std::string header = "# " + s.name + " with the placement props layout found (" +
+                             r.verdict + "); written from " + args.scenario + "\n";
+  const fs::path applied = folder.dir / (s.name + ".yaml");
+  folder.put(applied.filename().string(),
+             placedScenarioText(s.file, poses, folder.dir.string(), header));
+  loadScenario(applied.string());  // it must load as the scenario it is a copy of
+  return applied.string();
+}
+
+// The search's outcome on the terminal: the figures, the faces the given placement fails, the
+// files written.
+void printLayout(const LayoutOptions& o, const LayoutResult& r, const Scenario& s,
+                 const std::vector<std::string>& files, const std::string& render_note) {
+  std::cout.setf(std::ios::fixed);
+  std::cout.precision(2);
+  std::cout << "props layout: " << s.name << ", " << toString(o.vary)
+            << " varied: " << r.placements_evaluated << " placements evaluated (" << r.grid.size()
+            << " on the grid, " << r.eval_ms_mean << " ms each on " << r.threads << " threads), "
+            << r.search_s << " s\n"
+            << "given: " << 100.0 * r.given.reachable_fraction << " % of " << r.given.points
+            << " polish points free (" << r.given.unreachable << " unreachable, "
+            << r.given.colliding << " colliding)"
+            << (r.given.feasible ? "" : " - not allowed: " + r.given.infeasible) << "\n"
+            << "best:  " << 100.0 * r.best.reachable_fraction << " % free at "
+            << poseLine(o.vary == LayoutVary::kRobot ? r.best_placement.X_WB
+                                                     : r.best_placement.X_WD)
+            << "\n";
+  for (const FaceShare& f : r.given.faces) {
+    if (f.share() >= o.face_ok_share) continue;
+    std::cout << "  face " << f.face << " at the given placement: " << f.free << " of " << f.points
+              << " free (" << f.unreachable << " unreachable, of them " << f.joint_limits
+              << " at joint limits; " << f.colliding << " colliding; first: " << f.why << ")";
+    if (f.nearest) {
+      std::cout << "; nearest placement that works it: "
+                << poseLine(o.vary == LayoutVary::kRobot ? f.nearest->X_WB : f.nearest->X_WD);
+    } else {
+      std::cout << "; none of the nearest grid placements tried works it";
+    }
+    std::cout << "\n";
   }
+  std::cout << r.verdict << "\n";
+  for (const std::string& f : files) std::cout << "wrote " << f << "\n";
+  if (!render_note.empty()) std::cerr << "props layout: " << render_note << "\n";
+}
+
+void runLayout(const LayoutArgs& args) {
+  LayoutOptions o;
+  if (!enumFrom(args.vary, o.vary)) {
+    throw InputError("--vary: expected " + enumNameList<LayoutVary>(" or ") + ", got '" +
+                     args.vary + "'");
+  }
+  RunJob job = loadRunJob(args.scenario);
+  const Scenario& s = job.scenario;
+  o.grid_m = args.grid_mm * 1e-3;
+  o.yaw_step_rad = args.yaw_step_deg * M_PI / 180.0;
+  o.threads = args.threads;
+  o.coarse_points = args.coarse_points;
+  o.collision = !args.no_collision;
+  o.marking = goodPathOptions(s);
+  RunOptions ro;
+  ro.out = args.out;
+  ro.folder_tag = "layout";
+  Scenario named = s;
+  named.outputs.dir.clear();  // the scenario's run folder is a run's, not this search's
+  const fs::path dir = runFolder(named, ro);
+  if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw InputError("--out " + dir.string() + ": the folder exists and is not empty");
+  }
+  // The planned paths in the die frame: the search places them itself.
+  const LayoutResult r = planLayout(job.robot, s, job.die, job.paths_D, jobHome(job), o);
+
+  // Everything is written once the search is done: the pictures first (a machine that cannot
+  // render says so, and the rest is still written).
+  fs::create_directories(dir);
+  LayoutFolder folder{dir};
+  const std::string render_note = writePictures(folder, r, s, job.die, o.grid_m);
+  folder.put("layout.yaml", layoutYaml(args, o.vary, r));
+
+  nlohmann::json j = layoutJson(args, o, r, s);
+  if (args.apply) j["applied"] = applyPlacement(folder, args, o.vary, r, s);
   if (!render_note.empty()) j["render_note"] = render_note;
-  files.push_back((dir / "layout.json").string());
-  j["files"] = files;
+  folder.files.push_back((dir / "layout.json").string());
+  j["files"] = folder.files;
   j["dir"] = dir.string();
   writeFileAtomically((dir / "layout.json").string(), j.dump(2) + "\n");
 
   if (args.json) {
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout.setf(std::ios::fixed);
-    std::cout.precision(2);
-    std::cout << "props layout: " << s.name << ", " << toString(o.vary)
-              << " varied: " << r.placements_evaluated << " placements evaluated (" << r.grid.size()
-              << " on the grid, " << r.eval_ms_mean << " ms each on " << r.threads << " threads), "
-              << r.search_s << " s\n"
-              << "given: " << 100.0 * r.given.reachable_fraction << " % of " << r.given.points
-              << " polish points free (" << r.given.unreachable << " unreachable, "
-              << r.given.colliding << " colliding)"
-              << (r.given.feasible ? "" : " - not allowed: " + r.given.infeasible) << "\n"
-              << "best:  " << 100.0 * r.best.reachable_fraction << " % free at "
-              << poseLine(o.vary == LayoutVary::kRobot ? r.best_placement.X_WB
-                                                       : r.best_placement.X_WD)
-              << "\n";
-    for (const FaceShare& f : r.given.faces) {
-      if (f.share() >= o.face_ok_share) continue;
-      std::cout << "  face " << f.face << " at the given placement: " << f.free << " of "
-                << f.points << " free (" << f.unreachable << " unreachable, of them "
-                << f.joint_limits << " at joint limits; " << f.colliding
-                << " colliding; first: " << f.why << ")";
-      if (f.nearest) {
-        std::cout << "; nearest placement that works it: "
-                  << poseLine(o.vary == LayoutVary::kRobot ? f.nearest->X_WB : f.nearest->X_WD);
-      } else {
-        std::cout << "; none of the nearest grid placements tried works it";
-      }
-      std::cout << "\n";
-    }
-    std::cout << r.verdict << "\n";
-    for (const std::string& f : files) std::cout << "wrote " << f << "\n";
-    if (!render_note.empty()) std::cerr << "props layout: " << render_note << "\n";
+    printLayout(o, r, s, folder.files, render_note);
   }
   if (!r.works) {
     if (!args.json) std::cerr << "props layout: " << r.verdict << "\n";

@@ -13,6 +13,7 @@
 #include "twin/app/commands.h"
 #include "twin/core/error.h"
 #include "twin/files/atomic_file.h"
+#include "twin/pipeline/cell_model.h"
 #include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/stages.h"
@@ -30,6 +31,7 @@ struct PlanArgs {
   bool grid = false;
   double grid_spacing_m = 0.005;
   bool json = false;
+  bool baseline = false;
 };
 
 void runPlan(const PlanArgs& args) {
@@ -49,14 +51,15 @@ void runPlan(const PlanArgs& args) {
   if (fs::exists(dir) && !fs::is_empty(dir)) {
     throw InputError("--out " + dir.string() + ": the folder exists and is not empty");
   }
-  const GoodPath g = jobGoodPath(job);
+  const CellModel cell(job);
+  const GoodPath g = jobGoodPath(job, cell, args.baseline);
   fs::create_directories(dir);
   writeFileAtomically((dir / "marks.csv").string(), marksCsv(g.points));
   writeFileAtomically((dir / "good_path.csv").string(),
                       goodPathCsv(g.trajectory, job.robot.chain.dof()));
   nlohmann::json j = planJson(g.stats, g.failed_repairs);
   if (args.grid) {
-    const std::vector<PointRecord> marks = jobGridMarks(job, args.grid_spacing_m);
+    const std::vector<PointRecord> marks = jobGridMarks(job, cell, args.grid_spacing_m);
     writeFileAtomically((dir / "grid_marks.csv").string(), marksCsv(marks));
     long counts[3] = {0, 0, 0};
     for (const PointRecord& m : marks) ++counts[static_cast<int>(m.mark)];
@@ -84,8 +87,12 @@ void runPlan(const PlanArgs& args) {
               << " repaired by " << toString(p.planner) << ", " << s.repairs_solved << " solved\n"
               << "dense re-check: " << s.final_colliding_configurations << " of "
               << s.final_checked_configurations << " configurations collide\n"
-              << "cycle " << s.cycle_time_s << " s (air " << s.air_time_s << " s); lift-and-move "
-              << s.baseline_cycle_time_s << " s (air " << s.baseline_air_time_s << " s)\n"
+              << "cycle " << s.cycle_time_s << " s (air " << s.air_time_s << " s)";
+    if (s.baseline_planned) {
+      std::cout << "; lift-and-move " << s.baseline_cycle_time_s << " s (air "
+                << s.baseline_air_time_s << " s)";
+    }
+    std::cout << "\n"
               << "wrote " << (dir / "marks.csv").string() << " and "
               << (dir / "good_path.csv").string() << "\n";
     if (j.contains("grid")) {
@@ -127,6 +134,9 @@ void addPlanCommand(CLI::App& app) {
       "--out", args->out,
       "Folder for marks.csv and good_path.csv (default: results/runs/<scenario>-plan-<UTC time>/)");
   cmd->add_flag("--json", args->json, "Print the figures as one JSON object");
+  cmd->add_flag("--baseline", args->baseline,
+                "Also build and densely re-check the fixed lift-and-move trajectory, for "
+                "comparison (baseline_* in the JSON)");
   cmd->callback([args] { runPlan(*args); });
 }
 

@@ -12,6 +12,7 @@
 
 #include "twin/app/commands.h"
 #include "twin/core/error.h"
+#include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/render_support.h"
 
 namespace props {
@@ -64,7 +65,8 @@ void runRender(const RenderArgs& args) {
   }
   const CellForRender c = loadCellForRender(args.scenario);
   const std::vector<std::string> views = parseList(args.views, "--views", viewNames(c.scenario));
-  const Eigen::VectorXd q = args.joints.empty() ? Eigen::VectorXd::Zero(c.robot.chain.dof())
+  // At the arm's home (robot.home, else the joints' mid-range) unless --joints says otherwise.
+  const Eigen::VectorXd q = args.joints.empty() ? scenarioHome(c.scenario, c.robot.chain)
                                                 : parseJoints(args.joints, c.robot.chain.dof());
   if (!c.die_note.empty()) std::cerr << "props render: " << c.die_note << "\n";
 

@@ -16,6 +16,7 @@
 #include "twin/files/atomic_file.h"
 #include "twin/files/csv.h"
 #include "twin/pipeline/report.h"
+#include "twin/toolpath/patterns.h"
 
 namespace props {
 namespace {
@@ -33,11 +34,9 @@ struct ToolpathArgs {
   bool json = false;
 };
 
-PathPattern parsePattern(const std::string& name) {
-  PathPattern p = PathPattern::kZigzag;
-  if (enumFrom(name, p)) return p;
-  throw InputError("--pattern: expected " + enumNameList<PathPattern>(" or ") + ", got '" + name +
-                   "'");
+std::string parsePattern(const std::string& name) {
+  if (patternNamed(name)) return name;
+  throw InputError("--pattern: expected " + patternNameList(" or ") + ", got '" + name + "'");
 }
 
 std::vector<int> parseFaces(const std::string& list) {
@@ -142,7 +141,7 @@ void addToolpathCommand(CLI::App& app) {
       "toolpath", "Polishing tool paths on a die's exact faces (IGES or STEP), as CSV");
   cmd->add_option("FILE", args->file, "The die's CAD file (.iges/.igs, .step/.stp)")->required();
   cmd->add_option("--faces", args->faces, "Face indices, comma separated (default: every face)");
-  cmd->add_option("--pattern", args->pattern, "zigzag, oneway, contour or spiral")->required();
+  cmd->add_option("--pattern", args->pattern, patternNameList(" or "))->required();
   cmd->add_option("--stepover", args->options.step_over_m, "Distance between passes, metres")
       ->required()
       ->check(CLI::PositiveNumber);

@@ -16,6 +16,7 @@
 #include "twin/core/error.h"
 #include "twin/core/sha256.h"
 #include "twin/db/sample_codec.h"
+#include "twin/pipeline/cell_model.h"
 #include "twin/pipeline/pipeline.h"
 #include "twin/pipeline/render_support.h"
 #include "twin/pipeline/stages.h"
@@ -78,7 +79,7 @@ Source scenarioSource(const std::string& file) {
   RunJob job = loadRunJob(file);
   Source s;
   s.where = file;
-  s.trajectory = jobTrajectory(job);
+  s.trajectory = jobTrajectory(job, CellModel(job));
   if (!s.trajectory.ok) throw InputError(file + ": no trajectory: " + s.trajectory.failure);
   s.sha256 = sha256Hex(trajectoryCsv(s.trajectory, job.robot.chain.dof()));
   s.cell = prepareCellForRender(job.scenario, job.robot, job.die.mesh, job.paths_W);

@@ -236,6 +236,79 @@ std::string trimmed(const std::string& t) {
   return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
 }
 
+// One entity's parameters (`params`, 64 columns a record; `lines`, the file line of each record)
+// checked one by one: each an integer, a real, a Hollerith string or empty.
+void checkIgesParameters(const std::string& path, const std::string& params,
+                         const std::vector<int>& lines, char delimiter, char end) {
+  std::size_t i = 0;
+  auto where = [&](std::size_t at) {
+    const std::size_t record = std::min(at / 64, lines.size() - 1);
+    return placeIn(path, lines[record], static_cast<int>(at % 64) + 1);
+  };
+  while (i < params.size()) {
+    while (i < params.size() && params[i] == ' ') ++i;
+    const std::size_t start = i;
+    std::size_t j = i;
+    while (j < params.size() && std::isdigit(static_cast<unsigned char>(params[j]))) ++j;
+    if (j > i && j < params.size() && params[j] == 'H') {
+      const std::size_t count = std::stoul(params.substr(i, j - i));
+      i = j + 1 + count;
+      if (i > params.size())
+        throw InputError(where(start) + ": a Hollerith string runs past its entity");
+      while (i < params.size() && params[i] == ' ') ++i;
+      if (i < params.size() && params[i] != delimiter && params[i] != end) {
+        throw InputError(where(i) + ": expected the parameter delimiter after a Hollerith string");
+      }
+    } else {
+      while (i < params.size() && params[i] != delimiter && params[i] != end) ++i;
+      const std::string token = trimmed(params.substr(start, i - start));
+      if (!token.empty() && !isIgesNumber(token)) {
+        throw InputError(where(start) + ": IGES parameter '" + token +
+                         "' is neither a number nor a Hollerith string");
+      }
+    }
+    if (i < params.size() && params[i] == end) break;
+    ++i;
+  }
+}
+
+// One directory record (file line n, padded to 80 columns): its fields integers, as above.
+void checkIgesDirectoryRecord(const std::string& path, const std::string& line, int n) {
+  const long seq = std::strtol(line.substr(73, 7).c_str(), nullptr, 10);
+  const bool first = seq % 2 == 1;
+  for (int f = 0; f < (first ? 9 : 5); ++f) {
+    const std::string field = trimmed(line.substr(static_cast<std::size_t>(8 * f), 8));
+    bool ok = true;
+    for (std::size_t k = 0; k < field.size(); ++k) {
+      const char c = field[k];
+      ok = ok && (std::isdigit(static_cast<unsigned char>(c)) || (k == 0 && c == '-' && f < 8));
+    }
+    if (!ok) {
+      throw InputError(placeIn(path, n, 8 * f + 1) + ": IGES directory field " +
+                       std::to_string(first ? f + 1 : f + 11) + " '" + field +
+                       "' is not an integer");
+    }
+  }
+}
+
+// Whether an entity's parameter text holds its end: the record delimiter outside a Hollerith
+// string, so that a delimiter inside one does not end the entity early.
+bool igesParametersClosed(const std::string& text, char delimiter, char end) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    std::size_t j = i;
+    while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
+    const bool token_start = i == 0 || text[i - 1] == delimiter || text[i - 1] == ' ';
+    if (token_start && j > i && j < text.size() && text[j] == 'H') {
+      i = j + 1 + std::stoul(text.substr(i, j - i));
+      continue;
+    }
+    if (text[i] == end) return true;
+    ++i;
+  }
+  return false;
+}
+
 // The fields of the directory and parameter sections, each of the kind IGES 5.3 gives it
 // (section 2.2.4): OpenCASCADE reads "30.32w59" as 30.32 and a letter in a directory field as
 // nothing, so a damaged number would pass as another part. Directory entries: on their first
@@ -249,37 +322,7 @@ void checkIgesFields(const std::string& path, char delimiter, char end) {
   std::string params;      // the current entity's parameter text, 64 columns a record
   std::vector<int> lines;  // the file line of each record in `params`
   auto checkParams = [&] {
-    std::size_t i = 0;
-    auto where = [&](std::size_t at) {
-      const std::size_t record = std::min(at / 64, lines.size() - 1);
-      return placeIn(path, lines[record], static_cast<int>(at % 64) + 1);
-    };
-    while (i < params.size()) {
-      while (i < params.size() && params[i] == ' ') ++i;
-      const std::size_t start = i;
-      std::size_t j = i;
-      while (j < params.size() && std::isdigit(static_cast<unsigned char>(params[j]))) ++j;
-      if (j > i && j < params.size() && params[j] == 'H') {
-        const std::size_t count = std::stoul(params.substr(i, j - i));
-        i = j + 1 + count;
-        if (i > params.size())
-          throw InputError(where(start) + ": a Hollerith string runs past its entity");
-        while (i < params.size() && params[i] == ' ') ++i;
-        if (i < params.size() && params[i] != delimiter && params[i] != end) {
-          throw InputError(where(i) +
-                           ": expected the parameter delimiter after a Hollerith string");
-        }
-      } else {
-        while (i < params.size() && params[i] != delimiter && params[i] != end) ++i;
-        const std::string token = trimmed(params.substr(start, i - start));
-        if (!token.empty() && !isIgesNumber(token)) {
-          throw InputError(where(start) + ": IGES parameter '" + token +
-                           "' is neither a number nor a Hollerith string");
-        }
-      }
-      if (i < params.size() && params[i] == end) break;
-      ++i;
-    }
+    checkIgesParameters(path, params, lines, delimiter, end);
     params.clear();
     lines.clear();
   };
@@ -289,46 +332,13 @@ void checkIgesFields(const std::string& path, char delimiter, char end) {
     if (line.size() < 80) line.resize(80, ' ');
     const char section = line[72];
     if (section == 'D') {
-      const long seq = std::strtol(line.substr(73, 7).c_str(), nullptr, 10);
-      const bool first = seq % 2 == 1;
-      for (int f = 0; f < (first ? 9 : 5); ++f) {
-        const std::string field = trimmed(line.substr(static_cast<std::size_t>(8 * f), 8));
-        bool ok = true;
-        for (std::size_t k = 0; k < field.size(); ++k) {
-          const char c = field[k];
-          ok = ok && (std::isdigit(static_cast<unsigned char>(c)) || (k == 0 && c == '-' && f < 8));
-        }
-        if (!ok) {
-          throw InputError(placeIn(path, n, 8 * f + 1) + ": IGES directory field " +
-                           std::to_string(first ? f + 1 : f + 11) + " '" + field +
-                           "' is not an integer");
-        }
-      }
+      checkIgesDirectoryRecord(path, line, n);
     } else if (section == 'P') {
       params += line.substr(0, 64);
       lines.push_back(n);
       if (line.substr(0, 64).find(end) != std::string::npos) {
         // An entity's parameters end at the record delimiter outside a string; check then.
-        const std::string copy = params;
-        bool closed = false;
-        {
-          std::size_t i = 0;
-          while (i < copy.size()) {
-            std::size_t j = i;
-            while (j < copy.size() && std::isdigit(static_cast<unsigned char>(copy[j]))) ++j;
-            const bool token_start = i == 0 || copy[i - 1] == delimiter || copy[i - 1] == ' ';
-            if (token_start && j > i && j < copy.size() && copy[j] == 'H') {
-              i = j + 1 + std::stoul(copy.substr(i, j - i));
-              continue;
-            }
-            if (copy[i] == end) {
-              closed = true;
-              break;
-            }
-            ++i;
-          }
-        }
-        if (closed) checkParams();
+        if (igesParametersClosed(params, delimiter, end)) checkParams();
       }
     }
   }
@@ -527,57 +537,53 @@ std::string splineListProblem(const Handle(Standard_Transient) & e) {
   return text;
 }
 
-TopoDS_Shape readStep(const std::string& path, std::string& unit, ReadReport& report) {
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot open the file");
-    std::string head(13, '\0');
-    in.read(&head[0], 13);
-    if (head != "ISO-10303-21;") {
-      throw InputError(placeIn(path, 1) + ": not a STEP file (it must begin 'ISO-10303-21;')");
+// The file's text before OpenCASCADE reads it: STEP's first and last lines, and its alphabet.
+void checkStepText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::string head(13, '\0');
+  in.read(&head[0], 13);
+  if (head != "ISO-10303-21;") {
+    throw InputError(placeIn(path, 1) + ": not a STEP file (it must begin 'ISO-10303-21;')");
+  }
+  std::stringstream all;
+  all << in.rdbuf();
+  const std::string text = all.str();
+  if (text.find("END-ISO-10303-21;") == std::string::npos) {
+    throw InputError(path + ": truncated STEP file: no 'END-ISO-10303-21;'");
+  }
+  // ISO 10303-21 is written in the basic alphabet, 32 to 126, other characters encoded in
+  // strings as \X\ escapes; line breaks carry no meaning. Strings and comments are let be
+  // (some systems write their names in UTF-8); elsewhere another byte is damage.
+  int line = 1, column = 0;
+  bool in_string = false, in_comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    ++column;
+    if (byte == '\n') {
+      ++line;
+      column = 0;
+      continue;
     }
-    std::stringstream all;
-    all << in.rdbuf();
-    const std::string text = all.str();
-    if (text.find("END-ISO-10303-21;") == std::string::npos) {
-      throw InputError(path + ": truncated STEP file: no 'END-ISO-10303-21;'");
+    if (in_comment) {
+      if (byte == '*' && i + 1 < text.size() && text[i + 1] == '/') in_comment = false;
+      continue;
     }
-    // ISO 10303-21 is written in the basic alphabet, 32 to 126, other characters encoded in
-    // strings as \X\ escapes; line breaks carry no meaning. Strings and comments are let be
-    // (some systems write their names in UTF-8); elsewhere another byte is damage.
-    int line = 1, column = 0;
-    bool in_string = false, in_comment = false;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      const auto byte = static_cast<unsigned char>(text[i]);
-      ++column;
-      if (byte == '\n') {
-        ++line;
-        column = 0;
-        continue;
-      }
-      if (in_comment) {
-        if (byte == '*' && i + 1 < text.size() && text[i + 1] == '/') in_comment = false;
-        continue;
-      }
-      if (byte == '\'') in_string = !in_string;
-      if (in_string) continue;
-      if (byte == '/' && i + 1 < text.size() && text[i + 1] == '*') {
-        in_comment = true;
-        continue;
-      }
-      if ((byte < 0x20 && byte != '\r' && byte != '\t') || byte > 0x7e) {
-        throw InputError(placeIn(path, line, column) + ": a byte outside STEP's alphabet (" +
-                         std::to_string(byte) + "): STEP files are ASCII text");
-      }
+    if (byte == '\'') in_string = !in_string;
+    if (in_string) continue;
+    if (byte == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+      in_comment = true;
+      continue;
+    }
+    if ((byte < 0x20 && byte != '\r' && byte != '\t') || byte > 0x7e) {
+      throw InputError(placeIn(path, line, column) + ": a byte outside STEP's alphabet (" +
+                       std::to_string(byte) + "): STEP files are ASCII text");
     }
   }
-  STEPControl_Reader reader;
-  Interface_Static::SetCVal("xstep.cascade.unit", "M");
-  if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) {
-    throw InputError(path + ": OpenCASCADE could not read the STEP file");
-  }
-  const Handle(Interface_InterfaceModel) model = reader.Model();
-  addFailures(reader.WS()->ModelCheckList(), model, "load", report);
+}
+
+// The loaded entities: the faces counted, and the B-splines whose lists disagree as lost.
+void checkStepEntities(const Handle(Interface_InterfaceModel) & model, ReadReport& report) {
   for (int i = 1; i <= model->NbEntities(); ++i) {
     const Handle(Standard_Transient) e = model->Value(i);
     if (e->IsKind(STANDARD_TYPE(StepShape_FaceSurface))) ++report.faces_in_file;
@@ -587,6 +593,10 @@ TopoDS_Shape readStep(const std::string& path, std::string& unit, ReadReport& re
                             " (" + e->DynamicType()->Name() + "): " + problem);
     }
   }
+}
+
+// The length unit the STEP file states, by its short name (mm, in, ...).
+std::string stepUnit(STEPControl_Reader& reader, const std::string& path) {
   TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
   reader.FileUnits(lengths, angles, solid_angles);
   if (lengths.IsEmpty()) {
@@ -602,7 +612,20 @@ TopoDS_Shape readStep(const std::string& path, std::string& unit, ReadReport& re
   if (it == kNames.end()) {
     throw InputError(path + ": unknown STEP length unit '" + name + "'");
   }
-  unit = it->second;
+  return it->second;
+}
+
+TopoDS_Shape readStep(const std::string& path, std::string& unit, ReadReport& report) {
+  checkStepText(path);
+  STEPControl_Reader reader;
+  Interface_Static::SetCVal("xstep.cascade.unit", "M");
+  if (reader.ReadFile(path.c_str()) != IFSelect_RetDone) {
+    throw InputError(path + ": OpenCASCADE could not read the STEP file");
+  }
+  const Handle(Interface_InterfaceModel) model = reader.Model();
+  addFailures(reader.WS()->ModelCheckList(), model, "load", report);
+  checkStepEntities(model, report);
+  unit = stepUnit(reader, path);
   const int transferred = reader.TransferRoots();
   addFailures(reader.WS()->TransferReader()->TransientProcess()->CheckList(Standard_False), model,
               "transfer", report);
@@ -903,29 +926,35 @@ void checkShape(const TopoDS_Shape& shape, const std::vector<TopoDS_Face>& faces
   }
 }
 
-// Everything OpenCASCADE does with the file: read, transfer, heal, check, mesh, measure. Run in
-// a child process by importDie.
-DieModel importOcct(const std::string& path, const std::string& ext,
-                    const CadImportOptions& options) {
-  silenceOcct();
+// What importOcct builds, phase by phase: the die, its shape and faces, and what the file lost.
+struct OcctImport {
   DieModel die;
-  die.file = path;
   TopoDS_Shape shape;
   ReadReport report;
+  std::shared_ptr<CadShape> cad;
+};
+
+// The file's shape by its format's reader; OpenCASCADE's own failures as input errors.
+void readShape(OcctImport& s, const std::string& path, const std::string& ext) {
+  DieModel& die = s.die;
   try {
     if (ext == "igs" || ext == "iges") {
       die.format = "iges";
-      shape = readIges(path, die.file_unit, report);
+      s.shape = readIges(path, die.file_unit, s.report);
     } else {
       die.format = "step";
-      shape = readStep(path, die.file_unit, report);
+      s.shape = readStep(path, die.file_unit, s.report);
     }
   } catch (const Standard_Failure& e) {
     throw InputError(path +
                      ": OpenCASCADE failed to read the file: " + std::string(e.GetMessageString()));
   }
-  // The unit the coordinates are read in (die.unit over the file's) and die.scale: one scaling
-  // of the shape, before anything is measured or meshed.
+}
+
+// The unit the coordinates are read in (die.unit over the file's) and die.scale: one scaling
+// of the shape, before anything is measured or meshed.
+void scaleShape(OcctImport& s, const std::string& path, const CadImportOptions& options) {
+  DieModel& die = s.die;
   die.unit = options.unit_override ? toString(*options.unit_override) : die.file_unit;
   die.scale = options.scale;
   const double factor = options.scale * metresPerUnit(die.unit) / metresPerUnit(die.file_unit);
@@ -935,29 +964,38 @@ DieModel importOcct(const std::string& path, const std::string& ext,
          << die.unit << " as asked (die.unit, props import --unit): the part "
          << (factor > options.scale ? "grows" : "shrinks") << " by a factor of "
          << factor / options.scale;
-    report.notes.push_back(note.str());
+    s.report.notes.push_back(note.str());
   }
   if (factor != 1.0) {
     try {
       gp_Trsf scaling;
       scaling.SetScale(gp_Pnt(0, 0, 0), factor);
-      shape = BRepBuilderAPI_Transform(shape, scaling, Standard_True).Shape();
+      s.shape = BRepBuilderAPI_Transform(s.shape, scaling, Standard_True).Shape();
     } catch (const Standard_Failure& e) {
       throw InputError(path + ": scaling the part failed: " + std::string(e.GetMessageString()));
     }
   }
+}
 
-  auto cad = std::make_shared<CadShape>();
-  cad->shape = shape;
-  for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
-    cad->faces.push_back(TopoDS::Face(ex.Current()));
+// The shape's faces, in its order, checked against the file (checkShape).
+void takeFaces(OcctImport& s, const std::string& path) {
+  s.cad = std::make_shared<CadShape>();
+  CadShape& cad = *s.cad;
+  cad.shape = s.shape;
+  for (TopExp_Explorer ex(s.shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    cad.faces.push_back(TopoDS::Face(ex.Current()));
   }
-  if (cad->faces.empty()) throw InputError(path + ": the file has no faces (surfaces) to polish");
+  if (cad.faces.empty()) throw InputError(path + ": the file has no faces (surfaces) to polish");
   try {
-    checkShape(shape, cad->faces, report);
+    checkShape(s.shape, cad.faces, s.report);
   } catch (const Standard_Failure& e) {
-    report.lost.push_back("shape: the B-rep check failed: " + std::string(e.GetMessageString()));
+    s.report.lost.push_back("shape: the B-rep check failed: " + std::string(e.GetMessageString()));
   }
+}
+
+// A damaged file is refused (listing its first problems) unless the import is lenient.
+void refuseDamaged(const std::string& path, const ReadReport& report,
+                   const CadImportOptions& options) {
   if (!report.lost.empty() && !options.lenient) {
     std::string text = path + ": the file is damaged: " + std::to_string(report.lost.size()) +
                        (report.lost.size() == 1 ? " problem" : " problems");
@@ -968,9 +1006,11 @@ DieModel importOcct(const std::string& path, const std::string& ext,
                      ". A lenient import (props import --lenient, the scenario's die.lenient: "
                      "true) accepts it and lists what was lost");
   }
+}
 
-  die.chordal_tol_m = options.chordal_tol_m;
-  die.angular_tol_rad = options.angular_tol_rad;
+// The whole shape meshed once at the asked tolerances (the faces keep the triangulation).
+void meshShape(const TopoDS_Shape& shape, const std::string& path,
+               const CadImportOptions& options) {
   try {
     BRepMesh_IncrementalMesh mesher(shape, options.chordal_tol_m, Standard_False,
                                     options.angular_tol_rad, Standard_False);
@@ -978,121 +1018,182 @@ DieModel importOcct(const std::string& path, const std::string& ext,
   } catch (const Standard_Failure& e) {
     throw InputError(path + ": meshing failed: " + std::string(e.GetMessageString()));
   }
+}
+
+// The faces (by index) of a closed shell that are oriented into the part, from a provisional
+// mesh of them all.
+std::vector<int> inwardFaces(const std::vector<TopoDS_Face>& cad_faces) {
+  TriangleMesh provisional;
+  std::vector<DieFace> ranges;
+  for (std::size_t i = 0; i < cad_faces.size(); ++i) {
+    DieFace f;
+    f.index = static_cast<int>(i);
+    f.first_triangle = static_cast<int>(provisional.triangles.size());
+    appendFaceMesh(cad_faces[i], provisional, f.triangle_count, false);
+    ranges.push_back(f);
+  }
+  return facesOrientedInward(provisional, ranges);
+}
+
+// The faces again, in their order, as one compound, those turned reversed (the shells
+// and solids of the file are not kept: the rest of the system works with faces).
+void turnFaces(OcctImport& s, const std::vector<int>& inward) {
+  const std::shared_ptr<CadShape>& cad = s.cad;
+  std::vector<bool> turn(cad->faces.size(), false);
+  std::string list;
+  for (int f : inward) {
+    turn[static_cast<std::size_t>(f)] = true;
+    list += (list.empty() ? "" : ", ") + std::to_string(f);
+  }
+  TopoDS_Compound faces;
+  BRep_Builder builder;
+  builder.MakeCompound(faces);
+  for (std::size_t i = 0; i < cad->faces.size(); ++i) {
+    builder.Add(faces,
+                turn[i] ? TopoDS_Shape(cad->faces[i].Reversed()) : TopoDS_Shape(cad->faces[i]));
+  }
+  s.shape = faces;
+  cad->shape = s.shape;
+  cad->faces.clear();
+  for (TopExp_Explorer ex(s.shape, TopAbs_FACE); ex.More(); ex.Next())
+    cad->faces.push_back(TopoDS::Face(ex.Current()));
+  s.report.notes.push_back(std::to_string(inward.size()) + " of " +
+                           std::to_string(cad->faces.size()) +
+                           " faces were oriented into the part (their normals pointing inside "
+                           "the closed shell); they were turned outward: faces " +
+                           list);
+}
+
+// A face as the die lists it, before its mesh: its surface's kind and degrees, its trim, its
+// area.
+DieFace describeFace(const TopoDS_Face& face, std::size_t i) {
+  DieFace f;
+  f.index = static_cast<int>(i);
+  BRepAdaptor_Surface surface(face, Standard_False);
+  f.surface_type = surfaceTypeName(surface.GetType());
+  if (surface.GetType() == GeomAbs_BSplineSurface || surface.GetType() == GeomAbs_BezierSurface) {
+    f.u_degree = surface.UDegree();
+    f.v_degree = surface.VDegree();
+  }
+  f.trimmed = isTrimmed(face);
+  GProp_GProps props;
+  BRepGProp::SurfaceProperties(face, props);
+  f.area_m2 = props.Mass();
+  return f;
+}
+
+// The largest tolerance of a face's edges.
+double edgeTolerance(const TopoDS_Face& face) {
+  double edge_tol = 0.0;
+  for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+    edge_tol = std::max(edge_tol, BRep_Tool::Tolerance(TopoDS::Edge(e.Current())));
+  }
+  return edge_tol;
+}
+
+// The warning for face i, whose mesh stays beyond the chordal tolerance: how far, how often it
+// was meshed again, and what held it (its edges, the die's size limit of `triangles`).
+std::string meshDeviationWarning(std::size_t i, const DieFace& f, double edge_tol,
+                                 std::size_t triangles, const CadImportOptions& options) {
+  std::ostringstream w;
+  w << std::setprecision(3) << "face " << i << ": its mesh stays " << f.mesh_max_dev_m * 1e3
+    << " mm from its surface, beyond the " << options.chordal_tol_m * 1e3 << " mm asked ("
+    << (f.mesh_refinements == 0 ? std::string("not meshed again")
+        : f.mesh_refinements == 1
+            ? std::string("meshed again once, finer")
+            : "meshed again " + std::to_string(f.mesh_refinements) + " times, finer")
+    << (edge_tol >= f.mesh_max_dev_m ? "; its edges lie up to " : "; its edges within ")
+    << edge_tol * 1e3 << (edge_tol >= f.mesh_max_dev_m ? " mm off it" : " mm of it")
+    << (triangles + 4u * static_cast<std::size_t>(f.triangle_count) > kMaxRefinedTriangles
+            ? "; the die's mesh is at its size limit"
+            : "")
+    << ")";
+  return w.str();
+}
+
+// Face i's mesh appended to the die's, meshed again finer where it strays from its surface
+// (with a warning where it still does): the face as the die lists it.
+DieFace meshFace(DieModel& die, const TopoDS_Face& face, std::size_t i, const std::string& path,
+                 const CadImportOptions& options) {
+  DieFace f = describeFace(face, i);
+  f.first_triangle = static_cast<int>(die.mesh.triangles.size());
+  const std::size_t vertices_before = die.mesh.vertices.size();
+  f.mesh_max_dev_m = appendFaceMesh(face, die.mesh, f.triangle_count, true, options.chordal_tol_m);
+  // A face whose mesh strays beyond the chordal tolerance (BRepMesh's deflection is a target
+  // it does not always meet on B-splines) is meshed again alone, finer, up to four times, as
+  // long as the die stays within kMaxRefinedTriangles.
+  // The edges bound the mesh: a face whose edges lie off its surface by more than the tolerance
+  // (a file healed with a coarse precision) cannot be meshed closer than they are.
+  const double edge_tol = edgeTolerance(face);
+  double deflection = options.chordal_tol_m;
+  for (int round = 0;
+       round < 4 && f.mesh_max_dev_m > options.chordal_tol_m && f.mesh_max_dev_m > edge_tol;
+       ++round) {
+    const double shrink = std::clamp(0.8 * options.chordal_tol_m / f.mesh_max_dev_m, 0.125, 0.5);
+    const std::size_t expected =
+        die.mesh.triangles.size() + static_cast<std::size_t>(f.triangle_count / (shrink * shrink));
+    if (expected > kMaxRefinedTriangles) break;
+    deflection *= shrink;
+    BRepTools::Clean(face);
+    try {
+      BRepMesh_IncrementalMesh again(face, deflection, Standard_False, options.angular_tol_rad,
+                                     Standard_False);
+      (void)again;
+    } catch (const Standard_Failure& e) {
+      throw InputError(path + ": meshing face " + std::to_string(i) +
+                       " again failed: " + std::string(e.GetMessageString()));
+    }
+    die.mesh.vertices.resize(vertices_before);
+    die.mesh.triangles.resize(static_cast<std::size_t>(f.first_triangle));
+    const double before = f.mesh_max_dev_m;
+    f.mesh_max_dev_m =
+        appendFaceMesh(face, die.mesh, f.triangle_count, true, options.chordal_tol_m);
+    ++f.mesh_refinements;
+    if (f.mesh_max_dev_m >= before) break;  // finer does not help: the surface or the edges
+  }
+  if (f.mesh_max_dev_m > options.chordal_tol_m) {
+    die.import_warnings.push_back(
+        meshDeviationWarning(i, f, edge_tol, die.mesh.triangles.size(), options));
+  }
+  return f;
+}
+
+// The shape's box, from its exact geometry (not its mesh, nor its tolerances).
+Eigen::AlignedBox3d shapeBounds(const TopoDS_Shape& shape) {
+  Bnd_Box box;
+  BRepBndLib::AddOptimal(shape, box, Standard_False, Standard_False);
+  double x1, y1, z1, x2, y2, z2;
+  box.Get(x1, y1, z1, x2, y2, z2);
+  return Eigen::AlignedBox3d(Vec3(x1, y1, z1), Vec3(x2, y2, z2));
+}
+
+// Everything OpenCASCADE does with the file: read, transfer, heal, check, mesh, measure. Run in
+// a child process by importDie.
+DieModel importOcct(const std::string& path, const std::string& ext,
+                    const CadImportOptions& options) {
+  silenceOcct();
+  OcctImport s;
+  DieModel& die = s.die;
+  die.file = path;
+  readShape(s, path, ext);
+  scaleShape(s, path, options);
+  takeFaces(s, path);
+  refuseDamaged(path, s.report, options);
+
+  die.chordal_tol_m = options.chordal_tol_m;
+  die.angular_tol_rad = options.angular_tol_rad;
+  meshShape(s.shape, path, options);
 
   // Faces of a closed shell oriented into the part are turned outward (their tool paths would
   // be planned inside it), in place: the faces keep their order and their triangulation.
-  {
-    TriangleMesh provisional;
-    std::vector<DieFace> ranges;
-    for (std::size_t i = 0; i < cad->faces.size(); ++i) {
-      DieFace f;
-      f.index = static_cast<int>(i);
-      f.first_triangle = static_cast<int>(provisional.triangles.size());
-      appendFaceMesh(cad->faces[i], provisional, f.triangle_count, false);
-      ranges.push_back(f);
-    }
-    const std::vector<int> inward = facesOrientedInward(provisional, ranges);
-    if (!inward.empty()) {
-      // The faces again, in their order, as one compound, those turned reversed (the shells
-      // and solids of the file are not kept: the rest of the system works with faces).
-      std::vector<bool> turn(cad->faces.size(), false);
-      std::string list;
-      for (int f : inward) {
-        turn[static_cast<std::size_t>(f)] = true;
-        list += (list.empty() ? "" : ", ") + std::to_string(f);
-      }
-      TopoDS_Compound faces;
-      BRep_Builder builder;
-      builder.MakeCompound(faces);
-      for (std::size_t i = 0; i < cad->faces.size(); ++i) {
-        builder.Add(faces,
-                    turn[i] ? TopoDS_Shape(cad->faces[i].Reversed()) : TopoDS_Shape(cad->faces[i]));
-      }
-      shape = faces;
-      cad->shape = shape;
-      cad->faces.clear();
-      for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next())
-        cad->faces.push_back(TopoDS::Face(ex.Current()));
-      report.notes.push_back(std::to_string(inward.size()) + " of " +
-                             std::to_string(cad->faces.size()) +
-                             " faces were oriented into the part (their normals pointing inside "
-                             "the closed shell); they were turned outward: faces " +
-                             list);
-    }
-  }
-  die.import_warnings = report.lost;
-  die.import_warnings.insert(die.import_warnings.end(), report.notes.begin(), report.notes.end());
+  const std::vector<int> inward = inwardFaces(s.cad->faces);
+  if (!inward.empty()) turnFaces(s, inward);
+  die.import_warnings = s.report.lost;
+  die.import_warnings.insert(die.import_warnings.end(), s.report.notes.begin(),
+                             s.report.notes.end());
 
-  for (std::size_t i = 0; i < cad->faces.size(); ++i) {
-    const TopoDS_Face& face = cad->faces[i];
-    DieFace f;
-    f.index = static_cast<int>(i);
-    BRepAdaptor_Surface surface(face, Standard_False);
-    f.surface_type = surfaceTypeName(surface.GetType());
-    if (surface.GetType() == GeomAbs_BSplineSurface || surface.GetType() == GeomAbs_BezierSurface) {
-      f.u_degree = surface.UDegree();
-      f.v_degree = surface.VDegree();
-    }
-    f.trimmed = isTrimmed(face);
-    GProp_GProps props;
-    BRepGProp::SurfaceProperties(face, props);
-    f.area_m2 = props.Mass();
-    f.first_triangle = static_cast<int>(die.mesh.triangles.size());
-    const std::size_t vertices_before = die.mesh.vertices.size();
-    f.mesh_max_dev_m =
-        appendFaceMesh(face, die.mesh, f.triangle_count, true, options.chordal_tol_m);
-    // A face whose mesh strays beyond the chordal tolerance (BRepMesh's deflection is a target
-    // it does not always meet on B-splines) is meshed again alone, finer, up to four times, as
-    // long as the die stays within kMaxRefinedTriangles.
-    // The edges bound the mesh: a face whose edges lie off its surface by more than the tolerance
-    // (a file healed with a coarse precision) cannot be meshed closer than they are.
-    double edge_tol = 0.0;
-    for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
-      edge_tol = std::max(edge_tol, BRep_Tool::Tolerance(TopoDS::Edge(e.Current())));
-    }
-    double deflection = options.chordal_tol_m;
-    for (int round = 0;
-         round < 4 && f.mesh_max_dev_m > options.chordal_tol_m && f.mesh_max_dev_m > edge_tol;
-         ++round) {
-      const double shrink = std::clamp(0.8 * options.chordal_tol_m / f.mesh_max_dev_m, 0.125, 0.5);
-      const std::size_t expected = die.mesh.triangles.size() +
-                                   static_cast<std::size_t>(f.triangle_count / (shrink * shrink));
-      if (expected > kMaxRefinedTriangles) break;
-      deflection *= shrink;
-      BRepTools::Clean(face);
-      try {
-        BRepMesh_IncrementalMesh again(face, deflection, Standard_False, options.angular_tol_rad,
-                                       Standard_False);
-        (void)again;
-      } catch (const Standard_Failure& e) {
-        throw InputError(path + ": meshing face " + std::to_string(i) +
-                         " again failed: " + std::string(e.GetMessageString()));
-      }
-      die.mesh.vertices.resize(vertices_before);
-      die.mesh.triangles.resize(static_cast<std::size_t>(f.first_triangle));
-      const double before = f.mesh_max_dev_m;
-      f.mesh_max_dev_m =
-          appendFaceMesh(face, die.mesh, f.triangle_count, true, options.chordal_tol_m);
-      ++f.mesh_refinements;
-      if (f.mesh_max_dev_m >= before) break;  // finer does not help: the surface or the edges
-    }
-    if (f.mesh_max_dev_m > options.chordal_tol_m) {
-      std::ostringstream w;
-      w << std::setprecision(3) << "face " << i << ": its mesh stays " << f.mesh_max_dev_m * 1e3
-        << " mm from its surface, beyond the " << options.chordal_tol_m * 1e3 << " mm asked ("
-        << (f.mesh_refinements == 0 ? std::string("not meshed again")
-            : f.mesh_refinements == 1
-                ? std::string("meshed again once, finer")
-                : "meshed again " + std::to_string(f.mesh_refinements) + " times, finer")
-        << (edge_tol >= f.mesh_max_dev_m ? "; its edges lie up to " : "; its edges within ")
-        << edge_tol * 1e3 << (edge_tol >= f.mesh_max_dev_m ? " mm off it" : " mm of it")
-        << (die.mesh.triangles.size() + 4u * static_cast<std::size_t>(f.triangle_count) >
-                    kMaxRefinedTriangles
-                ? "; the die's mesh is at its size limit"
-                : "")
-        << ")";
-      die.import_warnings.push_back(w.str());
-    }
+  for (std::size_t i = 0; i < s.cad->faces.size(); ++i) {
+    const DieFace f = meshFace(die, s.cad->faces[i], i, path, options);
     if (f.triangle_count == 0) {
       throw InputError(path + ": face " + std::to_string(i) + " (" + f.surface_type +
                        ") could not be meshed");
@@ -1108,13 +1209,9 @@ DieModel importOcct(const std::string& path, const std::string& ext,
   for (const Vec3& v : die.mesh.vertices) {
     if (!v.allFinite()) throw InputError(path + ": the mesh of its faces has a non-finite vertex");
   }
-  Bnd_Box box;
-  BRepBndLib::AddOptimal(shape, box, Standard_False, Standard_False);
-  double x1, y1, z1, x2, y2, z2;
-  box.Get(x1, y1, z1, x2, y2, z2);
-  die.bounds = Eigen::AlignedBox3d(Vec3(x1, y1, z1), Vec3(x2, y2, z2));
-  die.shape = cad;
-  return die;
+  die.bounds = shapeBounds(s.shape);
+  die.shape = s.cad;
+  return std::move(die);
 }
 
 // The DieModel as bytes, from the child process to this one: its numbers verbatim, then the

@@ -43,6 +43,99 @@ void posedBox(const Iso3& X, const Vec3& c, const Vec3& h, Vec3& low, Vec3& high
   high = centre + half;
 }
 
+// A piece as the pierce points get it: split into members of bounded aspect (0: as given).
+ConvexUnion splitPiece(const ConvexPolyhedron& O, double split_aspect) {
+  return split_aspect > 0.0 ? splitToAspect(O, split_aspect, kSplitMaxPieces) : ConvexUnion{{O}};
+}
+
+// The robot's pieces as they are gathered, with their shapes in their link frames.
+struct RobotShapes {
+  std::vector<RobotPiece> pieces;
+  std::vector<ConvexPolyhedron> shapes;
+  std::map<std::string, int> counts;  // members so far per body, for their index
+
+  // The members of O_L, a piece of `body` fixed in `link`'s frame.
+  void add(const RobotModel& robot, double split_aspect, const std::string& body, int link,
+           ConvexPolyhedron O_L, bool tip) {
+    for (ConvexPolyhedron& member : splitPiece(O_L, split_aspect).pieces) {
+      RobotPiece p;
+      p.body = body;
+      p.index = counts[body]++;
+      p.link = link;
+      p.group = robot.links[link].moved_by;
+      p.tool_tip = tip;
+      pieces.push_back(p);
+      shapes.push_back(std::move(member));
+    }
+  }
+};
+
+// Every robot piece, in the order the queries number them.
+RobotShapes robotShapes(const RobotModel& robot, const Tool& tool,
+                        const CellCollisionOptions& options) {
+  const int dof = robot.chain.dof();
+  const double aspect = options.split_aspect;
+  // Robot pieces: each link's, then the tool's on the flange's link, then the tool tip.
+  RobotShapes out;
+  for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
+    const auto& pieces = robot.links[l].collision_L.pieces;
+    for (int k = 0; k < static_cast<int>(pieces.size()); ++k) {
+      out.add(robot, aspect, robot.links[l].name, l, pieces[k], false);
+    }
+  }
+  int flange = -1;
+  for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
+    if (robot.links[l].moved_by == dof - 1) flange = l;
+  }
+  if (flange >= 0) {
+    const Iso3 X_LT = robot.links[flange].X_BL0.inverse() * robot.chain.X_BT0 * tool.X_FT;
+    const auto& body = tool.body_T.pieces;
+    for (int k = 0; k < static_cast<int>(body.size()); ++k) {
+      out.add(robot, aspect, "tool:" + tool.name, flange, body[k].transformed(X_LT), false);
+    }
+    if (tool.tip_radius_m > 0.0) {
+      out.add(robot, aspect, "tool_tip", flange,
+              makeSphere(tool.tip_radius_m, options.tip_sphere_tolerance_m, X_LT * tool.X_TC),
+              true);
+    }
+  }
+  return out;
+}
+
+// Per joint j <= g (the piece's group): a bound on |p - b_j| over the piece's points at any q,
+// from the points at q = 0, the distances between the axis points and the prismatic travel.
+std::vector<double> pieceReach(const ConvexPolyhedron& shape_L, int g, const Iso3& X_BL0,
+                               const std::vector<Vec3>& b, const KinematicChain& chain) {
+  std::vector<double> reach;
+  reach.assign(std::max(g + 1, 0), 0.0);
+  if (g >= 0) {
+    double far = 0.0;
+    for (const Vec3& v : shape_L.vertices()) far = std::max(far, (X_BL0 * v - b[g]).norm());
+    for (int j = g; j >= 0; --j) {
+      if (j < g) far += (b[j + 1] - b[j]).norm();
+      reach[j] = far;
+      if (chain.joints[j].type == JointType::kPrismatic) {
+        const JointLimits& lim = chain.joints[j].limits;
+        far += lim.bounded ? std::max(std::abs(lim.lower), std::abs(lim.upper)) : 1e3;
+      }
+    }
+  }
+  return reach;
+}
+
+// Self pairs: pieces on links far enough apart in the chain.
+std::vector<std::pair<int, int>> selfPairsOf(const std::vector<RobotPiece>& pieces,
+                                             int adjacent_gap) {
+  std::vector<std::pair<int, int>> pairs;
+  const int n = static_cast<int>(pieces.size());
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (std::abs(pieces[i].group - pieces[j].group) > adjacent_gap) pairs.emplace_back(i, j);
+    }
+  }
+  return pairs;
+}
+
 }  // namespace
 
 struct CellCollision::Impl {
@@ -67,120 +160,86 @@ struct CellCollision::Impl {
   int plane_total = 0, vertex_total = 0;
 
   ~Impl() { parts_tree.clear(); }
+
+  void addPiece(ConvexPolyhedron& shape_L, int group, const Iso3& X_BL0, const std::vector<Vec3>& b,
+                const KinematicChain& chain);
+  std::vector<std::string> addStatics(const std::vector<CellPart>& parts, double split_aspect);
+  void buildPartsTree();
 };
+
+// A robot piece with what the queries need of it: its box, its radius, where its posed planes
+// and vertices go, and its reach from each joint that moves it.
+void CellCollision::Impl::addPiece(ConvexPolyhedron& shape_L, int group, const Iso3& X_BL0,
+                                   const std::vector<Vec3>& b, const KinematicChain& chain) {
+  ExactShape exact(shape_L);
+  Piece piece{std::move(shape_L), std::move(exact), Vec3::Zero(), Vec3::Zero(),
+              plane_total,        vertex_total,     0.0,          {}};
+  const Eigen::AlignedBox3d box = piece.shape_L.bounds();
+  piece.box_c = box.center();
+  piece.box_h = box.sizes() / 2.0;
+  for (const Vec3& v : piece.shape_L.vertices()) {
+    piece.radius = std::max(piece.radius, (v - piece.shape_L.centroid()).norm());
+  }
+  plane_total += static_cast<int>(piece.shape_L.planes().size());
+  vertex_total += static_cast<int>(piece.shape_L.vertices().size());
+  piece.reach = pieceReach(piece.shape_L, group, X_BL0, b, chain);
+  pieces.push_back(std::move(piece));
+}
+
+// The cell parts' members in the world (views still to be taken); returns their names.
+std::vector<std::string> CellCollision::Impl::addStatics(const std::vector<CellPart>& parts,
+                                                         double split_aspect) {
+  std::vector<std::string> names;
+  for (const CellPart& part : parts) {
+    int k = 0;
+    for (const ConvexPolyhedron& piece : part.shape_P.pieces) {
+      for (const ConvexPolyhedron& member : splitPiece(piece, split_aspect).pieces) {
+        ConvexPolyhedron O_W = member.transformed(part.X_WP);
+        ExactShape exact(O_W);
+        statics.push_back({std::move(O_W), ConvexView{}, std::move(exact)});
+        names.push_back(part.name + "#" + std::to_string(k++));
+      }
+    }
+  }
+  return names;
+}
+
+// The broad phase over the static pieces.
+void CellCollision::Impl::buildPartsTree() {
+  const int count = static_cast<int>(statics.size());
+  for (int s = 0; s < count; ++s) {
+    const Eigen::AlignedBox3d box = statics[s].shape_W.bounds();
+    parts_tree.insert(boxVolume(box.min(), box.max(), 0.0),
+                      reinterpret_cast<void*>(static_cast<std::intptr_t>(s)));
+  }
+  parts_tree.optimizeTopDown();
+}
 
 CellCollision::CellCollision(const RobotModel& robot, const Workcell& cell,
                              const TriangleMesh& die_W, CellCollisionOptions options)
     : robot_(robot), options_(options), X_WB_(cell.robot.X_WB), impl_(std::make_unique<Impl>()) {
   const int dof = robot.chain.dof();
   // Robot pieces: each link's, then the tool's on the flange's link, then the tool tip.
-  std::vector<ConvexPolyhedron> shapes;
-  std::map<std::string, int> counts;
-  auto split = [&](const ConvexPolyhedron& O) {
-    return options_.split_aspect > 0.0 ? splitToAspect(O, options_.split_aspect, kSplitMaxPieces)
-                                       : ConvexUnion{{O}};
-  };
-  auto addPiece = [&](const std::string& body, int /*index*/, int link, ConvexPolyhedron O_L,
-                      bool tip) {
-    for (ConvexPolyhedron& member : split(O_L).pieces) {
-      RobotPiece p;
-      p.body = body;
-      p.index = counts[body]++;
-      p.link = link;
-      p.group = robot.links[link].moved_by;
-      p.tool_tip = tip;
-      robot_pieces_.push_back(p);
-      shapes.push_back(std::move(member));
-    }
-  };
-  for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
-    const auto& pieces = robot.links[l].collision_L.pieces;
-    for (int k = 0; k < static_cast<int>(pieces.size()); ++k) {
-      addPiece(robot.links[l].name, k, l, pieces[k], false);
-    }
-  }
-  int flange = -1;
-  for (int l = 0; l < static_cast<int>(robot.links.size()); ++l) {
-    if (robot.links[l].moved_by == dof - 1) flange = l;
-  }
-  if (flange >= 0) {
-    const Iso3 X_LT = robot.links[flange].X_BL0.inverse() * robot.chain.X_BT0 * cell.tool.X_FT;
-    const auto& body = cell.tool.body_T.pieces;
-    for (int k = 0; k < static_cast<int>(body.size()); ++k) {
-      addPiece("tool:" + cell.tool.name, k, flange, body[k].transformed(X_LT), false);
-    }
-    if (cell.tool.tip_radius_m > 0.0) {
-      addPiece("tool_tip", 0, flange,
-               makeSphere(cell.tool.tip_radius_m, options_.tip_sphere_tolerance_m,
-                          X_LT * cell.tool.X_TC),
-               true);
-    }
-  }
+  RobotShapes robot_shapes = robotShapes(robot, cell.tool, options_);
+  robot_pieces_ = std::move(robot_shapes.pieces);
+  std::vector<ConvexPolyhedron>& shapes = robot_shapes.shapes;
   // Joint axis points at q = 0 and the distances between consecutive ones (invariant under q).
   std::vector<Vec3> b(dof);
   for (int j = 0; j < dof; ++j) b[j] = robot.chain.joints[j].b_B;
   for (std::size_t r = 0; r < shapes.size(); ++r) {
-    ExactShape exact(shapes[r]);
-    Impl::Piece piece{std::move(shapes[r]), std::move(exact),    Vec3::Zero(), Vec3::Zero(),
-                      impl_->plane_total,   impl_->vertex_total, 0.0,          {}};
-    const Eigen::AlignedBox3d box = piece.shape_L.bounds();
-    piece.box_c = box.center();
-    piece.box_h = box.sizes() / 2.0;
-    for (const Vec3& v : piece.shape_L.vertices()) {
-      piece.radius = std::max(piece.radius, (v - piece.shape_L.centroid()).norm());
-    }
-    impl_->plane_total += static_cast<int>(piece.shape_L.planes().size());
-    impl_->vertex_total += static_cast<int>(piece.shape_L.vertices().size());
-    const int g = robot_pieces_[r].group;
-    const Iso3& X_BL0 = robot.links[robot_pieces_[r].link].X_BL0;
-    piece.reach.assign(std::max(g + 1, 0), 0.0);
-    if (g >= 0) {
-      double far = 0.0;
-      for (const Vec3& v : piece.shape_L.vertices()) far = std::max(far, (X_BL0 * v - b[g]).norm());
-      for (int j = g; j >= 0; --j) {
-        if (j < g) far += (b[j + 1] - b[j]).norm();
-        piece.reach[j] = far;
-        if (robot.chain.joints[j].type == JointType::kPrismatic) {
-          const JointLimits& lim = robot.chain.joints[j].limits;
-          far += lim.bounded ? std::max(std::abs(lim.lower), std::abs(lim.upper)) : 1e3;
-        }
-      }
-    }
-    impl_->pieces.push_back(std::move(piece));
+    impl_->addPiece(shapes[r], robot_pieces_[r].group, robot.links[robot_pieces_[r].link].X_BL0, b,
+                    robot.chain);
   }
   // Static pieces in a tree (the die holds its own).
-  for (const CellPart& part : cell.parts) {
-    int k = 0;
-    for (const ConvexPolyhedron& piece : part.shape_P.pieces) {
-      for (const ConvexPolyhedron& member : split(piece).pieces) {
-        ConvexPolyhedron O_W = member.transformed(part.X_WP);
-        ExactShape exact(O_W);
-        impl_->statics.push_back({std::move(O_W), ConvexView{}, std::move(exact)});
-        static_names_.push_back(part.name + "#" + std::to_string(k++));
-      }
-    }
-  }
+  static_names_ = impl_->addStatics(cell.parts, options_.split_aspect);
   for (Impl::Static& s : impl_->statics) s.view = viewOf(s.shape_W);
   impl_->die = std::make_unique<DieSolid>(
       die_W, DieSolidOptions{options_.die_max_edge_m, options_.die_shell_depth_m});
   const int statics = static_cast<int>(impl_->statics.size());
-  for (int s = 0; s < statics; ++s) {
-    const Eigen::AlignedBox3d box = impl_->statics[s].shape_W.bounds();
-    impl_->parts_tree.insert(boxVolume(box.min(), box.max(), 0.0),
-                             reinterpret_cast<void*>(static_cast<std::intptr_t>(s)));
-  }
-  impl_->parts_tree.optimizeTopDown();
+  impl_->buildPartsTree();
   // Self pairs: pieces on links far enough apart in the chain.
   const int n = static_cast<int>(robot_pieces_.size());
-  if (options_.self) {
-    for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) {
-        if (std::abs(robot_pieces_[i].group - robot_pieces_[j].group) > options_.adjacent_gap) {
-          self_pairs_.emplace_back(i, j);
-        }
-      }
-    }
-  }
+  if (options_.self) self_pairs_ = selfPairsOf(robot_pieces_, options_.adjacent_gap);
   impl_->eps_static.assign(static_cast<std::size_t>(n) * statics, 0.0);
   impl_->eps_die.assign(n, 0.0);
   impl_->eps_self.assign(static_cast<std::size_t>(n) * n, 0.0);

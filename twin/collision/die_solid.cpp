@@ -113,6 +113,52 @@ void prismPlanes(const Vec3* abc, double depth, Plane* out) {
   }
 }
 
+// The mesh's triangles, wound outward (flip: the mesh is wound inward), each halved until no edge
+// exceeds max_edge (see subdivide): 3 vertices per triangle.
+std::vector<Vec3> outwardTriangles(const TriangleMesh& mesh_W, bool flip, double max_edge) {
+  std::vector<Vec3> out;
+  for (const Eigen::Vector3i& t : mesh_W.triangles) {
+    const Vec3& a = mesh_W.vertices[t[0]];
+    const Vec3& b = mesh_W.vertices[t[1]];
+    const Vec3& c = mesh_W.vertices[t[2]];
+    subdivide(a, flip ? c : b, flip ? b : c, max_edge, out);
+  }
+  return out;
+}
+
+// The n triangles' boxes, for the rays of contains() and of the prisms' depth.
+void insertTriangles(btDbvt& tree, const std::vector<Vec3>& triangles, int n) {
+  for (int i = 0; i < n; ++i) {
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 3; ++k) box.extend(triangles[3 * i + k]);
+    tree.insert(paddedVolume(box), reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+  }
+}
+
+// Member i's box, for the broad phase of the cell's queries.
+void insertMember(btDbvt& tree, const ConvexView& v, int i) {
+  Eigen::AlignedBox3d box;
+  for (int k = 0; k < v.vertex_count; ++k) box.extend(v.vertices[k]);
+  tree.insert(paddedVolume(box), reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+}
+
+// The view the pierce points get of a member: its planes and vertices, the triangle (centroid
+// `centre`) h deep along -normal.
+ConvexView memberView(Plane* planes, Vec3* vertices, const Vec3& centre, const Vec3& normal,
+                      double h) {
+  ConvexView v;
+  v.planes = planes;
+  v.plane_count = kPrismFaces;
+  v.bevel_count = kPrismPlanes - kPrismFaces;
+  v.vertices = vertices;
+  v.vertex_count = h > 0.0 ? 6 : 3;
+  v.centroid = centre - 0.5 * h * normal;
+  for (int k = 0; k < v.vertex_count; ++k) {
+    v.radius = std::max(v.radius, (vertices[k] - v.centroid).norm());
+  }
+  return v;
+}
+
 }  // namespace
 
 DieSolid::DieSolid(const TriangleMesh& mesh_W, const DieSolidOptions& options)
@@ -124,20 +170,10 @@ DieSolid::DieSolid(const TriangleMesh& mesh_W, const DieSolidOptions& options)
   const double volume = welded.volume();
   solid_ = !welded.triangles.empty() && welded.closed() && std::abs(volume) > 0.0;
   const bool flip = solid_ && volume < 0.0;
-  for (const Eigen::Vector3i& t : mesh_W.triangles) {
-    const Vec3& a = mesh_W.vertices[t[0]];
-    const Vec3& b = mesh_W.vertices[t[1]];
-    const Vec3& c = mesh_W.vertices[t[2]];
-    subdivide(a, flip ? c : b, flip ? b : c, options.max_edge_m, triangles_);
-  }
+  triangles_ = outwardTriangles(mesh_W, flip, options.max_edge_m);
   const int n = static_cast<int>(triangles_.size() / 3);
   for (const Vec3& v : triangles_) bounds_.extend(v);
-  for (int i = 0; i < n; ++i) {
-    Eigen::AlignedBox3d box;
-    for (int k = 0; k < 3; ++k) box.extend(triangles_[3 * i + k]);
-    triangle_tree_->insert(paddedVolume(box),
-                           reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
-  }
+  insertTriangles(*triangle_tree_, triangles_, n);
   triangle_tree_->optimizeTopDown();
 
   // The members: each triangle's prism, as deep as asked where the solid is thicker than that.
@@ -179,20 +215,9 @@ DieSolid::DieSolid(const TriangleMesh& mesh_W, const DieSolidOptions& options)
       }
     }
     if (h == 0.0) exact_.emplace_back(abc[0], abc[1], abc[2]);
-    ConvexView v;
-    v.planes = planes;
-    v.plane_count = kPrismFaces;
-    v.bevel_count = kPrismPlanes - kPrismFaces;
-    v.vertices = vertices;
-    v.vertex_count = h > 0.0 ? 6 : 3;
-    v.centroid = centre - 0.5 * h * normal;
-    for (int k = 0; k < v.vertex_count; ++k) {
-      v.radius = std::max(v.radius, (vertices[k] - v.centroid).norm());
-    }
+    const ConvexView v = memberView(planes, vertices, centre, normal, h);
     views_.push_back(v);
-    Eigen::AlignedBox3d box;
-    for (int k = 0; k < v.vertex_count; ++k) box.extend(vertices[k]);
-    member_tree_->insert(paddedVolume(box), reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+    insertMember(*member_tree_, v, i);
   }
   member_tree_->optimizeTopDown();
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -321,143 +322,190 @@ void errorStats(const Eigen::VectorXd& r, double& rms, double& max) {
   rms = P > 0 ? std::sqrt(sum / P) : 0.0;
 }
 
-}  // namespace
+// The measurements' joint readings and measured positions, stacked.
+struct MeasuredPoses {
+  std::vector<Eigen::VectorXd> q;
+  Eigen::Matrix3Xd p_M;
+};
 
-CalibrationResult calibrate(const CalibrationModel& model,
-                            const std::vector<PositionMeasurement>& measurements,
-                            const CalibrationOptions& options) {
+// The measurements stacked, each checked against the model's joint count.
+MeasuredPoses measuredPoses(const CalibrationModel& model,
+                            const std::vector<PositionMeasurement>& measurements) {
   const int P = static_cast<int>(measurements.size());
   if (P < 3) {
     throw std::invalid_argument("calibration: expected at least 3 measurements, got " +
                                 std::to_string(P));
   }
-  std::vector<Eigen::VectorXd> q;
-  Eigen::Matrix3Xd p_M(3, P);
+  MeasuredPoses poses;
+  poses.p_M.resize(3, P);
   for (int i = 0; i < P; ++i) {
     if (measurements[i].q.size() != model.nominal().dof()) {
       throw std::invalid_argument("calibration: measurement " + std::to_string(i + 1) +
                                   ": expected " + std::to_string(model.nominal().dof()) +
                                   " joint values, got " + std::to_string(measurements[i].q.size()));
     }
-    q.push_back(measurements[i].q);
-    p_M.col(i) = measurements[i].p_M;
+    poses.q.push_back(measurements[i].q);
+    poses.p_M.col(i) = measurements[i].p_M;
   }
+  return poses;
+}
 
+// The parameters with only the base fitted: the start of the fit.
+Eigen::VectorXd baseFitted(const CalibrationModel& model, const std::vector<Eigen::VectorXd>& q,
+                           const Eigen::Matrix3Xd& p_M) {
+  const int P = static_cast<int>(p_M.cols());
   // The base first: the rigid fit of the nominal positions onto the measured ones.
-  CalibrationResult out;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(model.size());
-  {
-    const Eigen::Matrix3Xd p0 = model.positions(x, q);
-    std::vector<Vec3> a, b;
-    for (int i = 0; i < P; ++i) {
-      a.push_back(p0.col(i));
-      b.push_back(p_M.col(i));
-    }
-    const Iso3 T = fitRigid(a, b);
-    const Iso3 X_MB = T * model.nominalBase();
-    x.head<3>() = X_MB.translation() - model.nominalBase().translation();
-    x.segment<3>(3) = rotationVectorOf(X_MB.linear() * model.nominalBase().linear().transpose());
+  const Eigen::Matrix3Xd p0 = model.positions(x, q);
+  std::vector<Vec3> a, b;
+  for (int i = 0; i < P; ++i) {
+    a.push_back(p0.col(i));
+    b.push_back(p_M.col(i));
   }
-  Eigen::VectorXd r = residuals(model, x, q, p_M);
-  errorStats(r, out.rms_before_m, out.max_before_m);
+  const Iso3 T = fitRigid(a, b);
+  const Iso3 X_MB = T * model.nominalBase();
+  x.head<3>() = X_MB.translation() - model.nominalBase().translation();
+  x.segment<3>(3) = rotationVectorOf(X_MB.linear() * model.nominalBase().linear().transpose());
+  return x;
+}
 
-  // What the poses identify, on columns scaled to unit norm, then Levenberg-Marquardt on those.
-  // The set is found again at the solution: a parameter that had no effect at the nominal (a
-  // joint's rotation when the nominal target lies on its axis) may have one at the solution (the
-  // target found off that axis). At most three rounds.
-  Eigen::MatrixXd J = model.identificationJacobian(x, q);
+// A calibration in progress: the measured poses, the parameters x with their residuals r and
+// cost, the Jacobian J at x, and the column scales and the m parameters identified last round.
+struct Calibration {
+  Calibration(const CalibrationModel& model_in, const CalibrationOptions& options_in,
+              MeasuredPoses poses)
+      : model(model_in), options(options_in), q(std::move(poses.q)), p_M(std::move(poses.p_M)) {}
+
+  const CalibrationModel& model;
+  const CalibrationOptions& options;
+  std::vector<Eigen::VectorXd> q;
+  Eigen::Matrix3Xd p_M;
+  CalibrationResult out;
+  Eigen::VectorXd x, r;
+  Eigen::MatrixXd J;
   Eigen::VectorXd scale;
   int m = 0;
+  double cost = 0.0;
+};
+
+// The identification Jacobian at x, with what is held out of the fit.
+Eigen::MatrixXd heldJacobian(const Calibration& c) {
+  Eigen::MatrixXd M = c.model.identificationJacobian(c.x, c.q);
   // A target whose place is known is held there: its columns are zeroed, so they are fixed.
-  auto known = [&](Eigen::MatrixXd& M) {
-    if (!options.fix_target) return;
-    for (int j = 0; j < model.size(); ++j) {
-      if (model.parameters()[j].kind == CalibrationParameterKind::kTarget) M.col(j).setZero();
-    }
-  };
-  known(J);
-  auto gather = [&](const Eigen::MatrixXd& full) {
-    Eigen::MatrixXd Js(full.rows(), m);
-    for (int i = 0; i < m; ++i) {
-      const int j = out.identified[i];
-      Js.col(i) = full.col(j) / scale[j];
-    }
-    return Js;
-  };
-  double cost = r.squaredNorm();
-  out.iterations = 0;
-  for (int round = 0; round < 3; ++round) {
-    scale = columnScales(J);
-    const Eigen::MatrixXd J_scaled = J * scale.cwiseInverse().asDiagonal();
-    const std::vector<int> before = out.identified;
-    identifiableSet(J_scaled, model, options.rank_tolerance, out.identified, out.fixed,
-                    out.why_fixed);
-    for (size_t i = 0; i < out.fixed.size(); ++i) {
-      if (options.fix_target &&
-          model.parameters()[out.fixed[i]].kind == CalibrationParameterKind::kTarget) {
-        out.why_fixed[i] = "held at the given target place (the target is known)";
-      }
-    }
-    m = static_cast<int>(out.identified.size());
-    if (round > 0 && out.identified == before) break;
-    if (out.iterations >= options.max_iterations) break;
-    out.converged = false;
-    // Scaled: y = x * scale, so that dp/dy has unit columns.
-    double lambda = 1e-3;
-    for (; out.iterations < options.max_iterations; ++out.iterations) {
-      const Eigen::MatrixXd Js = gather(J);
-      const Eigen::MatrixXd A = Js.transpose() * Js;
-      const Eigen::VectorXd g = Js.transpose() * r;
-      bool accepted = false;
-      Eigen::VectorXd step;
-      double new_cost = cost;
-      Eigen::VectorXd x_try, r_try;
-      while (lambda < 1e12) {
-        Eigen::MatrixXd A_damped = A;
-        A_damped.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
-        step = -A_damped.ldlt().solve(g);
-        x_try = x;
-        for (int i = 0; i < m; ++i) x_try[out.identified[i]] += step[i] / scale[out.identified[i]];
-        r_try = residuals(model, x_try, q, p_M);
-        new_cost = r_try.squaredNorm();
-        if (new_cost < cost) {
-          accepted = true;
-          break;
-        }
-        lambda *= 10.0;
-      }
-      if (!accepted) {
-        out.converged = true;  // no step lowers the cost: a minimum to rounding
-        break;
-      }
-      const double drop = cost - new_cost;
-      x = x_try;
-      r = r_try;
-      cost = new_cost;
-      lambda = std::max(lambda / 10.0, 1e-9);
-      J = model.identificationJacobian(x, q);
-      known(J);
-      if (step.norm() < 1e-10 || drop < 1e-16 * std::max(cost, 1e-30)) {
-        out.converged = true;
-        ++out.iterations;
-        break;
-      }
+  if (!c.options.fix_target) return M;
+  for (int j = 0; j < c.model.size(); ++j) {
+    if (c.model.parameters()[j].kind == CalibrationParameterKind::kTarget) M.col(j).setZero();
+  }
+  return M;
+}
+
+// The identified parameters' columns of `full`, scaled.
+Eigen::MatrixXd gathered(const Calibration& c, const Eigen::MatrixXd& full) {
+  Eigen::MatrixXd Js(full.rows(), c.m);
+  for (int i = 0; i < c.m; ++i) {
+    const int j = c.out.identified[i];
+    Js.col(i) = full.col(j) / c.scale[j];
+  }
+  return Js;
+}
+
+// Finds again what the poses identify at x: true when it is the set found before.
+bool identifyAgain(Calibration& c) {
+  CalibrationResult& out = c.out;
+  c.scale = columnScales(c.J);
+  const Eigen::MatrixXd J_scaled = c.J * c.scale.cwiseInverse().asDiagonal();
+  const std::vector<int> before = out.identified;
+  identifiableSet(J_scaled, c.model, c.options.rank_tolerance, out.identified, out.fixed,
+                  out.why_fixed);
+  for (size_t i = 0; i < out.fixed.size(); ++i) {
+    if (c.options.fix_target &&
+        c.model.parameters()[out.fixed[i]].kind == CalibrationParameterKind::kTarget) {
+      out.why_fixed[i] = "held at the given target place (the target is known)";
     }
   }
-  out.x = x;
-  errorStats(r, out.rms_after_m, out.max_after_m);
+  c.m = static_cast<int>(out.identified.size());
+  return out.identified == before;
+}
 
-  // The estimate's covariance, sigma^2 (J^T J)^-1, and what it means at the measured poses.
-  const Eigen::MatrixXd Js = gather(J);
+// A trial step: the first that lowers the cost, the damping raised tenfold until one does (none
+// accepted when none does below a damping of 1e12).
+struct DampedStep {
+  bool accepted = false;
+  Eigen::VectorXd step;
+  double cost = 0.0;
+  Eigen::VectorXd x, r;
+  double lambda = 0.0;  // the damping it was taken with
+};
+
+// The damped step from x for the scaled normal equations A step = -g, from damping lambda.
+DampedStep dampedStep(const Calibration& c, const Eigen::MatrixXd& A, const Eigen::VectorXd& g,
+                      double lambda) {
+  DampedStep s;
+  s.cost = c.cost;
+  while (lambda < 1e12) {
+    Eigen::MatrixXd A_damped = A;
+    A_damped.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
+    s.step = -A_damped.ldlt().solve(g);
+    s.x = c.x;
+    for (int i = 0; i < c.m; ++i)
+      s.x[c.out.identified[i]] += s.step[i] / c.scale[c.out.identified[i]];
+    s.r = residuals(c.model, s.x, c.q, c.p_M);
+    s.cost = s.r.squaredNorm();
+    if (s.cost < c.cost) {
+      s.accepted = true;
+      break;
+    }
+    lambda *= 10.0;
+  }
+  s.lambda = lambda;
+  return s;
+}
+
+// Levenberg-Marquardt on the identified parameters until no step lowers the cost, a step is
+// negligible or the iterations run out.
+void levenbergMarquardt(Calibration& c) {
+  CalibrationResult& out = c.out;
+  // Scaled: y = x * scale, so that dp/dy has unit columns.
+  double lambda = 1e-3;
+  for (; out.iterations < c.options.max_iterations; ++out.iterations) {
+    const Eigen::MatrixXd Js = gathered(c, c.J);
+    const Eigen::MatrixXd A = Js.transpose() * Js;
+    const Eigen::VectorXd g = Js.transpose() * c.r;
+    const DampedStep s = dampedStep(c, A, g, lambda);
+    lambda = s.lambda;
+    if (!s.accepted) {
+      out.converged = true;  // no step lowers the cost: a minimum to rounding
+      break;
+    }
+    const double drop = c.cost - s.cost;
+    c.x = s.x;
+    c.r = s.r;
+    c.cost = s.cost;
+    lambda = std::max(lambda / 10.0, 1e-9);
+    c.J = heldJacobian(c);
+    if (s.step.norm() < 1e-10 || drop < 1e-16 * std::max(c.cost, 1e-30)) {
+      out.converged = true;
+      ++out.iterations;
+      break;
+    }
+  }
+}
+
+// The estimate's covariance, sigma^2 (J^T J)^-1, and what it means at the measured poses.
+void setCovariance(Calibration& c) {
+  CalibrationResult& out = c.out;
+  const int P = static_cast<int>(c.q.size());
+  const int m = c.m;
+  const Eigen::MatrixXd Js = gathered(c, c.J);
   out.observability = observability(Js, P);
   const int dof_left = 3 * P - m;
-  out.sigma_m = dof_left > 0 ? std::sqrt(cost / dof_left) : 0.0;
+  out.sigma_m = dof_left > 0 ? std::sqrt(c.cost / dof_left) : 0.0;
   const Eigen::MatrixXd A_inv = (Js.transpose() * Js).ldlt().solve(Eigen::MatrixXd::Identity(m, m));
   Eigen::VectorXd s_id(m);
-  for (int i = 0; i < m; ++i) s_id[i] = scale[out.identified[i]];
+  for (int i = 0; i < m; ++i) s_id[i] = c.scale[out.identified[i]];
   out.covariance = out.sigma_m * out.sigma_m * s_id.cwiseInverse().asDiagonal() * A_inv *
                    s_id.cwiseInverse().asDiagonal();
-  out.std_dev = Eigen::VectorXd::Zero(model.size());
+  out.std_dev = Eigen::VectorXd::Zero(c.model.size());
   for (int i = 0; i < m; ++i) out.std_dev[out.identified[i]] = std::sqrt(out.covariance(i, i));
   double sum = 0.0;
   out.predicted_max_m = 0.0;
@@ -468,6 +516,36 @@ CalibrationResult calibrate(const CalibrationModel& model,
     out.predicted_max_m = std::max(out.predicted_max_m, std::sqrt(var));
   }
   out.predicted_rms_m = std::sqrt(sum / P);
+}
+
+}  // namespace
+
+CalibrationResult calibrate(const CalibrationModel& model,
+                            const std::vector<PositionMeasurement>& measurements,
+                            const CalibrationOptions& options) {
+  Calibration c(model, options, measuredPoses(model, measurements));
+  CalibrationResult& out = c.out;
+  c.x = baseFitted(model, c.q, c.p_M);
+  c.r = residuals(model, c.x, c.q, c.p_M);
+  errorStats(c.r, out.rms_before_m, out.max_before_m);
+
+  // What the poses identify, on columns scaled to unit norm, then Levenberg-Marquardt on those.
+  // The set is found again at the solution: a parameter that had no effect at the nominal (a
+  // joint's rotation when the nominal target lies on its axis) may have one at the solution (the
+  // target found off that axis). At most three rounds.
+  c.J = heldJacobian(c);
+  c.cost = c.r.squaredNorm();
+  out.iterations = 0;
+  for (int round = 0; round < 3; ++round) {
+    const bool same = identifyAgain(c);
+    if (round > 0 && same) break;
+    if (out.iterations >= options.max_iterations) break;
+    out.converged = false;
+    levenbergMarquardt(c);
+  }
+  out.x = c.x;
+  errorStats(c.r, out.rms_after_m, out.max_after_m);
+  setCovariance(c);
   return out;
 }
 

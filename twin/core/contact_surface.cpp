@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace props {
 namespace {
@@ -36,22 +37,128 @@ Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
+// A point of a face's sample grid: where cold starts begin.
+struct FaceSample {
+  double u, v;
+  Vec3 p;
+};
+
+// A face's parameters.
+struct UV {
+  double u, v;
+};
+
+// The closest point of the near faces' mesh triangles (squared distance, its face; -1: none).
+struct EdgePoint {
+  double d2 = std::numeric_limits<double>::infinity();
+  Vec3 p = Vec3::Zero();
+  int face = -1;
+};
+
+// The face's sample grid, (kSamples + 1)^2 points of its parameter rectangle; the points the
+// adapter cannot evaluate are left out.
+std::vector<FaceSample> sampleGrid(const SurfacePatch& s) {
+  std::vector<FaceSample> samples;
+  for (int i = 0; i <= kSamples; ++i) {
+    for (int j = 0; j <= kSamples; ++j) {
+      const double su = s.u1() + (s.u2() - s.u1()) * i / kSamples;
+      const double sv = s.v1() + (s.v2() - s.v1()) * j / kSamples;
+      try {
+        samples.push_back({su, sv, s.point(su, sv)});
+      } catch (const SurfaceError&) {
+        // a point the adapter cannot evaluate is no start
+      }
+    }
+  }
+  return samples;
+}
+
+// The (u, v) of the sample nearest q; `start` when none is nearer than infinity.
+UV nearestSample(const std::vector<FaceSample>& samples, const Vec3& q, UV start) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const FaceSample& x : samples) {
+    const double d2 = (x.p - q).squaredNorm();
+    if (d2 < nearest) {
+      nearest = d2;
+      start.u = x.u;
+      start.v = x.v;
+    }
+  }
+  return start;
+}
+
+// The foot moved onto the bump, its normal tilted by the bump's slope.
+SurfaceFoot bumped(const SurfaceBump& bump, SurfaceFoot foot) {
+  // The raised cosine h(s) = height (1 + cos(pi s / R)) / 2 of the distance s from the centre,
+  // along the normal; the normal tilts by the slope.
+  const Vec3 w = foot.p_W - bump.centre_W;
+  const Vec3 t = w - w.dot(foot.n_W) * foot.n_W;
+  const double s = t.norm();
+  if (s < bump.radius_m) {
+    const double R = bump.radius_m;
+    const double h = 0.5 * bump.height_m * (1.0 + std::cos(kPi * s / R));
+    const double slope = -0.5 * bump.height_m * kPi / R * std::sin(kPi * s / R);
+    foot.p_W += h * foot.n_W;
+    if (s > 0.0) foot.n_W = (foot.n_W - slope * t / s).normalized();
+  }
+  return foot;
+}
+
 }  // namespace
 
 struct ContactSurface::Face {
   std::unique_ptr<SurfacePatch> patch;
   int first_triangle = 0, triangle_count = 0;  // in mesh_D_
   Eigen::AlignedBox3d box_D;
-  struct Sample {
-    double u, v;
-    Vec3 p;
-  };
-  std::vector<Sample> samples;  // filled on the first cold start
+  std::vector<FaceSample> samples;  // filled on the first cold start
   bool warm = false;
   bool broken = false;  // no point of it could be evaluated: left to the mesh
   double u = 0.0, v = 0.0;
   Vec3 last_q_D = Vec3::Zero();
+
+  // Where a cold start of the projection of q begins: the nearest sample (the grid made on the
+  // first one); none when the face has no point to start from (it is broken from then on).
+  std::optional<UV> coldStart(const Vec3& q, UV start);
+  // The closest point to q, within search, of the triangles in mesh_D of the faces whose box
+  // comes that near.
+  static EdgePoint nearestEdgePoint(const std::vector<Face>& faces, const TriangleMesh& mesh_D,
+                                    const Vec3& q, double search);
 };
+
+std::optional<UV> ContactSurface::Face::coldStart(const Vec3& q, UV start) {
+  if (samples.empty()) {
+    samples = sampleGrid(*patch);
+    if (samples.empty()) {
+      broken = true;
+      return std::nullopt;
+    }
+  }
+  return nearestSample(samples, q, start);
+}
+
+EdgePoint ContactSurface::Face::nearestEdgePoint(const std::vector<Face>& faces,
+                                                 const TriangleMesh& mesh_D, const Vec3& q,
+                                                 double search) {
+  const double search2 = search * search;
+  EdgePoint best;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const Face& face = faces[f];
+    if (face.box_D.isEmpty() || face.box_D.exteriorDistance(q) > search + kBoxSlack) continue;
+    for (int t = face.first_triangle; t < face.first_triangle + face.triangle_count; ++t) {
+      if (t < 0 || t >= static_cast<int>(mesh_D.triangles.size())) break;
+      const auto& tri = mesh_D.triangles[static_cast<std::size_t>(t)];
+      const Vec3 p = closestOnTriangle(q, mesh_D.vertices[tri[0]], mesh_D.vertices[tri[1]],
+                                       mesh_D.vertices[tri[2]]);
+      const double d2 = (q - p).squaredNorm();
+      if (d2 < best.d2 && d2 <= search2) {
+        best.d2 = d2;
+        best.p = p;
+        best.face = static_cast<int>(f);
+      }
+    }
+  }
+  return best;
+}
 
 ContactSurface::ContactSurface(std::vector<std::unique_ptr<SurfacePatch>> faces,
                                const TriangleMesh& mesh_D, const std::vector<DieFace>& die_faces,
@@ -141,32 +248,10 @@ bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot)
     double u = face.u, v = face.v;
     if (!face.warm || (q - face.last_q_D).norm() > kWarmReach) {
       ++stats_.cold_starts;
-      if (face.samples.empty()) {
-        for (int i = 0; i <= kSamples; ++i) {
-          for (int j = 0; j <= kSamples; ++j) {
-            const double su = s.u1() + (s.u2() - s.u1()) * i / kSamples;
-            const double sv = s.v1() + (s.v2() - s.v1()) * j / kSamples;
-            try {
-              face.samples.push_back({su, sv, s.point(su, sv)});
-            } catch (const SurfaceError&) {
-              // a point the adapter cannot evaluate is no start
-            }
-          }
-        }
-        if (face.samples.empty()) {
-          face.broken = true;
-          continue;
-        }
-      }
-      double nearest = std::numeric_limits<double>::infinity();
-      for (const Face::Sample& x : face.samples) {
-        const double d2 = (x.p - q).squaredNorm();
-        if (d2 < nearest) {
-          nearest = d2;
-          u = x.u;
-          v = x.v;
-        }
-      }
+      const std::optional<UV> start = face.coldStart(q, UV{u, v});
+      if (!start) continue;
+      u = start->u;
+      v = start->v;
     }
     // A face the surface adapter cannot evaluate here is no foot (the mesh takes over).
     bool converged = false;
@@ -200,49 +285,19 @@ bool ContactSurface::closest(const Vec3& q_W, double reach_m, SurfaceFoot& foot)
   }
   if (!std::isfinite(best)) {
     // No face has a foot inside its trim: the closest point of the near faces' triangles.
-    const double search2 = search * search;
-    double nearest = std::numeric_limits<double>::infinity();
-    Vec3 p_best = Vec3::Zero();
-    int face_best = -1;
-    for (std::size_t f = 0; f < faces_.size(); ++f) {
-      const Face& face = faces_[f];
-      if (face.box_D.isEmpty() || face.box_D.exteriorDistance(q) > search + kBoxSlack) continue;
-      for (int t = face.first_triangle; t < face.first_triangle + face.triangle_count; ++t) {
-        if (t < 0 || t >= static_cast<int>(mesh_D_.triangles.size())) break;
-        const auto& tri = mesh_D_.triangles[static_cast<std::size_t>(t)];
-        const Vec3 p = closestOnTriangle(q, mesh_D_.vertices[tri[0]], mesh_D_.vertices[tri[1]],
-                                         mesh_D_.vertices[tri[2]]);
-        const double d2 = (q - p).squaredNorm();
-        if (d2 < nearest && d2 <= search2) {
-          nearest = d2;
-          p_best = p;
-          face_best = static_cast<int>(f);
-        }
-      }
-    }
-    if (face_best < 0 || !(nearest > 0.0)) return false;
+    const EdgePoint edge = Face::nearestEdgePoint(faces_, mesh_D_, q, search);
+    const double nearest = edge.d2;
+    const Vec3& p_best = edge.p;
+    if (edge.face < 0 || !(nearest > 0.0)) return false;
     ++stats_.on_edges;
-    foot.face = face_best;
+    foot.face = edge.face;
     foot.u = foot.v = std::numeric_limits<double>::quiet_NaN();
     foot.p_W = X_WD_ * p_best;
     foot.n_W = X_WD_.linear() * ((q - p_best) / std::sqrt(nearest));
     best = std::sqrt(nearest);
   }
   ++stats_.found;
-  if (bump_.radius_m > 0.0 && bump_.height_m != 0.0) {
-    // The raised cosine h(s) = height (1 + cos(pi s / R)) / 2 of the distance s from the centre,
-    // along the normal; the normal tilts by the slope.
-    const Vec3 w = foot.p_W - bump_.centre_W;
-    const Vec3 t = w - w.dot(foot.n_W) * foot.n_W;
-    const double s = t.norm();
-    if (s < bump_.radius_m) {
-      const double R = bump_.radius_m;
-      const double h = 0.5 * bump_.height_m * (1.0 + std::cos(kPi * s / R));
-      const double slope = -0.5 * bump_.height_m * kPi / R * std::sin(kPi * s / R);
-      foot.p_W += h * foot.n_W;
-      if (s > 0.0) foot.n_W = (foot.n_W - slope * t / s).normalized();
-    }
-  }
+  if (bump_.radius_m > 0.0 && bump_.height_m != 0.0) foot = bumped(bump_, foot);
   foot.distance_m = (q_W - foot.p_W).dot(foot.n_W);
   return foot.distance_m <= reach_m;
 }

@@ -17,19 +17,18 @@ Verdict exportGate(const GateEvidence& e) {
         "its trajectory was not checked for collisions (props simulate runs no collision stage; "
         "props run does)");
   } else if (e.collision->colliding_configurations != 0 || e.collision->colliding_moves != 0) {
-    v.reasons.push_back("the collision check failed (" +
-                        std::to_string(e.collision->colliding_configurations) +
-                        " colliding configurations, " +
-                        std::to_string(e.collision->colliding_moves) +
-                        " colliding moves; collisions.json)");
+    v.reasons.push_back(
+        "the collision check failed (" + std::to_string(e.collision->colliding_configurations) +
+        " colliding configurations, " + std::to_string(e.collision->colliding_moves) +
+        " colliding moves; collisions.json)");
   }
   if (!e.physics) {
     v.reasons.push_back("it has no physics run");
   } else if (!e.physics->validated) {
-    v.reasons.push_back("the physics gate failed (" + std::to_string(e.physics->failed_segments) +
-                        " failed segments" +
-                        (e.physics->first_failure.empty() ? "" : ", first: " + e.physics->first_failure) +
-                        ")");
+    v.reasons.push_back(
+        "the physics gate failed (" + std::to_string(e.physics->failed_segments) +
+        " failed segments" +
+        (e.physics->first_failure.empty() ? "" : ", first: " + e.physics->first_failure) + ")");
   }
   v.validated = v.reasons.empty();
   return v;

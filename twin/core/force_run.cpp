@@ -58,12 +58,14 @@ double worse(const char* reason, double a, double b) {
   return high ? std::max(a, b) : std::min(a, b);
 }
 
-}  // namespace
-
-RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand& band,
-                          double stroke_m) {
+// A validation as it walks the samples: the pass and the failed segment open, the approach's
+// force window, the accumulators.
+struct Validator {
+  const ForceBand& band;
+  const double stroke_m;
+  const double dt;  // the substep
+  const std::size_t window_n;
   RunValidation v;
-  v.band = band;
   Accumulator all, pass_acc;
   PassResult* current = nullptr;
   double approach_max = 0.0;
@@ -76,16 +78,22 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
   double window_sum = 0.0;
   double pass_start_t = 0.0, settle_t = -1.0;
   const char* open_reason = nullptr;  // the failed segment being extended
-
-  // The substep, from the samples' spacing: a segment of n samples lasts n substeps.
-  const double dt = samples.size() > 1 ? samples[1].t_s - samples[0].t_s : 0.0;
-  const std::size_t window_n =
-      dt > 0.0 ? std::max<std::size_t>(
-                     1, static_cast<std::size_t>(std::lround(band.min_excursion_s / dt)))
-               : 1;
   std::size_t pass_first_failed = 0;  // v.failed's segments of the current pass start here
+
+  // The window spans the tool's time constant in substeps (one at least, or without a substep).
+  Validator(const ForceBand& b, double stroke, double substep)
+      : band(b),
+        stroke_m(stroke),
+        dt(substep),
+        window_n(substep > 0.0
+                     ? std::max<std::size_t>(
+                           1, static_cast<std::size_t>(std::lround(b.min_excursion_s / substep)))
+                     : 1) {
+    v.band = b;
+  }
+
   // A segment just ended: it stays failed, or (short and small) becomes a blip.
-  auto closeSegment = [&] {
+  void closeSegment() {
     if (!open_reason) return;
     open_reason = nullptr;
     FailedSegment& f = v.failed.back();
@@ -96,80 +104,67 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
     if (hard || duration >= band.min_excursion_s - 1e-12) return;
     v.blips.push_back(f);
     v.failed.pop_back();
-  };
-  auto closePass = [&] {
+  }
+
+  // The pass just ended: its statistics and verdict.
+  void closePass() {
     closeSegment();
     if (!current) return;
     current->stats = pass_acc.finish();
     current->settling_s = settle_t < 0.0 ? -1.0 : settle_t - pass_start_t;
     current->ok = v.failed.size() == pass_first_failed && !current->stroke_hit;
     pass_acc = Accumulator{};
-  };
+  }
 
-  for (const RunSample& x : samples) {
-    v.max_joint_error_rad = std::max(v.max_joint_error_rad, x.joint_error_rad);
-    v.max_tcp_error_m = std::max(v.max_tcp_error_m, (x.p_WC - x.p_WC_cmd).norm());
-    if (x.kind != MoveKind::kPolish) {
-      if (x.kind == MoveKind::kApproach) {
-        if (!approach_seen) {
-          window.assign(window_n, 0.0);
-          window_at = 0;
-          window_sum = 0.0;
-        }
-        window_sum += x.force_n - window[window_at];
-        window[window_at] = x.force_n;
-        window_at = (window_at + 1) % window_n;
-        const double mean = window_sum / static_cast<double>(window_n);
-        approach_max = approach_seen ? std::max(approach_max, mean) : mean;
-        approach_seen = true;
-      }
-      closeSegment();
-      continue;
+  // An approach sample: into the window whose largest mean is the approach's force.
+  void approach(const RunSample& x) {
+    if (!approach_seen) {
+      window.assign(window_n, 0.0);
+      window_at = 0;
+      window_sum = 0.0;
     }
-    if (!current || current->path != x.path || current->pass != x.pass) {
-      closePass();
-      pass_first_failed = v.failed.size();
-      v.passes.push_back(PassResult{});
-      current = &v.passes.back();
-      current->path = x.path;
-      current->pass = x.pass;
-      current->overshoot_n = approach_seen ? std::max(0.0, approach_max - band.target_n) : 0.0;
-      if (approach_seen && approach_max > band.hardHigh()) {
-        FailedSegment f;
-        f.path = x.path;
-        f.pass = x.pass;
-        f.first_point = f.last_point = x.global_point;
-        f.t_begin_s = f.t_end_s = x.t_s;
-        f.reason = "overshoot";
-        f.worst_force_n = approach_max;
-        v.failed.push_back(f);
-      }
-      approach_seen = false;
-      pass_start_t = x.t_s;
-      settle_t = x.t_s;
-      open_reason = nullptr;
+    window_sum += x.force_n - window[window_at];
+    window[window_at] = x.force_n;
+    window_at = (window_at + 1) % window_n;
+    const double mean = window_sum / static_cast<double>(window_n);
+    approach_max = approach_seen ? std::max(approach_max, mean) : mean;
+    approach_seen = true;
+  }
+
+  // The first sample of a pass: the pass opened, the approach into it judged.
+  void openPass(const RunSample& x) {
+    closePass();
+    pass_first_failed = v.failed.size();
+    v.passes.push_back(PassResult{});
+    current = &v.passes.back();
+    current->path = x.path;
+    current->pass = x.pass;
+    current->overshoot_n = approach_seen ? std::max(0.0, approach_max - band.target_n) : 0.0;
+    if (approach_seen && approach_max > band.hardHigh()) {
+      FailedSegment f;
+      f.path = x.path;
+      f.pass = x.pass;
+      f.first_point = f.last_point = x.global_point;
+      f.t_begin_s = f.t_end_s = x.t_s;
+      f.reason = "overshoot";
+      f.worst_force_n = approach_max;
+      v.failed.push_back(f);
     }
-    all.add(x, band);
-    pass_acc.add(x, band);
-    // Settled from the sample after the last one outside 2 % of the target.
-    if (std::abs(x.force_n - band.target_n) > kSettleFraction * band.target_n || !x.contacts) {
-      settle_t = -1.0;
-    } else if (settle_t < 0.0) {
-      settle_t = x.t_s;
-    }
-    const char* reason = failureOf(x, band, stroke_m);
-    if (reason && std::string(reason) == "stroke limit") current->stroke_hit = true;
-    if (!reason) {
-      closeSegment();
-      continue;
-    }
+    approach_seen = false;
+    pass_start_t = x.t_s;
+    settle_t = x.t_s;
+    open_reason = nullptr;
+  }
+
+  // A failing polish sample: the open segment of the same reason extended, or a new one.
+  void fail(const RunSample& x, const char* reason) {
     if (open_reason && std::string(open_reason) == reason) {
       FailedSegment& f = v.failed.back();
       f.last_point = x.global_point;
       f.t_end_s = x.t_s;
       ++f.samples;
       f.worst_force_n = worse(reason, f.worst_force_n, x.force_n);
-      continue;
+      return;
     }
     closeSegment();
     FailedSegment f;
@@ -183,11 +178,58 @@ RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand
     v.failed.push_back(f);
     open_reason = reason;
   }
-  closePass();
-  v.stats = all.finish();
-  v.validated = !v.passes.empty() && std::all_of(v.passes.begin(), v.passes.end(),
-                                                 [](const PassResult& p) { return p.ok; });
-  return v;
+
+  // A polish sample: into the pass's statistics, its settling and its failed segments.
+  void polish(const RunSample& x) {
+    if (!current || current->path != x.path || current->pass != x.pass) openPass(x);
+    all.add(x, band);
+    pass_acc.add(x, band);
+    // Settled from the sample after the last one outside 2 % of the target.
+    if (std::abs(x.force_n - band.target_n) > kSettleFraction * band.target_n || !x.contacts) {
+      settle_t = -1.0;
+    } else if (settle_t < 0.0) {
+      settle_t = x.t_s;
+    }
+    const char* reason = failureOf(x, band, stroke_m);
+    if (reason && std::string(reason) == "stroke limit") current->stroke_hit = true;
+    if (!reason) {
+      closeSegment();
+      return;
+    }
+    fail(x, reason);
+  }
+
+  // One sample, by the kind of move it belongs to.
+  void add(const RunSample& x) {
+    v.max_joint_error_rad = std::max(v.max_joint_error_rad, x.joint_error_rad);
+    v.max_tcp_error_m = std::max(v.max_tcp_error_m, (x.p_WC - x.p_WC_cmd).norm());
+    if (x.kind != MoveKind::kPolish) {
+      if (x.kind == MoveKind::kApproach) approach(x);
+      closeSegment();
+      return;
+    }
+    polish(x);
+  }
+
+  // The last pass closed, the run's statistics and verdict.
+  RunValidation finish() {
+    closePass();
+    v.stats = all.finish();
+    v.validated = !v.passes.empty() && std::all_of(v.passes.begin(), v.passes.end(),
+                                                   [](const PassResult& p) { return p.ok; });
+    return std::move(v);
+  }
+};
+
+}  // namespace
+
+RunValidation validateRun(const std::vector<RunSample>& samples, const ForceBand& band,
+                          double stroke_m) {
+  // The substep, from the samples' spacing: a segment of n samples lasts n substeps.
+  const double dt = samples.size() > 1 ? samples[1].t_s - samples[0].t_s : 0.0;
+  Validator validator(band, stroke_m, dt);
+  for (const RunSample& x : samples) validator.add(x);
+  return validator.finish();
 }
 
 std::string explain(const FailedSegment& f, const ForceBand& band) {

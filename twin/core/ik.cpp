@@ -480,123 +480,150 @@ std::optional<IkResult> IkSolver::outOfReach(const Iso3& X_BT, const Eigen::Vect
   return r;
 }
 
-IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const IkOptions& options) {
-  if (seed.size() != chain_.dof()) {
-    throw std::invalid_argument("expected " + std::to_string(chain_.dof()) +
-                                " seed joint values, got " + std::to_string(seed.size()));
+// One solve's progress, shared by its phases: the pose, seed and options, the steps so far, the
+// best attempt, the nearest start that met the pose outside a joint's limits, and the starts
+// the deviation sweeps go from last.
+struct IkSolver::SolveState {
+  SolveState(const Iso3& pose, const Eigen::VectorXd& start, const IkOptions& opts)
+      : X_BT(pose), seed(start), options(opts), tol(std::max(1e-13, 1e-3 * opts.tolerance)) {
+    best.q = start;
   }
-  // A pose whose wrist centre lies beyond the arm's reach is refused before any iteration.
-  if (const auto far = outOfReach(X_BT, seed)) return *far;
+  const Iso3& X_BT;
+  const Eigen::VectorXd& seed;
+  const IkOptions& options;
+  const double tol;
   int iterations = 0;
   IkResult best;
-  best.q = seed;
   double best_err = std::numeric_limits<double>::infinity();
   // A start that meets the pose with a joint outside its limits: the joint farthest out.
   int limit_joint = -1;
   double limit_value = 0.0, limit_excess = 0.0;
-  auto noteLimits = [&](const IkResult& r, const IkOptions& o) {
-    if (r.position_error_m > o.tolerance || r.rotation_error_rad > o.tolerance) return;
-    // Of this start, the joint farthest out; of the starts, the one that came nearest.
-    int joint = -1;
-    double worst = 0.0;
-    for (int k = 0; k < chain_.dof(); ++k) {
-      const JointLimits& l = chain_.joints[k].limits;
-      if (!l.bounded) continue;
-      const double excess = std::max(l.lower - r.q[k], r.q[k] - l.upper);
-      if (excess > worst) joint = k, worst = excess;
-    }
-    if (joint >= 0 && worst > 1e-9 && (limit_joint < 0 || worst < limit_excess)) {
-      limit_joint = joint, limit_value = r.q[joint], limit_excess = worst;
-    }
-  };
-  auto tryFrom = [&](Eigen::VectorXd q) {
-    attempt(X_BT, q, options, iterations);
-    IkResult r = finish(X_BT, q, iterations, options);
-    const double err = std::max(r.position_error_m, r.rotation_error_rad);
-    if (r.ok || err < best_err) {
-      best = r;
-      best_err = err;
-    }
-    return r.ok;
-  };
-
-  // 1. The near-position starts: the virtual robot's branches, nearest the seed first.
   std::vector<std::pair<double, Eigen::VectorXd>> starts;
-  if (virtual_ && options.near_position) {
-    virtual_->solve(X_BT, Vec3::Zero(), solutions_, options.config.has_value());
-    branches_ = solutions_;
-    for (const VirtualSolution& s : branches_) {
-      if (options.config && s.config != *options.config) continue;
-      Eigen::VectorXd q = s.q;
-      // A branch whose virtual solution lies outside the limits is tried last.
-      const bool inside = wrapIntoLimits(q, seed);
-      starts.emplace_back((q - seed).squaredNorm() + (inside ? 0.0 : 1e6) + (s.exact ? 0.0 : 1e3),
-                          q);
-    }
-    std::stable_sort(starts.begin(), starts.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    if (options.max_branches > 0 &&
-        starts.size() > static_cast<std::size_t>(options.max_branches)) {
-      starts.resize(static_cast<std::size_t>(options.max_branches));
-    }
-    // First Newton alone from every branch (a branch whose real solution lies outside the
-    // limits fails fast), then the full method from each.
-    const double tol = std::max(1e-13, 1e-3 * options.tolerance);
-    // Newton runs free of the limits here: a branch's virtual start may lie outside them while
-    // its real solution lies inside (it is wrapped and checked at the end).
-    auto freeNewton = [&](Eigen::VectorXd& q, int max_iterations) {
-      newton(X_BT, q, tol, max_iterations, iterations, 1e-12, 1.0, false);
-      Eigen::VectorXd wrapped = q;
-      if (wrapIntoLimits(wrapped, seed)) q = wrapped;
-    };
-    for (auto& start : starts) {
-      if (!options.refine) break;  // the deviation-function method alone: step 3 only
-      freeNewton(start.second, kQuickNewtonIterations);
-      IkResult r = finish(X_BT, start.second, iterations, options);
-      if (r.ok) return r;
-      noteLimits(r, options);
-      start.first = std::max(r.position_error_m, r.rotation_error_rad);
-    }
-    // Then more Newton steps from where each stopped, nearest the goal first, and only then the
-    // deviation sweeps.
-    if (options.refine) {
-      std::stable_sort(starts.begin(), starts.end(),
-                       [](const auto& a, const auto& b) { return a.first < b.first; });
-    }
-    for (auto& start : starts) {
-      if (!options.refine) break;
-      freeNewton(start.second, options.max_newton_iterations);
-      IkResult r = finish(X_BT, start.second, iterations, options);
-      if (r.ok) return r;
-      noteLimits(r, options);
-    }
-    // Large wrist shifts leave some branches' starts far off: the position-deviation correction
-    // (the paper's second step of the near-position method) re-aims each branch of the virtual
-    // robot by the real arm's miss, and Newton goes again from the corrected starts.
-    if (options.max_branches > 0) {  // the nearest the seed first, as the starts
-      std::stable_sort(branches_.begin(), branches_.end(),
-                       [&](const VirtualSolution& a, const VirtualSolution& b) {
-                         return (a.q - seed).squaredNorm() < (b.q - seed).squaredNorm();
-                       });
-    }
-    int corrected = 0;
-    for (const VirtualSolution& s : branches_) {
-      if (!options.refine) break;
-      if (options.config && s.config != *options.config) continue;
-      if (options.max_branches > 0 && corrected++ >= options.max_branches) break;
-      Eigen::VectorXd q;
-      if (!nearPosition(X_BT, s.q, virtual_->configOf(s.q), 2, q)) continue;
-      freeNewton(q, options.max_newton_iterations);
-      IkResult r = finish(X_BT, q, iterations, options);
-      if (r.ok) return r;
-    }
-  }
-  // 2. The seed itself, then deterministic restarts within the limits, each carried to the
-  // target by continuation (cheap when it fails); 3. the full method (deviation sweeps) from the
-  // branches, then from the restarts.
-  SplitMix rng{0x5eedull};
   std::vector<Eigen::VectorXd> restarts;
-  const double tol = std::max(1e-13, 1e-3 * options.tolerance);
+};
+
+// Keeps, for the kJointLimits result, the start that met the pose nearest within the limits.
+void IkSolver::noteLimits(SolveState& state, const IkResult& r) const {
+  const IkOptions& o = state.options;
+  if (r.position_error_m > o.tolerance || r.rotation_error_rad > o.tolerance) return;
+  // Of this start, the joint farthest out; of the starts, the one that came nearest.
+  int joint = -1;
+  double worst = 0.0;
+  for (int k = 0; k < chain_.dof(); ++k) {
+    const JointLimits& l = chain_.joints[k].limits;
+    if (!l.bounded) continue;
+    const double excess = std::max(l.lower - r.q[k], r.q[k] - l.upper);
+    if (excess > worst) joint = k, worst = excess;
+  }
+  if (joint >= 0 && worst > 1e-9 && (state.limit_joint < 0 || worst < state.limit_excess)) {
+    state.limit_joint = joint, state.limit_value = r.q[joint], state.limit_excess = worst;
+  }
+}
+
+// The full method from one start, kept as the best when it comes nearest; true when it solves.
+bool IkSolver::tryFrom(SolveState& state, Eigen::VectorXd q) {
+  attempt(state.X_BT, q, state.options, state.iterations);
+  IkResult r = finish(state.X_BT, q, state.iterations, state.options);
+  const double err = std::max(r.position_error_m, r.rotation_error_rad);
+  if (r.ok || err < state.best_err) {
+    state.best = r;
+    state.best_err = err;
+  }
+  return r.ok;
+}
+
+// Newton runs free of the limits here: a branch's virtual start may lie outside them while
+// its real solution lies inside (it is wrapped and checked at the end).
+void IkSolver::freeNewton(SolveState& state, Eigen::VectorXd& q, int max_iterations) {
+  newton(state.X_BT, q, state.tol, max_iterations, state.iterations, 1e-12, 1.0, false);
+  Eigen::VectorXd wrapped = q;
+  if (wrapIntoLimits(wrapped, state.seed)) q = wrapped;
+}
+
+// The near-position starts: the virtual robot's branches (kept in branches_), nearest the seed
+// first, those outside the limits or inexact last.
+void IkSolver::branchStarts(SolveState& state) {
+  const IkOptions& options = state.options;
+  const Eigen::VectorXd& seed = state.seed;
+  std::vector<std::pair<double, Eigen::VectorXd>>& starts = state.starts;
+  virtual_->solve(state.X_BT, Vec3::Zero(), solutions_, options.config.has_value());
+  branches_ = solutions_;
+  for (const VirtualSolution& s : branches_) {
+    if (options.config && s.config != *options.config) continue;
+    Eigen::VectorXd q = s.q;
+    // A branch whose virtual solution lies outside the limits is tried last.
+    const bool inside = wrapIntoLimits(q, seed);
+    starts.emplace_back((q - seed).squaredNorm() + (inside ? 0.0 : 1e6) + (s.exact ? 0.0 : 1e3), q);
+  }
+  std::stable_sort(starts.begin(), starts.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (options.max_branches > 0 && starts.size() > static_cast<std::size_t>(options.max_branches)) {
+    starts.resize(static_cast<std::size_t>(options.max_branches));
+  }
+}
+
+// First Newton alone from every branch (a branch whose real solution lies outside the
+// limits fails fast), then the full method from each: the solution, when one is met.
+std::optional<IkResult> IkSolver::newtonFromStarts(SolveState& state) {
+  const IkOptions& options = state.options;
+  for (auto& start : state.starts) {
+    if (!options.refine) break;  // the deviation-function method alone: step 3 only
+    freeNewton(state, start.second, kQuickNewtonIterations);
+    IkResult r = finish(state.X_BT, start.second, state.iterations, options);
+    if (r.ok) return r;
+    noteLimits(state, r);
+    start.first = std::max(r.position_error_m, r.rotation_error_rad);
+  }
+  // Then more Newton steps from where each stopped, nearest the goal first, and only then the
+  // deviation sweeps.
+  if (options.refine) {
+    std::stable_sort(state.starts.begin(), state.starts.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
+  for (auto& start : state.starts) {
+    if (!options.refine) break;
+    freeNewton(state, start.second, options.max_newton_iterations);
+    IkResult r = finish(state.X_BT, start.second, state.iterations, options);
+    if (r.ok) return r;
+    noteLimits(state, r);
+  }
+  return std::nullopt;
+}
+
+// Large wrist shifts leave some branches' starts far off: the position-deviation correction
+// (the paper's second step of the near-position method) re-aims each branch of the virtual
+// robot by the real arm's miss, and Newton goes again from the corrected starts.
+std::optional<IkResult> IkSolver::newtonFromCorrectedBranches(SolveState& state) {
+  const IkOptions& options = state.options;
+  const Eigen::VectorXd& seed = state.seed;
+  if (options.max_branches > 0) {  // the nearest the seed first, as the starts
+    std::stable_sort(branches_.begin(), branches_.end(),
+                     [&](const VirtualSolution& a, const VirtualSolution& b) {
+                       return (a.q - seed).squaredNorm() < (b.q - seed).squaredNorm();
+                     });
+  }
+  int corrected = 0;
+  for (const VirtualSolution& s : branches_) {
+    if (!options.refine) break;
+    if (options.config && s.config != *options.config) continue;
+    if (options.max_branches > 0 && corrected++ >= options.max_branches) break;
+    Eigen::VectorXd q;
+    if (!nearPosition(state.X_BT, s.q, virtual_->configOf(s.q), 2, q)) continue;
+    freeNewton(state, q, options.max_newton_iterations);
+    IkResult r = finish(state.X_BT, q, state.iterations, options);
+    if (r.ok) return r;
+  }
+  return std::nullopt;
+}
+
+// The seed itself, then deterministic restarts within the limits, each carried to the target
+// by continuation (cheap when it fails): the solution, when one is met; the restarts are kept
+// for the deviation sweeps.
+std::optional<IkResult> IkSolver::newtonFromRestarts(SolveState& state) {
+  const IkOptions& options = state.options;
+  const Iso3& X_BT = state.X_BT;
+  const double tol = state.tol;
+  SplitMix rng{0x5eedull};
   for (int r = -1; r < options.max_restarts; ++r) {
     Eigen::VectorXd q(chain_.dof());
     for (int k = 0; k < chain_.dof(); ++k) {
@@ -605,39 +632,176 @@ IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const Ik
                    hi = lim.bounded ? lim.upper : kTwoPi / 2;
       q[k] = lo + (hi - lo) * rng.uniform();
     }
-    if (r < 0) q = seed;
+    if (r < 0) q = state.seed;
     if (!options.refine) {
-      restarts.push_back(q);
+      state.restarts.push_back(q);
       continue;
     }
     const Eigen::VectorXd start = q;
-    newton(X_BT, q, tol, options.max_newton_iterations, iterations, 1e-12, 1.0, false);
+    newton(X_BT, q, tol, options.max_newton_iterations, state.iterations, 1e-12, 1.0, false);
     Eigen::VectorXd wrapped = q;
-    if (wrapIntoLimits(wrapped, seed)) q = wrapped;
-    IkResult r_quick = finish(X_BT, q, iterations, options);
+    if (wrapIntoLimits(wrapped, state.seed)) q = wrapped;
+    IkResult r_quick = finish(X_BT, q, state.iterations, options);
     if (r_quick.ok) return r_quick;
     Eigen::VectorXd tracked = start;
-    continuation(X_BT, tracked, tol, iterations);
-    r_quick = finish(X_BT, tracked, iterations, options);
+    continuation(X_BT, tracked, tol, state.iterations);
+    r_quick = finish(X_BT, tracked, state.iterations, options);
     if (r_quick.ok) return r_quick;
-    restarts.push_back(q);
+    state.restarts.push_back(q);
   }
-  for (auto& start : starts) {
+  return std::nullopt;
+}
+
+IkResult IkSolver::solve(const Iso3& X_BT, const Eigen::VectorXd& seed, const IkOptions& options) {
+  if (seed.size() != chain_.dof()) {
+    throw std::invalid_argument("expected " + std::to_string(chain_.dof()) +
+                                " seed joint values, got " + std::to_string(seed.size()));
+  }
+  // A pose whose wrist centre lies beyond the arm's reach is refused before any iteration.
+  if (const auto far = outOfReach(X_BT, seed)) return *far;
+  SolveState state(X_BT, seed, options);
+
+  // 1. The near-position starts: the virtual robot's branches, nearest the seed first.
+  if (virtual_ && options.near_position) {
+    branchStarts(state);
+    if (const auto r = newtonFromStarts(state)) return *r;
+    if (const auto r = newtonFromCorrectedBranches(state)) return *r;
+  }
+  // 2. The seed itself, then deterministic restarts within the limits, each carried to the
+  // target by continuation (cheap when it fails); 3. the full method (deviation sweeps) from the
+  // branches, then from the restarts.
+  if (const auto r = newtonFromRestarts(state)) return *r;
+  for (auto& start : state.starts) {
     if (!options.sweep_fallback && options.refine) break;
-    if (tryFrom(start.second)) return best;
+    if (tryFrom(state, start.second)) return state.best;
   }
-  for (const Eigen::VectorXd& q : restarts) {
+  for (const Eigen::VectorXd& q : state.restarts) {
     if (!options.sweep_fallback && options.refine) break;
-    if (tryFrom(q)) return best;
+    if (tryFrom(state, q)) return state.best;
   }
-  best.iterations = iterations;
-  if (limit_joint >= 0) {  // the pose is met, but only outside a joint's limits
+  IkResult& best = state.best;
+  best.iterations = state.iterations;
+  if (state.limit_joint >= 0) {  // the pose is met, but only outside a joint's limits
     best.status = IkStatus::kJointLimits;
-    best.limit_joint = limit_joint;
-    best.limit_value = limit_value;
+    best.limit_joint = state.limit_joint;
+    best.limit_value = state.limit_value;
   }
   markSingular(best);
   return best;
+}
+
+// solveAxisStep's task (the point X_TC * origin at p_B, the unit axis axis_T of the tool turned
+// onto target) and its workspace.
+struct IkSolver::AxisTask {
+  AxisTask(const Vec3& point_B, const Iso3& X_TC_tool, const Vec3& tool_axis_T,
+           const Vec3& unit_axis_B, const Eigen::VectorXd& start, int n)
+      : p_B(point_B),
+        X_TC(X_TC_tool),
+        axis_T(tool_axis_T),
+        target(unit_axis_B),
+        previous(start),
+        A(6, n),
+        trial(n) {}
+  const Vec3& p_B;
+  const Iso3& X_TC;
+  const Vec3 axis_T;
+  const Vec3 target;
+  const Eigen::VectorXd& previous;
+  Iso3 X_BT;
+  Eigen::Matrix<double, 6, 1> e;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> A;
+  Eigen::VectorXd trial;
+};
+
+namespace {
+
+// The task leaves the roll free: move along it, by at most max_step_rad (limit_margin_step_rad),
+// towards the middle of the joint ranges, so that a long path does not carry a joint onto its
+// limit.
+void addLimitMarginStep(const KinematicChain& chain, const Eigen::VectorXd& q,
+                        const Eigen::Matrix<double, 6, Eigen::Dynamic>& A,
+                        const Eigen::LDLT<Mat6>& solver, double max_step_rad, Eigen::VectorXd& dq) {
+  const int n = chain.dof();
+  Eigen::VectorXd z(n);
+  for (int i = 0; i < n; ++i) {
+    const JointLimits& l = chain.joints[i].limits;
+    const double half = 0.5 * (l.upper - l.lower);
+    z[i] = l.bounded && std::isfinite(half) && half > 0.0
+               ? -(q[i] - 0.5 * (l.upper + l.lower)) / (half * half)
+               : 0.0;
+  }
+  const Eigen::VectorXd free = z - A.transpose() * solver.solve(A * z);
+  const double size = free.cwiseAbs().maxCoeff();
+  if (size > 0.0) dq += free * std::min(1.0, max_step_rad / size);
+}
+
+}  // namespace
+
+// The task error at q: the point's offset and the axis' turn (a rotation vector across it),
+// returns the squared error.
+double IkSolver::axisTaskError(AxisTask& task, const Eigen::VectorXd& q, bool with_jacobian,
+                               double& position, double& angle) {
+  if (with_jacobian) {
+    forwardKinematicsAndJacobian(chain_, q, task.X_BT, J_);
+  } else {
+    task.X_BT = forwardKinematics(chain_, q);
+  }
+  const Vec3 p = task.X_BT * task.X_TC.translation();
+  const Vec3 a = task.X_BT.linear() * task.axis_T;
+  const Vec3 turn = a.cross(task.target);
+  angle = std::atan2(turn.norm(), a.dot(task.target));
+  task.e.head<3>() = task.p_B - p;
+  task.e.tail<3>() = turn.norm() > 0.0 ? Vec3(angle * turn.normalized()) : Vec3::Zero();
+  position = task.e.head<3>().norm();
+  return task.e.squaredNorm();
+}
+
+// Levenberg-Marquardt from `previous` until both errors are within tolerance; the damping
+// grows where a step fails to reduce the error.
+bool IkSolver::axisTaskNewton(AxisTask& task, IkResult& r, const IkOptions& options) {
+  Iso3& X_BT = task.X_BT;
+  Eigen::Matrix<double, 6, Eigen::Dynamic>& A = task.A;
+  r.q = task.previous;
+  double lambda = 1e-9;
+  double cost = axisTaskError(task, r.q, true, r.position_error_m, r.rotation_error_rad);
+  for (int it = 0; it < 4 * options.max_newton_iterations; ++it) {
+    if (r.position_error_m <= options.tolerance && r.rotation_error_rad <= options.tolerance) {
+      return true;
+    }
+    ++r.iterations;
+    // The point's velocity is v + w x arm; of w only the part across the axis turns it.
+    const Vec3 arm = X_BT * task.X_TC.translation() - X_BT.translation();
+    const Vec3 a = X_BT.linear() * task.axis_T;
+    Mat3 arm_cross;  // arm_cross * w = arm x w
+    arm_cross << 0.0, -arm.z(), arm.y(), arm.z(), 0.0, -arm.x(), -arm.y(), arm.x(), 0.0;
+    A.topRows<3>() = J_.topRows<3>() - arm_cross * J_.bottomRows<3>();
+    A.bottomRows<3>() = (Mat3::Identity() - a * a.transpose()) * J_.bottomRows<3>();
+    const Eigen::Matrix<double, 6, 1> e_now = task.e;
+    const Iso3 X_now = X_BT;
+    Mat6 AAt = A * A.transpose();
+    AAt.diagonal().array() += lambda;
+    const auto solver = AAt.ldlt();
+    Eigen::VectorXd dq = A.transpose() * solver.solve(e_now);
+    if (it == 0 && options.limit_margin_step_rad > 0.0) {
+      addLimitMarginStep(chain_, r.q, A, solver, options.limit_margin_step_rad, dq);
+    }
+    const double largest = dq.cwiseAbs().maxCoeff();
+    if (largest > kMaxAxisStepRad) dq *= kMaxAxisStepRad / largest;
+    task.trial = r.q + dq;
+    clampToLimits(task.trial);
+    double position = 0.0, angle = 0.0;
+    if (axisTaskError(task, task.trial, false, position, angle) < cost) {
+      r.q = task.trial;
+      cost = axisTaskError(task, r.q, true, r.position_error_m, r.rotation_error_rad);
+      lambda = std::max(1e-12, 0.1 * lambda);
+    } else {  // back to q's pose and error (J_ is still q's)
+      task.e = e_now;
+      X_BT = X_now;
+      lambda *= 10.0;
+      if (lambda > 1.0) break;  // no step reduces the error: a limit or a singularity holds it
+    }
+  }
+  return false;
 }
 
 IkResult IkSolver::solveAxisStep(const Vec3& p_B, const Vec3& axis_B, const Iso3& X_TC,
@@ -650,88 +814,10 @@ IkResult IkSolver::solveAxisStep(const Vec3& p_B, const Vec3& axis_B, const Iso3
   }
   const Vec3 axis_T = X_TC.linear() * axis_C.normalized();
   const Vec3 target = axis_B.normalized();
-  Iso3 X_BT;
-  Eigen::Matrix<double, 6, 1> e;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> A(6, n);
-  Eigen::VectorXd trial(n);
-  // The task error at q: the point's offset and the axis' turn (a rotation vector across it),
-  // returns the squared error.
-  auto error = [&](const Eigen::VectorXd& q, bool with_jacobian, double& position, double& angle) {
-    if (with_jacobian) {
-      forwardKinematicsAndJacobian(chain_, q, X_BT, J_);
-    } else {
-      X_BT = forwardKinematics(chain_, q);
-    }
-    const Vec3 p = X_BT * X_TC.translation();
-    const Vec3 a = X_BT.linear() * axis_T;
-    const Vec3 turn = a.cross(target);
-    angle = std::atan2(turn.norm(), a.dot(target));
-    e.head<3>() = p_B - p;
-    e.tail<3>() = turn.norm() > 0.0 ? Vec3(angle * turn.normalized()) : Vec3::Zero();
-    position = e.head<3>().norm();
-    return e.squaredNorm();
-  };
-  // Levenberg-Marquardt from `previous` until both errors are within tolerance; the damping
-  // grows where a step fails to reduce the error.
-  auto run = [&](IkResult& r) {
-    r.q = previous;
-    double lambda = 1e-9;
-    double cost = error(r.q, true, r.position_error_m, r.rotation_error_rad);
-    for (int it = 0; it < 4 * options.max_newton_iterations; ++it) {
-      if (r.position_error_m <= options.tolerance && r.rotation_error_rad <= options.tolerance) {
-        return true;
-      }
-      ++r.iterations;
-      // The point's velocity is v + w x arm; of w only the part across the axis turns it.
-      const Vec3 arm = X_BT * X_TC.translation() - X_BT.translation();
-      const Vec3 a = X_BT.linear() * axis_T;
-      Mat3 arm_cross;  // arm_cross * w = arm x w
-      arm_cross << 0.0, -arm.z(), arm.y(), arm.z(), 0.0, -arm.x(), -arm.y(), arm.x(), 0.0;
-      A.topRows<3>() = J_.topRows<3>() - arm_cross * J_.bottomRows<3>();
-      A.bottomRows<3>() = (Mat3::Identity() - a * a.transpose()) * J_.bottomRows<3>();
-      const Eigen::Matrix<double, 6, 1> e_now = e;
-      const Iso3 X_now = X_BT;
-      Mat6 AAt = A * A.transpose();
-      AAt.diagonal().array() += lambda;
-      const auto solver = AAt.ldlt();
-      Eigen::VectorXd dq = A.transpose() * solver.solve(e_now);
-      if (it == 0 && options.limit_margin_step_rad > 0.0) {
-        // The task leaves the roll free: move along it, by at most limit_margin_step_rad,
-        // towards the middle of the joint ranges, so that a long path does not carry a joint
-        // onto its limit.
-        Eigen::VectorXd z(n);
-        for (int i = 0; i < n; ++i) {
-          const JointLimits& l = chain_.joints[i].limits;
-          const double half = 0.5 * (l.upper - l.lower);
-          z[i] = l.bounded && std::isfinite(half) && half > 0.0
-                     ? -(r.q[i] - 0.5 * (l.upper + l.lower)) / (half * half)
-                     : 0.0;
-        }
-        const Eigen::VectorXd free = z - A.transpose() * solver.solve(A * z);
-        const double size = free.cwiseAbs().maxCoeff();
-        if (size > 0.0) dq += free * std::min(1.0, options.limit_margin_step_rad / size);
-      }
-      const double largest = dq.cwiseAbs().maxCoeff();
-      if (largest > kMaxAxisStepRad) dq *= kMaxAxisStepRad / largest;
-      trial = r.q + dq;
-      clampToLimits(trial);
-      double position = 0.0, angle = 0.0;
-      if (error(trial, false, position, angle) < cost) {
-        r.q = trial;
-        cost = error(r.q, true, r.position_error_m, r.rotation_error_rad);
-        lambda = std::max(1e-12, 0.1 * lambda);
-      } else {  // back to q's pose and error (J_ is still q's)
-        e = e_now;
-        X_BT = X_now;
-        lambda *= 10.0;
-        if (lambda > 1.0) break;  // no step reduces the error: a limit or a singularity holds it
-      }
-    }
-    return false;
-  };
+  AxisTask task(p_B, X_TC, axis_T, target, previous, n);
   IkResult r;
   r.status = IkStatus::kSolved;
-  if (run(r)) {
+  if (axisTaskNewton(task, r, options)) {
     r.ok = true;
     return r;
   }

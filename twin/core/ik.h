@@ -155,6 +155,20 @@ class IkSolver {
   void clampToLimits(Eigen::VectorXd& q) const;
   IkResult finish(const Iso3& X_BT, const Eigen::VectorXd& q, int iterations,
                   const IkOptions& options) const;
+  // solve's phases, over one solve's state (defined in ik.cpp).
+  struct SolveState;
+  void noteLimits(SolveState& state, const IkResult& r) const;
+  bool tryFrom(SolveState& state, Eigen::VectorXd q);
+  void freeNewton(SolveState& state, Eigen::VectorXd& q, int max_iterations);
+  void branchStarts(SolveState& state);
+  std::optional<IkResult> newtonFromStarts(SolveState& state);
+  std::optional<IkResult> newtonFromCorrectedBranches(SolveState& state);
+  std::optional<IkResult> newtonFromRestarts(SolveState& state);
+  // solveAxisStep's task error and its Levenberg-Marquardt steps (the task defined in ik.cpp).
+  struct AxisTask;
+  double axisTaskError(AxisTask& task, const Eigen::VectorXd& q, bool with_jacobian,
+                       double& position, double& angle);
+  bool axisTaskNewton(AxisTask& task, IkResult& r, const IkOptions& options);
 
   KinematicChain chain_;
   std::optional<VirtualRobot> virtual_;

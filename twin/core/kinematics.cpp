@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <stdexcept>
 
 namespace props {
@@ -84,6 +83,15 @@ Eigen::VectorXd midRange(const KinematicChain& chain) {
     q[k] = lim.bounded ? 0.5 * (lim.lower + lim.upper) : 0.0;
   }
   return q;
+}
+
+Eigen::VectorXd armHome(const KinematicChain& chain, const std::vector<double>& home) {
+  if (home.empty()) return midRange(chain);
+  if (home.size() != static_cast<std::size_t>(chain.dof())) {
+    throw std::invalid_argument("armHome: expected " + std::to_string(chain.dof()) +
+                                " joint values, got " + std::to_string(home.size()));
+  }
+  return Eigen::Map<const Eigen::VectorXd>(home.data(), static_cast<Eigen::Index>(home.size()));
 }
 
 bool withinLimits(const KinematicChain& chain, const Eigen::VectorXd& q) {

@@ -69,6 +69,11 @@ void forwardKinematicsAndJacobian(const KinematicChain& chain, const Eigen::Vect
 // The middle of each joint's range (0 for an unbounded joint): the neutral seed.
 Eigen::VectorXd midRange(const KinematicChain& chain);
 
+// The arm's home, the one meaning of the word: where the program starts and ends, where the
+// pictures "at home" show the arm, the layout's and the planner's seed. `home` (the scenario's
+// robot.home, one value per joint) when given, else the middle of each joint's range.
+Eigen::VectorXd armHome(const KinematicChain& chain, const std::vector<double>& home);
+
 // A configuration drawn uniformly within the joint limits, each narrowed by `margin` at both ends
 // ([-pi, pi] for an unbounded joint): the one sampler of tests, benchmarks and calibration. One
 // draw of `rng` a joint, in joint order.

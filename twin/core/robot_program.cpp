@@ -33,12 +33,6 @@ std::string pathComment(const TrajectoryKnot& k, const std::vector<int>& path_fa
 
 }  // namespace
 
-const std::vector<std::string>& programLanguageNames() {
-  static const std::vector<std::string> names = {"nachi", "krl",    "rapid",
-                                                 "fanuc", "inform", "urscript"};
-  return names;
-}
-
 RobotProgram buildRobotProgram(const Trajectory& trajectory, const KinematicChain& chain,
                                const Iso3& X_WB, const Iso3& X_WD, const Iso3& X_FT,
                                const Iso3& X_TC, const std::vector<int>& path_faces,

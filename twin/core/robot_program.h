@@ -21,10 +21,6 @@
 
 namespace props {
 
-// The controller languages a program can be exported in (twin/export writes them), by the names
-// scenarios and flags use: nachi, krl, rapid, fanuc, inform, urscript.
-const std::vector<std::string>& programLanguageNames();
-
 struct ProgramMove {
   bool joint = false;               // a joint move (the target is q); else linear to X_UC
   Eigen::VectorXd q;                // the good path's joints at the target

@@ -10,35 +10,31 @@
 
 namespace props {
 
-enum class PathPattern { kZigzag, kOneway, kContour, kSpiral };
-template <>
-const std::vector<std::pair<PathPattern, const char*>>& enumNames<PathPattern>();
-const char* toString(PathPattern pattern);
-
 struct ProcessParams {
   double feed_rate_m_per_s = 0.03;
   double approach_height_m = 0.02;
-  PathPattern pattern = PathPattern::kZigzag;
+  std::string pattern = "zigzag";  // a name of twin/toolpath's table of patterns (patterns.h)
   double step_over_m = 0.005;
   double spacing_m = 0.002;  // largest distance between polish points
   std::vector<int> faces;    // the die faces to polish (empty: every face)
   double force_target_n = 20.0;
   double force_tolerance_n = 5.0;  // the band is target +- tolerance
-  // The tool axis leans at most this far from the die's -z (0: no limit; ball tips only), so
-  // that a tool polishing a fillet or a steep wall with the side of its ball stays clear of the
-  // pocket and the wrist of its singularity.
+  // The tool axis leans at most this far from the tilt cone's axis (0: no limit; ball tips only),
+  // so that a tool polishing a fillet or a steep wall with the side of its ball stays clear of the
+  // pocket and the wrist of its singularity. The cone's axis: process.approach_axis, else against
+  // the polished faces' opening (twin/toolpath/options.cpp), leaned by tool_lean_rad.
   double max_tool_tilt_rad = 0.0;
   // The cone's axis leans this far from plumb towards the robot's base: a tool that leans back
   // at the arm stays farther from its forearm's line (the wrist singularity).
   double tool_lean_rad = 0.0;
   // The cone's axis before the lean (process.approach_axis: the way the tool points, from
-  // flange to tip), in the world or the die frame; none given: the die's -z.
+  // flange to tip), in the world or the die frame; none given: against the polished faces'
+  // opening (the die's -z where the faces open towards no one side).
   bool approach_axis_given = false;
   bool approach_axis_in_world = false;
   Vec3 approach_axis = -Vec3::UnitZ();  // unit
 };
 
-// A camera of the scenario's own, by name: `props render --views NAME` and the run's images.
 // The joint-space planner that repairs the moves a straight joint move cannot make (OMPL's).
 enum class PlannerKind { kRrtConnect, kBiTrrt, kLazyPrm, kPrm };
 template <>
@@ -84,6 +80,7 @@ struct CalibrationFiles {
   bool any() const { return !robot_report.empty() || !die_report.empty(); }
 };
 
+// A camera of the scenario's own, by name: `props render --views NAME` and the run's images.
 struct CameraEntry {
   std::string name;
   Vec3 eye_W = Vec3(3, -3, 3);
@@ -94,11 +91,11 @@ struct CameraEntry {
 
 struct OutputOptions {
   std::string dir;     // empty: results/runs/<scenario>-<UTC time>/
-  bool images = true;  // the four views (once rendering lands)
+  bool images = true;  // the preset views and the cameras, at home and at moments of the run
   bool video = false;
   std::vector<CameraEntry> cameras;  // besides the presets iso, top, front, side and grid
-  // The controller languages `props run` exports the program in when the run validates
-  // (programLanguageNames()); empty: none.
+  // The controller languages `props run` exports the program in when the run validates (the
+  // names of twin/export's table of languages); empty: none.
   std::vector<std::string> export_languages;
 };
 

@@ -29,7 +29,7 @@ std::optional<ToolMountCheck> checkToolMount(const RobotModel& robot, const Tool
   ToolMountCheck c;
   const Mat3 R_BF = chain.X_BT0.linear();
   c.outward_F = R_BF.transpose() * u_B;
-  c.axis_F = (tool.X_FT.linear() * tool.compliance.axis_T).normalized();
+  c.axis_F = tool.complianceAxis_F();
   c.angle_rad = std::acos(std::clamp(c.axis_F.dot(c.outward_F), -1.0, 1.0));
   const Mat3 turn = Quat::FromTwoVectors(c.axis_F, c.outward_F).toRotationMatrix();
   c.suggested_rpy = rpyFromRotation(turn * tool.X_FT.linear());

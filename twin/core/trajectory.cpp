@@ -46,10 +46,6 @@ double easedMoveTime(const KinematicChain& chain, const TrajectoryOptions& optio
 
 namespace {
 
-// A joint step larger than this for one short Cartesian step is not the path's continuation
-// (free roll: the least-motion step is small wherever the five-dimensional task is regular).
-constexpr double kLargeJointStep = 0.2;
-
 struct Builder {
   const RobotModel& robot;
   const TrajectoryOptions& options;
@@ -65,9 +61,9 @@ struct Builder {
       : robot(r), options(o), ik(r.chain) {
     X_WB = cell.robot.X_WB;
     X_BW = X_WB.inverse();
-    X_FC = cell.tool.X_FT * cell.tool.X_TC;
+    X_FC = cell.tool.X_FC();
     X_CF = X_FC.inverse();
-    axis_C = (cell.tool.X_TC.linear().transpose() * cell.tool.compliance.axis_T).normalized();
+    axis_C = cell.tool.complianceAxis_C();
   }
 
   Iso3 flangeInBase(const Vec3& p_WC, const Mat3& R_WC) const {
@@ -122,7 +118,7 @@ struct Builder {
       // The axis only: the arm settles the roll, and records it in the knot.
       r = ik.solveAxisStep(X_BW * k.X_WC.translation(), X_BW.linear() * k.X_WC.linear() * axis_C,
                            X_FC, axis_C, q_prev, options.ik);
-      refine = !r.ok || (r.q - q_prev).cwiseAbs().maxCoeff() > kLargeJointStep;
+      refine = !r.ok || (r.q - q_prev).cwiseAbs().maxCoeff() > kLargeJointStepRad;
       if (!refine) k.X_WC = X_WB * forwardKinematics(robot.chain, r.q) * X_FC;
     } else {
       r = ik.solveStep(flangeInBase(k.X_WC.translation(), k.X_WC.linear()), q_prev, options.ik,
@@ -158,15 +154,19 @@ struct Builder {
   }
 };
 
-using LinkAttempt = TrajectoryOptions::LinkAttempt;
+using LinkAttempt = AirMovePlanner::Attempt;
 
 // Appends the planned move from the arm's last knot to `to` (the pose info.X_WC): each via
 // configuration a knot eased from rest to rest, then held for settle_s.
 bool appendPlannedMove(Builder& b, const RobotModel& robot, const Eigen::VectorXd& to,
                        const TrajectoryKnot& info, LinkAttempt attempt, std::string& why) {
   const Eigen::VectorXd from = b.out.knots.back().q;
-  std::vector<Eigen::VectorXd> via;
-  if (!b.options.link_planner(from, to, attempt, via, why)) return false;
+  const AirMovePlanner::Move move = b.options.air_moves->plan(from, to, attempt);
+  if (!move.ok) {
+    why = move.why;
+    return false;
+  }
+  const std::vector<Eigen::VectorXd>& via = move.via;
   const Iso3 X_WC_end = info.X_WC;
   for (std::size_t v = 0; v < via.size(); ++v) {
     TrajectoryKnot k = info;
@@ -187,9 +187,9 @@ bool appendPlannedMove(Builder& b, const RobotModel& robot, const Eigen::VectorX
 
 // Every knot from `first` on is free in the air (no checker: all are).
 bool airFree(const Builder& b, std::size_t first) {
-  if (!b.options.air_free) return true;
+  if (!b.options.air_moves) return true;
   for (std::size_t k = first; k < b.out.knots.size(); ++k) {
-    if (!b.options.air_free(b.out.knots[k].q)) return false;
+    if (!b.options.air_moves->airFree(b.out.knots[k].q)) return false;
   }
   return true;
 }
@@ -285,6 +285,58 @@ bool plannedLink(Builder& b, const RobotModel& robot, const Vec3& p_WC, Mat3& R_
   return false;
 }
 
+// A path's first point without a link planner, reached from the arm's last knot (or the seed);
+// R_WC as the arm leaves it. On failure false, with knots perhaps appended (the caller undoes).
+bool joinedStart(Builder& b, const RobotModel& robot, const Vec3& p_WC, Mat3& R_WC,
+                 const Eigen::VectorXd& seed, const std::optional<ArmConfig>& branch,
+                 TrajectoryKnot info) {
+  const TrajectoryOptions& options = b.options;
+  // A path's first point: solved nearest the arm's last pose (or the seed), reached by a
+  // joint-space move timed by the joints' speed limits, held still at the very start. Between
+  // paths the tool first rises straight up by link_lift_m above the higher of the two points,
+  // moves there in joint space, and comes straight down: a joint-space move between two points
+  // on the die, with the wrist turned differently, may sweep the tool through it.
+  const bool start = b.out.knots.empty();
+  const bool lift = !start && options.link_lift_m > 0.0;
+  Vec3 p_join = p_WC;
+  if (lift) {
+    const Vec3 p_last = b.out.knots.back().X_WC.translation();
+    const double z = std::max(p_last.z(), p_WC.z()) + options.link_lift_m;
+    p_join.z() = z;
+    if (!b.moveTo(Vec3(p_last.x(), p_last.y(), z), b.out.knots.back().X_WC.linear(),
+                  options.link_feed_m_per_s, info)) {
+      return false;
+    }
+  }
+  const Eigen::VectorXd from = start ? seed : b.out.knots.back().q;
+  IkOptions start_ik = options.ik;
+  if (branch) start_ik.config = branch;
+  const IkResult r = b.ik.solve(b.flangeInBase(p_join, R_WC), from, start_ik);
+  if (!r.ok) {
+    b.fail(info, r);
+    return false;
+  }
+  info.q = r.q;
+  info.X_WC.linear() = R_WC;
+  info.X_WC.translation() = p_join;
+  b.have_before = false;
+  if (start) {
+    b.out.knots.push_back(info);
+    info.t_s = options.dwell_s;
+  } else {
+    info.t_s = b.out.knots.back().t_s + easedMoveTime(robot.chain, options, r.q - from);
+    info.eased = true;
+    b.out.knots.push_back(info);
+    info.eased = false;
+    info.t_s += options.settle_s;
+  }
+  b.out.knots.push_back(info);
+  if (!lift) return true;
+  const bool ok = b.moveTo(p_WC, R_WC, options.link_feed_m_per_s, info);
+  if (ok && options.free_roll) R_WC = b.out.knots.back().X_WC.linear();
+  return ok;
+}
+
 // Appends path `pi` to the trajectory, its roll about the tool axis starting from R_WC turned by
 // `roll` about the first point's axis (then carried by parallel transport, or with free_roll left
 // to the arm), its first point solved on `branch` when one is given. On failure the trajectory
@@ -317,57 +369,14 @@ bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int p
       if (ok && options.free_roll) R_WC = b.out.knots.back().X_WC.linear();
       continue;
     }
-    if (options.link_planner) {
+    if (options.air_moves) {
       const bool hinted = std::size_t(pi) < options.start_hints.size() &&
                           options.start_hints[pi].size() == robot.chain.dof();
       ok = plannedLink(b, robot, p_WC, R_WC, branch, hinted ? &options.start_hints[pi] : nullptr,
                        info);
       continue;
     }
-    // A path's first point: solved nearest the arm's last pose (or the seed), reached by a
-    // joint-space move timed by the joints' speed limits, held still at the very start. Between
-    // paths the tool first rises straight up by link_lift_m above the higher of the two points,
-    // moves there in joint space, and comes straight down: a joint-space move between two points
-    // on the die, with the wrist turned differently, may sweep the tool through it.
-    const bool start = b.out.knots.empty();
-    const bool lift = !start && options.link_lift_m > 0.0;
-    Vec3 p_join = p_WC;
-    if (lift) {
-      const Vec3 p_last = b.out.knots.back().X_WC.translation();
-      const double z = std::max(p_last.z(), p_WC.z()) + options.link_lift_m;
-      p_join.z() = z;
-      ok = b.moveTo(Vec3(p_last.x(), p_last.y(), z), b.out.knots.back().X_WC.linear(),
-                    options.link_feed_m_per_s, info);
-      if (!ok) continue;
-    }
-    const Eigen::VectorXd from = start ? seed : b.out.knots.back().q;
-    IkOptions start_ik = options.ik;
-    if (branch) start_ik.config = branch;
-    const IkResult r = b.ik.solve(b.flangeInBase(p_join, R_WC), from, start_ik);
-    if (!r.ok) {
-      b.fail(info, r);
-      ok = false;
-      continue;
-    }
-    info.q = r.q;
-    info.X_WC.linear() = R_WC;
-    info.X_WC.translation() = p_join;
-    b.have_before = false;
-    if (start) {
-      b.out.knots.push_back(info);
-      info.t_s = options.dwell_s;
-    } else {
-      info.t_s = b.out.knots.back().t_s + easedMoveTime(robot.chain, options, r.q - from);
-      info.eased = true;
-      b.out.knots.push_back(info);
-      info.eased = false;
-      info.t_s += options.settle_s;
-    }
-    b.out.knots.push_back(info);
-    if (lift) {
-      ok = b.moveTo(p_WC, R_WC, options.link_feed_m_per_s, info);
-      if (ok && options.free_roll) R_WC = b.out.knots.back().X_WC.linear();
-    }
+    ok = joinedStart(b, robot, p_WC, R_WC, seed, branch, info);
   }
   if (!ok) {
     b.out.knots.resize(knots_before);
@@ -375,6 +384,85 @@ bool followPath(Builder& b, const RobotModel& robot, const ToolPath& path, int p
     b.have_before = false;
   }
   return ok;
+}
+
+// The rolls a path may start with: the carried one first, then turns of growing size either
+// way, so a path the arm follows as carried keeps its roll.
+std::vector<double> startRolls(int roll_candidates) {
+  std::vector<double> rolls = {0.0};
+  const int turns = std::max(1, roll_candidates);
+  for (int k = 1; 2 * k <= turns; ++k) {
+    const double a = 2.0 * M_PI * k / turns;
+    rolls.push_back(a);
+    if (2 * k < turns) rolls.push_back(-a);
+  }
+  return rolls;
+}
+
+// The arm at home (the seed), held for dwell_s: where a trajectory with air moves starts.
+void startAtHome(Builder& b, const RobotModel& robot, const Workcell& cell,
+                 const Eigen::VectorXd& seed) {
+  TrajectoryKnot home;
+  home.q = seed;
+  home.X_WC = cell.robot.X_WB * forwardKinematics(robot.chain, seed) * b.X_FC;
+  b.out.knots.push_back(home);
+  home.t_s = b.options.dwell_s;
+  b.out.knots.push_back(home);
+}
+
+// What every path of a trajectory is followed with.
+struct PathStarts {
+  const RobotModel& robot;
+  const Tool& tool;
+  const Vec3& axis_C;
+  const Eigen::VectorXd& seed;
+  const std::vector<double>& rolls;  // the rolls each start is tried at
+};
+
+// Appends path `pi` from the first start the arm can follow it from, or records it skipped.
+void appendPath(Builder& b, const PathStarts& s, const ToolPath& path, std::size_t pi, int global,
+                Mat3& R_WC) {
+  const TrajectoryOptions& options = b.options;
+  const std::vector<double>& rolls = s.rolls;
+  // A path the arm cannot follow from any start is left out whole; the arm goes on to the
+  // next. Starts: the branch nearest the arm's pose, then the others (a wrist nearer the middle
+  // of its joint ranges may follow what the nearest cannot), each at every roll.
+  std::vector<std::optional<ArmConfig>> branches = {std::nullopt};
+  // An arm without named branches (no virtual robot) has one start per roll.
+  if (options.try_branches && b.ik.configOf(s.seed)) {
+    for (const std::string& name : allArmConfigNames()) branches.push_back(parseArmConfig(name));
+  }
+  std::string first_failure;
+  int first_point = -1, first_pass = 0;
+  bool ok = false;
+  const bool hinted = pi < options.start_hints.size() && options.start_hints[pi].size() > 0;
+  const std::size_t starts = hinted ? 1 : branches.size() * rolls.size();
+  for (std::size_t k = 0; k < starts && !ok; ++k) {
+    ok = followPath(b, s.robot, path, static_cast<int>(pi), global, s.axis_C, s.tool, s.seed,
+                    rolls[k % rolls.size()], branches[k / rolls.size()], R_WC);
+    if (ok) break;
+    if (first_failure.empty()) {
+      first_failure = b.out.failure;
+      first_point = b.failure_point;
+      first_pass = b.failure_pass;
+    }
+    b.out.failure.clear();
+  }
+  if (!ok) {
+    b.out.skipped.push_back({static_cast<int>(pi), first_point, first_pass,
+                             first_failure + " (from every one of " + std::to_string(starts) +
+                                 " starts: branches and rolls about the tool axis)"});
+  }
+}
+
+// The planned move back home; where there is none, the end says why.
+void returnHome(Builder& b, const RobotModel& robot, const Workcell& cell,
+                const Eigen::VectorXd& seed) {
+  TrajectoryKnot info = b.out.knots.back();
+  info.kind = MoveKind::kLink;
+  info.X_WC = cell.robot.X_WB * forwardKinematics(robot.chain, seed) * b.X_FC;
+  std::string why;
+  if (!plannedMoveTo(b, robot, seed, info, why)) b.out.end_note = why;
 }
 
 }  // namespace
@@ -466,66 +554,20 @@ Trajectory buildTrajectory(const RobotModel& robot, const Workcell& cell,
                            const TrajectoryOptions& options) {
   Builder b(robot, cell, options);
   const Tool& tool = cell.tool;
-  const Vec3 axis_C = (tool.X_TC.linear().transpose() * tool.compliance.axis_T).normalized();
+  const Vec3 axis_C = tool.complianceAxis_C();
   Mat3 R_WC =
       (cell.robot.X_WB * forwardKinematics(robot.chain, seed) * tool.X_FT * tool.X_TC).linear();
-  // The rolls a path may start with: the carried one first, then turns of growing size either
-  // way, so a path the arm follows as carried keeps its roll.
-  std::vector<double> rolls = {0.0};
-  const int turns = std::max(1, options.roll_candidates);
-  for (int k = 1; 2 * k <= turns; ++k) {
-    const double a = 2.0 * M_PI * k / turns;
-    rolls.push_back(a);
-    if (2 * k < turns) rolls.push_back(-a);
-  }
-  if (options.link_planner) {  // start at home
-    TrajectoryKnot home;
-    home.q = seed;
-    home.X_WC = cell.robot.X_WB * forwardKinematics(robot.chain, seed) * b.X_FC;
-    b.out.knots.push_back(home);
-    home.t_s = options.dwell_s;
-    b.out.knots.push_back(home);
-  }
+  const std::vector<double> rolls = startRolls(options.roll_candidates);
+  if (options.air_moves) startAtHome(b, robot, cell, seed);  // start at home
+  const PathStarts starts{robot, tool, axis_C, seed, rolls};
   int global = 0;
   for (std::size_t pi = 0; pi < paths_W.size(); ++pi) {
-    // A path the arm cannot follow from any start is left out whole; the arm goes on to the
-    // next. Starts: the branch nearest the arm's pose, then the others (a wrist nearer the middle
-    // of its joint ranges may follow what the nearest cannot), each at every roll.
-    std::vector<std::optional<ArmConfig>> branches = {std::nullopt};
-    // An arm without named branches (no virtual robot) has one start per roll.
-    if (options.try_branches && b.ik.configOf(seed)) {
-      for (const std::string& name : allArmConfigNames()) branches.push_back(parseArmConfig(name));
-    }
-    std::string first_failure;
-    int first_point = -1, first_pass = 0;
-    bool ok = false;
-    const bool hinted = pi < options.start_hints.size() && options.start_hints[pi].size() > 0;
-    const std::size_t starts = hinted ? 1 : branches.size() * rolls.size();
-    for (std::size_t k = 0; k < starts && !ok; ++k) {
-      ok = followPath(b, robot, paths_W[pi], static_cast<int>(pi), global, axis_C, tool, seed,
-                      rolls[k % rolls.size()], branches[k / rolls.size()], R_WC);
-      if (ok) break;
-      if (first_failure.empty()) {
-        first_failure = b.out.failure;
-        first_point = b.failure_point;
-        first_pass = b.failure_pass;
-      }
-      b.out.failure.clear();
-    }
-    if (!ok) {
-      b.out.skipped.push_back({static_cast<int>(pi), first_point, first_pass,
-                               first_failure + " (from every one of " + std::to_string(starts) +
-                                   " starts: branches and rolls about the tool axis)"});
-    }
+    appendPath(b, starts, paths_W[pi], pi, global, R_WC);
     global += static_cast<int>(paths_W[pi].points.size());
   }
-  const std::size_t home_knots = options.link_planner ? 2 : 0;
-  if (b.out.knots.size() > home_knots && options.link_planner) {  // and back home
-    TrajectoryKnot info = b.out.knots.back();
-    info.kind = MoveKind::kLink;
-    info.X_WC = cell.robot.X_WB * forwardKinematics(robot.chain, seed) * b.X_FC;
-    std::string why;
-    if (!plannedMoveTo(b, robot, seed, info, why)) b.out.end_note = why;
+  const std::size_t home_knots = options.air_moves ? 2 : 0;
+  if (b.out.knots.size() > home_knots && options.air_moves) {  // and back home
+    returnHome(b, robot, cell, seed);
   }
   if (b.out.knots.size() <= home_knots) {
     b.out.knots.clear();

@@ -20,6 +20,34 @@
 
 namespace props {
 
+// A joint step (radians, largest over the joints) larger than this between neighbouring points of
+// a path is not the path's continuation (free roll: the least-motion step is small wherever the
+// five-dimensional task is regular). The trajectory builder and the good path both keep it.
+constexpr double kLargeJointStepRad = 0.2;
+
+// Plans the moves in the air for the trajectory builder. Each move is tried as, in order, the
+// straight joint move (kStraight), a short lift (straight up by link_lift_m above the higher end,
+// the straight joint move there, straight down; then the same backing link_lift_m out along the
+// tool axis at both ends: kLiftStraight), the same lifts with the move between planned
+// (kLiftPlanned), and the move planned from end to end (kPlanned).
+class AirMovePlanner {
+ public:
+  enum class Attempt { kStraight, kLiftStraight, kLiftPlanned, kPlanned };
+  // A planned move: the via configurations after its start up to and including its goal, each
+  // straight joint-space segment between them collision-free; ok false, with why, when there is
+  // none.
+  struct Move {
+    bool ok = false;
+    std::vector<Eigen::VectorXd> via;
+    std::string why;
+  };
+  virtual ~AirMovePlanner() = default;
+  virtual Move plan(const Eigen::VectorXd& from, const Eigen::VectorXd& to, Attempt attempt) = 0;
+  // True when the arm is free at q in the air (the lifts' Cartesian moves are checked with it,
+  // configuration by configuration).
+  virtual bool airFree(const Eigen::VectorXd& q) = 0;
+};
+
 struct TrajectoryOptions {
   double press_depth_m = 0.0;          // polish points: commanded this far past the surface
   double default_feed_m_per_s = 0.03;  // for points whose feed is 0
@@ -36,7 +64,7 @@ struct TrajectoryOptions {
   double dwell_s = 0.05;  // held still at the start and the end
   double settle_s = 0.2;  // held still after each joint-space move between paths
   // Where a path point sits: true, the tip sphere's (or disc's) centre; false, the contact point
-  // on the surface (ToolPathPoint::n_W its normal): a ball's centre is then r along the normal,
+  // on the surface (ToolPathPoint::n_P its normal): a ball's centre is then r along the normal,
   // the TCP r from it along the axis, however the axis leans; a disc's TCP is the point itself.
   bool points_at_tip_centre = false;
   // The tool turns about its own axis freely (a spindle, a ball or disc tip), so the roll a path
@@ -57,22 +85,10 @@ struct TrajectoryOptions {
   // (sphere or disc tip on a spindle). false: the full pose, the roll carried along the path.
   bool free_roll = true;
   IkOptions ik;
-  // The moves that are not polishing, planned by the caller (the good path, planners/): from
-  // the arm at `from` to `to`, the via configurations after `from` up to and including `to`,
-  // each straight joint-space segment between them collision-free; false (with `why`) when
-  // there is none. When set, the trajectory starts at `seed` (home), reaches each path's first
-  // point by a planned move and ends back at home; each move is tried as, in order, the
-  // straight joint move (kStraight), a short lift (straight up by link_lift_m above the higher
-  // end, the straight joint move there, straight down; then the same backing link_lift_m out
-  // along the tool axis at both ends: kLiftStraight), the same lifts with the move between
-  // planned (kLiftPlanned), and the move planned from end to end (kPlanned).
-  enum class LinkAttempt { kStraight, kLiftStraight, kLiftPlanned, kPlanned };
-  std::function<bool(const Eigen::VectorXd& from, const Eigen::VectorXd& to, LinkAttempt attempt,
-                     std::vector<Eigen::VectorXd>& via, std::string& why)>
-      link_planner;
-  // With a link planner: true when the arm is free at q in the air (the lifts' Cartesian moves
-  // are checked with it, configuration by configuration).
-  std::function<bool(const Eigen::VectorXd& q)> air_free;
+  // The moves that are not polishing, planned by the caller (the good path, planners/); null:
+  // the paths joined by the fixed lift-and-move links. When set, the trajectory starts at `seed`
+  // (home), reaches each path's first point by a planned move and ends back at home.
+  AirMovePlanner* air_moves = nullptr;
   // Per path (empty, or shorter than the paths: none): a configuration near the one wanted at
   // the path's first point (the good path's marked one). The first point is then reached from
   // it by a free-roll step, in one attempt, instead of the starts over branches and rolls.

@@ -192,6 +192,154 @@ Vec3 horizontal(const Vec3& v, const Vec3& z) {
   return v - z * z.dot(v);
 }
 
+// The position equations at a target, A_i cos q2 + B_i sin q2 = C_i, each coefficient a sinusoid
+// of q3.
+struct PositionEquations {
+  Trig A1, B1, C1, A2, B2, C2;
+};
+
+// The equations for the target P (from axis 1's point; z axis 1): the stored coefficients
+// (rows A1, B1, C1, A2, B2, C2) with the target's two terms added.
+PositionEquations positionEquations(const double (&eq)[6][3], const Vec3& P, const Vec3& z) {
+  auto term = [&eq](int i) { return Trig{eq[i][0], eq[i][1], eq[i][2]}; };
+  PositionEquations e{term(0), term(1), term(2), term(3), term(4), term(5)};
+  e.C1.k0 += P.squaredNorm();  // only these two depend on the target
+  e.C2.k0 += z.dot(P);
+  return e;
+}
+
+// Values of q3 to solve at: the first exact_count roots, then starts near branches out of reach.
+struct Q3Roots {
+  std::array<double, 8> roots;
+  int count = 0;
+  int exact_count = 0;
+};
+
+// The (q2, q3) pairs to finish, each marked exact or a start for a branch just out of reach.
+struct ElbowCandidates {
+  ElbowCandidates() { exact.fill(true); }
+  int n = 0;
+  std::array<bool, 8> exact;
+  std::array<Eigen::Vector2d, 8> q23;
+};
+
+// The q3 where the equations (independent in q2) have a common q2: the roots of their
+// eliminant, and starts about its nearest approaches to zero.
+Q3Roots eliminantRoots(const PositionEquations& e) {
+  const Trig &A1 = e.A1, &B1 = e.B1, &C1 = e.C1, &A2 = e.A2, &B2 = e.B2, &C2 = e.C2;
+  const TrigPoly4 F([&](double cs, double sn) {
+    const double a1 = A1.at(cs, sn), b1 = B1.at(cs, sn), c1 = C1.at(cs, sn);
+    const double a2 = A2.at(cs, sn), b2 = B2.at(cs, sn), c2 = C2.at(cs, sn);
+    const double d = a1 * b2 - a2 * b1, x = c1 * b2 - c2 * b1, y = a1 * c2 - a2 * c1;
+    return x * x + y * y - d * d;
+  });
+  Q3Roots q3;
+  std::array<double, 4> misses;
+  int near_misses = 0;
+  q3.count = F.roots(q3.roots, misses, near_misses);
+  // The nearest approaches too: where a branch is just out of the virtual robot's reach, the
+  // real arm may still reach it, and they are its start.
+  q3.exact_count = q3.count;
+  if (q3.count >= 4) near_misses = 0;
+  // The nearest approach is a stretched (singular) arm; start a little bent to either side.
+  constexpr double kBend = 0.3;
+  for (int i = 0; i < near_misses && q3.count < 7; ++i) {
+    q3.roots[q3.count++] = misses[i] - kBend;
+    q3.roots[q3.count++] = misses[i] + kBend;
+  }
+  return q3;
+}
+
+// The candidates where the two equations are independent in q2: q3 from their eliminant, then
+// q2 from both.
+ElbowCandidates generalElbows(const PositionEquations& e) {
+  const Q3Roots q3 = eliminantRoots(e);
+  ElbowCandidates out;
+  for (int r = 0; r < q3.count; ++r) {
+    const double cs = std::cos(q3.roots[r]), sn = std::sin(q3.roots[r]);
+    const double a1 = e.A1.at(cs, sn), b1 = e.B1.at(cs, sn), c1 = e.C1.at(cs, sn);
+    const double a2 = e.A2.at(cs, sn), b2 = e.B2.at(cs, sn), c2 = e.C2.at(cs, sn);
+    const double d = a1 * b2 - a2 * b1;
+    if (std::abs(d) < 1e-14) continue;
+    out.exact[out.n] = r < q3.exact_count;
+    out.q23[out.n++] =
+        Eigen::Vector2d(std::atan2((a1 * c2 - a2 * c1) / d, (c1 * b2 - c2 * b1) / d), q3.roots[r]);
+  }
+  return out;
+}
+
+// Equations proportional in q2: the one (q) that gives q2, and the other (o), whose remainder
+// G(q3) once the q2 terms are taken out gives q3 alone.
+struct SplitEquations {
+  Trig Aq, Bq, Cq, Ao, Bo, Co;
+  double operator()(double phi) const {
+    const double cs = std::cos(phi), sn = std::sin(phi);
+    const double aq = Aq.at(cs, sn), bq = Bq.at(cs, sn);
+    const double lambda = (Ao.at(cs, sn) * aq + Bo.at(cs, sn) * bq) / (aq * aq + bq * bq);
+    return Co.at(cs, sn) - lambda * Cq.at(cs, sn);
+  }
+};
+
+// The proportional equations split for solving.
+SplitEquations splitEquations(const PositionEquations& e) {
+  // Use the equation with the larger q2 coefficients for q2, the other's remainder for q3.
+  const bool use2 = std::hypot(e.A2.k0, e.A2.kc) + std::hypot(e.B2.k0, e.B2.kc) >
+                    1e-9 * (std::hypot(e.A1.k0, e.A1.kc) + std::hypot(e.B1.k0, e.B1.kc));
+  if (use2) return SplitEquations{e.A2, e.B2, e.C2, e.A1, e.B1, e.C1};
+  return SplitEquations{e.A1, e.B1, e.C1, e.A2, e.B2, e.C2};
+}
+
+// The roots of the remainder G, or where there are fewer than two, starts at its nearest
+// approaches to zero.
+Q3Roots remainderRoots(const SplitEquations& G) {
+  Q3Roots q3;
+  q3.count = trigRoots(G, q3.roots);
+  q3.exact_count = q3.count;
+  if (q3.count < 2) {
+    // A branch out of the virtual robot's reach: its nearest approaches, the local minima of
+    // |G| that are not roots.
+    constexpr int kSamples = 64;
+    double g[kSamples];
+    for (int i = 0; i < kSamples; ++i) g[i] = std::abs(G(-kPi + 2 * kPi * i / kSamples));
+    for (int i = 0; i < kSamples && q3.count < 4; ++i) {
+      const double phi = -kPi + 2 * kPi * i / kSamples;
+      bool near_root = false;
+      for (int r = 0; r < q3.exact_count; ++r) {
+        near_root = near_root || std::abs(std::remainder(phi - q3.roots[r], 2 * kPi)) < 0.2;
+      }
+      if (!near_root && g[i] <= g[(i + kSamples - 1) % kSamples] && g[i] < g[(i + 1) % kSamples]) {
+        q3.roots[q3.count++] = phi;
+      }
+    }
+  }
+  return q3;
+}
+
+// The candidates where the equations are proportional in q2 (as when axis 2 meets axis 1): q3
+// from the remainder, then both elbows q2 from the other equation.
+ElbowCandidates degenerateElbows(const PositionEquations& e) {
+  const SplitEquations G = splitEquations(e);
+  const Q3Roots q3 = remainderRoots(G);
+  ElbowCandidates out;
+  for (int r = 0; r < q3.count && out.n < 7; ++r) {
+    const double cs = std::cos(q3.roots[r]), sn = std::sin(q3.roots[r]);
+    const double aq = G.Aq.at(cs, sn), bq = G.Bq.at(cs, sn), cq = G.Cq.at(cs, sn);
+    const double rr = std::hypot(aq, bq);
+    if (rr < 1e-14) continue;
+    const double base = std::atan2(bq, aq);
+    const bool within = std::abs(cq) <= rr * (1 + 1e-9);
+    // Out of reach the nearest approach is the stretched (singular) elbow; start a little
+    // bent to either side instead, where Newton's method has a Jacobian to work with.
+    constexpr double kBend = 0.3;
+    const double spread =
+        within ? std::acos(std::clamp(cq / rr, -1.0, 1.0)) : (cq > 0.0 ? kBend : kPi - kBend);
+    out.exact[out.n] = out.exact[out.n + 1] = r < q3.exact_count && within;
+    out.q23[out.n++] = Eigen::Vector2d(base + spread, q3.roots[r]);
+    out.q23[out.n++] = Eigen::Vector2d(base - spread, q3.roots[r]);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string ArmConfig::name() const {
@@ -304,114 +452,19 @@ int VirtualRobot::solvePosition(const Vec3& p_w, std::array<Eigen::Vector3d, 8>&
   const ZrpJoint& j3 = real_.joints[2];
   const Vec3& z = j1.u_B;
   const Vec3 P = p_w - j1.b_B;
-  auto term = [this](int i) { return Trig{eq_[i][0], eq_[i][1], eq_[i][2]}; };
-  const Trig A1 = term(0), B1 = term(1), A2 = term(3), B2 = term(4);
-  Trig C1 = term(2), C2 = term(5);
-  C1.k0 += P.squaredNorm();  // only these two depend on the target
-  C2.k0 += z.dot(P);
-  const bool degenerate = degenerate_;
-
-  std::array<double, 8> roots;
-  int count = 0;
-  int n = 0;
-  int exact_count = 0;
-  std::array<bool, 8> exact;
-  exact.fill(true);
-  std::array<Eigen::Vector2d, 8> q23;
-  if (!degenerate) {
-    const TrigPoly4 F([&](double cs, double sn) {
-      const double a1 = A1.at(cs, sn), b1 = B1.at(cs, sn), c1 = C1.at(cs, sn);
-      const double a2 = A2.at(cs, sn), b2 = B2.at(cs, sn), c2 = C2.at(cs, sn);
-      const double d = a1 * b2 - a2 * b1, x = c1 * b2 - c2 * b1, y = a1 * c2 - a2 * c1;
-      return x * x + y * y - d * d;
-    });
-    std::array<double, 4> misses;
-    int near_misses = 0;
-    count = F.roots(roots, misses, near_misses);
-    // The nearest approaches too: where a branch is just out of the virtual robot's reach, the
-    // real arm may still reach it, and they are its start.
-    exact_count = count;
-    if (count >= 4) near_misses = 0;
-    // The nearest approach is a stretched (singular) arm; start a little bent to either side.
-    constexpr double kBend = 0.3;
-    for (int i = 0; i < near_misses && count < 7; ++i) {
-      roots[count++] = misses[i] - kBend;
-      roots[count++] = misses[i] + kBend;
-    }
-    for (int r = 0; r < count; ++r) {
-      const double cs = std::cos(roots[r]), sn = std::sin(roots[r]);
-      const double a1 = A1.at(cs, sn), b1 = B1.at(cs, sn), c1 = C1.at(cs, sn);
-      const double a2 = A2.at(cs, sn), b2 = B2.at(cs, sn), c2 = C2.at(cs, sn);
-      const double d = a1 * b2 - a2 * b1;
-      if (std::abs(d) < 1e-14) continue;
-      exact[n] = r < exact_count;
-      q23[n++] =
-          Eigen::Vector2d(std::atan2((a1 * c2 - a2 * c1) / d, (c1 * b2 - c2 * b1) / d), roots[r]);
-    }
-  } else {
-    // Use the equation with the larger q2 coefficients for q2, the other's remainder for q3.
-    const bool use2 = std::hypot(A2.k0, A2.kc) + std::hypot(B2.k0, B2.kc) >
-                      1e-9 * (std::hypot(A1.k0, A1.kc) + std::hypot(B1.k0, B1.kc));
-    const Trig& Aq = use2 ? A2 : A1;
-    const Trig& Bq = use2 ? B2 : B1;
-    const Trig& Cq = use2 ? C2 : C1;
-    const Trig& Ao = use2 ? A1 : A2;
-    const Trig& Bo = use2 ? B1 : B2;
-    const Trig& Co = use2 ? C1 : C2;
-    auto G = [&](double phi) {
-      const double cs = std::cos(phi), sn = std::sin(phi);
-      const double aq = Aq.at(cs, sn), bq = Bq.at(cs, sn);
-      const double lambda = (Ao.at(cs, sn) * aq + Bo.at(cs, sn) * bq) / (aq * aq + bq * bq);
-      return Co.at(cs, sn) - lambda * Cq.at(cs, sn);
-    };
-    count = trigRoots(G, roots);
-    exact_count = count;
-    if (count < 2) {
-      // A branch out of the virtual robot's reach: its nearest approaches, the local minima of
-      // |G| that are not roots.
-      constexpr int kSamples = 64;
-      double g[kSamples];
-      for (int i = 0; i < kSamples; ++i) g[i] = std::abs(G(-kPi + 2 * kPi * i / kSamples));
-      for (int i = 0; i < kSamples && count < 4; ++i) {
-        const double phi = -kPi + 2 * kPi * i / kSamples;
-        bool near_root = false;
-        for (int r = 0; r < exact_count; ++r) {
-          near_root = near_root || std::abs(std::remainder(phi - roots[r], 2 * kPi)) < 0.2;
-        }
-        if (!near_root && g[i] <= g[(i + kSamples - 1) % kSamples] &&
-            g[i] < g[(i + 1) % kSamples]) {
-          roots[count++] = phi;
-        }
-      }
-    }
-    for (int r = 0; r < count && n < 7; ++r) {
-      const double cs = std::cos(roots[r]), sn = std::sin(roots[r]);
-      const double aq = Aq.at(cs, sn), bq = Bq.at(cs, sn), cq = Cq.at(cs, sn);
-      const double rr = std::hypot(aq, bq);
-      if (rr < 1e-14) continue;
-      const double base = std::atan2(bq, aq);
-      const bool within = std::abs(cq) <= rr * (1 + 1e-9);
-      // Out of reach the nearest approach is the stretched (singular) elbow; start a little
-      // bent to either side instead, where Newton's method has a Jacobian to work with.
-      constexpr double kBend = 0.3;
-      const double spread =
-          within ? std::acos(std::clamp(cq / rr, -1.0, 1.0)) : (cq > 0.0 ? kBend : kPi - kBend);
-      exact[n] = exact[n + 1] = r < exact_count && within;
-      q23[n++] = Eigen::Vector2d(base + spread, roots[r]);
-      q23[n++] = Eigen::Vector2d(base - spread, roots[r]);
-    }
-  }
+  const PositionEquations e = positionEquations(eq_, P, z);
+  const ElbowCandidates c = degenerate_ ? degenerateElbows(e) : generalElbows(e);
 
   // q1 turns f's horizontal part onto P's.
   int out = 0;
-  for (int i = 0; i < n; ++i) {
-    const Vec3 f = jointScrew(j2, q23[i][0]) * (jointScrew(j3, q23[i][1]) * W_) - j1.b_B;
+  for (int i = 0; i < c.n; ++i) {
+    const Vec3 f = jointScrew(j2, c.q23[i][0]) * (jointScrew(j3, c.q23[i][1]) * W_) - j1.b_B;
     const Vec3 fh = horizontal(f, z), ph = horizontal(P, z);
     const double q1 = fh.norm() < 1e-12 ? 0.0 : std::atan2(z.dot(fh.cross(ph)), fh.dot(ph));
     const Vec3 reached = jointScrew(j1, q1) * (f + j1.b_B);
-    if (exact[i] && (reached - p_w).norm() > 1e-7 * scale_) continue;
-    exact_out[out] = exact[i];
-    q123[out++] = Eigen::Vector3d(q1, q23[i][0], q23[i][1]);
+    if (c.exact[i] && (reached - p_w).norm() > 1e-7 * scale_) continue;
+    exact_out[out] = c.exact[i];
+    q123[out++] = Eigen::Vector3d(q1, c.q23[i][0], c.q23[i][1]);
   }
   return out;
 }

@@ -55,20 +55,6 @@ const char* toString(TipShape shape) {
 }
 
 template <>
-const std::vector<std::pair<PathPattern, const char*>>& enumNames<PathPattern>() {
-  static const std::vector<std::pair<PathPattern, const char*>> t = {
-      {PathPattern::kZigzag, "zigzag"},
-      {PathPattern::kOneway, "oneway"},
-      {PathPattern::kContour, "contour"},
-      {PathPattern::kSpiral, "spiral"}};
-  return t;
-}
-
-const char* toString(PathPattern pattern) {
-  return enumName(pattern);
-}
-
-template <>
 const std::vector<std::pair<PlannerKind, const char*>>& enumNames<PlannerKind>() {
   static const std::vector<std::pair<PlannerKind, const char*>> t = {
       {PlannerKind::kRrtConnect, "rrtconnect"},

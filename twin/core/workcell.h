@@ -84,6 +84,14 @@ struct Tool {
   double tip_radius_m = 0.01;
   Compliance compliance;
   ConvexUnion body_T;  // holder and spindle, in the tool frame
+
+  // The tool centre point on the flange: X_FT X_TC.
+  Iso3 X_FC() const { return X_FT * X_TC; }
+  // The compliance axis (unit), in the TCP frame C and in the flange frame F.
+  Vec3 complianceAxis_C() const {
+    return (X_TC.linear().transpose() * compliance.axis_T).normalized();
+  }
+  Vec3 complianceAxis_F() const { return (X_FT.linear() * compliance.axis_T).normalized(); }
 };
 
 struct Workcell {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -283,6 +284,42 @@ void Database::storeCalibration(std::int64_t task, const CalibrationRow& r) {
   s.bind(1, task).bind(2, r.robot_report).bind(3, r.robot_urdf).bind(4, r.robot_urdf_sha256);
   s.bind(5, r.robot_rms_after_mm).bind(6, r.robot_identified).bind(7, r.die_report);
   s.bind(8, r.die_pose_json).bind(9, r.die_rms_mm).bind(10, r.die_points).bind(11, r.label).run();
+}
+
+void Database::storeExportSettings(std::int64_t task,
+                                   const std::vector<double>& inform_pulses_per_deg) {
+  std::string text;
+  char number[32];
+  for (std::size_t i = 0; i < inform_pulses_per_deg.size(); ++i) {
+    std::snprintf(number, sizeof(number), "%.17g", inform_pulses_per_deg[i]);
+    text += (i ? "," : "") + std::string(number);
+  }
+  Statement s(*this, "UPDATE task SET inform_pulses_per_deg = ?2 WHERE id = ?1");
+  s.bind(1, task).bind(2, text).run();
+}
+
+std::optional<std::vector<double>> Database::loadExportSettings(std::int64_t task) {
+  Statement s(*this,
+              "SELECT inform_pulses_per_deg IS NULL, COALESCE(inform_pulses_per_deg, '') "
+              "FROM task WHERE id = ?1");
+  s.bind(1, task);
+  if (!s.step()) throw InputError(path_ + ": no task " + std::to_string(task));
+  if (s.integer(0)) return std::nullopt;
+  std::vector<double> ppd;
+  const std::string text = s.text(1);
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t j = std::min(text.find(',', i), text.size());
+    char* end = nullptr;
+    const std::string item = text.substr(i, j - i);
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(v) || v <= 0) {
+      throw InputError(path_ + ": task " + std::to_string(task) +
+                       ": inform_pulses_per_deg is not a list of positive numbers: '" + text + "'");
+    }
+    ppd.push_back(v);
+    i = j + 1;
+  }
+  return ppd;
 }
 
 std::optional<CalibrationRow> Database::loadCalibration(std::int64_t task) {

@@ -142,6 +142,10 @@ class Database {
                     const std::vector<std::pair<std::string, std::string>>& metrics);
   std::int64_t storeExport(std::int64_t task, const ExportRow& row);
   void storeCalibration(std::int64_t task, const CalibrationRow& row);
+  // The robot's export settings (robot.export): INFORM's pulses per degree of each axis (empty:
+  // none given). Loaded back as stored; nullopt for a task stored before schema 10.
+  void storeExportSettings(std::int64_t task, const std::vector<double>& inform_pulses_per_deg);
+  std::optional<std::vector<double>> loadExportSettings(std::int64_t task);
 
   // --- Loads ---
   std::vector<InputFileRow> loadInputs(std::int64_t task);

@@ -347,6 +347,12 @@ CREATE TABLE calibration (
       R"sql(
 ALTER TABLE task ADD COLUMN error TEXT;
 )sql",
+      // Version 10: the robot's export settings as the task was planned with them (scenario key
+      // robot.export): INFORM's pulses per degree of each axis, numbers separated by commas
+      // ('' none given: 1000 each). NULL: a task stored before version 10.
+      R"sql(
+ALTER TABLE task ADD COLUMN inform_pulses_per_deg TEXT;
+)sql",
   };
   return m;
 }

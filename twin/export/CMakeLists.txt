@@ -2,6 +2,7 @@
 add_library(props_export
   export.cpp
   export_support.cpp
+  languages.cpp
   nachi.cpp
   krl.cpp
   rapid.cpp

@@ -23,11 +23,18 @@
 
 namespace props {
 
-enum class Language { kNachi, kKrl, kRapid, kFanuc, kInform, kUrscript };
+// A controller language: its row in the table of languages (languages.cpp), each row a
+// LanguageSpec defined in the language's own file. Compared by identity.
+struct LanguageSpec;
+using Language = const LanguageSpec*;
+// The table, in its order: nachi, krl, rapid, fanuc, inform, urscript. The scenario loader, the
+// command line and the fuzzers take the names from it.
 const std::vector<Language>& allLanguages();
 const char* toString(Language language);
-// "nachi", "krl", "rapid", "fanuc", "inform", "urscript"; false for any other name.
+// The language of that name; false (and `language` untouched) for any other name.
 bool languageFrom(const std::string& name, Language& language);
+// The names in the table's order, joined by ", " and the last by `last`.
+std::string languageNameList(const char* last = ", ");
 
 // What one controller holds, as each writer states it (docs/manual.md, "Robot programs").
 struct LanguageLimits {
@@ -53,7 +60,7 @@ struct ExportFile {
 };
 
 struct ExportedProgram {
-  Language language = Language::kRapid;
+  Language language = nullptr;
   std::string program_name;  // as the language has it
   std::vector<ExportFile> files;
   std::size_t parts = 0;  // numbered parts the main program calls (0: all in one)
@@ -88,6 +95,24 @@ struct ReadProgram {
   int comments = 0;
   int skipped = 0;                            // lines the reader does not know
   std::vector<std::string> skipped_examples;  // the first few, "file:line: text"
+};
+
+// One controller language, as its file defines it: the name, the limits its writer keeps, its
+// writer and reader, its configuration flags and the branch they name. Adding a language is a
+// file that defines its spec and a line in the table (languages.cpp).
+struct LanguageSpec {
+  const char* name;  // scenario outputs.export, --lang, the export folder
+  LanguageLimits limits;
+  ExportedProgram (*write)(const RobotProgram& program, const ExportSettings& settings);
+  ReadProgram (*read)(const std::vector<ExportFile>& files, bool lenient);
+  // The configuration flags of joints q on branch `config`, and the branch flags name (nullopt:
+  // they name none).
+  std::vector<int> (*flags)(const Eigen::VectorXd& q, const ArmConfig& config);
+  std::optional<ArmConfig> (*branch)(const std::vector<int>& flags);
+  // The flags one a bit, where one flag packs several (KRL's S and T); null: one a flag.
+  std::vector<int> (*flag_bits)(const std::vector<int>& flags) = nullptr;
+  // The coarsest joint step the program can write (INFORM's pulses), half of it; null: none.
+  double (*joint_quantum_rad)(const ExportSettings& settings, int dof) = nullptr;
 };
 
 // Reads files of `language`: the first is the main program (or the only file). Throws

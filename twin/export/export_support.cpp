@@ -10,6 +10,23 @@
 
 namespace props::exporting {
 
+int quadrant(double q) {
+  return static_cast<int>(std::floor(q / (kPi / 2.0) + 1e-12));
+}
+int turnNumber(double q) {
+  return static_cast<int>(std::floor((q + kPi) / (2.0 * kPi) + 1e-12));
+}
+int beyondHalfTurn(double q) {
+  return std::abs(q) > kPi ? 1 : 0;
+}
+
+std::optional<ArmConfig> flipUpFrontBranch(const std::vector<int>& f) {
+  if (f.size() < 3) return std::nullopt;
+  ArmConfig c;
+  c.noflip = f[0] == 0, c.up = f[1] == 0, c.front = f[2] == 0;
+  return c;
+}
+
 std::string fixed(double value, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, value);

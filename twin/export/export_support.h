@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,20 @@ namespace props::exporting {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
+constexpr std::size_t kMiB = 1024 * 1024;
+
+// The flags' pieces: floor(q / 90 deg), ABB's quadrant of a joint; FANUC's turn number (0 for
+// [-180, 180), 1 for [180, 540), -1 below); 1 beyond half a turn either way, else 0.
+int quadrant(double q);
+int turnNumber(double q);
+int beyondHalfTurn(double q);
+// The branch of flags that begin flip, up, front (0 each: no flip, up, front), FANUC's CONFIG
+// and INFORM's type word; nullopt with fewer than three.
+std::optional<ArmConfig> flipUpFrontBranch(const std::vector<int>& flags);
+// q[j], 0 for a joint the arm does not have.
+inline double jointOr0(const Eigen::VectorXd& q, int j) {
+  return j < q.size() ? q[j] : 0.0;
+}
 
 // Fixed decimals, no "-0". Millimetres to 6 decimals (5e-10 m), degrees to 8 (2e-10 rad),
 // metres to 9, radians and quaternions to 12.

@@ -14,6 +14,8 @@
 
 namespace props::exporting {
 
+const LanguageSpec& fanucLanguage();
+
 namespace {
 
 std::string attr(const std::string& comment, int line_count) {
@@ -75,7 +77,7 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
                      (j % 3 == 2 || j + 1 == m.q.size() ? "\n" : "");
           }
         } else {
-          const std::vector<int> f = configFlags(Language::kFanuc, m.q, m.config);
+          const std::vector<int> f = configFlags(&fanucLanguage(), m.q, m.config);
           const int speed = std::max(1, static_cast<int>(std::lround(m.speed_m_per_s * 1000.0)));
           w.add("L " + id + " " + std::to_string(speed) + "mm/sec " +
                 (m.zone_m > 0.0 ? "CNT100" : "FINE"));
@@ -103,7 +105,7 @@ std::string lsFile(const std::string& name, const std::string& comment, const Ls
 }  // namespace
 
 ExportedProgram writeFanuc(const RobotProgram& program, const ExportSettings& settings) {
-  const LanguageLimits& limits = limitsOf(Language::kFanuc);
+  const LanguageLimits& limits = fanucLanguage().limits;
   ExportedProgram out;
   out.program_name = safeIdentifier(program.name, limits.max_name_chars - 6, true);
   const auto parts = splitSteps(program, limits, settings, {7, 320, 7, 320, 80, 8192});
@@ -151,130 +153,149 @@ void posFields(const std::string& text, std::map<std::string, double>& f) {
   }
 }
 
-}  // namespace
+// Where the reader stands in one LS file (its program, its section, the /POS block open) and
+// what the file's /MN has left for /POS to fill in.
+struct LsReader {
+  ReadProgram& read;
+  ReadUnit& unit;
+  const std::string& file;
+  bool lenient;
+  std::string prog{}, section{};
+  std::map<std::string, int> move_of{};  // P[i] -> the move waiting for it
+  std::map<int, double> pr{};            // PR[91, k]
+  std::string block_id{}, block{};
+  int block_line = 0;
+};
 
-ReadProgram readFanuc(const std::vector<ExportFile>& files, bool lenient) {
-  ReadProgram read;
-  ReadUnit unit;
-  for (const ExportFile& file : files) {
-    const auto lines = splitLines(file.text);
-    std::string prog, section;
-    std::vector<std::pair<std::string, int>> pending;  // moves waiting for their /POS: id, index
-    std::map<std::string, int> move_of;                // P[i] -> the move waiting for it
-    std::map<int, double> pr;                          // PR[91, k]
-    std::string block_id, block;
-    int block_line = 0;
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-      const int ln = static_cast<int>(i + 1);
-      const std::string t = trim(lines[i]);
-      if (t.empty()) continue;
-      if (startsWith(t, "/PROG")) {
-        prog = upper(trim(t.substr(5)));
-        unit.proc(prog);
-        continue;
-      }
-      if (t[0] == '/') {
-        section = upper(t);
-        continue;
-      }
-      if (section == "/MN") {
-        const std::size_t colon = t.find(':');
-        if (colon == std::string::npos) {
-          badLine(read, lenient, file.name, ln, lines[i], "expected a numbered line");
-          continue;
-        }
-        std::string ins = trim(t.substr(colon + 1));
-        if (!ins.empty() && ins.back() == ';') ins = trim(ins.substr(0, ins.size() - 1));
-        const std::string u = upper(ins);
-        if (startsWith(u, "!")) {
-          ++read.comments;
-        } else if ((startsWith(u, "J P[") || startsWith(u, "L P["))) {
-          const std::size_t close = ins.find(']');
-          std::string id = upper(ins.substr(2, close - 1));
-          const std::size_t label = id.find(':');
-          if (label != std::string::npos) id = id.substr(0, label) + "]";
-          ReadMove rm;
-          rm.linear = u[0] == 'L';
-          rm.file = file.name;
-          rm.line = ln;
-          unit.proc(prog).push_back({static_cast<int>(unit.moves.size()), ""});
-          move_of[id] = static_cast<int>(unit.moves.size());
-          unit.moves.push_back(rm);
-        } else if (startsWith(u, "CALL ")) {
-          unit.proc(prog).push_back({-1, upper(trim(ins.substr(5)))});
-        } else if (startsWith(u, "DO[")) {
-          (u.find("=ON") != std::string::npos ? read.tool_on : read.tool_off)++;
-        } else if (startsWith(u, "PR[91,")) {
-          const std::size_t eq = u.find('=');
-          if (eq == std::string::npos) {
-            badLine(read, lenient, file.name, ln, lines[i], "expected PR[91,k]=value");
-            continue;
-          }
-          pr[leadingInt(u.c_str() + 6)] = std::strtod(u.c_str() + eq + 1, nullptr);
-        } else if (startsWith(u, "UTOOL[1]=PR[91]") || startsWith(u, "UFRAME[1]=PR[91]")) {
-          Iso3 X = Iso3::Identity();
-          X.translation() = Vec3(pr[1], pr[2], pr[3]) / 1000.0;
-          X.linear() = rotationFromZyx(pr[6] * kDeg, pr[5] * kDeg, pr[4] * kDeg);
-          (u[1] == 'T' ? read.X_FC : read.X_BU) = X;
-        } else if (!(startsWith(u, "UTOOL_NUM") || startsWith(u, "UFRAME_NUM") ||
-                     startsWith(u, "PR[91]=LPOS") || u.empty())) {
-          skipLine(read, file.name, ln, lines[i]);
-        }
-      } else if (section == "/POS") {
-        if (block_id.empty()) {
-          const std::size_t brace = t.find('{');
-          if (!startsWith(t, "P[") || brace == std::string::npos) {
-            badLine(read, lenient, file.name, ln, lines[i], "expected P[n]{");
-            continue;
-          }
-          block_id = upper(t.substr(0, t.find(']') + 1));
-          const std::size_t label = block_id.find(':');
-          if (label != std::string::npos) block_id = block_id.substr(0, label) + "]";
-          block.clear();
-          block_line = ln;
-        } else if (t == "};") {
-          const auto it = move_of.find(block_id);
-          if (it != move_of.end()) {
-            ReadMove& rm = unit.moves[static_cast<std::size_t>(it->second)];
-            std::map<std::string, double> f;
-            const std::size_t cfg = block.find("CONFIG");
-            std::string rest = block;
-            if (cfg != std::string::npos) {
-              const std::size_t q1 = block.find('\'', cfg), q2 = block.find('\'', q1 + 1);
-              const std::string c = upper(block.substr(q1 + 1, q2 - q1 - 1));
-              std::vector<double> turns;
-              const std::size_t comma = c.find(',');
-              parseNumbers(c.substr(comma + 1), turns);
-              rm.flags = {c.find('F') != std::string::npos ? 1 : 0,
-                          c.find('D') != std::string::npos ? 1 : 0,
-                          c.find('B') != std::string::npos ? 1 : 0};
-              for (double v : turns) rm.flags.push_back(wholeNumber(v, 1 << 20));
-              rm.has_flags = true;
-              rest = block.substr(0, cfg) + block.substr(q2 + 1);
-            }
-            posFields(rest, f);
-            if (f.count("J1")) {
-              rm.joint_target = true;
-              int n = 0;
-              while (f.count("J" + std::to_string(n + 1))) ++n;
-              rm.q.resize(n);
-              for (int j = 0; j < n; ++j) rm.q[j] = f["J" + std::to_string(j + 1)] * kDeg;
-              rm.has_flags = false;
-            } else if (f.count("X") && f.count("W")) {
-              rm.X_RC.translation() = Vec3(f["X"], f["Y"], f["Z"]) / 1000.0;
-              rm.X_RC.linear() = rotationFromZyx(f["R"] * kDeg, f["P"] * kDeg, f["W"] * kDeg);
-            } else {
-              badLine(read, lenient, file.name, block_line, block, "a position without values");
-            }
-          }
-          block_id.clear();
-        } else {
-          block += " " + t;
-        }
-      }
-    }
+// A J or L move of /MN: it waits for the /POS block of its P[i].
+void readMnMove(LsReader& r, int ln, const std::string& ins, const std::string& u) {
+  const std::size_t close = ins.find(']');
+  std::string id = upper(ins.substr(2, close - 1));
+  const std::size_t label = id.find(':');
+  if (label != std::string::npos) id = id.substr(0, label) + "]";
+  ReadMove rm;
+  rm.linear = u[0] == 'L';
+  rm.file = r.file;
+  rm.line = ln;
+  r.unit.proc(r.prog).push_back({static_cast<int>(r.unit.moves.size()), ""});
+  r.move_of[id] = static_cast<int>(r.unit.moves.size());
+  r.unit.moves.push_back(rm);
+}
+
+// A numbered instruction of /MN (t: the line trimmed): moves, calls, tool switches and the
+// frames set through PR[91].
+void readMnLine(LsReader& r, int ln, const std::string& line, const std::string& t) {
+  const std::size_t colon = t.find(':');
+  if (colon == std::string::npos) {
+    badLine(r.read, r.lenient, r.file, ln, line, "expected a numbered line");
+    return;
   }
-  if (!unit.procs.empty()) read.name = unit.procs.front().first;
+  std::string ins = trim(t.substr(colon + 1));
+  if (!ins.empty() && ins.back() == ';') ins = trim(ins.substr(0, ins.size() - 1));
+  const std::string u = upper(ins);
+  if (startsWith(u, "!")) {
+    ++r.read.comments;
+  } else if ((startsWith(u, "J P[") || startsWith(u, "L P["))) {
+    readMnMove(r, ln, ins, u);
+  } else if (startsWith(u, "CALL ")) {
+    r.unit.proc(r.prog).push_back({-1, upper(trim(ins.substr(5)))});
+  } else if (startsWith(u, "DO[")) {
+    (u.find("=ON") != std::string::npos ? r.read.tool_on : r.read.tool_off)++;
+  } else if (startsWith(u, "PR[91,")) {
+    const std::size_t eq = u.find('=');
+    if (eq == std::string::npos) {
+      badLine(r.read, r.lenient, r.file, ln, line, "expected PR[91,k]=value");
+      return;
+    }
+    r.pr[leadingInt(u.c_str() + 6)] = std::strtod(u.c_str() + eq + 1, nullptr);
+  } else if (startsWith(u, "UTOOL[1]=PR[91]") || startsWith(u, "UFRAME[1]=PR[91]")) {
+    Iso3 X = Iso3::Identity();
+    X.translation() = Vec3(r.pr[1], r.pr[2], r.pr[3]) / 1000.0;
+    X.linear() = rotationFromZyx(r.pr[6] * kDeg, r.pr[5] * kDeg, r.pr[4] * kDeg);
+    (u[1] == 'T' ? r.read.X_FC : r.read.X_BU) = X;
+  } else if (!(startsWith(u, "UTOOL_NUM") || startsWith(u, "UFRAME_NUM") ||
+               startsWith(u, "PR[91]=LPOS") || u.empty())) {
+    skipLine(r.read, r.file, ln, line);
+  }
+}
+
+// A closed /POS block into the move that waits for it: CONFIG's flags, then joints or a pose.
+void readPosBlock(LsReader& r, ReadMove& rm) {
+  std::map<std::string, double> f;
+  const std::size_t cfg = r.block.find("CONFIG");
+  std::string rest = r.block;
+  if (cfg != std::string::npos) {
+    const std::size_t q1 = r.block.find('\'', cfg), q2 = r.block.find('\'', q1 + 1);
+    const std::string c = upper(r.block.substr(q1 + 1, q2 - q1 - 1));
+    std::vector<double> turns;
+    const std::size_t comma = c.find(',');
+    parseNumbers(c.substr(comma + 1), turns);
+    rm.flags = {c.find('F') != std::string::npos ? 1 : 0, c.find('D') != std::string::npos ? 1 : 0,
+                c.find('B') != std::string::npos ? 1 : 0};
+    for (double v : turns) rm.flags.push_back(wholeNumber(v, 1 << 20));
+    rm.has_flags = true;
+    rest = r.block.substr(0, cfg) + r.block.substr(q2 + 1);
+  }
+  posFields(rest, f);
+  if (f.count("J1")) {
+    rm.joint_target = true;
+    int n = 0;
+    while (f.count("J" + std::to_string(n + 1))) ++n;
+    rm.q.resize(n);
+    for (int j = 0; j < n; ++j) rm.q[j] = f["J" + std::to_string(j + 1)] * kDeg;
+    rm.has_flags = false;
+  } else if (f.count("X") && f.count("W")) {
+    rm.X_RC.translation() = Vec3(f["X"], f["Y"], f["Z"]) / 1000.0;
+    rm.X_RC.linear() = rotationFromZyx(f["R"] * kDeg, f["P"] * kDeg, f["W"] * kDeg);
+  } else {
+    badLine(r.read, r.lenient, r.file, r.block_line, r.block, "a position without values");
+  }
+}
+
+// A line of /POS (t: the line trimmed): a block's head P[n]{, its text, or its end };.
+void readPosLine(LsReader& r, int ln, const std::string& line, const std::string& t) {
+  if (r.block_id.empty()) {
+    const std::size_t brace = t.find('{');
+    if (!startsWith(t, "P[") || brace == std::string::npos) {
+      badLine(r.read, r.lenient, r.file, ln, line, "expected P[n]{");
+      return;
+    }
+    r.block_id = upper(t.substr(0, t.find(']') + 1));
+    const std::size_t label = r.block_id.find(':');
+    if (label != std::string::npos) r.block_id = r.block_id.substr(0, label) + "]";
+    r.block.clear();
+    r.block_line = ln;
+  } else if (t == "};") {
+    const auto it = r.move_of.find(r.block_id);
+    if (it != r.move_of.end()) readPosBlock(r, r.unit.moves[static_cast<std::size_t>(it->second)]);
+    r.block_id.clear();
+  } else {
+    r.block += " " + t;
+  }
+}
+
+// One line of an LS file: a program's name, a section's head, or a line of /MN or /POS.
+void readLsLine(LsReader& r, int ln, const std::string& line) {
+  const std::string t = trim(line);
+  if (t.empty()) return;
+  if (startsWith(t, "/PROG")) {
+    r.prog = upper(trim(t.substr(5)));
+    r.unit.proc(r.prog);
+    return;
+  }
+  if (t[0] == '/') {
+    r.section = upper(t);
+    return;
+  }
+  if (r.section == "/MN") {
+    readMnLine(r, ln, line, t);
+  } else if (r.section == "/POS") {
+    readPosLine(r, ln, line, t);
+  }
+}
+
+// The procedures without their moves to positions that never came.
+ReadUnit knownMoves(const ReadUnit& unit, ReadProgram& read) {
   // A move whose position never came (a register move such as PR[1], or a missing /POS) is
   // not a motion the reader knows.
   ReadUnit known;
@@ -294,8 +315,47 @@ ReadProgram readFanuc(const std::vector<ExportFile>& files, bool lenient) {
     p.second = kept;
   }
   known.moves = unit.moves;
+  return known;
+}
+
+}  // namespace
+
+ReadProgram readFanuc(const std::vector<ExportFile>& files, bool lenient) {
+  ReadProgram read;
+  ReadUnit unit;
+  for (const ExportFile& file : files) {
+    const auto lines = splitLines(file.text);
+    LsReader r{read, unit, file.name, lenient};
+    for (std::size_t i = 0; i < lines.size(); ++i) readLsLine(r, static_cast<int>(i + 1), lines[i]);
+  }
+  if (!unit.procs.empty()) read.name = unit.procs.front().first;
+  const ReadUnit known = knownMoves(unit, read);
   expandCalls(known, read.name, read);
   return read;
+}
+
+namespace {
+
+// CONFIG: flip, up, front, and the turn numbers of axes 1, 4 and 6.
+std::vector<int> fanucFlags(const Eigen::VectorXd& q, const ArmConfig& c) {
+  return {c.noflip ? 0 : 1,
+          c.up ? 0 : 1,
+          c.front ? 0 : 1,
+          turnNumber(jointOr0(q, 0)),
+          turnNumber(jointOr0(q, 3)),
+          turnNumber(jointOr0(q, 5))};
+}
+
+}  // namespace
+
+// The language's row in the table (languages.cpp). Its limits: what the controller's manual
+// states, and where it states none, a bound of ours that the controller loads easily.
+// FANUC LS: 9,999 lines, position ids up to 32,766, names of 36 characters.
+const LanguageSpec& fanucLanguage() {
+  static const LanguageSpec spec = {"fanuc",    {36, 9999, 32766, 4 * kMiB, 0},
+                                    writeFanuc, readFanuc,
+                                    fanucFlags, flipUpFrontBranch};
+  return spec;
 }
 
 }  // namespace props::exporting

@@ -14,6 +14,8 @@
 
 namespace props::exporting {
 
+const LanguageSpec& informLanguage();
+
 namespace {
 
 std::string cId(int n) {
@@ -60,7 +62,7 @@ std::string job(const RobotProgram& program, const std::string& name, std::size_
           inst += "MOVJ " + id + " VJ=" + fixed(std::max(0.01, 100.0 * m.joint_speed_fraction), 2) +
                   "\n";
         } else {
-          const std::vector<int> f = configFlags(Language::kInform, m.q, m.config);
+          const std::vector<int> f = configFlags(&informLanguage(), m.q, m.config);
           if (type != "USER") {
             pos += "///USER 1\n///TOOL 1\n///POSTYPE USER\n///RECTAN\n";
             type = "USER";
@@ -97,7 +99,7 @@ std::string job(const RobotProgram& program, const std::string& name, std::size_
 }  // namespace
 
 ExportedProgram writeInform(const RobotProgram& program, const ExportSettings& settings) {
-  const LanguageLimits& limits = limitsOf(Language::kInform);
+  const LanguageLimits& limits = informLanguage().limits;
   ExportedProgram out;
   out.program_name = safeIdentifier(program.name, limits.max_name_chars, true, "PROPS");
   // Letters and digits only: an underscore is not in every controller's character set.
@@ -130,105 +132,180 @@ ExportedProgram writeInform(const RobotProgram& program, const ExportSettings& s
   return out;
 }
 
+namespace {
+
+// Where the reader stands in one job (its name, the section, the position type and RCONF that
+// the next C positions take) and the positions its moves refer to.
+struct JobReader {
+  ReadProgram& read;
+  ReadUnit& unit;
+  const std::string& file;
+  bool lenient;
+  std::string name{}, section{}, type = "PULSE";
+  bool user = false;
+  std::vector<int> rconf{};
+  std::vector<double> ppd{};
+  std::map<std::string, ReadMove> positions{};
+  std::map<std::string, std::vector<double>> pulses{};
+};
+
+// A C position of //POS (u: the line trimmed, upper case), for the moves that name it.
+void readPosition(JobReader& r, int ln, const std::string& line, const std::string& t,
+                  const std::string& u) {
+  std::vector<double> v;
+  if (!parseNumbers(t.substr(7), v) || v.size() < 6) {
+    badLine(r.read, r.lenient, r.file, ln, line, "expected six numbers");
+    return;
+  }
+  ReadMove rm;
+  if (r.type == "PULSE") {
+    rm.joint_target = true;
+    r.pulses[u.substr(0, 6)] = v;
+  } else {
+    rm.X_RC = poseFromXyzRxRyRz(v);
+    rm.in_wobj = r.user;
+    rm.flags = r.rconf;
+    rm.has_flags = !r.rconf.empty();
+  }
+  r.positions[u.substr(0, 6)] = rm;
+}
+
+// A MOVJ or MOVL: a copy of its position, joint pulses turned into radians.
+void readJobMove(JobReader& r, int ln, const std::string& line, const std::string& u) {
+  const std::string id = u.substr(5, 6);
+  const auto it = r.positions.find(id);
+  if (it == r.positions.end()) {
+    badLine(r.read, r.lenient, r.file, ln, line, "a move to an undeclared position");
+    return;
+  }
+  ReadMove rm = it->second;
+  if (rm.joint_target) {
+    const std::vector<double>& p = r.pulses[id];
+    if (r.ppd.size() < p.size()) r.ppd.resize(p.size(), 1000.0);
+    rm.q.resize(static_cast<Eigen::Index>(p.size()));
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      rm.q[j] = p[j] / (r.ppd[j] > 0.0 ? r.ppd[j] : 1000.0) * kDeg;
+    }
+  }
+  rm.linear = u[3] == 'L';
+  rm.file = r.file;
+  rm.line = ln;
+  r.unit.proc(r.name).push_back({static_cast<int>(r.unit.moves.size()), ""});
+  r.unit.moves.push_back(rm);
+}
+
+// A line of //INST: the comments that state the frames and pulses, moves, calls, outputs.
+void readInstruction(JobReader& r, int ln, const std::string& line, const std::string& t,
+                     const std::string& u) {
+  std::vector<double> v;
+  if (startsWith(u, "'PULSES PER DEGREE ")) {
+    parseNumbers(t.substr(19), r.ppd);
+  } else if (startsWith(u, "'TOOL 1 ") || startsWith(u, "'USER 1 ")) {
+    if (!parseNumbers(t.substr(8), v) || v.size() != 6) {
+      badLine(r.read, r.lenient, r.file, ln, line, "expected six numbers");
+      return;
+    }
+    (u[1] == 'T' ? r.read.X_FC : r.read.X_BU) = poseFromXyzRxRyRz(v);
+  } else if (u[0] == '\'') {
+    ++r.read.comments;
+  } else if (startsWith(u, "MOVJ C") || startsWith(u, "MOVL C")) {
+    readJobMove(r, ln, line, u);
+  } else if (startsWith(u, "CALL JOB:")) {
+    std::string callee = upper(trim(t.substr(9)));
+    callee = callee.substr(0, callee.find_first_of(" \t"));
+    r.unit.proc(r.name).push_back({-1, callee});
+  } else if (startsWith(u, "DOUT OT#(")) {
+    (u.find(" ON") != std::string::npos ? r.read.tool_on : r.read.tool_off)++;
+  } else if (!(u == "NOP" || u == "END")) {
+    skipLine(r.read, r.file, ln, line);
+  }
+}
+
+// One line of a job: its name, a section's head, a position's type and RCONF, a C position, or
+// a line of //INST.
+void readJobLine(JobReader& r, int ln, const std::string& line) {
+  const std::string t = trim(line);
+  if (t.empty()) return;
+  const std::string u = upper(t);
+  std::vector<double> v;
+  if (startsWith(u, "//NAME ")) {
+    r.name = upper(trim(t.substr(7)));
+    r.unit.proc(r.name);
+  } else if (startsWith(u, "//INST")) {
+    r.section = "INST";
+  } else if (startsWith(u, "///POSTYPE ")) {
+    r.type = upper(trim(t.substr(11)));
+    r.user = r.type == "USER" || r.type == "BASE" || r.type == "ROBOT";
+  } else if (startsWith(u, "///RCONF ")) {
+    if (!parseNumbers(t.substr(9), v)) {
+      badLine(r.read, r.lenient, r.file, ln, line, "expected the RCONF numbers");
+      return;
+    }
+    r.rconf.clear();
+    for (double x : v) r.rconf.push_back(wholeNumber(x, 1 << 20));
+  } else if (startsWith(u, "///")) {
+    // ///NPOS, ///USER, ///TOOL, ///RECTAN, ///PULSE, ///DATE, ///ATTR, ///GROUP1 ...
+  } else if (startsWith(u, "//") || u == "/JOB") {
+    // //POS, //ARGINFO ...: sections whose lines are skipped one by one
+  } else if (r.section != "INST" && u.size() > 6 && u[0] == 'C' && u.find('=') == 6) {
+    readPosition(r, ln, line, t, u);
+  } else if (r.section != "INST") {
+    skipLine(r.read, r.file, ln, line);
+  } else {
+    readInstruction(r, ln, line, t, u);
+  }
+}
+
+}  // namespace
+
 ReadProgram readInform(const std::vector<ExportFile>& files, bool lenient) {
   ReadProgram read;
   ReadUnit unit;
   for (const ExportFile& file : files) {
     const auto lines = splitLines(file.text);
-    std::string name, section, type = "PULSE";
-    bool user = false;
-    std::vector<int> rconf;
-    std::vector<double> ppd;
-    std::map<std::string, ReadMove> positions;
-    std::map<std::string, std::vector<double>> pulses;
+    JobReader r{read, unit, file.name, lenient};
     for (std::size_t i = 0; i < lines.size(); ++i) {
-      const int ln = static_cast<int>(i + 1);
-      const std::string t = trim(lines[i]);
-      if (t.empty()) continue;
-      const std::string u = upper(t);
-      std::vector<double> v;
-      if (startsWith(u, "//NAME ")) {
-        name = upper(trim(t.substr(7)));
-        unit.proc(name);
-      } else if (startsWith(u, "//INST")) {
-        section = "INST";
-      } else if (startsWith(u, "///POSTYPE ")) {
-        type = upper(trim(t.substr(11)));
-        user = type == "USER" || type == "BASE" || type == "ROBOT";
-      } else if (startsWith(u, "///RCONF ")) {
-        if (!parseNumbers(t.substr(9), v)) {
-          badLine(read, lenient, file.name, ln, lines[i], "expected the RCONF numbers");
-          continue;
-        }
-        rconf.clear();
-        for (double x : v) rconf.push_back(wholeNumber(x, 1 << 20));
-      } else if (startsWith(u, "///")) {
-        // ///NPOS, ///USER, ///TOOL, ///RECTAN, ///PULSE, ///DATE, ///ATTR, ///GROUP1 ...
-      } else if (startsWith(u, "//") || u == "/JOB") {
-        // //POS, //ARGINFO ...: sections whose lines are skipped one by one
-      } else if (section != "INST" && u.size() > 6 && u[0] == 'C' && u.find('=') == 6) {
-        if (!parseNumbers(t.substr(7), v) || v.size() < 6) {
-          badLine(read, lenient, file.name, ln, lines[i], "expected six numbers");
-          continue;
-        }
-        ReadMove rm;
-        if (type == "PULSE") {
-          rm.joint_target = true;
-          pulses[u.substr(0, 6)] = v;
-        } else {
-          rm.X_RC = poseFromXyzRxRyRz(v);
-          rm.in_wobj = user;
-          rm.flags = rconf;
-          rm.has_flags = !rconf.empty();
-        }
-        positions[u.substr(0, 6)] = rm;
-      } else if (section != "INST") {
-        skipLine(read, file.name, ln, lines[i]);
-      } else if (startsWith(u, "'PULSES PER DEGREE ")) {
-        parseNumbers(t.substr(19), ppd);
-      } else if (startsWith(u, "'TOOL 1 ") || startsWith(u, "'USER 1 ")) {
-        if (!parseNumbers(t.substr(8), v) || v.size() != 6) {
-          badLine(read, lenient, file.name, ln, lines[i], "expected six numbers");
-          continue;
-        }
-        (u[1] == 'T' ? read.X_FC : read.X_BU) = poseFromXyzRxRyRz(v);
-      } else if (u[0] == '\'') {
-        ++read.comments;
-      } else if (startsWith(u, "MOVJ C") || startsWith(u, "MOVL C")) {
-        const std::string id = u.substr(5, 6);
-        const auto it = positions.find(id);
-        if (it == positions.end()) {
-          badLine(read, lenient, file.name, ln, lines[i], "a move to an undeclared position");
-          continue;
-        }
-        ReadMove rm = it->second;
-        if (rm.joint_target) {
-          const std::vector<double>& p = pulses[id];
-          if (ppd.size() < p.size()) ppd.resize(p.size(), 1000.0);
-          rm.q.resize(static_cast<Eigen::Index>(p.size()));
-          for (std::size_t j = 0; j < p.size(); ++j) {
-            rm.q[j] = p[j] / (ppd[j] > 0.0 ? ppd[j] : 1000.0) * kDeg;
-          }
-        }
-        rm.linear = u[3] == 'L';
-        rm.file = file.name;
-        rm.line = ln;
-        unit.proc(name).push_back({static_cast<int>(unit.moves.size()), ""});
-        unit.moves.push_back(rm);
-      } else if (startsWith(u, "CALL JOB:")) {
-        std::string callee = upper(trim(t.substr(9)));
-        callee = callee.substr(0, callee.find_first_of(" \t"));
-        unit.proc(name).push_back({-1, callee});
-      } else if (startsWith(u, "DOUT OT#(")) {
-        (u.find(" ON") != std::string::npos ? read.tool_on : read.tool_off)++;
-      } else if (!(u == "NOP" || u == "END")) {
-        skipLine(read, file.name, ln, lines[i]);
-      }
+      readJobLine(r, static_cast<int>(i + 1), lines[i]);
     }
   }
   if (!unit.procs.empty()) read.name = unit.procs.front().first;
   expandCalls(unit, read.name, read);
   return read;
+}
+
+namespace {
+
+// The type word: flip, up, front, axes 4, 6 and 1 beyond half a turn, and two unused.
+std::vector<int> informFlags(const Eigen::VectorXd& q, const ArmConfig& c) {
+  return {c.noflip ? 0 : 1,
+          c.up ? 0 : 1,
+          c.front ? 0 : 1,
+          beyondHalfTurn(jointOr0(q, 3)),
+          beyondHalfTurn(jointOr0(q, 5)),
+          beyondHalfTurn(jointOr0(q, 0)),
+          0,
+          0};
+}
+
+// Joints are written in pulses: half a pulse of the coarsest axis.
+double informJointQuantum(const ExportSettings& settings, int dof) {
+  double quantum = 0.0;
+  for (double ppd : informPulsesPerDeg(settings, dof))
+    quantum = std::max(quantum, 0.5 * kDeg / ppd);
+  return quantum;
+}
+
+}  // namespace
+
+// The language's row in the table (languages.cpp). Its limits: what the controller's manual
+// states, and where it states none, a bound of ours that the controller loads easily.
+// Yaskawa INFORM: job names of 8 characters, C00000-C09998, 9,999 lines a job.
+const LanguageSpec& informLanguage() {
+  static const LanguageSpec spec = {"inform",    {8, 9999, 9999, 2 * kMiB, 0},
+                                    writeInform, readInform,
+                                    informFlags, flipUpFrontBranch,
+                                    nullptr,     informJointQuantum};
+  return spec;
 }
 
 }  // namespace props::exporting

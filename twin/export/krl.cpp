@@ -14,6 +14,8 @@
 
 namespace props::exporting {
 
+const LanguageSpec& krlLanguage();
+
 namespace {
 
 std::string frame(const Iso3& X) {
@@ -58,7 +60,7 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
           vel_cp = -1.0;
         } else {
           const std::string id = "XP" + std::to_string(step.move);
-          const std::vector<int> f = configFlags(Language::kKrl, m.q, m.config);
+          const std::vector<int> f = configFlags(&krlLanguage(), m.q, m.config);
           std::string p = frame(m.X_UC);
           p.pop_back();
           dat += "DECL E6POS " + id + "=" + p + ",S " + std::to_string(f[0]) + ",T " +
@@ -79,7 +81,7 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
 }  // namespace
 
 ExportedProgram writeKrl(const RobotProgram& program, const ExportSettings& settings) {
-  const LanguageLimits& limits = limitsOf(Language::kKrl);
+  const LanguageLimits& limits = krlLanguage().limits;
   ExportedProgram out;
   out.program_name = safeIdentifier(program.name, limits.max_name_chars - 4, false, "props");
   const auto parts = splitSteps(program, limits, settings, {8, 400, 3, 320, 20, 4096});
@@ -168,13 +170,114 @@ bool pointOf(std::map<std::string, double>& f, ReadMove& rm) {
   return true;
 }
 
+// What the KRL reader gathers across the files (the points every .src may move to) and where it
+// stands: the file being read and the DEF it is in.
+struct KrlReader {
+  ReadProgram& read;
+  ReadUnit& unit;
+  bool lenient;
+  std::map<std::string, ReadMove> points{};
+  std::map<std::string, double> f{};
+  std::string file{}, proc{};
+};
+
+// A declared point, which the moves of every .src may name (t: the line without its comment).
+void readDecl(KrlReader& r, int ln, const std::string& line, const std::string& t, std::size_t eq) {
+  // DECL TYPE NAME={...}
+  std::string lhs = trim(t.substr(5, eq - 5));
+  const std::size_t sp = lhs.find_last_of(" \t");
+  const std::string name = upper(sp == std::string::npos ? lhs : lhs.substr(sp + 1));
+  ReadMove rm;
+  if (!aggregate(t.substr(eq + 1), r.f) || !pointOf(r.f, rm)) {
+    if (upper(lhs).find("E6POS") != std::string::npos ||
+        upper(lhs).find("E6AXIS") != std::string::npos) {
+      badLine(r.read, r.lenient, r.file, ln, line, "expected a point aggregate");
+    } else {
+      skipLine(r.read, r.file, ln, line);
+    }
+    return;
+  }
+  r.points[name] = rm;
+}
+
+// A PTP or LIN to an aggregate or to a declared point.
+void readKrlMove(KrlReader& r, int ln, const std::string& line, const std::string& t,
+                 const std::string& u) {
+  std::string target = trim(t.substr(4));
+  ReadMove rm;
+  if (target[0] == '{') {
+    if (!aggregate(target, r.f) || !pointOf(r.f, rm)) {
+      badLine(r.read, r.lenient, r.file, ln, line, "expected a point aggregate");
+      return;
+    }
+  } else {
+    const std::size_t sp = target.find_first_of(" \t");
+    const std::string name = upper(target.substr(0, sp));
+    const auto it = r.points.find(name);
+    if (it == r.points.end()) {
+      badLine(r.read, r.lenient, r.file, ln, line, "a move to an undeclared point");
+      return;
+    }
+    rm = it->second;
+  }
+  rm.linear = startsWith(u, "LIN");
+  rm.file = r.file;
+  rm.line = ln;
+  r.unit.proc(r.proc).push_back({static_cast<int>(r.unit.moves.size()), ""});
+  r.unit.moves.push_back(rm);
+}
+
+// One line of a .src or .dat: a declaration, a DEF, a move, a system variable, a call, or a
+// point assigned.
+void readKrlLine(KrlReader& r, int ln, const std::string& line) {
+  std::string t = trim(line);
+  const std::size_t semi = t.find(';');
+  if (semi != std::string::npos) {
+    if (semi == 0) ++r.read.comments;
+    t = trim(t.substr(0, semi));
+  }
+  if (t.empty() || t[0] == '&') return;
+  const std::string u = upper(t);
+  const std::size_t eq = t.find('=');
+  if (startsWith(u, "DECL ") && t.find('{') != std::string::npos && eq != std::string::npos) {
+    readDecl(r, ln, line, t, eq);
+  } else if (startsWith(u, "DEF ") || startsWith(u, "GLOBAL DEF ")) {
+    const std::size_t at = u.find("DEF ") + 4;
+    r.proc = upper(trim(t.substr(at, t.find('(', at) - at)));
+    r.unit.proc(r.proc);
+  } else if (startsWith(u, "PTP ") || startsWith(u, "LIN ")) {
+    readKrlMove(r, ln, line, t, u);
+  } else if (startsWith(u, "$TOOL") && eq != std::string::npos && aggregate(t.substr(eq), r.f)) {
+    r.read.X_FC = frameOf(r.f);
+  } else if (startsWith(u, "$BASE") && eq != std::string::npos && aggregate(t.substr(eq), r.f)) {
+    r.read.X_BU = frameOf(r.f);
+  } else if (startsWith(u, "$LOAD.M") && eq != std::string::npos) {
+    r.read.tool_mass_kg = std::strtod(t.c_str() + eq + 1, nullptr);
+  } else if (startsWith(u, "$OUT[") && eq != std::string::npos) {
+    (upper(trim(t.substr(eq + 1))) == "TRUE" ? r.read.tool_on : r.read.tool_off)++;
+  } else if (eq == std::string::npos && t.back() == ')' && !r.proc.empty() &&
+             t.find(' ') == std::string::npos) {
+    r.unit.proc(r.proc).push_back({-1, upper(trim(t.substr(0, t.find('('))))});
+  } else if (eq != std::string::npos && t.find('{') != std::string::npos &&
+             aggregate(t.substr(eq + 1), r.f)) {
+    ReadMove rm;  // name = {AXIS: ...}: a point assigned in the program
+    if (pointOf(r.f, rm)) {
+      r.points[upper(trim(t.substr(0, eq)))] = rm;
+    } else {
+      skipLine(r.read, r.file, ln, line);
+    }
+  } else if (!(u == "END" || u == "ENDDAT" || startsWith(u, "DEFDAT") || startsWith(u, "$VEL") ||
+               startsWith(u, "$APO") || startsWith(u, "$LOAD"))) {
+    skipLine(r.read, r.file, ln, line);
+  }
+}
+
 }  // namespace
 
 ReadProgram readKrl(const std::vector<ExportFile>& files, bool lenient) {
   ReadProgram read;
   ReadUnit unit;
-  std::map<std::string, ReadMove> points;
-  std::map<std::string, double> f;
+  KrlReader r{read, unit, lenient};
   // The .dat files first: their points serve every .src.
   for (int pass = 0; pass < 2; ++pass) {
     for (const ExportFile& file : files) {
@@ -182,92 +285,54 @@ ReadProgram readKrl(const std::vector<ExportFile>& files, bool lenient) {
                        upper(file.name).substr(upper(file.name).size() - 4) == ".DAT";
       if ((pass == 0) != dat) continue;
       const auto lines = splitLines(file.text);
-      std::string proc;
+      r.file = file.name;
+      r.proc.clear();
       for (std::size_t i = 0; i < lines.size(); ++i) {
-        const int ln = static_cast<int>(i + 1);
-        std::string t = trim(lines[i]);
-        const std::size_t semi = t.find(';');
-        if (semi != std::string::npos) {
-          if (semi == 0) ++read.comments;
-          t = trim(t.substr(0, semi));
-        }
-        if (t.empty() || t[0] == '&') continue;
-        const std::string u = upper(t);
-        const std::size_t eq = t.find('=');
-        if (startsWith(u, "DECL ") && t.find('{') != std::string::npos && eq != std::string::npos) {
-          // DECL TYPE NAME={...}
-          std::string lhs = trim(t.substr(5, eq - 5));
-          const std::size_t sp = lhs.find_last_of(" \t");
-          const std::string name = upper(sp == std::string::npos ? lhs : lhs.substr(sp + 1));
-          ReadMove rm;
-          if (!aggregate(t.substr(eq + 1), f) || !pointOf(f, rm)) {
-            if (upper(lhs).find("E6POS") != std::string::npos ||
-                upper(lhs).find("E6AXIS") != std::string::npos) {
-              badLine(read, lenient, file.name, ln, lines[i], "expected a point aggregate");
-            } else {
-              skipLine(read, file.name, ln, lines[i]);
-            }
-            continue;
-          }
-          points[name] = rm;
-        } else if (startsWith(u, "DEF ") || startsWith(u, "GLOBAL DEF ")) {
-          const std::size_t at = u.find("DEF ") + 4;
-          proc = upper(trim(t.substr(at, t.find('(', at) - at)));
-          unit.proc(proc);
-        } else if (startsWith(u, "PTP ") || startsWith(u, "LIN ")) {
-          std::string target = trim(t.substr(4));
-          ReadMove rm;
-          if (target[0] == '{') {
-            if (!aggregate(target, f) || !pointOf(f, rm)) {
-              badLine(read, lenient, file.name, ln, lines[i], "expected a point aggregate");
-              continue;
-            }
-          } else {
-            const std::size_t sp = target.find_first_of(" \t");
-            const std::string name = upper(target.substr(0, sp));
-            const auto it = points.find(name);
-            if (it == points.end()) {
-              badLine(read, lenient, file.name, ln, lines[i], "a move to an undeclared point");
-              continue;
-            }
-            rm = it->second;
-          }
-          rm.linear = startsWith(u, "LIN");
-          rm.file = file.name;
-          rm.line = ln;
-          unit.proc(proc).push_back({static_cast<int>(unit.moves.size()), ""});
-          unit.moves.push_back(rm);
-        } else if (startsWith(u, "$TOOL") && eq != std::string::npos &&
-                   aggregate(t.substr(eq), f)) {
-          read.X_FC = frameOf(f);
-        } else if (startsWith(u, "$BASE") && eq != std::string::npos &&
-                   aggregate(t.substr(eq), f)) {
-          read.X_BU = frameOf(f);
-        } else if (startsWith(u, "$LOAD.M") && eq != std::string::npos) {
-          read.tool_mass_kg = std::strtod(t.c_str() + eq + 1, nullptr);
-        } else if (startsWith(u, "$OUT[") && eq != std::string::npos) {
-          (upper(trim(t.substr(eq + 1))) == "TRUE" ? read.tool_on : read.tool_off)++;
-        } else if (eq == std::string::npos && t.back() == ')' && !proc.empty() &&
-                   t.find(' ') == std::string::npos) {
-          unit.proc(proc).push_back({-1, upper(trim(t.substr(0, t.find('('))))});
-        } else if (eq != std::string::npos && t.find('{') != std::string::npos &&
-                   aggregate(t.substr(eq + 1), f)) {
-          ReadMove rm;  // name = {AXIS: ...}: a point assigned in the program
-          if (pointOf(f, rm)) {
-            points[upper(trim(t.substr(0, eq)))] = rm;
-          } else {
-            skipLine(read, file.name, ln, lines[i]);
-          }
-        } else if (!(u == "END" || u == "ENDDAT" || startsWith(u, "DEFDAT") ||
-                     startsWith(u, "$VEL") || startsWith(u, "$APO") || startsWith(u, "$LOAD"))) {
-          skipLine(read, file.name, ln, lines[i]);
-        }
+        readKrlLine(r, static_cast<int>(i + 1), lines[i]);
       }
     }
   }
   if (!unit.procs.empty()) read.name = unit.procs.front().first;
   expandCalls(unit, read.name, read);
   return read;
+}
+
+namespace {
+
+// S: the branch; T: the joints' signs, a bit each.
+std::vector<int> krlFlags(const Eigen::VectorXd& q, const ArmConfig& c) {
+  const int s = (c.front ? 0 : 1) | (c.up ? 0 : 2) | (c.noflip ? 0 : 4);
+  int t = 0;
+  for (int j = 0; j < q.size() && j < 6; ++j) t |= (q[j] < 0.0 ? 1 : 0) << j;
+  return {s, t};
+}
+
+std::optional<ArmConfig> krlBranch(const std::vector<int>& f) {
+  if (f.empty()) return std::nullopt;
+  ArmConfig c;
+  c.front = (f[0] & 1) == 0, c.up = (f[0] & 2) == 0, c.noflip = (f[0] & 4) == 0;
+  return c;
+}
+
+std::vector<int> krlFlagBits(const std::vector<int>& flags) {
+  std::vector<int> bits;
+  for (int f : flags) {
+    for (int b = 0; b < 6; ++b) bits.push_back((f >> b) & 1);
+  }
+  return bits;
+}
+
+}  // namespace
+
+// The language's row in the table (languages.cpp). Its limits: what the controller's manual
+// states, and where it states none, a bound of ours that the controller loads easily.
+// KUKA KRL: names of 24 characters; a KRC4 holds about 4 MB of modules; 2,000 points a module
+// pair (.src + .dat) keeps each well under 1 MiB.
+const LanguageSpec& krlLanguage() {
+  static const LanguageSpec spec = {
+      "krl",      {24, 20000, 2000, 1 * kMiB, 4 * kMiB}, writeKrl, readKrl, krlFlags, krlBranch,
+      krlFlagBits};
+  return spec;
 }
 
 }  // namespace props::exporting

@@ -13,6 +13,8 @@
 
 namespace props::exporting {
 
+const LanguageSpec& nachiLanguage();
+
 namespace {
 
 std::string frameLine(const std::string& what, const Iso3& X) {
@@ -50,7 +52,7 @@ std::string program(const RobotProgram& p, std::size_t begin, std::size_t end,
           text += "MOVEX A=1,AC=0,SM=0,M1J,P,(" + a + "),T=" + fixed(std::max(m.time_s, 0.01), 3) +
                   ",H=1,MS\n";
         } else {
-          const std::vector<int> f = configFlags(Language::kNachi, m.q, m.config);
+          const std::vector<int> f = configFlags(&nachiLanguage(), m.q, m.config);
           text += std::string("MOVEX A=") + (m.zone_m > 0.0 ? "3" : "1") + ",AC=0,SM=0,M1X,L,(" +
                   xyzRxRyRz(m.X_BC) + "),S=" + fixed(std::max(0.1, m.speed_m_per_s * 1000.0), 2) +
                   ",H=1,MS,CONF=" + std::to_string(f[0]) + std::to_string(f[1]) +
@@ -67,7 +69,7 @@ std::string program(const RobotProgram& p, std::size_t begin, std::size_t end,
 }  // namespace
 
 ExportedProgram writeNachi(const RobotProgram& p, const ExportSettings& settings) {
-  const LanguageLimits& limits = limitsOf(Language::kNachi);
+  const LanguageLimits& limits = nachiLanguage().limits;
   ExportedProgram out;
   out.program_name =
       safeIdentifier(p.robot.empty() ? p.name : p.robot, limits.max_name_chars, true, "PROPS");
@@ -160,6 +162,30 @@ ReadProgram readNachi(const std::vector<ExportFile>& files, bool lenient) {
   if (!unit.procs.empty()) read.name = unit.procs.front().first;
   expandCalls(unit, read.name, read);
   return read;
+}
+
+namespace {
+
+std::vector<int> nachiFlags(const Eigen::VectorXd& q, const ArmConfig& c) {
+  return {c.front ? 0 : 1, c.up ? 0 : 1, c.noflip ? 0 : 1, beyondHalfTurn(jointOr0(q, 5))};
+}
+
+std::optional<ArmConfig> nachiBranch(const std::vector<int>& f) {
+  if (f.size() < 3) return std::nullopt;
+  ArmConfig c;
+  c.front = f[0] == 0, c.up = f[1] == 0, c.noflip = f[2] == 0;
+  return c;
+}
+
+}  // namespace
+
+// The language's row in the table (languages.cpp). Its limits: what the controller's manual
+// states, and where it states none, a bound of ours that the controller loads easily.
+// Nachi AX/FD: program numbers 1-9999 (file ROBOT-A.NNN), at most 9,999 steps a program.
+const LanguageSpec& nachiLanguage() {
+  static const LanguageSpec spec = {
+      "nachi", {8, 9999, 9999, 1 * kMiB, 0}, writeNachi, readNachi, nachiFlags, nachiBranch};
+  return spec;
 }
 
 }  // namespace props::exporting

@@ -13,6 +13,8 @@
 
 namespace props::exporting {
 
+const LanguageSpec& rapidLanguage();
+
 namespace {
 
 std::string pos(const Vec3& p) {
@@ -52,7 +54,7 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
           body += "    MoveAbsJ " + id + ", v1000\\T:=" + fixed(std::max(m.time_s, 0.01), 4) +
                   ", fine, " + tool + "\\WObj:=" + wobj + ";\n";
         } else {
-          const std::vector<int> f = configFlags(Language::kRapid, m.q, m.config);
+          const std::vector<int> f = configFlags(&rapidLanguage(), m.q, m.config);
           decl += "  CONST robtarget " + id + " := [" + pos(m.X_UC.translation()) + "," +
                   quat(m.X_UC.linear()) + ",[" + std::to_string(f[0]) + "," + std::to_string(f[1]) +
                   "," + std::to_string(f[2]) + "," + std::to_string(f[3]) + "]," + kExt + "];\n";
@@ -68,7 +70,7 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
 }  // namespace
 
 ExportedProgram writeRapid(const RobotProgram& program, const ExportSettings& settings) {
-  const LanguageLimits& limits = limitsOf(Language::kRapid);
+  const LanguageLimits& limits = rapidLanguage().limits;
   ExportedProgram out;
   out.program_name = safeIdentifier(program.name, limits.max_name_chars - 6, false, "Props");
   const std::string tool = "tPolish", wobj = "wDie";
@@ -137,13 +139,70 @@ Iso3 poseOf(const std::vector<double>& v, std::size_t at) {
   return X;
 }
 
-}  // namespace
+// What the RAPID reader gathers across the modules (the targets a move copies may be declared in
+// another module) and where it stands: the module being read and the PROC it is in.
+struct RapidReader {
+  ReadProgram& read;
+  ReadUnit& unit;
+  bool lenient;
+  std::map<std::string, std::size_t> targets{};  // name -> index into unit.moves (as a template)
+  std::vector<ReadMove> declared{};
+  std::string file{}, proc{};
+};
 
-ReadProgram readRapid(const std::vector<ExportFile>& files, bool lenient) {
-  ReadProgram read;
-  ReadUnit unit;
-  std::map<std::string, std::size_t> targets;  // name -> index into unit.moves (as a template)
-  std::vector<ReadMove> declared;
+// A declaration (m: decl_re's match): a robtarget or jointtarget a move copies, the tooldata or
+// the wobjdata.
+void readDeclaration(RapidReader& r, int ln, const std::string& line, const std::smatch& m) {
+  const std::string type = m[2].str();
+  std::vector<double> v;
+  if (!aggregateNumbers(m[4].str(), v)) {
+    badLine(r.read, r.lenient, r.file, ln, line, "expected numbers in the " + type);
+    return;
+  }
+  const std::string ltype = upper(type);
+  if (ltype == "ROBTARGET" && v.size() >= 11) {
+    ReadMove rm;
+    rm.X_RC = poseOf(v, 0);
+    rm.flags = {wholeNumber(v[7], 1 << 20), wholeNumber(v[8], 1 << 20), wholeNumber(v[9], 1 << 20),
+                wholeNumber(v[10], 1 << 20)};
+    rm.has_flags = true;
+    r.targets[m[3].str()] = r.declared.size();
+    r.declared.push_back(rm);
+  } else if (ltype == "JOINTTARGET" && v.size() >= 6) {
+    ReadMove rm;
+    rm.joint_target = true;
+    rm.q.resize(6);
+    for (int j = 0; j < 6; ++j) rm.q[j] = v[j] * kDeg;
+    r.targets[m[3].str()] = r.declared.size();
+    r.declared.push_back(rm);
+  } else if (ltype == "TOOLDATA" && v.size() >= 8) {
+    r.read.X_FC = poseOf(v, 0);
+    r.read.tool_mass_kg = v[7];
+  } else if (ltype == "WOBJDATA" && v.size() >= 14) {
+    r.read.X_BU = poseOf(v, 0) * poseOf(v, 7);
+  } else {
+    badLine(r.read, r.lenient, r.file, ln, line, "too few values in the " + type);
+  }
+}
+
+// A MoveL, MoveJ or MoveAbsJ (m: move_re's match): a copy of its declared target.
+void readMove(RapidReader& r, int ln, const std::string& line, const std::smatch& m) {
+  const auto it = r.targets.find(m[2].str());
+  if (it == r.targets.end()) {
+    badLine(r.read, r.lenient, r.file, ln, line, "a move to an undeclared target");
+    return;
+  }
+  ReadMove rm = r.declared[it->second];
+  rm.linear = upper(m[1].str()) == "MOVEL";
+  rm.in_wobj = m[3].str().find("WObj") != std::string::npos;
+  rm.file = r.file;
+  rm.line = ln;
+  r.unit.proc(r.proc).push_back({static_cast<int>(r.unit.moves.size()), ""});
+  r.unit.moves.push_back(rm);
+}
+
+// One line of a module: a comment, a declaration, a PROC's head, a move, a SetDO or a call.
+void readRapidLine(RapidReader& r, int ln, const std::string& line) {
   static const std::regex decl_re(
       R"(^\s*(?:LOCAL\s+)?(CONST|PERS|VAR)\s+(robtarget|jointtarget|tooldata|wobjdata)\s+(\w+)\s*:=\s*(\[.*\])\s*;)",
       std::regex::icase);
@@ -152,81 +211,48 @@ ReadProgram readRapid(const std::vector<ExportFile>& files, bool lenient) {
   static const std::regex proc_re(R"(^\s*(?:LOCAL\s+)?PROC\s+(\w+)\s*\(.*)", std::regex::icase);
   static const std::regex call_re(R"(^\s*(\w+)\s*;\s*(!.*)?$)");
   static const std::regex setdo_re(R"(^\s*SetDO\s+\w+\s*,\s*([01])\s*;)", std::regex::icase);
+  const std::string t = trim(line);
+  std::smatch m;
+  if (t.empty()) return;
+  const std::string u = upper(t.substr(0, 12));
+  const bool decl = startsWith(u, "CONST") || startsWith(u, "PERS") || startsWith(u, "VAR") ||
+                    startsWith(u, "LOCAL");
+  if (t[0] == '!') {
+    ++r.read.comments;
+  } else if (decl && std::regex_search(line, m, decl_re)) {
+    readDeclaration(r, ln, line, m);
+  } else if ((startsWith(u, "PROC") || startsWith(u, "LOCAL")) &&
+             std::regex_search(line, m, proc_re)) {
+    r.proc = m[1].str();
+    r.unit.proc(r.proc);
+  } else if (startsWith(u, "MOVE") && std::regex_search(line, m, move_re)) {
+    readMove(r, ln, line, m);
+  } else if (startsWith(u, "SETDO") && std::regex_search(line, m, setdo_re)) {
+    (m[1].str() == "1" ? r.read.tool_on : r.read.tool_off)++;
+  } else if (std::regex_search(line, m, call_re) && !r.proc.empty() &&
+             upper(m[1].str()) != "ENDPROC" && upper(m[1].str()) != "ENDMODULE") {
+    r.unit.proc(r.proc).push_back({-1, m[1].str()});
+  } else {
+    const std::string ut = upper(t);
+    if (!(startsWith(ut, "MODULE") || startsWith(ut, "ENDMODULE") || startsWith(ut, "ENDPROC") ||
+          startsWith(ut, "CONFJ") || startsWith(ut, "CONFL") || startsWith(ut, "CONST ZONEDATA"))) {
+      skipLine(r.read, r.file, ln, line);
+    }
+  }
+}
+
+}  // namespace
+
+ReadProgram readRapid(const std::vector<ExportFile>& files, bool lenient) {
+  ReadProgram read;
+  ReadUnit unit;
+  RapidReader r{read, unit, lenient};
   for (const ExportFile& f : files) {
     const auto lines = splitLines(f.text);
-    std::string proc;
+    r.file = f.name;
+    r.proc.clear();
     for (std::size_t i = 0; i < lines.size(); ++i) {
-      const std::string& line = lines[i];
-      const int ln = static_cast<int>(i + 1);
-      const std::string t = trim(line);
-      std::smatch m;
-      if (t.empty()) continue;
-      const std::string u = upper(t.substr(0, 12));
-      const bool decl = startsWith(u, "CONST") || startsWith(u, "PERS") || startsWith(u, "VAR") ||
-                        startsWith(u, "LOCAL");
-      if (t[0] == '!') {
-        ++read.comments;
-      } else if (decl && std::regex_search(line, m, decl_re)) {
-        const std::string type = m[2].str();
-        std::vector<double> v;
-        if (!aggregateNumbers(m[4].str(), v)) {
-          badLine(read, lenient, f.name, ln, line, "expected numbers in the " + type);
-          continue;
-        }
-        const std::string ltype = upper(type);
-        if (ltype == "ROBTARGET" && v.size() >= 11) {
-          ReadMove rm;
-          rm.X_RC = poseOf(v, 0);
-          rm.flags = {wholeNumber(v[7], 1 << 20), wholeNumber(v[8], 1 << 20),
-                      wholeNumber(v[9], 1 << 20), wholeNumber(v[10], 1 << 20)};
-          rm.has_flags = true;
-          targets[m[3].str()] = declared.size();
-          declared.push_back(rm);
-        } else if (ltype == "JOINTTARGET" && v.size() >= 6) {
-          ReadMove rm;
-          rm.joint_target = true;
-          rm.q.resize(6);
-          for (int j = 0; j < 6; ++j) rm.q[j] = v[j] * kDeg;
-          targets[m[3].str()] = declared.size();
-          declared.push_back(rm);
-        } else if (ltype == "TOOLDATA" && v.size() >= 8) {
-          read.X_FC = poseOf(v, 0);
-          read.tool_mass_kg = v[7];
-        } else if (ltype == "WOBJDATA" && v.size() >= 14) {
-          read.X_BU = poseOf(v, 0) * poseOf(v, 7);
-        } else {
-          badLine(read, lenient, f.name, ln, line, "too few values in the " + type);
-        }
-      } else if ((startsWith(u, "PROC") || startsWith(u, "LOCAL")) &&
-                 std::regex_search(line, m, proc_re)) {
-        proc = m[1].str();
-        unit.proc(proc);
-      } else if (startsWith(u, "MOVE") && std::regex_search(line, m, move_re)) {
-        const auto it = targets.find(m[2].str());
-        if (it == targets.end()) {
-          badLine(read, lenient, f.name, ln, line, "a move to an undeclared target");
-          continue;
-        }
-        ReadMove rm = declared[it->second];
-        rm.linear = upper(m[1].str()) == "MOVEL";
-        rm.in_wobj = m[3].str().find("WObj") != std::string::npos;
-        rm.file = f.name;
-        rm.line = ln;
-        unit.proc(proc).push_back({static_cast<int>(unit.moves.size()), ""});
-        unit.moves.push_back(rm);
-      } else if (startsWith(u, "SETDO") && std::regex_search(line, m, setdo_re)) {
-        (m[1].str() == "1" ? read.tool_on : read.tool_off)++;
-      } else if (std::regex_search(line, m, call_re) && !proc.empty() &&
-                 upper(m[1].str()) != "ENDPROC" && upper(m[1].str()) != "ENDMODULE") {
-        unit.proc(proc).push_back({-1, m[1].str()});
-      } else {
-        const std::string ut = upper(t);
-        if (!(startsWith(ut, "MODULE") || startsWith(ut, "ENDMODULE") ||
-              startsWith(ut, "ENDPROC") || startsWith(ut, "CONFJ") || startsWith(ut, "CONFL") ||
-              startsWith(ut, "CONST ZONEDATA"))) {
-          skipLine(read, f.name, ln, line);
-        }
-      }
+      readRapidLine(r, static_cast<int>(i + 1), lines[i]);
     }
   }
   const bool has_main = std::any_of(unit.procs.begin(), unit.procs.end(),
@@ -240,6 +266,32 @@ ReadProgram readRapid(const std::vector<ExportFile>& files, bool lenient) {
   }
   expandCalls(unit, read.name, read);
   return read;
+}
+
+namespace {
+
+// confdata: the quadrants of axes 1, 4 and 6 and cfx, the branch.
+std::vector<int> rapidFlags(const Eigen::VectorXd& q, const ArmConfig& c) {
+  return {quadrant(jointOr0(q, 0)), quadrant(jointOr0(q, 3)), quadrant(jointOr0(q, 5)),
+          (c.front ? 0 : 4) + (c.up ? 0 : 2) + (c.noflip ? 0 : 1)};
+}
+
+std::optional<ArmConfig> rapidBranch(const std::vector<int>& f) {
+  if (f.size() < 4) return std::nullopt;
+  ArmConfig c;
+  c.front = (f[3] & 4) == 0, c.up = (f[3] & 2) == 0, c.noflip = (f[3] & 1) == 0;
+  return c;
+}
+
+}  // namespace
+
+// The language's row in the table (languages.cpp). Its limits: what the controller's manual
+// states, and where it states none, a bound of ours that the controller loads easily.
+// ABB RAPID: identifiers of 32 characters; 5,000 robtargets a module.
+const LanguageSpec& rapidLanguage() {
+  static const LanguageSpec spec = {
+      "rapid", {32, 20000, 5000, 2 * kMiB, 0}, writeRapid, readRapid, rapidFlags, rapidBranch};
+  return spec;
 }
 
 }  // namespace props::exporting

@@ -13,6 +13,8 @@
 
 namespace props::exporting {
 
+const LanguageSpec& urscriptLanguage();
+
 namespace {
 
 std::string poseText(const Iso3& X) {
@@ -57,7 +59,7 @@ void writeSteps(const RobotProgram& program, std::size_t begin, std::size_t end,
 }  // namespace
 
 ExportedProgram writeUrscript(const RobotProgram& program, const ExportSettings& settings) {
-  const LanguageLimits& limits = limitsOf(Language::kUrscript);
+  const LanguageLimits& limits = urscriptLanguage().limits;
   ExportedProgram out;
   out.program_name = safeIdentifier(program.name, limits.max_name_chars, false, "props");
   for (char& c : out.program_name)
@@ -109,6 +111,99 @@ bool poseAt(const std::string& s, std::size_t at, Iso3& X, std::size_t* end_at =
   return true;
 }
 
+// Where the reader stands in one script: the defs it is in and the blocks open, so that an `end`
+// closes the def that opened at its depth.
+struct ScriptReader {
+  ReadProgram& read;
+  ReadUnit& unit;
+  const std::string& file;
+  bool lenient;
+  std::vector<std::string> stack{};  // the defs we are in
+  int depth = 0;                     // blocks (if, while, thread, def) open
+  std::vector<int> def_depth{};
+};
+
+// A movel or movej of the def `proc`: to a pose (in wobj or the base) or to joints.
+void readUrMove(ScriptReader& r, int ln, const std::string& line, const std::string& t,
+                const std::string& proc) {
+  Iso3 X;
+  ReadMove rm;
+  rm.linear = t[4] == 'l';
+  rm.file = r.file;
+  rm.line = ln;
+  const std::size_t open = t.find('[');
+  if (startsWith(t, "movel(pose_trans(wobj, p[") && poseAt(t, open, X)) {
+    rm.X_RC = X;
+  } else if ((startsWith(t, "movel(p[") || startsWith(t, "movej(p[")) && poseAt(t, open, X)) {
+    rm.X_RC = X;
+    rm.in_wobj = false;
+  } else if (startsWith(t, "movej([")) {
+    std::vector<double> v;
+    const std::size_t close = t.find(']');
+    if (close == std::string::npos || !parseNumbers(t.substr(7, close - 7), v)) {
+      badLine(r.read, r.lenient, r.file, ln, line, "expected joint values");
+      return;
+    }
+    rm.joint_target = true;
+    rm.q = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  } else {
+    skipLine(r.read, r.file, ln, line);  // a target in a variable: not ours to know
+    return;
+  }
+  r.unit.proc(proc).push_back({static_cast<int>(r.unit.moves.size()), ""});
+  r.unit.moves.push_back(rm);
+}
+
+// One line of a script: a def or a block opened or closed, the frames and payload, a move, an
+// output or a call.
+void readUrLine(ScriptReader& r, int ln, const std::string& line) {
+  const std::string t = trim(line);
+  if (t.empty()) return;
+  if (t[0] == '#') {
+    ++r.read.comments;
+    return;
+  }
+  const std::string proc = r.stack.empty() ? "" : r.stack.back();
+  Iso3 X;
+  if (startsWith(t, "def ") && t.back() == ':') {
+    const std::string name = trim(t.substr(4, t.find('(') - 4));
+    r.stack.push_back(name);
+    r.def_depth.push_back(++r.depth);
+    r.unit.proc(name);
+  } else if (t == "end") {
+    if (!r.def_depth.empty() && r.def_depth.back() == r.depth) {
+      r.def_depth.pop_back();
+      r.stack.pop_back();
+    }
+    --r.depth;
+  } else if ((startsWith(t, "if ") || startsWith(t, "while ") || startsWith(t, "thread ")) &&
+             t.back() == ':') {
+    ++r.depth;
+    skipLine(r.read, r.file, ln, line);
+  } else if (startsWith(t, "set_tcp(")) {
+    if (poseAt(t, 7, X))
+      r.read.X_FC = X;
+    else
+      badLine(r.read, r.lenient, r.file, ln, line, "expected a pose");
+  } else if (startsWith(t, "wobj = p[") || startsWith(t, "global wobj = p[")) {
+    if (poseAt(t, t.find("p["), X))
+      r.read.X_BU = X;
+    else
+      badLine(r.read, r.lenient, r.file, ln, line, "expected a pose");
+  } else if (startsWith(t, "set_payload(")) {
+    r.read.tool_mass_kg = std::strtod(t.c_str() + 12, nullptr);
+  } else if (startsWith(t, "movel(") || startsWith(t, "movej(")) {
+    readUrMove(r, ln, line, t, proc);
+  } else if (startsWith(t, "set_standard_digital_out(")) {
+    (t.find("True") != std::string::npos ? r.read.tool_on : r.read.tool_off)++;
+  } else if (t.size() > 2 && t.compare(t.size() - 2, 2, "()") == 0 &&
+             t.find_first_of(" =") == std::string::npos) {
+    r.unit.proc(proc).push_back({-1, t.substr(0, t.size() - 2)});
+  } else {
+    skipLine(r.read, r.file, ln, line);
+  }
+}
+
 }  // namespace
 
 ReadProgram readUrscript(const std::vector<ExportFile>& files, bool lenient) {
@@ -116,80 +211,9 @@ ReadProgram readUrscript(const std::vector<ExportFile>& files, bool lenient) {
   ReadUnit unit;
   for (const ExportFile& file : files) {
     const auto lines = splitLines(file.text);
-    std::vector<std::string> stack;  // the defs we are in
-    int depth = 0;                   // blocks (if, while, thread, def) open
-    std::vector<int> def_depth;
+    ScriptReader r{read, unit, file.name, lenient};
     for (std::size_t i = 0; i < lines.size(); ++i) {
-      const int ln = static_cast<int>(i + 1);
-      const std::string t = trim(lines[i]);
-      if (t.empty()) continue;
-      if (t[0] == '#') {
-        ++read.comments;
-        continue;
-      }
-      const std::string proc = stack.empty() ? "" : stack.back();
-      Iso3 X;
-      if (startsWith(t, "def ") && t.back() == ':') {
-        const std::string name = trim(t.substr(4, t.find('(') - 4));
-        stack.push_back(name);
-        def_depth.push_back(++depth);
-        unit.proc(name);
-      } else if (t == "end") {
-        if (!def_depth.empty() && def_depth.back() == depth) {
-          def_depth.pop_back();
-          stack.pop_back();
-        }
-        --depth;
-      } else if ((startsWith(t, "if ") || startsWith(t, "while ") || startsWith(t, "thread ")) &&
-                 t.back() == ':') {
-        ++depth;
-        skipLine(read, file.name, ln, lines[i]);
-      } else if (startsWith(t, "set_tcp(")) {
-        if (poseAt(t, 7, X))
-          read.X_FC = X;
-        else
-          badLine(read, lenient, file.name, ln, lines[i], "expected a pose");
-      } else if (startsWith(t, "wobj = p[") || startsWith(t, "global wobj = p[")) {
-        if (poseAt(t, t.find("p["), X))
-          read.X_BU = X;
-        else
-          badLine(read, lenient, file.name, ln, lines[i], "expected a pose");
-      } else if (startsWith(t, "set_payload(")) {
-        read.tool_mass_kg = std::strtod(t.c_str() + 12, nullptr);
-      } else if (startsWith(t, "movel(") || startsWith(t, "movej(")) {
-        ReadMove rm;
-        rm.linear = t[4] == 'l';
-        rm.file = file.name;
-        rm.line = ln;
-        const std::size_t open = t.find('[');
-        if (startsWith(t, "movel(pose_trans(wobj, p[") && poseAt(t, open, X)) {
-          rm.X_RC = X;
-        } else if ((startsWith(t, "movel(p[") || startsWith(t, "movej(p[")) && poseAt(t, open, X)) {
-          rm.X_RC = X;
-          rm.in_wobj = false;
-        } else if (startsWith(t, "movej([")) {
-          std::vector<double> v;
-          const std::size_t close = t.find(']');
-          if (close == std::string::npos || !parseNumbers(t.substr(7, close - 7), v)) {
-            badLine(read, lenient, file.name, ln, lines[i], "expected joint values");
-            continue;
-          }
-          rm.joint_target = true;
-          rm.q = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-        } else {
-          skipLine(read, file.name, ln, lines[i]);  // a target in a variable: not ours to know
-          continue;
-        }
-        unit.proc(proc).push_back({static_cast<int>(unit.moves.size()), ""});
-        unit.moves.push_back(rm);
-      } else if (startsWith(t, "set_standard_digital_out(")) {
-        (t.find("True") != std::string::npos ? read.tool_on : read.tool_off)++;
-      } else if (t.size() > 2 && t.compare(t.size() - 2, 2, "()") == 0 &&
-                 t.find_first_of(" =") == std::string::npos) {
-        unit.proc(proc).push_back({-1, t.substr(0, t.size() - 2)});
-      } else {
-        skipLine(read, file.name, ln, lines[i]);
-      }
+      readUrLine(r, static_cast<int>(i + 1), lines[i]);
     }
   }
   // The program is the first def; the call after it at the top level starts it.
@@ -201,6 +225,29 @@ ReadProgram readUrscript(const std::vector<ExportFile>& files, bool lenient) {
   }
   expandCalls(unit, read.name, read);
   return read;
+}
+
+namespace {
+
+// No flags: the controller takes the solution nearest the current joints.
+std::vector<int> urscriptFlags(const Eigen::VectorXd&, const ArmConfig&) {
+  return {};
+}
+
+std::optional<ArmConfig> urscriptBranch(const std::vector<int>&) {
+  return std::nullopt;
+}
+
+}  // namespace
+
+// The language's row in the table (languages.cpp). Its limits: what the controller's manual
+// states, and where it states none, a bound of ours that the controller loads easily.
+// URScript: one file; each part a function of at most 5,000 moves.
+const LanguageSpec& urscriptLanguage() {
+  static const LanguageSpec spec = {"urscript",    {64, 4000000, 5000, 512 * kMiB, 0},
+                                    writeUrscript, readUrscript,
+                                    urscriptFlags, urscriptBranch};
+  return spec;
 }
 
 }  // namespace props::exporting

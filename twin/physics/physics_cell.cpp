@@ -193,6 +193,12 @@ struct BodyFrame {
   Vec3 inertia = Vec3::Zero();   // principal moments
 };
 
+// The tip body's frame in the base frame at q = 0, and the tool's axis there.
+struct TipFrame {
+  Iso3 X_B_tip = Iso3::Identity();
+  Vec3 axis_B = Vec3::UnitZ();
+};
+
 // Adds a mass m at p_B with inertia I_B (about p_B) to the body (parallel-axis theorem).
 void addMass(BodyFrame& b, double m, const Vec3& p_B, const Mat3& I_B) {
   if (!(m > 0.0)) return;
@@ -332,6 +338,21 @@ struct PhysicsCell::Impl {
   }
 
   void build(const RobotModel& robot, const Workcell& cell, const TriangleMesh& die_W);
+  // Phases of build, in the order they run.
+  void lumpLinks(const RobotModel& robot);
+  void addToolBody(const Tool& tool, const Iso3& X_BT0);
+  void finishBodies();
+  TipFrame tipFrame(const Tool& tool, const Iso3& X_BT0);
+  void setupLink(int i, int parent, const Iso3& X_BP, const Iso3& X_BF, double mass,
+                 const Vec3& inertia, JointType type, const Vec3& u_B, const Vec3& b_B);
+  void buildMultiBody(const KinematicChain& chain, const Tool& tool, const TipFrame& tip_frame);
+  void placeLinks(const RobotModel& robot);
+  void addColliders(const RobotModel& robot, const Tool& tool, const Iso3& X_BT0);
+  void addStrokeLimit();
+  void addServos(const KinematicChain& chain);
+  void addDie(const TriangleMesh& die_W);
+  void smoothDieEdges(btBvhTriangleMeshShape* shape, const TriangleMesh& die_W);
+  void useExactSurface();
   Iso3 bodyPose(int link) const;
   void inverseDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        const Eigen::VectorXd& qdd, Eigen::VectorXd& tau) const;
@@ -360,25 +381,59 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
   const Tool& tool = cell.tool;
 
   // Lump each chain joint's links into one body at their centre of mass.
+  lumpLinks(robot);
+  // The tool's holder and spindle ride on the flange: a box of the body's bounds.
+  const Iso3 X_BT0 = chain.X_BT0 * tool.X_FT;
+  if (n_arm > 0 && options.tool_body_mass_kg > 0.0 && !tool.body_T.empty())
+    addToolBody(tool, X_BT0);
+  finishBodies();
+
+  const TipFrame tip_frame = tipFrame(tool, X_BT0);
+  buildMultiBody(chain, tool, tip_frame);
+  placeLinks(robot);
+  addColliders(robot, tool, X_BT0);
+  addStrokeLimit();
+  addServos(chain);
+
+  // The die and the static parts.
+  if (!die_W.triangles.empty()) addDie(die_W);
+  for (const CellPart& part : cell.parts) {
+    if (part.shape_P.empty()) continue;
+    addStatic(hulls(part.shape_P, Iso3::Identity()), btPose(part.X_WP), kStaticGroup, kTipGroup);
+  }
+
+  // The ball meets the die's exact surface (see ExactTipAlgorithm); a disc tip meets the mesh.
+  if (exact && tool.tip_shape == TipShape::kSphere && !die_W.triangles.empty()) useExactSurface();
+
+  world.setGravity(btVector3(0, 0, btScalar(-options.gravity_m_s2)));
+  world.getSolverInfo().m_numIterations = options.solver_iterations;
+}
+
+// Each chain joint's links, lumped into one body at their centre of mass.
+void PhysicsCell::Impl::lumpLinks(const RobotModel& robot) {
   bodies.assign(n_arm, BodyFrame{});
   for (const RobotLink& link : robot.links) {
     if (link.moved_by < 0) continue;
     addMass(bodies[link.moved_by], link.mass_kg, link.X_BL0 * link.p_LCm,
             link.X_BL0.linear() * link.I_Cm_L * link.X_BL0.linear().transpose());
   }
-  // The tool's holder and spindle ride on the flange: a box of the body's bounds.
-  const Iso3 X_BT0 = chain.X_BT0 * tool.X_FT;
-  if (n_arm > 0 && options.tool_body_mass_kg > 0.0 && !tool.body_T.empty()) {
-    Eigen::AlignedBox3d box;
-    for (const auto& piece : tool.body_T.pieces) box.extend(piece.bounds());
-    const Vec3 s = box.sizes();
-    const double m = options.tool_body_mass_kg;
-    const Vec3 I_diag = m / 12.0 *
-                        Vec3(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
-                             s.x() * s.x() + s.y() * s.y());
-    addMass(bodies[n_arm - 1], m, X_BT0 * box.center(),
-            X_BT0.linear() * I_diag.asDiagonal() * X_BT0.linear().transpose());
-  }
+}
+
+// The tool's holder and spindle, a box of the body's bounds, added to the flange's body.
+void PhysicsCell::Impl::addToolBody(const Tool& tool, const Iso3& X_BT0) {
+  Eigen::AlignedBox3d box;
+  for (const auto& piece : tool.body_T.pieces) box.extend(piece.bounds());
+  const Vec3 s = box.sizes();
+  const double m = options.tool_body_mass_kg;
+  const Vec3 I_diag = m / 12.0 *
+                      Vec3(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
+                           s.x() * s.x() + s.y() * s.y());
+  addMass(bodies[n_arm - 1], m, X_BT0 * box.center(),
+          X_BT0.linear() * I_diag.asDiagonal() * X_BT0.linear().transpose());
+}
+
+// A massless body gets the default link mass (Bullet needs one); every body its principal frame.
+void PhysicsCell::Impl::finishBodies() {
   for (BodyFrame& b : bodies) {
     if (!(b.mass > 0.0)) {
       b.mass = 0.0;
@@ -388,7 +443,10 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
     }
     principalFrame(b);
   }
+}
 
+// The tip body's frame, which the slide's joint and the tip's mass hang on.
+TipFrame PhysicsCell::Impl::tipFrame(const Tool& tool, const Iso3& X_BT0) {
   // The tip body: its centre on the tool axis behind the TCP, its z along the axis.
   const Iso3 X_BC0 = X_BT0 * tool.X_TC;
   const Vec3 axis_B = (X_BT0.linear() * compliance.axis_T).normalized();
@@ -400,30 +458,40 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
       X_BC0.linear();
   X_B_tip.translation() = X_BC0.translation() - tip_offset * axis_B;
   tip_c_B0 = X_B_tip.translation();
+  return TipFrame{X_B_tip, axis_B};
+}
 
+// Multibody link i on its parent, from their frames in the base frame and the joint's axis.
+void PhysicsCell::Impl::setupLink(int i, int parent, const Iso3& X_BP, const Iso3& X_BF,
+                                  double mass, const Vec3& inertia, JointType type, const Vec3& u_B,
+                                  const Vec3& b_B) {
+  const Mat3 R_FP = X_BF.linear().transpose() * X_BP.linear();  // parent -> this
+  const Vec3 axis_F = X_BF.linear().transpose() * u_B;
+  const Vec3 parent_to_pivot_P = X_BP.linear().transpose() * (b_B - X_BP.translation());
+  const Vec3 pivot_to_com_F = X_BF.linear().transpose() * (X_BF.translation() - b_B);
+  if (type == JointType::kRevolute) {
+    mb->setupRevolute(i, btScalar(mass), bt(inertia), parent, btQuat(R_FP), bt(axis_F),
+                      bt(parent_to_pivot_P), bt(pivot_to_com_F), true);
+  } else {
+    mb->setupPrismatic(i, btScalar(mass), bt(inertia), parent, btQuat(R_FP), bt(axis_F),
+                       bt(parent_to_pivot_P), bt(pivot_to_com_F), true);
+  }
+}
+
+// The arm and its tool's slide as one Bullet multibody, added to the world.
+void PhysicsCell::Impl::buildMultiBody(const KinematicChain& chain, const Tool& tool,
+                                       const TipFrame& tip_frame) {
+  const Iso3& X_B_tip = tip_frame.X_B_tip;
+  const Vec3& axis_B = tip_frame.axis_B;
   // The multibody: fixed base in the robot's base frame, one revolute or prismatic link per
   // chain joint, then the tool's prismatic joint (compression along -axis).
   mb = std::make_unique<btMultiBody>(n_arm + 1, btScalar(1), btVector3(1, 1, 1), true, false);
   mb->setBaseWorldTransform(btPose(X_WB));
-  auto setup = [&](int i, int parent, const Iso3& X_BP, const Iso3& X_BF, double mass,
-                   const Vec3& inertia, JointType type, const Vec3& u_B, const Vec3& b_B) {
-    const Mat3 R_FP = X_BF.linear().transpose() * X_BP.linear();  // parent -> this
-    const Vec3 axis_F = X_BF.linear().transpose() * u_B;
-    const Vec3 parent_to_pivot_P = X_BP.linear().transpose() * (b_B - X_BP.translation());
-    const Vec3 pivot_to_com_F = X_BF.linear().transpose() * (X_BF.translation() - b_B);
-    if (type == JointType::kRevolute) {
-      mb->setupRevolute(i, btScalar(mass), bt(inertia), parent, btQuat(R_FP), bt(axis_F),
-                        bt(parent_to_pivot_P), bt(pivot_to_com_F), true);
-    } else {
-      mb->setupPrismatic(i, btScalar(mass), bt(inertia), parent, btQuat(R_FP), bt(axis_F),
-                         bt(parent_to_pivot_P), bt(pivot_to_com_F), true);
-    }
-  };
   Iso3 X_B_parent = Iso3::Identity();
   for (int k = 0; k < n_arm; ++k) {
     const ZrpJoint& j = chain.joints[k];
-    setup(k, k - 1, X_B_parent, bodies[k].X_BF, bodies[k].mass, bodies[k].inertia, j.type, j.u_B,
-          j.b_B);
+    setupLink(k, k - 1, X_B_parent, bodies[k].X_BF, bodies[k].mass, bodies[k].inertia, j.type,
+              j.u_B, j.b_B);
     X_B_parent = bodies[k].X_BF;
   }
   const double m_tip = options.tip_mass_kg;
@@ -433,8 +501,8 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
                                ? Vec3::Constant(0.4 * m_tip * r * r)
                                : Vec3(m_tip * (3 * r * r + h * h) / 12,
                                       m_tip * (3 * r * r + h * h) / 12, 0.5 * m_tip * r * r);
-  setup(n_arm, n_arm - 1, X_B_parent, X_B_tip, m_tip, tip_inertia, JointType::kPrismatic, -axis_B,
-        X_B_tip.translation());
+  setupLink(n_arm, n_arm - 1, X_B_parent, X_B_tip, m_tip, tip_inertia, JointType::kPrismatic,
+            -axis_B, X_B_tip.translation());
   axis_tipframe = Vec3::UnitZ();
   mb->finalizeMultiDof();
   mb->setHasSelfCollision(false);
@@ -443,15 +511,21 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
   mb->setAngularDamping(0);
   mb->setUseGyroTerm(true);
   world.addMultiBody(mb.get(), kArmGroup, 0);
+}
 
+// Where each robot link sits in its body, so that its pose can be read back from the bodies'.
+void PhysicsCell::Impl::placeLinks(const RobotModel& robot) {
   // Where each robot link sits in its body.
   for (const RobotLink& link : robot.links) {
     body_of_link.push_back(link.moved_by);
     X_F_L.push_back(link.moved_by < 0 ? link.X_BL0
                                       : bodies[link.moved_by].X_BF.inverse() * link.X_BL0);
   }
-  X_Flast_F = n_arm > 0 ? bodies[n_arm - 1].X_BF.inverse() * chain.X_BT0 : chain.X_BT0;
+  X_Flast_F = n_arm > 0 ? bodies[n_arm - 1].X_BF.inverse() * robot.chain.X_BT0 : robot.chain.X_BT0;
+}
 
+// The multibody's collision shapes: only the tip's meets anything.
+void PhysicsCell::Impl::addColliders(const RobotModel& robot, const Tool& tool, const Iso3& X_BT0) {
   // Colliders: the arm's pieces (colliding with nothing), the tool body, the tip.
   for (int k = -1; k < n_arm; ++k) {
     ConvexUnion u;
@@ -467,6 +541,8 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
     if (u.empty()) continue;
     addCollider(k, hulls(u, Iso3::Identity()), kArmGroup, 0, 1.0);
   }
+  const double r = tool.tip_radius_m;
+  const double h = options.disc_thickness_m;
   btCollisionShape* tip_shape = nullptr;
   if (tool.tip_shape == TipShape::kSphere) {
     tip_shape = own(new btSphereShape(btScalar(r)));
@@ -476,12 +552,19 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
     tip_shape->setMargin(btScalar(std::min(0.0005, 0.2 * h)));
   }
   addCollider(n_arm, tip_shape, kTipGroup, kDieGroup | kStaticGroup, 1.0);
+}
 
+// The slide's travel ends at the tool's stroke.
+void PhysicsCell::Impl::addStrokeLimit() {
   // Stroke limits of the tool's slide.
   auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(mb.get(), n_arm, btScalar(0),
                                                                  btScalar(compliance.stroke_m));
   world.addMultiBodyConstraint(limit.get());
   constraints.push_back(std::move(limit));
+}
+
+// The joint motors that track the command, and what their feedforward needs.
+void PhysicsCell::Impl::addServos(const KinematicChain& chain) {
   // The arm's servos, each limited to its joint's effort.
   joints = chain.joints;
   gravity_B = X_WB.linear().transpose() * Vec3(0, 0, -options.gravity_m_s2);
@@ -496,65 +579,62 @@ void PhysicsCell::Impl::build(const RobotModel& robot, const Workcell& cell,
     world.addMultiBodyConstraint(motor.get());
     constraints.push_back(std::move(motor));
   }
+}
 
-  // The die and the static parts.
-  if (!die_W.triangles.empty()) {
-    die_mesh = std::make_unique<btTriangleMesh>(true, false);
-    for (const auto& t : die_W.triangles) {
-      die_mesh->addTriangle(bt(die_W.vertices[t[0]]), bt(die_W.vertices[t[1]]),
-                            bt(die_W.vertices[t[2]]), false);
-    }
-    auto* shape = new btBvhTriangleMeshShape(die_mesh.get(), true);
-    own(shape);
-    btTransform identity;
-    identity.setIdentity();
-    addStatic(shape, identity, kDieGroup, kTipGroup);
-    if (options.smooth_internal_edges) {
-      die_edges = std::make_unique<btTriangleInfoMap>();
-      // Bullet's defaults are for metre-sized triangles: its connectivity test skips triangles
-      // whose |e1 x e2|^2 is below m_equalVertexThreshold (1e-8: legs under about 10 mm), and
-      // with those a die mesh gets an empty map. The edge distance is a tenth of the mean edge.
-      double edge_sum = 0.0;
-      for (const auto& t : die_W.triangles) {
-        for (int k = 0; k < 3; ++k)
-          edge_sum += (die_W.vertices[t[(k + 1) % 3]] - die_W.vertices[t[k]]).norm();
-      }
-      if (!options.bullet_edge_thresholds) {
-        die_edges->m_equalVertexThreshold = btScalar(1e-20);
-        die_edges->m_zeroAreaThreshold = btScalar(1e-20);
-        die_edges->m_edgeDistanceThreshold =
-            btScalar(0.1 * edge_sum / (3.0 * static_cast<double>(die_W.triangles.size())));
-      }
-      btGenerateInternalEdgeInfo(shape, die_edges.get());
-      statics.back()->setCollisionFlags(statics.back()->getCollisionFlags() |
-                                        btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
-      gContactAddedCallback = adjustInternalEdges;
-    }
+// The die's mesh as a static body the tip meets.
+void PhysicsCell::Impl::addDie(const TriangleMesh& die_W) {
+  die_mesh = std::make_unique<btTriangleMesh>(true, false);
+  for (const auto& t : die_W.triangles) {
+    die_mesh->addTriangle(bt(die_W.vertices[t[0]]), bt(die_W.vertices[t[1]]),
+                          bt(die_W.vertices[t[2]]), false);
   }
-  for (const CellPart& part : cell.parts) {
-    if (part.shape_P.empty()) continue;
-    addStatic(hulls(part.shape_P, Iso3::Identity()), btPose(part.X_WP), kStaticGroup, kTipGroup);
-  }
+  auto* shape = new btBvhTriangleMeshShape(die_mesh.get(), true);
+  own(shape);
+  btTransform identity;
+  identity.setIdentity();
+  addStatic(shape, identity, kDieGroup, kTipGroup);
+  if (options.smooth_internal_edges) smoothDieEdges(shape, die_W);
+}
 
-  // The ball meets the die's exact surface (see ExactTipAlgorithm); a disc tip meets the mesh.
-  if (exact && tool.tip_shape == TipShape::kSphere && !die_W.triangles.empty()) {
-    for (auto* f : {&exact_func, &exact_func_swapped}) {
-      f->surface = exact;
-      f->counters = &counters;
-    }
-    exact_func.mesh = config.getCollisionAlgorithmCreateFunc(SPHERE_SHAPE_PROXYTYPE,
-                                                             TRIANGLE_MESH_SHAPE_PROXYTYPE);
-    exact_func_swapped.mesh = config.getCollisionAlgorithmCreateFunc(TRIANGLE_MESH_SHAPE_PROXYTYPE,
-                                                                     SPHERE_SHAPE_PROXYTYPE);
-    exact_func_swapped.m_swapped = true;
-    dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, TRIANGLE_MESH_SHAPE_PROXYTYPE,
-                                           &exact_func);
-    dispatcher.registerCollisionCreateFunc(TRIANGLE_MESH_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
-                                           &exact_func_swapped);
+// Internal-edge information for the die's mesh, so that the tip does not catch on the seams
+// between its triangles (see adjustInternalEdges).
+void PhysicsCell::Impl::smoothDieEdges(btBvhTriangleMeshShape* shape, const TriangleMesh& die_W) {
+  die_edges = std::make_unique<btTriangleInfoMap>();
+  // Bullet's defaults are for metre-sized triangles: its connectivity test skips triangles
+  // whose |e1 x e2|^2 is below m_equalVertexThreshold (1e-8: legs under about 10 mm), and
+  // with those a die mesh gets an empty map. The edge distance is a tenth of the mean edge.
+  double edge_sum = 0.0;
+  for (const auto& t : die_W.triangles) {
+    for (int k = 0; k < 3; ++k)
+      edge_sum += (die_W.vertices[t[(k + 1) % 3]] - die_W.vertices[t[k]]).norm();
   }
+  if (!options.bullet_edge_thresholds) {
+    die_edges->m_equalVertexThreshold = btScalar(1e-20);
+    die_edges->m_zeroAreaThreshold = btScalar(1e-20);
+    die_edges->m_edgeDistanceThreshold =
+        btScalar(0.1 * edge_sum / (3.0 * static_cast<double>(die_W.triangles.size())));
+  }
+  btGenerateInternalEdgeInfo(shape, die_edges.get());
+  statics.back()->setCollisionFlags(statics.back()->getCollisionFlags() |
+                                    btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+  gContactAddedCallback = adjustInternalEdges;
+}
 
-  world.setGravity(btVector3(0, 0, btScalar(-options.gravity_m_s2)));
-  world.getSolverInfo().m_numIterations = options.solver_iterations;
+// The ball against the die's mesh goes through ExactTipAlgorithm, either way round.
+void PhysicsCell::Impl::useExactSurface() {
+  for (auto* f : {&exact_func, &exact_func_swapped}) {
+    f->surface = exact;
+    f->counters = &counters;
+  }
+  exact_func.mesh =
+      config.getCollisionAlgorithmCreateFunc(SPHERE_SHAPE_PROXYTYPE, TRIANGLE_MESH_SHAPE_PROXYTYPE);
+  exact_func_swapped.mesh =
+      config.getCollisionAlgorithmCreateFunc(TRIANGLE_MESH_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE);
+  exact_func_swapped.m_swapped = true;
+  dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, TRIANGLE_MESH_SHAPE_PROXYTYPE,
+                                         &exact_func);
+  dispatcher.registerCollisionCreateFunc(TRIANGLE_MESH_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
+                                         &exact_func_swapped);
 }
 
 // The recursive Newton-Euler algorithm on the lumped bodies (each chain joint's links, the tool

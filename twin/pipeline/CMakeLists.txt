@@ -5,6 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(props_pipeline STATIC
   pipeline.cpp
+  cell_model.cpp
   stage.cpp
   progress.cpp
   store_stages.cpp

@@ -12,8 +12,8 @@
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/reports.h"
 #include "twin/pipeline/run_context.h"
-#include "twin/pipeline/summary.h"
 #include "twin/pipeline/stages.h"
+#include "twin/pipeline/summary.h"
 
 namespace props {
 
@@ -119,9 +119,7 @@ class CollisionStage final : public Stage {
     const Trajectory* traj = ctx.followable();
     if (!traj) return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
     const auto started = std::chrono::steady_clock::now();
-    const Scenario& s = ctx.job.scenario;
-    const CellCollision cell(ctx.job.robot, s.cell,
-                             transformedMesh(ctx.job.die.mesh, s.cell.die.X_WD));
+    const CellCollision& cell = ctx.cell->polish();
     auto data = cell.makeData();
     auto report = std::make_shared<CollisionReport>();
     CollisionReport& r = *report;

@@ -52,8 +52,8 @@ class ExportStage final : public Stage {
  public:
   const char* name() const override { return "export"; }
   std::vector<Port> needs() const override {
-    return {Port::kDevices, Port::kCell, Port::kToolPaths, Port::kTrajectory,
-            Port::kCollisionCheck, Port::kPhysicsRun};
+    return {Port::kDevices,    Port::kCell,           Port::kToolPaths,
+            Port::kTrajectory, Port::kCollisionCheck, Port::kPhysicsRun};
   }
   bool usesTrajectory() const override { return true; }
 
@@ -64,8 +64,7 @@ class ExportStage final : public Stage {
     if (!ctx.followable() || !trajectory || !trajectory->written)
       return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
     const ExportSource src =
-        exportSourceFromTask(*ctx.db, ctx.task, ctx.staging / trajectory->file,
-                             ctx.job.scenario.cell.robot.inform_pulses_per_deg);
+        exportSourceFromTask(*ctx.db, ctx.task, ctx.staging / trajectory->file, {});
     if (!src.program.validated) {
       return {StageStatus::kSkipped, "not exported: the run is not validated (" +
                                          src.program.validation +
@@ -77,7 +76,8 @@ class ExportStage final : public Stage {
       Language lang;
       PROPS_DEMAND(languageFrom(n, lang));  // the scenario loader checked the names
       report->languages.push_back(exported(
-          n, exportLanguage(*ctx.db, src, lang, ctx.staging / "export", false, ctx.dir / "export")));
+          n,
+          exportLanguage(*ctx.db, src, lang, ctx.staging / "export", false, ctx.dir / "export")));
     }
     StageResult result;
     result.report = std::move(report);

@@ -87,11 +87,9 @@ double shownShare(const PlacementScore& s) {
   return static_cast<double>(s.free) / static_cast<double>(s.marked);
 }
 
-}  // namespace
-
-RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const DieModel& die,
-                  double grid_m) {
-  const bool die_varied = layout.vary != LayoutVary::kRobot;
+// The world x-y the map shows, so that nothing the search moves or meets falls off it.
+Eigen::AlignedBox2d mapWindow(const LayoutResult& layout, const Scenario& scenario,
+                              const DieModel& die) {
   // The window: the region, the robot's base, the parts near it and both die boxes.
   Eigen::AlignedBox2d window = layout.region;
   window.extend(layout.given_placement.X_WB.translation().head<2>());
@@ -108,17 +106,26 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   }
   const Eigen::Vector2d pad(0.15, 0.15);
   window = Eigen::AlignedBox2d(window.min() - pad, window.max() + pad);
-  const int width = 960, top = 56, bottom = 120, side = 24;
-  const double scale = (width - 2.0 * side) / window.sizes().x();
-  const int map_h = static_cast<int>(std::ceil(window.sizes().y() * scale));
-  RgbImage img(width, top + map_h + bottom, 255);
-  auto px = [&](const Eigen::Vector2d& w) {
+  return window;
+}
+
+// The map's window on the picture, so that every layer draws world x-y at the same pixels.
+struct MapFrame {
+  Eigen::AlignedBox2d window;
+  double scale;
+  int top, side;
+  // World x-y to the picture's pixels (y down).
+  Eigen::Vector2d px(const Eigen::Vector2d& w) const {
     return Eigen::Vector2d(side + (w.x() - window.min().x()) * scale,
                            top + (window.max().y() - w.y()) * scale);
-  };
+  }
+};
+
+// The region where the body may stand, and on it each grid position's best share.
+void drawShares(RgbImage& img, const MapFrame& f, const LayoutResult& layout, double grid_m) {
   // The region where the body may stand.
-  const Eigen::Vector2d r0 = px({layout.region.min().x(), layout.region.max().y()});
-  const Eigen::Vector2d r1 = px({layout.region.max().x(), layout.region.min().y()});
+  const Eigen::Vector2d r0 = f.px({layout.region.min().x(), layout.region.max().y()});
+  const Eigen::Vector2d r1 = f.px({layout.region.max().x(), layout.region.min().y()});
   fillRect(img, static_cast<int>(r0.x()), static_cast<int>(r0.y()), static_cast<int>(r1.x()),
            static_cast<int>(r1.y()), Rgb8{225, 225, 225});
   // Each grid position: the best share over its yaws.
@@ -139,53 +146,66 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
       it->second.second = std::max(it->second.second, v);
     }
   }
-  const double half = 0.5 * grid_m * scale;
+  const double half = 0.5 * grid_m * f.scale;
   for (const auto& [key, cell] : cells) {
-    const Eigen::Vector2d c = px(cell.first);
+    const Eigen::Vector2d c = f.px(cell.first);
     fillRect(img, static_cast<int>(std::lround(c.x() - half)),
              static_cast<int>(std::lround(c.y() - half)),
              static_cast<int>(std::lround(c.x() + half)) - 1,
              static_cast<int>(std::lround(c.y() + half)) - 1, shareColor(cell.second));
   }
+}
+
+// The cell parts' footprints, so that a placement's neighbours show.
+void drawParts(RgbImage& img, const MapFrame& f, const Scenario& scenario) {
   // The parts' footprints.
   for (const CellPart& part : scenario.cell.parts) {
     for (const ConvexPolyhedron& piece : part.shape_P.pieces) {
       const Eigen::AlignedBox3d b = placedBox(piece.bounds(), part.X_WP);
-      const Eigen::Vector2d a = px(b.min().head<2>()), c = px(b.max().head<2>());
+      const Eigen::Vector2d a = f.px(b.min().head<2>()), c = f.px(b.max().head<2>());
       drawLine(img, a.x(), a.y(), c.x(), a.y(), kGrey, 1);
       drawLine(img, c.x(), a.y(), c.x(), c.y(), kGrey, 1);
       drawLine(img, c.x(), c.y(), a.x(), c.y(), kGrey, 1);
       drawLine(img, a.x(), c.y(), a.x(), a.y(), kGrey, 1);
     }
   }
-  auto outline = [&](const Iso3& X_WD, Rgb8 color, int w) {
-    const std::vector<Eigen::Vector2d> f = footprint(die, X_WD);
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      const Eigen::Vector2d a = px(f[i]), b = px(f[(i + 1) % f.size()]);
-      drawLine(img, a.x(), a.y(), b.x(), b.y(), color, w);
-    }
-  };
-  outline(layout.given_placement.X_WD, kGiven, 2);
-  outline(layout.best_placement.X_WD, kInk, 3);
-  // The robot's base, and where the best placement puts it when the robot is varied.
-  auto robotMark = [&](const Iso3& X_WB, Rgb8 color, const std::string& label) {
-    const Eigen::Vector2d b = px(X_WB.translation().head<2>());
-    const double radius = std::max(6.0, 0.08 * scale);
-    fillCircle(img, b.x(), b.y(), radius, color);
-    const Vec3 ahead = X_WB * Vec3(0.25, 0, 0);  // its x axis
-    const Eigen::Vector2d a = px(ahead.head<2>());
-    drawLine(img, b.x(), b.y(), a.x(), a.y(), color, 2);
-    drawText(img, static_cast<int>(b.x() - 0.5 * textWidth(label, 2)),
-             static_cast<int>(b.y() + radius + 6), label, 2, color);
-  };
-  robotMark(layout.given_placement.X_WB, die_varied ? kInk : kGiven,
-            die_varied ? "robot" : "robot (given)");
-  if (!die_varied) robotMark(layout.best_placement.X_WB, kInk, "robot (best)");
-  // The best placement's position marked.
+}
+
+// The die's box footprint at X_WD, outlined.
+void drawOutline(RgbImage& img, const MapFrame& f, const DieModel& die, const Iso3& X_WD,
+                 Rgb8 color, int w) {
+  const std::vector<Eigen::Vector2d> fp = footprint(die, X_WD);
+  for (std::size_t i = 0; i < fp.size(); ++i) {
+    const Eigen::Vector2d a = f.px(fp[i]), b = f.px(fp[(i + 1) % fp.size()]);
+    drawLine(img, a.x(), a.y(), b.x(), b.y(), color, w);
+  }
+}
+
+// A robot's base at X_WB: a disc, its x axis and its label.
+void drawRobotMark(RgbImage& img, const MapFrame& f, const Iso3& X_WB, Rgb8 color,
+                   const std::string& label) {
+  const Eigen::Vector2d b = f.px(X_WB.translation().head<2>());
+  const double radius = std::max(6.0, 0.08 * f.scale);
+  fillCircle(img, b.x(), b.y(), radius, color);
+  const Vec3 ahead = X_WB * Vec3(0.25, 0, 0);  // its x axis
+  const Eigen::Vector2d a = f.px(ahead.head<2>());
+  drawLine(img, b.x(), b.y(), a.x(), a.y(), color, 2);
+  drawText(img, static_cast<int>(b.x() - 0.5 * textWidth(label, 2)),
+           static_cast<int>(b.y() + radius + 6), label, 2, color);
+}
+
+// A placement as the legend states it: x, y and yaw.
+std::string placementText(const Placement& p) {
+  return "x " + fixed(p.x, 3) + " m, y " + fixed(p.y, 3) + " m, yaw " +
+         fixed(std::remainder(p.yaw, 2.0 * M_PI) * 180.0 / M_PI, 1) + " deg";
+}
+
+// The title above the map; below it (from row ly) the colour scale, the two placements' figures
+// and the verdict.
+void drawMapText(RgbImage& img, const LayoutResult& layout, const Scenario& scenario, int side,
+                 int ly) {
+  const bool die_varied = layout.vary != LayoutVary::kRobot;
   const Placement& best = layout.best_placement;
-  const Eigen::Vector2d bp = px({best.x, best.y});
-  drawLine(img, bp.x() - 10, bp.y() - 10, bp.x() + 10, bp.y() + 10, kInk, 3);
-  drawLine(img, bp.x() - 10, bp.y() + 10, bp.x() + 10, bp.y() - 10, kInk, 3);
   // Title, legend and figures.
   drawText(img, side, 14,
            scenario.name + ": reach map, " + toString(layout.vary) + " varied, " +
@@ -197,7 +217,6 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   drawText(img, side, 45,
            "(the grid is a survey by reach alone; collisions are checked at the final placements)",
            1, kInk);
-  const int ly = top + map_h + 12;
   for (int i = 0; i <= 200; ++i) {
     const Rgb8 c = shareColor(i / 200.0);
     fillRect(img, side + i * 2, ly, side + i * 2 + 1, ly + 14, c);
@@ -205,14 +224,11 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
   drawText(img, side, ly + 20, "0 %", 1, kInk);
   drawText(img, side + 190, ly + 20, "50 %", 1, kInk);
   drawText(img, side + 380, ly + 20, "100 %", 1, kInk);
-  const auto pose = [](const Placement& p) {
-    return "x " + fixed(p.x, 3) + " m, y " + fixed(p.y, 3) + " m, yaw " +
-           fixed(std::remainder(p.yaw, 2.0 * M_PI) * 180.0 / M_PI, 1) + " deg";
-  };
-  drawText(img, side + 440, ly, "black: best, " + pose(best), 1, kInk);
+  drawText(img, side + 440, ly, "black: best, " + placementText(best), 1, kInk);
   drawText(img, side + 440, ly + 14,
            "  " + fixed(100.0 * layout.best.reachable_fraction, 2) + " % of points free", 1, kInk);
-  drawText(img, side + 440, ly + 32, "blue: given, " + pose(layout.given_placement), 1, kGiven);
+  drawText(img, side + 440, ly + 32, "blue: given, " + placementText(layout.given_placement), 1,
+           kGiven);
   drawText(img, side + 440, ly + 46,
            "  " + fixed(100.0 * layout.given.reachable_fraction, 2) + " % of points free", 1,
            kGiven);
@@ -221,6 +237,33 @@ RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const Di
                " may stand",
            1, kInk);
   drawText(img, side, ly + 62, layout.verdict.substr(0, 150), 1, kInk);
+}
+
+}  // namespace
+
+RgbImage reachMap(const LayoutResult& layout, const Scenario& scenario, const DieModel& die,
+                  double grid_m) {
+  const bool die_varied = layout.vary != LayoutVary::kRobot;
+  const Eigen::AlignedBox2d window = mapWindow(layout, scenario, die);
+  const int width = 960, top = 56, bottom = 120, side = 24;
+  const double scale = (width - 2.0 * side) / window.sizes().x();
+  const int map_h = static_cast<int>(std::ceil(window.sizes().y() * scale));
+  RgbImage img(width, top + map_h + bottom, 255);
+  const MapFrame f{window, scale, top, side};
+  drawShares(img, f, layout, grid_m);
+  drawParts(img, f, scenario);
+  drawOutline(img, f, die, layout.given_placement.X_WD, kGiven, 2);
+  drawOutline(img, f, die, layout.best_placement.X_WD, kInk, 3);
+  // The robot's base, and where the best placement puts it when the robot is varied.
+  drawRobotMark(img, f, layout.given_placement.X_WB, die_varied ? kInk : kGiven,
+                die_varied ? "robot" : "robot (given)");
+  if (!die_varied) drawRobotMark(img, f, layout.best_placement.X_WB, kInk, "robot (best)");
+  // The best placement's position marked.
+  const Placement& best = layout.best_placement;
+  const Eigen::Vector2d bp = f.px({best.x, best.y});
+  drawLine(img, bp.x() - 10, bp.y() - 10, bp.x() + 10, bp.y() + 10, kInk, 3);
+  drawLine(img, bp.x() - 10, bp.y() + 10, bp.x() + 10, bp.y() - 10, kInk, 3);
+  drawMapText(img, layout, scenario, side, top + map_h + 12);
   return img;
 }
 

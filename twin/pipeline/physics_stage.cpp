@@ -44,24 +44,23 @@ void PhysicsReport::addToSummary(nlohmann::json& summary) const {
 
 std::vector<Metric> PhysicsReport::metrics() const {
   const RunValidation& v = record.validation;
-  return {
-      exactMetric("contact.validated", v.validated),
-      exactMetric("contact.polish_samples", v.stats.samples),
-      toleranceMetric("contact.force_mean_n", v.stats.mean_n, 0.05, 0.0, Better::kNone),
-      toleranceMetric("contact.force_rms_err_n", v.stats.rms_err_n, 0.05, 0.02, Better::kLower),
-      toleranceMetric("contact.force_max_err_n", v.stats.max_err_n, 0.5, 0.05, Better::kLower),
-      toleranceMetric("contact.in_band_fraction", v.stats.in_band_fraction(), 1e-3, 0.0,
-                      Better::kHigher),
-      toleranceMetric("contact.contact_loss_samples", v.stats.contact_loss, 2.0, 0.0,
-                      Better::kLower),
-      toleranceMetric("contact.failed_segments", static_cast<double>(v.failed.size()), 0.0, 0.0,
-                      Better::kLower),
-      toleranceMetric("contact.spring_model_rms_err_n", v.stats.spring_rms_err_n, 0.05, 0.02,
-                      Better::kLower),
-      toleranceMetric("contact.max_joint_tracking_err_rad", v.max_joint_error_rad, 1e-5, 0.1,
-                      Better::kLower),
-      toleranceMetric("contact.max_tcp_tracking_err_m", v.max_tcp_error_m, 1e-5, 0.1,
-                      Better::kLower)};
+  return {exactMetric("contact.validated", v.validated),
+          exactMetric("contact.polish_samples", v.stats.samples),
+          toleranceMetric("contact.force_mean_n", v.stats.mean_n, 0.05, 0.0, Better::kNone),
+          toleranceMetric("contact.force_rms_err_n", v.stats.rms_err_n, 0.05, 0.02, Better::kLower),
+          toleranceMetric("contact.force_max_err_n", v.stats.max_err_n, 0.5, 0.05, Better::kLower),
+          toleranceMetric("contact.in_band_fraction", v.stats.in_band_fraction(), 1e-3, 0.0,
+                          Better::kHigher),
+          toleranceMetric("contact.contact_loss_samples", v.stats.contact_loss, 2.0, 0.0,
+                          Better::kLower),
+          toleranceMetric("contact.failed_segments", static_cast<double>(v.failed.size()), 0.0, 0.0,
+                          Better::kLower),
+          toleranceMetric("contact.spring_model_rms_err_n", v.stats.spring_rms_err_n, 0.05, 0.02,
+                          Better::kLower),
+          toleranceMetric("contact.max_joint_tracking_err_rad", v.max_joint_error_rad, 1e-5, 0.1,
+                          Better::kLower),
+          toleranceMetric("contact.max_tcp_tracking_err_m", v.max_tcp_error_m, 1e-5, 0.1,
+                          Better::kLower)};
 }
 
 // The force and the tracking: the band, each polished path's force chart, the failed segments in
@@ -80,7 +79,8 @@ void PhysicsReport::addToPage(ReportPage& page) const {
          << ")";
   }
   body << "; " << v.blips.size() << " blips shorter than the tool's time constant ("
-       << reportNumber(1e3 * v.band.min_excursion_s) << " ms) and within twice the tolerance.</p>\n";
+       << reportNumber(1e3 * v.band.min_excursion_s)
+       << " ms) and within twice the tolerance.</p>\n";
   std::set<int> paths;
   for (const RunSample& s : rec.samples) {
     if (s.kind == MoveKind::kPolish) paths.insert(s.path);
@@ -109,6 +109,96 @@ void PhysicsReport::addToPage(ReportPage& page) const {
 
 namespace {
 
+// The simulated world of a run: the die where it stands in it (planned, or moved by
+// physics.die_error), its exact faces for a ball tip (with the bump of physics.bump), the robot
+// (the planned one, or the real cell's: physics.robot_urdf), and the faults in words.
+struct SimulatedWorld {
+  Iso3 X_WDsim = Iso3::Identity();
+  std::unique_ptr<ContactSurface> exact;  // null: the tip meets the die's mesh
+  const RobotModel* robot = nullptr;
+  nlohmann::json faults = nlohmann::json::object();
+};
+
+// The polish point `seq` (over every path, toolpath.csv's order) in the die frame.
+Vec3 pointInDie(const RunJob& job, int seq) {
+  for (const ToolPath& path : job.paths_W) {
+    for (const ToolPathPoint& pt : path.points) {
+      if (seq-- == 0) return job.scenario.cell.die.X_WD.inverse() * pt.p_P;
+    }
+  }
+  PROPS_DEMAND(false);  // loadRunJob has checked it
+  return Vec3::Zero();
+}
+
+SimulatedWorld simulatedWorld(const RunJob& job) {
+  const Scenario& s = job.scenario;
+  const PhysicsFaults& faults = s.physics;
+  SimulatedWorld w;
+  w.X_WDsim = s.cell.die.X_WD * faults.X_D_Dsim;
+  // A ball tip meets the die's exact faces (every face: it may touch one it does not polish).
+  const DieModel& die = job.die;
+  if (die.shape && s.cell.tool.tip_shape == TipShape::kSphere) {
+    std::vector<int> all(die.faces.size());
+    for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
+    w.exact =
+        std::make_unique<ContactSurface>(dieFacePatches(die, all), die.mesh, die.faces, w.X_WDsim);
+  }
+  if (faults.die_error) {
+    const Vec3 xyz = faults.X_D_Dsim.translation();
+    const double angle = Eigen::AngleAxisd(faults.X_D_Dsim.linear()).angle();
+    w.faults["die_error"] = {{"xyz_m", {xyz.x(), xyz.y(), xyz.z()}},
+                             {"rotation_deg", angle * 180.0 / M_PI}};
+  }
+  if (faults.bump) {
+    // loadRunJob has checked it: a ball tip, an exact die, a point the paths have.
+    PROPS_DEMAND(w.exact);
+    const Vec3 at_D =
+        faults.bump_point >= 0 ? pointInDie(job, faults.bump_point) : faults.bump_at_D;
+    w.exact->setBump({w.X_WDsim * at_D, faults.bump_height_m, faults.bump_radius_m});
+    w.faults["bump"] = {{"at_die_m", {at_D.x(), at_D.y(), at_D.z()}},
+                        {"point", faults.bump_point},
+                        {"height_m", faults.bump_height_m},
+                        {"radius_m", faults.bump_radius_m}};
+  }
+  w.robot = job.physics_robot ? &*job.physics_robot : &job.robot;
+  if (job.physics_robot) w.faults["robot_urdf"] = s.physics.robot_urdf;
+  return w;
+}
+
+// The run's simulation options: the substep, the force band and the tool's time constant (an
+// excursion shorter than it is a blip, see ForceBand), the progress line.
+SimulationOptions simulationOptions(const RunContext& ctx) {
+  const Scenario& s = ctx.job.scenario;
+  SimulationOptions o;
+  o.physics.substep_hz = ctx.options.substep_hz;
+  o.band = {s.process.force_target_n, s.process.force_tolerance_n};
+  const Compliance& c = s.cell.tool.compliance;
+  o.band.min_excursion_s = c.damping_n_s_per_m / c.stiffness_n_per_m;
+  if (ctx.progress) o.progress = [&ctx](double f) { ctx.progress->update("physics", f); };
+  return o;
+}
+
+// The run stored with the task (one transaction) and written into the folder: run.samples (the
+// database's blocks, encoded once), run.json with the faults, run.csv on request.
+void storeRun(const RunContext& ctx, const nlohmann::json& faults, PhysicsReport& r) {
+  nlohmann::json metrics = runMetricsJson(r.record);
+  metrics["faults"] = faults;  // none: empty
+  const std::vector<SampleBlock> blocks = encodeSampleBlocks(r.record.samples, r.record.substep_s);
+  {
+    Database::Transaction t(*ctx.db);
+    const RunRecord& rec = r.record;
+    r.run_id = ctx.db->storeRun(ctx.task, rec.substep_s, rec.sim_time_s, rec.wall_time_s, blocks,
+                                rec.validation, metrics.dump());
+    t.commit();
+  }
+  writeFileAtomically((ctx.staging / r.samples_file).string(), sampleFile(blocks));
+  writeFileAtomically((ctx.staging / "run.json").string(), metrics.dump(2) + "\n");
+  if (ctx.options.write_csv) {
+    writeFileAtomically((ctx.staging / "run.csv").string(), samplesCsv(r.record.samples));
+    r.wrote_csv = true;
+  }
+}
+
 class PhysicsStage final : public Stage {
  public:
   const char* name() const override { return "physics"; }
@@ -120,93 +210,24 @@ class PhysicsStage final : public Stage {
     const Trajectory* traj = ctx.followable();
     if (!traj) return {StageStatus::kSkipped, "no trajectory: the arm can follow no path"};
     const Scenario& s = ctx.job.scenario;
-    SimulationOptions o;
-    o.physics.substep_hz = ctx.options.substep_hz;
-    o.band = {s.process.force_target_n, s.process.force_tolerance_n};
-    // The tool's time constant (see ForceBand): an excursion shorter than it is a blip.
-    const Compliance& c = s.cell.tool.compliance;
-    o.band.min_excursion_s = c.damping_n_s_per_m / c.stiffness_n_per_m;
-    if (ctx.progress) o.progress = [&ctx](double f) { ctx.progress->update("physics", f); };
+    SimulationOptions o = simulationOptions(ctx);
+    const SimulatedWorld world = simulatedWorld(ctx.job);
+    o.exact_surface = world.exact.get();
     const TrajectoryOptions topt = trajectoryOptions(s);
-    // The die in the simulated world: where planned, or moved by physics.die_error.
-    const PhysicsFaults& faults = s.physics;
-    const Iso3 X_WDsim = s.cell.die.X_WD * faults.X_D_Dsim;
-    // A ball tip meets the die's exact faces (every face: it may touch one it does not polish).
-    std::unique_ptr<ContactSurface> exact;
-    const DieModel& die = ctx.job.die;
-    if (die.shape && s.cell.tool.tip_shape == TipShape::kSphere) {
-      std::vector<int> all(die.faces.size());
-      for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
-      exact =
-          std::make_unique<ContactSurface>(dieFacePatches(die, all), die.mesh, die.faces, X_WDsim);
-      o.exact_surface = exact.get();
-    }
-    nlohmann::json fault_json = nlohmann::json::object();
-    if (faults.die_error) {
-      const Vec3 xyz = faults.X_D_Dsim.translation();
-      const double angle = Eigen::AngleAxisd(faults.X_D_Dsim.linear()).angle();
-      fault_json["die_error"] = {{"xyz_m", {xyz.x(), xyz.y(), xyz.z()}},
-                                 {"rotation_deg", angle * 180.0 / M_PI}};
-    }
-    if (faults.bump) {
-      // loadRunJob has checked it: a ball tip, an exact die, a point the paths have.
-      PROPS_DEMAND(exact);
-      Vec3 at_D = faults.bump_at_D;
-      if (faults.bump_point >= 0) {
-        int seq = 0;
-        bool found = false;
-        for (const ToolPath& path : ctx.job.paths_W) {
-          for (const ToolPathPoint& pt : path.points) {
-            if (seq++ == faults.bump_point) {
-              at_D = s.cell.die.X_WD.inverse() * pt.p_P;
-              found = true;
-            }
-          }
-        }
-        PROPS_DEMAND(found);
-      }
-      exact->setBump({X_WDsim * at_D, faults.bump_height_m, faults.bump_radius_m});
-      fault_json["bump"] = {{"at_die_m", {at_D.x(), at_D.y(), at_D.z()}},
-                            {"point", faults.bump_point},
-                            {"height_m", faults.bump_height_m},
-                            {"radius_m", faults.bump_radius_m}};
-    }
     auto report = std::make_shared<PhysicsReport>();
     PhysicsReport& r = *report;
-    // The simulated world's robot: the planned one, or the real cell's (physics.robot_urdf).
-    const RobotModel& robot = ctx.job.physics_robot ? *ctx.job.physics_robot : ctx.job.robot;
-    if (ctx.job.physics_robot) fault_json["robot_urdf"] = s.physics.robot_urdf;
-    r.record = simulateTrajectory(robot, s.cell, transformedMesh(die.mesh, X_WDsim), *traj,
-                                  topt.press_depth_m,
-                                  fastestFeed(ctx.job.paths_W, topt.default_feed_m_per_s), o);
+    r.record = simulateTrajectory(
+        *world.robot, s.cell, transformedMesh(ctx.job.die.mesh, world.X_WDsim), *traj,
+        topt.press_depth_m, fastestFeed(ctx.job.paths_W, topt.default_feed_m_per_s), o);
     if (!r.record.ok) return {StageStatus::kFailed, r.record.failure};
-    nlohmann::json metrics = runMetricsJson(r.record);
-    // The faults the simulated world was given (none: empty).
-    metrics["faults"] = fault_json;
-    // Encoded once: the database's blocks are run.samples' blocks.
-    const std::vector<SampleBlock> blocks =
-        encodeSampleBlocks(r.record.samples, r.record.substep_s);
-    {
-      Database::Transaction t(*ctx.db);
-      const RunRecord& rec = r.record;
-      r.run_id = ctx.db->storeRun(ctx.task, rec.substep_s, rec.sim_time_s, rec.wall_time_s, blocks,
-                                  rec.validation, metrics.dump());
-      t.commit();
-    }
-    writeFileAtomically((ctx.staging / r.samples_file).string(), sampleFile(blocks));
-    writeFileAtomically((ctx.staging / "run.json").string(), metrics.dump(2) + "\n");
-    if (ctx.options.write_csv) {
-      writeFileAtomically((ctx.staging / "run.csv").string(), samplesCsv(r.record.samples));
-      r.wrote_csv = true;
-    }
-    const bool validated = r.record.validation.validated;
-    const std::size_t failed = r.record.validation.failed.size();
+    storeRun(ctx, world.faults, r);
     StageResult result;
-    result.report = std::move(report);
-    if (!validated) {
-      result.outcome = {StageStatus::kNotValidated,
-                        std::to_string(failed) + " failed segments: not exportable"};
+    if (!r.record.validation.validated) {
+      result.outcome = {
+          StageStatus::kNotValidated,
+          std::to_string(r.record.validation.failed.size()) + " failed segments: not exportable"};
     }
+    result.report = std::move(report);
     return result;
   }
 };

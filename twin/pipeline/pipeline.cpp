@@ -14,8 +14,8 @@
 #include "twin/core/tool_mount.h"
 #include "twin/db/database.h"
 #include "twin/files/atomic_file.h"
-#include "twin/pipeline/calibration_reports.h"
 #include "twin/files/csv.h"
+#include "twin/pipeline/calibration_reports.h"
 #include "twin/pipeline/metrics.h"
 #include "twin/pipeline/replay.h"
 #include "twin/pipeline/report.h"
@@ -211,6 +211,30 @@ void applyCalibration(const std::string& scenario_file, RunJob& job) {
 
 }  // namespace
 
+Eigen::VectorXd scenarioHome(const Scenario& s, const KinematicChain& chain) {
+  // robot.home: one value per joint of the chain, inside the joint limits.
+  const std::vector<double>& home = s.cell.robot.home;
+  if (!home.empty()) {
+    if (home.size() != static_cast<std::size_t>(chain.dof())) {
+      throw InputError(s.file + ": key 'robot.home': expected " + std::to_string(chain.dof()) +
+                       " joint values (the chain " + chain.base_link + " to " + chain.tip_link +
+                       "), got " + std::to_string(home.size()));
+    }
+    for (int j = 0; j < chain.dof(); ++j) {
+      const JointLimits& l = chain.joints[j].limits;
+      if (!std::isfinite(home[j]) ||
+          (l.bounded && !(home[j] >= l.lower - 1e-9 && home[j] <= l.upper + 1e-9))) {
+        std::ostringstream e;
+        e << s.file << ": key 'robot.home': joint " << chain.joints[j].name << " at "
+          << home[j] * 180.0 / M_PI << " deg is outside its limits [" << l.lower * 180.0 / M_PI
+          << ", " << l.upper * 180.0 / M_PI << "] deg";
+        throw InputError(e.str());
+      }
+    }
+  }
+  return armHome(chain, home);
+}
+
 RunJob loadRunJob(const std::string& scenario_file) {
   RunJob job;
   job.scenario = loadScenario(scenario_file);
@@ -232,27 +256,8 @@ RunJob loadRunJob(const std::string& scenario_file) {
     }
     job.physics_robot = std::move(sim);
   }
-  // robot.home: one value per joint of the chain, inside the joint limits.
-  const std::vector<double>& home = s.cell.robot.home;
+  scenarioHome(s, job.robot.chain);  // robot.home checked before anything runs
   const KinematicChain& chain = job.robot.chain;
-  if (!home.empty()) {
-    if (home.size() != static_cast<std::size_t>(chain.dof())) {
-      throw InputError(scenario_file + ": key 'robot.home': expected " +
-                       std::to_string(chain.dof()) + " joint values (the chain " + chain.base_link +
-                       " to " + chain.tip_link + "), got " + std::to_string(home.size()));
-    }
-    for (int j = 0; j < chain.dof(); ++j) {
-      const JointLimits& l = chain.joints[j].limits;
-      if (!std::isfinite(home[j]) ||
-          (l.bounded && !(home[j] >= l.lower - 1e-9 && home[j] <= l.upper + 1e-9))) {
-        std::ostringstream e;
-        e << scenario_file << ": key 'robot.home': joint " << chain.joints[j].name << " at "
-          << home[j] * 180.0 / M_PI << " deg is outside its limits [" << l.lower * 180.0 / M_PI
-          << ", " << l.upper * 180.0 / M_PI << "] deg";
-        throw InputError(e.str());
-      }
-    }
-  }
   const std::vector<double>& ppd = s.cell.robot.inform_pulses_per_deg;
   if (!ppd.empty() && ppd.size() != static_cast<std::size_t>(chain.dof())) {
     throw InputError(scenario_file + ": key 'robot.export.inform_pulses_per_deg': expected " +
@@ -277,13 +282,13 @@ RunJob loadRunJob(const std::string& scenario_file) {
     std::cerr << "props: warning: " << scenario_file << ": the tilt cone's axis is "
               << path_options.tilt_axis_from << "; process.approach_axis sets it\n";
   }
-  const std::vector<ToolPath> paths_D = planToolPaths(job.die, path_options);
+  job.paths_D = planToolPaths(job.die, path_options);
   job.polished = s.process.faces;
   if (job.polished.empty()) {
     for (const DieFace& f : job.die.faces) job.polished.push_back(f.index);
   }
-  job.coverage = faceCoverage(job.die, paths_D, job.polished, s.cell.tool.tip_radius_m);
-  job.paths_W = toolPathsInWorld(paths_D, s.cell.die.X_WD);
+  job.coverage = faceCoverage(job.die, job.paths_D, job.polished, s.cell.tool.tip_radius_m);
+  job.paths_W = toolPathsInWorld(job.paths_D, s.cell.die.X_WD);
   job.path_stats = toolPathStats(job.paths_W);
   // A fault's bump at a polish point: one the paths have, checked before anything runs.
   if (s.physics.bump) {
@@ -324,6 +329,7 @@ std::unique_ptr<RunContext> runPipeline(RunJob job, const RunOptions& options,
   checkStageOrder(stages);
   auto ctx = std::make_unique<RunContext>();
   ctx->job = std::move(job);
+  ctx->cell = std::make_unique<CellModel>(ctx->job);
   ctx->options = options;
   ctx->dir = runFolder(ctx->job.scenario, options);
   std::error_code ec;

@@ -30,6 +30,10 @@ StageList checkStages();
 // before it gives: an order that cannot work (runPipeline checks it before anything is written).
 void checkStageOrder(const StageList& stages);
 
+// The scenario's arm home on `chain` (armHome: robot.home, else the joints' mid-range). Throws
+// InputError naming robot.home when it has the wrong length or leaves a joint's limits.
+Eigen::VectorXd scenarioHome(const Scenario& scenario, const KinematicChain& chain);
+
 // The scenario, its robot, its die (twin/cad) and its tool paths in the world frame. Throws
 // InputError for bad input (naming the file) and for a scenario without a die.
 RunJob loadRunJob(const std::string& scenario_file);

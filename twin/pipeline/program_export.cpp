@@ -77,7 +77,13 @@ ExportSource exportSourceFromTask(Database& db, std::int64_t task, const fs::pat
     throw InputError("--pulses-per-deg: expected " + std::to_string(src.chain.dof()) +
                      " values, got " + std::to_string(inform_pulses_per_deg.size()));
   }
+  // Pulses per degree: those given, else the task's (robot.export, as its devices stage stored
+  // them).
   src.settings.inform_pulses_per_deg = inform_pulses_per_deg;
+  if (src.settings.inform_pulses_per_deg.empty()) {
+    src.settings.inform_pulses_per_deg =
+        db.loadExportSettings(task).value_or(std::vector<double>{});
+  }
   const auto metrics = db.loadMetrics(task);
   // The trajectory: the file the task's stages named.
   std::error_code ec;
@@ -100,8 +106,8 @@ ExportSource exportSourceFromTask(Database& db, std::int64_t task, const fs::pat
   // The faces the paths polish: the good path's runs, else the planned tool paths.
   std::vector<int> faces = db.loadGoodPathFaces(task);
   if (faces.empty()) faces = db.loadToolPathFaces(task);
-  src.program = buildRobotProgram(trajectory, src.chain, *X_WB, *X_WD, tool.X_FT, tool.X_TC,
-                                  faces, ProgramOptions{});
+  src.program = buildRobotProgram(trajectory, src.chain, *X_WB, *X_WD, tool.X_FT, tool.X_TC, faces,
+                                  ProgramOptions{});
   src.program.name = t.scenario_name;
   src.program.robot = src.robot;
   if (const auto c = db.loadCalibration(task)) src.calibration = c->label;

@@ -33,14 +33,14 @@ struct ExportSource {
 };
 
 // From a task in the database and its trajectory file (its SHA-256 checked against the
-// task's trajectory.sha256 metric), validated or not by the gate. Throws InputError naming the
-// task or the file.
+// task's trajectory.sha256 metric), validated or not by the gate; INFORM's pulses per degree
+// those given, else the task's. Throws InputError naming the task or the file.
 ExportSource exportSourceFromTask(Database& db, std::int64_t task,
                                   const std::filesystem::path& trajectory_file,
                                   const std::vector<double>& inform_pulses_per_deg);
 
 struct LanguageExport {
-  Language language = Language::kRapid;
+  Language language = nullptr;
   ExportedProgram program;
   ExportCheck check;
   std::filesystem::path dir;  // where its files are

@@ -42,12 +42,8 @@ void ImagesReport::addToPage(ReportPage& page) const {
 }
 
 nlohmann::json VideoReport::json() const {
-  return {{"file", file},
-          {"frames", frames},
-          {"duration_s", duration_s},
-          {"wall_s", wall_s},
-          {"ik_failures", 0},
-          {"branch_changes", 0}};
+  return {{"file", file},     {"frames", frames}, {"duration_s", duration_s},
+          {"wall_s", wall_s}, {"ik_failures", 0}, {"branch_changes", 0}};
 }
 
 namespace {

@@ -8,6 +8,7 @@
 
 #include "twin/cad/die_model.h"
 #include "twin/core/error.h"
+#include "twin/pipeline/pipeline.h"
 #include "twin/render/caption.h"
 #include "twin/render/video_writer.h"
 #include "twin/scenario/scenario_loader.h"
@@ -109,7 +110,7 @@ CellScene makeCellScene(const CellForRender& c, ColorBy by, const Eigen::VectorX
   if (!c.paths_W.empty()) {
     cell.setToolPaths(c.paths_W, Iso3::Identity(), pathColoring(c.scenario, by));
   }
-  if (q.size() > 0) cell.setJoints(q);
+  cell.setJoints(q.size() > 0 ? q : scenarioHome(c.scenario, c.robot.chain));
   return cell;
 }
 

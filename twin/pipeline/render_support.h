@@ -34,7 +34,8 @@ CellForRender loadCellForRender(const std::string& scenario_file);
 CellForRender prepareCellForRender(Scenario scenario, RobotModel robot, TriangleMesh die_mesh_D,
                                    std::vector<ToolPath> paths_W);
 
-// The cell as a scene at the robot's joints q (empty: home, q = 0), paths coloured by `by`.
+// The cell as a scene at the robot's joints q (empty: at the arm's home, scenarioHome), paths
+// coloured by `by`.
 CellScene makeCellScene(const CellForRender& cell, ColorBy by, const Eigen::VectorXd& q = {});
 
 // "1280x720" into width and height; throws InputError naming the flag for anything else or for

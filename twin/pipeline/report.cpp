@@ -122,10 +122,12 @@ nlohmann::json scenarioJson(const Scenario& s, const RobotModel& robot) {
                  {"damping_n_s_per_m", t.compliance.damping_n_s_per_m}}},
                {"body_polyhedra", t.body_T.pieces.size()}};
   const ProcessParams& p = s.process;
-  j["process"] = {
-      {"feed_rate_m_per_s", p.feed_rate_m_per_s}, {"approach_height_m", p.approach_height_m},
-      {"pattern", toString(p.pattern)},           {"step_over_m", p.step_over_m},
-      {"force_target_n", p.force_target_n},       {"force_tolerance_n", p.force_tolerance_n}};
+  j["process"] = {{"feed_rate_m_per_s", p.feed_rate_m_per_s},
+                  {"approach_height_m", p.approach_height_m},
+                  {"pattern", p.pattern},
+                  {"step_over_m", p.step_over_m},
+                  {"force_target_n", p.force_target_n},
+                  {"force_tolerance_n", p.force_tolerance_n}};
   j["outputs"] = {{"images", s.outputs.images}, {"video", s.outputs.video}};
   return j;
 }

@@ -24,8 +24,8 @@ struct ToolPathsReport final : StageReport {
 
 struct TrajectoryReport final : StageReport {
   std::string file = "trajectory.csv";
-  bool written = false;     // trajectory.csv written (the trajectory can be followed)
-  std::string sha256;       // of trajectory.csv; empty when it was not written
+  bool written = false;                // trajectory.csv written (the trajectory can be followed)
+  std::string sha256;                  // of trajectory.csv; empty when it was not written
   double largest_path_step_rad = 0.0;  // ik.largest_path_step_rad
   std::size_t knots = 0;
   double duration_s = 0.0;
@@ -101,7 +101,7 @@ struct PhysicsReport final : StageReport {
 // One image of the run: a view at a moment of the trajectory (or at home).
 struct ImageShot {
   std::string view, file;
-  bool home = true;  // at q = 0; else at t_s of the trajectory
+  bool home = true;  // at the arm's home (armHome); else at t_s of the trajectory
   double t_s = 0.0;
   int path = -1, pass = 0;
   std::string note;  // what the moment is ("start of face 22, pass 1")

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "twin/core/tool_path.h"
 #include "twin/core/trajectory.h"
 #include "twin/db/database.h"
+#include "twin/pipeline/cell_model.h"
 #include "twin/pipeline/progress.h"
 #include "twin/pipeline/stage.h"
 
@@ -36,7 +38,8 @@ struct RunJob {
   Scenario scenario;
   RobotModel robot;
   DieModel die;
-  std::vector<ToolPath> paths_W;  // world frame
+  std::vector<ToolPath> paths_D;  // as planned, in the die frame
+  std::vector<ToolPath> paths_W;  // the same in the world frame (X_WD paths_D)
   std::vector<int> polished;      // the faces the paths are planned on
   std::vector<double> coverage;   // per polished face
   ToolPathStats path_stats;
@@ -66,6 +69,9 @@ struct RunContext {
   // scenario file's text, taken when the run starts.
   std::vector<InputFileRow> inputs;
   std::string scenario_text;
+
+  // The cell's collision models, built once for the run (runPipeline) and shared by its stages.
+  std::unique_ptr<CellModel> cell;
 
   // The one trajectory: built by the trajectory stage, followed by every stage after it.
   std::optional<Trajectory> trajectory;

@@ -243,17 +243,17 @@ std::vector<std::string> writeRunReport(const RunContext& ctx, const std::vector
   // Self-contained: the style is in the page, the images beside it; no script, no network.
   std::ostringstream out;
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
-       << html(job.scenario.name) << ": PROPS twin run</title>\n<style>\n"
-       << "body{font-family:sans-serif;margin:2em;max-width:1500px;color:#222}\n"
-       << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
-          "padding:2px 8px;text-align:left;font-size:90%}\n"
-       << "tr.failed td,tr.not_validated td{background:#fde0dc}tr.ok td{background:#e6f4ea}\n"
-       << "img{max-width:100%;border:1px solid #ddd}figure{display:inline-block;margin:4px;"
-          "width:19%}figure img{width:100%}\n"
-       << ".plots img{width:48%;margin:2px}\n"
-       << "@media print{.plots img{width:48%;page-break-inside:avoid}figure{width:45%}}\n"
-       << "</style>\n</head>\n<body>\n"
-       << body.str() << "</body>\n</html>\n";
+      << html(job.scenario.name) << ": PROPS twin run</title>\n<style>\n"
+      << "body{font-family:sans-serif;margin:2em;max-width:1500px;color:#222}\n"
+      << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
+         "padding:2px 8px;text-align:left;font-size:90%}\n"
+      << "tr.failed td,tr.not_validated td{background:#fde0dc}tr.ok td{background:#e6f4ea}\n"
+      << "img{max-width:100%;border:1px solid #ddd}figure{display:inline-block;margin:4px;"
+         "width:19%}figure img{width:100%}\n"
+      << ".plots img{width:48%;margin:2px}\n"
+      << "@media print{.plots img{width:48%;page-break-inside:avoid}figure{width:45%}}\n"
+      << "</style>\n</head>\n<body>\n"
+      << body.str() << "</body>\n</html>\n";
   writeFileAtomically((page.dir / "report.html").string(), out.str());
   page.files.push_back("report.html");
   return page.files;

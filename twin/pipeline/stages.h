@@ -44,17 +44,19 @@ TrajectoryOptions trajectoryOptions(const Scenario& scenario);
 GoodPathOptions goodPathOptions(const Scenario& scenario);
 
 struct RunJob;
-// The job's good path (from and back to the arm's home, jobHome).
-GoodPath jobGoodPath(const RunJob& job);
+class CellModel;
+// The job's good path (from and back to the arm's home, jobHome) in the job's cell; with
+// `baseline` also the fixed lift-and-move trajectory's figures, for comparison.
+GoodPath jobGoodPath(const RunJob& job, const CellModel& cell, bool baseline = false);
 
 // The arm's home: the scenario's robot.home (checked by loadRunJob), else the middle of each
 // joint's range.
 Eigen::VectorXd jobHome(const RunJob& job);
 // The surface grid of the job's planned faces at `spacing`, in the world, each point marked
 // (planners/good_path.h markGrid).
-std::vector<PointRecord> jobGridMarks(const RunJob& job, double spacing);
+std::vector<PointRecord> jobGridMarks(const RunJob& job, const CellModel& cell, double spacing);
 // The job's trajectory, as the trajectory stage builds it (the IK seeded at the home): the good
 // path's, or with planning.good_path false the tool paths joined by lift-and-move links.
-Trajectory jobTrajectory(const RunJob& job);
+Trajectory jobTrajectory(const RunJob& job, const CellModel& cell);
 
 }  // namespace props

@@ -28,6 +28,7 @@ class DevicesStage final : public Stage {
     Database::Transaction t(*ctx.db);
     ctx.db->storeRobot(ctx.task, ctx.job.robot);
     if (ctx.job.calibration) ctx.db->storeCalibration(ctx.task, *ctx.job.calibration);
+    ctx.db->storeExportSettings(ctx.task, ctx.job.scenario.cell.robot.inform_pulses_per_deg);
     ctx.db->storeTool(ctx.task, ctx.job.scenario.cell.tool);
     const std::int64_t die_id = ctx.db->storeDie(ctx.task, ctx.job.scenario.cell.die);
     ctx.db->storeDieGeometry(die_id, ctx.job.die);
@@ -58,7 +59,8 @@ class ToolPathsStage final : public Stage {
     t.commit();
     auto report = std::make_shared<ToolPathsReport>();
     report->stats = ctx.job.path_stats;
-    for (double c : ctx.job.coverage) report->coverage_min_face = std::min(report->coverage_min_face, c);
+    for (double c : ctx.job.coverage)
+      report->coverage_min_face = std::min(report->coverage_min_face, c);
     StageResult result;
     result.report = std::move(report);
     return result;

@@ -49,11 +49,11 @@ nlohmann::json bbox(const Eigen::AlignedBox3d& b) {
   return {b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z()};
 }
 
-// The cell in the world frame at the robot's home (q = 0): where everything stands.
+// The cell in the world frame with the arm at its home (armHome): where everything stands.
 nlohmann::json cellJson(const Scenario& s, const RobotModel& robot) {
   Eigen::AlignedBox3d all;
   std::vector<Iso3> X_BL;
-  const Eigen::VectorXd home = Eigen::VectorXd::Zero(robot.chain.dof());
+  const Eigen::VectorXd home = armHome(robot.chain, s.cell.robot.home);
   robot.linkPoses(home, X_BL);
   Eigen::AlignedBox3d robot_box;
   for (std::size_t i = 0; i < robot.links.size(); ++i) {
@@ -82,40 +82,44 @@ nlohmann::json planJson(const GoodPathStats& st, const std::vector<std::string>&
   const auto share = [](long part, long whole) {
     return whole > 0 ? double(part) / double(whole) : 1.0;
   };
-  return {{"points", st.points},
-          {"free", st.free},
-          {"colliding", st.colliding},
-          {"unreachable", st.unreachable},
-          {"tilted", st.tilted},
-          {"polished", st.polished},
-          // Of the points asked for, and of the free ones, the share the good path polishes.
-          {"coverage_requested", share(st.polished, st.points)},
-          {"coverage_free", share(st.polished, st.free)},
-          {"runs", st.runs},
-          {"cuts_joint_jump", st.cuts_jump},
-          {"cuts_colliding_step", st.cuts_motion},
-          {"links", st.links},
-          {"direct_links", st.direct_links},
-          {"lift_links", st.lift_links},
-          {"via_home_links", st.via_home_links},
-          {"repairs", st.repairs},
-          {"repairs_solved", st.repairs_solved},
-          {"repair_ms_p50", percentile(st.repair_ms, 50)},
-          {"repair_ms_p95", percentile(st.repair_ms, 95)},
-          {"repair_ms_max", percentile(st.repair_ms, 100)},
-          {"repair_length_before_rad", st.length_before_rad},
-          {"repair_length_after_rad", st.length_after_rad},
-          {"failed_repairs", failed_repairs},
-          {"final_colliding_configurations", st.final_colliding_configurations},
-          {"final_checked_configurations", st.final_checked_configurations},
-          {"air_time_s", st.air_time_s},
-          {"cycle_time_s", st.cycle_time_s},
-          {"baseline_air_time_s", st.baseline_air_time_s},
-          {"baseline_cycle_time_s", st.baseline_cycle_time_s},
-          {"baseline_checked_configurations", st.baseline_checked_configurations},
-          {"baseline_colliding_configurations", st.baseline_colliding_configurations},
-          {"plan_time_s", st.plan_time_s},
-          {"rounds", st.rounds}};
+  nlohmann::json j = {
+      {"points", st.points},
+      {"free", st.free},
+      {"colliding", st.colliding},
+      {"unreachable", st.unreachable},
+      {"tilted", st.tilted},
+      {"polished", st.polished},
+      // Of the points asked for, and of the free ones, the share the good path polishes.
+      {"coverage_requested", share(st.polished, st.points)},
+      {"coverage_free", share(st.polished, st.free)},
+      {"runs", st.runs},
+      {"cuts_joint_jump", st.cuts_jump},
+      {"cuts_colliding_step", st.cuts_motion},
+      {"links", st.links},
+      {"direct_links", st.direct_links},
+      {"lift_links", st.lift_links},
+      {"via_home_links", st.via_home_links},
+      {"repairs", st.repairs},
+      {"repairs_solved", st.repairs_solved},
+      {"repair_ms_p50", percentile(st.repair_ms, 50)},
+      {"repair_ms_p95", percentile(st.repair_ms, 95)},
+      {"repair_ms_max", percentile(st.repair_ms, 100)},
+      {"repair_length_before_rad", st.length_before_rad},
+      {"repair_length_after_rad", st.length_after_rad},
+      {"failed_repairs", failed_repairs},
+      {"final_colliding_configurations", st.final_colliding_configurations},
+      {"final_checked_configurations", st.final_checked_configurations},
+      {"air_time_s", st.air_time_s},
+      {"cycle_time_s", st.cycle_time_s},
+      {"plan_time_s", st.plan_time_s},
+      {"rounds", st.rounds}};
+  if (st.baseline_planned) {
+    j.update({{"baseline_air_time_s", st.baseline_air_time_s},
+              {"baseline_cycle_time_s", st.baseline_cycle_time_s},
+              {"baseline_checked_configurations", st.baseline_checked_configurations},
+              {"baseline_colliding_configurations", st.baseline_colliding_configurations}});
+  }
+  return j;
 }
 
 const PassResult* largestPassShift(const RunValidation& v) {
@@ -300,7 +304,7 @@ nlohmann::json summaryJson(const RunContext& ctx, double elapsed_s) {
               {"import_warnings", job.die.import_warnings}};
   const ToolPathStats& st = job.path_stats;
   j["toolpaths"] = {{"file", "toolpath.csv"},
-                    {"pattern", toString(s.process.pattern)},
+                    {"pattern", s.process.pattern},
                     {"faces", job.polished},
                     {"points", st.points},
                     {"polish_points", st.polish_points},

@@ -39,8 +39,9 @@ nlohmann::json planJson(const GoodPathStats& stats, const std::vector<std::strin
 // wall_s and the fields of its report (StageReport::json).
 nlohmann::json stageJson(const StageRecord& record);
 
-// summary.json: the job, the cell, the stages and what each report adds (StageReport::addToSummary).
-nlohmann::json summaryJson(const RunContext& context, double elapsed_s);
+// summary.json: the job, the cell, the stages and what each report adds
+// (StageReport::addToSummary).
+nlohmann::json summaryJson(const RunContext& ctx, double elapsed_s);
 
 // A few lines for the terminal about the physics stage's run (task `task`, folder `dir`).
 std::string physicsText(const PhysicsReport& physics, std::int64_t task,

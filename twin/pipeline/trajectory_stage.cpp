@@ -12,8 +12,8 @@
 #include "twin/pipeline/report.h"
 #include "twin/pipeline/run_context.h"
 #include "twin/pipeline/run_report.h"
-#include "twin/pipeline/summary.h"
 #include "twin/pipeline/stages.h"
+#include "twin/pipeline/summary.h"
 #include "twin/pipeline/trajectory_file.h"
 
 namespace props {
@@ -37,24 +37,17 @@ GoodPathOptions goodPathOptions(const Scenario& s) {
 }
 
 Eigen::VectorXd jobHome(const RunJob& job) {
-  const std::vector<double>& home = job.scenario.cell.robot.home;
-  if (home.empty()) return midRange(job.robot.chain);
-  PROPS_DEMAND(home.size() == static_cast<std::size_t>(job.robot.chain.dof()));  // loadRunJob's
-  return Eigen::Map<const Eigen::VectorXd>(home.data(), static_cast<Eigen::Index>(home.size()));
+  return armHome(job.robot.chain, job.scenario.cell.robot.home);  // checked by loadRunJob
 }
 
-GoodPath jobGoodPath(const RunJob& job) {
-  const Scenario& s = job.scenario;
-  const TriangleMesh die_W = transformedMesh(job.die.mesh, s.cell.die.X_WD);
-  const CellCollision polish(job.robot, s.cell, die_W);
-  CellCollisionOptions air_options;
-  air_options.tip_against_die = true;
-  const CellCollision air(job.robot, s.cell, die_W, air_options);
-  return planGoodPath(job.robot, s.cell, polish, air, job.paths_W, jobHome(job),
-                      goodPathOptions(s));
+GoodPath jobGoodPath(const RunJob& job, const CellModel& cell, bool baseline) {
+  GoodPathOptions options = goodPathOptions(job.scenario);
+  options.baseline = baseline;
+  return planGoodPath(job.robot, job.scenario.cell, cell.polish(), cell.air(), job.paths_W,
+                      jobHome(job), options);
 }
 
-std::vector<PointRecord> jobGridMarks(const RunJob& job, double spacing) {
+std::vector<PointRecord> jobGridMarks(const RunJob& job, const CellModel& cell, double spacing) {
   std::vector<SurfaceGridPoint> grid = surfaceGrid(job.die, spacing, job.polished);
   const Scenario& s = job.scenario;
   const Iso3& X_WD = s.cell.die.X_WD;
@@ -62,12 +55,11 @@ std::vector<PointRecord> jobGridMarks(const RunJob& job, double spacing) {
     g.p = X_WD * g.p;
     g.n = X_WD.linear() * g.n;
   }
-  const CellCollision polish(job.robot, s.cell, transformedMesh(job.die.mesh, X_WD));
-  return markGrid(job.robot, s.cell, polish, grid, jobHome(job), goodPathOptions(s));
+  return markGrid(job.robot, s.cell, cell.polish(), grid, jobHome(job), goodPathOptions(s));
 }
 
-Trajectory jobTrajectory(const RunJob& job) {
-  if (job.scenario.planning.good_path) return jobGoodPath(job).trajectory;
+Trajectory jobTrajectory(const RunJob& job, const CellModel& cell) {
+  if (job.scenario.planning.good_path) return jobGoodPath(job, cell).trajectory;
   return buildTrajectory(job.robot, job.scenario.cell, job.paths_W, jobHome(job),
                          trajectoryOptions(job.scenario));
 }
@@ -127,7 +119,7 @@ void storeGoodPath(const RunContext& ctx, const GoodPath& g) {
         {p.face, p.pass, p.global_point, p.p_W, static_cast<int>(p.mark), p.reason, p.tilt_rad});
   }
   const Tool& tool = ctx.job.scenario.cell.tool;
-  const Vec3 axis_C = (tool.X_TC.linear().transpose() * tool.compliance.axis_T).normalized();
+  const Vec3 axis_C = tool.complianceAxis_C();
   Database::Transaction t(*ctx.db);
   ctx.db->storeCollisionMarks(ctx.task, marks);
   ctx.db->storeGoodPath(ctx.task, g.runs_W, g.run_source, g.trajectory, axis_C);
@@ -184,7 +176,7 @@ class TrajectoryStage final : public Stage {
     auto r = std::make_shared<TrajectoryReport>();
     StageResult result;
     if (job.scenario.planning.good_path) {
-      GoodPath g = jobGoodPath(job);
+      GoodPath g = jobGoodPath(job, *ctx.cell);
       writeFileAtomically((ctx.staging / r->marks_file).string(), marksCsv(g.points));
       storeGoodPath(ctx, g);
       r->plan = g.stats;
@@ -196,7 +188,7 @@ class TrajectoryStage final : public Stage {
       }
       result.trajectory = std::move(g.trajectory);
     } else {
-      result.trajectory = jobTrajectory(job);
+      result.trajectory = jobTrajectory(job, *ctx.cell);
     }
     const Trajectory& t = *result.trajectory;
     r->knots = t.knots.size();

@@ -63,9 +63,10 @@ const std::map<char, std::array<std::uint8_t, 7>>& font() {
 
 }  // namespace
 
-void drawText(RgbImage& img, int x, int y, const std::string& s, int scale, Rgb8 c, bool vertical) {
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char ch = static_cast<char>(std::toupper(static_cast<unsigned char>(s[i])));
+void drawText(RgbImage& image, int x, int y, const std::string& text, int scale, Rgb8 color,
+              bool vertical) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = static_cast<char>(std::toupper(static_cast<unsigned char>(text[i])));
     const auto it = font().find(ch);
     if (it == font().end()) continue;  // space and unknown characters leave a gap
     for (int row = 0; row < 7; ++row) {
@@ -75,9 +76,9 @@ void drawText(RgbImage& img, int x, int y, const std::string& s, int scale, Rgb8
           for (int dx = 0; dx < scale; ++dx) {
             const int u = static_cast<int>(i) * 6 * scale + col * scale + dx, v = row * scale + dy;
             if (vertical) {
-              img.set(x + v, y - u, c[0], c[1], c[2]);
+              image.set(x + v, y - u, color[0], color[1], color[2]);
             } else {
-              img.set(x + u, y + v, c[0], c[1], c[2]);
+              image.set(x + u, y + v, color[0], color[1], color[2]);
             }
           }
         }
@@ -86,8 +87,8 @@ void drawText(RgbImage& img, int x, int y, const std::string& s, int scale, Rgb8
   }
 }
 
-int textWidth(const std::string& s, int scale) {
-  return static_cast<int>(s.size()) * 6 * scale;
+int textWidth(const std::string& text, int scale) {
+  return static_cast<int>(text.size()) * 6 * scale;
 }
 
 }  // namespace props

@@ -34,6 +34,6 @@ Rgb8 forceColor(double force_n, double min_n, double max_n);
 std::vector<Rgb8> pathPointColors(const std::vector<ToolPath>& paths, const PathColoring& coloring);
 
 // The legend (kinds, collision marks) or the force colour bar, in the image's top-left corner.
-void drawPathLegend(RgbImage& image, const PathColoring& coloring);
+void drawPathLegend(RgbImage& img, const PathColoring& coloring);
 
 }  // namespace props

@@ -3,4 +3,5 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(props_scenario scenario_loader.cpp)
 add_library(props::scenario ALIAS props_scenario)
-target_link_libraries(props_scenario PUBLIC props::core PRIVATE yaml-cpp props_warnings)
+target_link_libraries(props_scenario PUBLIC props::core PRIVATE props::export props::toolpath yaml-cpp
+                                                          props_warnings)

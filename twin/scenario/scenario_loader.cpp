@@ -14,6 +14,8 @@
 #include "twin/core/file_name.h"
 #include "twin/core/primitives.h"
 #include "twin/core/robot_program.h"
+#include "twin/export/export.h"
+#include "twin/toolpath/patterns.h"
 
 namespace props {
 namespace fs = std::filesystem;
@@ -296,9 +298,9 @@ ConvexUnion readShapes(const MapReader& parent, const std::string& key) {
 
 // outputs.export: a list of language names, or "all".
 std::vector<std::string> readLanguages(const MapReader& o) {
-  const std::vector<std::string>& known = programLanguageNames();
-  std::string names;
-  for (const auto& n : known) names += (names.empty() ? "" : ", ") + n;
+  std::vector<std::string> known;
+  for (const Language l : allLanguages()) known.emplace_back(toString(l));
+  const std::string names = languageNameList();
   const YAML::Node n = o.get("export");
   if (n.IsScalar() && n.as<std::string>() == "all") return known;
   if (!n.IsSequence()) {
@@ -477,7 +479,13 @@ ProcessParams readProcess(const MapReader& m) {
       p.faces.push_back(static_cast<int>(f));
     }
   }
-  p.pattern = choice(m, "pattern", p.pattern);
+  if (m.has("pattern")) {
+    p.pattern = m.string("pattern");
+    if (!patternNamed(p.pattern)) {
+      m.fail(m.get("pattern"), "key '" + m.join("pattern") + "': expected one of " +
+                                   patternNameList() + ", got '" + p.pattern + "'");
+    }
+  }
   p.force_target_n = m.number("force_target_n", p.force_target_n);
   p.force_tolerance_n = m.number("force_tolerance_n", p.force_tolerance_n);
   if (!(p.feed_rate_m_per_s > 0.0) || !(p.step_over_m > 0.0) || !(p.spacing_m > 0.0) ||
@@ -611,7 +619,8 @@ std::vector<CameraEntry> readCameras(const std::string& path, const YAML::Node& 
 
 namespace {
 
-Scenario readScenario(const std::string& path) {
+// The YAML of the scenario file, once it is known to be one of a sane size.
+YAML::Node loadScenarioYaml(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path + ": no such scenario file");
   checkInputFile(path, "scenario file", kMaxScenarioBytes);
@@ -622,6 +631,85 @@ Scenario readScenario(const std::string& path) {
     throw InputError(placeIn(path, e.mark.line + 1, e.mark.column + 1) +
                      ": malformed YAML: " + e.msg);
   }
+  return root;
+}
+
+// parts: [{name, kind, pose, shapes}], the names unique and each part with a shape.
+std::vector<CellPart> readParts(const MapReader& m, const std::string& path) {
+  std::vector<CellPart> parts;
+  const YAML::Node list = m.get("parts");
+  if (!list.IsSequence()) m.fail(list, "key 'parts': expected a list");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const MapReader p(path, list[i], "parts[" + std::to_string(i) + "]");
+    p.allow({"name", "kind", "pose", "shapes"});
+    CellPart part;
+    part.name = p.string("name");
+    if (!names.insert(part.name).second)
+      p.fail(p.get("name"), "duplicate part name '" + part.name + "'");
+    part.kind = choice(p, "kind", PartKind::kTable);
+    part.X_WP = readPose(p, "pose");
+    part.shape_P = readShapes(p, "shapes");
+    if (part.shape_P.empty()) p.fail(list[i], "part '" + part.name + "' needs at least one shape");
+    parts.push_back(std::move(part));
+  }
+  return parts;
+}
+
+// calibration: {robot: report.json, die: die.json}
+CalibrationFiles readCalibration(const MapReader& c) {
+  CalibrationFiles calibration;
+  c.allow({"robot", "die"});
+  if (c.has("robot")) calibration.robot_report = c.existingFile("robot");
+  if (c.has("die")) calibration.die_report = c.existingFile("die");
+  return calibration;
+}
+
+// outputs.dir, confined so that a scenario cannot write its run anywhere it likes.
+std::string readOutputDir(const MapReader& o, const std::string& path) {
+  // Confined: a relative path of safe file names, inside the scenario's folder or the one
+  // above it (scenarios/ beside results/); a run folder elsewhere is a flag's (--out).
+  const std::string text = o.string("dir");
+  const fs::path rel = fs::path(text).lexically_normal();
+  bool ok = !text.empty() && rel.is_relative();
+  int depth = 0, lowest = 0;
+  for (const fs::path& part : rel) {
+    const std::string name = part.string();
+    if (name == "..") {
+      lowest = std::min(lowest, --depth);
+    } else if (name == "." || name.empty()) {
+      continue;
+    } else if (isSafeFileName(name)) {
+      ++depth;
+    } else {
+      ok = false;
+    }
+  }
+  if (!ok || lowest < -1 || depth < 1) {
+    o.fail(o.get("dir"), "key '" + o.join("dir") +
+                             "': expected a relative path of file names "
+                             "inside the scenario's folder or the one above it (" +
+                             safeFileNameRule() +
+                             " each); a run folder elsewhere is given by "
+                             "props run --out");
+  }
+  return (fs::path(path).parent_path() / rel).lexically_normal().string();
+}
+
+// outputs: {dir, images, video, cameras, export}; absent keys keep their defaults.
+OutputOptions readOutputs(const MapReader& o, const std::string& path) {
+  OutputOptions outputs;
+  o.allow({"dir", "images", "video", "cameras", "export"});
+  if (o.has("dir")) outputs.dir = readOutputDir(o, path);
+  outputs.images = o.boolean("images", outputs.images);
+  outputs.video = o.boolean("video", outputs.video);
+  if (o.has("cameras")) outputs.cameras = readCameras(path, o.get("cameras"));
+  if (o.has("export")) outputs.export_languages = readLanguages(o);
+  return outputs;
+}
+
+Scenario readScenario(const std::string& path) {
+  const YAML::Node root = loadScenarioYaml(path);
   const MapReader m(path, root, "");
   m.allow({"name", "robot", "die", "parts", "tool", "process", "planning", "physics", "calibration",
            "outputs"});
@@ -639,73 +727,13 @@ Scenario readScenario(const std::string& path) {
   }
   s.cell.robot = readRobot(m.map("robot"));
   if (m.has("die")) s.cell.die = readDie(m.map("die"));
-  if (m.has("parts")) {
-    const YAML::Node list = m.get("parts");
-    if (!list.IsSequence()) m.fail(list, "key 'parts': expected a list");
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const MapReader p(path, list[i], "parts[" + std::to_string(i) + "]");
-      p.allow({"name", "kind", "pose", "shapes"});
-      CellPart part;
-      part.name = p.string("name");
-      if (!names.insert(part.name).second)
-        p.fail(p.get("name"), "duplicate part name '" + part.name + "'");
-      part.kind = choice(p, "kind", PartKind::kTable);
-      part.X_WP = readPose(p, "pose");
-      part.shape_P = readShapes(p, "shapes");
-      if (part.shape_P.empty())
-        p.fail(list[i], "part '" + part.name + "' needs at least one shape");
-      s.cell.parts.push_back(std::move(part));
-    }
-  }
+  if (m.has("parts")) s.cell.parts = readParts(m, path);
   if (m.has("tool")) s.cell.tool = readTool(m.map("tool"));
   if (m.has("process")) s.process = readProcess(m.map("process"));
   if (m.has("planning")) s.planning = readPlanning(m.map("planning"));
   if (m.has("physics")) s.physics = readPhysics(m.map("physics"));
-  if (m.has("calibration")) {
-    // calibration: {robot: report.json, die: die.json}
-    const MapReader c = m.map("calibration");
-    c.allow({"robot", "die"});
-    if (c.has("robot")) s.calibration.robot_report = c.existingFile("robot");
-    if (c.has("die")) s.calibration.die_report = c.existingFile("die");
-  }
-  if (m.has("outputs")) {
-    const MapReader o = m.map("outputs");
-    o.allow({"dir", "images", "video", "cameras", "export"});
-    if (o.has("dir")) {
-      // Confined: a relative path of safe file names, inside the scenario's folder or the one
-      // above it (scenarios/ beside results/); a run folder elsewhere is a flag's (--out).
-      const std::string text = o.string("dir");
-      const fs::path rel = fs::path(text).lexically_normal();
-      bool ok = !text.empty() && rel.is_relative();
-      int depth = 0, lowest = 0;
-      for (const fs::path& part : rel) {
-        const std::string name = part.string();
-        if (name == "..") {
-          lowest = std::min(lowest, --depth);
-        } else if (name == "." || name.empty()) {
-          continue;
-        } else if (isSafeFileName(name)) {
-          ++depth;
-        } else {
-          ok = false;
-        }
-      }
-      if (!ok || lowest < -1 || depth < 1) {
-        o.fail(o.get("dir"), "key '" + o.join("dir") +
-                                 "': expected a relative path of file names "
-                                 "inside the scenario's folder or the one above it (" +
-                                 safeFileNameRule() +
-                                 " each); a run folder elsewhere is given by "
-                                 "props run --out");
-      }
-      s.outputs.dir = (fs::path(path).parent_path() / rel).lexically_normal().string();
-    }
-    s.outputs.images = o.boolean("images", s.outputs.images);
-    s.outputs.video = o.boolean("video", s.outputs.video);
-    if (o.has("cameras")) s.outputs.cameras = readCameras(path, o.get("cameras"));
-    if (o.has("export")) s.outputs.export_languages = readLanguages(o);
-  }
+  if (m.has("calibration")) s.calibration = readCalibration(m.map("calibration"));
+  if (m.has("outputs")) s.outputs = readOutputs(m.map("outputs"), path);
   return s;
 }
 

@@ -13,6 +13,7 @@ add_library(props_toolpath
   assemble.cpp
   ordering.cpp
   plan.cpp
+  patterns.cpp
   options.cpp
 )
 add_library(props::toolpath ALIAS props_toolpath)

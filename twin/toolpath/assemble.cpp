@@ -60,10 +60,10 @@ bool surfaceLink(const SurfacePatch& f, const SurfacePoint& a, const SurfacePoin
 }  // namespace
 
 ToolPath assemble(const SurfacePatch& f, const FacePlan& plan, const ToolPathOptions& o,
-                  PathPattern pattern, const ToolPathPoint* previous, double safe_z) {
+                  const PatternSpec& pattern, const ToolPathPoint* previous, double safe_z) {
   ToolPath path;
   path.face_index = plan.face;
-  path.pattern = toString(pattern);
+  path.pattern = pattern.name;
   const double h = o.approach_height_m, feed = o.feed_m_per_s;
   const SurfacePoint& first = plan.passes.front().front();
   if (previous) {
@@ -74,7 +74,7 @@ ToolPath assemble(const SurfacePatch& f, const FacePlan& plan, const ToolPathOpt
     path.points.push_back(pathPoint(up, first, previous->axis_P, MoveKind::kLink, 0, feed));
     path.points.push_back(pathPoint(down, first, -first.n, MoveKind::kLink, 0, feed));
   }
-  const bool lift_always = pattern == PathPattern::kOneway;
+  const bool lift_always = pattern.lift_between_passes;
   std::vector<SurfacePoint> link;
   for (std::size_t k = 0; k < plan.passes.size(); ++k) {
     const Pass& pass = plan.passes[k];

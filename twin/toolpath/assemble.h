@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "twin/core/tool_path.h"
+#include "twin/toolpath/patterns.h"
 #include "twin/toolpath/surface_point.h"
 #include "twin/toolpath/tool_path_options.h"
 
@@ -28,6 +29,6 @@ void reversePlan(FacePlan& plan);
 // retract and approach), retract; from `previous` (the end of the last face's path, if any) over
 // the die at safe_z. Lead, tilt and the tilt limit set the tool axes.
 ToolPath assemble(const SurfacePatch& f, const FacePlan& plan, const ToolPathOptions& o,
-                  PathPattern pattern, const ToolPathPoint* previous, double safe_z);
+                  const PatternSpec& pattern, const ToolPathPoint* previous, double safe_z);
 
 }  // namespace props::toolpath

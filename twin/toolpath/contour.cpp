@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "twin/toolpath/patterns.h"
 #include "twin/toolpath/raster_frame.h"
 
 namespace props::toolpath {
@@ -48,6 +49,13 @@ std::vector<Pass> contourPasses(const SurfacePatch& f, const ToolPathOptions& o)
   }
   addDeepestPoint(f, o, levels_info, df, passes);
   return passes;
+}
+
+// Rings parallel to the face's boundary, outside in.
+const PatternSpec& contourPattern() {
+  static const PatternSpec spec = {
+      "contour", [](const PatternFace& f) { return contourPasses(f.patch, f.options); }};
+  return spec;
 }
 
 }  // namespace props::toolpath

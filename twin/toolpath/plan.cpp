@@ -11,6 +11,7 @@
 #include "twin/toolpath/contour.h"
 #include "twin/toolpath/fill.h"
 #include "twin/toolpath/ordering.h"
+#include "twin/toolpath/patterns.h"
 #include "twin/toolpath/raster.h"
 #include "twin/toolpath/spiral.h"
 
@@ -25,29 +26,15 @@ InputError evaluationFailed(const DieModel& die, int f, const SurfaceError& e) {
 }
 
 // One face's passes: the pattern, the finishing ring of the rasters, the fill.
-FacePlan planFace(const DieModel& die, const SurfacePatch& g, int f, const ToolPathOptions& o) {
+FacePlan planFace(const DieModel& die, const SurfacePatch& g, int f, const PatternSpec& pattern,
+                  const ToolPathOptions& o) {
   FacePlan plan;
   plan.face = f;
   // The gap metrics across v (lines along u) and across u, shared by the rasters and the fill.
   const GapMetric metric_v = gapMetric(rasterFrame(g, true));
   const GapMetric metric_u = gapMetric(rasterFrame(g, false));
   try {
-    switch (o.pattern) {
-      case PathPattern::kZigzag:
-        plan.passes = rasterPasses(g, metric_v, metric_u, o, true);
-        finishRasters(die, g, f, o, plan.passes);
-        break;
-      case PathPattern::kOneway:
-        plan.passes = rasterPasses(g, metric_v, metric_u, o, false);
-        finishRasters(die, g, f, o, plan.passes);
-        break;
-      case PathPattern::kContour:
-        plan.passes = contourPasses(g, o);
-        break;
-      case PathPattern::kSpiral:
-        plan.passes = spiralPasses(g, o);
-        break;
-    }
+    plan.passes = pattern.passes({die, g, f, metric_v, metric_u, o});
   } catch (const SurfaceError& e) {
     throw evaluationFailed(die, f, e);
   }
@@ -90,12 +77,17 @@ std::vector<ToolPath> planToolPaths(const DieModel& die,
                                     const std::vector<const SurfacePatch*>& faces,
                                     const ToolPathOptions& o) {
   const std::vector<int> planned = plannedFaces(die, o);
+  const PatternSpec* pattern = patternNamed(o.pattern);
+  if (!pattern) {
+    throw InputError("tool paths: pattern '" + o.pattern + "': expected " +
+                     patternNameList(" or "));
+  }
   PROPS_DEMAND(faces.size() == die.faces.size());
   std::vector<FacePlan> plans;
   for (int f : planned) {
     const SurfacePatch* g = faces[static_cast<std::size_t>(f)];
     PROPS_DEMAND(g != nullptr);
-    FacePlan plan = planFace(die, *g, f, o);
+    FacePlan plan = planFace(die, *g, f, *pattern, o);
     if (!plan.passes.empty()) plans.push_back(std::move(plan));
   }
   const Vec3 home(die.bounds.center().x(), die.bounds.center().y(),
@@ -105,16 +97,16 @@ std::vector<ToolPath> planToolPaths(const DieModel& die,
   std::vector<ToolPath> paths;
   for (const FacePlan& plan : plans) {
     const ToolPathPoint* previous = paths.empty() ? nullptr : &paths.back().points.back();
-    paths.push_back(assemble(*faces[static_cast<std::size_t>(plan.face)], plan, o, o.pattern,
-                             previous, safe_z));
+    paths.push_back(
+        assemble(*faces[static_cast<std::size_t>(plan.face)], plan, o, *pattern, previous, safe_z));
   }
   return paths;
 }
 
-void appendSurfaceGrid(const SurfacePatch& g, int f, double spacing,
+void appendSurfaceGrid(const SurfacePatch& patch, int face, double spacing,
                        std::vector<SurfaceGridPoint>& grid) {
   // Even in both directions in the gap metric: neighbours at most `spacing` apart.
-  const RasterFrame ru = rasterFrame(g, true), rv = rasterFrame(g, false);
+  const RasterFrame ru = rasterFrame(patch, true), rv = rasterFrame(patch, false);
   const GapMetric across_v = gapMetric(ru), across_u = gapMetric(rv);
   const int nv = std::max(1, static_cast<int>(std::ceil(across_v.total() / spacing)));
   const int nu = std::max(1, static_cast<int>(std::ceil(across_u.total() / spacing)));
@@ -122,12 +114,12 @@ void appendSurfaceGrid(const SurfacePatch& g, int f, double spacing,
     const double v = across_v.tAt((j + 0.5) * across_v.total() / nv);
     for (int i = 0; i < nu; ++i) {
       const double u = across_u.tAt((i + 0.5) * across_u.total() / nu);
-      if (!g.inside(u, v)) continue;
+      if (!patch.inside(u, v)) continue;
       SurfaceGridPoint q;
-      q.face = f;
+      q.face = face;
       q.u = u;
       q.v = v;
-      g.pointNormal(u, v, q.p, q.n);
+      patch.pointNormal(u, v, q.p, q.n);
       grid.push_back(q);
     }
   }

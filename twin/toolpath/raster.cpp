@@ -5,6 +5,9 @@
 #include <limits>
 #include <utility>
 
+#include "twin/toolpath/fill.h"
+#include "twin/toolpath/patterns.h"
+
 namespace props::toolpath {
 
 namespace {
@@ -116,6 +119,35 @@ std::vector<Pass> rasterPasses(const SurfacePatch& f, const GapMetric& mu, const
     }
   }
   return passes;
+}
+
+// Rasters, finished with a ring along the boundary where they leave its corners uncovered:
+// zigzag reverses every other line and joins them on the surface; oneway runs every line the same
+// way and enters each from the air.
+namespace {
+
+std::vector<Pass> zigzagPasses(const PatternFace& f) {
+  std::vector<Pass> passes = rasterPasses(f.patch, f.metric_v, f.metric_u, f.options, true);
+  finishRasters(f.die, f.patch, f.face, f.options, passes);
+  return passes;
+}
+
+std::vector<Pass> onewayPasses(const PatternFace& f) {
+  std::vector<Pass> passes = rasterPasses(f.patch, f.metric_v, f.metric_u, f.options, false);
+  finishRasters(f.die, f.patch, f.face, f.options, passes);
+  return passes;
+}
+
+}  // namespace
+
+const PatternSpec& zigzagPattern() {
+  static const PatternSpec spec = {"zigzag", zigzagPasses, false};
+  return spec;
+}
+
+const PatternSpec& onewayPattern() {
+  static const PatternSpec spec = {"oneway", onewayPasses, true};
+  return spec;
 }
 
 }  // namespace props::toolpath

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "twin/toolpath/contour.h"
+#include "twin/toolpath/patterns.h"
 
 namespace props::toolpath {
 
@@ -101,6 +102,13 @@ std::vector<Pass> spiralPasses(const SurfacePatch& f, const ToolPathOptions& o) 
   }
   addDeepestPoint(f, o, levels_info, df, passes);
   return passes;
+}
+
+// One spiral from the boundary inwards.
+const PatternSpec& spiralPattern() {
+  static const PatternSpec spec = {
+      "spiral", [](const PatternFace& f) { return spiralPasses(f.patch, f.options); }};
+  return spec;
 }
 
 }  // namespace props::toolpath

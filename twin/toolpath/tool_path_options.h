@@ -13,8 +13,8 @@
 namespace props {
 
 struct ToolPathOptions {
-  PathPattern pattern = PathPattern::kZigzag;
-  std::vector<int> faces;  // empty: every face
+  std::string pattern = "zigzag";  // a name of the table of patterns (patterns.h)
+  std::vector<int> faces;          // empty: every face
   double step_over_m = 0.005;
   double spacing_m = 0.002;   // largest distance between consecutive polish points
   double chord_tol_m = 1e-5;  // largest distance of the path between points from the surface
@@ -24,7 +24,7 @@ struct ToolPathOptions {
   double lead_rad = 0.0, tilt_rad = 0.0;
   // The axis leans at most this far from tilt_axis (0: no limit): turned towards it where the
   // normal (with lead and tilt) leans farther. For a ball tip, which touches wherever its
-  // centre stands r along the normal (ToolPathPoint::n_W); see buildTrajectory.
+  // centre stands r along the normal (ToolPathPoint::n_P); see buildTrajectory.
   double max_tilt_rad = 0.0;
   Vec3 tilt_axis = -Vec3::UnitZ();  // the axis of that cone, in the die frame (unit)
   std::string tilt_axis_from;       // where toolPathOptions took it from, in words (for the log)

@@ -401,34 +401,23 @@ std::string readText(const std::string& path) {
   return readInputFile(path, "URDF file");
 }
 
-}  // namespace
-
-RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
-  const std::string text = readText(path);
-  Loader L{path, options, parseXml(path, text), nullptr,
-           PackageResolver(path, options.package_paths, options.use_ros_package_path)};
-  {
-    CapturedLog log;
-    L.model = urdf::parseURDF(text);
-    if (!L.model) {
-      throw InputError(path + ": not a valid URDF: " +
-                       (log.text().empty() ? std::string("urdfdom rejected it") : log.text()));
-    }
+// urdfdom's model of the text, or an InputError with what urdfdom said against it.
+urdf::ModelInterfaceSharedPtr parseModel(const std::string& path, const std::string& text) {
+  CapturedLog log;
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
+  if (!model) {
+    throw InputError(path + ": not a valid URDF: " +
+                     (log.text().empty() ? std::string("urdfdom rejected it") : log.text()));
   }
-  const auto root = L.model->getRoot();
-  const auto base = options.base_link.empty() ? root : L.requireLink(options.base_link, "base");
-  const std::string tip_name = options.tip_link.empty() ? L.defaultTip(base) : options.tip_link;
-  L.requireLink(tip_name, "tip");
+  return model;
+}
 
-  RobotModel robot;
-  robot.name = L.model->getName();
-  robot.source_file = path;
-  robot.chain.base_link = base->name;
-  robot.chain.tip_link = tip_name;
-
-  // The chain's movable joints, in ZRP form; fixed joints fold into the home poses.
+// The chain's movable joints, in ZRP form, appended to `chain`; fixed joints fold into the home
+// poses. Returns each movable joint's index in the chain, by name.
+std::map<std::string, int> addChainJoints(const Loader& L, const std::string& base,
+                                          const std::string& tip, KinematicChain& chain) {
   std::map<std::string, int> chain_index;  // joint name -> index in the chain
-  for (const auto& joint : L.chainJoints(base->name, tip_name)) {
+  for (const auto& joint : L.chainJoints(base, tip)) {
     if (joint->type == urdf::Joint::FIXED) continue;
     if (joint->type != urdf::Joint::REVOLUTE && joint->type != urdf::Joint::CONTINUOUS &&
         joint->type != urdf::Joint::PRISMATIC) {
@@ -436,15 +425,41 @@ RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
                        "' on the chain is of an unsupported type (expected revolute, continuous, "
                        "prismatic or fixed)");
     }
-    chain_index[joint->name] = robot.chain.dof();
+    chain_index[joint->name] = chain.dof();
     ZrpJoint z;
     z.name = joint->name;
     z.type = joint->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
     z.limits = L.limitsOf(*joint);
-    robot.chain.joints.push_back(z);
+    chain.joints.push_back(z);
   }
-  robot.joint_frames.resize(robot.chain.joints.size());
+  return chain_index;
+}
 
+// A link as the walk reaches it: its collision pieces, mass properties and missing visuals.
+RobotLink makeLink(const Loader& L, const urdf::Link& urdf_link, int moved_by, const Iso3& X_BL0) {
+  RobotLink link;
+  link.name = urdf_link.name;
+  link.moved_by = moved_by;
+  link.X_BL0 = X_BL0;
+  link.collision_L = L.collisionOf(urdf_link, link.sources);
+  if (const auto& inertial = urdf_link.inertial) {
+    // URDF gives the inertia in the <inertial> origin's frame; turn it into the link's axes.
+    const Iso3 X_LI = toIso3(inertial->origin);
+    Mat3 I_I;
+    I_I << inertial->ixx, inertial->ixy, inertial->ixz, inertial->ixy, inertial->iyy, inertial->iyz,
+        inertial->ixz, inertial->iyz, inertial->izz;
+    link.mass_kg = inertial->mass;
+    link.p_LCm = X_LI.translation();
+    link.I_Cm_L = X_LI.linear() * I_I * X_LI.linear().transpose();
+  }
+  link.missing_visual_meshes = L.missingVisuals(urdf_link);
+  return link;
+}
+
+// The links of the robot, from the base through chain and fixed joints, each with the chain
+// joint that moves it; sets the chain joints' axes and frames and the tip's home pose.
+void walkTree(const Loader& L, const urdf::LinkConstSharedPtr& base, const std::string& tip_name,
+              const std::map<std::string, int>& chain_index, RobotModel& robot) {
   // Walk the tree from the base through chain and fixed joints: every link reached moves with
   // the last chain joint above it. Home poses X_BL0 compose URDF joint origins at q = 0.
   struct Item {
@@ -456,23 +471,7 @@ RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
   while (!stack.empty()) {
     Item item = stack.back();
     stack.pop_back();
-    RobotLink link;
-    link.name = item.link->name;
-    link.moved_by = item.moved_by;
-    link.X_BL0 = item.X_BL0;
-    link.collision_L = L.collisionOf(*item.link, link.sources);
-    if (const auto& inertial = item.link->inertial) {
-      // URDF gives the inertia in the <inertial> origin's frame; turn it into the link's axes.
-      const Iso3 X_LI = toIso3(inertial->origin);
-      Mat3 I_I;
-      I_I << inertial->ixx, inertial->ixy, inertial->ixz, inertial->ixy, inertial->iyy,
-          inertial->iyz, inertial->ixz, inertial->iyz, inertial->izz;
-      link.mass_kg = inertial->mass;
-      link.p_LCm = X_LI.translation();
-      link.I_Cm_L = X_LI.linear() * I_I * X_LI.linear().transpose();
-    }
-    link.missing_visual_meshes = L.missingVisuals(*item.link);
-    robot.links.push_back(std::move(link));
+    robot.links.push_back(makeLink(L, *item.link, item.moved_by, item.X_BL0));
     for (const auto& joint : item.link->child_joints) {
       const Iso3 X_BJ = item.X_BL0 * toIso3(joint->parent_to_joint_origin_transform);
       int moved_by = item.moved_by;
@@ -495,6 +494,31 @@ RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
       if (joint->child_link_name == tip_name) robot.chain.X_BT0 = X_BJ;
     }
   }
+}
+
+}  // namespace
+
+RobotModel loadUrdfRobot(const std::string& path, const UrdfOptions& options) {
+  const std::string text = readText(path);
+  Loader L{path, options, parseXml(path, text), nullptr,
+           PackageResolver(path, options.package_paths, options.use_ros_package_path)};
+  L.model = parseModel(path, text);
+  const auto root = L.model->getRoot();
+  const auto base = options.base_link.empty() ? root : L.requireLink(options.base_link, "base");
+  const std::string tip_name = options.tip_link.empty() ? L.defaultTip(base) : options.tip_link;
+  L.requireLink(tip_name, "tip");
+
+  RobotModel robot;
+  robot.name = L.model->getName();
+  robot.source_file = path;
+  robot.chain.base_link = base->name;
+  robot.chain.tip_link = tip_name;
+
+  // The chain's movable joints, in ZRP form; fixed joints fold into the home poses.
+  const std::map<std::string, int> chain_index =
+      addChainJoints(L, base->name, tip_name, robot.chain);
+  robot.joint_frames.resize(robot.chain.joints.size());
+  walkTree(L, base, tip_name, chain_index, robot);
   if (tip_name == base->name) robot.chain.X_BT0 = Iso3::Identity();
   std::stable_sort(robot.links.begin(), robot.links.end(),
                    [](const RobotLink& a, const RobotLink& b) { return a.moved_by < b.moved_by; });
