@@ -131,13 +131,13 @@ if(PROPS_FUZZERS)
   set(PROPS_FUZZ_READERS scenario urdf stl csv json program)
   set(reader 1)
   foreach(name IN LISTS PROPS_FUZZ_READERS)
-    # The CSV and pair-file readers are compiled in, not linked with the pipeline and the
-    # commands, which would bring the whole program into the fuzz build.
+    # The pair-file reader is compiled in, not linked with the commands, which would bring the
+    # whole program into the fuzz build; the CSV reader is twin/files'.
     add_executable(props_fuzz_${name} fuzz/reader_fuzzer.cpp
-                                      ${PROJECT_SOURCE_DIR}/twin/app/pair_file.cpp
-                                      ${PROJECT_SOURCE_DIR}/twin/pipeline/csv.cpp)
-    target_link_libraries(props_fuzz_${name} PRIVATE props::core props::urdf props::scenario
-                          props::export nlohmann_json::nlohmann_json props_warnings)
+                                      ${PROJECT_SOURCE_DIR}/twin/app/pair_file.cpp)
+    target_link_libraries(props_fuzz_${name} PRIVATE props::core props::files props::urdf
+                          props::scenario props::export nlohmann_json::nlohmann_json
+                          props_warnings)
     target_compile_definitions(props_fuzz_${name} PRIVATE ${PROPS_TEST_DEFINITIONS}
                                PROPS_FUZZ_READER=${reader})
     target_link_options(props_fuzz_${name} PRIVATE -fsanitize=fuzzer)
