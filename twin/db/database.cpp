@@ -913,36 +913,44 @@ std::vector<CellPart> Database::loadCellParts(std::int64_t task) {
   return out;
 }
 
-std::vector<TaskRow> Database::tasks() {
-  Statement s(
-      *this,
-      "SELECT id, scenario_name, scenario_file, status, started_utc, "
-      "COALESCE(finished_utc, ''), COALESCE(run_dir, ''), COALESCE(robot_id, 0), "
-      "COALESCE(die_id, 0), COALESCE(tool_id, 0), COALESCE(pid, 0), COALESCE(error, '') FROM "
-      "task ORDER BY id");
-  std::vector<TaskRow> out;
-  while (s.step()) {
-    out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3), s.text(4), s.text(5), s.text(6),
-                   s.integer(7), s.integer(8), s.integer(9), s.text(11)});
-    // Running, but its process (on this machine) is gone: killed before it could say so.
-    const auto pid = static_cast<pid_t>(s.integer(10));
-    if (out.back().status == "running" && pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {
-      out.back().status = "interrupted";
-    }
+namespace {
+
+constexpr const char* kTaskColumns =
+    "SELECT id, scenario_name, scenario_file, status, started_utc, COALESCE(finished_utc, ''), "
+    "COALESCE(run_dir, ''), COALESCE(robot_id, 0), COALESCE(die_id, 0), COALESCE(tool_id, 0), "
+    "COALESCE(pid, 0), COALESCE(error, '') FROM task";
+
+// The task row the statement stands on; a running task whose process (on this machine) is gone
+// was killed before it could say so: interrupted.
+TaskRow taskRowOf(const Database::Statement& s) {
+  TaskRow t{s.integer(0), s.text(1),    s.text(2),    s.text(3),    s.text(4), s.text(5),
+            s.text(6),    s.integer(7), s.integer(8), s.integer(9), s.text(11)};
+  const auto pid = static_cast<pid_t>(s.integer(10));
+  if (t.status == "running" && pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {
+    t.status = "interrupted";
   }
+  return t;
+}
+
+}  // namespace
+
+std::vector<TaskRow> Database::tasks() {
+  Statement s(*this, std::string(kTaskColumns) + " ORDER BY id");
+  std::vector<TaskRow> out;
+  while (s.step()) out.push_back(taskRowOf(s));
   return out;
+}
+
+TaskRow Database::taskRow(std::int64_t task) {
+  Statement s(*this, std::string(kTaskColumns) + " WHERE id = ?1");
+  s.bind(1, task);
+  if (!s.step()) throw InputError(path_ + ": no task " + std::to_string(task));
+  return taskRowOf(s);
 }
 
 TaskDetail Database::taskDetail(std::int64_t task) {
   TaskDetail d;
-  bool found = false;
-  for (const TaskRow& t : tasks()) {
-    if (t.id == task) {
-      d.task = t;
-      found = true;
-    }
-  }
-  if (!found) throw InputError(path_ + ": no task " + std::to_string(task));
+  d.task = taskRow(task);
   for (const auto& table : db::exportableTables()) {
     Statement s(*this,
                 std::string("SELECT COUNT(*) FROM ") + table.name + " WHERE " + table.task_filter);

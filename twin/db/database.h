@@ -164,6 +164,8 @@ class Database {
   std::vector<std::string> loadFailedSegments(std::int64_t task);
   std::string robotName(std::int64_t robot_id);
   std::vector<TaskRow> tasks();
+  // One task's row; throws InputError for a task the database lacks.
+  TaskRow taskRow(std::int64_t task);
   TaskDetail taskDetail(std::int64_t task);
   KinematicChain loadChain(std::int64_t robot_id);
   Tool loadTool(std::int64_t tool_id);  // without the body geometry (it is not stored yet)

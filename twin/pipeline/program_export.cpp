@@ -57,8 +57,7 @@ GateEvidence taskEvidence(Database& db, std::int64_t task,
 
 ExportSource exportSourceFromTask(Database& db, std::int64_t task, const fs::path& trajectory_file,
                                   const std::vector<double>& inform_pulses_per_deg) {
-  const TaskDetail detail = db.taskDetail(task);  // throws for a task the database lacks
-  const TaskRow& t = detail.task;
+  const TaskRow t = db.taskRow(task);  // throws for a task the database lacks
   const std::string where = db.path() + ": task " + std::to_string(task);
   if (t.robot_id == 0 || t.tool_id == 0) {
     throw InputError(where + " has no robot or tool stored (it failed before its devices)");
@@ -117,6 +116,10 @@ ExportSource exportSourceFromTask(Database& db, std::int64_t task, const fs::pat
   src.program.validated = verdict.validated;
   src.program.validation = verdict.text();
   return src;
+}
+
+Verdict taskVerdict(Database& db, std::int64_t task) {
+  return exportGate(taskEvidence(db, task, db.loadMetrics(task)));
 }
 
 LanguageExport exportLanguage(Database& db, const ExportSource& source, Language language,
