@@ -244,8 +244,10 @@ TEST(CalibrateCli, TheClosedLoopInTheTwin) {
   const Result bad = props_cli::props("run " + (d / "uncorrected.yaml").string() + " --out " +
                                       (d / "run_uncorrected").string() + " --db " +
                                       (d / "runs.db").string() + " --quiet");
-  // props run exits 0 for a run that is not validated; the gate's verdict is in what it says.
-  EXPECT_EQ(bad.status, 0) << bad.out;
+  // A run that made no validated program exits 3, and says why.
+  EXPECT_EQ(bad.status, 3) << bad.out;
+  EXPECT_TRUE(props_cli::has(bad.out, "props run: NOT validated: the physics gate failed"))
+      << bad.out;
   EXPECT_TRUE(props_cli::has(bad.out, "failed segments: not exportable")) << bad.out;
   EXPECT_FALSE(fs::exists(d / "run_uncorrected" / "export"));
 

@@ -135,6 +135,11 @@ TEST(Cli, RunWritesItsSummaryIntoTheRunFolder) {
   const Result r =
       props("run scenarios/default.yaml --db " + db.string() + " --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
+  // The end of the run on one screen: points per face, validated, exported.
+  EXPECT_TRUE(has(r.out, "props run: polish points: ")) << r.out;
+  EXPECT_TRUE(has(r.out, "per face (polished/requested): ")) << r.out;
+  EXPECT_TRUE(has(r.out, "props run: validated\n")) << r.out;
+  EXPECT_TRUE(has(r.out, "props run: exported krl (")) << r.out;
   std::ifstream in(dir / "summary.json");
   std::stringstream ss;
   ss << in.rdbuf();
@@ -165,6 +170,14 @@ TEST(Cli, RunWritesItsSummaryIntoTheRunFolder) {
   const Result tasks = props("db " + db.string() + " tasks --json");
   ASSERT_EQ(tasks.status, 0) << tasks.out;
   EXPECT_TRUE(has(tasks.out, "\"scenario\": \"default\"")) << tasks.out;
+  const nlohmann::json rows = nlohmann::json::parse(tasks.out);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["validated"], true) << rows[0];
+  EXPECT_EQ(rows[0]["validation"], "validated");
+  EXPECT_EQ(rows[0]["exports"], 6);  // the default scenario's outputs.export: all
+  EXPECT_EQ(rows[0]["run_dir"], fs::absolute(dir).lexically_normal().string());
+  const Result plain = props("db " + db.string() + " tasks");
+  EXPECT_TRUE(has(plain.out, "1  complete  validated  6-exports  default")) << plain.out;
   EXPECT_TRUE(has(tasks.out, "\"scenario\": \"irb2400\"")) << tasks.out;
   EXPECT_FALSE(has(tasks.out, "\"running\"")) << tasks.out;
   const Result show = props("db " + db.string() + " show 1 --json");
@@ -193,8 +206,18 @@ TEST(Cli, RunReportsAProgramThatCollides) {
   const fs::path db = scratch("run_colliding_post.db");
   const Result r =
       props("run " + kData + "/colliding_post.yaml --db " + db.string() + " --out " + dir.string());
-  ASSERT_EQ(r.status, 0) << r.out;
+  // No validated program: exit 3, the folder and the task complete all the same.
+  ASSERT_EQ(r.status, 3) << r.out;
   EXPECT_TRUE(has(r.out, "props run: collision: ")) << r.out;
+  EXPECT_TRUE(has(r.out, "props run: NOT validated: the collision check failed (")) << r.out;
+  const Result tasks = props("db " + db.string() + " tasks --json");
+  ASSERT_EQ(tasks.status, 0) << tasks.out;
+  const nlohmann::json rows = nlohmann::json::parse(tasks.out);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0]["status"], "complete");
+  EXPECT_EQ(rows[0]["validated"], false);
+  EXPECT_EQ(rows[0]["exports"], 0);
+  EXPECT_EQ(rows[0]["run_dir"], fs::absolute(dir).lexically_normal().string());
   const std::string summary = readAll(dir / "summary.json");
   EXPECT_TRUE(has(summary, "\"name\": \"collision\"")) << summary;
   EXPECT_TRUE(has(summary, "\"status\": \"failed\"")) << summary;
@@ -521,7 +544,9 @@ TEST(Cli, ADieOutOfReachFailsItsTrajectoryStageFast) {
   const fs::path run = work / "run";
   const Result r =
       props("run " + (work / "far.yaml").string() + " --db " + db + " --out " + run.string());
-  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.status, 3) << r.out;  // a complete task, but no program: a script can tell
+  EXPECT_TRUE(has(r.out, "props run: NOT validated: it has no trajectory the arm can follow"))
+      << r.out;
   EXPECT_TRUE(has(r.out, "trajectory: none of the 3735 polish points can be worked")) << r.out;
   EXPECT_TRUE(has(r.out, "(first: face 11 pass 0 point 1, out of reach by 2.15 m")) << r.out;
   const nlohmann::json summary = nlohmann::json::parse(readAll(run / "summary.json"));

@@ -240,6 +240,26 @@ TEST(CadImport, BadFilesAreClearErrors) {
             std::string::npos);
 }
 
+// Numbers no part can have (NaN, infinity, beyond 1e100) are refused by the scan before
+// OpenCASCADE sees them, naming the line and column: it would work on them until its limit.
+TEST(CadImport, AbsurdNumbersAreRefusedBeforeTheReader) {
+  const std::string step = slurp(kPhoneStep);
+  const std::size_t at = step.find("CARTESIAN_POINT('',(");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t open = step.find('(', step.find('(', at) + 1) + 1;
+  for (const std::string bad : {"NAN", "-inf", "1.E+300"}) {
+    std::string damaged = step;
+    damaged.insert(open, bad + ",");
+    const std::string e = errorOf([&] { importDie(tempFile("absurd.step", damaged)); });
+    EXPECT_NE(e.find("absurd.step:"), std::string::npos) << e;
+    EXPECT_TRUE(e.find("is not a number a part can have") != std::string::npos ||
+                e.find("is beyond any part") != std::string::npos)
+        << e;
+  }
+  // Large and small numbers a part can have pass the scan: the file imports.
+  EXPECT_EQ(importDie(kPhoneStep).faces.size(), 23u);
+}
+
 // A STEP file whose shell names a face that is not in the file: OpenCASCADE drops the face and
 // goes on; the import refuses it, naming the entity, unless it is lenient.
 TEST(CadImport, LostEntitiesAreReportedNotDropped) {

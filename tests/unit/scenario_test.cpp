@@ -119,6 +119,19 @@ TEST(Scenario, MoreBadInput) {
                            robot + "parts: [{name: t, shapes: [{box: {size_m: [1, -2, 1]}}]}]\n"))
           .find("box size y must be positive"),
       std::string::npos);
+  // Sizes no cell has: a position a kilometre out, a box as long, a tip of a metre.
+  EXPECT_NE(
+      errorOf(scenarioFile("far", robot + "parts: [{name: t, pose: {xyz_m: [1e300, 0, 0]}, "
+                                          "shapes: [{box: {size_m: [1, 1, 1]}}]}]\n"))
+          .find("key 'parts[0].pose.xyz_m': a position more than 1 km from the cell's origin"),
+      std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("long", robot + "parts: [{name: t, shapes: [{box: {size_m: "
+                                                 "[1, 1e9, 1]}}]}]\n"))
+                .find("key 'parts[0].shapes[0].box.size_m': a box more than 1 km long"),
+            std::string::npos);
+  EXPECT_NE(errorOf(scenarioFile("tip", robot + "tool: {tip: {shape: sphere, radius_m: 1000}}\n"))
+                .find("expected a positive length of at most 0.5 m"),
+            std::string::npos);
   EXPECT_NE(errorOf(scenarioFile("die", robot + "die: {file: ROOT/README.md}\n"))
                 .find("expected a CAD file"),
             std::string::npos);

@@ -8,6 +8,7 @@
 #include "twin/app/commands.h"
 #include "twin/core/error.h"
 #include "twin/db/database.h"
+#include "twin/pipeline/program_export.h"
 
 namespace props {
 namespace {
@@ -30,8 +31,28 @@ std::int64_t taskId(const std::string& word) {
   return id;
 }
 
-nlohmann::json taskJson(const TaskRow& t) {
+// Whether a task's program is validated (the export gate on what its stages stored) and how
+// many exports it has; a task that did not complete is not validated.
+struct TaskOutcome {
+  bool validated = false;
+  std::string validation;
+  std::size_t exports = 0;
+};
+
+TaskOutcome taskOutcome(Database& db, const TaskRow& t) {
+  TaskOutcome o;
+  const Verdict v = taskVerdict(db, t.id);
+  o.validated = t.status == "complete" && v.validated;
+  o.validation = t.status == "complete" ? v.text() : "the task is " + t.status;
+  o.exports = db.loadExports(t.id).size();
+  return o;
+}
+
+nlohmann::json taskJson(const TaskRow& t, const TaskOutcome& o) {
   return {{"id", t.id},
+          {"validated", o.validated},
+          {"validation", o.validation},
+          {"exports", o.exports},
           {"scenario", t.scenario_name},
           {"scenario_file", t.scenario_file},
           {"status", t.status},
@@ -55,18 +76,21 @@ void runDb(const DbArgs& args) {
     const auto tasks = db.tasks();
     if (args.json) {
       nlohmann::json j = nlohmann::json::array();
-      for (const auto& t : tasks) j.push_back(taskJson(t));
+      for (const auto& t : tasks) j.push_back(taskJson(t, taskOutcome(db, t)));
       std::cout << j.dump(2) << "\n";
       return;
     }
     for (const auto& t : tasks) {
-      std::cout << t.id << "  " << t.status << "  " << t.scenario_name << "  " << t.started_utc
-                << "  " << (t.status == "failed" ? t.error : t.run_dir) << "\n";
+      const TaskOutcome o = taskOutcome(db, t);
+      std::cout << t.id << "  " << t.status << "  " << (o.validated ? "validated" : "not-validated")
+                << "  " << (o.exports ? std::to_string(o.exports) + "-exports" : "not-exported")
+                << "  " << t.scenario_name << "  " << t.started_utc << "  "
+                << (t.status == "failed" ? t.error : t.run_dir) << "\n";
     }
   } else if (action == "show" && w.size() == 3) {
     const TaskDetail d = db.taskDetail(taskId(w[2]));
     if (args.json) {
-      nlohmann::json j = taskJson(d.task);
+      nlohmann::json j = taskJson(d.task, taskOutcome(db, d.task));
       for (const auto& [table, n] : d.row_counts) j["rows"][table] = n;
       std::cout << j.dump(2) << "\n";
       return;

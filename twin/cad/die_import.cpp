@@ -49,6 +49,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -538,6 +539,27 @@ std::string splineListProblem(const Handle(Standard_Transient) & e) {
 }
 
 // The file's text before OpenCASCADE reads it: STEP's first and last lines, and its alphabet.
+// Why a STEP parameter that reads as a number (or as NaN or infinity) is none a part can have;
+// empty when it is fine or not a number at all (an enumeration, a reference, a keyword).
+std::string absurdNumber(const std::string& token) {
+  std::string upper = token;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  const std::string bare = upper.substr(upper[0] == '+' || upper[0] == '-' ? 1 : 0);
+  if (bare == "NAN" || bare == "INF" || bare == "INFINITY") {
+    return "'" + token + "' is not a number a part can have";
+  }
+  if (bare.empty() || !(std::isdigit(static_cast<unsigned char>(bare[0])) || bare[0] == '.')) {
+    return "";
+  }
+  char* end = nullptr;
+  const double v = std::strtod(token.c_str(), &end);
+  if (end != token.c_str() + token.size()) return "";  // not a plain number: let the reader say
+  if (!std::isfinite(v) || std::abs(v) > 1e100) {
+    return "the number '" + token + "' is beyond any part (at most 1e100 in any unit)";
+  }
+  return "";
+}
+
 void checkStepText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");
@@ -578,6 +600,16 @@ void checkStepText(const std::string& path) {
     if ((byte < 0x20 && byte != '\r' && byte != '\t') || byte > 0x7e) {
       throw InputError(placeIn(path, line, column) + ": a byte outside STEP's alphabet (" +
                        std::to_string(byte) + "): STEP files are ASCII text");
+    }
+    // A parameter that is no number a part can have (NaN, infinity, beyond 1e100), refused here:
+    // OpenCASCADE would work on it until its time limit.
+    const bool starts = (i == 0 || std::strchr("(,= \t\r\n", text[i - 1]) != nullptr) &&
+                        std::strchr("+-.0123456789NnIi", byte) != nullptr;
+    if (starts) {
+      std::size_t j = i;
+      while (j < text.size() && std::strchr(",() \t\r\n;", text[j]) == nullptr) ++j;
+      const std::string why = absurdNumber(text.substr(i, j - i));
+      if (!why.empty()) throw InputError(placeIn(path, line, column) + ": " + why);
     }
   }
 }

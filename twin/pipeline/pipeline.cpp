@@ -362,7 +362,7 @@ std::unique_ptr<RunContext> runPipeline(RunJob job, const RunOptions& options,
       fs::remove_all(ctx->staging, ec);
       throw;
     }
-    finishTask(*ctx, "complete", ctx->dir.string());
+    finishTask(*ctx, "complete", fs::absolute(ctx->dir).lexically_normal().string());
   } catch (const std::exception& e) {
     try {
       finishTask(*ctx, "failed", "", at + ": " + e.what());

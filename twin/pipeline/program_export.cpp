@@ -38,7 +38,8 @@ nlohmann::json metric(const std::vector<std::pair<std::string, std::string>>& me
 GateEvidence taskEvidence(Database& db, std::int64_t task,
                           const std::vector<std::pair<std::string, std::string>>& metrics) {
   GateEvidence e;
-  e.trajectory = metric(metrics, "trajectory.sha256").is_string();
+  const nlohmann::json sha = metric(metrics, "trajectory.sha256");
+  e.trajectory = sha.is_string() && !sha.get<std::string>().empty();
   const nlohmann::json configurations = metric(metrics, "collision.colliding_configurations");
   const nlohmann::json moves = metric(metrics, "collision.colliding_moves");
   if (configurations.is_number_integer() && moves.is_number_integer()) {

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "twin/core/export_gate.h"
 #include "twin/db/database.h"
 #include "twin/export/export.h"
 
@@ -38,6 +39,10 @@ struct ExportSource {
 ExportSource exportSourceFromTask(Database& db, std::int64_t task,
                                   const std::filesystem::path& trajectory_file,
                                   const std::vector<double>& inform_pulses_per_deg);
+
+// The gate's verdict on a task, from what its stages stored (the same evidence the export
+// reads): validated, or every reason it is not.
+Verdict taskVerdict(Database& db, std::int64_t task);
 
 struct LanguageExport {
   Language language = nullptr;

@@ -22,6 +22,22 @@ struct ToolPathsReport final : StageReport {
   std::vector<Metric> metrics() const override;
 };
 
+// The polish points of one face: asked for, and polished by the good path.
+struct FacePoints {
+  int face = -1;
+  long requested = 0, polished = 0;
+};
+
+// Points left out for one reason: how many, the mark, one example in full, and the key a user
+// can change.
+struct LeftOutReason {
+  std::string reason;  // the reason's words before its details (the pairs, the distances)
+  PointMark mark = PointMark::kColliding;
+  long points = 0;
+  std::string example;
+  std::string advice;
+};
+
 struct TrajectoryReport final : StageReport {
   std::string file = "trajectory.csv";
   bool written = false;                // trajectory.csv written (the trajectory can be followed)
@@ -34,6 +50,8 @@ struct TrajectoryReport final : StageReport {
   std::string failure;               // why no path can be followed (the stage failed)
   // The good path (planning.good_path): its figures, the moves no planner found, marks.csv.
   std::optional<GoodPathStats> plan;
+  std::vector<FacePoints> faces;        // with the good path: per polished face, in face order
+  std::vector<LeftOutReason> left_out;  // with the good path: the reasons, most points first
   std::vector<std::string> failed_repairs;
   std::string marks_file = "marks.csv";
 

@@ -1,6 +1,10 @@
 // The trajectory stage: the run's one trajectory, built once from the tool paths (world frame)
 // and written as trajectory.csv; every later stage follows it and names it by the file's SHA-256.
 
+#include <algorithm>
+#include <map>
+#include <regex>
+
 #include "twin/cad/die_model.h"
 #include "twin/collision/cell_collision.h"
 #include "twin/core/error.h"
@@ -77,6 +81,20 @@ nlohmann::json TrajectoryReport::json() const {
   if (plan) {
     j["good_path"] = planJson(*plan, failed_repairs);
     j["marks_file"] = marks_file;
+    nlohmann::json faces_json = nlohmann::json::array(), left_json = nlohmann::json::array();
+    for (const FacePoints& f : faces) {
+      faces_json.push_back(
+          {{"face", f.face}, {"requested", f.requested}, {"polished", f.polished}});
+    }
+    for (const LeftOutReason& w : left_out) {
+      left_json.push_back({{"reason", w.reason},
+                           {"mark", static_cast<int>(w.mark)},
+                           {"points", w.points},
+                           {"example", w.example},
+                           {"advice", w.advice}});
+    }
+    j["points_by_face"] = faces_json;
+    j["left_out"] = left_json;
   }
   return j;
 }
@@ -152,6 +170,68 @@ std::string noPointMessage(const std::vector<PointRecord>& points) {
   return m;
 }
 
+// What a user can change for points left out with `mark` and `reason`.
+std::string adviceFor(PointMark mark, const std::string& reason) {
+  if (mark == PointMark::kFree) {
+    return "the move to its run was not found (the trajectory stage's failed_repairs in "
+           "summary.json)";
+  }
+  if (mark == PointMark::kUnreachable) {
+    return "move the die or the robot (die.pose, robot.pose; props layout finds a placement)";
+  }
+  if (reason.find("in the air") != std::string::npos) {
+    return "a lower or higher approach (process.approach_height_m), or room around the run's "
+           "ends";
+  }
+  return "let the tool lean away (process.max_tool_tilt_deg) or leave the face out "
+         "(process.faces)";
+}
+
+// A reason without its details, so that points left out for one cause count together: the first
+// pair of parts that collide ("tool_tip vs working_table"), else the words before ": " or " ("
+// with a closing measure ("out of reach by 2.15 m") left as "out of reach by ...".
+std::string reasonKey(const std::string& reason) {
+  if (reason.find(" vs ") != std::string::npos && reason.find(": ") == std::string::npos) {
+    return reason.substr(0, reason.find(';'));
+  }
+  std::string key = reason.substr(0, std::min(reason.find(": "), reason.find(" (")));
+  while (!key.empty() && key.back() == ' ') key.pop_back();
+  static const std::regex measure(R"(^(.*\S)\s+[-+]?[0-9][0-9.e+-]*( [a-z]+)?$)");
+  std::smatch m;
+  if (std::regex_match(key, m, measure)) key = m[1].str() + " ...";
+  return key;
+}
+
+// The points per face, and the reasons for those left out grouped by reasonKey, most points
+// first.
+void tallyPoints(const std::vector<PointRecord>& points, TrajectoryReport& r) {
+  std::map<int, FacePoints> faces;
+  std::map<std::string, LeftOutReason> reasons;
+  for (const PointRecord& p : points) {
+    FacePoints& f = faces[p.face];
+    f.face = p.face;
+    ++f.requested;
+    f.polished += p.polished;
+    if (p.polished) continue;
+    const std::string key = reasonKey(p.reason);
+    LeftOutReason& why = reasons[key];
+    if (why.points++ == 0) {
+      why.reason = !key.empty()                 ? key
+                   : p.mark == PointMark::kFree ? "free, but its run was not followed"
+                                                : "not polished";
+      why.mark = p.mark;
+      why.example = "face " + std::to_string(p.face) + " point " + std::to_string(p.global_point) +
+                    ": " + p.reason;
+      why.advice = adviceFor(p.mark, p.reason);
+    }
+  }
+  for (const auto& [face, f] : faces) r.faces.push_back(f);
+  for (const auto& [key, why] : reasons) r.left_out.push_back(why);
+  std::stable_sort(
+      r.left_out.begin(), r.left_out.end(),
+      [](const LeftOutReason& a, const LeftOutReason& b) { return a.points > b.points; });
+}
+
 // The largest joint step (infinity norm) between consecutive knots along the paths (approach,
 // polish, retract): where the IK follows the surface.
 double largestPathStep(const Trajectory& t) {
@@ -180,6 +260,7 @@ class TrajectoryStage final : public Stage {
       writeFileAtomically((ctx.staging / r->marks_file).string(), marksCsv(g.points));
       storeGoodPath(ctx, g);
       r->plan = g.stats;
+      tallyPoints(g.points, *r);
       r->failed_repairs = g.failed_repairs;
       // No run at all: say why from the marks (out of reach, at a limit, colliding), first
       // point first, instead of "no tool path points".

@@ -235,6 +235,9 @@ Enum choice(const MapReader& m, const std::string& key, Enum fallback) {
                          ", got '" + value + "'");
 }
 
+// The largest coordinate or size a cell can have, and the largest polishing tip, metres.
+constexpr double kMaxCellM = 1000.0, kMaxTipRadiusM = 0.5;
+
 // pose: {xyz_m|xyz_mm: [x, y, z], rpy_deg|rpy_rad: [r, p, y]}; absent keys are zero.
 Iso3 readPose(const MapReader& parent, const std::string& key) {
   if (!parent.has(key)) return Iso3::Identity();
@@ -243,8 +246,16 @@ Iso3 readPose(const MapReader& parent, const std::string& key) {
   MapReader::addUnitKeys(keys, "xyz", kLength);
   MapReader::addUnitKeys(keys, "rpy", kAngle);
   m.allow(keys);
-  return poseFromXyzRpy(m.vectorQuantity("xyz", kLength, Vec3::Zero()),
-                        m.vectorQuantity("rpy", kAngle, Vec3::Zero()));
+  const Vec3 xyz = m.vectorQuantity("xyz", kLength, Vec3::Zero());
+  // No cell is a kilometre across: a coordinate beyond that is a typo or a hostile file, and
+  // would overflow what is built from it.
+  if (const UnitSuffix* u = m.unitKey("xyz", kLength);
+      u && !(xyz.cwiseAbs().maxCoeff() <= kMaxCellM)) {
+    m.fail(m.get("xyz" + std::string(u->suffix)),
+           "key '" + m.join("xyz" + std::string(u->suffix)) +
+               "': a position more than 1 km from the cell's origin; no cell is that large");
+  }
+  return poseFromXyzRpy(xyz, m.vectorQuantity("rpy", kAngle, Vec3::Zero()));
 }
 
 // shapes: a list of {box: {...}} or {pyramid: {...}}, each with an optional pose.
@@ -264,8 +275,14 @@ ConvexUnion readShapes(const MapReader& parent, const std::string& key) {
         std::set<std::string> keys = {"pose"};
         MapReader::addUnitKeys(keys, "size", kLength);
         b.allow(keys);
-        out.pieces.push_back(
-            makeBox(b.vectorQuantity("size", kLength, Vec3::Zero()), readPose(b, "pose")));
+        const Vec3 size = b.vectorQuantity("size", kLength, Vec3::Zero());
+        if (const UnitSuffix* u = b.unitKey("size", kLength);
+            u && !(size.cwiseAbs().maxCoeff() <= kMaxCellM)) {
+          b.fail(b.get("size" + std::string(u->suffix)),
+                 "key '" + b.join("size" + std::string(u->suffix)) +
+                     "': a box more than 1 km long; no cell is that large");
+        }
+        out.pieces.push_back(makeBox(size, readPose(b, "pose")));
       } else if (item.has("pyramid")) {
         const MapReader p = item.map("pyramid");
         std::set<std::string> keys = {"pose"};
@@ -401,8 +418,10 @@ Tool readTool(const MapReader& m) {
     tip.allow(keys);
     t.tip_shape = choice(tip, "shape", TipShape::kSphere);
     t.tip_radius_m = tip.quantity("radius", kLength);
-    if (!(t.tip_radius_m > 0.0))
-      tip.fail(tip.node(), "key '" + tip.join("radius") + "': expected a positive length");
+    if (!(t.tip_radius_m > 0.0 && t.tip_radius_m <= kMaxTipRadiusM))
+      tip.fail(tip.node(), "key '" + tip.join("radius") +
+                               "': expected a positive length of at most 0.5 m (a polishing "
+                               "tip's radius)");
   }
   if (m.has("compliance")) {
     const MapReader c = m.map("compliance");
