@@ -13,8 +13,8 @@
 namespace props {
 
 struct ToolPathOptions {
-  std::string pattern = "zigzag";  // a name of the table of patterns (patterns.h)
-  std::vector<int> faces;          // empty: every face
+  std::string pattern = ProcessParams{}.pattern;  // a name of the table of patterns (patterns.h)
+  std::vector<int> faces;                         // empty: every face
   double step_over_m = 0.005;
   double spacing_m = 0.002;   // largest distance between consecutive polish points
   double chord_tol_m = 1e-5;  // largest distance of the path between points from the surface
